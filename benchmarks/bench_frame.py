@@ -25,7 +25,7 @@ import time
 import moderngl
 
 from bumpdemo import Scene
-from bumpdemo.renderer import Renderer
+from bumpdemo.gl.renderer import Renderer
 from bumpdemo.techniques.base import Frame, Technique, set_uniforms
 
 _VERT = """#version 330 core

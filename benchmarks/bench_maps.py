@@ -25,9 +25,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from bumpdemo.cubemap import normalization_cubemap  # noqa: E402
-from bumpdemo.mipmaps import signed_mip_chain  # noqa: E402
-from bumpdemo.normalmap import METHODS, normal_map, normal_vectors  # noqa: E402
+from bumpdemo.maps.cubemap import normalization_cubemap  # noqa: E402
+from bumpdemo.maps.mipmaps import signed_mip_chain  # noqa: E402
+from bumpdemo.maps.normalmap import METHODS, normal_map, normal_vectors  # noqa: E402
 
 SCALE = 4.0
 

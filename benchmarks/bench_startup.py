@@ -28,9 +28,9 @@ import time, json, sys
 t0 = time.perf_counter()
 import numpy, moderngl, PIL.Image
 import bumpdemo
-from bumpdemo.renderer import Renderer
+from bumpdemo.gl.renderer import Renderer
 from bumpdemo.scene import Scene
-from bumpdemo.imageio import write_png
+from bumpdemo.maps.images import write_png
 t1 = time.perf_counter()
 r = Renderer()
 t2 = time.perf_counter()

@@ -186,7 +186,7 @@ def breakdown(viewer) -> None:  # noqa: ANN001 - Viewer, its window current
     """Median us per call of the pieces of one frame (textured: the simplest lit technique)."""
     import numpy as np
 
-    from bumpdemo.gpu_resources import color_source, source_key
+    from bumpdemo.gl.scene_cache import color_source, source_key
     from bumpdemo.techniques import Frame
     from bumpdemo.techniques.base import set_uniforms
     from bumpdemo.viewer import controls
@@ -220,7 +220,7 @@ def breakdown(viewer) -> None:  # noqa: ANN001 - Viewer, its window current
                               u_light_color=np.asarray(scene.light_color),
                               u_ambient=scene.ambient, u_color_map=0)),
     ]
-    from bumpdemo import context
+    from bumpdemo.gl import context
 
     if hasattr(context, "make_current"):
         rows.append(("context.make_current(ctx) (Renderer.draw calls it)",

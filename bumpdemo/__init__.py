@@ -26,10 +26,10 @@ from .geometry import torus
 from .scene import Scene
 
 if TYPE_CHECKING:
-    from .renderer import Renderer
+    from .gl.renderer import Renderer
 
 # The renderer pulls in moderngl; importing bumpdemo for its NumPy parts should not.
-_LAZY = {"Renderer": "renderer", "render": "renderer", "TECHNIQUES": "techniques"}
+_LAZY = {"Renderer": "gl.renderer", "render": "gl.renderer", "TECHNIQUES": "techniques"}
 
 
 def __getattr__(name: str) -> Any:

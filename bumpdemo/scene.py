@@ -18,23 +18,25 @@ from typing import Any
 
 import numpy as np
 
+from .combiners.precision import PRECISIONS
+from .combiners.profiles import PROFILES_BY_NAME
 from .errors import BumpdemoError
+from .maps.mipmaps import MIPMAP_MODES
 from .transforms import euler_xyz, look_at, perspective
 
 Vec3 = tuple[float, float, float]
 ImageSource = str | Path | np.ndarray
 
-MIPMAP_MODES = ("signed", "naive", "none")
-PROFILES = ("geforce3", "geforce256")
-PRECISIONS = ("float", "geforce")
-EMBOSS_PATHS = ("three-pass", "multitexture")
+#: The emboss technique's two ways to draw: three blended passes, or passes 1 + 2 in one
+#: on two texture units.
+EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
 
 
 #: No number in a scene may exceed this in magnitude: the GPU computes in 32-bit float
 #: (max 3.4e38), and a light 1e30 away is already a directional light in effect.
 MAX_MAGNITUDE = 1e30
 #: The smallest tube radius and camera distance: vectors below 1e-15 count as zero
-#: (:data:`bumpdemo.blinn.ZERO_LENGTH`), so a scene needs to be many orders above it.
+#: (:data:`bumpdemo.shading.per_pixel.ZERO_LENGTH`), so a scene needs to be many orders above it.
 MIN_LENGTH = 1e-9
 #: The most quads a torus may have (rings × sides): 4 Mi quads are ~230 MB of vertices.
 MAX_QUADS = 1 << 22
@@ -139,7 +141,7 @@ class Scene:
             raise SceneError("scene: light_color, shininess and ambient must be >= 0")
         if not (isinstance(self.cube_size, int) and 1 <= self.cube_size <= 4096):
             raise SceneError(f"scene: cube_size must be an integer 1..4096, got {self.cube_size}")
-        for name, allowed in (("mipmaps", MIPMAP_MODES), ("profile", PROFILES),
+        for name, allowed in (("mipmaps", MIPMAP_MODES), ("profile", tuple(PROFILES_BY_NAME)),
                               ("precision", PRECISIONS), ("emboss_path", EMBOSS_PATHS)):
             if getattr(self, name) not in allowed:
                 raise SceneError(f"scene: {name} must be one of {', '.join(allowed)}, "

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from bumpdemo.errors import BackendUnavailable
-from bumpdemo.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
+from tests.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
 FAILURE_DIR = Path(__file__).parent / "_failures"
@@ -29,7 +29,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 def require_backend(backend: str = "auto"):  # noqa: ANN201
     """A headless renderer on ``backend``, or skip (fail under CI=true)."""
-    from bumpdemo.renderer import Renderer
+    from bumpdemo.gl.renderer import Renderer
 
     try:
         return Renderer(backend=backend)
@@ -55,7 +55,7 @@ def gl_ctx(renderer):  # noqa: ANN001, ANN201
     their own. A bound framebuffer is needed even for transform feedback: a
     surfaceless EGL context has no default one (GL_INVALID_FRAMEBUFFER_OPERATION).
     """
-    from bumpdemo.context import make_current
+    from bumpdemo.gl.context import make_current
 
     make_current(renderer.ctx)
     renderer.framebuffer((1, 1)).use()
@@ -65,7 +65,7 @@ def gl_ctx(renderer):  # noqa: ANN001, ANN201
 @pytest.fixture
 def golden(request: pytest.FixtureRequest) -> Callable[..., None]:
     """``golden(name, image)``: compare with tests/golden/<name>.png (see imagecompare)."""
-    from bumpdemo.imageio import encode_png, write_png
+    from bumpdemo.maps.images import encode_png, write_png
 
     update = request.config.getoption("--update-goldens")
 

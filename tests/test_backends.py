@@ -6,11 +6,10 @@ import numpy as np
 import pytest
 
 from bumpdemo import Scene
-from bumpdemo.context import context_backend, create_headless_context
 from bumpdemo.errors import BackendUnavailable
-from bumpdemo.imagecompare import compare_images
-
-from .conftest import require_backend
+from bumpdemo.gl.context import context_backend, create_headless_context
+from tests.conftest import require_backend
+from tests.imagecompare import compare_images
 
 
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
@@ -39,7 +38,7 @@ def test_unknown_backend_is_a_one_line_error():
 
 
 def test_failure_names_every_backend_and_the_fix(monkeypatch):
-    import bumpdemo.context as context
+    import bumpdemo.gl.context as context
 
     def broken(name):
         raise OSError(f"lib{name} not found")

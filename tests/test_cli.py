@@ -119,7 +119,7 @@ def test_output_on_a_filesystem_that_refuses_writes():
 
 
 def test_existing_output_is_replaced_only_by_a_complete_file(tmp_path, monkeypatch):
-    from bumpdemo import imageio
+    from bumpdemo.maps import images as imageio
 
     out = tmp_path / "keep.png"
     out.write_bytes(b"old")

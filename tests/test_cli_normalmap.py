@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from bumpdemo.heightfield import load_heightfield
-from bumpdemo.normalmap import normal_map_rgba
+from bumpdemo.maps.heightfield import load_heightfield
+from bumpdemo.maps.normalmap import normal_map_rgba
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOL = ROOT / "tools" / "normalmapgen.py"
@@ -178,7 +178,7 @@ def test_refuses_to_overwrite_its_input(tool, capsys, height_png):
 
 
 def test_refuses_to_overwrite_a_shipped_asset(tool, capsys):
-    from bumpdemo.resources import asset_path
+    from bumpdemo.maps.assets import asset_path
 
     target = asset_path("stone_height.png")
     original = target.read_bytes()
@@ -207,7 +207,7 @@ def test_bad_outputs(tool, capsys, height_png, tmp_path):
 
 
 def test_write_failure_leaves_no_file(tool, capsys, height_png, tmp_path, monkeypatch):
-    import bumpdemo.imageio as imageio
+    import bumpdemo.maps.images as imageio
 
     def fail(*_a, **_k):
         raise OSError(28, "No space left on device")

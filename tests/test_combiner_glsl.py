@@ -340,7 +340,7 @@ void main() {
 
 @pytest.fixture(scope="module")
 def ctx():
-    from bumpdemo.context import create_headless_context
+    from bumpdemo.gl.context import create_headless_context
 
     try:
         context = create_headless_context()
@@ -484,7 +484,7 @@ def _dot3_registers(rng) -> dict[Register, np.ndarray]:
 
 
 def _dot3_passes():
-    from bumpdemo.dot3_program import GEFORCE256, build_passes
+    from bumpdemo.techniques.dot3.program import GEFORCE256, build_passes
 
     for profile in (GEFORCE3, GEFORCE256):
         for specular in (True, False):

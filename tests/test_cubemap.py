@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import pytest
 
-from bumpdemo.cubemap import (
+from bumpdemo.maps.cubemap import (
     NEG_X,
     NEG_Y,
     NEG_Z,
@@ -20,7 +20,7 @@ from bumpdemo.cubemap import (
     face_directions,
     normalization_cubemap,
 )
-from bumpdemo.normalmap import decode_normals
+from bumpdemo.maps.normalmap import decode_normals
 
 QUANT = np.sqrt(3) * 0.5 / 127  # largest angle the 8-bit encoding adds (rad)
 
@@ -131,7 +131,7 @@ void main() {
 def test_gpu_nearest_lookup_agrees_with_numpy(ctx):
     import moderngl
 
-    from bumpdemo.gltextures import upload_cubemap
+    from bumpdemo.gl.textures import upload_cubemap
 
     size, w, h = 32, 128, 80
     rng = np.random.default_rng(2)

@@ -6,10 +6,9 @@ import numpy as np
 import pytest
 
 from bumpdemo import Scene
-from bumpdemo.normalmap import normal_map
-from bumpdemo.techniques.dot3 import specular_power, vertex_defines
-
-from .conftest import require_backend
+from bumpdemo.maps.normalmap import normal_map
+from bumpdemo.techniques.dot3.technique import specular_power, vertex_defines
+from tests.conftest import require_backend
 
 
 @pytest.mark.parametrize("heightfield", ["bricks", "rivets", "stone"])

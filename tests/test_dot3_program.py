@@ -19,7 +19,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bumpdemo import blinn
 from bumpdemo.combiners import (
     PRIMARY_COLOR,
     SECONDARY_COLOR,
@@ -29,10 +28,11 @@ from bumpdemo.combiners import (
     initial_reads,
 )
 from bumpdemo.combiners.reads import referenced_registers
-from bumpdemo.dot3_program import (
+from bumpdemo.shading import per_pixel as blinn
+from bumpdemo.shading.blending import blend
+from bumpdemo.techniques.dot3.program import (
     GEFORCE3,
     GEFORCE256,
-    blend,
     build_passes,
     describe,
     evaluate_passes,

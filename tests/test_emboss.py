@@ -7,12 +7,11 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.geometry import torus
-from bumpdemo.imagecompare import compare_images
-from bumpdemo.lighting import emboss_shift, fixed_function_light
-from bumpdemo.renderer import BACKGROUND, Renderer
-from bumpdemo.shaders import load_program
-
-from .conftest import require_backend
+from bumpdemo.gl.programs import load_program
+from bumpdemo.gl.renderer import BACKGROUND, Renderer
+from bumpdemo.shading.per_vertex import emboss_shift, fixed_function_light
+from tests.conftest import require_backend
+from tests.imagecompare import compare_images
 
 
 def _feedback(ctx, vertex_shader: str, varying: str, mesh, uniforms: dict) -> np.ndarray:

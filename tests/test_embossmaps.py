@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bumpdemo.embossmaps import emboss_maps
+from bumpdemo.maps.emboss import emboss_maps
 
 
 def passes(bump: np.ndarray, inverted: np.ndarray, lit: float) -> np.ndarray:

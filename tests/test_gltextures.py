@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bumpdemo.mipmaps import float_mip_chain, signed_mip_chain
-from bumpdemo.normalmap import decode_normals
+from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
+from bumpdemo.maps.normalmap import decode_normals
 
 
 @pytest.fixture
@@ -63,7 +63,7 @@ def sample(ctx, tex, probes: list[tuple[float, float, float]]) -> np.ndarray:
 def test_signed_chain_reads_back_level_by_level(ctx):
     import moderngl
 
-    from bumpdemo.gltextures import upload_mipmapped_2d
+    from bumpdemo.gl.textures import upload_mipmapped_2d
 
     rng = np.random.default_rng(0)
     chain = signed_mip_chain(rng.integers(1, 256, (8, 16, 4), dtype=np.uint8))
@@ -85,7 +85,7 @@ def test_signed_chain_reads_back_level_by_level(ctx):
 
 
 def test_float_reference_chain(ctx):
-    from bumpdemo.gltextures import upload_mipmapped_2d
+    from bumpdemo.gl.textures import upload_mipmapped_2d
 
     v = decode_normals(np.random.default_rng(1).integers(1, 256, (4, 4, 3), dtype=np.uint8))
     chain = float_mip_chain(v)
@@ -99,7 +99,8 @@ def test_float_reference_chain(ctx):
 
 
 def test_partial_chain_and_bad_levels(ctx):
-    from bumpdemo.gltextures import upload_mipmapped_2d, upload_normal_map
+    from bumpdemo.gl.textures import upload_mipmapped_2d
+    from bumpdemo.maps.mipmaps import MIPMAP_MODES, normal_map_mip_chain
 
     chain = signed_mip_chain(np.full((4, 4, 4), 128, np.uint8))
     tex = upload_mipmapped_2d(ctx, chain[:2])
@@ -110,15 +111,15 @@ def test_partial_chain_and_bad_levels(ctx):
         upload_mipmapped_2d(ctx, [chain[0], chain[1].astype(np.float32)])
     with pytest.raises(ValueError):
         upload_mipmapped_2d(ctx, [])
-    for mode in ("signed", "naive", "none"):
-        upload_normal_map(ctx, chain[0], mipmaps=mode).release()
+    for mode in MIPMAP_MODES:
+        upload_mipmapped_2d(ctx, normal_map_mip_chain(chain[0], mode)).release()
     with pytest.raises(ValueError):
-        upload_normal_map(ctx, chain[0], mipmaps="gl")
+        normal_map_mip_chain(chain[0], "gl")
 
 
 def test_cubemap_faces_read_back(ctx):
-    from bumpdemo.cubemap import normalization_cubemap
-    from bumpdemo.gltextures import upload_cubemap
+    from bumpdemo.gl.textures import upload_cubemap
+    from bumpdemo.maps.cubemap import normalization_cubemap
 
     faces = normalization_cubemap(16)
     cube = upload_cubemap(ctx, faces)
@@ -135,7 +136,7 @@ def test_cubemap_faces_read_back(ctx):
 def test_colour_and_grey(ctx):
     import moderngl
 
-    from bumpdemo.gltextures import upload_color, upload_gray
+    from bumpdemo.gl.textures import upload_color, upload_mipmapped_2d
 
     rgb = np.random.default_rng(2).integers(0, 256, (8, 8, 3), dtype=np.uint8)
     tex = upload_color(ctx, rgb)
@@ -146,7 +147,7 @@ def test_colour_and_grey(ctx):
     finally:
         tex.release()
     gray = np.arange(16, dtype=np.uint8).reshape(4, 4) * 16
-    tex = upload_gray(ctx, gray, mipmaps=False)
+    tex = upload_mipmapped_2d(ctx, [gray], swizzle="RRR1")
     try:
         tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         got = sample(ctx, tex, [(2.5 / 4, 1.5 / 4, 0.0)])[0]

@@ -1,4 +1,4 @@
-"""Golden images of every technique's main settings (tolerance: bumpdemo.imagecompare).
+"""Golden images of every technique's main settings (tolerance: tests.imagecompare).
 
 Regenerate only deliberately, with ``pytest --update-goldens``, after looking at the
 old and new pictures side by side; say why in the commit message.

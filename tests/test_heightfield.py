@@ -12,13 +12,13 @@ import pytest
 from PIL import Image
 
 from bumpdemo.errors import BumpdemoError
-from bumpdemo.heightfield import (
+from bumpdemo.maps.assets import asset_names, asset_path, data_dir
+from bumpdemo.maps.heightfield import (
     ResampledWarning,
     load_color_texture,
     load_heightfield,
     next_power_of_two,
 )
-from bumpdemo.resources import asset_names, asset_path, data_dir
 
 
 def png_header_only(width: int, height: int) -> bytes:

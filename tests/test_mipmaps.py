@@ -8,10 +8,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from bumpdemo import mipmaps as mm
-from bumpdemo.heightfield import load_heightfield
-from bumpdemo.mipmaps import float_mip_chain, mip_level_shapes, naive_mip_chain, signed_mip_chain
-from bumpdemo.normalmap import decode_normals, normal_map
+from bumpdemo.maps import mipmaps as mm
+from bumpdemo.maps.heightfield import load_heightfield
+from bumpdemo.maps.mipmaps import (
+    float_mip_chain,
+    mip_level_shapes,
+    naive_mip_chain,
+    signed_mip_chain,
+)
+from bumpdemo.maps.normalmap import decode_normals, normal_map
 
 FLAT = [128, 128, 255, 255]
 

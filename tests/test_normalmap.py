@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from bumpdemo import normalmap as nm
-from bumpdemo.normalmap import (
+from bumpdemo.maps import normalmap as nm
+from bumpdemo.maps.normalmap import (
     DEFAULT_METHOD,
     METHODS,
     decode_normals,

@@ -4,7 +4,7 @@ The rasteriser's own interpolants (model-space position, normal, tangent, textur
 coordinate) are captured by a debug fragment shader that shares the reference's
 vertex shader, into float render targets. NumPy then does everything else on its own:
 Gram-Schmidt frame, L, V and H per pixel, a bilinear lookup of the float normal map,
-and :func:`bumpdemo.blinn.shade_dot3`. The scene is chosen so the normal map is
+and :func:`bumpdemo.shading.per_pixel.shade_dot3`. The scene is chosen so the normal map is
 magnified (level 0, bilinear), which NumPy can reproduce exactly; the few pixels at
 grazing angles where the footprint still exceeds a texel (GL picks a coarser mip
 level there) are found from the captured texture coordinates and left out.
@@ -19,10 +19,10 @@ from __future__ import annotations
 import numpy as np
 
 from bumpdemo import Scene
-from bumpdemo.blinn import shade_dot3
-from bumpdemo.heightfield import load_heightfield
-from bumpdemo.normalmap import normal_map
-from bumpdemo.shaders import load_program
+from bumpdemo.gl.programs import load_program
+from bumpdemo.maps.heightfield import load_heightfield
+from bumpdemo.maps.normalmap import normal_map
+from bumpdemo.shading.per_pixel import shade_dot3
 from bumpdemo.techniques.base import Frame, set_uniforms
 
 CAPTURE = """#version 330 core

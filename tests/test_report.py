@@ -42,8 +42,7 @@ from bumpdemo.report.output import (
     write_report,
 )
 from bumpdemo.techniques import TECHNIQUES
-
-from .conftest import require_backend
+from tests.conftest import require_backend
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -232,7 +231,7 @@ def test_texture_and_buffer_bytes(gl_ctx):
 
 
 def test_recording_slots_sees_what_each_technique_reads(renderer):
-    from bumpdemo.context import make_current
+    from bumpdemo.gl.context import make_current
 
     make_current(renderer.ctx)
     scene = VIEWS[0].scene()
@@ -253,7 +252,7 @@ def test_recording_slots_sees_what_each_technique_reads(renderer):
 
 
 def test_errors_are_deterministic(renderer):
-    from bumpdemo.context import make_current
+    from bumpdemo.gl.context import make_current
 
     make_current(renderer.ctx)
     view, size = VIEWS[2], (48, 48)
@@ -339,7 +338,7 @@ def test_config_name_and_settings_text():
 
 
 def test_readme_findings_block_is_rewritten_in_place(tmp_path):
-    from bumpdemo.cli_report import README_BEGIN, README_END, check_readme, update_readme
+    from bumpdemo.cli.report import README_BEGIN, README_END, check_readme, update_readme
     from bumpdemo.errors import BumpdemoError
 
     readme = tmp_path / "README.md"

@@ -7,7 +7,7 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.errors import BumpdemoError
-from bumpdemo.lighting import fixed_function_light, safe_normalize, to_tangent_space
+from bumpdemo.shading.per_vertex import fixed_function_light, safe_normalize, to_tangent_space
 from bumpdemo.transforms import rotation, transform_point
 
 

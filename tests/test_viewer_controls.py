@@ -406,7 +406,7 @@ def _modules_after(code: str) -> set[str]:
 
 
 def test_glfw_is_not_imported_by_bumpdemo_the_cli_or_the_viewer_package():
-    mods = _modules_after("import bumpdemo, bumpdemo.cli_view, bumpdemo.viewer, "
+    mods = _modules_after("import bumpdemo, bumpdemo.cli.view, bumpdemo.viewer, "
                           "bumpdemo.viewer.controls\n"
                           "from bumpdemo.cli import build_parser; build_parser()")
     assert "glfw" not in mods and "bumpdemo.viewer.controls" in mods

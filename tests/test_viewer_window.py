@@ -35,8 +35,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from bumpdemo.imagecompare import compare_images
 from bumpdemo.scene import Scene
+from tests.imagecompare import compare_images
 
 ROOT = Path(__file__).resolve().parents[1]
 IN_CI = os.environ.get("CI") == "true"
@@ -179,7 +179,7 @@ def _cpu_seconds(pid: int, over: float) -> float | None:
 
 
 def test_screenshots_match_headless_renders(display, renderer, tmp_path):
-    from bumpdemo.cli_view import default_technique
+    from bumpdemo.cli.view import default_technique
     from bumpdemo.techniques import TECHNIQUES
 
     first = default_technique()
@@ -260,7 +260,7 @@ def test_plain_bumpdemo_without_display_writes_the_sheet(renderer, tmp_path):
     from bumpdemo.techniques import TECHNIQUES
 
     (tmp_path / "bumpdemo-sheet.png").write_bytes(b"an older sheet")
-    code = "import sys; from bumpdemo.cli_view import default_command; sys.exit(default_command())"
+    code = "import sys; from bumpdemo.cli.view import default_command; sys.exit(default_command())"
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=_env(None),
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr

@@ -18,7 +18,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bumpdemo.cli import OneLineParser, guarded  # noqa: E402
-from bumpdemo.cli_normalmap import DESCRIPTION, add_arguments, run  # noqa: E402
+from bumpdemo.cli.normalmap import DESCRIPTION, add_arguments, run  # noqa: E402
 
 PROG = "normalmapgen"
 

@@ -29,3 +29,5 @@ class HardwareProfile:
 GEFORCE256 = HardwareProfile("GeForce 256 / GeForce2", general_combiners=2, texture_units=2)
 GEFORCE3 = HardwareProfile("GeForce3", general_combiners=8, texture_units=4)
 PROFILES: tuple[HardwareProfile, ...] = (GEFORCE256, GEFORCE3)
+#: The profiles by the names a scene uses (``Scene(profile=...)``).
+PROFILES_BY_NAME: dict[str, HardwareProfile] = {"geforce3": GEFORCE3, "geforce256": GEFORCE256}

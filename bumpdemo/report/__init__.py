@@ -9,7 +9,7 @@ and its frame time and GL memory (:mod:`.measure`), and writes a CSV, a Markdown
 table, an error-vs-time plot and three sentences of findings (:mod:`.output`).
 
 ``run_report`` is the whole pipeline without the command line, for tests and
-notebooks; ``bumpdemo report`` (:mod:`bumpdemo.cli_report`) is its front end.
+notebooks; ``bumpdemo report`` (:mod:`bumpdemo.cli.report`) is its front end.
 """
 
 from __future__ import annotations

@@ -30,7 +30,7 @@ Python-side work per frame (matrices, uniforms). ``GL_TIME_ELAPSED`` queries are
 not used: on llvmpipe they miss the rasterisation (NOTES §5).
 
 **GL memory** is what the technique *reads* for this scene: every GL texture and
-buffer handed out by the renderer's :class:`~bumpdemo.gpu_resources.SceneResources`
+buffer handed out by the renderer's :class:`~bumpdemo.gl.scene_cache.SceneResources`
 during one draw (recorded by :func:`recording_slots`), sized from the objects
 themselves: width × height × components × bytes per component, times the full mip
 chain (≈ 4/3) when the texture filters with mipmaps, times 6 for a cube map; buffer
@@ -55,9 +55,9 @@ from typing import Any
 import moderngl
 import numpy as np
 
-from ..gpu_resources import SceneResources
-from ..mipmaps import mip_level_shapes
-from ..renderer import Renderer
+from ..gl.renderer import Renderer
+from ..gl.scene_cache import SceneResources
+from ..maps.mipmaps import mip_level_shapes
 from ..scene import Scene
 from .cases import Config, Plan, View
 

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..imageio import atomic_write_bytes
+from ..maps.images import atomic_write_bytes
 from .cases import Config
 from .measure import Report, Result
 

@@ -3,7 +3,7 @@
 A technique is created once per GL context (it compiles its programs then), draws a
 frame into whatever framebuffer is bound, and releases what it made. It never knows
 whether it draws into a window or a headless framebuffer. Scene-derived GL data
-(mesh, textures, maps) comes from :class:`~bumpdemo.gpu_resources.SceneResources`,
+(mesh, textures, maps) comes from :class:`~bumpdemo.gl.scene_cache.SceneResources`,
 which builds each piece on first use, so a technique pays only for what it reads.
 """
 
@@ -16,7 +16,7 @@ import moderngl
 import numpy as np
 
 from ..geometry import VERTEX_ATTRIBUTES, VERTEX_FORMAT
-from ..gpu_resources import GpuMesh, SceneResources
+from ..gl.scene_cache import GpuMesh, SceneResources
 from ..scene import Scene
 from ..transforms import as_uniform
 
@@ -37,6 +37,16 @@ class Frame:
         aspect = w / max(h, 1)
         mvp = scene.projection_matrix(aspect) @ scene.modelview_matrix()
         return cls(scene, size, mvp, scene.light_model_space(), scene.eye_model_space())
+
+
+def frame_uniforms(frame: Frame) -> dict[str, Any]:
+    """The uniforms every technique's programs may read, by their one name in GLSL
+    (:func:`set_uniforms` skips those a program lacks)."""
+    scene = frame.scene
+    return {"u_mvp": frame.mvp, "u_light_model": frame.light_model,
+            "u_eye_model": frame.eye_model, "u_light_color": np.asarray(scene.light_color),
+            "u_ambient": scene.ambient, "u_shininess": scene.shininess,
+            "u_specular": scene.specular}
 
 
 def set_uniforms(program: moderngl.Program, **values: Any) -> None:

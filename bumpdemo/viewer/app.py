@@ -1,7 +1,7 @@
 """The viewer's window and event loop (glfw), and the soak test mode.
 
 One resizable glfw window with a GL 3.3 core, forward-compatible context, one
-moderngl context made from it, and one :class:`~bumpdemo.renderer.Renderer` on that
+moderngl context made from it, and one :class:`~bumpdemo.gl.renderer.Renderer` on that
 context owning every technique. A frame is drawn like a headless one: the renderer
 draws into an offscreen RGBA8 + depth framebuffer (the :class:`Canvas`) of the
 window's *framebuffer* size; that texture is then drawn opaque over the window and
@@ -28,13 +28,11 @@ import time
 from typing import Any
 
 import moderngl
-import numpy as np
 
 from ..errors import BumpdemoError
-from ..renderer import Renderer
-from ..resources import asset_names
-from ..techniques import TECHNIQUES
-from . import NoDisplay, ViewerOptions, display_problem, screenshot_names, write_new_png
+from ..gl.renderer import Renderer
+from ..maps.assets import asset_names
+from ..techniques import TECHNIQUES, check_technique
 from .controls import (
     KEY_1,
     KEY_2,
@@ -59,7 +57,9 @@ from .controls import (
     drag,
     scroll,
 )
+from .files import screenshot_names, write_new_png
 from .hud import Hud, TexturedQuad, hud_lines
+from .options import NoDisplay, ViewerOptions, display_problem
 
 TITLE = "bumpdemo"
 MESSAGE_SECONDS = 3.0  # a HUD message (screenshot saved, …) shows this long
@@ -76,46 +76,6 @@ def _glfw() -> Any:
         raise NoDisplay(f"glfw cannot be loaded ({str(exc).strip() or type(exc).__name__})"
                         ) from None
     return glfw
-
-
-class Canvas:
-    """The offscreen frame: RGBA8 colour texture + 24-bit depth, at the framebuffer size.
-
-    The same attachments as the headless framebuffer (destination alpha included,
-    which the GeForce 256 multipass dot3 path uses); rebuilt only on a size change.
-    """
-
-    def __init__(self, ctx: moderngl.Context) -> None:
-        self.ctx = ctx
-        self.size: tuple[int, int] | None = None
-        self.color: moderngl.Texture | None = None
-        self.depth: moderngl.Renderbuffer | None = None
-        self.fbo: moderngl.Framebuffer | None = None
-
-    def ensure(self, size: tuple[int, int]) -> moderngl.Framebuffer:
-        if self.fbo is None or self.size != size:
-            self.release()
-            self.color = self.ctx.texture(size, 4)
-            self.color.filter = moderngl.NEAREST, moderngl.NEAREST
-            self.depth = self.ctx.depth_renderbuffer(size)
-            self.fbo = self.ctx.framebuffer(color_attachments=[self.color],
-                                            depth_attachment=self.depth)
-            self.size = size
-        return self.fbo
-
-    def read(self) -> np.ndarray:
-        """The frame as an ordinary (h, w, 3) uint8 picture, row 0 at the top."""
-        assert self.fbo is not None and self.size is not None
-        w, h = self.size
-        data = self.fbo.read(components=3, alignment=1)
-        return np.ascontiguousarray(np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1])
-
-    def release(self) -> None:
-        for obj in (self.fbo, self.color, self.depth):
-            if obj is not None:
-                obj.release()
-        self.fbo = self.color = self.depth = None
-        self.size = None
 
 
 # ---- live GL objects (the soak test's measure) --------------------------------------
@@ -158,9 +118,7 @@ class Viewer:
     """The window, its GL context and renderers, the controls' state, and the loop."""
 
     def __init__(self, options: ViewerOptions) -> None:
-        if options.technique not in TECHNIQUES:
-            raise BumpdemoError(f"unknown technique {options.technique!r}; "
-                                f"choose one of {', '.join(TECHNIQUES)}")
+        check_technique(options.technique)
         problem = display_problem()
         if problem:
             raise NoDisplay(problem)
@@ -181,7 +139,7 @@ class Viewer:
             glfw.swap_interval(1 if options.vsync else 0)
             self.ctx = moderngl.create_context(require=330)
             self.renderer = Renderer(ctx=self.ctx)
-            self.canvas = Canvas(self.ctx)
+            self.canvas = self.renderer.target
             self.quad = TexturedQuad(self.ctx)
             self.hud = Hud(self.ctx, self.quad)
         except BaseException:
@@ -524,4 +482,4 @@ def run(options: ViewerOptions) -> int:
         viewer.close()
 
 
-__all__ = ["Canvas", "Soak", "Viewer", "gl_object_counts", "run"]
+__all__ = ["Soak", "Viewer", "gl_object_counts", "run"]

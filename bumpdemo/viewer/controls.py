@@ -18,10 +18,9 @@ import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:
-    from ..scene import Scene
+from ..maps.mipmaps import MIPMAP_MODES
+from ..scene import Scene
 
 # ---- GLFW key, modifier and button codes (values of glfw.KEY_* etc.) ---------------
 KEY_SPACE = 32
@@ -49,11 +48,11 @@ MOD_SUPER = 0x8
 MOUSE_BUTTON_LEFT = 0
 MOUSE_BUTTON_RIGHT = 1
 
-#: Techniques on the number keys 1..5, by name; techniques added later take 6..9.
+#: The number keys 1..5, by technique name (a key map: the names are the techniques
+#: registry's); techniques registered later take 6..9.
 DIGIT_TECHNIQUES = ("wireframe", "textured", "dot3", "emboss", "reference")
 #: Space / Tab toggles between the article's two programs.
 TOGGLE_PAIR = ("dot3", "emboss")
-MIPMAP_CYCLE = ("signed", "naive", "none")
 #: HUD modes, cycled by the help key: status lines, status + key table, nothing.
 HUD_MODES = ("status", "help", "off")
 
@@ -142,8 +141,8 @@ def _cube_map(state: ViewState, key: int) -> ViewState:
 
 def _mipmaps(state: ViewState, key: int) -> ViewState:
     current = state.scene.mipmaps
-    k = MIPMAP_CYCLE.index(current) if current in MIPMAP_CYCLE else -1
-    mode = MIPMAP_CYCLE[(k + 1) % len(MIPMAP_CYCLE)]
+    k = MIPMAP_MODES.index(current) if current in MIPMAP_MODES else -1
+    mode = MIPMAP_MODES[(k + 1) % len(MIPMAP_MODES)]
     return state.with_scene(mipmaps=mode)
 
 

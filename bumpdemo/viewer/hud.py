@@ -19,8 +19,9 @@ from pathlib import Path
 
 import moderngl
 import numpy as np
+from PIL import Image, ImageDraw, ImageFont
 
-from ..shaders import load_program
+from ..gl.programs import load_program
 from .controls import ViewState, help_rows
 
 FONT_SIZE = 12  # pixels at content scale 1
@@ -69,10 +70,8 @@ def hud_lines(state: ViewState, fps: float | None = None) -> tuple[str, ...]:
     return tuple(lines)
 
 
-def load_font(size: int):  # noqa: ANN201 - a Pillow font
+def load_font(size: int) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
     """Pillow's default font at ``size`` pixels (the fixed bitmap font on old Pillow)."""
-    from PIL import ImageFont
-
     try:
         return ImageFont.load_default(size=size)
     except (TypeError, ImportError, OSError):  # Pillow < 10.1, or no FreeType
@@ -81,8 +80,6 @@ def load_font(size: int):  # noqa: ANN201 - a Pillow font
 
 def rasterise(lines: Sequence[str], scale: int = 1) -> np.ndarray:
     """``lines`` as an RGBA (h, w, 4) uint8 picture, row 0 at the top: text on a dark box."""
-    from PIL import Image, ImageDraw
-
     font = load_font(FONT_SIZE * scale)
     probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
     line_height = int(round(FONT_SIZE * 1.35 * scale))

@@ -12,7 +12,7 @@ than 1 % of them).
 What each technique is compared with, and why (:func:`comparable_reference`):
 
 * ``dot3`` — with ``reference`` at the *exponent dot3 actually uses*
-  (:func:`bumpdemo.techniques.dot3.specular_power`: the largest power of two ≤ the
+  (:func:`bumpdemo.techniques.dot3.technique.specular_power`: the largest power of two ≤ the
   shininess that the stages reach, at least 1) and with the light colour and the
   ambient clamped to [0, 1] (the combiners' constant registers hold [0, 1]). The
   rest of the difference is legitimate and bounded by :data:`TOLERANCE`: 8-bit
@@ -54,7 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bumpdemo import Scene
-from bumpdemo.techniques.dot3 import specular_power
+from bumpdemo.techniques.dot3.technique import specular_power
 
 SIZE = (64, 64)
 TECHNIQUES = ("wireframe", "textured", "dot3", "emboss", "reference")
@@ -207,19 +207,19 @@ def numpy_side(scene: Scene, mesh=None) -> dict[str, np.ndarray]:  # noqa: ANN00
     the cube-map face coordinates of L, the Dot3 formula on the flat normal, the
     height field, its normal map, both mip chains and the emboss maps.
     """
-    from bumpdemo.blinn import shade_dot3
-    from bumpdemo.cubemap import cube_face_coords
-    from bumpdemo.embossmaps import emboss_mip_chains
     from bumpdemo.geometry import torus
-    from bumpdemo.heightfield import load_heightfield
-    from bumpdemo.lighting import (
+    from bumpdemo.maps.cubemap import cube_face_coords
+    from bumpdemo.maps.emboss import emboss_mip_chains
+    from bumpdemo.maps.heightfield import load_heightfield
+    from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
+    from bumpdemo.maps.normalmap import normal_map
+    from bumpdemo.shading.per_pixel import shade_dot3
+    from bumpdemo.shading.per_vertex import (
         emboss_shift,
         fixed_function_light,
         safe_normalize,
         to_tangent_space,
     )
-    from bumpdemo.mipmaps import float_mip_chain, signed_mip_chain
-    from bumpdemo.normalmap import normal_map
 
     if mesh is None:
         mesh = torus(scene.major_radius, scene.minor_radius, scene.rings, scene.sides,

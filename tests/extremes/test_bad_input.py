@@ -189,7 +189,7 @@ REQUIRED = {"shot": ["--out", "o.png"], "normalmap": ["good.png", "o.png"]}
 def test_every_registered_subcommand_is_covered():
     names = set(subcommand_parsers())
     assert {"shot", "normalmap"} <= names
-    modules = {m.removeprefix("cli_") for m in cli._SUBCOMMAND_MODULES}
+    modules = {m.__name__.rsplit(".", 1)[1] for m in cli.SUBCOMMANDS}
     assert modules <= names
 
 
@@ -252,7 +252,7 @@ def test_shot_refuses(work, capsys, case):
 
 @pytest.mark.parametrize("asset", ["bricks_height.png", "bricks_color.png"])
 def test_shot_never_overwrites_a_shipped_asset(work, capsys, asset):
-    from bumpdemo.resources import asset_path
+    from bumpdemo.maps.assets import asset_path
 
     target = asset_path(asset)
     original = target.read_bytes()

@@ -31,9 +31,8 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.geometry import torus
-from bumpdemo.imagecompare import compare_images
-
-from . import harness as H
+from tests.extremes import harness as H
+from tests.imagecompare import compare_images
 
 BASE = Scene()
 
@@ -150,7 +149,7 @@ def test_2048_by_1024_frames(fine_mesh):
 
 
 def test_2048_by_1024_renders_converge(renderer, fine_mesh, monkeypatch):
-    from bumpdemo import gpu_resources
+    from bumpdemo.gl import scene_cache as gpu_resources
 
     real = gpu_resources.torus
 

@@ -8,10 +8,10 @@ nudge of the light (bounds and reasons: :mod:`tests.extremes.harness`).
 
 Where the maths is undefined — L = 0 at the vertex the light sits on, H = 0 where
 the light is exactly behind a point as seen from the eye — the implementations
-choose 0 for the normalised vector (``safe_normalize``, :func:`bumpdemo.blinn.normalize`),
-so L and H contribute nothing there; the cube map's answer for the zero vector is
-the +Z face centre, ≈ (0, 0, 1). The tests check that these points stay single
-points: the frame is still within the bounds, and a nudge changes it a little.
+choose 0 for the normalised vector (``safe_normalize``,
+:func:`bumpdemo.shading.per_pixel.normalize`), so L and H contribute nothing there;
+the cube map's answer for the zero vector is the +Z face centre, ≈ (0, 0, 1). The
+tests check that these points stay single points: the frame is still within the bounds, and a nudge changes it a little.
 
 Light at 1e30: directional in effect. It must give the picture of a light 1e6
 away in the same direction (per channel |Δ| ≤ 2 on 99.9 % of pixels, the golden
@@ -31,9 +31,8 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.geometry import torus
-from bumpdemo.imagecompare import compare_images
-
-from . import harness as H
+from tests.extremes import harness as H
+from tests.imagecompare import compare_images
 
 BASE = Scene()
 FLAT = Scene(model_rotation=(0.0, 0.0, 0.0))  # torus in the xy plane, camera on +z
@@ -87,8 +86,8 @@ def test_zero_vectors_where_the_maths_is_undefined():
     light. Where the light is behind a point as seen from the eye, L̂ + V̂ = 0 up to
     rounding, so H is rounding noise — finite, unit, and harmless: the light is below
     that point, the ramp s is 0 and nothing of H reaches the frame."""
-    from bumpdemo.blinn import self_shadow
-    from bumpdemo.lighting import safe_normalize
+    from bumpdemo.shading.per_pixel import self_shadow
+    from bumpdemo.shading.per_vertex import safe_normalize
 
     values = H.numpy_side(CASES["L = 0 at a vertex"])
     assert np.abs(values["light_t"][100]).max() < 1e-6

@@ -38,12 +38,11 @@ import pytest
 from PIL import Image
 
 from bumpdemo import Scene
-from bumpdemo.embossmaps import emboss_mip_chains
-from bumpdemo.heightfield import load_heightfield
-from bumpdemo.mipmaps import float_mip_chain, signed_mip_chain
-from bumpdemo.normalmap import METHODS, decode_normals, normal_map
-
-from . import harness as H
+from bumpdemo.maps.emboss import emboss_mip_chains
+from bumpdemo.maps.heightfield import load_heightfield
+from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
+from bumpdemo.maps.normalmap import METHODS, decode_normals, normal_map
+from tests.extremes import harness as H
 
 BASE = Scene()
 STEP = np.sqrt(3) * 0.5 / 127  # largest length error of an 8-bit encoded unit vector
@@ -216,10 +215,9 @@ def test_linear_cube_lookups_on_edges_corners_and_zero(gl_ctx):
     finite texel value, and NumPy's answer is the +Z centre."""
     import moderngl
 
-    from bumpdemo.cubemap import cube_lookup_nearest, normalization_cubemap
-    from bumpdemo.gltextures import upload_cubemap
-
-    from ..test_cubemap import FRAG, VERT, special_directions
+    from bumpdemo.gl.textures import upload_cubemap
+    from bumpdemo.maps.cubemap import cube_lookup_nearest, normalization_cubemap
+    from tests.test_cubemap import FRAG, VERT, special_directions
 
     size = 16
     dirs = np.concatenate([special_directions(), np.zeros((1, 3))]).astype(np.float32)

@@ -14,7 +14,7 @@ and what must hold:
   R = 0, 3..64 rings and sides → orthonormal frames (1e-6) and every vertex between
   the near and the far plane (the clip planes enclose the torus wherever the camera
   is, including inside the tube and the hole).
-* vectors of magnitude 1e-14 .. 1e30 → :func:`bumpdemo.blinn.normalize` and the
+* vectors of magnitude 1e-14 .. 1e30 → :func:`bumpdemo.shading.per_pixel.normalize` and the
   shaders' ``safe_normalize`` (run by transform feedback) agree to 1e-6 and give unit
   vectors; below ``ZERO_LENGTH`` both give 0.
 * random register-combiner setups (every feature; the generator of
@@ -32,12 +32,12 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from bumpdemo import Scene
-from bumpdemo.blinn import ZERO_LENGTH, normalize
-from bumpdemo.embossmaps import emboss_mip_chains
 from bumpdemo.geometry import torus
-from bumpdemo.heightfield import ResampledWarning, load_heightfield
-from bumpdemo.mipmaps import float_mip_chain, signed_mip_chain
-from bumpdemo.normalmap import METHODS, decode_normals, normal_map
+from bumpdemo.maps.emboss import emboss_mip_chains
+from bumpdemo.maps.heightfield import ResampledWarning, load_heightfield
+from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
+from bumpdemo.maps.normalmap import METHODS, decode_normals, normal_map
+from bumpdemo.shading.per_pixel import ZERO_LENGTH, normalize
 
 STEP = np.sqrt(3) * 0.5 / 127
 SETTINGS = settings(max_examples=25, deadline=None,
@@ -124,8 +124,8 @@ void main() { v_unit = safe_normalize(in_v); }
 @SETTINGS
 @given(vectors=st.lists(st.tuples(directions, magnitudes), min_size=1, max_size=32))
 def test_normalize_is_scale_free_on_the_cpu_and_the_gpu(renderer, vectors):
-    from bumpdemo.context import make_current
-    from bumpdemo.shaders import preprocess
+    from bumpdemo.gl.context import make_current
+    from bumpdemo.gl.programs import preprocess
 
     v = np.array([d * 10.0 ** e for d, e in vectors], np.float32)
     biggest = np.abs(v.astype(np.float64)).max(axis=-1)
@@ -158,10 +158,9 @@ def test_random_combiner_setups_agree_on_gpu_and_in_numpy(renderer, seed):
     import zlib
 
     from bumpdemo.combiners import evaluate
-    from bumpdemo.context import make_current
-
-    from ..test_combiner_glsl import random_config, random_registers
-    from ..test_combiner_glsl import render as render_combiners
+    from bumpdemo.gl.context import make_current
+    from tests.test_combiner_glsl import random_config, random_registers
+    from tests.test_combiner_glsl import render as render_combiners
 
     make_current(renderer.ctx)
     config = random_config(seed)

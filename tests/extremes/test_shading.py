@@ -30,9 +30,8 @@ import numpy as np
 import pytest
 
 from bumpdemo import Scene
-from bumpdemo.techniques.dot3 import specular_power
-
-from . import harness as H
+from bumpdemo.techniques.dot3.technique import specular_power
+from tests.extremes import harness as H
 
 BASE = Scene()
 

@@ -1,0 +1,125 @@
+"""What every subcommand shares: the one-line parser, argument types, the scene built
+from arguments, and :func:`guarded`, which turns a :class:`BumpdemoError` into one line
+and exit status 2."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+from ..errors import BumpdemoError
+from ..gl.renderer import MAX_SIZE
+from ..gl.scene_cache import color_source
+from ..maps.assets import asset_names
+from ..maps.heightfield import resolve_source
+from ..maps.images import open_image
+from ..scene import Scene
+from ..techniques import check_technique
+
+PROG = "bumpdemo"
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (and still exit status 2), and values such
+    as ``--light -3,0,1`` are taken as numbers, not as unknown options."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        self._negative_number_matcher = re.compile(r"^-\.?\d[\d.,eExX+-]*$")
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
+    """Run a command; a :class:`BumpdemoError` becomes one line and exit status 2."""
+    try:
+        return int(run() or 0)
+    except BumpdemoError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"640x480"`` → (640, 480)."""
+    parts = text.lower().split("x")
+    try:
+        w, h = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must look like 512x512, got {text!r}") from None
+    if not (1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE):
+        raise argparse.ArgumentTypeError(f"size {text!r} out of range 1..{MAX_SIZE} per side")
+    return w, h
+
+
+def parse_vec3(text: str) -> tuple[float, float, float]:
+    """``"1,2,3"`` → (1.0, 2.0, 3.0), finite numbers only."""
+    try:
+        vec = tuple(float(p) for p in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected three numbers X,Y,Z, got {text!r}") from None
+    if len(vec) != 3 or not all(math.isfinite(x) for x in vec):
+        raise argparse.ArgumentTypeError(f"expected three finite numbers X,Y,Z, got {text!r}")
+    return vec  # type: ignore[return-value]
+
+
+def existing_image(text: str) -> str:
+    """An image path that exists and Pillow can identify (header only, nothing decoded)."""
+    try:
+        open_image(text).close()
+    except BumpdemoError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
+
+
+def heightfield_argument(text: str) -> str:
+    """A shipped height field's name, or an image path (checked as :func:`existing_image`)."""
+    return text if text in asset_names() else existing_image(text)
+
+
+def technique_name(text: str) -> str:
+    """argparse type: one of the technique names."""
+    try:
+        return check_technique(text)
+    except BumpdemoError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+SCENE_ARGUMENTS = ("light", "heightfield", "texture")
+"""The scene fields that ``shot`` and ``view`` take as options."""
+
+
+def scene_from_args(args: argparse.Namespace) -> Scene:
+    """The default scene with the scene options given on the command line."""
+    changes = {name: getattr(args, name) for name in SCENE_ARGUMENTS
+               if getattr(args, name, None) is not None}
+    return Scene(**changes)
+
+
+def same_file(a: Path, b: Path) -> bool:
+    """Whether two paths name one file (any spelling; paths that do not exist compare
+    resolved)."""
+    try:
+        if a.exists() and b.exists():
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return a.resolve() == b.resolve()
+
+
+def refuse_to_overwrite_an_input(out: Path, scene: Scene) -> None:
+    """``--out`` must not be the height field or colour texture the frame reads (any
+    spelling of the path; a shipped asset's name stands for its file)."""
+    for what, source, kind in (("height field", scene.heightfield, "height"),
+                               ("colour texture", color_source(scene), "color")):
+        if isinstance(source, (str, Path)) and same_file(resolve_source(source, kind), out):
+            raise BumpdemoError(f"{out}: is the input {what}; refusing to overwrite it, "
+                                "choose another --out")

@@ -1,0 +1,103 @@
+"""``bumpdemo normalmap HEIGHT OUT``: the article's ``normalmapgen height.tga bump.tga``.
+
+NVIDIA shipped a command-line tool that turns a height field into a Dot3 normal map;
+the article uses it before loading the maps into OpenGL. This subcommand (and the
+stand-alone ``tools/normalmapgen.py``, built from the same functions) does the same:
+read any image Pillow reads (or a shipped asset name), differentiate it (see
+:mod:`bumpdemo.maps.normalmap`), and write the level-0 encoding as an RGB PNG, top row
+first like any picture.
+
+Safety: the output is written atomically (never half a file), the output folder is
+checked before any work, and the command refuses to overwrite its own input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import warnings
+from pathlib import Path
+
+from ..errors import BumpdemoError
+from ..maps.heightfield import ResampledWarning, load_heightfield, resolve_source
+from ..maps.images import check_writable, write_png
+from ..maps.normalmap import DEFAULT_METHOD, DEFAULT_SCALE, METHODS, normal_map_rgba
+from .common import same_file
+
+DESCRIPTION = (
+    "Turn a grey-scale height field (brighter = further out) into a Dot3 normal map PNG: "
+    "RGB = 128 + 127*n, tangent space x along +s, y along +t, z out of the surface."
+)
+
+
+def positive_finite_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return value
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The arguments shared by ``bumpdemo normalmap`` and ``tools/normalmapgen.py``."""
+    parser.add_argument("height", metavar="HEIGHT",
+                        help="height field image (any format Pillow reads) or a shipped "
+                             "asset name such as bricks")
+    parser.add_argument("out", metavar="OUT", help="output normal map, a .png file")
+    parser.add_argument("--scale", type=positive_finite_float, default=DEFAULT_SCALE,
+                        metavar="S",
+                        help="bump strength: texel widths per full black-to-white height "
+                             f"step (default: {DEFAULT_SCALE:g})")
+    parser.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
+                        help=f"differencing scheme (default: {DEFAULT_METHOD}; forward is "
+                             "NVIDIA's original)")
+    parser.add_argument("--no-wrap", dest="wrap", action="store_false",
+                        help="one-sided differences at the borders instead of wrapping "
+                             "around (for maps that do not tile)")
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register the ``normalmap`` subcommand on ``bumpdemo``'s subparsers."""
+    p = subparsers.add_parser("normalmap", help="make a Dot3 normal map PNG from a height field",
+                              description=DESCRIPTION)
+    add_arguments(p)
+    p.set_defaults(handler=run, prog_name="bumpdemo")
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Make the normal map. Returns 0; raises :class:`BumpdemoError` on bad input.
+
+    A non-power-of-two input is resampled (see :mod:`bumpdemo.maps.heightfield`) and the
+    notice printed as one ``<prog>: warning: ...`` line on stderr.
+    """
+    prog = getattr(args, "prog_name", "bumpdemo")
+    out = Path(args.out)
+    if out.suffix.lower() != ".png":
+        raise BumpdemoError(f"{out}: the normal map is written as PNG; give a name ending in .png")
+    src = resolve_source(args.height)  # an asset name stands for its file: protect it too
+    if same_file(src, out):
+        raise BumpdemoError(f"{out}: is the input height field; refusing to overwrite it, "
+                            "choose another OUT")
+    check_writable(out)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ResampledWarning)
+        height = load_heightfield(src)
+    for w in caught:
+        if issubclass(w.category, ResampledWarning):
+            print(f"{prog}: warning: {w.message}", file=sys.stderr)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    rgba = normal_map_rgba(height, args.scale, wrap=args.wrap, method=args.method)
+    try:
+        write_png(out, rgba[..., :3], flip=True)  # GL row order → top row first
+    except OSError as exc:
+        raise BumpdemoError(f"{out}: cannot be written ({exc.strerror or exc})") from None
+    rows, cols = height.shape
+    print(f"{out} ({cols}x{rows}, method {args.method}, scale {args.scale:g}, "
+          f"{'wrap' if args.wrap else 'no wrap'})")
+    return 0

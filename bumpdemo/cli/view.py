@@ -1,0 +1,136 @@
+"""``bumpdemo view`` (the interactive torus viewer) and what plain ``bumpdemo`` does.
+
+``bumpdemo view`` opens the article's demo in a window: the torus with the Dot3 or
+the emboss program, switched and tuned from the keyboard (the key table is in the
+epilog of ``bumpdemo view --help``, from :mod:`bumpdemo.viewer.controls`).
+
+Plain ``bumpdemo`` (:func:`default_command`) opens the viewer too; where no window
+can be opened (no ``DISPLAY``/``WAYLAND_DISPLAY``, or glfw cannot make a GL 3.3
+window) it says so in one line on stderr and renders the comparison sheet of
+``bumpdemo shot --technique all`` into the current folder instead, as
+``bumpdemo-sheet.png`` (or ``-1``, ``-2`` …: it never overwrites), prints the path
+and exits 0. ``bumpdemo view`` without a display is an error (exit 2), same reason.
+
+glfw is imported only when a window is opened, never by this module.
+
+Test mode, not in ``--help``: ``--soak N`` drives N frames of key presses, mouse
+input and resizes through the real loop after a warm-up, prints the live GL object
+counts at the start and the end, and exits 1 if they grew (see
+:class:`bumpdemo.viewer.app.Soak`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import BumpdemoError
+from ..gl.renderer import Renderer
+from ..scene import Scene
+from ..techniques import TECHNIQUES
+from ..viewer import NoDisplay, ViewerOptions, run, sheet_names, write_new_png
+from ..viewer.controls import help_text
+from .common import (
+    PROG,
+    existing_image,
+    heightfield_argument,
+    parse_size,
+    parse_vec3,
+    scene_from_args,
+    technique_name,
+)
+from .sheet import compose_sheet
+
+DEFAULT_SIZE = (800, 600)
+SHEET_SIZE = (512, 512)  # per technique, as ``bumpdemo shot`` renders by default
+
+
+def default_technique() -> str:
+    """The article's first program, dot3; emboss where this build has no dot3."""
+    for name in ("dot3", "emboss"):
+        if name in TECHNIQUES:
+            return name
+    return TECHNIQUES[0]
+
+
+def _soak_frames(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--soak needs a frame count, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"--soak needs at least 1 frame, got {n}")
+    return n
+
+
+def _epilog() -> str:
+    return ("keys and mouse in the window:\n" + help_text() + "\n\n"
+            "Screenshots (without the HUD) are numbered PNGs in the current folder and\n"
+            "match `bumpdemo shot` of the same scene. The light circles in front of the\n"
+            "torus unless paused. Without a display, use `bumpdemo shot`.")
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """Register ``view`` (called by :func:`bumpdemo.cli.build_parser`)."""
+    view = subparsers.add_parser(
+        "view", help="open the interactive torus viewer (a window)",
+        description="Open the torus in a window: the article's Dot3 and emboss programs, "
+                    "switched and tuned live.",
+        epilog=_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter)
+    view.add_argument("--technique", type=technique_name, default=None, metavar="NAME",
+                      help="technique to start with (default: dot3, else emboss)")
+    view.add_argument("--heightfield", type=heightfield_argument, metavar="NAME|PATH",
+                      help="shipped height field name (H cycles them) or a grey-scale image "
+                           "(default: bricks)")
+    view.add_argument("--texture", type=existing_image, metavar="PATH",
+                      help="colour texture image (default: the one matching the height field)")
+    view.add_argument("--light", type=parse_vec3, metavar="X,Y,Z",
+                      help="light position in world space at the start (default: the scene's)")
+    view.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
+                      help="window size in screen units (default: {}x{})".format(*DEFAULT_SIZE))
+    view.add_argument("--fullscreen", action="store_true",
+                      help="open full screen on the primary monitor")
+    view.add_argument("--no-vsync", dest="vsync", action="store_false",
+                      help="do not wait for the display's refresh (measure the frame rate)")
+    view.add_argument("--paused", action="store_true",
+                      help="start with the light animation paused (P resumes): the frame "
+                           "then stays exactly the default scene's")
+    view.add_argument("--soak", type=_soak_frames, default=0, help=argparse.SUPPRESS)
+    view.set_defaults(handler=run_view)
+
+
+def _options(args: argparse.Namespace | None = None) -> ViewerOptions:
+    if args is None:
+        return ViewerOptions(scene=Scene(), technique=default_technique())
+    return ViewerOptions(scene=scene_from_args(args),
+                         technique=args.technique or default_technique(),
+                         size=args.size, fullscreen=args.fullscreen, vsync=args.vsync,
+                         paused=args.paused, soak=args.soak, folder=Path.cwd())
+
+
+def run_view(args: argparse.Namespace) -> int:
+    """``bumpdemo view``: run the viewer; no display is a one-line error (exit 2)."""
+    try:
+        return run(_options(args))
+    except NoDisplay as exc:
+        raise BumpdemoError(f"{exc}; `bumpdemo shot` renders without a window") from None
+
+
+def write_sheet(folder: Path, size: tuple[int, int] = SHEET_SIZE) -> Path:
+    """The ``shot --technique all`` sheet of the default scene, as a new file in ``folder``."""
+    scene = Scene()
+    with Renderer() as renderer:
+        image = compose_sheet({name: renderer.render(scene, name, size) for name in TECHNIQUES})
+    return write_new_png(image, sheet_names(folder))
+
+
+def default_command() -> int:
+    """Plain ``bumpdemo``: the viewer, or without a display the comparison sheet (exit 0)."""
+    # Other errors are one line and exit 2 through cli.main, which calls this.
+    try:
+        return run(_options())
+    except NoDisplay as exc:
+        print(f"{PROG}: {exc}; writing the comparison sheet instead", file=sys.stderr)
+    print(write_sheet(Path.cwd()))
+    return 0

@@ -1,0 +1,131 @@
+"""Rendering scenes: :class:`Renderer` (many frames, one context) and :func:`render`.
+
+The renderer owns one moderngl context (a headless one it made, or a window's that
+it was given), one :class:`~bumpdemo.gl.scene_cache.SceneResources`, and the
+techniques, each created the first time it is asked for. Headless frames are
+drawn into an offscreen RGBA8 + depth framebuffer (destination alpha is used by the
+GeForce 256 multipass dot3) and read back as an ordinary picture, row 0 at the top.
+"""
+
+from __future__ import annotations
+
+from types import TracebackType
+
+import moderngl
+import numpy as np
+
+from ..errors import BumpdemoError
+from ..scene import Scene
+from ..techniques import check_technique, technique_class
+from ..techniques.base import Frame, Technique
+from .context import create_headless_context, make_current
+from .scene_cache import SceneResources
+from .target import OffscreenTarget
+
+#: The background colour every technique clears to (linear RGB).
+BACKGROUND = (0.07, 0.08, 0.10)
+MAX_SIZE = 8192
+
+
+def check_size(size: tuple[int, int]) -> tuple[int, int]:
+    """Validate a frame size (w, h) — one-line error for a person."""
+    try:
+        w, h = (int(x) for x in size)
+    except (TypeError, ValueError):
+        raise BumpdemoError(f"size must be two integers (width, height), got {size!r}") from None
+    if not (1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE):
+        raise BumpdemoError(f"size {w}x{h} is out of range; use 1..{MAX_SIZE} per side")
+    return w, h
+
+
+class Renderer:
+    """Renders scenes with any technique, reusing one GL context and its resources.
+
+    ``Renderer(backend="auto")`` makes a headless context (see
+    :func:`bumpdemo.gl.context.create_headless_context`); ``Renderer(ctx=ctx)`` draws
+    with an existing one (the viewer's window). Use it as a context manager, or
+    call :meth:`close`.
+    """
+
+    def __init__(self, backend: str = "auto", ctx: moderngl.Context | None = None) -> None:
+        self._owns_ctx = ctx is None
+        self.ctx = create_headless_context(backend) if ctx is None else ctx
+        self.resources = SceneResources(self.ctx)
+        self._techniques: dict[str, Technique] = {}
+        self.target = OffscreenTarget(self.ctx)
+
+    # ---- techniques -------------------------------------------------------------
+    def technique(self, name: str) -> Technique:
+        """The technique ``name`` on this context, created on first use."""
+        tech = self._techniques.get(name)
+        if tech is None:
+            cls = technique_class(name)
+            make_current(self.ctx)
+            tech = cls(self.ctx, self.resources)
+            self._techniques[name] = tech
+        return tech
+
+    # ---- drawing ----------------------------------------------------------------
+    def draw(self, scene: Scene, technique: str, framebuffer: moderngl.Framebuffer,
+             size: tuple[int, int]) -> None:
+        """Draw one frame into ``framebuffer`` (its full ``size``), clearing it first."""
+        make_current(self.ctx)  # another context may have been used meanwhile
+        tech = self.technique(technique)
+        framebuffer.use()
+        self.ctx.viewport = (0, 0, *size)
+        framebuffer.clear(*BACKGROUND, 1.0, depth=1.0)
+        self._reset_state()
+        tech.draw(Frame.of(scene, size))
+        self._reset_state()
+
+    def _reset_state(self) -> None:
+        """The fixed-function defaults each technique starts from (and leaves behind)."""
+        ctx = self.ctx
+        ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        ctx.front_face = "ccw"
+
+    def framebuffer(self, size: tuple[int, int]) -> moderngl.Framebuffer:
+        """The offscreen framebuffer of ``size`` (kept while the size stays the same)."""
+        return self.target.ensure(size)
+
+    def render(self, scene: Scene, technique: str, size: tuple[int, int] = (512, 512)
+               ) -> np.ndarray:
+        """One frame as a (h, w, 3) uint8 picture, row 0 at the top."""
+        size = check_size(size)
+        make_current(self.ctx)
+        self.draw(scene, technique, self.framebuffer(size), size)
+        return self.target.read()
+
+    # ---- lifetime -----------------------------------------------------------------
+    def close(self) -> None:
+        """Release every GL object this renderer made (and its context, if it made it)."""
+        make_current(self.ctx)
+        for tech in self._techniques.values():
+            tech.release()
+        self._techniques.clear()
+        self.resources.release()
+        self.target.release()
+        if self._owns_ctx:
+            self.ctx.release()
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
+
+
+def render(scene: Scene, technique: str, size: tuple[int, int] = (512, 512),
+           backend: str = "auto") -> np.ndarray:
+    """Render one frame headless: (h, w, 3) uint8, row 0 at the top.
+
+    Makes and releases a context; for many frames use :class:`Renderer`.
+    """
+    check_technique(technique)
+    check_size(size)
+    with Renderer(backend=backend) as renderer:
+        return renderer.render(scene, technique, size)

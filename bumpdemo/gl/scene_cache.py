@@ -1,0 +1,193 @@
+"""GL data derived from a scene, built on first use and kept while its inputs hold.
+
+"Nothing is built or computed that the current scene does not need": the mesh, the
+colour texture, the normal map with its mip chain, the normalisation cube map and
+the emboss textures each live in a *slot*. A slot is filled the first time a
+technique asks for it and refilled only when the scene inputs it depends on change;
+the old GL objects are released then, so toggling and editing never grows the
+number of live GL objects. The emboss technique never asks for a normal map, so
+none is made.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TypeVar
+
+import moderngl
+import numpy as np
+
+from ..geometry import torus
+from ..maps.assets import asset_names, asset_path
+from ..maps.cubemap import normalization_cubemap
+from ..maps.emboss import emboss_mip_chains
+from ..maps.heightfield import load_color_texture, load_heightfield
+from ..maps.mipmaps import float_mip_chain, normal_map_mip_chain
+from ..maps.normalmap import normal_map, normal_map_rgba
+from ..scene import ImageSource, Scene
+from .textures import upload_color, upload_cubemap, upload_mipmapped_2d
+
+T = TypeVar("T")
+
+
+def source_key(source: ImageSource | None) -> Hashable:
+    """A key that changes when the image behind ``source`` changes."""
+    if source is None:
+        return None
+    if isinstance(source, np.ndarray):
+        digest = hashlib.blake2b(np.ascontiguousarray(source).tobytes(), digest_size=16)
+        return ("array", source.shape, str(source.dtype), digest.hexdigest())
+    path = Path(source)
+    if path.exists():
+        stat = path.stat()
+        return ("file", str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    return ("name", str(source))
+
+
+def color_source(scene: Scene) -> ImageSource:
+    """The scene's colour texture: explicit, or the one shipped with its height field."""
+    if scene.texture is not None:
+        return scene.texture
+    if isinstance(scene.heightfield, str) and scene.heightfield in asset_names():
+        return asset_path(f"{scene.heightfield}_color.png")
+    # A user height field without a colour texture: a neutral light grey surface.
+    return np.full((4, 4, 3), 200, dtype=np.uint8)
+
+
+def release_all(value: Any) -> None:
+    """Release a GL object, or every GL object in a tuple/list/dict/dataclass."""
+    if value is None:
+        return
+    if isinstance(value, (list, tuple)):
+        for item in value:
+            release_all(item)
+    elif isinstance(value, dict):
+        for item in value.values():
+            release_all(item)
+    elif hasattr(value, "release"):
+        value.release()
+
+
+@dataclass
+class GpuMesh:
+    """The torus on the GPU: one interleaved vertex buffer, triangle and edge indices."""
+
+    vbo: moderngl.Buffer
+    ibo: moderngl.Buffer
+    edge_ibo: moderngl.Buffer
+    triangle_vertices: int
+    edge_vertices: int
+
+    def release(self) -> None:
+        release_all((self.vbo, self.ibo, self.edge_ibo))
+
+
+class SceneResources:
+    """The slots (see module docstring) of one GL context."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self._slots: dict[str, tuple[Hashable, Any]] = {}
+
+    def slot(self, name: str, key: Hashable, build: Callable[[], T]) -> T:
+        """The value in slot ``name`` for ``key``, building (and replacing) it if needed."""
+        held = self._slots.get(name)
+        if held is not None and held[0] == key:
+            return held[1]
+        if held is not None:
+            release_all(held[1])
+            del self._slots[name]
+        value = build()
+        self._slots[name] = (key, value)
+        return value
+
+    def filled(self) -> list[str]:
+        """Names of the slots built so far (tests check what was *not* built)."""
+        return sorted(self._slots)
+
+    def release(self) -> None:
+        for _, value in self._slots.values():
+            release_all(value)
+        self._slots.clear()
+
+    # ---- the slots -------------------------------------------------------------
+    def mesh(self, scene: Scene) -> GpuMesh:
+        key = (scene.major_radius, scene.minor_radius, scene.rings, scene.sides,
+               scene.texture_repeat)
+
+        def build() -> GpuMesh:
+            m = torus(*key)
+            edges = m.edges()
+            return GpuMesh(
+                vbo=self.ctx.buffer(m.interleaved().tobytes()),
+                ibo=self.ctx.buffer(m.indices.tobytes()),
+                edge_ibo=self.ctx.buffer(edges.tobytes()),
+                triangle_vertices=m.indices.size,
+                edge_vertices=edges.size,
+            )
+
+        return self.slot("mesh", key, build)
+
+    def color_texture(self, scene: Scene) -> moderngl.Texture:
+        if (scene.texture is None and isinstance(scene.heightfield, str)
+                and scene.heightfield in asset_names()):
+            # A shipped asset's own colour texture, keyed by name: the viewer asks every
+            # frame, and a path + stat key costs ~45 µs there; shipped files do not change.
+            key: Hashable = ("asset color", scene.heightfield)
+        else:
+            key = source_key(color_source(scene))
+
+        def build() -> moderngl.Texture:
+            return upload_color(self.ctx, load_color_texture(color_source(scene)))
+
+        return self.slot("color_texture", key, build)
+
+    def height(self, scene: Scene) -> np.ndarray:
+        """The scene's height field (float, GL row order): shared by emboss and dot3."""
+        src = scene.heightfield
+        return self.slot("height", source_key(src), lambda: load_heightfield(src))
+
+    def emboss_maps(self, scene: Scene) -> tuple[moderngl.Texture, moderngl.Texture]:
+        """Half-intensity bump and inverted bump textures (emboss passes 1 and 2)."""
+
+        def build() -> tuple[moderngl.Texture, moderngl.Texture]:
+            chains = emboss_mip_chains(self.height(scene), half_intensity=True)
+            # GL_LINEAR_MIPMAP_NEAREST, as NeHe's lesson 22 sets for its bump maps: the
+            # period's cheap mip filter (trilinear cost old cards a second fetch).
+            # Read as (L, L, L, 1), like GL_LUMINANCE.
+            return tuple(upload_mipmapped_2d(  # type: ignore[return-value]
+                self.ctx, levels, filter=(moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR),
+                swizzle="RRR1") for levels in chains)
+
+        return self.slot("emboss_maps", source_key(scene.heightfield), build)
+
+    def normal_map(self, scene: Scene) -> moderngl.Texture:
+        """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain."""
+        key = (source_key(scene.heightfield), scene.bump_scale, scene.mipmaps)
+
+        def build() -> moderngl.Texture:
+            rgba = normal_map_rgba(self.height(scene), scene.bump_scale)
+            return upload_mipmapped_2d(self.ctx, normal_map_mip_chain(rgba, scene.mipmaps))
+
+        return self.slot("normal_map", key, build)
+
+    def float_normal_map(self, scene: Scene) -> moderngl.Texture:
+        """Float normal vectors with box-averaged float mip levels (the reference)."""
+        key = (source_key(scene.heightfield), scene.bump_scale)
+
+        def build() -> moderngl.Texture:
+            vectors = normal_map(self.height(scene), scene.bump_scale).vectors
+            return upload_mipmapped_2d(self.ctx, float_mip_chain(vectors))
+
+        return self.slot("float_normal_map", key, build)
+
+    def cube_map(self, size: int) -> moderngl.TextureCube:
+        """The normalisation cube map of ``size`` texels per face edge."""
+
+        def build() -> moderngl.TextureCube:
+            return upload_cubemap(self.ctx, normalization_cubemap(size))
+
+        return self.slot("cube_map", size, build)

@@ -1,0 +1,49 @@
+"""The one offscreen target every frame is drawn into: headless renders, the viewer's
+window (which shows its colour texture) and the report all use it.
+
+RGBA8 colour (destination alpha is used by the GeForce 256 multipass dot3) and a depth
+buffer, as a texture so that the viewer can draw it into the window; rebuilt only
+when the size changes.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+
+class OffscreenTarget:
+    """Colour texture + depth renderbuffer + framebuffer of one size at a time."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.size: tuple[int, int] | None = None
+        self.color: moderngl.Texture | None = None
+        self.depth: moderngl.Renderbuffer | None = None
+        self.fbo: moderngl.Framebuffer | None = None
+
+    def ensure(self, size: tuple[int, int]) -> moderngl.Framebuffer:
+        """The framebuffer of ``size`` (w, h), made on first use or a size change."""
+        if self.fbo is None or self.size != size:
+            self.release()
+            self.color = self.ctx.texture(size, 4)
+            self.color.filter = moderngl.NEAREST, moderngl.NEAREST
+            self.depth = self.ctx.depth_renderbuffer(size)
+            self.fbo = self.ctx.framebuffer(color_attachments=[self.color],
+                                            depth_attachment=self.depth)
+            self.size = size
+        return self.fbo
+
+    def read(self) -> np.ndarray:
+        """The frame as an ordinary (h, w, 3) uint8 picture, row 0 at the top."""
+        assert self.fbo is not None and self.size is not None
+        w, h = self.size
+        data = self.fbo.read(components=3, alignment=1)
+        return np.ascontiguousarray(np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1])
+
+    def release(self) -> None:
+        for obj in (self.fbo, self.color, self.depth):
+            if obj is not None:
+                obj.release()
+        self.fbo = self.color = self.depth = None
+        self.size = None

@@ -1,0 +1,287 @@
+"""Loading the artist's input: the grey-scale height field and the colour texture.
+
+In the article "the artist only creates the grey-scale bitmap" — brighter is further
+out — and the programmer derives whatever a bump-mapping technique needs from it
+(normal maps for Dot3, bump and inverted bump textures for emboss). This module turns
+any such picture into the one form the rest of bumpdemo uses: a float32 (h, w) array
+in [0, 1], in **GL row order** (row 0 = t = 0 = the *bottom* of the picture).
+
+What ``source`` may be (both loaders):
+
+* a path to any image Pillow reads. 8-bit grey is divided by 255, 16-bit grey ("I;16"
+  and friends, and "I" holding 0..65535) by 65535, 32-bit float ("F") must already lie
+  in [0, 1]. Colour, palette and grey+alpha images become luminance with the
+  **Rec. 601** weights (0.299, 0.587, 0.114) — the weights of Pillow's own
+  ``convert("L")`` and of the period's tools — computed in float without the 8-bit
+  rounding; alpha is ignored.
+* the name of a shipped asset ("bricks" → ``assets/bricks_height.png``, or
+  ``assets/bricks_color.png`` for :func:`load_color_texture`); an existing file of the
+  same name wins.
+* an array: floats must be finite and in [0, 1]; uint8 is divided by 255, uint16 by
+  65535, bool gives 0/1, other integer types must hold 0..255.
+
+**Non-power-of-two sizes** are resampled (bicubic, by Pillow on float data, clipped to
+[0, 1]) up to the next power of two in each dimension, with a :class:`ResampledWarning`
+naming both sizes. Powers of two are what the article's hardware required, what the
+signed mipmaps halve cleanly and what wraps seamlessly on the torus; resampling up
+keeps every detail of the artist's picture.
+
+Every user-caused failure — missing file, not an image, truncated or damaged data,
+zero size, too many pixels (refused from the header, *before* decoding), bad array —
+is a :class:`~bumpdemo.errors.BumpdemoError` with a one-line message.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+from typing import Union
+
+import numpy as np
+from PIL import Image
+
+from ..errors import BumpdemoError
+from . import assets, images
+
+Source = Union[str, "os.PathLike[str]", np.ndarray]
+
+_F32 = np.float32
+#: Rec. 601 luma weights (Pillow's convert("L") uses the same).
+REC601 = (0.299, 0.587, 0.114)
+
+
+class ResampledWarning(UserWarning):
+    """A non-power-of-two image was resampled to the next power of two."""
+
+
+class _BadValues(ValueError):
+    """Decoded fine, but the values are no height field (NaN, outside the range)."""
+
+
+def next_power_of_two(n: int) -> int:
+    """The smallest power of two ≥ n (n ≥ 1)."""
+    if n < 1:
+        raise ValueError(f"size must be at least 1, got {n}")
+    return 1 << (int(n) - 1).bit_length()
+
+
+def is_power_of_two(n: int) -> bool:
+    return n >= 1 and n & (n - 1) == 0
+
+
+# ----------------------------------------------------------------------------- files
+
+
+def resolve_source(source: str | os.PathLike[str], kind: str = "height") -> Path:
+    """The file a path or shipped-asset name stands for (``kind``: "height" or "color").
+
+    An existing file wins over an asset of the same name. Raises :class:`BumpdemoError`
+    when neither exists.
+    """
+    path = Path(source)
+    if path.exists():
+        return path
+    name = str(source)
+    if os.sep not in name and "/" not in name and "." not in name:
+        try:
+            names = assets.asset_names()
+        except FileNotFoundError:
+            names = []
+        if name in names:
+            return assets.asset_path(f"{name}_{kind}.png")
+        shipped = f" (shipped assets: {', '.join(names)})" if names else ""
+        raise BumpdemoError(f"{name}: no such file or shipped asset{shipped}")
+    raise BumpdemoError(f"{path}: no such file; check the path")
+
+
+def _open(path: Path) -> Image.Image:  # checked, not decoded
+    # imageio checks existence, readability, zero size and MAX_PIXELS from the header
+    # (and turns Pillow's own DecompressionBombError into the same one-line error).
+    return images.open_image(path)
+
+
+def _decode(path: Path, img, convert):  # noqa: ANN001, ANN202
+    """``convert(img)`` with Pillow's decoding errors turned into one-line errors."""
+    try:
+        with warnings.catch_warnings():
+            # Between MAX_PIXELS and Pillow's own limit cannot happen (imageio refuses
+            # first), but never let a DecompressionBombWarning escape as noise.
+            warnings.simplefilter("ignore", category=Warning)
+            img.load()
+        return convert(img)
+    except _BadValues as exc:  # the file is fine, its values are not
+        raise BumpdemoError(f"{path}: {exc}") from None
+    except (OSError, ValueError, SyntaxError, EOFError, MemoryError) as exc:
+        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise BumpdemoError(f"{path}: image data is damaged or truncated ({reason})") from None
+    finally:
+        img.close()
+
+
+def _grey_from_image(img) -> np.ndarray:  # noqa: ANN001
+    """float32 (h, w) in [0, 1], file row order (top row first)."""
+    mode = img.mode
+    if mode == "L":
+        return np.asarray(img, dtype=_F32) / _F32(255)
+    if mode.startswith("I;16"):
+        return np.asarray(img).astype(_F32) / _F32(65535)
+    if mode == "I":
+        a = np.asarray(img)
+        lo, hi = int(a.min()), int(a.max())
+        if lo < 0 or hi > 65535:
+            raise _BadValues(f"32-bit integer grey values {lo}..{hi} are outside 0..65535")
+        return a.astype(_F32) / _F32(65535)
+    if mode == "F":
+        a = np.asarray(img, dtype=_F32)
+        _check_float_range(a, "32-bit float grey image")
+        return a.copy()
+    if mode in ("1", "LA", "La"):
+        return np.asarray(img.convert("L"), dtype=_F32) / _F32(255)
+    rgb = np.asarray(img.convert("RGB"), dtype=_F32)
+    return _luminance(rgb) / _F32(255)
+
+
+def _luminance(rgb: np.ndarray) -> np.ndarray:
+    r, g, b = REC601
+    out = rgb[..., 0] * _F32(r)
+    out += rgb[..., 1] * _F32(g)
+    out += rgb[..., 2] * _F32(b)
+    return out
+
+
+# ---------------------------------------------------------------------------- arrays
+
+
+def _check_float_range(a: np.ndarray, what: str) -> None:
+    if not np.all(np.isfinite(a)):
+        raise _BadValues(f"{what} contains NaN or infinity")
+    lo, hi = float(a.min()), float(a.max())
+    if lo < 0.0 or hi > 1.0:
+        raise _BadValues(f"{what} has values {lo:g}..{hi:g}, outside [0, 1]")
+
+
+def _array_to_unit(a: np.ndarray, what: str) -> np.ndarray:
+    """Any numeric array to float32 in [0, 1] (same shape); ValueError when invalid."""
+    if a.size == 0:
+        raise ValueError(f"{what} is empty (shape {a.shape})")
+    if a.dtype == np.bool_:
+        return a.astype(_F32)
+    if a.dtype == np.uint8:
+        return a.astype(_F32) / _F32(255)  # true division: 255 → exactly 1
+    if a.dtype == np.uint16:
+        return a.astype(_F32) / _F32(65535)
+    if np.issubdtype(a.dtype, np.integer):
+        lo, hi = int(a.min()), int(a.max())
+        if lo < 0 or hi > 255:
+            raise ValueError(f"{what} ({a.dtype}) has values {lo}..{hi}; integers must be 0..255")
+        return a.astype(_F32) / _F32(255)
+    if np.issubdtype(a.dtype, np.floating):
+        _check_float_range(a, what)
+        return a.astype(_F32)
+    raise ValueError(f"{what} has unsupported dtype {a.dtype}")
+
+
+# ------------------------------------------------------------------------ resampling
+
+
+def _resample(a: np.ndarray, name: str, stacklevel: int = 3) -> np.ndarray:
+    """float32 (h, w) or (h, w, c) in [0, 1] up to power-of-two sides, with a warning."""
+    h, w = a.shape[:2]
+    if is_power_of_two(h) and is_power_of_two(w):
+        return a
+    nh, nw = next_power_of_two(h), next_power_of_two(w)
+    if nh * nw > images.MAX_PIXELS:
+        raise BumpdemoError(
+            f"{name}: {w}x{h} would be resampled to {nw}x{nh}, above the "
+            f"{images.MAX_PIXELS} pixel limit; scale it to a power of two first"
+        )
+    warnings.warn(
+        f"{name}: {w}x{h} is not a power of two; resampled to {nw}x{nh}",
+        ResampledWarning,
+        stacklevel=stacklevel,  # point at the caller of the public loader
+    )
+    planes = a[..., None] if a.ndim == 2 else a
+    out = np.empty((nh, nw, planes.shape[2]), dtype=_F32)
+    for c in range(planes.shape[2]):
+        img = Image.fromarray(np.ascontiguousarray(planes[..., c], dtype=_F32), mode="F")
+        out[..., c] = np.asarray(img.resize((nw, nh), Image.Resampling.BICUBIC))
+    np.clip(out, 0.0, 1.0, out=out)  # bicubic overshoots at sharp steps
+    return out[..., 0] if a.ndim == 2 else out
+
+
+# ---------------------------------------------------------------------------- public
+
+
+def load_heightfield(source: Source) -> np.ndarray:
+    """float32 (h, w) heights in [0, 1], GL row order, power-of-two sides.
+
+    See the module docstring for what ``source`` may be and the policies. Raises
+    :class:`BumpdemoError` (one line) for anything a user can get wrong.
+    """
+    if isinstance(source, np.ndarray):
+        a = np.asarray(source)
+        if a.ndim != 2:
+            raise BumpdemoError(
+                f"height field array must be 2-D (rows, columns), got shape {a.shape}"
+            )
+        try:
+            h = _array_to_unit(a, "height field array")
+        except ValueError as exc:
+            raise BumpdemoError(str(exc)) from None
+        return _resample(h, "height field array")
+    path = resolve_source(source, "height")
+    img = _open(path)
+
+    def convert(im):  # noqa: ANN001, ANN202
+        return _grey_from_image(im)
+
+    h = _decode(path, img, convert)
+    h = np.ascontiguousarray(h[::-1])  # file rows top-first → GL order
+    return _resample(h, str(path))
+
+
+def load_color_texture(source: Source) -> np.ndarray:
+    """uint8 (h, w, 3) RGB, GL row order, power-of-two sides.
+
+    ``source`` as for :func:`load_heightfield` (an asset name picks
+    ``assets/<name>_color.png``). Arrays: uint8 or floats in [0, 1]; (h, w, 3), (h, w, 4)
+    (alpha dropped) or (h, w) grey (repeated into RGB).
+    """
+    if isinstance(source, np.ndarray):
+        a = np.asarray(source)
+        if a.ndim == 2:
+            a = np.repeat(a[..., None], 3, axis=2)
+        if a.ndim != 3 or a.shape[2] not in (3, 4):
+            raise BumpdemoError(
+                f"colour texture array must be (h, w, 3|4) or (h, w), got shape {source.shape}"
+            )
+        a = a[..., :3]
+        if a.dtype == np.uint8:
+            if a.size == 0:
+                raise BumpdemoError(f"colour texture array is empty (shape {a.shape})")
+            rgb = a
+        else:
+            try:
+                rgb = _to_bytes(_array_to_unit(a, "colour texture array"))
+            except ValueError as exc:
+                raise BumpdemoError(str(exc)) from None
+        return _resample_rgb(np.ascontiguousarray(rgb), "colour texture array")
+    path = resolve_source(source, "color")
+    img = _open(path)
+    rgb = _decode(path, img, lambda im: np.asarray(im.convert("RGB")))
+    return _resample_rgb(np.ascontiguousarray(rgb[::-1]), str(path))
+
+
+def _to_bytes(unit: np.ndarray) -> np.ndarray:
+    t = unit * _F32(255)
+    t += 0.5
+    return t.astype(np.uint8)
+
+
+def _resample_rgb(rgb: np.ndarray, name: str) -> np.ndarray:
+    h, w = rgb.shape[:2]
+    if is_power_of_two(h) and is_power_of_two(w):
+        return rgb
+    unit = rgb.astype(_F32) / _F32(255)
+    return _to_bytes(_resample(unit, name, stacklevel=4))

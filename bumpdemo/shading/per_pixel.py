@@ -1,0 +1,117 @@
+"""The Dot3 lighting formula, exactly, in NumPy: the ground truth of the bump mapping.
+
+The article lights with Blinn's model, ``C = (max(0, L·N) + max(0, H·N)^n)·D_l·D_m``
+(NOTES §1), computed per pixel in tangent space with the normal-map vector; Kilgard's
+robust variant (NOTES §3) adds the stored magnitude, a self-shadowing ramp and an
+ambient term. :func:`shade_dot3` is that formula, term by term; the ``reference``
+GLSL technique mirrors it and the register-combiner programs of
+:mod:`bumpdemo.techniques.dot3.program` compute it exactly (tests compare all three).
+
+With, per pixel,
+
+* ``N'`` — the normal-map vector as given (unit or not; it is **not** normalised:
+  the shortening of averaged normals in mipmaps is part of the look),
+* ``mag`` — its stored magnitude in [0, 1] (normal-map alpha),
+* ``L̂ = normalize(light_t)``, ``Ĥ = normalize(half_t)`` — tangent-space light and
+  half-angle directions (``normalize(0) = 0``),
+* ``s = clamp(8·L̂_z, 0, 1)`` — the self-shadowing ramp from the *unperturbed* normal
+  (tangent-space +z): light from below the geometric surface is cut off smoothly,
+* ``sat(x) = clamp(x, 0, 1)``,
+
+the colour is, per channel::
+
+    C = D_m ⊙ D_l ⊙ min(1, a + s·mag·sat(N'·L̂) + s·sat(N'·Ĥ)^n)
+
+with ``a`` the ambient (scalar or RGB), ``n`` the shininess; the specular term is
+present only if ``specular``.
+
+Notes on the exact form:
+
+* The article multiplies the specular term by ``D_m`` too; this follows it.
+* ``sat`` rather than ``max(0, ·)`` on the dot products: the combiners' registers hold
+  [−1, 1], so the hardware clamps a dot product above 1 — which happens when an
+  8-bit-encoded ``N'`` is a little longer than unit (``|N'|`` up to ≈ 1.00002 for
+  ``128 + 127·n`` texels) — before raising it to ``n``. For ``|N'| ≤ 1`` the two agree.
+* The clamp ``min(1, ·)`` is taken *before* the modulation by ``D_m ⊙ D_l``. That is
+  what a multipass split computes: the framebuffer clamps after each pass (ambient +
+  diffuse, then + specular), and the colour is modulated last with blending
+  ``(DST_COLOR, ZERO)`` — so the GeForce 256 passes and the GeForce3 single pass are
+  *exactly* this formula, not an approximation of it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+SELF_SHADOW_SLOPE = 8.0
+"""The self-shadowing ramp s = clamp(8·L̂_z, 0, 1) (Kilgard)."""
+
+
+ZERO_LENGTH = 1e-15
+"""Vectors with no component above this are zero to :func:`normalize` (and the shaders)."""
+
+
+def _dtype(*arrays: ArrayLike) -> np.dtype:
+    dtypes = [np.asarray(a).dtype for a in arrays]
+    return np.dtype(np.float32) if all(d == np.float32 for d in dtypes) else np.dtype(np.float64)
+
+
+def normalize(v: ArrayLike) -> np.ndarray:
+    """``v / |v|`` along the last axis; a zero vector stays zero (no NaN).
+
+    Float input keeps its dtype (other input becomes float64). A vector whose
+    components are all ≤ ``ZERO_LENGTH`` counts as zero (rounding noise, as for a light
+    computed onto a vertex). ``v`` is divided by its largest component first, so
+    ``|v|²`` cannot overflow (it did for a light at 1e30 in float32): every other
+    finite vector keeps its direction. Mirrors ``safe_normalize`` in
+    ``shaders/common/lighting.glsl``.
+    """
+    v = np.asarray(v)
+    if not np.issubdtype(v.dtype, np.floating):
+        v = v.astype(np.float64)
+    biggest = np.max(np.abs(v), axis=-1, keepdims=True)
+    nonzero = biggest > ZERO_LENGTH
+    u = np.divide(v, biggest, out=np.zeros_like(v), where=nonzero)
+    length = np.sqrt(np.sum(u * u, axis=-1, keepdims=True))  # in [1, √3] where nonzero
+    return np.divide(u, length, out=np.zeros_like(v), where=nonzero)
+
+
+def self_shadow(light_t: ArrayLike) -> np.ndarray:
+    """``s = clamp(8·L̂_z, 0, 1)`` for tangent-space light vectors (..., 3) → (...)."""
+    return np.clip(SELF_SHADOW_SLOPE * normalize(light_t)[..., 2], 0.0, 1.0)
+
+
+def shade_dot3(
+    normal: ArrayLike,
+    mag: ArrayLike,
+    light_t: ArrayLike,
+    half_t: ArrayLike,
+    color_m: ArrayLike,
+    color_l: ArrayLike,
+    ambient: ArrayLike,
+    shininess: float,
+    specular: bool = True,
+) -> np.ndarray:
+    """The Dot3 colour (..., 3) — the module docstring's formula; inputs broadcast.
+
+    ``normal``, ``light_t``, ``half_t``: (..., 3); ``mag``: (...); ``color_m``,
+    ``color_l``: (..., 3); ``ambient``: scalar or (..., 3). float32 inputs give
+    float32, anything else float64.
+    """
+    dtype = _dtype(normal, mag, light_t, half_t, color_m, color_l, ambient)
+    n = np.asarray(normal, dtype=dtype)
+    l_hat = normalize(np.asarray(light_t, dtype=dtype))
+    s = np.clip(SELF_SHADOW_SLOPE * l_hat[..., 2], 0.0, 1.0)[..., None]
+    m = np.asarray(mag, dtype=dtype)[..., None]
+    lit = np.asarray(ambient, dtype=dtype) + s * m * np.clip(
+        np.sum(n * l_hat, axis=-1, keepdims=True), 0.0, 1.0
+    )
+    if specular:
+        h_hat = normalize(np.asarray(half_t, dtype=dtype))
+        n_dot_h = np.clip(np.sum(n * h_hat, axis=-1, keepdims=True), 0.0, 1.0)
+        lit = lit + s * n_dot_h ** dtype.type(shininess)
+    modulate = np.asarray(color_m, dtype=dtype) * np.asarray(color_l, dtype=dtype)
+    color = modulate * np.minimum(lit, 1.0)
+    shape = np.broadcast_shapes(color.shape, n.shape[:-1] + (3,))
+    return np.broadcast_to(color, shape).astype(dtype)  # (..., 3), a fresh array

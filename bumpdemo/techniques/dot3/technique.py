@@ -1,0 +1,145 @@
+"""`dot3`: the article's first program — Dot3 bump mapping with register combiners.
+
+The per-pixel half is a register-combiner setup (:mod:`bumpdemo.techniques.dot3.program`, built
+with the ``glCombinerInputNV``/``glCombinerOutputNV``-style API of
+:mod:`bumpdemo.combiners`) compiled to a fragment shader; the per-vertex half is
+``shaders/dot3/dot3.vert``. Texture units, as on the card: the normal map with
+signed mipmaps (RGB = N', A = mag), the normalisation cube map looked up with L and
+with H, and the colour texture. On the GeForce3 profile this is one pass; on the
+GeForce 256 profile (2 units, 2 stages) it is three passes joined by framebuffer
+blending, as Kilgard did.
+
+Only what the scene needs is made: the programs of the current pass plan (keyed by
+profile, specular, cube map and precision), the cube map only if a pass samples it,
+the H vector only if specular is on.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from ...combiners.profiles import PROFILES_BY_NAME
+from ...gl.programs import load_program
+from ...scene import Scene
+from ..base import Frame, Technique, set_uniforms
+from .program import Pass, build_passes, max_specular_exponent
+
+_DEPTH_FUNC = {"less": "<", "equal": "=="}
+_TEXCOORD_VALUE = {"uv": "uv", "light_tangent": "light_t", "half_tangent": "half_t"}
+
+
+def specular_power(scene: Scene) -> int:
+    """The power of two used for the scene's shininess: the largest 2^k ≤ shininess that
+    the profile's stage budget reaches (at least 1)."""
+    limit = max_specular_exponent(PROFILES_BY_NAME[scene.profile])
+    wanted = 2 ** int(math.floor(math.log2(scene.shininess))) if scene.shininess >= 1 else 1
+    return max(1, min(limit, wanted))
+
+
+def vertex_defines(p: Pass) -> dict[str, object]:
+    """The vertex shader variant for one pass: only the outputs its combiners read."""
+    varyings = set(p.resources().varyings)
+    defines: dict[str, object] = {}
+    for unit, source in enumerate(p.texcoord_sources):
+        if source and f"v_texcoord{unit}" in varyings:
+            defines[f"TEXCOORD{unit}"] = _TEXCOORD_VALUE[source]
+    primary = "v_primary" in varyings
+    secondary = "v_secondary" in varyings
+    values = set(defines.values())
+    defines.update(NEED_PRIMARY=primary, NEED_SECONDARY=secondary,
+                   NEED_L=primary or "light_t" in values,
+                   NEED_H=secondary or "half_t" in values)
+    return defines
+
+
+@dataclass
+class CompiledPass:
+    plan: Pass
+    program: moderngl.Program
+
+
+class Dot3(Technique):
+    name = "dot3"
+
+    #: Compiled pass plans kept for recently used settings. Switching settings back
+    #: and forth (the viewer's toggles, the report's sweep) must not recompile every
+    #: frame; the bound keeps the number of live programs from growing.
+    MAX_PLANS = 4
+
+    def __init__(self, ctx: moderngl.Context, resources) -> None:  # noqa: ANN001
+        super().__init__(ctx, resources)
+        self._plans: dict[tuple, list[CompiledPass]] = {}
+
+    def passes(self, scene: Scene) -> list[CompiledPass]:
+        """The compiled pass plan for the scene's settings (compiled on first use)."""
+        key = (scene.profile, scene.specular, scene.cube_map, scene.precision,
+               specular_power(scene) if scene.specular else None)
+        plan = self._plans.pop(key, None)
+        if plan is None:
+            plans = build_passes(PROFILES_BY_NAME[scene.profile], specular=scene.specular,
+                                 normalize="cubemap" if scene.cube_map else "interpolated",
+                                 exponent=key[-1])
+            plan = [
+                CompiledPass(p, self.program(load_program(
+                    self.ctx, "dot3/dot3.vert", fragment_source=p.fragment_shader(
+                        scene.precision), defines=vertex_defines(p))))
+                for p in plans
+            ]
+            while len(self._plans) >= self.MAX_PLANS:
+                self._release_plan(self._plans.pop(next(iter(self._plans))))
+        self._plans[key] = plan  # most recently used last
+        return plan
+
+    def _release_plan(self, plan: list[CompiledPass]) -> None:
+        for held in plan:
+            for key in [k for k in self._vaos if k[0] == id(held.program)]:
+                self._vaos.pop(key)[1].release()
+            held.program.release()
+            self._programs.remove(held.program)
+
+    def draw(self, frame: Frame) -> None:
+        scene = frame.scene
+        mesh = self.resources.mesh(scene)
+        ctx = self.ctx
+        fbo = ctx.fbo
+        constants = {
+            "light_color": (*np.clip(scene.light_color, 0.0, 1.0), 1.0),
+            "ambient": (*(min(scene.ambient, 1.0),) * 3, 1.0),
+        }
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        for compiled in self.passes(scene):
+            p, prog = compiled.plan, compiled.program
+            for unit, role in enumerate(p.texture_bindings):
+                if role is None or f"u_texture{unit}" not in prog:
+                    continue
+                if role == "normal_map":
+                    texture = self.resources.normal_map(scene)
+                elif role == "color":
+                    texture = self.resources.color_texture(scene)
+                else:  # cube_L, cube_H: one normalisation cube map serves both
+                    texture = self.resources.cube_map(scene.cube_size)
+                texture.use(location=unit)
+                prog[f"u_texture{unit}"] = unit
+            uniforms = {f"u_constant{i}": constants[name]
+                        for i, name in enumerate(p.constants) if name}
+            set_uniforms(prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
+                         u_eye_model=frame.eye_model, **uniforms)
+            if p.blend is None:
+                ctx.disable(moderngl.BLEND)
+            else:
+                ctx.enable(moderngl.BLEND)
+                ctx.blend_func = tuple(getattr(moderngl, f) for f in p.blend)
+            ctx.depth_func = _DEPTH_FUNC[p.depth_func]
+            fbo.depth_mask = p.writes_depth
+            fbo.color_mask = p.color_mask
+            self.vao(prog, mesh).render(moderngl.TRIANGLES)
+        fbo.depth_mask = True
+        fbo.color_mask = (True, True, True, True)
+
+    def release(self) -> None:
+        self._plans.clear()
+        super().release()

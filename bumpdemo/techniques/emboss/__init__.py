@@ -1,0 +1,1 @@
+"""`emboss`: three-pass emboss bump mapping (:mod:`.technique`)."""

@@ -1,0 +1,95 @@
+"""`emboss`: the article's second program — bump mapping "on any card".
+
+Only texturing, blending and per-vertex lighting, in three passes (article; NeHe
+lesson 22 for the half-intensity maps):
+
+1. half-intensity bump map H0/2, original texture coordinates, no lighting, no
+   blending, depth test writing depth;
+2. half-intensity inverted bump map (1 − H1)/2 at coordinates shifted toward the
+   light, ``glBlendFunc(GL_ONE, GL_ONE)``, ``glDepthFunc(GL_EQUAL)``: the frame
+   buffer now holds ½·(1 + H0 − H1), which never clamps;
+3. colour texture modulated by fixed-function vertex lighting (the `textured`
+   program), ``glBlendFunc(GL_DST_COLOR, GL_SRC_COLOR)`` = 2·src·dst:
+   result = lit colour · (1 + H0 − H1).
+
+A slope rising toward the light (H1 > H0) faces away from it and gets darker, as it
+must. (The article writes the slope as m = H1 − H0 and adds it to the diffuse
+factor; that has the opposite sign. We follow the physics and NeHe: F_d·(1 + H0 − H1).)
+
+The multitexture variant does passes 1 + 2 in one pass with two texture units.
+The emboss path builds only its two grey maps: no normal map, no cube map.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ...gl.programs import load_program
+from ..base import Frame, Technique, set_uniforms
+
+
+class Emboss(Technique):
+    name = "emboss"
+
+    def __init__(self, ctx: moderngl.Context, resources) -> None:  # noqa: ANN001
+        super().__init__(ctx, resources)
+        self.height_prog = self.program(load_program(ctx, "emboss/emboss.vert",
+                                                     "emboss/single_map.frag"))
+        self.lit_prog = self.program(load_program(ctx, "textured/textured.vert",
+                                                  "textured/textured.frag"))
+        self._multi_prog: moderngl.Program | None = None
+        #: Draw only passes up to this one (tests render pass 1 alone).
+        self.last_pass = 3
+
+    @property
+    def multi_prog(self) -> moderngl.Program:
+        if self._multi_prog is None:  # compiled only when the variant is used
+            self._multi_prog = self.program(load_program(self.ctx, "emboss/emboss.vert",
+                                                         "emboss/multitexture.frag"))
+        return self._multi_prog
+
+    def draw(self, frame: Frame) -> None:
+        scene = frame.scene
+        mesh = self.resources.mesh(scene)
+        bump, inverted = self.resources.emboss_maps(scene)
+        ctx = self.ctx
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        shift = dict(u_mvp=frame.mvp, u_light_model=frame.light_model)
+
+        if scene.emboss_path == "multitexture":
+            # Passes 1 + 2 in one: H0/2 + (1 − H1)/2 from two texture units.
+            bump.use(location=0)
+            inverted.use(location=1)
+            set_uniforms(self.multi_prog, **shift, u_strength=scene.emboss_strength,
+                         u_bump=0, u_inverted=1)
+            ctx.disable(moderngl.BLEND)
+            ctx.depth_func = "<"
+            self.vao(self.multi_prog, mesh).render(moderngl.TRIANGLES)
+        else:
+            # Pass 1: bump map, original texcoords, no lighting, no blending.
+            bump.use(location=0)
+            set_uniforms(self.height_prog, **shift, u_strength=0.0, u_map=0, u_shifted=False)
+            ctx.disable(moderngl.BLEND)
+            ctx.depth_func = "<"
+            self.vao(self.height_prog, mesh).render(moderngl.TRIANGLES)
+            if self.last_pass < 2:
+                return
+            # Pass 2: inverted bump map, shifted texcoords, added; same depth only.
+            inverted.use(location=0)
+            set_uniforms(self.height_prog, u_strength=scene.emboss_strength, u_shifted=True)
+            ctx.enable(moderngl.BLEND)
+            ctx.blend_func = moderngl.ONE, moderngl.ONE
+            ctx.depth_func = "=="
+            self.vao(self.height_prog, mesh).render(moderngl.TRIANGLES)
+        if self.last_pass < 3:
+            return
+        # Pass 3: colour texture × vertex lighting, blended 2·src·dst.
+        self.resources.color_texture(scene).use(location=0)
+        set_uniforms(self.lit_prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
+                     u_light_color=np.asarray(scene.light_color), u_ambient=scene.ambient,
+                     u_color_map=0)
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_func = moderngl.DST_COLOR, moderngl.SRC_COLOR
+        ctx.depth_func = "=="
+        self.vao(self.lit_prog, mesh).render(moderngl.TRIANGLES)

@@ -1,0 +1,2 @@
+"""`reference`: the exact per-pixel answer every technique is measured against
+(:mod:`.technique`)."""
