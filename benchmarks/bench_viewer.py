@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import select
 import shutil
 import statistics
 import subprocess
@@ -34,31 +33,20 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from tests.helpers import start_xvfb  # noqa: E402
+
 TARGET_MS = 0.3
 
 
-def start_xvfb() -> subprocess.Popen[bytes]:
+def private_display() -> subprocess.Popen[bytes]:
     """A private Xvfb; sets DISPLAY for this process."""
     if shutil.which("Xvfb") is None:
         sys.exit("bench_viewer: no DISPLAY and no Xvfb (apt-get install xvfb)")
-    read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen(["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "640x480x24",
-                             "-nolisten", "tcp", "-noreset"], pass_fds=(write_fd,),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(write_fd)
-    number = b""
-    deadline = time.monotonic() + 15
-    while not number.endswith(b"\n") and time.monotonic() < deadline:
-        if select.select([read_fd], [], [], 0.2)[0]:
-            chunk = os.read(read_fd, 16)
-            if not chunk:
-                break
-            number += chunk
-    os.close(read_fd)
-    if not number.strip().isdigit():
-        proc.kill()
-        sys.exit("bench_viewer: Xvfb did not start")
-    os.environ["DISPLAY"] = f":{int(number)}"
+    try:
+        proc, display = start_xvfb("640x480x24")
+    except RuntimeError as exc:
+        sys.exit(f"bench_viewer: {exc}")
+    os.environ["DISPLAY"] = display
     os.environ.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
     return proc
 
@@ -139,7 +127,7 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=400)
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
-    xvfb = None if os.environ.get("DISPLAY") else start_xvfb()
+    xvfb = None if os.environ.get("DISPLAY") else private_display()
     try:
         run(args.frames, args.rounds)
     finally:
@@ -187,8 +175,7 @@ def breakdown(viewer) -> None:  # noqa: ANN001 - Viewer, its window current
     import numpy as np
 
     from bumpdemo.gl.scene_cache import color_source, source_key
-    from bumpdemo.techniques import Frame
-    from bumpdemo.techniques.base import set_uniforms
+    from bumpdemo.techniques.base import Frame, set_uniforms
     from bumpdemo.viewer import controls
     from bumpdemo.viewer.hud import hud_lines
 

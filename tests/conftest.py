@@ -11,10 +11,15 @@ import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import moderngl
 import numpy as np
 import pytest
+from PIL import Image
 
 from bumpdemo.errors import BackendUnavailable
+from bumpdemo.gl.context import make_current
+from bumpdemo.gl.renderer import Renderer
+from bumpdemo.maps.images import encode_png, write_png
 from tests.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
@@ -27,10 +32,8 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                      help="rewrite tests/golden/*.png from the current renders (review them!)")
 
 
-def require_backend(backend: str = "auto"):  # noqa: ANN201
+def require_backend(backend: str = "auto") -> Renderer:
     """A headless renderer on ``backend``, or skip (fail under CI=true)."""
-    from bumpdemo.gl.renderer import Renderer
-
     try:
         return Renderer(backend=backend)
     except BackendUnavailable as exc:
@@ -40,11 +43,26 @@ def require_backend(backend: str = "auto"):  # noqa: ANN201
 
 
 @pytest.fixture(scope="session")
-def renderer() -> Iterator:
+def make_renderer() -> Callable[..., Renderer]:
+    """``make_renderer(backend="auto")``: a new headless renderer (the caller closes it),
+    or skip (fail under CI=true)."""
+    return require_backend
+
+
+@pytest.fixture(scope="session")
+def renderer() -> Iterator[Renderer]:
     """One shared headless renderer (EGL, else OSMesa) for the whole session."""
     r = require_backend("auto")
     yield r
     r.close()
+
+
+def golden_renderer_problem(ctx: moderngl.Context) -> str | None:
+    """Why this context cannot be held to the goldens (None: it can). They were made
+    with Mesa's llvmpipe; another rasteriser differs in the last bit of filtering and
+    coverage, which is not a bug, so the goldens skip there with the renderer's name."""
+    name = ctx.info.get("GL_RENDERER", "")
+    return None if "llvmpipe" in name else f"goldens are made with llvmpipe; this is {name!r}"
 
 
 @pytest.fixture
@@ -55,23 +73,23 @@ def gl_ctx(renderer):  # noqa: ANN001, ANN201
     their own. A bound framebuffer is needed even for transform feedback: a
     surfaceless EGL context has no default one (GL_INVALID_FRAMEBUFFER_OPERATION).
     """
-    from bumpdemo.gl.context import make_current
-
     make_current(renderer.ctx)
     renderer.framebuffer((1, 1)).use()
     return renderer.ctx
 
 
 @pytest.fixture
-def golden(request: pytest.FixtureRequest) -> Callable[..., None]:
-    """``golden(name, image)``: compare with tests/golden/<name>.png (see imagecompare)."""
-    from bumpdemo.maps.images import encode_png, write_png
+def golden(request: pytest.FixtureRequest, renderer: Renderer) -> Callable[..., None]:
+    """``golden(name, image)``: compare with tests/golden/<name>.png (see imagecompare).
 
+    Skips (with the renderer's name) where the goldens' rasteriser is not the one here.
+    """
     update = request.config.getoption("--update-goldens")
+    problem = golden_renderer_problem(renderer.ctx)
+    if problem and not update:
+        pytest.skip(problem)
 
     def check(name: str, image: np.ndarray, tol: Tolerance = GOLDEN_TOLERANCE) -> None:
-        from PIL import Image
-
         path = GOLDEN_DIR / f"{name}.png"
         assert image.dtype == np.uint8 and image.ndim == 3
         assert image.std() > 2.0, f"{name}: the render is a flat image (black?) — not a test"

@@ -8,24 +8,23 @@ import pytest
 from bumpdemo import Scene
 from bumpdemo.errors import BackendUnavailable
 from bumpdemo.gl.context import context_backend, create_headless_context
-from tests.conftest import require_backend
 from tests.imagecompare import compare_images
 
 
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
-def test_backend_gives_core_33_context(backend):
-    with require_backend(backend) as r:
+def test_backend_gives_core_33_context(make_renderer, backend):
+    with make_renderer(backend) as r:
         assert r.ctx.version_code >= 330
         assert context_backend(r.ctx) == backend
         assert "core" in r.ctx.info["GL_VERSION"].lower() or r.ctx.version_code >= 330
 
 
 @pytest.mark.parametrize("technique", ["wireframe", "textured"])
-def test_egl_and_osmesa_render_the_same_image(technique):
+def test_egl_and_osmesa_render_the_same_image(make_renderer, technique):
     scene = Scene()
-    with require_backend("egl") as r:
+    with make_renderer("egl") as r:
         a = r.render(scene, technique, (160, 120))
-    with require_backend("osmesa") as r:
+    with make_renderer("osmesa") as r:
         b = r.render(scene, technique, (160, 120))
     assert a.std() > 2
     result = compare_images(a, b)

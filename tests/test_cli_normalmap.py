@@ -8,10 +8,8 @@ from __future__ import annotations
 
 import importlib.util
 import os
-import struct
 import subprocess
 import sys
-import zlib
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +18,7 @@ from PIL import Image
 
 from bumpdemo.maps.heightfield import load_heightfield
 from bumpdemo.maps.normalmap import normal_map_rgba
+from tests.helpers import png_header_only
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOL = ROOT / "tools" / "normalmapgen.py"
@@ -37,14 +36,6 @@ def tool():
     return load_tool()
 
 
-def png_header_only(width: int, height: int) -> bytes:
-    def chunk(kind: bytes, data: bytes) -> bytes:
-        crc = zlib.crc32(kind + data) & 0xFFFFFFFF
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
-
-    ihdr = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr)
-            + chunk(b"IDAT", zlib.compress(b"\0" * 16)) + chunk(b"IEND", b""))
 
 
 @pytest.fixture

@@ -36,7 +36,6 @@ from bumpdemo.combiners import (
     GEFORCE3,
     PRIMARY_COLOR,
     RGB,
-    SCALE_BY_ONE_HALF,
     SCALE_BY_TWO,
     SECONDARY_COLOR,
     SIGNED_IDENTITY,
@@ -70,6 +69,7 @@ from bumpdemo.combiners import (
     used_resources,
 )
 from bumpdemo.errors import BackendUnavailable
+from tests.helpers import observe
 
 SIZE = 64
 TEXTURES = (TEXTURE0, TEXTURE1, TEXTURE2, TEXTURE3)
@@ -180,17 +180,6 @@ def test_precision_mode_adds_quantisation():
 # ------------------------------------------------------------------- configurations
 
 
-def observe(cfg: CombinerSetup, stage: int, reg: Register = SPARE0) -> CombinerSetup:
-    """Final output = (reg + 1)/2 per channel: shows a signed register (see interpreter tests)."""
-    for portion, usage in ((RGB, RGB), (ALPHA, ALPHA)):
-        cfg.input(stage, portion, A, reg, SIGNED_IDENTITY, usage)
-        for variable in (B, C, D):
-            cfg.input(stage, portion, variable, ZERO, UNSIGNED_INVERT, usage)
-        cfg.output(stage, portion, sum=SPARE1, scale=SCALE_BY_ONE_HALF)
-    cfg.final_input(A, SPARE1)
-    cfg.final_input(B, ZERO, UNSIGNED_INVERT)
-    cfg.final_input(G, SPARE1)
-    return cfg
 
 
 def mapping_config(mapping: Mapping) -> CombinerConfig:

@@ -51,28 +51,13 @@ from bumpdemo.combiners import (
     evaluate,
 )
 from bumpdemo.combiners.precision import quantize_signed9, quantize_unsigned8
+from tests.helpers import observe
 
 
 def rgba(*values: float) -> np.ndarray:
     return np.array(values, dtype=np.float64)
 
 
-def observe(cfg: CombinerSetup, stage: int, reg=SPARE0) -> CombinerSetup:
-    """Append a stage mapping ``reg`` from [−1, 1] to [0, 1] and route it to the output.
-
-    The final combiner only sees max(0, ·); ``(x + 1)/2`` (SUM of x·1 and 1·1, scale
-    ½) shows a stage's signed result exactly.
-    """
-    for portion, usage in ((RGB, RGB), (ALPHA, ALPHA)):
-        cfg.input(stage, portion, A, reg, SIGNED_IDENTITY, usage)
-        cfg.input(stage, portion, B, ZERO, UNSIGNED_INVERT, usage)
-        cfg.input(stage, portion, C, ZERO, UNSIGNED_INVERT, usage)
-        cfg.input(stage, portion, D, ZERO, UNSIGNED_INVERT, usage)
-        cfg.output(stage, portion, sum=SPARE1, scale=SCALE_BY_ONE_HALF)
-    cfg.final_input(A, SPARE1)
-    cfg.final_input(B, ZERO, UNSIGNED_INVERT)
-    cfg.final_input(G, SPARE1)
-    return cfg
 
 
 def signed_result(config, registers, **kwargs) -> np.ndarray:

@@ -8,7 +8,6 @@ import pytest
 from bumpdemo import Scene
 from bumpdemo.maps.normalmap import normal_map
 from bumpdemo.techniques.dot3.technique import specular_power, vertex_defines
-from tests.conftest import require_backend
 
 
 @pytest.mark.parametrize("heightfield", ["bricks", "rivets", "stone"])
@@ -36,8 +35,8 @@ def _program_sources(tech, scene):
     return [(c.plan, c.program) for c in tech.passes(scene)]
 
 
-def test_specular_off_computes_and_samples_no_half_vector():
-    with require_backend() as r:
+def test_specular_off_computes_and_samples_no_half_vector(make_renderer):
+    with make_renderer() as r:
         scene = Scene(specular=False)
         r.render(scene, "dot3", (32, 32))
         tech = r.technique("dot3")
@@ -53,8 +52,8 @@ def test_specular_off_computes_and_samples_no_half_vector():
         assert len(tech.passes(scene.replace(profile="geforce256"))) == 2
 
 
-def test_cube_map_off_makes_no_cube_map():
-    with require_backend() as r:
+def test_cube_map_off_makes_no_cube_map(make_renderer):
+    with make_renderer() as r:
         r.render(Scene(cube_map=False), "dot3", (32, 32))
         assert "cube_map" not in r.resources.filled()
         assert "float_normal_map" not in r.resources.filled()
@@ -62,8 +61,8 @@ def test_cube_map_off_makes_no_cube_map():
         assert "cube_map" in r.resources.filled()
 
 
-def test_changing_settings_replaces_gl_objects_instead_of_adding():
-    with require_backend() as r:
+def test_changing_settings_replaces_gl_objects_instead_of_adding(make_renderer):
+    with make_renderer() as r:
         scenes = [Scene(), Scene(specular=False), Scene(profile="geforce256"),
                   Scene(cube_map=False), Scene(mipmaps="naive"), Scene(cube_size=16)]
         tech = r.technique("dot3")

@@ -10,7 +10,6 @@ from bumpdemo.geometry import torus
 from bumpdemo.gl.programs import load_program
 from bumpdemo.gl.renderer import BACKGROUND, Renderer
 from bumpdemo.shading.per_vertex import emboss_shift, fixed_function_light
-from tests.conftest import require_backend
 from tests.imagecompare import compare_images
 
 
@@ -112,8 +111,8 @@ def test_light_exactly_on_a_vertex_is_no_special_case(renderer):
     assert image.std() > 5
 
 
-def test_emboss_builds_no_normal_map_or_cube_map():
-    with require_backend() as r:
+def test_emboss_builds_no_normal_map_or_cube_map(make_renderer):
+    with make_renderer() as r:
         r.render(Scene(), "emboss", (32, 32))
         assert set(r.resources.filled()) == {"mesh", "height", "emboss_maps", "color_texture"}
 

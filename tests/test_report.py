@@ -42,7 +42,6 @@ from bumpdemo.report.output import (
     write_report,
 )
 from bumpdemo.techniques import TECHNIQUES
-from tests.conftest import require_backend
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -56,9 +55,9 @@ def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
 
 # ---- the quick report, end to end ------------------------------------------------------
 @pytest.fixture(scope="module")
-def quick(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, subprocess.CompletedProcess,
-                                                             list[dict[str, str]]]:
-    with require_backend():  # skip without GL (fail under CI=true)
+def quick(tmp_path_factory: pytest.TempPathFactory, make_renderer
+          ) -> tuple[Path, subprocess.CompletedProcess, list[dict[str, str]]]:
+    with make_renderer():  # skip without GL (fail under CI=true)
         pass
     out = tmp_path_factory.mktemp("report") / "nested" / "out"  # created by the command
     proc = run_cli("report", "--quick", "--out", str(out))

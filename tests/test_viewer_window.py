@@ -23,7 +23,6 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
-import select
 import shutil
 import subprocess
 import sys
@@ -36,6 +35,7 @@ import pytest
 from PIL import Image
 
 from bumpdemo.scene import Scene
+from tests.helpers import start_xvfb, stop
 from tests.imagecompare import compare_images
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -57,35 +57,14 @@ def display() -> Iterator[str]:
         _need(f"{' and '.join(missing)} not installed (apt-get install xvfb xdotool)")
     if importlib.util.find_spec("glfw") is None:
         _need("the glfw Python package is not installed")
-    read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen(
-        ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "800x600x24", "-nolisten",
-         "tcp", "-noreset"], pass_fds=(write_fd,), stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE)
-    os.close(write_fd)
-    number = b""
-    deadline = time.monotonic() + 15
-    while not number.endswith(b"\n") and time.monotonic() < deadline:
-        ready, _, _ = select.select([read_fd], [], [], 0.2)
-        if ready:
-            chunk = os.read(read_fd, 16)
-            if not chunk:
-                break
-            number += chunk
-    os.close(read_fd)
-    if not number.strip().isdigit():
-        proc.kill()
-        err = proc.communicate()[1].decode(errors="replace").strip().splitlines()[-3:]
-        pytest.fail(f"Xvfb did not start: {' / '.join(err)}")
     try:
-        yield f":{int(number)}"
+        proc, name = start_xvfb()
+    except RuntimeError as exc:
+        pytest.fail(str(exc))
+    try:
+        yield name
     finally:
-        proc.terminate()
-        try:
-            proc.wait(5)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop(proc)
 
 
 def _env(display: str | None) -> dict[str, str]:

@@ -53,7 +53,6 @@ import hashlib
 import os
 import subprocess
 import sys
-import zlib
 from pathlib import Path
 
 import numpy as np
@@ -61,6 +60,7 @@ import pytest
 from PIL import Image
 
 from bumpdemo import cli
+from tests.helpers import png_header_only
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -83,13 +83,6 @@ def png_bytes(array: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
-def png_header_only(width: int, height: int) -> bytes:
-    def chunk(kind: bytes, data: bytes) -> bytes:
-        return (len(data).to_bytes(4, "big") + kind + data
-                + (zlib.crc32(kind + data) & 0xFFFFFFFF).to_bytes(4, "big"))
-
-    ihdr = width.to_bytes(4, "big") + height.to_bytes(4, "big") + bytes([8, 0, 0, 0, 0])
-    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IEND", b"")
 
 
 def make_inputs(folder: Path) -> dict[str, Path]:
@@ -101,7 +94,7 @@ def make_inputs(folder: Path) -> dict[str, Path]:
         "empty.png": b"",
         "truncated.png": good[: len(good) // 2],
         "corrupt.png": good[:60] + bytes(rng.integers(0, 256, 40, dtype=np.uint8)) + good[100:],
-        "huge.png": png_header_only(100_000, 100_000),
+        "huge.png": png_header_only(100_000, 100_000, idat=False),
     }
     paths = {}
     for name, data in files.items():

@@ -11,7 +11,8 @@ the light is exactly behind a point as seen from the eye — the implementations
 choose 0 for the normalised vector (``safe_normalize``,
 :func:`bumpdemo.shading.per_pixel.normalize`), so L and H contribute nothing there;
 the cube map's answer for the zero vector is the +Z face centre, ≈ (0, 0, 1). The
-tests check that these points stay single points: the frame is still within the bounds, and a nudge changes it a little.
+tests check that these points stay single points: the frame is still within the
+bounds, and a nudge changes it a little.
 
 Light at 1e30: directional in effect. It must give the picture of a light 1e6
 away in the same direction (per channel |Δ| ≤ 2 on 99.9 % of pixels, the golden

@@ -1,0 +1,95 @@
+"""Helpers several test modules (and the viewer benchmark) share."""
+
+from __future__ import annotations
+
+import os
+import select
+import subprocess
+import time
+import zlib
+
+from bumpdemo.combiners import (
+    ALPHA,
+    RGB,
+    SCALE_BY_ONE_HALF,
+    SIGNED_IDENTITY,
+    SPARE0,
+    SPARE1,
+    UNSIGNED_INVERT,
+    ZERO,
+    A,
+    B,
+    C,
+    CombinerSetup,
+    D,
+    G,
+    Register,
+)
+
+
+def png_chunk(kind: bytes, data: bytes) -> bytes:
+    """One PNG chunk: length, type, data, CRC."""
+    crc = zlib.crc32(kind + data) & 0xFFFFFFFF
+    return len(data).to_bytes(4, "big") + kind + data + crc.to_bytes(4, "big")
+
+
+def png_header_only(width: int, height: int, *, idat: bool = True) -> bytes:
+    """A PNG whose header claims width×height but holds (almost) no pixel data: the
+    cheap way to test refusals that must come from the header alone."""
+    ihdr = width.to_bytes(4, "big") + height.to_bytes(4, "big") + bytes([8, 0, 0, 0, 0])
+    body = png_chunk(b"IDAT", zlib.compress(b"\0" * 16)) if idat else b""
+    return b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", ihdr) + body + png_chunk(b"IEND", b"")
+
+
+def observe(cfg: CombinerSetup, stage: int, reg: Register = SPARE0) -> CombinerSetup:
+    """Append a stage that maps ``reg`` from [−1, 1] to [0, 1] and route it to the output.
+
+    The final combiner only sees max(0, ·); ``(x + 1)/2`` (SUM of x·1 and 1·1, scale
+    ½) shows a stage's signed result exactly.
+    """
+    for portion, usage in ((RGB, RGB), (ALPHA, ALPHA)):
+        cfg.input(stage, portion, A, reg, SIGNED_IDENTITY, usage)
+        for variable in (B, C, D):
+            cfg.input(stage, portion, variable, ZERO, UNSIGNED_INVERT, usage)
+        cfg.output(stage, portion, sum=SPARE1, scale=SCALE_BY_ONE_HALF)
+    cfg.final_input(A, SPARE1)
+    cfg.final_input(B, ZERO, UNSIGNED_INVERT)
+    cfg.final_input(G, SPARE1)
+    return cfg
+
+
+def start_xvfb(screen: str = "800x600x24", timeout: float = 15.0
+               ) -> tuple[subprocess.Popen[bytes], str]:
+    """A private Xvfb on a display it picks itself (``-displayfd``): (process, ":N").
+
+    Raises RuntimeError (with Xvfb's last words) if it does not come up in ``timeout``.
+    """
+    read_fd, write_fd = os.pipe()
+    proc = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", screen, "-nolisten", "tcp",
+         "-noreset"], pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(write_fd)
+    number = b""
+    deadline = time.monotonic() + timeout
+    while not number.endswith(b"\n") and time.monotonic() < deadline:
+        if select.select([read_fd], [], [], 0.2)[0]:
+            chunk = os.read(read_fd, 16)
+            if not chunk:
+                break
+            number += chunk
+    os.close(read_fd)
+    if not number.strip().isdigit():
+        proc.kill()
+        err = proc.communicate()[1].decode(errors="replace").strip().splitlines()[-3:]
+        raise RuntimeError(f"Xvfb did not start: {' / '.join(err)}")
+    return proc, f":{int(number)}"
+
+
+def stop(proc: subprocess.Popen[bytes]) -> None:
+    """Terminate a helper process, killing it if it does not go within 5 s."""
+    proc.terminate()
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
