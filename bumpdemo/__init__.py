@@ -16,6 +16,7 @@ Scripting in five lines::
 
 from __future__ import annotations
 
+from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
@@ -34,7 +35,5 @@ _LAZY = {"Renderer": "gl.renderer", "render": "gl.renderer", "TECHNIQUES": "tech
 
 def __getattr__(name: str) -> Any:
     if name in _LAZY:
-        from importlib import import_module
-
         return getattr(import_module(f".{_LAZY[name]}", __name__), name)
     raise AttributeError(f"module 'bumpdemo' has no attribute {name!r}")

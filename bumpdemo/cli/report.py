@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 from ..errors import BumpdemoError
+from ..gl.context import BACKENDS
 from ..maps.images import atomic_write_bytes
 from ..report.cases import plan as make_plan
 from ..report.measure import Result, run_report
@@ -64,7 +65,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         "one round)")
     p.add_argument("--quick", action="store_true",
                    help="fewer views and settings, small frames: a few seconds")
-    p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default="auto",
+    p.add_argument("--backend", choices=("auto", *BACKENDS), default="auto",
                    help="headless GL backend (default: auto = EGL, then OSMesa)")
     p.add_argument("--readme", metavar="PATH", default=None,
                    help="also rewrite the findings between the <!-- report:findings --> "

@@ -47,11 +47,8 @@ SHEET_SIZE = (512, 512)  # per technique, as ``bumpdemo shot`` renders by defaul
 
 
 def default_technique() -> str:
-    """The article's first program, dot3; emboss where this build has no dot3."""
-    for name in ("dot3", "emboss"):
-        if name in TECHNIQUES:
-            return name
-    return TECHNIQUES[0]
+    """The article's first program, dot3."""
+    return "dot3"
 
 
 def _soak_frames(text: str) -> int:

@@ -13,20 +13,19 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
-from typing import Literal
 
 import moderngl
 
 from ..errors import BackendUnavailable
 
-Backend = Literal["auto", "egl", "osmesa"]
-BACKENDS: tuple[str, ...] = ("egl", "osmesa")
 GL_REQUIRE = 330
 
+#: The headless backends in the order "auto" tries them, with the fix for a missing one.
 _FIXES = {
     "egl": "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri",
     "osmesa": "apt-get install libosmesa6",
 }
+BACKENDS: tuple[str, ...] = tuple(_FIXES)
 
 # OSMesa constants (GL/osmesa.h).
 _OSMESA_FORMAT = 0x22
@@ -100,7 +99,7 @@ def _create(backend: str) -> tuple[moderngl.Context, object]:
     return moderngl.create_context(standalone=True, context=loader, require=GL_REQUIRE), loader
 
 
-def create_headless_context(backend: Backend | str = "auto") -> moderngl.Context:
+def create_headless_context(backend: str = "auto") -> moderngl.Context:
     """A GL 3.3+ core moderngl context with no display.
 
     ``backend`` is "auto" (EGL, then OSMesa; the environment variable
