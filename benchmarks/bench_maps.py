@@ -28,6 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from bumpdemo.maps.cubemap import normalization_cubemap  # noqa: E402
 from bumpdemo.maps.mipmaps import signed_mip_chain  # noqa: E402
 from bumpdemo.maps.normalmap import METHODS, normal_map, normal_vectors  # noqa: E402
+from tests.helpers import sine_bumps  # noqa: E402
 
 SCALE = 4.0
 
@@ -89,15 +90,7 @@ def median_ms(fn: Callable[[], object], repeat: int) -> float:
 def method_ranking(size: int = 128) -> list[tuple[str, float, float]]:
     """Mean and max angular error (degrees) of each method on
     h = ½ + ½·sin(2πx/P)·sin(2πy/P), P = 16 texels, scale 4, against exact normals."""
-    period = 16
-    k = 2 * np.pi / period
-    j = np.arange(size)
-    x, y = j[None, :], j[:, None]
-    h = 0.5 + 0.5 * np.sin(k * x) * np.sin(k * y)
-    exact = np.stack(np.broadcast_arrays(
-        -SCALE * 0.5 * k * np.cos(k * x) * np.sin(k * y),
-        -SCALE * 0.5 * k * np.sin(k * x) * np.cos(k * y), 1.0), axis=-1)
-    exact /= np.linalg.norm(exact, axis=-1, keepdims=True)
+    h, exact = sine_bumps(size, 16, SCALE)
     rows = []
     for m in METHODS:
         v = normal_vectors(h, SCALE, method=m)

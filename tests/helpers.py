@@ -7,6 +7,10 @@ import select
 import subprocess
 import time
 import zlib
+from collections.abc import Callable, Sequence
+
+import moderngl
+import numpy as np
 
 from bumpdemo.combiners import (
     ALPHA,
@@ -93,3 +97,52 @@ def stop(proc: subprocess.Popen[bytes]) -> None:
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait()
+
+
+def sine_bumps(size: int, period: int, scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """``h = ½ + ½·sin(2πx/P)·sin(2πy/P)`` on a size² grid and its exact unit normals
+    at bump ``scale`` (the test pattern for the normal-map differencing schemes)."""
+    k = 2 * np.pi / period
+    j = np.arange(size)
+    x, y = j[None, :], j[:, None]
+    h = 0.5 + 0.5 * np.sin(k * x) * np.sin(k * y)
+    exact = np.stack(np.broadcast_arrays(
+        -scale * 0.5 * k * np.cos(k * x) * np.sin(k * y),
+        -scale * 0.5 * k * np.sin(k * x) * np.cos(k * y), 1.0), axis=-1)
+    return h, exact / np.linalg.norm(exact, axis=-1, keepdims=True)
+
+
+def run_entry(main: Callable[[list[str]], int], capsys, *argv: object  # noqa: ANN001
+              ) -> tuple[int, str, str]:
+    """(exit status, stdout, stderr) of a command-line ``main`` run in-process."""
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as exc:  # argparse errors
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def shade_row(ctx: moderngl.Context, vertex: str, fragment: str, width: int,
+              textures: Sequence[moderngl.Texture], **uniforms: object) -> np.ndarray:
+    """Run a full-screen-triangle program into a (1, width) RGBA32F target: what a
+    shader computes per probe (probe i = pixel i). ``textures`` bind to units 0, 1, …"""
+    target = ctx.texture((width, 1), 4, dtype="f4")
+    fbo = ctx.framebuffer([target])
+    prog = ctx.program(vertex_shader=vertex, fragment_shader=fragment)
+    vao = ctx.vertex_array(prog, [])
+    try:
+        fbo.use()
+        ctx.viewport = (0, 0, width, 1)
+        for unit, texture in enumerate(textures):
+            texture.use(unit)
+        for name, value in uniforms.items():
+            if isinstance(value, list):
+                prog[name].value = value
+            else:
+                prog[name] = value
+        vao.render(moderngl.TRIANGLES, vertices=3)
+        return np.frombuffer(target.read(), np.float32).reshape(width, 4)
+    finally:
+        for obj in (vao, prog, fbo, target):
+            obj.release()

@@ -18,7 +18,7 @@ from PIL import Image
 
 from bumpdemo.maps.heightfield import load_heightfield
 from bumpdemo.maps.normalmap import normal_map_rgba
-from tests.helpers import png_header_only
+from tests.helpers import png_header_only, run_entry
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOL = ROOT / "tools" / "normalmapgen.py"
@@ -47,15 +47,6 @@ def height_png(tmp_path: Path) -> Path:
     return path
 
 
-def run_tool(tool, capsys, *argv: str) -> tuple[int, str, str]:
-    try:
-        code = tool.main([str(a) for a in argv])
-    except SystemExit as exc:  # argparse errors
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def subprocess_env() -> dict[str, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
@@ -67,7 +58,7 @@ def subprocess_env() -> dict[str, str]:
 
 def test_writes_the_level0_encoding_top_row_first(tool, capsys, height_png, tmp_path):
     out = tmp_path / "bump.png"
-    code, stdout, err = run_tool(tool, capsys, height_png, out, "--scale", "3",
+    code, stdout, err = run_entry(tool.main, capsys, height_png, out, "--scale", "3",
                                  "--method", "forward", "--no-wrap")
     assert (code, err) == (0, "")
     assert len(stdout.splitlines()) == 1 and "32x16" in stdout
@@ -80,7 +71,7 @@ def test_writes_the_level0_encoding_top_row_first(tool, capsys, height_png, tmp_
 def test_npot_input_prints_one_warning_line(tool, capsys, tmp_path):
     src = tmp_path / "odd.png"
     Image.fromarray(np.zeros((10, 12), np.uint8)).save(src)
-    code, _, err = run_tool(tool, capsys, src, tmp_path / "o.png")
+    code, _, err = run_entry(tool.main, capsys, src, tmp_path / "o.png")
     assert code == 0
     assert err.splitlines() == ["normalmapgen: warning: "
                                 f"{src}: 12x10 is not a power of two; resampled to 16x16"]
@@ -88,7 +79,7 @@ def test_npot_input_prints_one_warning_line(tool, capsys, tmp_path):
 
 
 def test_asset_name_as_input(tool, capsys, tmp_path):
-    code, _, _ = run_tool(tool, capsys, "rivets", tmp_path / "r.png")
+    code, _, _ = run_entry(tool.main, capsys, "rivets", tmp_path / "r.png")
     assert code == 0 and Image.open(tmp_path / "r.png").size == (256, 256)
 
 
@@ -139,7 +130,7 @@ def test_bad_inputs(tool, capsys, tmp_path, make_input):
     folder.mkdir()
     src = make_input(folder)
     before = {p.name: p.read_bytes() for p in folder.iterdir()}
-    code, stdout, err = run_tool(tool, capsys, src, folder / "out.png")
+    code, stdout, err = run_entry(tool.main, capsys, src, folder / "out.png")
     assert code == 2
     assert len(err.splitlines()) == 1 and err.startswith("normalmapgen: error: ")
     assert "Traceback" not in err and stdout == ""
@@ -148,7 +139,7 @@ def test_bad_inputs(tool, capsys, tmp_path, make_input):
 
 @pytest.mark.parametrize("scale", ["0", "-1", "nan", "inf", "-inf", "abc", ""])
 def test_bad_scale(tool, capsys, height_png, tmp_path, scale):
-    code, _, err = run_tool(tool, capsys, height_png, tmp_path / "o.png", "--scale", scale)
+    code, _, err = run_entry(tool.main, capsys, height_png, tmp_path / "o.png", "--scale", scale)
     assert code == 2 and len(err.splitlines()) == 1 and "--scale" in err
     assert not (tmp_path / "o.png").exists()
 
@@ -160,9 +151,9 @@ def test_refuses_to_overwrite_its_input(tool, capsys, height_png):
     link.symlink_to(height_png)
     spellings.append(link)
     for out in spellings:
-        code, _, err = run_tool(tool, capsys, height_png, out)
+        code, _, err = run_entry(tool.main, capsys, height_png, out)
         assert code == 2 and len(err.splitlines()) == 1 and "input" in err, out
-    code, _, err = run_tool(tool, capsys, link, height_png)
+    code, _, err = run_entry(tool.main, capsys, link, height_png)
     assert code == 2 and "input" in err
     assert height_png.read_bytes() == original
     assert sorted(p.name for p in height_png.parent.iterdir()) == ["height.png", "link.png"]
@@ -173,7 +164,7 @@ def test_refuses_to_overwrite_a_shipped_asset(tool, capsys):
 
     target = asset_path("stone_height.png")
     original = target.read_bytes()
-    code, _, err = run_tool(tool, capsys, "stone", target)
+    code, _, err = run_entry(tool.main, capsys, "stone", target)
     assert code == 2 and "input" in err and target.read_bytes() == original
 
 
@@ -189,7 +180,7 @@ def test_bad_outputs(tool, capsys, height_png, tmp_path):
         cases.append(locked / "o.png")
     try:
         for out in cases:
-            code, _, err = run_tool(tool, capsys, height_png, out)
+            code, _, err = run_entry(tool.main, capsys, height_png, out)
             assert code == 2 and len(err.splitlines()) == 1, (out, err)
         assert list(locked.iterdir()) == []
     finally:
@@ -204,7 +195,7 @@ def test_write_failure_leaves_no_file(tool, capsys, height_png, tmp_path, monkey
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(imageio.os, "replace", fail)
-    code, _, err = run_tool(tool, capsys, height_png, tmp_path / "o.png")
+    code, _, err = run_entry(tool.main, capsys, height_png, tmp_path / "o.png")
     assert code == 2 and "No space left" in err and len(err.splitlines()) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in"]  # no temporary left behind
 

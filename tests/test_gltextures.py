@@ -7,6 +7,7 @@ import pytest
 
 from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
 from bumpdemo.maps.normalmap import decode_normals
+from tests.helpers import shade_row
 
 
 @pytest.fixture
@@ -40,24 +41,8 @@ void main() {
 
 def sample(ctx, tex, probes: list[tuple[float, float, float]]) -> np.ndarray:
     """What shaders see: ``textureLod`` at (s, t, lod), into a float target."""
-    import moderngl
-
-    n = len(probes)
-    target = ctx.texture((n, 1), 4, dtype="f4")
-    fbo = ctx.framebuffer([target])
-    prog = ctx.program(vertex_shader=VERT, fragment_shader=FRAG)
-    vao = ctx.vertex_array(prog, [])
-    try:
-        fbo.use()
-        ctx.viewport = (0, 0, n, 1)
-        tex.use(0)
-        prog["tex"] = 0
-        prog["probes"].value = probes + [(0.0, 0.0, 0.0)] * (8 - n)
-        vao.render(moderngl.TRIANGLES, vertices=3)
-        return np.frombuffer(target.read(), np.float32).reshape(n, 4)
-    finally:
-        for obj in (vao, prog, fbo, target):
-            obj.release()
+    return shade_row(ctx, VERT, FRAG, len(probes), [tex], tex=0,
+                     probes=probes + [(0.0, 0.0, 0.0)] * (8 - len(probes)))
 
 
 def test_signed_chain_reads_back_level_by_level(ctx):

@@ -20,6 +20,7 @@ from bumpdemo.maps.normalmap import (
     normal_vectors,
     with_magnitude,
 )
+from tests.helpers import sine_bumps
 
 # --------------------------------------------------------------------------- encoding
 
@@ -163,14 +164,7 @@ def test_wrap_is_translation_invariant_across_bands(method):
 
 def angular_errors(period: int, scale: float, size: int = 64) -> dict[str, float]:
     """Mean error (degrees) of each method on h = ½ + ½·sin(2πx/P)·sin(2πy/P)."""
-    k = 2 * np.pi / period
-    j = np.arange(size)
-    x, y = j[None, :], j[:, None]
-    h = 0.5 + 0.5 * np.sin(k * x) * np.sin(k * y)
-    exact = np.stack(np.broadcast_arrays(
-        -scale * 0.5 * k * np.cos(k * x) * np.sin(k * y),
-        -scale * 0.5 * k * np.sin(k * x) * np.cos(k * y), 1.0), axis=-1)
-    exact /= np.linalg.norm(exact, axis=-1, keepdims=True)
+    h, exact = sine_bumps(size, period, scale)
     out = {}
     for m in METHODS:
         v = normal_vectors(h, scale, method=m)

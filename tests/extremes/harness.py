@@ -255,3 +255,11 @@ def numpy_side(scene: Scene, mesh=None) -> dict[str, np.ndarray]:  # noqa: ANN00
     bad = [name for name, value in out.items() if not np.isfinite(value).all()]
     assert not bad, f"NaN or inf in {', '.join(bad)}"
     return out
+
+
+def check_case(renderer, scene: Scene) -> None:  # noqa: ANN001
+    """The NumPy side, every technique against the reference, and stability under a
+    light nudge: the whole check of one extreme scene."""
+    numpy_side(scene)
+    check_all(renderer, scene)
+    assert_stable(renderer, scene, nudge_light(scene))

@@ -60,7 +60,7 @@ import pytest
 from PIL import Image
 
 from bumpdemo import cli
-from tests.helpers import png_header_only
+from tests.helpers import png_header_only, run_entry
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -201,15 +201,6 @@ def test_bad_argument_values(work, capsys, command, option, value):
 # --------------------------------------------------------- errors found when running
 
 
-def run_main(capsys, *argv: str) -> tuple[int, str, str]:  # noqa: ANN001
-    try:
-        code = cli.main([str(a) for a in argv])
-    except SystemExit as exc:  # argparse errors
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 SHOT = ["shot", "--technique", "dot3", "--size", "16x16"]
 SHOT_CASES = {
     "light beyond ±1e30": (["--light", "1e31,0,0", "--out", "o.png"], "within"),
@@ -237,7 +228,7 @@ SHOT_CASES = {
 def test_shot_refuses(work, capsys, case):
     args, needle = SHOT_CASES[case]
     before = snapshot(work)
-    code, out, err = run_main(capsys, *SHOT, *args)
+    code, out, err = run_entry(cli.main, capsys, *SHOT, *args)
     assert_refused(code, err, out)
     assert needle in err, err
     assert snapshot(work) == before
@@ -249,7 +240,7 @@ def test_shot_never_overwrites_a_shipped_asset(work, capsys, asset):
 
     target = asset_path(asset)
     original = target.read_bytes()
-    code, out, err = run_main(capsys, *SHOT, "--out", target)
+    code, out, err = run_entry(cli.main, capsys, *SHOT, "--out", target)
     assert_refused(code, err, out)
     assert "input" in err and target.read_bytes() == original
 
@@ -267,7 +258,7 @@ NORMALMAP_CASES = {
 def test_normalmap_refuses(work, capsys, case):
     args, needle = NORMALMAP_CASES[case]
     before = snapshot(work)
-    code, out, err = run_main(capsys, "normalmap", *args)
+    code, out, err = run_entry(cli.main, capsys, "normalmap", *args)
     assert_refused(code, err, out)
     assert needle in err, err
     assert snapshot(work) == before

@@ -117,9 +117,7 @@ SCENES = {
 @pytest.mark.parametrize("name", SCENES)
 def test_renders_agree_with_the_reference_and_are_stable(renderer, name):
     scene = SCENES[name]
-    H.numpy_side(scene)
-    H.check_all(renderer, scene)
-    H.assert_stable(renderer, scene, H.nudge_light(scene))
+    H.check_case(renderer, scene)
 
 
 @pytest.mark.parametrize("k", [1e-5, 1e5])

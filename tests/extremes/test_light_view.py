@@ -77,9 +77,7 @@ CASES = {
 @pytest.mark.parametrize("name", CASES)
 def test_case_agrees_with_the_reference_and_is_stable(renderer, name):
     scene = CASES[name]
-    H.numpy_side(scene)
-    H.check_all(renderer, scene)
-    H.assert_stable(renderer, scene, H.nudge_light(scene))
+    H.check_case(renderer, scene)
 
 
 def test_zero_vectors_where_the_maths_is_undefined():

@@ -43,6 +43,7 @@ from bumpdemo.maps.heightfield import load_heightfield
 from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
 from bumpdemo.maps.normalmap import METHODS, decode_normals, normal_map
 from tests.extremes import harness as H
+from tests.helpers import shade_row
 
 BASE = Scene()
 STEP = np.sqrt(3) * 0.5 / 127  # largest length error of an 8-bit encoded unit vector
@@ -225,20 +226,10 @@ def test_linear_cube_lookups_on_edges_corners_and_zero(gl_ctx):
     cube = upload_cubemap(gl_ctx, normalization_cubemap(size))  # LINEAR, seamless
     dtex = gl_ctx.texture((w, 1), 3, dirs.tobytes(), dtype="f4")
     dtex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-    target = gl_ctx.texture((w, 1), 4, dtype="f4")
-    fbo = gl_ctx.framebuffer([target])
-    prog = gl_ctx.program(vertex_shader=VERT, fragment_shader=FRAG)
-    vao = gl_ctx.vertex_array(prog, [])
     try:
-        fbo.use()
-        gl_ctx.viewport = (0, 0, w, 1)
-        cube.use(0)
-        dtex.use(1)
-        prog["cube"], prog["dirs"] = 0, 1
-        vao.render(moderngl.TRIANGLES, vertices=3)
-        got = np.frombuffer(target.read(), np.float32).reshape(w, 4)[:, :3]
+        got = shade_row(gl_ctx, VERT, FRAG, w, [cube, dtex], cube=0, dirs=1)[:, :3]
     finally:
-        for obj in (vao, prog, fbo, target, dtex, cube):
+        for obj in (dtex, cube):
             obj.release()
     assert np.isfinite(got).all() and ((got >= 0) & (got <= 1)).all()
     vectors = (got[:-1] * 255 - 128) / 127
