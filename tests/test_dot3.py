@@ -7,7 +7,8 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.maps.normalmap import normal_map
-from bumpdemo.techniques.dot3.technique import specular_power, vertex_defines
+from bumpdemo.techniques.dot3.program import specular_power
+from bumpdemo.techniques.dot3.technique import vertex_defines
 
 
 @pytest.mark.parametrize("heightfield", ["bricks", "rivets", "stone"])

@@ -9,11 +9,11 @@ multiplies in the lit colour with ``GL_DST_COLOR, GL_SRC_COLOR`` (= 2·src·dst)
 
 The article's text calls the slope ``m = H1 − H0``, but its passes add H0 and 1 − H1,
 i.e. compute ``H0 − H1`` — and that is the right sign: where the surface rises toward
-the light (H1 > H0) it faces away from the light and must get darker (NOTES §4).
+the light (H1 > H0) it faces away from the light and must get darker.
 
 Written literally, passes 1 + 2 give ``1 + H0 − H1``, which the 8-bit framebuffer
 clamps at 1 — every slope facing the light is lost. NeHe's lesson 22 (the period
-reference, NOTES §4) therefore stores both textures at **half intensity**: pass 1
+reference; docs/techniques.md, "Emboss bump mapping") therefore stores both textures at **half intensity**: pass 1
 writes H0/2, pass 2 adds (1 − H1)/2, the sum ``½ + (H0 − H1)/2`` never clamps, and pass
 3's doubling restores ``lit colour · (1 + H0 − H1)``. That is the default here.
 
@@ -24,8 +24,8 @@ with the height — a ±1/255 ripple, doubled by pass 3. With ``half_intensity=F
 ``bump = round(255·H)``, ``inverted = 255 − bump``.
 
 Both are uint8 (h, w) single-channel (grey) textures in GL row order; upload them
-with :func:`bumpdemo.gl.textures.upload_gray`, which makes them read as (L, L, L, 1)
-like the period's ``GL_LUMINANCE`` textures.
+with :func:`bumpdemo.gl.textures.upload_mipmapped_2d` and ``swizzle="RRR1"``, which
+makes them read as (L, L, L, 1) like the period's ``GL_LUMINANCE`` textures.
 """
 
 from __future__ import annotations

@@ -21,7 +21,7 @@ Views (:data:`VIEWS`), all of the shipped ``bricks`` surface with shininess 32:
 
 Why shininess 32: the reference evaluates ``pow(N·H, 32)``. The GeForce3 profile
 reaches 32 by repeated squaring (up to 64 with its 8 stages); the GeForce 256's two
-stages stop at 8 (:func:`bumpdemo.techniques.dot3.technique.specular_power`). So "2-stage vs
+stages stop at 8 (:func:`bumpdemo.techniques.dot3.program.specular_power`). So "2-stage vs
 8-stage specular exponent" is measured against one and the same target look.
 
 Configurations (:class:`Config`): a technique plus scene ``settings``. Settings are

@@ -12,7 +12,7 @@ than 1 % of them).
 What each technique is compared with, and why (:func:`comparable_reference`):
 
 * ``dot3`` — with ``reference`` at the *exponent dot3 actually uses*
-  (:func:`bumpdemo.techniques.dot3.technique.specular_power`: the largest power of two ≤ the
+  (:func:`bumpdemo.techniques.dot3.program.specular_power`: the largest power of two ≤ the
   shininess that the stages reach, at least 1) and with the light colour and the
   ambient clamped to [0, 1] (the combiners' constant registers hold [0, 1]). The
   rest of the difference is legitimate and bounded by :data:`TOLERANCE`: 8-bit
@@ -54,7 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bumpdemo import Scene
-from bumpdemo.techniques.dot3.technique import specular_power
+from bumpdemo.techniques.dot3.program import specular_power
 
 SIZE = (64, 64)
 TECHNIQUES = ("wireframe", "textured", "dot3", "emboss", "reference")

@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 
 from bumpdemo import Scene
-from bumpdemo.techniques.dot3.technique import specular_power
+from bumpdemo.techniques.dot3.program import specular_power
 from tests.extremes import harness as H
 
 BASE = Scene()

@@ -1,10 +1,11 @@
 """The article's Dot3 program as register-combiner setups, per card, with its pass plan.
 
-The article (NOTES §1) lights every pixel with the tangent-space normal-map vector;
-Kilgard's robust version (NOTES §3) adds the stored magnitude, the self-shadowing
-ramp and an ambient term. Both run on NVIDIA's register combiners. This module
-writes that program as :class:`~bumpdemo.combiners.CombinerConfig` objects for two
-cards, and says how each pass is drawn, so the renderer only binds and draws:
+The article lights every pixel with the tangent-space normal-map vector; Kilgard's
+robust version adds the stored magnitude, the self-shadowing ramp and an ambient term
+(docs/techniques.md, "Dot3 bump mapping"). Both run on NVIDIA's register combiners.
+This module writes that program as :class:`~bumpdemo.combiners.CombinerConfig`
+objects for two cards, and says how each pass is drawn, so the renderer only binds
+and draws:
 
 ``GEFORCE3`` (4 texture units, 8 general stages) — one pass:
     unit 0 normal map (rgb = encoded N', a = mag), unit 1 normalisation cube map at
@@ -47,6 +48,7 @@ on the vectors the combiners see. Details that the renderer must honour:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -96,11 +98,13 @@ from ...combiners import (
     used_resources,
 )
 from ...combiners.precision import check_precision
+from ...combiners.profiles import PROFILES_BY_NAME
+from ...scene import Scene
 from ...shading.blending import composite
 
 __all__ = [
     "GEFORCE3", "GEFORCE256", "INPUTS", "Pass", "build_passes", "describe",
-    "evaluate_passes", "max_specular_exponent", "specular_exponent",
+    "evaluate_passes", "max_specular_exponent", "specular_exponent", "specular_power",
 ]
 
 TextureRole = Literal["normal_map", "cube_L", "cube_H", "color"]
@@ -198,6 +202,14 @@ def specular_exponent(profile: HardwareProfile, requested: int | None = None) ->
             f"(the most repeated squaring reaches on {profile.name})"
         )
     return n
+
+
+def specular_power(scene: Scene) -> int:
+    """The power of two used for the scene's shininess: the largest 2^k ≤ shininess that
+    the profile's stage budget reaches (at least 1)."""
+    limit = max_specular_exponent(PROFILES_BY_NAME[scene.profile])
+    wanted = 2 ** int(math.floor(math.log2(scene.shininess))) if scene.shininess >= 1 else 1
+    return max(1, min(limit, wanted))
 
 
 # ---------------------------------------------------------------------- the program

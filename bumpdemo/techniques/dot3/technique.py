@@ -16,7 +16,6 @@ the H vector only if specular is on.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import moderngl
@@ -26,18 +25,11 @@ from ...combiners.profiles import PROFILES_BY_NAME
 from ...gl.programs import load_program
 from ...scene import Scene
 from ..base import Frame, Technique, set_uniforms
-from .program import Pass, build_passes, max_specular_exponent
+from .program import Pass, build_passes, specular_power
 
 _DEPTH_FUNC = {"less": "<", "equal": "=="}
 _TEXCOORD_VALUE = {"uv": "uv", "light_tangent": "light_t", "half_tangent": "half_t"}
 
-
-def specular_power(scene: Scene) -> int:
-    """The power of two used for the scene's shininess: the largest 2^k ≤ shininess that
-    the profile's stage budget reaches (at least 1)."""
-    limit = max_specular_exponent(PROFILES_BY_NAME[scene.profile])
-    wanted = 2 ** int(math.floor(math.log2(scene.shininess))) if scene.shininess >= 1 else 1
-    return max(1, min(limit, wanted))
 
 
 def vertex_defines(p: Pass) -> dict[str, object]:

@@ -23,10 +23,9 @@ The emboss path builds only its two grey maps: no normal map, no cube map.
 from __future__ import annotations
 
 import moderngl
-import numpy as np
 
 from ...gl.programs import load_program
-from ..base import Frame, Technique, set_uniforms
+from ..base import Frame, Technique, frame_uniforms, set_uniforms
 
 
 class Emboss(Technique):
@@ -86,9 +85,7 @@ class Emboss(Technique):
             return
         # Pass 3: colour texture × vertex lighting, blended 2·src·dst.
         self.resources.color_texture(scene).use(location=0)
-        set_uniforms(self.lit_prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
-                     u_light_color=np.asarray(scene.light_color), u_ambient=scene.ambient,
-                     u_color_map=0)
+        set_uniforms(self.lit_prog, **frame_uniforms(frame), u_color_map=0)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.DST_COLOR, moderngl.SRC_COLOR
         ctx.depth_func = "=="
