@@ -13,9 +13,10 @@ the light (H1 > H0) it faces away from the light and must get darker.
 
 Written literally, passes 1 + 2 give ``1 + H0 − H1``, which the 8-bit framebuffer
 clamps at 1 — every slope facing the light is lost. NeHe's lesson 22 (the period
-reference; docs/techniques.md, "Emboss bump mapping") therefore stores both textures at **half intensity**: pass 1
-writes H0/2, pass 2 adds (1 − H1)/2, the sum ``½ + (H0 − H1)/2`` never clamps, and pass
-3's doubling restores ``lit colour · (1 + H0 − H1)``. That is the default here.
+reference; docs/techniques.md, "Emboss bump mapping") therefore stores both textures
+at **half intensity**: pass 1 writes H0/2, pass 2 adds (1 − H1)/2, the sum
+``½ + (H0 − H1)/2`` never clamps, and pass 3's doubling restores
+``lit colour · (1 + H0 − H1)``. That is the default here.
 
 Bytes: ``bump = round(255·H/2)`` (0..128, round half up) and ``inverted = 128 − bump``,
 so ``bump + inverted`` is exactly 128 (≈ ½) for every texel. Rounding H/2 and

@@ -3,9 +3,10 @@
 The article lights with Blinn's model, ``C = (max(0, L·N) + max(0, H·N)^n)·D_l·D_m``,
 computed per pixel in tangent space with the normal-map vector; Kilgard's robust
 variant adds the stored magnitude, a self-shadowing ramp and an ambient term
-(docs/techniques.md, "The lighting formula"). :func:`shade_dot3` is that formula, term by term; the ``reference``
-GLSL technique mirrors it and the register-combiner programs of
-:mod:`bumpdemo.techniques.dot3.program` compute it exactly (tests compare all three).
+(docs/techniques.md, "The lighting formula"). :func:`shade_dot3` is that formula,
+term by term; the ``reference`` GLSL technique mirrors it and the register-combiner
+programs of :mod:`bumpdemo.techniques.dot3.program` compute it exactly (tests compare
+all three).
 
 With, per pixel,
 
