@@ -96,7 +96,7 @@ def resolve_source(source: str | os.PathLike[str], kind: str = "height") -> Path
 
 
 def _open(path: Path) -> Image.Image:  # checked, not decoded
-    # imageio checks existence, readability, zero size and MAX_PIXELS from the header
+    # maps.images checks existence, readability, zero size and MAX_PIXELS from the header
     # (and turns Pillow's own DecompressionBombError into the same one-line error).
     return images.open_image(path)
 
@@ -105,7 +105,7 @@ def _decode(path: Path, img, convert):  # noqa: ANN001, ANN202
     """``convert(img)`` with Pillow's decoding errors turned into one-line errors."""
     try:
         with warnings.catch_warnings():
-            # Between MAX_PIXELS and Pillow's own limit cannot happen (imageio refuses
+            # Between MAX_PIXELS and Pillow's own limit cannot happen (maps.images refuses
             # first), but never let a DecompressionBombWarning escape as noise.
             warnings.simplefilter("ignore", category=Warning)
             img.load()
