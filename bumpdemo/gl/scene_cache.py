@@ -78,8 +78,6 @@ class GpuMesh:
     vbo: moderngl.Buffer
     ibo: moderngl.Buffer
     edge_ibo: moderngl.Buffer
-    triangle_vertices: int
-    edge_vertices: int
 
     def release(self) -> None:
         release_all((self.vbo, self.ibo, self.edge_ibo))
@@ -125,8 +123,6 @@ class SceneResources:
                 vbo=self.ctx.buffer(m.interleaved().tobytes()),
                 ibo=self.ctx.buffer(m.indices.tobytes()),
                 edge_ibo=self.ctx.buffer(edges.tobytes()),
-                triangle_vertices=m.indices.size,
-                edge_vertices=edges.size,
             )
 
         return self.slot("mesh", key, build)

@@ -36,7 +36,6 @@ _F32 = np.float32
 
 #: Face indices in GL order.
 POS_X, NEG_X, POS_Y, NEG_Y, POS_Z, NEG_Z = range(6)
-FACE_NAMES: tuple[str, ...] = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
 
 
 def face_directions(size: int) -> np.ndarray:

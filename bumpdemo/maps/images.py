@@ -3,7 +3,8 @@
 Conventions used throughout bumpdemo:
 
 * Texture arrays are in **GL row order**: row 0 is t = 0, the *bottom* of the picture.
-  Files are stored top row first, so :func:`read_image` and :func:`write_png` flip.
+  Files are stored top row first, so loading (:mod:`bumpdemo.maps.heightfield`) and
+  :func:`write_png` flip.
   Rendered frames (``render()``) are the exception: they are ordinary pictures,
   row 0 at the top, and are written with ``flip=False``.
 * Output is written atomically: a temporary file in the destination folder, then
@@ -56,21 +57,6 @@ def _open(path: Path) -> Image.Image:
         )
     return img
 
-
-def read_image(path: str | os.PathLike[str], mode: str = "RGB") -> np.ndarray:
-    """Decode an image file into a uint8 array in GL row order (row 0 = bottom).
-
-    ``mode`` is a Pillow mode ("RGB", "RGBA", "L"). Errors are :class:`BumpdemoError`
-    with one line naming the file.
-    """
-    path = Path(path)
-    img = _open(path)
-    try:
-        img.load()
-        arr = np.asarray(img.convert(mode))
-    except (OSError, ValueError, SyntaxError) as exc:
-        raise BumpdemoError(f"{path}: image data is damaged or truncated ({exc})") from None
-    return np.ascontiguousarray(arr[::-1])
 
 
 def open_image(path: str | os.PathLike[str]) -> Image.Image:

@@ -140,8 +140,8 @@ class Pass:
 
     name: str
     config: CombinerConfig
-    texture_bindings: tuple[str | None, ...]  # TextureRole per unit 0..3
-    texcoord_sources: tuple[str | None, ...]  # TexcoordSource per unit 0..3
+    texture_bindings: tuple[TextureRole | None, ...]  # per unit 0..3
+    texcoord_sources: tuple[TexcoordSource | None, ...]  # per unit 0..3
     primary: str | None = None  # what v_primary carries (an INPUTS name) or None
     secondary: str | None = None  # what v_secondary carries
     constants: tuple[str | None, str | None] = (None, None)  # u_constant0/1 contents
