@@ -9,18 +9,8 @@ All arrays are uploaded **as they are**, in GL row order (row 0 = t = 0): no fli
 here. Textures that tile (normal maps, colour, emboss maps on the wrapping torus)
 repeat; the cube map clamps.
 
-Cube-map seams. Hardware of 2001 filtered each cube face on its own (clamped to the
-face edge); OpenGL 3.2 added ``GL_TEXTURE_CUBE_MAP_SEAMLESS``, which filters across
-face edges. :func:`upload_cubemap` turns seamless filtering **on** by default, for
-three reasons: (1) Mesa's llvmpipe, which makes our reference images, filters cube
-maps seamlessly whatever the setting (measured: a LINEAR lookup next to a face edge
-blends in the neighbouring face with the enable off), so only "on" gives the same
-pictures on llvmpipe and on GPU drivers; (2) it is more correct; (3) moderngl 5.13
-offers no wrap mode for cube textures, and without seamless filtering the GL default
-(REPEAT) would blend a face edge with the *opposite* edge of the same face. The price
-is fidelity to period hardware at face edges — at most about half a texel of
-direction there, invisible for a normalisation cube map. Note the enable is
-context-wide state.
+The cube map filters seamlessly across face edges, unlike 2001 hardware
+(docs/techniques.md, "Cube-map seams" says why).
 """
 
 from __future__ import annotations

@@ -24,26 +24,10 @@ and draws:
     3. colour texture: ``rgb = D_m ⊙ D_l``, blended ``(DST_COLOR, ZERO)``.
     The framebuffer clamps after each pass, so the result is the formula exactly.
 
-Both compute :func:`bumpdemo.shading.per_pixel.shade_dot3` (with ``n`` = :func:`specular_exponent`)
-on the vectors the combiners see. Details that the renderer must honour:
-
-* ``s = clamp(8·L_z, 0, 1)`` comes from the cube-map L: alpha portion, inputs
-  ``A = C = EXPAND_NORMAL(L.b)`` (BLUE usage), ``B = D = 1``, SUM, scale 4 →
-  ``clamp(4·(L_z + L_z), −1, 1)``, read later through UNSIGNED_IDENTITY (``max(0, ·)``).
-* Light colour ``D_l`` goes in CONSTANT_COLOR0 (``u_constant0``), the ambient ``a``
-  (rgb) in CONSTANT_COLOR1 (``u_constant1``). Constant colours are clamped to [0, 1]
-  (the extension does, and so does the compiled shader): a light brighter than 1
-  cannot be represented.
-* Encodings: normal maps and cube maps store ``(128 + 127·n)/255``; EXPAND_NORMAL
-  computes ``2x − 1 = n·254/255 + 1/255``, not the exact decode ``(x − 128)/127``.
-  The emulation keeps this — it is what the GeForce computed — so the combiner
-  technique differs from the exactly-decoded ``reference`` technique by that small
-  bias/scale error (≈ 1% on a dot product). Cube-map texels stored as ``(1 + n)/2``
-  would expand exactly.
-* ``normalize="interpolated"`` drops the cube maps: L arrives range-compressed in
-  the primary colour (``v_primary = 0.5 + 0.5·normalize(L_t)`` per vertex) and H in
-  the secondary colour, interpolated and hence too short between vertices — the
-  artefact that the normalisation cube map removes.
+Both compute :func:`bumpdemo.shading.per_pixel.shade_dot3` (with ``n`` =
+:func:`specular_exponent`) on the vectors the combiners see; docs/techniques.md,
+"The dot3 pass plans", lists what the renderer must honour (register assignments,
+encodings, the interpolated variant).
 """
 
 from __future__ import annotations
