@@ -109,7 +109,7 @@ def test_mapping_through_a_stage(mapping: Mapping):
     tex = rgba(0.1, 0.6, 0.9, 0.3)
     expected = np.clip(MAPPINGS[mapping](tex), -1.0, 1.0)
     np.testing.assert_allclose(signed_result(cfg, {TEXTURE0: tex}), expected, atol=1e-12)
-    assert mapping.of_zero() == MAPPINGS[mapping](np.zeros(1))[0]
+    assert MAPPINGS[mapping].of_zero == MAPPINGS[mapping](np.zeros(1))[0]
 
 
 VALID_SCALE_BIAS = [(1.0, 0.0), (2.0, 0.0), (4.0, 0.0), (0.5, 0.0), (1.0, -0.5), (2.0, -0.5)]

@@ -1,44 +1,54 @@
-"""NVIDIA register combiners (NV_register_combiners), emulated.
+"""NVIDIA register combiners (NV_register_combiners, NV_register_combiners2), emulated.
 
-The article's Dot3 bump mapping is a register-combiner setup; this package holds
-that model of the GeForce's per-pixel arithmetic so that it can run anywhere:
+The article's Dot3 bump mapping is a register-combiner setup; this package models the
+GeForce's per-pixel arithmetic so that it runs, and can be read, anywhere:
 
 * :mod:`.registers` — the GL vocabulary: registers, portions and component usages,
   variables, input mappings, output scale and bias;
+* :mod:`.mappings` — the input mappings as NumPy, GLSL and RC1.0 (one table);
 * :mod:`.profiles` — the hardware profiles (GeForce 256 / GeForce2, GeForce3);
-* :mod:`.config` — the state the extension's calls set, as immutable records;
-* :mod:`.builder` — :class:`CombinerSetup`, those calls as a builder;
-* :mod:`.validation` — the extension's errors (:class:`CombinerError`, :func:`validate`);
-* :mod:`.reads` — which entering register values a setup reads (:func:`initial_reads`);
-* :mod:`.gl_source` — :func:`gl_calls`, a setup printed back as the C calls;
+* :mod:`.precision` — the precisions: float, or GeForce quantisation;
+* :mod:`.records` and :mod:`.config` — the state the calls set, as immutable records;
+* :mod:`.validation` — the extension's errors (:class:`CombinerError`);
+* :mod:`.builder` — :class:`CombinerSetup`, the calls as a builder;
+* :mod:`.gl_source` and :mod:`.c_source` — a setup as C calls, printed and parsed;
+* :mod:`.rc_source` — a setup as an nvparse ``!!RC1.0`` script, printed and parsed;
+* :mod:`.reads` — which entering register values a setup reads;
 * :mod:`.interpreter` — :func:`evaluate`, the arithmetic in NumPy;
 * :mod:`.dataflow` — the compiler's constant propagation and liveness;
-* :mod:`.resources` — the samplers, uniforms and varyings a compiled shader declares;
-* :mod:`.glsl` — :func:`compile_glsl`, the same arithmetic as a GLSL 330 shader;
-* :mod:`.precision` — optional GeForce quantisation (8-bit inputs, 9-bit registers).
+* :mod:`.shader_inputs` — the samplers, uniforms and varyings a compiled shader declares;
+* :mod:`.glsl` — :func:`compile_glsl`, the same arithmetic as a GLSL 330 shader.
 
 ``from bumpdemo.combiners import *`` gives the GL-like names (``TEXTURE0``,
 ``EXPAND_NORMAL``, ``A`` … ``G``, ``RGB``, ``SPARE0``, …) so that a setup reads like
-the original ``glCombinerInputNV`` calls.
+the original ``glCombinerInputNV`` calls. docs/combiners.md describes the model.
 """
 
 from __future__ import annotations
 
 from .builder import CombinerSetup
-from .config import (
-    CombinerConfig,
+from .config import CombinerConfig, validate
+from .gl_source import gl_calls
+from .glsl import compile_glsl
+from .interpreter import evaluate
+from .mappings import MAPPINGS, InputMapping
+from .precision import PRECISIONS, Precision
+from .profiles import (
+    GEFORCE3,
+    GEFORCE256,
+    PROFILE_NAMES,
+    PROFILES,
+    PROFILES_BY_NAME,
+    HardwareProfile,
+)
+from .reads import initial_reads
+from .records import (
     CombinerInput,
     CombinerOutput,
     FinalCombiner,
     GeneralStage,
     PortionState,
 )
-from .gl_source import gl_calls
-from .glsl import compile_glsl
-from .interpreter import MAPPINGS, evaluate
-from .precision import PRECISIONS, Precision
-from .profiles import GEFORCE3, GEFORCE256, PROFILES, HardwareProfile
-from .reads import initial_reads
 from .registers import (
     ALPHA,
     BIAS_BY_NEGATIVE_ONE_HALF,
@@ -84,20 +94,20 @@ from .registers import (
     Scale,
     Variable,
 )
-from .resources import ShaderResources, uniform_values, used_resources
-from .validation import CombinerError, validate
+from .shader_inputs import ShaderResources, uniform_values, used_resources
+from .validation import CombinerError
 
 __all__ = [
     "ALPHA", "BIAS_BY_NEGATIVE_ONE_HALF", "BLUE", "CONSTANT_COLOR0", "CONSTANT_COLOR1",
-    "DISCARD", "E_TIMES_F", "EXPAND_NEGATE", "EXPAND_NORMAL", "FOG", "GEFORCE3",
-    "GEFORCE256", "HALF_BIAS_NEGATE", "HALF_BIAS_NORMAL", "MAPPINGS", "PRECISIONS",
-    "PRIMARY_COLOR", "PROFILES", "RGB", "SCALE_BY_FOUR", "SCALE_BY_ONE_HALF", "SCALE_BY_TWO",
-    "SECONDARY_COLOR", "SIGNED_IDENTITY", "SIGNED_NEGATE", "SPARE0",
-    "SPARE0_PLUS_SECONDARY_COLOR", "SPARE1", "TEXTURE0", "TEXTURE1", "TEXTURE2", "TEXTURE3",
-    "UNSIGNED_IDENTITY", "UNSIGNED_INVERT", "ZERO", "A", "B", "C", "D", "E", "F", "G",
-    "Bias", "CombinerConfig", "CombinerError", "CombinerInput", "CombinerOutput",
+    "DISCARD", "E_TIMES_F", "EXPAND_NEGATE", "EXPAND_NORMAL", "FOG", "GEFORCE3", "GEFORCE256",
+    "HALF_BIAS_NEGATE", "HALF_BIAS_NORMAL", "MAPPINGS", "PRECISIONS", "PRIMARY_COLOR",
+    "PROFILE_NAMES", "PROFILES", "PROFILES_BY_NAME", "RGB", "SCALE_BY_FOUR",
+    "SCALE_BY_ONE_HALF", "SCALE_BY_TWO", "SECONDARY_COLOR", "SIGNED_IDENTITY", "SIGNED_NEGATE",
+    "SPARE0", "SPARE0_PLUS_SECONDARY_COLOR", "SPARE1", "TEXTURE0", "TEXTURE1", "TEXTURE2",
+    "TEXTURE3", "UNSIGNED_IDENTITY", "UNSIGNED_INVERT", "ZERO", "A", "B", "C", "D", "E", "F",
+    "G", "Bias", "CombinerConfig", "CombinerError", "CombinerInput", "CombinerOutput",
     "CombinerSetup", "Component", "FinalCombiner", "GeneralStage", "HardwareProfile",
-    "Mapping", "PortionState", "Precision", "Register", "Scale", "ShaderResources",
-    "Variable", "compile_glsl", "evaluate", "gl_calls", "initial_reads", "uniform_values",
-    "used_resources", "validate",
+    "InputMapping", "Mapping", "PortionState", "Precision", "Register", "Scale",
+    "ShaderResources", "Variable", "compile_glsl", "evaluate", "gl_calls", "initial_reads",
+    "uniform_values", "used_resources", "validate",
 ]

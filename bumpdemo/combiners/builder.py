@@ -19,16 +19,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
-from .config import (
+from .config import CombinerConfig, validate
+from .profiles import HardwareProfile
+from .records import (
     RGBA,
-    CombinerConfig,
+    ZERO_RGBA,
     CombinerInput,
     CombinerOutput,
     FinalCombiner,
     GeneralStage,
     PortionState,
 )
-from .profiles import HardwareProfile
 from .registers import (
     ALPHA,
     DISCARD,
@@ -51,7 +52,6 @@ from .validation import (
     check_output,
     check_stage_index,
     clamp_color,
-    validate,
 )
 
 
@@ -67,6 +67,8 @@ class CombinerSetup:
         self._final = FinalCombiner()
         self._constants: list[RGBA] = [(0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0)]
         self._num_stages: int | None = None
+        self._per_stage = False
+        self._stage_constants: dict[tuple[int, int], RGBA] = {}
 
     def _stage(self, stage: int) -> GeneralStage:
         check_stage_index(stage, self.profile)
@@ -128,6 +130,31 @@ class CombinerSetup:
         self._constants[index] = clamp_color(rgba)
         return self
 
+    def stage_constant(self, stage: int, index: int, rgba: Sequence[float]) -> CombinerSetup:
+        """glCombinerStageParameterfvNV(GL_COMBINER<stage>_NV, GL_CONSTANT_COLOR<index>_NV, rgba).
+
+        Read by that stage only while per-stage constants are enabled
+        (:meth:`per_stage_constants`); NV_register_combiners2, clamped to [0, 1].
+        """
+        self._require_combiners2("glCombinerStageParameterfvNV")
+        check_stage_index(stage, self.profile)
+        if index not in (0, 1):
+            raise CombinerError(f"there are constant colours 0 and 1, not {index}")
+        self._stage_constants[(stage, index)] = clamp_color(rgba)
+        return self
+
+    def per_stage_constants(self, enabled: bool) -> CombinerSetup:
+        """glEnable / glDisable(GL_PER_STAGE_CONSTANTS_NV)."""
+        if enabled:
+            self._require_combiners2("GL_PER_STAGE_CONSTANTS_NV")
+        self._per_stage = bool(enabled)
+        return self
+
+    def _require_combiners2(self, what: str) -> None:
+        if not self.profile.per_stage_constants:
+            raise CombinerError(f"{what} is NV_register_combiners2, which {self.profile.name} "
+                                "lacks (use the GeForce3 profile)")
+
     def color_sum_clamp(self, enabled: bool) -> CombinerSetup:
         """glCombinerParameteriNV(GL_COLOR_SUM_CLAMP_NV, enabled)."""
         self._final = replace(self._final, color_sum_clamp=bool(enabled))
@@ -152,8 +179,13 @@ class CombinerSetup:
                 f"GL_NUM_GENERAL_COMBINERS_NV is {count}"
             )
         stages = tuple(self._stages.get(i, GeneralStage()) for i in range(count))
+        if self._per_stage:  # while disabled nothing reads them: the configuration holds zeros
+            stages = tuple(replace(stage, constants=tuple(  # type: ignore[arg-type]
+                self._stage_constants.get((i, j), ZERO_RGBA) for j in (0, 1)))
+                for i, stage in enumerate(stages))
         config = CombinerConfig(
-            self.profile, stages, self._final, self._constants[0], self._constants[1]
+            self.profile, stages, self._final, self._constants[0], self._constants[1],
+            self._per_stage,
         )
         validate(config)
         return config

@@ -6,7 +6,7 @@ is computed from them alone) and follows the data backwards from the final combi
 an output that nothing reads later, a product with a known-zero factor, a mux whose
 selector is known — none of them produce code, and a register, sampler, varying or
 uniform that no remaining code reads is not declared. So
-:func:`~.resources.used_resources` lists exactly what the linked program contains,
+:func:`~.shader_inputs.used_resources` lists exactly what the linked program contains,
 and a stage that writes nothing that is read costs nothing.
 
 The arithmetic is NV_register_combiners' (the mappings of :mod:`.interpreter`, the
@@ -22,12 +22,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .config import CombinerConfig, CombinerInput, FinalCombiner, PortionState
-from .interpreter import MAPPINGS
+from .config import CombinerConfig
+from .mappings import MAPPINGS
 from .precision import quantize_signed9
 from .reads import Key, usage_group
+from .records import CombinerInput, FinalCombiner, PortionState
 from .registers import (
     ALPHA,
+    CONSTANTS,
     DISCARD,
     E_TIMES_F,
     RGB,
@@ -98,6 +100,7 @@ class Flow:
     portions: dict[tuple[int, Component], PortionFlow]
     final: FinalFlow
     initial: set[Key] = field(default_factory=set)  # register values read on entry
+    stage_constants: set[tuple[int, int]] = field(default_factory=set)  # (stage, i) read
 
     @property
     def spare0_alpha(self) -> bool:
@@ -208,6 +211,7 @@ def analyse(config: CombinerConfig, geforce: bool = False) -> Flow:
         known.update(writes)  # after both portions: they read the pre-stage registers
     final = _forward_final(config.final, known)
     live = set(final.reads)
+    stage_constants: set[tuple[int, int]] = set()
     for index in reversed(range(config.num_stages)):
         stage = config.stages[index]
         kills: set[Key] = set()
@@ -225,8 +229,12 @@ def analyse(config: CombinerConfig, geforce: bool = False) -> Flow:
             reads |= {(state.input(v).reg, usage_group(state.input(v).usage)) for v in variables}
             if selector:
                 reads.add((SPARE0, "a"))
+        if config.per_stage_constants:  # the stage's own constants, not entering values
+            constants = {key for key in reads if key[0] in CONSTANTS}
+            reads -= constants
+            stage_constants |= {(index, CONSTANTS.index(reg)) for reg, _ in constants}
         live = (live - kills) | reads
-    return Flow(portions, final, live)
+    return Flow(portions, final, live, stage_constants)
 
 
 def live_writes(config: CombinerConfig, flow: Flow) -> set[Register]:

@@ -8,7 +8,7 @@ and portion, then the final combiner. The semantics are those of
 Only what matters is emitted: the data flow (:mod:`.dataflow`) drops dead writes,
 known-zero products and muxes with a known selector before any code is written, and
 only the samplers, uniforms and varyings that the remaining code reads are declared
-(:mod:`.resources`).
+(:mod:`.shader_inputs`).
 
 Interface with the vertex shaders (fixed):
 
@@ -18,21 +18,25 @@ Interface with the vertex shaders (fixed):
 * ``in vec4 v_primary``, ``in vec4 v_secondary`` — PRIMARY_COLOR / SECONDARY_COLOR;
 * ``uniform sampler2D|samplerCube u_texture<i>``;
 * ``uniform vec4 u_constant0, u_constant1`` (clamped to [0, 1] in the shader, as the
-  extension clamps them when set) and ``uniform vec4 u_fog`` (rgb colour, a factor);
+  extension clamps them when set), ``uniform vec4 u_stage<i>_constant<j>`` (per-stage
+  constants, likewise) and ``uniform vec4 u_fog`` (rgb colour, a factor);
 * ``out vec4 frag_color``.
 """
 
 from __future__ import annotations
 
 from .builder import CombinerSetup, as_config
-from .config import CombinerConfig, CombinerInput, FinalCombiner, PortionState
+from .config import CombinerConfig
 from .dataflow import FinalFlow, Flow, PortionFlow, analyse, live_writes
+from .mappings import MAPPINGS
 from .precision import GLSL_HELPERS, check_precision
+from .records import CombinerInput, FinalCombiner, PortionState
 from .registers import (
     ALPHA,
     BLUE,
     CONSTANT_COLOR0,
     CONSTANT_COLOR1,
+    CONSTANTS,
     E_TIMES_F,
     FOG,
     PRIMARY_COLOR,
@@ -51,22 +55,10 @@ from .registers import (
     E,
     F,
     G,
-    Mapping,
     Register,
     Variable,
 )
-from .resources import UNIFORMS, Targets, check_targets, shader_resources
-
-_MAPPING_GLSL: dict[Mapping, str] = {
-    Mapping.UNSIGNED_IDENTITY: "max({x}, 0.0)",
-    Mapping.UNSIGNED_INVERT: "1.0 - clamp({x}, 0.0, 1.0)",
-    Mapping.EXPAND_NORMAL: "2.0 * max({x}, 0.0) - 1.0",
-    Mapping.EXPAND_NEGATE: "-2.0 * max({x}, 0.0) + 1.0",
-    Mapping.HALF_BIAS_NORMAL: "max({x}, 0.0) - 0.5",
-    Mapping.HALF_BIAS_NEGATE: "-max({x}, 0.0) + 0.5",
-    Mapping.SIGNED_IDENTITY: "{x}",
-    Mapping.SIGNED_NEGATE: "-{x}",
-}
+from .shader_inputs import UNIFORMS, Targets, check_targets, shader_resources, stage_uniform
 
 _LOCAL: dict[Register, str] = {
     CONSTANT_COLOR0: "const0", CONSTANT_COLOR1: "const1", FOG: "fog",
@@ -84,10 +76,11 @@ def _literal(x: float, vec3: bool = False) -> str:
     return f"vec3({text})" if vec3 else text
 
 
-def _source(inp: CombinerInput, vec3: bool, specials: dict[Register, str]) -> str:
+def _source(inp: CombinerInput, vec3: bool, specials: dict[Register, str],
+            locals_: dict[Register, str] | None = None) -> str:
     if inp.reg in specials:
         return specials[inp.reg]
-    local = _LOCAL[inp.reg]
+    local = (locals_ or _LOCAL).get(inp.reg) or _LOCAL[inp.reg]
     if vec3:
         return f"{local}.rgb" if inp.usage is RGB else f"vec3({local}.a)"
     return f"{local}.b" if inp.usage is BLUE else f"{local}.a"
@@ -131,6 +124,11 @@ def _register_setup(config: CombinerConfig, flow: Flow, targets: tuple[str | Non
             code = q(UNIFORMS[reg]) if geforce else f"clamp({UNIFORMS[reg]}, 0.0, 1.0)"
             lines.append(f"    vec4 {local} = {code};  // {reg.name}: clamped to [0, 1] "
                          "as when set")
+    for stage, index in sorted(flow.stage_constants):
+        name = stage_uniform(stage, index)
+        code = q(name) if geforce else f"clamp({name}, 0.0, 1.0)"
+        lines.append(f"    vec4 {_stage_local(stage, index)} = {code};  // stage {stage}'s own "
+                     f"CONSTANT_COLOR{index} (per-stage constants)")
     if SPARE0 in declared:
         if flow.spare0_alpha:
             lines.append("    vec4 spare0 = vec4(0.0, 0.0, 0.0, tex0.a);  // SPARE0 alpha starts"
@@ -140,6 +138,10 @@ def _register_setup(config: CombinerConfig, flow: Flow, targets: tuple[str | Non
     if SPARE1 in declared:
         lines.append("    vec4 spare1 = vec4(0.0);  // SPARE1 (undefined in GL; zero here)")
     return lines
+
+
+def _stage_local(stage: int, index: int) -> str:
+    return f"s{stage}_const{index}"
 
 
 def _shown_constants(flow: PortionFlow, writes: list[tuple[str, Register]],
@@ -160,8 +162,10 @@ def _shown_constants(flow: PortionFlow, writes: list[tuple[str, Register]],
 
 
 def _portion_code(index: int, portion: Component, state: PortionState, flow: PortionFlow,
-                  geforce: bool) -> tuple[list[str], list[str]]:
+                  geforce: bool, per_stage: bool) -> tuple[list[str], list[str]]:
     """(computation lines, write lines) of one portion's live outputs."""
+    locals_ = {reg: _stage_local(index, i) for i, reg in enumerate(CONSTANTS)} if per_stage \
+        else None
     out = state.output
     writes = [(name, reg) for name, reg in out.writes if name in flow.live]
     if not writes:
@@ -180,7 +184,7 @@ def _portion_code(index: int, portion: Component, state: PortionState, flow: Por
     variables, selector = flow.needed(out.mux)
     for variable in sorted(variables, key=lambda v: v.name):
         inp = state.input(variable)
-        code = _MAPPING_GLSL[inp.mapping].format(x=_source(inp, vec3, {}))
+        code = MAPPINGS[inp.mapping].glsl.format(x=_source(inp, vec3, {}, locals_))
         lines.append(f"    {kind} {prefix}{variable.name} = {code};"
                      f"  // {_describe_input(variable, inp)}")
     for variable in _shown_constants(flow, writes, out.mux):
@@ -247,7 +251,7 @@ def _final_code(final: FinalCombiner, flow: FinalFlow, geforce: bool) -> list[st
 
     def declare(variable: Variable) -> None:
         inp = final.input(variable)
-        code = _MAPPING_GLSL[inp.mapping].format(x=_source(inp, variable is not G, specials))
+        code = MAPPINGS[inp.mapping].glsl.format(x=_source(inp, variable is not G, specials))
         lines.append(f"    {'float' if variable is G else 'vec3'} fin_{variable.name} = {code};"
                      f"  // {_describe_input(variable, inp)}")
 
@@ -306,7 +310,8 @@ def compile_glsl(
     head += ["out vec4 frag_color;", ""] + ([GLSL_HELPERS] if geforce else [])
     body = ["void main() {", *_register_setup(config, flow, targets, geforce)]
     for index, stage in enumerate(config.stages):
-        code = [_portion_code(index, portion, stage.portion(portion), flow.portions[key], geforce)
+        code = [_portion_code(index, portion, stage.portion(portion), flow.portions[key], geforce,
+                              config.per_stage_constants)
                 for portion in (RGB, ALPHA) if (key := (index, portion)) in flow.portions]
         if any(lines for lines, _ in code):
             body += ["", f"    // ---- general combiner stage {index} (GL_COMBINER{index}_NV) ----"]

@@ -16,6 +16,8 @@ Operation"), spelled out once so that it can be read and tested without a GPU:
 3. The final combiner: ``E_TIMES_F = E·F`` (E, F after their mappings);
    ``SPARE0_PLUS_SECONDARY_COLOR = spare0.rgb + secondary.rgb``, clamped to [0, 1]
    when ``color_sum_clamp``; then ``rgb = min(A·B + (1 − A)·C + D, 1)``, ``alpha = G``.
+4. With per-stage constants (NV_register_combiners2) each general stage reads its own
+   CONSTANT_COLOR0/1; the final combiner reads the global ones.
 
 The formulas are applied literally to whatever values come in, so out-of-range test
 inputs exercise the clamps exactly as the compiled GLSL does (the known emulator
@@ -25,19 +27,22 @@ saturate — are not made; the tests check each).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
 from .builder import CombinerSetup, as_config
-from .config import CombinerConfig, CombinerInput, FinalCombiner, PortionState
+from .config import CombinerConfig
+from .mappings import MAPPINGS
 from .precision import check_precision, quantize_signed9, quantize_unsigned8
 from .reads import initial_reads
+from .records import CombinerInput, FinalCombiner, PortionState
 from .registers import (
     ALPHA,
     BLUE,
     CONSTANT_COLOR0,
     CONSTANT_COLOR1,
+    CONSTANTS,
     E_TIMES_F,
     RGB,
     SECONDARY_COLOR,
@@ -57,22 +62,9 @@ from .registers import (
     Register,
     Variable,
 )
-from .registers import Mapping as InputMapping
 from .validation import CombinerError
 
 Array = np.ndarray
-
-MAPPINGS: dict[InputMapping, Callable[[Array], Array]] = {
-    InputMapping.UNSIGNED_IDENTITY: lambda e: np.maximum(e, 0.0),
-    InputMapping.UNSIGNED_INVERT: lambda e: 1.0 - np.clip(e, 0.0, 1.0),
-    InputMapping.EXPAND_NORMAL: lambda e: 2.0 * np.maximum(e, 0.0) - 1.0,
-    InputMapping.EXPAND_NEGATE: lambda e: -2.0 * np.maximum(e, 0.0) + 1.0,
-    InputMapping.HALF_BIAS_NORMAL: lambda e: np.maximum(e, 0.0) - 0.5,
-    InputMapping.HALF_BIAS_NEGATE: lambda e: -np.maximum(e, 0.0) + 0.5,
-    InputMapping.SIGNED_IDENTITY: lambda e: e,
-    InputMapping.SIGNED_NEGATE: lambda e: -e,
-}
-"""Each input mapping as a NumPy function of the element value."""
 
 _INPUT_REGISTERS = frozenset(
     {Register.FOG, Register.PRIMARY_COLOR, Register.SECONDARY_COLOR, *(
@@ -200,10 +192,17 @@ def evaluate(
     config = as_config(config)
     geforce = check_precision(precision) == "geforce"
     regs = _initial_registers(config, registers, geforce)
+    global_constants = {reg: regs[reg] for reg in CONSTANTS}
     for stage in config.stages:
+        if config.per_stage_constants:  # NV_register_combiners2: the stage's own constants
+            for reg, color in zip(CONSTANTS, stage.constants, strict=True):
+                value = np.clip(np.asarray(color, dtype=np.float64), 0.0, 1.0)
+                value = quantize_unsigned8(value) if geforce else value
+                regs[reg] = np.broadcast_to(value, regs[ZERO].shape)
         writes = [(reg, slice(0, 3), v) for reg, v in _portion(stage.rgb, RGB, regs)]
         writes += [(reg, slice(3, 4), v) for reg, v in _portion(stage.alpha, ALPHA, regs)]
         for reg, components, value in writes:  # after both portions: pre-stage reads
             regs[reg][..., components] = quantize_signed9(value) if geforce else value
+    regs.update(global_constants)  # the final combiner reads the global constants
     result = _final(config.final, regs)
     return quantize_unsigned8(result) if geforce else result

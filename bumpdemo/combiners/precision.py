@@ -2,7 +2,7 @@
 
 ``precision="float"`` computes in floating point with no quantisation (the default,
 and what a modern GPU does with the compiled shader). ``precision="geforce"``
-quantises the way the GeForce 256 did (NOTES §2):
+quantises the way the GeForce 256 did:
 
 * every value *entering* the combiners — textures, primary/secondary colour, fog,
   constant colours — is 8-bit unsigned: ``k/255``, ``k ∈ [0, 255]``;
@@ -28,6 +28,7 @@ from .validation import CombinerError
 
 Precision = Literal["float", "geforce"]
 PRECISIONS: tuple[str, ...] = ("float", "geforce")
+"""The precision names (scene, command line, compiler, interpreter)."""
 
 STEP = 1.0 / 255.0
 """One quantisation step of both formats."""

@@ -1,12 +1,9 @@
 """Hardware profiles: the implementation limits that a setup must fit.
 
-NV_register_combiners leaves two numbers to the implementation,
-``GL_MAX_GENERAL_COMBINERS_NV`` (general combiner stages) and, through the texture
-environment, ``GL_MAX_TEXTURE_UNITS_ARB``. The article targets the GeForce 256 /
-GeForce2 (two stages, two texture units); the GeForce3 (eight stages, four units) is
-the second profile, on which the whole Dot3 program fits in one pass. A configuration
-is validated against its profile, and :meth:`~.config.CombinerConfig.retarget` checks it
-against another.
+The article's card, the GeForce 256 / GeForce2, has two general combiner stages
+(``GL_MAX_GENERAL_COMBINERS_NV``) and two texture units; the GeForce3 has eight and
+four, and NV_register_combiners2 (per-stage constant colours). The command-line and
+scene names of the profiles are :data:`PROFILES_BY_NAME`.
 """
 
 from __future__ import annotations
@@ -21,11 +18,16 @@ class HardwareProfile:
     name: str
     general_combiners: int  # GL_MAX_GENERAL_COMBINERS_NV
     texture_units: int  # GL_MAX_TEXTURE_UNITS_ARB
+    per_stage_constants: bool = False  # NV_register_combiners2
 
     def __str__(self) -> str:
         return self.name
 
 
 GEFORCE256 = HardwareProfile("GeForce 256 / GeForce2", general_combiners=2, texture_units=2)
-GEFORCE3 = HardwareProfile("GeForce3", general_combiners=8, texture_units=4)
+GEFORCE3 = HardwareProfile("GeForce3", general_combiners=8, texture_units=4,
+                           per_stage_constants=True)
 PROFILES: tuple[HardwareProfile, ...] = (GEFORCE256, GEFORCE3)
+PROFILES_BY_NAME: dict[str, HardwareProfile] = {"geforce3": GEFORCE3, "geforce256": GEFORCE256}
+"""Each profile by its command-line / :class:`~bumpdemo.scene.Scene` name."""
+PROFILE_NAMES: tuple[str, ...] = tuple(PROFILES_BY_NAME)

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .config import CombinerConfig, FinalCombiner, GeneralStage
+from .config import CombinerConfig
+from .records import FinalCombiner, GeneralStage
 from .registers import (
     ALPHA,
     DISCARD,

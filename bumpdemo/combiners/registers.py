@@ -83,16 +83,16 @@ class Variable(Enum):
 
 
 class Mapping(Enum):
-    """Input mappings, applied to each element ``e`` of an input (formula in :attr:`formula`)."""
+    """Input mappings, applied to each element of an input (formulas: :mod:`.mappings`)."""
 
-    UNSIGNED_IDENTITY = "GL_UNSIGNED_IDENTITY_NV"  # max(0, e)
-    UNSIGNED_INVERT = "GL_UNSIGNED_INVERT_NV"  # 1 − clamp(e, 0, 1)
-    EXPAND_NORMAL = "GL_EXPAND_NORMAL_NV"  # 2·max(0, e) − 1
-    EXPAND_NEGATE = "GL_EXPAND_NEGATE_NV"  # −2·max(0, e) + 1
-    HALF_BIAS_NORMAL = "GL_HALF_BIAS_NORMAL_NV"  # max(0, e) − ½
-    HALF_BIAS_NEGATE = "GL_HALF_BIAS_NEGATE_NV"  # −max(0, e) + ½
-    SIGNED_IDENTITY = "GL_SIGNED_IDENTITY_NV"  # e
-    SIGNED_NEGATE = "GL_SIGNED_NEGATE_NV"  # −e
+    UNSIGNED_IDENTITY = "GL_UNSIGNED_IDENTITY_NV"
+    UNSIGNED_INVERT = "GL_UNSIGNED_INVERT_NV"
+    EXPAND_NORMAL = "GL_EXPAND_NORMAL_NV"
+    EXPAND_NEGATE = "GL_EXPAND_NEGATE_NV"
+    HALF_BIAS_NORMAL = "GL_HALF_BIAS_NORMAL_NV"
+    HALF_BIAS_NEGATE = "GL_HALF_BIAS_NEGATE_NV"
+    SIGNED_IDENTITY = "GL_SIGNED_IDENTITY_NV"
+    SIGNED_NEGATE = "GL_SIGNED_NEGATE_NV"
 
     @property
     def gl_name(self) -> str:
@@ -102,15 +102,6 @@ class Mapping(Enum):
     def is_unsigned(self) -> bool:
         """The two mappings the final combiner accepts."""
         return self in (Mapping.UNSIGNED_IDENTITY, Mapping.UNSIGNED_INVERT)
-
-    def of_zero(self) -> float:
-        """The mapping applied to 0 (the ZERO register): the idioms 1 and −1 come from here."""
-        return {
-            Mapping.UNSIGNED_IDENTITY: 0.0, Mapping.UNSIGNED_INVERT: 1.0,
-            Mapping.EXPAND_NORMAL: -1.0, Mapping.EXPAND_NEGATE: 1.0,
-            Mapping.HALF_BIAS_NORMAL: -0.5, Mapping.HALF_BIAS_NEGATE: 0.5,
-            Mapping.SIGNED_IDENTITY: 0.0, Mapping.SIGNED_NEGATE: 0.0,
-        }[self]
 
 
 class Scale(Enum):
@@ -174,5 +165,6 @@ TEXTURES: tuple[Register, ...] = (TEXTURE0, TEXTURE1, TEXTURE2, TEXTURE3)
 GENERAL_VARIABLES: tuple[Variable, ...] = (A, B, C, D)
 FINAL_VARIABLES: tuple[Variable, ...] = (A, B, C, D, E, F, G)
 FINAL_ONLY: frozenset[Register] = frozenset({E_TIMES_F, SPARE0_PLUS_SECONDARY_COLOR})
+CONSTANTS: tuple[Register, Register] = (CONSTANT_COLOR0, CONSTANT_COLOR1)
 READ_ONLY: frozenset[Register] = frozenset({ZERO, CONSTANT_COLOR0, CONSTANT_COLOR1, FOG})
 """Registers the general stages may read but never write (plus the final-only ones)."""

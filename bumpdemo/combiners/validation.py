@@ -1,24 +1,21 @@
 """The errors of NV_register_combiners: what the extension refuses, and where.
 
-Whatever the extension specification calls an ``INVALID_OPERATION`` (or an enumerant
-a call does not accept) raises a :class:`CombinerError` whose message names the
-stage, portion and variable: :func:`check_input`, :func:`check_output` and
-:func:`check_final_input` are the errors of ``glCombinerInputNV``,
-``glCombinerOutputNV`` and ``glFinalCombinerInputNV``, which
-:class:`~.builder.CombinerSetup` raises from the call that causes them, and
-:func:`validate` checks a whole configuration again (also against another hardware
-profile). The limits of
-the profile (:mod:`.profiles`) count as errors too: a stage or texture unit that the
-card lacks is rejected rather than ignored.
+What the extension calls ``INVALID_OPERATION`` (or an enumerant a call does not take)
+raises a :class:`CombinerError` naming stage, portion and variable. :func:`check_input`,
+:func:`check_output` and :func:`check_final_input` are the errors of
+``glCombinerInputNV``, ``glCombinerOutputNV`` and ``glFinalCombinerInputNV``, raised by
+the call that causes them (:class:`~.builder.CombinerSetup`); a stage or texture unit
+that the profile lacks is an error too, not ignored. :func:`~.config.validate` runs
+them all on a whole setup.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 from ..errors import BumpdemoError
 from .profiles import HardwareProfile
+from .records import RGBA, CombinerInput, CombinerOutput
 from .registers import (
     ALPHA,
     BLUE,
@@ -39,9 +36,6 @@ from .registers import (
     Scale,
     Variable,
 )
-
-if TYPE_CHECKING:  # the records import this module (CombinerConfig.retarget validates)
-    from .config import RGBA, CombinerConfig, CombinerInput, CombinerOutput
 
 
 class CombinerError(BumpdemoError):
@@ -155,25 +149,3 @@ def check_final_input(variable: Variable, inp: CombinerInput, profile: HardwareP
     if inp.reg is E_TIMES_F and variable in (E, F):
         raise CombinerError(f"{where}: E_TIMES_F cannot feed its own factors E or F")
     _check_texture(inp.reg, profile, where)
-
-
-def validate(config: CombinerConfig, profile: HardwareProfile | None = None) -> None:
-    """Check a whole configuration (against ``profile`` if given, else its own)."""
-    profile = profile or config.profile
-    if not 1 <= config.num_stages <= profile.general_combiners:
-        raise CombinerError(
-            f"the configuration uses {config.num_stages} general combiner stages "
-            f"(GL_NUM_GENERAL_COMBINERS_NV), but {profile.name} has "
-            f"{profile.general_combiners} (GL_MAX_GENERAL_COMBINERS_NV)"
-        )
-    for index, stage in enumerate(config.stages):
-        for portion in (RGB, ALPHA):
-            state = stage.portion(portion)
-            for variable, inp in zip(GENERAL_VARIABLES, state.inputs, strict=True):
-                check_input(index, portion, variable, inp, profile)
-            check_output(index, portion, state.output, profile)
-    for variable, inp in zip(FINAL_VARIABLES, config.final.inputs, strict=True):
-        check_final_input(variable, inp, profile)
-    for index, color in enumerate((config.constant_color0, config.constant_color1)):
-        if clamp_color(color) != tuple(color):
-            raise CombinerError(f"CONSTANT_COLOR{index} {color} is outside [0, 1]")

@@ -33,8 +33,13 @@ class ShaderResources:
     """The names a compiled shader declares (and nothing else)."""
 
     samplers: tuple[str, ...]  # u_texture<i>
-    uniforms: tuple[str, ...]  # u_constant0, u_constant1, u_fog
+    uniforms: tuple[str, ...]  # u_constant0, u_constant1, u_fog, u_stage<i>_constant<j>
     varyings: tuple[str, ...]  # v_texcoord<i>, v_primary, v_secondary
+
+
+def stage_uniform(stage: int, index: int) -> str:
+    """The uniform of general stage ``stage``'s own CONSTANT_COLOR<index> (per-stage)."""
+    return f"u_stage{stage}_constant{index}"
 
 
 def check_targets(flow: Flow, texture_targets: Targets) -> tuple[str | None, ...]:
@@ -59,6 +64,7 @@ def shader_resources(flow: Flow) -> ShaderResources:
     varyings += [name for reg, name in ((PRIMARY_COLOR, "v_primary"),
                                          (SECONDARY_COLOR, "v_secondary")) if reg in inputs]
     uniforms = [name for reg, name in UNIFORMS.items() if reg in inputs]
+    uniforms += [stage_uniform(stage, index) for stage, index in sorted(flow.stage_constants)]
     return ShaderResources(tuple(f"u_texture{i}" for i in units), tuple(uniforms),
                            tuple(varyings))
 
@@ -79,6 +85,9 @@ def used_resources(
 def uniform_values(config: CombinerConfig | CombinerSetup) -> dict[str, tuple[float, ...]]:
     """The configuration's own constant colours, by uniform name (only those declared)."""
     config = as_config(config)
-    inputs = analyse(config).inputs
-    return {name: config.constant_color(i)
-            for i, (reg, name) in enumerate(list(UNIFORMS.items())[:2]) if reg in inputs}
+    flow = analyse(config)
+    values = {name: config.constant_color(i)
+              for i, (reg, name) in enumerate(list(UNIFORMS.items())[:2]) if reg in flow.inputs}
+    values.update({stage_uniform(stage, i): config.stages[stage].constants[i]
+                   for stage, i in sorted(flow.stage_constants)})
+    return values
