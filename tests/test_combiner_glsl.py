@@ -299,6 +299,29 @@ def random_config(seed: int) -> CombinerConfig:
     return cfg.build()
 
 
+def stage_constants_config(variant: int) -> CombinerConfig:
+    """NV_register_combiners2: each stage reads its own constants, the final the global ones;
+    stage 1 muxes between them on spare0.a."""
+    cfg = CombinerSetup(GEFORCE3).per_stage_constants(True)
+    cfg.constant_color(0, (0.9, 0.1, 0.4, 0.6)).constant_color(1, (0.2, 0.7, 0.3, 0.8))
+    cfg.stage_constant(0, 0, (0.25, 0.5, 0.75, 1.0)).stage_constant(0, 1, (0.6, 0.2, 0.1, 0.3))
+    cfg.stage_constant(1, 0, (1.0, 0.0, 0.5, 0.7))
+    if variant:
+        cfg.stage_constant(1, 1, (0.1, 0.9, 0.9, 0.2))
+    cfg.input(0, RGB, A, TEXTURE0, SIGNED_IDENTITY).input(0, RGB, B, CONSTANT_COLOR0, EXPAND_NORMAL)
+    cfg.input(0, RGB, C, PRIMARY_COLOR).input(0, RGB, D, CONSTANT_COLOR1, UNSIGNED_IDENTITY, ALPHA)
+    cfg.output(0, RGB, sum=SPARE0)
+    cfg.input(0, ALPHA, A, TEXTURE1, UNSIGNED_IDENTITY, ALPHA)
+    cfg.input(0, ALPHA, B, CONSTANT_COLOR1, UNSIGNED_IDENTITY, BLUE)
+    cfg.output(0, ALPHA, ab=SPARE0)
+    cfg.input(1, RGB, A, CONSTANT_COLOR0).input(1, RGB, B, SPARE0, SIGNED_IDENTITY)
+    cfg.input(1, RGB, C, CONSTANT_COLOR1).input(1, RGB, D, ZERO, UNSIGNED_INVERT)
+    cfg.output(1, RGB, sum=SPARE1, mux=True)
+    cfg.final_input(A, SPARE1).final_input(B, CONSTANT_COLOR0).final_input(D, CONSTANT_COLOR1)
+    cfg.final_input(G, SPARE0)
+    return cfg.build()
+
+
 CONFIGS = (
     [(f"mapping-{m.name}", mapping_config(m)) for m in Mapping]
     + [(f"output-{s.name}-{b.name}-{dots}-{'mux' if mux else 'sum'}",
@@ -306,6 +329,7 @@ CONFIGS = (
        for s, b in SCALE_BIAS for dots in ("none", "ab_dot", "cd_dot") for mux in (False, True)]
     + [(f"final-{v}", final_config(v)) for v in range(6)]
     + [(f"random-{seed}", random_config(seed)) for seed in range(12)]
+    + [(f"stage-constants-{v}", stage_constants_config(v)) for v in range(2)]
 )
 
 
@@ -380,6 +404,9 @@ def render(ctx, config, registers, *, targets=ALL_2D, precision="float", cubes=N
                       ("u_fog", FOG)):
         if name in members:
             program[name].value = tuple(float(x) for x in registers[reg])
+    for name, value in uniform_values(config).items():
+        if name.startswith("u_stage"):  # per-stage constants: the configuration's own
+            program[name].value = value
     program["u_size"].value = (SIZE, SIZE)
     ys, xs = np.mgrid[0:SIZE, 0:SIZE]
     attributes = {

@@ -27,6 +27,7 @@ the original ``glCombinerInputNV`` calls. docs/combiners.md describes the model.
 from __future__ import annotations
 
 from .builder import CombinerSetup
+from .c_source import CSourceError, ParsedC, parse_c, read_c
 from .config import CombinerConfig, validate
 from .gl_source import gl_calls
 from .glsl import compile_glsl
@@ -41,6 +42,7 @@ from .profiles import (
     PROFILES_BY_NAME,
     HardwareProfile,
 )
+from .rc_source import RCSourceError, is_rc, parse_rc, rc_source
 from .reads import initial_reads
 from .records import (
     CombinerInput,
@@ -98,16 +100,17 @@ from .shader_inputs import ShaderResources, uniform_values, used_resources
 from .validation import CombinerError
 
 __all__ = [
-    "ALPHA", "BIAS_BY_NEGATIVE_ONE_HALF", "BLUE", "CONSTANT_COLOR0", "CONSTANT_COLOR1",
-    "DISCARD", "E_TIMES_F", "EXPAND_NEGATE", "EXPAND_NORMAL", "FOG", "GEFORCE3", "GEFORCE256",
-    "HALF_BIAS_NEGATE", "HALF_BIAS_NORMAL", "MAPPINGS", "PRECISIONS", "PRIMARY_COLOR",
-    "PROFILE_NAMES", "PROFILES", "PROFILES_BY_NAME", "RGB", "SCALE_BY_FOUR",
-    "SCALE_BY_ONE_HALF", "SCALE_BY_TWO", "SECONDARY_COLOR", "SIGNED_IDENTITY", "SIGNED_NEGATE",
-    "SPARE0", "SPARE0_PLUS_SECONDARY_COLOR", "SPARE1", "TEXTURE0", "TEXTURE1", "TEXTURE2",
-    "TEXTURE3", "UNSIGNED_IDENTITY", "UNSIGNED_INVERT", "ZERO", "A", "B", "C", "D", "E", "F",
-    "G", "Bias", "CombinerConfig", "CombinerError", "CombinerInput", "CombinerOutput",
+    "A", "ALPHA", "B", "BIAS_BY_NEGATIVE_ONE_HALF", "BLUE", "C", "CONSTANT_COLOR0",
+    "CONSTANT_COLOR1", "D", "DISCARD", "E", "EXPAND_NEGATE", "EXPAND_NORMAL", "E_TIMES_F", "F",
+    "FOG", "G", "GEFORCE256", "GEFORCE3", "HALF_BIAS_NEGATE", "HALF_BIAS_NORMAL", "MAPPINGS",
+    "PRECISIONS", "PRIMARY_COLOR", "PROFILES", "PROFILES_BY_NAME", "PROFILE_NAMES", "RGB",
+    "SCALE_BY_FOUR", "SCALE_BY_ONE_HALF", "SCALE_BY_TWO", "SECONDARY_COLOR", "SIGNED_IDENTITY",
+    "SIGNED_NEGATE", "SPARE0", "SPARE0_PLUS_SECONDARY_COLOR", "SPARE1", "TEXTURE0", "TEXTURE1",
+    "TEXTURE2", "TEXTURE3", "UNSIGNED_IDENTITY", "UNSIGNED_INVERT", "ZERO", "Bias",
+    "CSourceError", "CombinerConfig", "CombinerError", "CombinerInput", "CombinerOutput",
     "CombinerSetup", "Component", "FinalCombiner", "GeneralStage", "HardwareProfile",
-    "InputMapping", "Mapping", "PortionState", "Precision", "Register", "Scale",
-    "ShaderResources", "Variable", "compile_glsl", "evaluate", "gl_calls", "initial_reads",
-    "uniform_values", "used_resources", "validate",
+    "InputMapping", "Mapping", "ParsedC", "PortionState", "Precision", "RCSourceError",
+    "Register", "Scale", "ShaderResources", "Variable", "compile_glsl", "evaluate", "gl_calls",
+    "initial_reads", "is_rc", "parse_c", "parse_rc", "rc_source", "read_c", "uniform_values",
+    "used_resources", "validate",
 ]

@@ -12,6 +12,9 @@ mirroring ``glCombinerInputNV``, ``glCombinerOutputNV``, ``glFinalCombinerInputN
 and ``glCombinerParameter{fv,i}NV``. Every call is checked when it is made
 (:mod:`.validation`), as GL records the error of the call that causes it, and
 :meth:`CombinerSetup.build` validates the frozen :class:`~.config.CombinerConfig`.
+The configuration is canonical: state that nothing reads (inputs of variables that
+reach no output, per-stage constants while disabled, the clamp of an unread colour
+sum) is left at its default, so that equal arithmetic means equal configurations.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ from .registers import (
     FINAL_VARIABLES,
     GENERAL_VARIABLES,
     RGB,
+    SPARE0_PLUS_SECONDARY_COLOR,
     UNSIGNED_IDENTITY,
     Bias,
     Component,
@@ -178,17 +182,36 @@ class CombinerSetup:
                 f"general combiner stage {highest - 1} is configured but "
                 f"GL_NUM_GENERAL_COMBINERS_NV is {count}"
             )
-        stages = tuple(self._stages.get(i, GeneralStage()) for i in range(count))
+        stages = tuple(_canonical(self._stages.get(i, GeneralStage())) for i in range(count))
         if self._per_stage:  # while disabled nothing reads them: the configuration holds zeros
             stages = tuple(replace(stage, constants=tuple(  # type: ignore[arg-type]
                 self._stage_constants.get((i, j), ZERO_RGBA) for j in (0, 1)))
                 for i, stage in enumerate(stages))
+        final = self._final
+        unread = [v for v in FINAL_VARIABLES if v not in final.needed_variables]
+        final = replace(final, inputs=tuple(
+            CombinerInput(usage=RGB) if v in unread else inp
+            for v, inp in zip(FINAL_VARIABLES, final.inputs, strict=True)))
+        if not any(inp.reg is SPARE0_PLUS_SECONDARY_COLOR for inp in final.inputs):
+            final = replace(final, color_sum_clamp=True)  # unread: the one canonical value
         config = CombinerConfig(
-            self.profile, stages, self._final, self._constants[0], self._constants[1],
+            self.profile, stages, final, self._constants[0], self._constants[1],
             self._per_stage,
         )
         validate(config)
         return config
+
+
+def _canonical(stage: GeneralStage) -> GeneralStage:
+    """Inputs that reach no output back to their defaults: nothing reads them."""
+    portions = {}
+    for key, portion in (("rgb", RGB), ("alpha", ALPHA)):
+        state = stage.portion(portion)
+        default = PortionState.default(portion).inputs
+        portions[key] = replace(state, inputs=tuple(
+            inp if v in state.needed_variables else default[i]
+            for i, (v, inp) in enumerate(zip(GENERAL_VARIABLES, state.inputs, strict=True))))
+    return replace(stage, **portions)
 
 
 def as_config(config: CombinerConfig | CombinerSetup) -> CombinerConfig:

@@ -37,7 +37,7 @@ def gl_calls(
 
     Prints every call needed from GL's initial state: the stage count, used or
     non-zero constant colours (by name if ``constant_names`` gives one), per-stage
-    constants, the colour-sum clamp where it matters, the inputs of every variable that
+    constants, the colour-sum clamp where it is read, the inputs of every variable that
     reaches an output, both portions' outputs for every stage (GL's initial outputs are
     not all DISCARD), and all seven final combiner inputs. :func:`~.c_source.parse_c`
     reads it back to the same configuration.
@@ -56,8 +56,7 @@ def gl_calls(
                 if reg in reads or any(color):
                     calls.append(f"glCombinerStageParameterfvNV(GL_COMBINER{stage_index}_NV, "
                                  f"{reg.gl_name}, {_color(color)});")
-    if (any(inp.reg is SPARE0_PLUS_SECONDARY_COLOR for inp in config.final.inputs)
-            or not config.final.color_sum_clamp):
+    if any(inp.reg is SPARE0_PLUS_SECONDARY_COLOR for inp in config.final.inputs):
         calls.append(
             f"glCombinerParameteriNV(GL_COLOR_SUM_CLAMP_NV, "
             f"{_gl_bool(config.final.color_sum_clamp)});"

@@ -1,0 +1,108 @@
+"""Any register-combiner setup drawn on the torus: ``bumpdemo combiners FILE --out``.
+
+The setup's fragment shader is :func:`~bumpdemo.combiners.compile_glsl`; the vertex
+half is ``shaders/combiner_setup/setup.vert``. Each texture unit is bound to a named
+source (:data:`SOURCES`): the scene's normal map, colour texture or height field
+(2D, surface coordinates), or the normalisation cube map looked up with the
+tangent-space light or half-angle vector. The primary and secondary colours are
+per-vertex fixed-function lighting; fog reads as zero. Constant colours are the
+setup's own.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import moderngl
+import numpy as np
+
+from ..combiners import CombinerConfig, CombinerError, compile_glsl, uniform_values, used_resources
+from ..gltextures import upload_gray
+from ..gpu_resources import SceneResources, source_key
+from ..renderer import Renderer
+from ..scene import Scene
+from ..shaders import load_program
+from .base import Frame, Technique, set_uniforms
+
+SOURCES: dict[str, tuple[str | None, str]] = {
+    "normalmap": ("2d", "uv"), "colour": ("2d", "uv"), "height": ("2d", "uv"),
+    "cube:L": ("cube", "light_t"), "cube:H": ("cube", "half_t"), "none": (None, "uv"),
+}
+"""Binding name → (texture target, texture coordinates)."""
+
+DEFAULT_BINDINGS: dict[int, str] = {0: "normalmap", 1: "cube:L", 2: "cube:H", 3: "colour"}
+"""The Dot3 layout: what a unit is bound to unless ``--bind`` says otherwise."""
+
+
+def texture_targets(bindings: Mapping[int, str]) -> tuple[str | None, ...]:
+    return tuple(SOURCES[bindings.get(unit, "none")][0] for unit in range(4))
+
+
+def check_bindings(config: CombinerConfig, bindings: Mapping[int, str]) -> None:
+    """Every unit the setup reads is bound and exists on the profile (CombinerError)."""
+    for unit, source in bindings.items():
+        if source not in SOURCES:
+            raise CombinerError(f"unknown texture source {source!r} for unit {unit}; choose "
+                                f"one of {', '.join(SOURCES)}")
+    placeholders = tuple(t or "2d" for t in texture_targets(bindings))  # find every read unit
+    for name in used_resources(config, placeholders).samplers:
+        unit = int(name.removeprefix("u_texture"))
+        if bindings.get(unit, "none") == "none":
+            raise CombinerError(f"the setup reads TEXTURE{unit}, but unit {unit} is bound to "
+                                f"none; bind it with --bind {unit}=SOURCE")
+
+
+class CombinerSetupTechnique(Technique):
+    """One pass of ``config`` with the given texture bindings (not a scene technique)."""
+
+    name = "combiner-setup"
+
+    def __init__(self, ctx: moderngl.Context, resources: SceneResources,
+                 config: CombinerConfig, bindings: Mapping[int, str]) -> None:
+        super().__init__(ctx, resources)
+        check_bindings(config, bindings)
+        self.config, self.bindings = config, dict(bindings)
+        defines = {f"TEXCOORD{unit}": SOURCES[self.bindings.get(unit, "none")][1]
+                   for unit in range(4)}
+        self.prog = self.program(load_program(
+            ctx, "combiner_setup/setup.vert",
+            fragment_source=compile_glsl(config, texture_targets(self.bindings)),
+            defines=defines))
+
+    def _texture(self, source: str, scene: Scene) -> moderngl.Texture | moderngl.TextureCube:
+        if source == "normalmap":
+            return self.resources.normal_map(scene)
+        if source == "colour":
+            return self.resources.color_texture(scene)
+        if source == "height":
+            def build() -> moderngl.Texture:
+                return upload_gray(self.ctx, self.resources.height(scene))
+
+            return self.resources.slot("height_texture", source_key(scene.heightfield), build)
+        return self.resources.cube_map(scene.cube_size)
+
+    def draw(self, frame: Frame) -> None:
+        scene, prog = frame.scene, self.prog
+        for unit in range(4):
+            name = f"u_texture{unit}"
+            if name in prog:
+                self._texture(self.bindings[unit], scene).use(location=unit)
+                prog[name] = unit
+        set_uniforms(prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
+                     u_eye_model=frame.eye_model,
+                     u_light_color=np.clip(scene.light_color, 0.0, 1.0),
+                     u_ambient=float(scene.ambient), u_shininess=float(scene.shininess),
+                     u_fog=(0.0, 0.0, 0.0, 0.0), **uniform_values(self.config))
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.vao(prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
+
+
+def render_setup(config: CombinerConfig, bindings: Mapping[int, str] | None = None,
+                 scene: Scene | None = None, size: tuple[int, int] = (512, 512),
+                 backend: str = "auto") -> np.ndarray:
+    """``config`` drawn on the scene's torus: (h, w, 3) uint8, row 0 on top."""
+    bindings = DEFAULT_BINDINGS if bindings is None else bindings
+    with Renderer(backend=backend) as renderer:
+        technique = CombinerSetupTechnique(renderer.ctx, renderer.resources, config, bindings)
+        renderer._techniques[technique.name] = technique  # released with the renderer
+        return renderer.render(scene or Scene(), technique.name, size)

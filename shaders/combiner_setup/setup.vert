@@ -1,0 +1,47 @@
+// `bumpdemo combiners --out`: the vertex half for any register-combiner setup. Every
+// texture unit gets the coordinates its bound source needs (TEXCOORD<i> = uv, light_t
+// or half_t, as in dot3.vert); the primary and secondary colours come from per-vertex
+// fixed-function lighting (diffuse + ambient, and the separate specular colour).
+#include "common/transform.glsl"
+#include "common/lighting.glsl"
+
+uniform vec3 u_light_model;
+uniform vec3 u_eye_model;
+uniform vec3 u_light_color;
+uniform float u_ambient;
+uniform float u_shininess;
+
+in vec3 in_normal;
+in vec3 in_tangent;
+in vec3 in_binormal;
+in vec2 in_texcoord;
+
+out vec4 v_texcoord0;
+out vec4 v_texcoord1;
+out vec4 v_texcoord2;
+out vec4 v_texcoord3;
+out vec4 v_primary;
+out vec4 v_secondary;
+
+vec3 to_tangent(vec3 v) {
+    return vec3(dot(v, in_tangent), dot(v, in_binormal), dot(v, in_normal));
+}
+
+void main() {
+    transform_vertex();
+    vec4 uv = vec4(in_texcoord, 0.0, 1.0);
+    vec3 l_model = u_light_model - in_position;
+    vec3 h_model = safe_normalize(safe_normalize(l_model)
+                                  + safe_normalize(u_eye_model - in_position));
+    vec4 light_t = vec4(to_tangent(l_model), 1.0);
+    vec4 half_t = vec4(to_tangent(h_model), 1.0);
+    v_texcoord0 = TEXCOORD0;
+    v_texcoord1 = TEXCOORD1;
+    v_texcoord2 = TEXCOORD2;
+    v_texcoord3 = TEXCOORD3;
+    v_primary = vec4(fixed_function_light(in_position, in_normal, u_light_model,
+                                          u_light_color, u_ambient), 1.0);
+    float lit = dot(in_normal, safe_normalize(l_model)) > 0.0 ? 1.0 : 0.0;
+    float spec = lit * pow(max(dot(in_normal, h_model), 0.0), u_shininess);
+    v_secondary = vec4(clamp(u_light_color * spec, 0.0, 1.0), 0.0);
+}
