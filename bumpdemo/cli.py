@@ -159,7 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: Modules that contribute a subcommand through ``add_parser(subparsers)``.
-_SUBCOMMAND_MODULES = ("cli_normalmap", "cli_view", "cli_report")
+_SUBCOMMAND_MODULES = ("cli_normalmap", "cli_view", "cli_report", "cli_combiners")
 
 
 def _import_optional(module: str) -> Callable[[argparse._SubParsersAction], None]:

@@ -66,6 +66,10 @@ from bumpdemo.combiners import (
     Scale,
     compile_glsl,
     evaluate,
+    gl_calls,
+    parse_c,
+    parse_rc,
+    rc_source,
     uniform_values,
     used_resources,
 )
@@ -540,3 +544,57 @@ def test_dot3_passes_agree_on_the_gpu(ctx, name, dot3_pass):
                                                                          "in_secondary",
                                                                          "in_coords1"}
     program.release()
+
+
+# ------------------------------------------------------- parsed setups (C and RC1.0)
+
+ROUND_TRIP = CONFIGS + [(f"dot3-{n}", p.config) for n, p in DOT3_PASSES]
+
+
+@pytest.mark.parametrize(("name", "config"), ROUND_TRIP, ids=[n for n, _ in ROUND_TRIP])
+def test_printed_setups_parse_back_to_the_same_configuration(name, config):
+    c_text = "\n".join(gl_calls(config))
+    rc_text = rc_source(config)
+    assert parse_c(c_text, profile=config.profile) == config, name
+    assert parse_rc(rc_text, profile=config.profile) == config, name
+
+
+SHIPPED = {"dot3.rc": 2, "dot3.c": 2, "dot3_onepass.rc": 4, "stage_constants_mux.rc": 2,
+           "mappings.c": 1}
+"""Each shipped example and the texture units it reads."""
+
+
+def _shipped(name: str) -> CombinerConfig:
+    from bumpdemo.resources import asset_path
+
+    text = asset_path(f"combiners/{name}").read_text()
+    return parse_rc(text) if name.endswith(".rc") else parse_c(text)
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_parsed_examples_agree_with_numpy_on_the_gpu(ctx, name):
+    """As for built setups: the shipped files, parsed, compile to GLSL that computes what
+    the interpreter computes. Unit 1 is a cube map (one colour per face, random
+    directions) where the example reads it, the other units 2D data textures."""
+    import moderngl
+
+    config = _shipped(name)
+    units = SHIPPED[name]
+    targets = tuple(("cube" if u == 1 else "2d") if u < units else None for u in range(4))
+    regs = _dot3_registers(np.random.default_rng(5))
+    cubes, coords = {}, None
+    if units > 1:
+        faces = lattice(np.random.default_rng(1).uniform(size=(6, 4))).astype("f4")
+        cubes[1] = ctx.texture_cube((1, 1), 4, faces.tobytes(), dtype="f4")
+        cubes[1].filter = (moderngl.NEAREST, moderngl.NEAREST)
+        directions = np.random.default_rng(7).normal(size=(SIZE, SIZE, 3))
+        coords = np.concatenate([directions, np.ones((SIZE, SIZE, 1))], -1)
+        axis = np.argmax(np.abs(directions), -1)
+        face = 2 * axis + (np.take_along_axis(directions, axis[..., None], -1)[..., 0] < 0)
+        regs[TEXTURE1] = faces[face].astype(np.float64)
+    gpu = render(ctx, config, regs, targets=targets, cubes=cubes, coords1=coords)
+    for cube in cubes.values():
+        cube.release()
+    cpu = evaluate(config, regs)
+    np.testing.assert_allclose(gpu, cpu, atol=1e-4, rtol=0, err_msg=name)
+    assert np.ptp(cpu[..., :3]) > 0.1, "the setup computes something that varies"

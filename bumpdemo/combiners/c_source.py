@@ -18,10 +18,10 @@ from dataclasses import dataclass, replace
 from .builder import CombinerSetup
 from .config import CombinerConfig
 from .profiles import GEFORCE3, HardwareProfile
+from .reads import reads_color_sum
 from .registers import (
     FINAL_VARIABLES,
     GENERAL_VARIABLES,
-    SPARE0_PLUS_SECONDARY_COLOR,
     Bias,
     Component,
     Register,
@@ -233,6 +233,7 @@ class ParsedC:
 
     config: CombinerConfig
     ignored: tuple[Statement, ...]
+    calls: int  # combiner calls replayed
 
 
 _PARAMS = ("stage", "portion", "variable", "input", "mapping", "usage", "abOutput",
@@ -332,6 +333,7 @@ def read_c(text: str, constants: Mapping[str, Sequence[float]] | None = None, *,
     ignored: list[Statement] = []
     clamp_set = False
     last_line = 1
+    calls = 0
     for statement in statements(text):
         match = _CALL.match(statement.text)
         name = next((c for c in _CALLS if match and match.group(1).endswith(c)), None)
@@ -356,6 +358,8 @@ def read_c(text: str, constants: Mapping[str, Sequence[float]] | None = None, *,
             raise CSourceError(f"line {call.line}: {name}: {exc}") from None
         if handled is None:
             ignored.append(statement)
+        else:
+            calls += 1
         clamp_set = clamp_set or handled == "clamp"
     try:
         config = setup.build()
@@ -363,12 +367,7 @@ def read_c(text: str, constants: Mapping[str, Sequence[float]] | None = None, *,
         raise CSourceError(f"after the last call (line {last_line}): {exc}") from None
     if not clamp_set and reads_color_sum(config):  # GL's initial GL_COLOR_SUM_CLAMP_NV
         config = replace(config, final=replace(config.final, color_sum_clamp=False))
-    return ParsedC(config, tuple(ignored))
-
-
-def reads_color_sum(config: CombinerConfig) -> bool:
-    """Whether the final combiner reads SPARE0_PLUS_SECONDARY_COLOR (the clamp matters)."""
-    return any(inp.reg is SPARE0_PLUS_SECONDARY_COLOR for inp in config.final.inputs)
+    return ParsedC(config, tuple(ignored), calls)
 
 
 def _replay(call: _Call, setup: CombinerSetup,

@@ -14,11 +14,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from .builder import CombinerSetup
-from .c_source import reads_color_sum
 from .config import CombinerConfig
 from .mappings import MAPPINGS
 from .profiles import GEFORCE3, HardwareProfile
-from .reads import stage_reads
+from .reads import reads_color_sum, stage_reads
 from .records import CombinerInput, PortionState
 from .registers import (
     ALPHA,
@@ -306,7 +305,7 @@ class _Reader:
                 if token.text in seen:
                     self.fail(f"a second {token.text} portion in this stage", token)
                 seen.add(token.text)
-                self.portion(RGB if token.text == "rgb" else ALPHA)
+                self.portion(RGB if token.text == "rgb" else ALPHA, token)
             else:
                 self.fail(f"expected rgb {{…}}, alpha {{…}}, const0/const1 or '}}', found "
                           f"{self.here.text!r}")
@@ -351,7 +350,7 @@ class _Reader:
     def usage(self, inp: _Input, default: Component) -> Component:
         return inp.usage or default
 
-    def portion(self, portion: Component) -> None:
+    def portion(self, portion: Component, keyword: Token) -> None:
         self.take("{")
         products: list[tuple[Register, _Input, _Input, bool, Token]] = []
         sum_out: Register = DISCARD
@@ -406,7 +405,7 @@ class _Reader:
                 self.semantic(inp.token, lambda v=variable, i=inp, m=mapping, u=usage:
                               self.setup.input(stage, portion, v, i.reg, m, u))
             outputs[name], dots[name] = dest, dot
-        anchor = products[0][4] if products else self.tokens[self.pos - 1]
+        anchor = products[0][4] if products else keyword
         self.semantic(anchor, lambda: self.setup.output(
             stage, portion, ab=outputs["ab"], cd=outputs["cd"], sum=sum_out, scale=scale,
             bias=bias, ab_dot=dots["ab"], cd_dot=dots["cd"], mux=mux))

@@ -106,3 +106,8 @@ def referenced_registers(config: CombinerConfig) -> frozenset[Register]:
         regs |= {reg for reg, _ in stage_reads(stage) | stage_writes(stage)}
     regs |= {reg for reg, _ in final_reads(config.final)}
     return frozenset(regs - {ZERO})
+
+
+def reads_color_sum(config: CombinerConfig) -> bool:
+    """Whether the final combiner reads SPARE0_PLUS_SECONDARY_COLOR (the clamp matters)."""
+    return any(inp.reg is SPARE0_PLUS_SECONDARY_COLOR for inp in config.final.inputs)

@@ -2,9 +2,7 @@
 
 The setup's fragment shader is :func:`~bumpdemo.combiners.compile_glsl`; the vertex
 half is ``shaders/combiner_setup/setup.vert``. Each texture unit is bound to a named
-source (:data:`SOURCES`): the scene's normal map, colour texture or height field
-(2D, surface coordinates), or the normalisation cube map looked up with the
-tangent-space light or half-angle vector. The primary and secondary colours are
+source (:mod:`bumpdemo.combiners.bindings`). The primary and secondary colours are
 per-vertex fixed-function lighting; fog reads as zero. Constant colours are the
 setup's own.
 """
@@ -16,40 +14,14 @@ from collections.abc import Mapping
 import moderngl
 import numpy as np
 
-from ..combiners import CombinerConfig, CombinerError, compile_glsl, uniform_values, used_resources
+from ..combiners import CombinerConfig, compile_glsl, uniform_values
+from ..combiners.bindings import DEFAULT_BINDINGS, SOURCES, check_bindings, texture_targets
 from ..gltextures import upload_gray
 from ..gpu_resources import SceneResources, source_key
 from ..renderer import Renderer
 from ..scene import Scene
 from ..shaders import load_program
 from .base import Frame, Technique, set_uniforms
-
-SOURCES: dict[str, tuple[str | None, str]] = {
-    "normalmap": ("2d", "uv"), "colour": ("2d", "uv"), "height": ("2d", "uv"),
-    "cube:L": ("cube", "light_t"), "cube:H": ("cube", "half_t"), "none": (None, "uv"),
-}
-"""Binding name → (texture target, texture coordinates)."""
-
-DEFAULT_BINDINGS: dict[int, str] = {0: "normalmap", 1: "cube:L", 2: "cube:H", 3: "colour"}
-"""The Dot3 layout: what a unit is bound to unless ``--bind`` says otherwise."""
-
-
-def texture_targets(bindings: Mapping[int, str]) -> tuple[str | None, ...]:
-    return tuple(SOURCES[bindings.get(unit, "none")][0] for unit in range(4))
-
-
-def check_bindings(config: CombinerConfig, bindings: Mapping[int, str]) -> None:
-    """Every unit the setup reads is bound and exists on the profile (CombinerError)."""
-    for unit, source in bindings.items():
-        if source not in SOURCES:
-            raise CombinerError(f"unknown texture source {source!r} for unit {unit}; choose "
-                                f"one of {', '.join(SOURCES)}")
-    placeholders = tuple(t or "2d" for t in texture_targets(bindings))  # find every read unit
-    for name in used_resources(config, placeholders).samplers:
-        unit = int(name.removeprefix("u_texture"))
-        if bindings.get(unit, "none") == "none":
-            raise CombinerError(f"the setup reads TEXTURE{unit}, but unit {unit} is bound to "
-                                f"none; bind it with --bind {unit}=SOURCE")
 
 
 class CombinerSetupTechnique(Technique):

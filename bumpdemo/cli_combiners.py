@@ -1,0 +1,165 @@
+"""``bumpdemo combiners FILE``: period register-combiner code, read, shown and rendered.
+
+FILE holds C calls (``glCombinerInputNV`` …) or an nvparse ``!!RC1.0`` script, told
+apart by its content; a shipped example is named by its file name (``dot3.rc``).
+``--print`` shows the setup as C, RC1.0 or the compiled GLSL; ``--out`` draws it on
+the torus with the texture units bound by name. Errors are one line, exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .combiners import (
+    PROFILE_NAMES,
+    PROFILES_BY_NAME,
+    CombinerConfig,
+    CombinerError,
+    compile_glsl,
+    gl_calls,
+    is_rc,
+    parse_rc,
+    rc_source,
+    read_c,
+    used_resources,
+)
+from .combiners.bindings import DEFAULT_BINDINGS, SOURCES, check_bindings, texture_targets
+from .errors import BumpdemoError
+from .resources import asset_path, data_dir
+
+EXAMPLES = "combiners"  # the folder of assets/ holding the shipped setups
+
+DESCRIPTION = (
+    "Read register-combiner code as written in 2000-2003 - C calls (glCombinerInputNV, "
+    "glCombinerOutputNV, ...) or an nvparse !!RC1.0 script - and print it as C, RC1.0 or "
+    "GLSL, or render it on the torus. Texture units default to the Dot3 layout "
+    "0=normalmap 1=cube:L 2=cube:H 3=colour; the primary and secondary colours are "
+    "per-vertex lighting. Shipped examples: "
+)
+
+
+def shipped_examples() -> list[str]:
+    try:
+        return sorted(p.name for p in (data_dir("assets") / EXAMPLES).iterdir() if p.is_file())
+    except FileNotFoundError:
+        return []
+
+
+def parse_binding(text: str) -> tuple[int, str]:
+    """argparse type: ``UNIT=SOURCE`` (``1=cube:L``, ``tex0=colour``)."""
+    unit, sep, source = text.partition("=")
+    unit = unit.strip().removeprefix("tex")
+    if not sep or not unit.isdigit() or not 0 <= int(unit) <= 3:
+        raise argparse.ArgumentTypeError(f"expected UNIT=SOURCE with UNIT 0..3, got {text!r}")
+    if source not in SOURCES:
+        raise argparse.ArgumentTypeError(f"unknown source {source!r} in {text!r}; choose one "
+                                         f"of {', '.join(SOURCES)}")
+    return int(unit), source
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register the ``combiners`` subcommand on ``bumpdemo``'s subparsers."""
+    p = subparsers.add_parser(
+        "combiners", help="read period register-combiner code (C or RC1.0), print or render it",
+        description=DESCRIPTION + ", ".join(shipped_examples()) + ".")
+    p.add_argument("file", metavar="FILE", help="a C or RC1.0 file, or a shipped example name")
+    p.add_argument("--print", dest="form", choices=("c", "rc", "glsl"),
+                   help="print the setup as C calls, an RC1.0 script or the compiled GLSL")
+    p.add_argument("--profile", choices=PROFILE_NAMES, default="geforce3",
+                   help="card whose limits the setup must fit (default: geforce3)")
+    p.add_argument("--bind", action="append", type=parse_binding, default=[],
+                   metavar="UNIT=SOURCE",
+                   help=f"texture unit 0..3 bound to one of {', '.join(SOURCES)} "
+                        "(repeatable)")
+    p.add_argument("--out", metavar="PNG", help="render the setup on the torus to a PNG")
+    p.set_defaults(handler=run)
+    return p
+
+
+def resolve(name: str) -> Path:
+    """FILE as given, else the shipped example of that name."""
+    path = Path(name)
+    if path.is_file():
+        return path
+    if "/" not in name and name in shipped_examples():
+        return asset_path(f"{EXAMPLES}/{name}")
+    raise BumpdemoError(f"{name}: no such file, and no shipped example of that name "
+                        f"(shipped: {', '.join(shipped_examples())})")
+
+
+def load(path: Path, profile_name: str) -> tuple[CombinerConfig, str, list[str]]:
+    """(configuration, "RC1.0" | "C", notes about skipped statements)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise BumpdemoError(f"{path}: is not a text file (expected C or RC1.0)") from None
+    except OSError as exc:
+        raise BumpdemoError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    profile = PROFILES_BY_NAME[profile_name]
+    try:
+        if is_rc(text):
+            return parse_rc(text, profile=profile), "RC1.0", []
+        parsed = read_c(text, profile=profile)
+    except CombinerError as exc:
+        raise BumpdemoError(f"{path.name}: {exc}") from None
+    if parsed.calls == 0:
+        raise BumpdemoError(f"{path.name}: no register-combiner calls found (an RC1.0 script "
+                            "starts with !!RC1.0)")
+    notes = []
+    if parsed.ignored:
+        lines = ", ".join(str(s.line) for s in parsed.ignored)
+        notes.append(f"{path.name}: skipped {len(parsed.ignored)} statement(s) that set no "
+                     f"combiner state (line {lines})")
+    return parsed.config, "C", notes
+
+
+def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int, str]:
+    """The Dot3 layout on the profile's units, overridden by ``--bind``."""
+    bindings = {u: s for u, s in DEFAULT_BINDINGS.items() if u < config.profile.texture_units}
+    bindings.update(dict(args.bind))
+    check_bindings(config, bindings)
+    return bindings
+
+
+def run(args: argparse.Namespace) -> int:
+    path = resolve(args.file)
+    out = None
+    if args.out is not None:
+        from .imageio import check_writable
+
+        out = check_writable(args.out)
+        if out.suffix.lower() != ".png":
+            raise BumpdemoError(f"{out}: the picture is written as PNG; give a name ending "
+                                "in .png")
+    config, kind, notes = load(path, args.profile)
+    for note in notes:
+        print(f"bumpdemo: note: {note}", file=sys.stderr)
+    try:
+        bindings = bindings_from(args, config)
+        targets = texture_targets(bindings)
+        if args.form == "c":
+            print("glEnable(GL_REGISTER_COMBINERS_NV);")
+            print("\n".join(gl_calls(config)))
+        elif args.form == "rc":
+            print(rc_source(config), end="")
+        elif args.form == "glsl":
+            print(compile_glsl(config, targets), end="")
+        reads = used_resources(config, targets)
+    except CombinerError as exc:
+        raise BumpdemoError(f"{path.name}: {exc}") from None
+    if args.form is None and out is None:
+        units = ", ".join(f"{s.removeprefix('u_texture')}={bindings[int(s[-1])]}"
+                          for s in reads.samplers) or "none"
+        print(f"{path.name}: {kind}, {config.num_stages} general combiner stage(s) on "
+              f"{config.profile.name}; texture units read: {units}"
+              f"{'; per-stage constants' if config.per_stage_constants else ''}. "
+              "Show it with --print c|rc|glsl, draw it with --out PNG.")
+    if out is not None:
+        from .imageio import write_png
+        from .techniques.combiner_setup import render_setup
+
+        write_png(out, render_setup(config, bindings), flip=False)
+        print(out)
+    return 0

@@ -1,0 +1,47 @@
+"""What feeds a setup's texture units when it is drawn: named sources.
+
+A period program bound its own textures; a pasted setup gets them by name (the
+``--bind UNIT=SOURCE`` of ``bumpdemo combiners``). Each source has a texture target
+and the coordinates it is looked up with: the scene's normal map, colour texture and
+height field at the surface coordinates, or the normalisation cube map at the
+tangent-space light (``cube:L``) or half-angle (``cube:H``) vector.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from .config import CombinerConfig
+from .shader_inputs import used_resources
+from .validation import CombinerError
+
+SOURCES: dict[str, tuple[str | None, str]] = {
+    "normalmap": ("2d", "uv"), "colour": ("2d", "uv"), "height": ("2d", "uv"),
+    "cube:L": ("cube", "light_t"), "cube:H": ("cube", "half_t"), "none": (None, "uv"),
+}
+"""Source name → (texture target, texture coordinates)."""
+
+DEFAULT_BINDINGS: dict[int, str] = {0: "normalmap", 1: "cube:L", 2: "cube:H", 3: "colour"}
+"""The Dot3 layout: what each unit is bound to unless told otherwise."""
+
+
+def texture_targets(bindings: Mapping[int, str]) -> tuple[str | None, ...]:
+    """The ``texture_targets`` of :func:`~.glsl.compile_glsl` for these bindings."""
+    return tuple(SOURCES[bindings.get(unit, "none")][0] for unit in range(4))
+
+
+def check_bindings(config: CombinerConfig, bindings: Mapping[int, str]) -> None:
+    """Every source is known and every unit the setup reads is bound (CombinerError)."""
+    for unit, source in bindings.items():
+        if source not in SOURCES:
+            raise CombinerError(f"unknown texture source {source!r} for unit {unit}; choose "
+                                f"one of {', '.join(SOURCES)}")
+        if unit >= config.profile.texture_units:
+            raise CombinerError(f"texture unit {unit}: {config.profile.name} has "
+                                f"{config.profile.texture_units} texture units")
+    placeholders = tuple(t or "2d" for t in texture_targets(bindings))  # find every read unit
+    for name in used_resources(config, placeholders).samplers:
+        unit = int(name.removeprefix("u_texture"))
+        if bindings.get(unit, "none") == "none":
+            raise CombinerError(f"the setup reads TEXTURE{unit}, but unit {unit} is bound to "
+                                f"none; bind it with --bind {unit}=SOURCE")
