@@ -18,6 +18,7 @@ from .combiners import (
     CombinerConfig,
     CombinerError,
     compile_glsl,
+    embedded_scripts,
     gl_calls,
     is_rc,
     parse_rc,
@@ -27,6 +28,7 @@ from .combiners import (
 )
 from .combiners.bindings import DEFAULT_BINDINGS, SOURCES, check_bindings, texture_targets
 from .errors import BumpdemoError
+from .imageio import check_writable, write_png
 from .resources import asset_path, data_dir
 
 EXAMPLES = "combiners"  # the folder of assets/ holding the shipped setups
@@ -104,6 +106,18 @@ def load(path: Path, profile_name: str) -> tuple[CombinerConfig, str, list[str]]
         parsed = read_c(text, profile=profile)
     except CombinerError as exc:
         raise BumpdemoError(f"{path.name}: {exc}") from None
+    scripts = embedded_scripts(text)
+    if parsed.calls == 0 and scripts:  # nvparse("!!RC1.0 ...") in C: read the script
+        line, script = scripts[0]
+        try:
+            config = parse_rc(script, profile=profile)
+        except CombinerError as exc:
+            raise BumpdemoError(f"{path.name}: the RC1.0 string at line {line}: {exc}") from None
+        notes = [f"{path.name}: read the RC1.0 script in the string at line {line}"]
+        if len(scripts) > 1:
+            notes.append(f"{path.name}: {len(scripts) - 1} more RC1.0 string(s) not read "
+                         f"(lines {', '.join(str(n) for n, _ in scripts[1:])})")
+        return config, "RC1.0 in C strings", notes
     if parsed.calls == 0:
         raise BumpdemoError(f"{path.name}: no register-combiner calls found (an RC1.0 script "
                             "starts with !!RC1.0)")
@@ -127,8 +141,6 @@ def run(args: argparse.Namespace) -> int:
     path = resolve(args.file)
     out = None
     if args.out is not None:
-        from .imageio import check_writable
-
         out = check_writable(args.out)
         if out.suffix.lower() != ".png":
             raise BumpdemoError(f"{out}: the picture is written as PNG; give a name ending "
@@ -157,8 +169,7 @@ def run(args: argparse.Namespace) -> int:
               f"{'; per-stage constants' if config.per_stage_constants else ''}. "
               "Show it with --print c|rc|glsl, draw it with --out PNG.")
     if out is not None:
-        from .imageio import write_png
-        from .techniques.combiner_setup import render_setup
+        from .techniques.combiner_setup import render_setup  # moderngl: only for --out
 
         write_png(out, render_setup(config, bindings), flip=False)
         print(out)

@@ -23,18 +23,18 @@ def bumpdemo(*argv: str) -> subprocess.CompletedProcess[str]:
                           text=True, timeout=120)
 
 
-def test_print_forms_read_back_to_the_setup():
+def test_print_forms_read_back_to_the_setup(capsys):
     expected = replace(build_passes(GEFORCE256)[0].config, constant_color1=(0.12, 0.12, 0.12, 1))
     rc = bumpdemo("combiners", "dot3.c", "--print", "rc", "--profile", "geforce256")
     assert rc.returncode == 0, rc.stderr
     assert parse_rc(rc.stdout, profile=GEFORCE256) == expected
     assert "skipped 1 statement(s)" in rc.stderr  # the function header
-    c = bumpdemo("combiners", "dot3.rc", "--print", "c", "--profile", "geforce256")
-    assert c.returncode == 0 and c.stderr == ""
-    assert c.stdout.startswith("glEnable(GL_REGISTER_COMBINERS_NV);\n")
-    assert parse_c(c.stdout, profile=GEFORCE256) == expected
-    glsl = bumpdemo("combiners", "dot3.rc", "--print", "glsl", "--profile", "geforce256")
-    assert glsl.stdout == compile_glsl(expected, ("2d", "cube"))
+    assert main(["combiners", "dot3.rc", "--print", "c", "--profile", "geforce256"]) == 0
+    c = capsys.readouterr()
+    assert c.out.startswith("glEnable(GL_REGISTER_COMBINERS_NV);\n") and c.err == ""
+    assert parse_c(c.out, profile=GEFORCE256) == expected
+    assert main(["combiners", "dot3.rc", "--print", "glsl", "--profile", "geforce256"]) == 0
+    assert capsys.readouterr().out == compile_glsl(expected, ("2d", "cube"))
 
 
 def test_out_renders_the_one_pass_example_as_the_dot3_technique(tmp_path, renderer):
@@ -95,8 +95,20 @@ def test_bind_and_summary(capsys, tmp_path):
     assert "no register-combiner calls found" in capsys.readouterr().err
 
 
-def test_examples_are_listed_in_the_help():
+def test_examples_are_listed_in_the_help(capsys):
     names = sorted(p.name for p in (Path(__file__).parents[1] / "assets" / "combiners").iterdir())
-    run = bumpdemo("combiners", "--help")
-    assert run.returncode == 0
-    assert all(name in " ".join(run.stdout.split()) for name in names)
+    with pytest.raises(SystemExit) as exc:
+        main(["combiners", "--help"])
+    assert exc.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert all(name in text for name in names)
+
+
+def test_an_nvparse_string_in_c_is_read(capsys, tmp_path):
+    source = tmp_path / "engine.cpp"
+    source.write_text('void init() {\n  nvparse("!!RC1.0\\n"\n'
+                      '          "out.rgb = tex0 * col0;\\n");\n}\n')
+    assert main(["combiners", str(source), "--print", "rc"]) == 0
+    captured = capsys.readouterr()
+    assert "read the RC1.0 script in the string at line 2" in captured.err
+    assert "out.rgb = tex0 * col0;" in captured.out

@@ -9,6 +9,7 @@ and one broken text per error (each error is one line naming where).
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -54,6 +55,7 @@ from bumpdemo.combiners import (
     Mapping,
     RCSourceError,
     compile_glsl,
+    embedded_scripts,
     evaluate,
     gl_calls,
     is_rc,
@@ -377,3 +379,19 @@ def test_per_stage_constants_need_the_geforce3():
     config = modulate().per_stage_constants(True).build()
     with pytest.raises(CombinerError, match="NV_register_combiners2"):
         config.retarget(GEFORCE256)
+
+
+def test_scripts_embedded_in_c_strings():
+    text = ('void init() {\n  nvparse(\n    "!!RC1.0\\n"   // the header\n'
+            '    "out.rgb = \\"tex0\\";"\n  );\n  nvparse("!!RC1.0 out.a = tex0;");\n'
+            '  printf("not a script");\n}\n')
+    scripts = embedded_scripts(text)
+    assert scripts == [(3, '!!RC1.0\nout.rgb = "tex0";'), (6, "!!RC1.0 out.a = tex0;")]
+    assert parse_rc(scripts[1][1]).final.input(G).reg is TEXTURE0
+
+
+def test_the_readme_shows_the_shipped_script():
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    section = readme[readme.index("## Period combiner code"):readme.index("## The viewer")]
+    block = section[section.index("```text\n") + 8:section.index("```\n\n`bumpdemo combiners")]
+    assert parse_rc(block, profile=GEFORCE256) == parse_rc(shipped("dot3.rc"), profile=GEFORCE256)

@@ -17,6 +17,7 @@ GeForce's per-pixel arithmetic so that it runs, and can be read, anywhere:
 * :mod:`.interpreter` — :func:`evaluate`, the arithmetic in NumPy;
 * :mod:`.dataflow` — the compiler's constant propagation and liveness;
 * :mod:`.shader_inputs` — the samplers, uniforms and varyings a compiled shader declares;
+* :mod:`.bindings` — the named texture sources a drawn setup's units are bound to;
 * :mod:`.glsl` — :func:`compile_glsl`, the same arithmetic as a GLSL 330 shader.
 
 ``from bumpdemo.combiners import *`` gives the GL-like names (``TEXTURE0``,
@@ -42,7 +43,7 @@ from .profiles import (
     PROFILES_BY_NAME,
     HardwareProfile,
 )
-from .rc_source import RCSourceError, is_rc, parse_rc, rc_source
+from .rc_source import RCSourceError, embedded_scripts, is_rc, parse_rc, rc_source
 from .reads import initial_reads
 from .records import (
     CombinerInput,
@@ -110,7 +111,8 @@ __all__ = [
     "CSourceError", "CombinerConfig", "CombinerError", "CombinerInput", "CombinerOutput",
     "CombinerSetup", "Component", "FinalCombiner", "GeneralStage", "HardwareProfile",
     "InputMapping", "Mapping", "ParsedC", "PortionState", "Precision", "RCSourceError",
-    "Register", "Scale", "ShaderResources", "Variable", "compile_glsl", "evaluate", "gl_calls",
+    "Register", "Scale", "ShaderResources", "Variable", "compile_glsl", "embedded_scripts",
+    "evaluate", "gl_calls",
     "initial_reads", "is_rc", "parse_c", "parse_rc", "rc_source", "read_c", "uniform_values",
     "used_resources", "validate",
 ]

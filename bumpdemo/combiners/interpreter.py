@@ -1,7 +1,7 @@
 """Executing a register-combiner configuration in NumPy, per pixel, vectorised.
 
-This is the extension's arithmetic (NV_register_combiners, "Register Combiners
-Operation"), spelled out once so that it can be read and tested without a GPU:
+The extension's arithmetic, spelled out once so that it can be read and tested
+without a GPU (docs/combiners.md gives the background):
 
 1. Registers enter with the caller's values (shape ``(..., 4)``, RGBA; a texture
    format that lacks channels must already be filled the way GL fills it: RGB → a=1,
@@ -9,8 +9,8 @@ Operation"), spelled out once so that it can be read and tested without a GPU:
    starts as TEXTURE0's alpha; SPARE0 rgb and SPARE1 (undefined in GL) start as 0.
 2. Each general stage: each portion maps its inputs (usage first, then the mapping),
    forms ``AB`` and ``CD`` (products, or in the RGB portion dot products splatted to
-   rgb) and ``SUM = AB + CD`` or ``MUX = (spare0.a ≥ ½) ? CD : AB`` (the corrected
-   sense, with the spare0 alpha from *before* the stage). Every written output is
+   rgb) and ``SUM = AB + CD`` or ``MUX = (spare0.a ≥ ½) ? CD : AB`` (with the spare0
+   alpha from *before* the stage). Every written output is
    ``clamp((x + bias)·scale, −1, 1)``. Both portions read the registers as they were
    before the stage; the writes land afterwards.
 3. The final combiner: ``E_TIMES_F = E·F`` (E, F after their mappings);
@@ -20,9 +20,7 @@ Operation"), spelled out once so that it can be read and tested without a GPU:
    CONSTANT_COLOR0/1; the final combiner reads the global ones.
 
 The formulas are applied literally to whatever values come in, so out-of-range test
-inputs exercise the clamps exactly as the compiled GLSL does (the known emulator
-deviations — the old mux sense, the bias applied twice, UNSIGNED_IDENTITY as a
-saturate — are not made; the tests check each).
+inputs exercise the clamps exactly as the compiled GLSL does.
 """
 
 from __future__ import annotations
