@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from .combiners.precision import PRECISIONS
-from .combiners.profiles import PROFILES_BY_NAME
+from .combiners.profiles import PROFILE_NAMES
 from .errors import BumpdemoError
 from .maps.mipmaps import MIPMAP_MODES
 from .transforms import euler_xyz, look_at, perspective
@@ -141,7 +141,7 @@ class Scene:
             raise SceneError("scene: light_color, shininess and ambient must be >= 0")
         if not (isinstance(self.cube_size, int) and 1 <= self.cube_size <= 4096):
             raise SceneError(f"scene: cube_size must be an integer 1..4096, got {self.cube_size}")
-        for name, allowed in (("mipmaps", MIPMAP_MODES), ("profile", tuple(PROFILES_BY_NAME)),
+        for name, allowed in (("mipmaps", MIPMAP_MODES), ("profile", PROFILE_NAMES),
                               ("precision", PRECISIONS), ("emboss_path", EMBOSS_PATHS)):
             if getattr(self, name) not in allowed:
                 raise SceneError(f"scene: {name} must be one of {', '.join(allowed)}, "

@@ -65,6 +65,10 @@ from bumpdemo.combiners import (
     Scale,
     compile_glsl,
     evaluate,
+    gl_calls,
+    parse_c,
+    parse_rc,
+    rc_source,
     uniform_values,
     used_resources,
 )
@@ -288,6 +292,29 @@ def random_config(seed: int) -> CombinerConfig:
     return cfg.build()
 
 
+def stage_constants_config(variant: int) -> CombinerConfig:
+    """NV_register_combiners2: each stage reads its own constants, the final the global ones;
+    stage 1 muxes between them on spare0.a."""
+    cfg = CombinerSetup(GEFORCE3).per_stage_constants(True)
+    cfg.constant_color(0, (0.9, 0.1, 0.4, 0.6)).constant_color(1, (0.2, 0.7, 0.3, 0.8))
+    cfg.stage_constant(0, 0, (0.25, 0.5, 0.75, 1.0)).stage_constant(0, 1, (0.6, 0.2, 0.1, 0.3))
+    cfg.stage_constant(1, 0, (1.0, 0.0, 0.5, 0.7))
+    if variant:
+        cfg.stage_constant(1, 1, (0.1, 0.9, 0.9, 0.2))
+    cfg.input(0, RGB, A, TEXTURE0, SIGNED_IDENTITY).input(0, RGB, B, CONSTANT_COLOR0, EXPAND_NORMAL)
+    cfg.input(0, RGB, C, PRIMARY_COLOR).input(0, RGB, D, CONSTANT_COLOR1, UNSIGNED_IDENTITY, ALPHA)
+    cfg.output(0, RGB, sum=SPARE0)
+    cfg.input(0, ALPHA, A, TEXTURE1, UNSIGNED_IDENTITY, ALPHA)
+    cfg.input(0, ALPHA, B, CONSTANT_COLOR1, UNSIGNED_IDENTITY, BLUE)
+    cfg.output(0, ALPHA, ab=SPARE0)
+    cfg.input(1, RGB, A, CONSTANT_COLOR0).input(1, RGB, B, SPARE0, SIGNED_IDENTITY)
+    cfg.input(1, RGB, C, CONSTANT_COLOR1).input(1, RGB, D, ZERO, UNSIGNED_INVERT)
+    cfg.output(1, RGB, sum=SPARE1, mux=True)
+    cfg.final_input(A, SPARE1).final_input(B, CONSTANT_COLOR0).final_input(D, CONSTANT_COLOR1)
+    cfg.final_input(G, SPARE0)
+    return cfg.build()
+
+
 CONFIGS = (
     [(f"mapping-{m.name}", mapping_config(m)) for m in Mapping]
     + [(f"output-{s.name}-{b.name}-{dots}-{'mux' if mux else 'sum'}",
@@ -295,6 +322,7 @@ CONFIGS = (
        for s, b in SCALE_BIAS for dots in ("none", "ab_dot", "cd_dot") for mux in (False, True)]
     + [(f"final-{v}", final_config(v)) for v in range(6)]
     + [(f"random-{seed}", random_config(seed)) for seed in range(12)]
+    + [(f"stage-constants-{v}", stage_constants_config(v)) for v in range(2)]
 )
 
 
@@ -369,6 +397,9 @@ def render(ctx, config, registers, *, targets=ALL_2D, precision="float", cubes=N
                       ("u_fog", FOG)):
         if name in members:
             program[name].value = tuple(float(x) for x in registers[reg])
+    for name, value in uniform_values(config).items():
+        if name.startswith("u_stage"):  # per-stage constants: the configuration's own
+            program[name].value = value
     program["u_size"].value = (SIZE, SIZE)
     ys, xs = np.mgrid[0:SIZE, 0:SIZE]
     attributes = {
@@ -502,3 +533,57 @@ def test_dot3_passes_agree_on_the_gpu(ctx, name, dot3_pass):
                                                                          "in_secondary",
                                                                          "in_coords1"}
     program.release()
+
+
+# ------------------------------------------------------- parsed setups (C and RC1.0)
+
+ROUND_TRIP = CONFIGS + [(f"dot3-{n}", p.config) for n, p in DOT3_PASSES]
+
+
+@pytest.mark.parametrize(("name", "config"), ROUND_TRIP, ids=[n for n, _ in ROUND_TRIP])
+def test_printed_setups_parse_back_to_the_same_configuration(name, config):
+    c_text = "\n".join(gl_calls(config))
+    rc_text = rc_source(config)
+    assert parse_c(c_text, profile=config.profile) == config, name
+    assert parse_rc(rc_text, profile=config.profile) == config, name
+
+
+SHIPPED = {"dot3.rc": 2, "dot3.c": 2, "dot3_onepass.rc": 4, "stage_constants_mux.rc": 2,
+           "mappings.c": 1}
+"""Each shipped example and the texture units it reads."""
+
+
+def _shipped(name: str) -> CombinerConfig:
+    from bumpdemo.maps.assets import asset_path
+
+    text = asset_path(f"combiners/{name}").read_text()
+    return parse_rc(text) if name.endswith(".rc") else parse_c(text)
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_parsed_examples_agree_with_numpy_on_the_gpu(ctx, name):
+    """As for built setups: the shipped files, parsed, compile to GLSL that computes what
+    the interpreter computes. Unit 1 is a cube map (one colour per face, random
+    directions) where the example reads it, the other units 2D data textures."""
+    import moderngl
+
+    config = _shipped(name)
+    units = SHIPPED[name]
+    targets = tuple(("cube" if u == 1 else "2d") if u < units else None for u in range(4))
+    regs = _dot3_registers(np.random.default_rng(5))
+    cubes, coords = {}, None
+    if units > 1:
+        faces = lattice(np.random.default_rng(1).uniform(size=(6, 4))).astype("f4")
+        cubes[1] = ctx.texture_cube((1, 1), 4, faces.tobytes(), dtype="f4")
+        cubes[1].filter = (moderngl.NEAREST, moderngl.NEAREST)
+        directions = np.random.default_rng(7).normal(size=(SIZE, SIZE, 3))
+        coords = np.concatenate([directions, np.ones((SIZE, SIZE, 1))], -1)
+        axis = np.argmax(np.abs(directions), -1)
+        face = 2 * axis + (np.take_along_axis(directions, axis[..., None], -1)[..., 0] < 0)
+        regs[TEXTURE1] = faces[face].astype(np.float64)
+    gpu = render(ctx, config, regs, targets=targets, cubes=cubes, coords1=coords)
+    for cube in cubes.values():
+        cube.release()
+    cpu = evaluate(config, regs)
+    np.testing.assert_allclose(gpu, cpu, atol=1e-4, rtol=0, err_msg=name)
+    assert np.ptp(cpu[..., :3]) > 0.1, "the setup computes something that varies"

@@ -1,7 +1,8 @@
 """The NumPy combiner interpreter against hand-computed values.
 
-Each known emulator deviation (NOTES §2) has a test that the deviation would fail:
-the old mux sense, the bias applied twice, UNSIGNED_IDENTITY as a saturate.
+Each known emulator deviation (docs/techniques.md, "Register combiners") has a test
+that the deviation would fail: the old mux sense, the bias applied twice,
+UNSIGNED_IDENTITY as a saturate.
 """
 
 from __future__ import annotations
@@ -94,7 +95,7 @@ def test_mapping_through_a_stage(mapping: Mapping):
     tex = rgba(0.1, 0.6, 0.9, 0.3)
     expected = np.clip(MAPPINGS[mapping](tex), -1.0, 1.0)
     np.testing.assert_allclose(signed_result(cfg, {TEXTURE0: tex}), expected, atol=1e-12)
-    assert mapping.of_zero() == MAPPINGS[mapping](np.zeros(1))[0]
+    assert MAPPINGS[mapping].of_zero == MAPPINGS[mapping](np.zeros(1))[0]
 
 
 VALID_SCALE_BIAS = [(1.0, 0.0), (2.0, 0.0), (4.0, 0.0), (0.5, 0.0), (1.0, -0.5), (2.0, -0.5)]

@@ -11,11 +11,11 @@ import argparse
 from collections.abc import Sequence
 
 from .. import __version__
-from . import normalmap, report, shot, view
+from . import combiners, normalmap, report, shot, view
 from .common import PROG, OneLineParser, guarded
 
 #: The subcommand modules, in the order ``--help`` lists them.
-SUBCOMMANDS = (shot, normalmap, view, report)
+SUBCOMMANDS = (shot, normalmap, view, report, combiners)
 
 
 def build_parser() -> argparse.ArgumentParser:

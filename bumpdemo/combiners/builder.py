@@ -12,6 +12,9 @@ mirroring ``glCombinerInputNV``, ``glCombinerOutputNV``, ``glFinalCombinerInputN
 and ``glCombinerParameter{fv,i}NV``. Every call is checked when it is made
 (:mod:`.validation`), as GL records the error of the call that causes it, and
 :meth:`CombinerSetup.build` validates the frozen :class:`~.config.CombinerConfig`.
+The configuration is canonical: state that nothing reads (inputs of variables that
+reach no output, per-stage constants while disabled, the clamp of an unread colour
+sum) is left at its default, so that equal arithmetic means equal configurations.
 """
 
 from __future__ import annotations
@@ -19,22 +22,24 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
-from .config import (
+from .config import CombinerConfig, validate
+from .profiles import HardwareProfile
+from .records import (
     RGBA,
-    CombinerConfig,
+    ZERO_RGBA,
     CombinerInput,
     CombinerOutput,
     FinalCombiner,
     GeneralStage,
     PortionState,
 )
-from .profiles import HardwareProfile
 from .registers import (
     ALPHA,
     DISCARD,
     FINAL_VARIABLES,
     GENERAL_VARIABLES,
     RGB,
+    SPARE0_PLUS_SECONDARY_COLOR,
     UNSIGNED_IDENTITY,
     Bias,
     Component,
@@ -51,7 +56,6 @@ from .validation import (
     check_output,
     check_stage_index,
     clamp_color,
-    validate,
 )
 
 
@@ -67,6 +71,8 @@ class CombinerSetup:
         self._final = FinalCombiner()
         self._constants: list[RGBA] = [(0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0)]
         self._num_stages: int | None = None
+        self._per_stage = False
+        self._stage_constants: dict[tuple[int, int], RGBA] = {}
 
     def _stage(self, stage: int) -> GeneralStage:
         check_stage_index(stage, self.profile)
@@ -128,6 +134,31 @@ class CombinerSetup:
         self._constants[index] = clamp_color(rgba)
         return self
 
+    def stage_constant(self, stage: int, index: int, rgba: Sequence[float]) -> CombinerSetup:
+        """glCombinerStageParameterfvNV(GL_COMBINER<stage>_NV, GL_CONSTANT_COLOR<index>_NV, rgba).
+
+        Read by that stage only while per-stage constants are enabled
+        (:meth:`per_stage_constants`); NV_register_combiners2, clamped to [0, 1].
+        """
+        self._require_combiners2("glCombinerStageParameterfvNV")
+        check_stage_index(stage, self.profile)
+        if index not in (0, 1):
+            raise CombinerError(f"there are constant colours 0 and 1, not {index}")
+        self._stage_constants[(stage, index)] = clamp_color(rgba)
+        return self
+
+    def per_stage_constants(self, enabled: bool) -> CombinerSetup:
+        """glEnable / glDisable(GL_PER_STAGE_CONSTANTS_NV)."""
+        if enabled:
+            self._require_combiners2("GL_PER_STAGE_CONSTANTS_NV")
+        self._per_stage = bool(enabled)
+        return self
+
+    def _require_combiners2(self, what: str) -> None:
+        if not self.profile.per_stage_constants:
+            raise CombinerError(f"{what} is NV_register_combiners2, which {self.profile.name} "
+                                "lacks (use the GeForce3 profile)")
+
     def color_sum_clamp(self, enabled: bool) -> CombinerSetup:
         """glCombinerParameteriNV(GL_COLOR_SUM_CLAMP_NV, enabled)."""
         self._final = replace(self._final, color_sum_clamp=bool(enabled))
@@ -151,12 +182,36 @@ class CombinerSetup:
                 f"general combiner stage {highest - 1} is configured but "
                 f"GL_NUM_GENERAL_COMBINERS_NV is {count}"
             )
-        stages = tuple(self._stages.get(i, GeneralStage()) for i in range(count))
+        stages = tuple(_canonical(self._stages.get(i, GeneralStage())) for i in range(count))
+        if self._per_stage:  # while disabled nothing reads them: the configuration holds zeros
+            stages = tuple(replace(stage, constants=tuple(  # type: ignore[arg-type]
+                self._stage_constants.get((i, j), ZERO_RGBA) for j in (0, 1)))
+                for i, stage in enumerate(stages))
+        final = self._final
+        unread = [v for v in FINAL_VARIABLES if v not in final.needed_variables]
+        final = replace(final, inputs=tuple(
+            CombinerInput(usage=RGB) if v in unread else inp
+            for v, inp in zip(FINAL_VARIABLES, final.inputs, strict=True)))
+        if not any(inp.reg is SPARE0_PLUS_SECONDARY_COLOR for inp in final.inputs):
+            final = replace(final, color_sum_clamp=True)  # unread: the one canonical value
         config = CombinerConfig(
-            self.profile, stages, self._final, self._constants[0], self._constants[1]
+            self.profile, stages, final, self._constants[0], self._constants[1],
+            self._per_stage,
         )
         validate(config)
         return config
+
+
+def _canonical(stage: GeneralStage) -> GeneralStage:
+    """Inputs that reach no output back to their defaults: nothing reads them."""
+    portions = {}
+    for key, portion in (("rgb", RGB), ("alpha", ALPHA)):
+        state = stage.portion(portion)
+        default = PortionState.default(portion).inputs
+        portions[key] = replace(state, inputs=tuple(
+            inp if v in state.needed_variables else default[i]
+            for i, (v, inp) in enumerate(zip(GENERAL_VARIABLES, state.inputs, strict=True))))
+    return replace(stage, **portions)
 
 
 def as_config(config: CombinerConfig | CombinerSetup) -> CombinerConfig:

@@ -65,6 +65,11 @@ class Renderer:
             self._techniques[name] = tech
         return tech
 
+    def add_technique(self, technique: Technique) -> None:
+        """Draw with a technique made outside the registry (a pasted combiner setup),
+        under its ``name``; it is released with the renderer."""
+        self._techniques[technique.name] = technique
+
     # ---- drawing ----------------------------------------------------------------
     def draw(self, scene: Scene, technique: str, framebuffer: moderngl.Framebuffer,
              size: tuple[int, int]) -> None:

@@ -146,6 +146,12 @@ class SceneResources:
         src = scene.heightfield
         return self.slot("height", source_key(src), lambda: load_heightfield(src))
 
+    def height_texture(self, scene: Scene) -> moderngl.Texture:
+        """The height field as a grey texture reading (h, h, h, 1), with mipmaps (a source
+        a pasted combiner setup may bind)."""
+        return self.slot("height_texture", source_key(scene.heightfield),
+                         lambda: upload_color(self.ctx, self.height(scene), swizzle="RRR1"))
+
     def emboss_maps(self, scene: Scene) -> tuple[moderngl.Texture, moderngl.Texture]:
         """Half-intensity bump and inverted bump textures (emboss passes 1 and 2)."""
 

@@ -96,9 +96,11 @@ def upload_mipmapped_2d(
 
 
 def upload_color(
-    ctx: moderngl.Context, rgb: np.ndarray, mipmaps: bool = True, *, repeat: bool = True
+    ctx: moderngl.Context, rgb: np.ndarray, mipmaps: bool = True, *, repeat: bool = True,
+    swizzle: str | None = None,
 ) -> moderngl.Texture:
-    """A colour texture; its mipmaps come from the driver's box filter (right for colour)."""
+    """A colour (or grey) texture; its mipmaps come from the driver's box filter (right
+    for colour and for heights). ``swizzle`` as for :func:`upload_mipmapped_2d`."""
     a, comps, dtype = _image(rgb, "colour texture")
     tex = ctx.texture((a.shape[1], a.shape[0]), comps, a, dtype=dtype)
     if mipmaps:
@@ -107,6 +109,8 @@ def upload_color(
     else:
         tex.filter = LINEAR
     tex.repeat_x = tex.repeat_y = repeat
+    if swizzle is not None:
+        tex.swizzle = swizzle
     return tex
 
 

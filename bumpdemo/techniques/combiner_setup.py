@@ -1,0 +1,65 @@
+"""Any register-combiner setup drawn on the torus: ``bumpdemo combiners FILE --out``.
+
+The setup's fragment shader is :func:`~bumpdemo.combiners.compile_glsl`; the vertex
+half is ``shaders/combiner_setup/setup.vert``. Each texture unit is bound to a named
+source (:mod:`bumpdemo.combiners.bindings`). The primary and secondary colours are
+per-vertex fixed-function lighting; fog reads as zero. Constant colours are the
+setup's own.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import moderngl
+import numpy as np
+
+from ..combiners import CombinerConfig, compile_glsl, uniform_values
+from ..combiners.bindings import SOURCES, check_bindings, texture_targets
+from ..gl.programs import load_program
+from ..gl.scene_cache import SceneResources
+from ..scene import Scene
+from .base import Frame, Technique, set_uniforms
+
+
+class CombinerSetupTechnique(Technique):
+    """One pass of ``config`` with the given texture bindings (not a scene technique)."""
+
+    name = "combiner-setup"
+
+    def __init__(self, ctx: moderngl.Context, resources: SceneResources,
+                 config: CombinerConfig, bindings: Mapping[int, str]) -> None:
+        super().__init__(ctx, resources)
+        check_bindings(config, bindings)
+        self.config, self.bindings = config, dict(bindings)
+        defines = {f"TEXCOORD{unit}": SOURCES[self.bindings.get(unit, "none")][1]
+                   for unit in range(4)}
+        self.prog = self.program(load_program(
+            ctx, "combiner_setup/setup.vert",
+            fragment_source=compile_glsl(config, texture_targets(self.bindings)),
+            defines=defines))
+
+    def _texture(self, source: str, scene: Scene) -> moderngl.Texture | moderngl.TextureCube:
+        if source == "normalmap":
+            return self.resources.normal_map(scene)
+        if source == "colour":
+            return self.resources.color_texture(scene)
+        if source == "height":
+            return self.resources.height_texture(scene)
+        return self.resources.cube_map(scene.cube_size)
+
+    def draw(self, frame: Frame) -> None:
+        scene, prog = frame.scene, self.prog
+        for unit in range(4):
+            name = f"u_texture{unit}"
+            if name in prog:
+                self._texture(self.bindings[unit], scene).use(location=unit)
+                prog[name] = unit
+        set_uniforms(prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
+                     u_eye_model=frame.eye_model,
+                     u_light_color=np.clip(scene.light_color, 0.0, 1.0),
+                     u_ambient=float(scene.ambient), u_shininess=float(scene.shininess),
+                     u_fog=(0.0, 0.0, 0.0, 0.0), **uniform_values(self.config))
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.vao(prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
+
