@@ -13,6 +13,7 @@ _REGISTRY = {
     "textured": "textured:Textured",
     "dot3": "dot3:Dot3",
     "emboss": "emboss:Emboss",
+    "perpixel": "perpixel:PerPixel",
     "reference": "reference:Reference",
 }
 

@@ -1,37 +1,139 @@
-"""`reference`: the article's lighting formula evaluated exactly per pixel, in float.
+"""`reference`: the ground truth — the analytic torus ray-cast per pixel, exactly lit.
 
-The ground truth every other technique's error is measured against (see
-``shaders/reference/reference.frag`` and its NumPy twin :mod:`bumpdemo.blinn`): the
-normal from the float normal map (trilinear over float mip levels), L and H from
-the per-pixel position, true ``pow``, Kilgard's self-shadowing ramp — and no cube
-maps, no 8-bit data, no combiners.
+No triangles: a quad over the torus' screen-space bounds is drawn, and every
+fragment intersects its view ray with the torus (R, r) itself
+(``shaders/reference/reference.frag`` explains the method and its numerics). At
+the exact hit it evaluates the article's formula in float
+(``shaders/common/exact_shading.glsl``, NumPy twin :mod:`bumpdemo.blinn`): texture
+coordinates from the hit's exact (u, v) — the parametrisation and tangent frame of
+:mod:`bumpdemo.geometry` — L and H from the hit point, the float normal map with
+box-filtered float mips at the level given by the exact texture-coordinate
+derivatives, and depth from the hit. Back faces are culled as the mesh techniques
+cull them. ``perpixel`` is the same formula on the triangle mesh; the two differ by
+the mesh's faceting only.
+
+The CPU side (:func:`ray_uniforms`) brings everything into *torus units* (lengths
+over R + r), builds the per-pixel ray steps from the inverse model-view matrix in
+float64, and passes them as double uniforms when the context has
+``GL_ARB_gpu_shader_fp64`` (``fp64`` is then True; float otherwise).
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import moderngl
 import numpy as np
 
+from ..scene import Scene
 from ..shaders import load_program
 from .base import Frame, Technique, set_uniforms
+
+FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
+#: The smallest march step, as a fraction of the pixel footprint: a sliver of
+#: surface thinner than this may be stepped over (a thousandth of a pixel).
+MIN_STEP = 1e-3
+
+
+@dataclass(frozen=True)
+class RayUniforms:
+    """The reference shader's uniforms for one frame (torus units, model space)."""
+
+    R: float
+    r: float
+    eye: np.ndarray
+    forward: np.ndarray
+    right: np.ndarray
+    up: np.ndarray
+    center: tuple[float, float]
+    clip: tuple[float, float]
+    depth: tuple[float, float]
+    light: np.ndarray
+    bounds: tuple[float, float, float, float]
+
+
+def ray_uniforms(scene: Scene, size: tuple[int, int]) -> RayUniforms:
+    """The rays of every pixel of a ``size`` frame of ``scene``, in torus units.
+
+    Pixel (x, y) (window coordinates, centres at +0.5) looks along
+    ``forward + (x − w/2)·right + (y − h/2)·up``, whose component along ``forward`` is
+    1, so the ray parameter of that direction is the eye depth. ``bounds`` is the
+    torus' bounding box projected to NDC (the whole viewport when a corner is behind
+    the near plane).
+    """
+    w, h = size
+    aspect = w / max(h, 1)
+    unit = scene.major_radius + scene.minor_radius
+    inverse_modelview = scene._matrices()[2]
+    right_axis, up_axis, back_axis = (inverse_modelview[:3, k] for k in range(3))
+    tan_half = math.tan(math.radians(scene.fov) / 2)
+    right = right_axis * (2.0 * tan_half * aspect / w)
+    up = up_axis * (2.0 * tan_half / h)
+    near, far = scene.clip_planes()
+    depth = ((far + near) / (far - near), 2.0 * far * near / ((far - near) * unit))
+    return RayUniforms(
+        R=scene.major_radius / unit, r=scene.minor_radius / unit,
+        eye=scene.eye_model_space() / unit, forward=-back_axis, right=right, up=up,
+        center=(w / 2, h / 2), clip=(near / unit, far / unit), depth=depth,
+        light=scene.light_model_space() / unit, bounds=screen_bounds(scene, aspect, size),
+    )
+
+
+def screen_bounds(scene: Scene, aspect: float, size: tuple[int, int]
+                  ) -> tuple[float, float, float, float]:
+    """The NDC rectangle (x0, y0, x1, y1) that holds the torus, a pixel wider each side."""
+    R, r = scene.major_radius, scene.minor_radius
+    e = R + r
+    corners = np.array([(x, y, z, 1.0) for x in (-e, e) for y in (-e, e) for z in (-r, r)])
+    clip = corners @ (scene.projection_matrix(aspect) @ scene.modelview_matrix()).T
+    near = scene.clip_planes()[0]
+    if (clip[:, 3] <= near).any():
+        return (-1.0, -1.0, 1.0, 1.0)
+    ndc = clip[:, :2] / clip[:, 3:4]
+    pad = 2.0 / np.array(size, dtype=np.float64)
+    lo = np.clip(ndc.min(axis=0) - pad, -1.0, 1.0)
+    hi = np.clip(ndc.max(axis=0) + pad, -1.0, 1.0)
+    return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
 
 
 class Reference(Technique):
     name = "reference"
 
-    def __init__(self, ctx: moderngl.Context, resources) -> None:  # noqa: ANN001
+    def __init__(self, ctx: moderngl.Context, resources, fp64: bool | None = None  # noqa: ANN001
+                 ) -> None:
         super().__init__(ctx, resources)
-        self.prog = self.program(load_program(ctx, "reference/reference.vert",
-                                              "reference/reference.frag"))
+        self.fp64 = FP64_EXTENSION in ctx.extensions if fp64 is None else fp64
+        self.prog = self.program(load_program(
+            ctx, "reference/reference.vert", "reference/reference.frag",
+            defines={"REFERENCE_FP64": True if self.fp64 else None}))
+        self.proxy = ctx.vertex_array(self.prog, [])
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        mesh = self.resources.mesh(scene)
+        rays = ray_uniforms(scene, frame.size)
         self.resources.float_normal_map(scene).use(location=0)
         self.resources.color_texture(scene).use(location=1)
-        set_uniforms(self.prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
-                     u_eye_model=frame.eye_model, u_light_color=np.asarray(scene.light_color),
-                     u_ambient=scene.ambient, u_shininess=scene.shininess,
-                     u_specular=scene.specular, u_normal_map=0, u_color_map=1)
-        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        self.vao(self.prog, mesh).render(moderngl.TRIANGLES)
+        real = float if self.fp64 else np.float32
+        values = {
+            "u_R": rays.R, "u_r": rays.r, "u_min_step": MIN_STEP,
+            "u_eye": rays.eye, "u_forward": rays.forward, "u_right": rays.right,
+            "u_up": rays.up, "u_light": rays.light,
+        }
+        for name, value in values.items():
+            member = self.prog.get(name, None)
+            if member is not None:
+                member.value = (tuple(real(x) for x in value) if isinstance(value, np.ndarray)
+                                else real(value))
+        set_uniforms(self.prog, u_bounds=np.asarray(rays.bounds), u_center=rays.center,
+                     u_clip=rays.clip, u_depth=rays.depth,
+                     u_repeat=tuple(float(x) for x in scene.texture_repeat),
+                     u_light_color=np.asarray(scene.light_color), u_ambient=scene.ambient,
+                     u_shininess=scene.shininess, u_specular=scene.specular,
+                     u_normal_map=0, u_color_map=1)
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
+
+    def release(self) -> None:
+        self.proxy.release()
+        super().release()

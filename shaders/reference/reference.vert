@@ -1,21 +1,14 @@
-// `reference`: the exact per-pixel evaluation every other technique is measured
-// against. The vertex stage only passes the model-space position and the tangent
-// frame on; L, H and the tangent-space transform are done per pixel.
-#include "common/transform.glsl"
+// `reference`: the bounding proxy. One quad over the torus' screen-space bounds
+// (u_bounds: x0, y0, x1, y1 in NDC, computed on the CPU from the projected bounding
+// box, the whole viewport when the camera is near or inside it). Every fragment
+// casts its own ray at the analytic torus (reference.frag); nothing here is the
+// torus' geometry.
+uniform vec4 u_bounds;
 
-in vec3 in_normal;
-in vec3 in_tangent;
-in vec2 in_texcoord;
-
-out vec3 v_position;
-out vec3 v_normal;
-out vec3 v_tangent;
-out vec2 v_texcoord;
+const vec2 CORNERS[4] = vec2[4](vec2(0.0, 0.0), vec2(1.0, 0.0), vec2(0.0, 1.0),
+                                vec2(1.0, 1.0));
 
 void main() {
-    transform_vertex();
-    v_position = in_position;
-    v_normal = in_normal;
-    v_tangent = in_tangent;
-    v_texcoord = in_texcoord;
+    vec2 c = CORNERS[gl_VertexID];
+    gl_Position = vec4(mix(u_bounds.xy, u_bounds.zw, c), 0.0, 1.0);
 }
