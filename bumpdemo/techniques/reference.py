@@ -31,9 +31,6 @@ from ..shaders import load_program
 from .base import Frame, Technique, set_uniforms
 
 FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
-#: The smallest march step, as a fraction of the pixel footprint: a sliver of
-#: surface thinner than this may be stepped over (a thousandth of a pixel).
-MIN_STEP = 1e-3
 
 
 @dataclass(frozen=True)
@@ -116,7 +113,7 @@ class Reference(Technique):
         self.resources.color_texture(scene).use(location=1)
         real = float if self.fp64 else np.float32
         values = {
-            "u_R": rays.R, "u_r": rays.r, "u_min_step": MIN_STEP,
+            "u_R": rays.R, "u_r": rays.r,
             "u_eye": rays.eye, "u_forward": rays.forward, "u_right": rays.right,
             "u_up": rays.up, "u_light": rays.light,
         }

@@ -8,13 +8,17 @@
 //
 // Numerics. Everything is in torus units (lengths divided by R + r on the CPU), and
 // with ARB_gpu_shader_fp64 (REFERENCE_FP64, the default where the context has it)
-// the ray set-up, the march and the root in double: the ray direction is built as
-// forward + x·right + y·up from double uniforms, so a telephoto view from 1e5 away
-// keeps sub-pixel directions. The root is found without the quartic (whose float
-// coefficients are ill-conditioned): sphere tracing on the exact distance to the
-// tube, which is 1-Lipschitz and so never steps over the surface, over-relaxed by
-// 1.6 with Keinert et al.'s fall-back; a sign change brackets the root, which
-// Newton's method on the distance, guarded by bisection, polishes.
+// the ray set-up and the root are in double: the ray direction is built as
+// forward + x·right + y·up from double uniforms (a telephoto view from 1e5 away keeps
+// sub-pixel directions), and the ray origin is moved to where the ray enters the
+// bounding sphere, so the quartic's coefficients are O(1). Its roots are isolated
+// by bracketing — Q'' is a quadratic, so Q' is monotonic between its roots, and Q
+// between the roots of Q' — and each bracketed root is polished by Newton's method
+// kept inside the bracket: no closed-form quartic formula (ill-conditioned) and no
+// iteration count that a grazing ray could exhaust (sphere tracing stalled on rays
+// skimming the tube and left holes). In float (no fp64), Q's rounding is about 1e-7
+// of O(1) terms while Q ≈ 4R²·2r·δ at a distance δ from the surface, so thin tubes
+// (r ≲ 1e-2 of R + r) lose accuracy there: README, Limits.
 //
 // Culling, as the mesh techniques' back-face culling: the surface is two sheets,
 //   outer  g1 = |(ρ − R, z)| − r = 0   (the whole torus for R ≥ r; the spindle's apple)
@@ -52,90 +56,88 @@ uniform vec2 u_clip;              // near and far plane distances, torus units
 uniform vec2 u_depth;             // z_ndc = u_depth.x − u_depth.y / eye depth (torus units)
 uniform vec3r u_light;            // light, model space, torus units
 uniform vec2 u_repeat;            // texture repeats along u and v
-uniform real u_min_step;          // smallest march step, relative to the pixel footprint
 
 out vec4 frag_color;
 
-const int MAX_STEPS = 512;
 const int MAX_POLISH = 60;
-const float OVER_RELAX = 1.6;
 const float TWO_PI = 6.28318530717958647692;
 
-// The signed distances to the outer sheet and to the lemon's circle (see above).
-real g_outer(vec3r p) { return length(vec2r(length(p.xy) - u_R, p.z)) - u_r; }
-real g_lemon(vec3r p) { return length(vec2r(length(p.xy) + u_R, p.z)) - u_r; }
+// The torus' quartic along the ray o + s·d (|d| = 1, torus units):
+//   Q(s) = (|p|² + R² − r²)² − 4R²ρ² = F_outer(p) · F_lemon(p),
+//   F_outer = (ρ − R)² + z² − r²,  F_lemon = (ρ + R)² + z² − r²,
+// as s⁴ + c.x·s³ + c.y·s² + c.z·s + c.w. Q > 0 outside the tube and inside the lemon,
+// Q < 0 in the tube's body; so the visible crossings (see the culling note above)
+// are exactly those where Q falls from + to −.
+struct Quartic { real c3, c2, c1, c0; };
 
-// 0: outside the tube; 1: in the tube's body; 2: in the lemon (spindle only).
-int region(real a, real b) { return b <= 0.0 ? 2 : (a <= 0.0 ? 1 : 0); }
-
-// d/dt of g along the ray direction d (sheet: +1 outer, −1 lemon).
-real g_slope(vec3r p, vec3r d, real sheet) {
-    real rho = length(p.xy);
-    vec2r radial = rho > 0.0 ? p.xy / rho : vec2r(1.0, 0.0);
-    vec2r q = vec2r(rho + sheet * -u_R, p.z);
-    real len = length(q);
-    if (len <= 0.0) return real(0.0);
-    return (q.x * dot(radial, d.xy) + q.y * d.z) / len;
+Quartic quartic(vec3r o, vec3r d) {
+    real b = dot(o, d);
+    real k = dot(o, o) + u_R * u_R - u_r * u_r;
+    real a2 = dot(d.xy, d.xy);
+    real g = dot(o.xy, d.xy);
+    real c0 = dot(o.xy, o.xy);
+    real R2 = 4.0 * u_R * u_R;
+    return Quartic(4.0 * b, 4.0 * b * b + 2.0 * k - R2 * a2, 4.0 * b * k - 2.0 * R2 * g,
+                   k * k - R2 * c0);
 }
 
-real g_sheet(vec3r p, real sheet) { return sheet > 0.0 ? g_outer(p) : g_lemon(p); }
+real q0(Quartic q, real s) { return (((s + q.c3) * s + q.c2) * s + q.c1) * s + q.c0; }
+real q1(Quartic q, real s) { return ((4.0 * s + 3.0 * q.c3) * s + 2.0 * q.c2) * s + q.c1; }
+real q2(Quartic q, real s) { return (12.0 * s + 6.0 * q.c3) * s + 2.0 * q.c2; }
 
-// The root of g_sheet in [lo, hi] (sign change bracketed): Newton, guarded by bisection.
-real polish(vec3r o, vec3r d, real lo, real hi, real sheet) {
-    real g_lo = g_sheet(o + lo * d, sheet);
-    real t = 0.5 * (lo + hi);
+// The root in [lo, hi] of Q (order 0) or Q' (order 1), monotonic there with a sign
+// change: Newton's method, every step kept inside the shrinking bracket (bisection
+// where Newton would leave it).
+real root(Quartic q, int order, real lo, real hi) {
+    real f_lo = order == 0 ? q0(q, lo) : q1(q, lo);
+    real s = 0.5 * (lo + hi);
     for (int i = 0; i < MAX_POLISH; ++i) {
-        vec3r p = o + t * d;
-        real g = g_sheet(p, sheet);
-        if (g == 0.0) break;
-        if ((g > 0.0) == (g_lo > 0.0)) { lo = t; g_lo = g; } else { hi = t; }
-        real slope = g_slope(p, d, sheet);
-        real next = slope != 0.0 ? t - g / slope : 0.5 * (lo + hi);
+        real f = order == 0 ? q0(q, s) : q1(q, s);
+        if (f == 0.0) break;
+        if ((f > 0.0) == (f_lo > 0.0)) { lo = s; f_lo = f; } else { hi = s; }
+        real slope = order == 0 ? q1(q, s) : q2(q, s);
+        real next = slope != 0.0 ? s - f / slope : 0.5 * (lo + hi);
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        bool done = abs(next - t) <= REL_EPS * abs(t) || hi - lo <= REL_EPS * abs(hi);
-        t = next;
+        bool done = abs(next - s) <= REL_EPS * abs(s) || hi - lo <= REL_EPS * abs(hi);
+        s = next;
         if (done) break;
     }
-    return t;
+    return s;
 }
 
-// Marches the ray o + t·d (d unit) over [t0, t1]; returns the hit's t, or −1, and
-// which sheet was hit (+1 outer, −1 lemon). footprint: a pixel's width per unit t.
-real march(vec3r o, vec3r d, real t0, real t1, real footprint, out real sheet) {
-    sheet = 1.0;
-    real t = t0;
-    vec3r p = o + t * d;
-    int reg = region(g_outer(p), g_lemon(p));
-    real prev_t = t;
-    real prev_dist = 0.0;
-    real omega = OVER_RELAX;
-    for (int i = 0; i < MAX_STEPS; ++i) {
-        p = o + t * d;
-        real a = g_outer(p);
-        real b = g_lemon(p);
-        int now = region(a, b);
-        if (now != reg) {   // a sign change: the step [prev_t, t] brackets a sheet
-            if (reg == 0) { sheet = 1.0; return polish(o, d, prev_t, t, 1.0); }
-            if (reg == 2) { sheet = -1.0; return polish(o, d, prev_t, t, -1.0); }
-            reg = now;      // body → outside, body → lemon: a back face, culled
+// The first s in [s0, s1] where Q falls through 0, or −1. The roots are isolated
+// first: Q'' is a quadratic (closed form), between its roots Q' is monotonic and its
+// roots are bracketed, and between those Q is monotonic — so every interval holds at
+// most one root of Q, bracketed by a sign change, also at grazing incidence.
+real first_hit(Quartic q, real s0, real s1) {
+    real knots[7];
+    int n = 0;
+    knots[n++] = s0;
+    // Q'' = 12s² + 6c3·s + 2c2
+    real disc = 36.0 * q.c3 * q.c3 - 96.0 * q.c2;
+    real inflect[2];
+    int m = 0;
+    if (disc > 0.0) {
+        real sq = sqrt(disc);
+        inflect[0] = (-6.0 * q.c3 - sq) / 24.0;
+        inflect[1] = (-6.0 * q.c3 + sq) / 24.0;
+        m = 2;
+    }
+    // Q' is monotonic on [s0, i0], [i0, i1], [i1, s1] (the i inside [s0, s1]).
+    real a = s0;
+    for (int j = 0; j <= m; ++j) {
+        real b = j < m ? clamp(inflect[j], s0, s1) : s1;
+        if (b > a) {
+            real fa = q1(q, a), fb = q1(q, b);
+            if ((fa > 0.0) != (fb > 0.0)) knots[n++] = root(q, 1, a, b);
+            a = b;
         }
-        real dist = min(abs(a), abs(b));   // no boundary within this radius of p
-        // An over-relaxed step whose sphere misses the last one may have skipped a
-        // sliver of surface: go back to the plain step, and stay plain.
-        if (omega > 1.0 && i > 0 && prev_dist + dist < t - prev_t) {
-            t = prev_t + prev_dist;
-            omega = 1.0;
-            continue;
-        }
-        real min_step = u_min_step * footprint * t + REL_EPS * (abs(t) + 1.0);
-        prev_t = t;
-        prev_dist = dist;
-        t += max(omega * dist, min_step);
-        if (t > t1) {
-            if (omega == 1.0) return real(-1.0);
-            t = prev_t + prev_dist;
-            omega = 1.0;
-        }
+    }
+    knots[n++] = s1;
+    for (int j = 0; j + 1 < n; ++j) {
+        real lo = knots[j], hi = knots[j + 1];
+        if (hi <= lo) continue;
+        if (q0(q, lo) > 0.0 && q0(q, hi) <= 0.0) return root(q, 0, lo, hi);
     }
     return real(-1.0);
 }
@@ -160,13 +162,19 @@ void main() {
     real t0 = max(span.x, real(u_clip.x) * dir_len);
     real t1 = min(span.y, real(u_clip.y) * dir_len);
     if (t0 > t1) discard;
-    real footprint = length(u_right) / dir_len;   // pixel size per unit t
-    real sheet;
-    real t = march(u_eye, d, t0, t1, footprint, sheet);
-    if (t < 0.0) discard;
+    // Solve about the point where the ray enters the bounding sphere, |o| <= 1.
+    real shift = max(t0, real(0.0));
+    vec3r o = u_eye + shift * d;
+    real s = first_hit(quartic(o, d), t0 - shift, t1 - shift);
+    if (s < 0.0) discard;
+    real t = shift + s;
 
-    vec3r p = u_eye + t * d;
+    vec3r p = o + s * d;
     real rho = length(p.xy);
+    // Which sheet: the one whose implicit function vanishes (the other is ≥ 0 there).
+    real f_outer = (rho - u_R) * (rho - u_R) + p.z * p.z - u_r * u_r;
+    real f_lemon = (rho + u_R) * (rho + u_R) + p.z * p.z - u_r * u_r;
+    real sheet = abs(f_outer) <= abs(f_lemon) ? real(1.0) : real(-1.0);
     vec2r radial = rho > 0.0 ? p.xy / rho : vec2r(1.0, 0.0);
     // The mesh's (u, v): outer sheet P(u, v) directly; the lemon's points belong to
     // ring radius R + r·cos v < 0, i.e. to the mesh's u = azimuth − π.

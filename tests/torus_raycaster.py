@@ -1,0 +1,250 @@
+"""An independent float64 NumPy ray caster of the analytic torus: the test oracle of `reference`.
+
+It shares nothing with ``shaders/reference/`` but the definitions: the scene's
+matrices, the torus' (u, v) parametrisation and tangent frame
+(:mod:`bumpdemo.geometry`), the normal and colour maps' texels, and the formula
+(:func:`bumpdemo.blinn.shade_dot3`). The method is different on every step:
+
+* rays: each pixel centre unprojected through the inverse of projection × model-view
+  (the shader builds forward + x·right + y·up instead);
+* hits: the torus quartic ``(|p|² + R² − r²)² − 4R²ρ² = 0`` in torus units, with the
+  ray origin moved to the bounding sphere, solved for all four roots at once as the
+  eigenvalues of its companion matrices, each real root polished by Newton's method
+  on the exact implicit function of its sheet (the shader sphere-traces a distance);
+* culling: of the roots in front of the near plane, the first whose sheet faces the
+  eye — the outer sheet ``(ρ − R)² + z² = r²`` where the ray enters it, the spindle's
+  lemon ``(ρ + R)² + z² = r²`` where it leaves it (what the mesh's back-face culling
+  shows, see ``shaders/reference/reference.frag``);
+* level of detail: the neighbouring pixels' rays intersected with the hit's tangent
+  plane (finite differences, the shader differentiates analytically), then OpenGL's
+  ``λ = log2 ρ`` with trilinear filtering between box-filtered levels done in NumPy.
+
+``cast`` returns the hits; ``shade`` the 8-bit picture the reference should draw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bumpdemo.blinn import shade_dot3
+from bumpdemo.gpu_resources import color_source
+from bumpdemo.heightfield import load_color_texture, load_heightfield
+from bumpdemo.mipmaps import float_mip_chain, naive_mip_chain
+from bumpdemo.normalmap import normal_map
+from bumpdemo.scene import Scene
+
+
+@dataclass(frozen=True)
+class Hits:
+    """Per pixel (rows top to bottom): coverage, and at covered pixels the hit (torus units)."""
+
+    covered: np.ndarray   # (h, w) bool
+    point: np.ndarray     # (h, w, 3)
+    direction: np.ndarray  # (h, w, 3) unit ray direction
+    t: np.ndarray         # (h, w) distance from the eye
+    sheet: np.ndarray     # (h, w) +1 outer, -1 lemon
+    origin: np.ndarray    # (3,) the eye
+    unit: float           # R + r: scene units per torus unit
+
+
+def pixel_rays(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0, 0.0)
+               ) -> tuple[np.ndarray, np.ndarray, float]:
+    """Eye (torus units) and unit directions (h, w, 3) of the pixel centres (+ offset px)."""
+    w, h = size
+    unit = scene.major_radius + scene.minor_radius
+    mvp = scene.projection_matrix(w / h) @ scene.modelview_matrix()
+    inv = np.linalg.inv(mvp)
+    x = (np.arange(w) + 0.5 + offset[0]) / w * 2 - 1
+    y = ((h - np.arange(h) - 0.5 - offset[1]) / h * 2 - 1)  # row 0 on top
+    ndc = np.stack(np.broadcast_arrays(x[None, :], y[:, None], 0.0, 1.0), axis=-1)
+    world = ndc @ inv.T
+    points = world[..., :3] / world[..., 3:4]
+    eye = scene.eye_model_space()
+    d = points - eye
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    return eye / unit, d, unit
+
+
+def _sheet_g(p: np.ndarray, R: float, r: float, sheet: np.ndarray) -> np.ndarray:
+    rho = np.hypot(p[..., 0], p[..., 1])
+    return (rho - sheet * R) ** 2 + p[..., 2] ** 2 - r * r
+
+
+def _sheet_grad(p: np.ndarray, R: float, sheet: np.ndarray) -> np.ndarray:
+    rho = np.hypot(p[..., 0], p[..., 1])
+    safe = np.where(rho > 0, rho, 1.0)
+    radial = np.where((rho > 0)[..., None], p[..., :2] / safe[..., None], [1.0, 0.0])
+    q = rho - sheet * R
+    return np.concatenate([2 * q[..., None] * radial, 2 * p[..., 2:3]], axis=-1)
+
+
+def cast(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0, 0.0)
+         ) -> Hits:
+    """The first visible hit of every pixel's ray (see the module docstring)."""
+    eye, d, unit = pixel_rays(scene, size, offset)
+    R, r = scene.major_radius / unit, scene.minor_radius / unit
+    near, far = (x / unit for x in scene.clip_planes())
+    forward = -scene._matrices()[2][:3, 2]
+    depth_per_t = d @ forward  # eye depth per unit t
+    # Move the origin to the bounding sphere (radius 1) to keep the quartic tame.
+    b = d @ eye
+    c = eye @ eye - 1.0
+    disc = b * b - c
+    t_in = np.where(disc >= 0, -b - np.sqrt(np.maximum(disc, 0)), np.inf)
+    shift = np.where(np.isfinite(t_in), np.maximum(t_in, 0.0), 0.0)
+    o = eye + shift[..., None] * d
+    # Quartic in s (t = shift + s): A(s) = s² + 2βs + k, ρ² = a2 s² + 2γs + c0.
+    beta = np.sum(o * d, axis=-1)
+    k = np.sum(o * o, axis=-1) + R * R - r * r
+    a2 = d[..., 0] ** 2 + d[..., 1] ** 2
+    gamma = o[..., 0] * d[..., 0] + o[..., 1] * d[..., 1]
+    c0 = o[..., 0] ** 2 + o[..., 1] ** 2
+    coeffs = np.stack([4 * beta, 4 * beta ** 2 + 2 * k - 4 * R * R * a2,
+                       4 * beta * k - 8 * R * R * gamma, k * k - 4 * R * R * c0], axis=-1)
+    flat = coeffs.reshape(-1, 4)
+    companion = np.zeros((flat.shape[0], 4, 4))
+    companion[:, 0, :] = -flat
+    companion[:, 1, 0] = companion[:, 2, 1] = companion[:, 3, 2] = 1.0
+    roots = np.linalg.eigvals(companion).reshape(*d.shape[:2], 4)
+    s = roots.real
+    plausible = (np.abs(roots.imag) <= 1e-6) & (disc[..., None] >= 0)
+    # Newton on the sheet's implicit function, from each root (sheet by proximity).
+    t = shift[..., None] + s
+    dd = d[..., None, :]
+    p = eye + t[..., None] * dd
+    sheet = np.where(np.abs(_sheet_g(p, R, r, 1.0)) <= np.abs(_sheet_g(p, R, r, -1.0)),
+                     1.0, -1.0)
+    for _ in range(8):
+        g = _sheet_g(p, R, r, sheet)
+        slope = np.sum(_sheet_grad(p, R, sheet) * dd, axis=-1)
+        step = np.divide(g, slope, out=np.zeros_like(g), where=np.abs(slope) > 1e-300)
+        step = np.clip(step, -1e-3, 1e-3)
+        t = t - step
+        p = eye + t[..., None] * dd
+    facing = np.sum(_sheet_grad(p, R, sheet) * dd, axis=-1) * sheet < 0
+    depth = t * depth_per_t[..., None]
+    valid = plausible & facing & (depth >= near) & (depth <= far)
+    valid &= np.abs(_sheet_g(p, R, r, sheet)) <= 1e-9
+    t_hit = np.where(valid, t, np.inf).min(axis=-1)
+    pick = np.where(valid, t, np.inf).argmin(axis=-1)
+    covered = np.isfinite(t_hit)
+    sheet_hit = np.take_along_axis(sheet, pick[..., None], -1)[..., 0]
+    t_hit = np.where(covered, t_hit, 0.0)
+    point = eye + t_hit[..., None] * d
+    return Hits(covered, point, d, t_hit, np.where(covered, sheet_hit, 1.0), eye, unit)
+
+
+def surface_frame(point: np.ndarray, sheet: np.ndarray, R: float
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(u, v, T, B, N) of the mesh parametrisation at hit points (geometry's convention)."""
+    rho = np.hypot(point[..., 0], point[..., 1])
+    azimuth = np.arctan2(point[..., 1], point[..., 0])
+    # The lemon's points have ring radius R + r·cos v < 0: mesh u = azimuth − π.
+    u = np.mod(np.where(sheet > 0, azimuth, azimuth - np.pi), 2 * np.pi)
+    cos_v_times_r = np.where(sheet > 0, rho - R, -(rho + R))
+    v = np.mod(np.arctan2(point[..., 2], cos_v_times_r), 2 * np.pi)
+    cu, su, cv, sv = np.cos(u), np.sin(u), np.cos(v), np.sin(v)
+    zero = np.zeros_like(u)
+    T = np.stack([-su, cu, zero], -1)
+    B = np.stack([-sv * cu, -sv * su, cv], -1)
+    N = np.stack([cv * cu, cv * su, sv], -1)
+    return u, v, T, B, N
+
+
+def box_chain(rgb: np.ndarray) -> list[np.ndarray]:
+    """A colour texture's mip chain as a driver's box filter makes it (float, [0, 1])."""
+    return [level.astype(np.float64) / 255.0 for level in naive_mip_chain(rgb)]
+
+
+def bilinear(tex: np.ndarray, st: np.ndarray) -> np.ndarray:
+    """GL_LINEAR + GL_REPEAT lookup of a (h, w, c) level at (n, 2) coordinates."""
+    h, w = tex.shape[:2]
+    x = st[:, 0] * w - 0.5
+    y = st[:, 1] * h - 0.5
+    x0, y0 = np.floor(x), np.floor(y)
+    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
+    x0, y0 = x0.astype(np.int64) % w, y0.astype(np.int64) % h
+    x1, y1 = (x0 + 1) % w, (y0 + 1) % h
+    return ((tex[y0, x0] * (1 - fx) + tex[y0, x1] * fx) * (1 - fy)
+            + (tex[y1, x0] * (1 - fx) + tex[y1, x1] * fx) * fy)
+
+
+def trilinear(chain: list[np.ndarray], st: np.ndarray, lod: np.ndarray) -> np.ndarray:
+    """GL_LINEAR_MIPMAP_LINEAR (magnification: GL_LINEAR on level 0) at level ``lod``."""
+    lod = np.clip(lod, 0.0, len(chain) - 1)
+    lo = np.floor(lod).astype(int)
+    frac = (lod - lo)[:, None]
+    out = np.zeros((st.shape[0], chain[0].shape[2]))
+    for level in np.unique(lo):
+        sel = lo == level
+        a = bilinear(chain[level], st[sel])
+        if level + 1 < len(chain):
+            a = a * (1 - frac[sel]) + bilinear(chain[level + 1], st[sel]) * frac[sel]
+        out[sel] = a
+    return out
+
+
+@dataclass(frozen=True)
+class Picture:
+    image: np.ndarray     # (h, w, 3) uint8, background where not covered
+    covered: np.ndarray   # (h, w) bool
+    lod: np.ndarray       # (h, w) the normal map's level of detail (NaN where uncovered)
+
+
+def texture_lod(scene: Scene, size: tuple[int, int], hits: Hits, N: np.ndarray,
+                T: np.ndarray, B: np.ndarray, cos_v: np.ndarray, texels: tuple[int, int]
+                ) -> np.ndarray:
+    """OpenGL's λ = log2 ρ at covered pixels, from neighbouring rays met in the tangent plane."""
+    R = scene.major_radius / hits.unit
+    r = scene.minor_radius / hits.unit
+    rep = np.asarray(scene.texture_repeat, dtype=np.float64) / (2 * np.pi)
+    sel = hits.covered
+    p, n = hits.point[sel], N[sel]
+    rho_axes = []
+    for offset in ((1.0, 0.0), (0.0, 1.0)):
+        _, d2, _ = pixel_rays(scene, size, offset)
+        d2 = d2[sel]
+        t2 = np.sum(n * (p - hits.origin), -1) / np.sum(n * d2, -1)
+        dp = hits.origin + t2[:, None] * d2 - p
+        ds = rep[0] * np.sum(T[sel] * dp, -1) / (R + r * cos_v[sel])
+        dt = rep[1] * np.sum(B[sel] * dp, -1) / r
+        rho_axes.append(np.hypot(ds * texels[0], dt * texels[1]))
+    return np.log2(np.maximum(np.maximum(*rho_axes), 1e-30))
+
+
+def shade(scene: Scene, size: tuple[int, int]) -> Picture:
+    """The picture `reference` should draw, rounded to 8 bits (background uncovered)."""
+    hits = cast(scene, size)
+    R = scene.major_radius / hits.unit
+    u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
+    rep = np.asarray(scene.texture_repeat, dtype=np.float64)
+    st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[hits.covered]
+    vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
+    normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
+    colors = box_chain(load_color_texture(color_source(scene)))
+    lod_n = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1])
+    lod_c = texture_lod(scene, size, hits, N, T, B, np.cos(v), colors[0].shape[1::-1])
+    filtered = trilinear(normals, st, lod_n)
+    material = trilinear(colors, st, lod_c)
+    sel = hits.covered
+    frame = np.stack([T[sel], B[sel], N[sel]], 1)  # rows T, B, N
+    light = scene.light_model_space() / hits.unit - hits.point[sel]
+    light_t = np.einsum("nij,nj->ni", frame, light)
+    view_t = np.einsum("nij,nj->ni", frame, -hits.direction[sel])
+    l_hat = light_t / np.linalg.norm(light_t, axis=1, keepdims=True)
+    v_hat = view_t / np.linalg.norm(view_t, axis=1, keepdims=True)
+    mag = np.linalg.norm(filtered, axis=1)
+    normal = np.where(mag[:, None] > 0, filtered / np.where(mag > 0, mag, 1)[:, None],
+                      [0.0, 0.0, 1.0])
+    color = shade_dot3(normal, mag, light_t, l_hat + v_hat, material,
+                       np.asarray(scene.light_color, dtype=np.float64), scene.ambient,
+                       scene.shininess, scene.specular)
+    w, h = size
+    image = np.zeros((h, w, 3), np.uint8)
+    image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
+    image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
+    lod = np.full((h, w), np.nan)
+    lod[sel] = lod_n
+    return Picture(image, sel, lod)
