@@ -25,6 +25,8 @@ CASES = {
     "emboss": ("emboss", Scene()),
     "emboss_multitexture": ("emboss", Scene(emboss_path="multitexture")),
     "emboss_stone": ("emboss", Scene(heightfield="stone", light=(-2, 1, 2))),
+    "perpixel": ("perpixel", Scene()),
+    "perpixel_rivets": ("perpixel", Scene(heightfield="rivets")),
     "reference": ("reference", Scene()),
     "reference_rivets": ("reference", Scene(heightfield="rivets")),
 }

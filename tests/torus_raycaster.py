@@ -214,8 +214,16 @@ def texture_lod(scene: Scene, size: tuple[int, int], hits: Hits, N: np.ndarray,
     return np.log2(np.maximum(np.maximum(*rho_axes), 1e-30))
 
 
-def shade(scene: Scene, size: tuple[int, int]) -> Picture:
-    """The picture `reference` should draw, rounded to 8 bits (background uncovered)."""
+def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | None = None
+          ) -> Picture:
+    """The picture `reference` should draw, rounded to 8 bits (background uncovered).
+
+    ``color_levels``: the colour texture's mip levels (uint8) as the GPU holds them.
+    They are the driver's (``glGenerateMipmap``), whose rounding is its own — Mesa's
+    levels come out 0.1–0.5 of a level brighter per level than a box filter rounded
+    to nearest — so tests pass the levels read back from GL (texels, not shading);
+    without them a box filter (:func:`box_chain`) stands in.
+    """
     hits = cast(scene, size)
     R = scene.major_radius / hits.unit
     u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
@@ -223,7 +231,8 @@ def shade(scene: Scene, size: tuple[int, int]) -> Picture:
     st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[hits.covered]
     vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
     normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
-    colors = box_chain(load_color_texture(color_source(scene)))
+    colors = (box_chain(load_color_texture(color_source(scene))) if color_levels is None
+              else [level.astype(np.float64) / 255.0 for level in color_levels])
     lod_n = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1])
     lod_c = texture_lod(scene, size, hits, N, T, B, np.cos(v), colors[0].shape[1::-1])
     filtered = trilinear(normals, st, lod_n)
@@ -248,3 +257,49 @@ def shade(scene: Scene, size: tuple[int, int]) -> Picture:
     lod = np.full((h, w), np.nan)
     lod[sel] = lod_n
     return Picture(image, sel, lod)
+
+
+# ---- comparing a render with the caster ---------------------------------------------------
+def grow(mask: np.ndarray, steps: int = 1) -> np.ndarray:
+    """``mask`` dilated by ``steps`` pixels (4-neighbourhood)."""
+    out = mask.copy()
+    for _ in range(steps):
+        o = out.copy()
+        o[1:] |= out[:-1]
+        o[:-1] |= out[1:]
+        o[:, 1:] |= out[:, :-1]
+        o[:, :-1] |= out[:, 1:]
+        out = o
+    return out
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """A render against the caster: coverage and colour statistics (8-bit levels)."""
+
+    coverage_mismatch: int   # pixels covered by exactly one of the two
+    neighbourhood: int       # pixels within 2 px of the caster's silhouette
+    stray: int               # mismatches outside that neighbourhood: holes, speckles
+    interior: np.ndarray     # (h, w) both covered with all 4 neighbours
+    diff: np.ndarray         # (h, w, 3) |render − caster|
+
+    @property
+    def mismatch_fraction(self) -> float:
+        return self.coverage_mismatch / max(self.neighbourhood, 1)
+
+    def stats(self, mask: np.ndarray) -> tuple[float, float, int]:
+        """(mean over channels, 99th percentile of the max channel, max) over ``mask``."""
+        d = self.diff[mask]
+        return float(d.mean()), float(np.percentile(d.max(-1), 99)), int(d.max())
+
+
+def compare(image: np.ndarray, covered: np.ndarray, picture: Picture) -> Comparison:
+    """Compare a render (uint8 image, coverage from its depth buffer) with the caster's."""
+    truth = picture.covered
+    edge = grow(truth) & grow(~truth)
+    hood = grow(edge, 2)
+    mismatch = covered ^ truth
+    interior = ~grow(~(covered & truth))
+    diff = np.abs(image.astype(np.int16) - picture.image.astype(np.int16))
+    return Comparison(int(mismatch.sum()), int(hood.sum()), int((mismatch & ~hood).sum()),
+                      interior, diff)

@@ -1,15 +1,20 @@
 """Shared machinery of the extreme-case tests: render every technique, compare by statistics.
 
 Every GPU case renders a small frame (:data:`SIZE`) of each technique with the
-session's one renderer, and reads the depth buffer of the ``reference`` frame to
-know which pixels the torus covers (the techniques draw the same mesh with the
-same transform, so they cover the same pixels). Comparisons are statistics over
-those pixels, in 8-bit levels: the **mean** |Δ| over all channels, and the **99th
-percentile** of the per-pixel largest channel |Δ| (so that silhouette pixels,
-whose mip level and coverage are the least stable, may differ more, but no more
-than 1 % of them).
+session's one renderer, and reads the depth buffer of the ``perpixel`` frame to
+know which pixels the torus covers (the mesh techniques draw the same mesh with the
+same transform, so they cover the same pixels; ``reference`` ray-casts the analytic
+torus, whose silhouette a coarse mesh does not share, so it must only draw here and
+is checked against a NumPy ray caster in tests/extremes/test_raycast.py).
+Comparisons are statistics over those pixels, in 8-bit levels: the **mean** |Δ|
+over all channels, and the **99th percentile** of the per-pixel largest channel
+|Δ| (so that silhouette pixels, whose mip level and coverage are the least stable,
+may differ more, but no more than 1 % of them).
 
-What each technique is compared with, and why (:func:`comparable_reference`):
+What each technique is compared with, and why (:func:`comparable_reference`) — always
+``perpixel``, the article's exact formula on the *same mesh* (until issue 13 this was
+the ``reference`` technique; the bounds below were measured against it), so that
+these bounds measure the technique's shading, not the mesh's faceting:
 
 * ``dot3`` — with ``reference`` at the *exponent dot3 actually uses*
   (:func:`bumpdemo.techniques.dot3.specular_power`: the largest power of two ≤ the
@@ -57,7 +62,7 @@ from bumpdemo import Scene
 from bumpdemo.techniques.dot3 import specular_power
 
 SIZE = (64, 64)
-TECHNIQUES = ("wireframe", "textured", "dot3", "emboss", "reference")
+TECHNIQUES = ("wireframe", "textured", "dot3", "emboss", "perpixel", "reference")
 DEFAULT_BUMP_SCALE = Scene().bump_scale
 
 
@@ -125,7 +130,7 @@ def stats(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> Stats:
 
 
 def comparable_reference(scene: Scene, technique: str) -> Scene | None:
-    """The ``reference`` scene a technique's frame should be close to (module docstring),
+    """The ``perpixel`` scene a technique's frame should be close to (module docstring),
     or None where no comparison is meaningful."""
     if technique == "dot3":
         power = float(specular_power(scene)) if scene.specular else scene.shininess
@@ -150,19 +155,19 @@ def check_all(renderer, scene: Scene, *, techniques=TECHNIQUES,  # noqa: ANN001
     its bound of its comparable reference. Returns the frames."""
     tolerance = TOLERANCE if tolerance is None else tolerance
     frames = {name: render(renderer, scene, name, size) for name in techniques}
-    reference = frames.get("reference") or render(renderer, scene, "reference", size)
+    reference = frames.get("perpixel") or render(renderer, scene, "perpixel", size)
     covered = reference.covered
     assert covered.mean() >= min_covered, f"the torus covers only {covered.mean():.1%}"
     failures = []
     for name, frame in frames.items():
-        if name == "wireframe":
-            assert frame.covered.any(), "wireframe drew nothing"
+        if name in ("wireframe", "reference"):
+            assert frame.covered.any(), f"{name} drew nothing"
             continue
         assert np.array_equal(frame.covered, covered), f"{name} covers other pixels"
         truth = comparable_reference(scene, name)
         if truth is None or name not in tolerance:
             continue
-        expected = (reference if truth is scene else render(renderer, truth, "reference",
+        expected = (reference if truth is scene else render(renderer, truth, "perpixel",
                                                              size)).image
         result = stats(frame.image, expected, covered)
         if not result.within(tolerance[name]):
