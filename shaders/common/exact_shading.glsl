@@ -21,20 +21,23 @@ float specular_power(float x, float n) {
     return x > 0.0 ? pow(x, n) : (n == 0.0 ? 1.0 : 0.0);
 }
 
+// The formula from unit tangent-space L and H, the normal N' and its magnitude mag.
+vec3 shade_terms(vec3 l, vec3 h, vec3 normal, float mag, vec3 material) {
+    float s = clamp(8.0 * l.z, 0.0, 1.0);
+    float light = u_ambient + s * mag * max(dot(normal, l), 0.0);
+    if (u_specular) {
+        light += s * specular_power(max(dot(normal, h), 0.0), u_shininess);
+    }
+    return material * u_light_color * min(light, 1.0);
+}
+
 // light_t, view_t: tangent-space vectors to the light and the eye (any length);
 // filtered: the filtered float normal-map vector; material: the colour texel.
 vec3 shade_exact(vec3 light_t, vec3 view_t, vec3 filtered, vec3 material) {
     vec3 l = safe_normalize(light_t);
     vec3 v = safe_normalize(view_t);
     vec3 h = safe_normalize(l + v);
-    float s = clamp(8.0 * l.z, 0.0, 1.0);
-
     float mag = length(filtered);
     vec3 normal = mag > 0.0 ? filtered / mag : vec3(0.0, 0.0, 1.0);
-
-    float light = u_ambient + s * mag * max(dot(normal, l), 0.0);
-    if (u_specular) {
-        light += s * specular_power(max(dot(normal, h), 0.0), u_shininess);
-    }
-    return material * u_light_color * min(light, 1.0);
+    return shade_terms(l, h, normal, mag, material);
 }

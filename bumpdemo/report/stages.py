@@ -1,0 +1,135 @@
+"""The error budget's intermediate techniques: one approximation switched on at a time.
+
+The budget (:mod:`.budget`) walks from the exact ``reference`` to ``dot3`` and to
+``emboss`` through techniques that differ by one approximation each. Most steps
+are existing techniques or scene settings (``perpixel`` = the mesh's faceting,
+``mipmaps="naive"``, ``profile``, ``precision``, ``specular``); the ones no
+technique offers live here, report-only, registered on a renderer by
+:func:`install` under the names in :data:`STAGES`:
+
+* ``stage:per-vertex`` — dot3's vertex stage (L and H per vertex in tangent space,
+  interpolated), then the exact per-pixel formula with the float normal map and L, H
+  normalised exactly (``shaders/perpixel/stage.frag``);
+* ``stage:8-bit`` — the same with the 8-bit normal map and the scene's mip chain;
+* ``stage:cube`` — the same with L and H normalised by the 8-bit cube map;
+* ``stage:exponent`` — the same at the profile's power-of-two exponent;
+* ``stage:emboss-float`` — the emboss program with float height maps (no 8-bit
+  heights), so the first-order slope and its shift are measured apart from the
+  8-bit quantisation.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import moderngl
+import numpy as np
+
+from ..gpu_resources import SceneResources
+from ..renderer import Renderer
+from ..scene import Scene
+from ..shaders import load_program
+from ..techniques.base import Frame, Technique, set_uniforms
+from ..techniques.dot3 import specular_power
+from ..techniques.emboss import Emboss
+
+#: dot3.vert's variant that hands L and H on as texture coordinates 1 and 2.
+_DOT3_VERTEX = {"TEXCOORD0": "uv", "TEXCOORD1": "light_t", "TEXCOORD2": "half_t",
+                "NEED_L": True, "NEED_H": True, "NEED_PRIMARY": False, "NEED_SECONDARY": False}
+
+
+class Stage(Technique):
+    """dot3's per-vertex L/H with the exact per-pixel formula, some parts 8-bit."""
+
+    def __init__(self, ctx: moderngl.Context, resources: SceneResources, name: str, *,
+                 eight_bit: bool = False, cube: bool = False, power_of_two: bool = False
+                 ) -> None:
+        super().__init__(ctx, resources)
+        self.name = name  # type: ignore[misc]  # instances of one class, several names
+        self.eight_bit, self.cube, self.power_of_two = eight_bit, cube, power_of_two
+        self.prog = self.program(load_program(
+            ctx, "dot3/dot3.vert", "perpixel/stage.frag",
+            defines={**_DOT3_VERTEX, "STAGE_8BIT": eight_bit, "STAGE_CUBE": cube}))
+
+    def draw(self, frame: Frame) -> None:
+        scene = frame.scene
+        nmap = (self.resources.normal_map(scene) if self.eight_bit
+                else self.resources.float_normal_map(scene))
+        nmap.use(location=0)
+        self.resources.color_texture(scene).use(location=1)
+        if self.cube:
+            self.resources.cube_map(scene.cube_size).use(location=2)
+        shininess = float(specular_power(scene)) if self.power_of_two else scene.shininess
+        set_uniforms(self.prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
+                     u_eye_model=frame.eye_model, u_light_color=np.asarray(scene.light_color),
+                     u_ambient=scene.ambient, u_shininess=shininess,
+                     u_specular=scene.specular, u_normal_map=0, u_color_map=1, u_cube_map=2)
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.vao(self.prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
+
+
+class _FloatEmbossMaps:
+    """SceneResources, but with float (unquantised) emboss height maps."""
+
+    def __init__(self, resources: SceneResources) -> None:
+        self._resources = resources
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._resources, name)
+
+    def emboss_maps(self, scene: Scene) -> tuple[moderngl.Texture, moderngl.Texture]:
+        from ..gltextures import upload_mipmapped_2d
+
+        def build() -> tuple[moderngl.Texture, moderngl.Texture]:
+            level = np.asarray(self._resources.height(scene), dtype=np.float32)
+            bumps, inverted = [], []
+            while True:  # the heights' box-filtered chain, as emboss_mip_chains makes it
+                bump = np.clip(level, 0.0, 1.0) * np.float32(127.5 / 255.0)
+                bumps.append(bump.astype(np.float32))
+                inverted.append((np.float32(128.0 / 255.0) - bump).astype(np.float32))
+                if level.shape == (1, 1):
+                    break
+                if level.shape[0] > 1:
+                    level = 0.5 * (level[0::2] + level[1::2])
+                if level.shape[1] > 1:
+                    level = 0.5 * (level[:, 0::2] + level[:, 1::2])
+            textures = tuple(upload_mipmapped_2d(
+                self._resources.ctx, chain, filter=(moderngl.LINEAR_MIPMAP_NEAREST,
+                                                    moderngl.LINEAR))
+                for chain in (bumps, inverted))
+            for tex in textures:
+                tex.swizzle = "RRR1"
+            return textures  # type: ignore[return-value]
+
+        from ..gpu_resources import source_key
+
+        return self._resources.slot("emboss_maps_float", source_key(scene.heightfield), build)
+
+
+class FloatEmboss(Emboss):
+    """The emboss program reading float height maps."""
+
+    def __init__(self, ctx: moderngl.Context, resources: SceneResources) -> None:
+        super().__init__(ctx, _FloatEmbossMaps(resources))  # type: ignore[arg-type]
+
+
+STAGES: dict[str, Callable[[moderngl.Context, SceneResources], Technique]] = {
+    "stage:per-vertex": lambda ctx, res: Stage(ctx, res, "stage:per-vertex"),
+    "stage:8-bit": lambda ctx, res: Stage(ctx, res, "stage:8-bit", eight_bit=True),
+    "stage:cube": lambda ctx, res: Stage(ctx, res, "stage:cube", eight_bit=True, cube=True),
+    "stage:exponent": lambda ctx, res: Stage(ctx, res, "stage:exponent", eight_bit=True,
+                                             cube=True, power_of_two=True),
+    "stage:emboss-float": FloatEmboss,
+}
+
+
+def install(renderer: Renderer) -> None:
+    """Make the stages drawable by name on ``renderer`` (``renderer.draw(scene, name, …)``).
+
+    The renderer creates registry techniques itself; these report-only ones are put
+    into its technique table, where :meth:`Renderer.close` releases them too.
+    """
+    for name, make in STAGES.items():
+        if name not in renderer._techniques:
+            renderer._techniques[name] = make(renderer.ctx, renderer.resources)
