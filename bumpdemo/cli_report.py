@@ -131,7 +131,7 @@ def command_line(args: argparse.Namespace) -> str:
 def run(args: argparse.Namespace) -> int:
     """Measure, then write the outputs. Returns 0; raises BumpdemoError on bad input."""
     from .report.cases import plan as make_plan
-    from .report.measure import Result, run_report
+    from .report.measure import Measurement, run_report
     from .report.output import PLOT_HINT, write_report
 
     out = prepare_out_dir(args.out)
@@ -144,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
           file=sys.stderr, flush=True)
     started = time.perf_counter()
 
-    def progress(index: int, count: int, config: object, done: list[Result]) -> None:
+    def progress(index: int, count: int, config: object, done: list[Measurement]) -> None:
         rmse = sum(r.rmse for r in done) / len(done)
         p99 = sum(r.p99 for r in done) / len(done)
         ms = sum(r.frame_ms for r in done) / len(done)

@@ -1,10 +1,12 @@
 """``bumpdemo report``: the quick run end to end, its orderings, and the pieces alone.
 
-The end-to-end test runs ``bumpdemo report --quick`` once (a few seconds) in a
+The end-to-end test runs ``bumpdemo report --quick`` once (about ten seconds) in a
 subprocess, exactly as a person would, and checks the CSV is complete and tells the
 expected story: bigger cube maps are more accurate, signed mipmaps beat naive ones
-on the minified torus, the reference matches itself. The pure pieces (error
-statistics, Pareto front, memory accounting, outputs) are tested on small inputs.
+on the minified torus, the reference matches itself, the error budget's steps add up
+to each technique's error and finer meshes are more accurate. The pure pieces (error
+statistics, Pareto front, memory accounting, budget, sweep, outputs) are tested on
+small inputs.
 """
 
 from __future__ import annotations
@@ -20,10 +22,22 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bumpdemo.report.cases import VIEWS, Config, Plan, View, plan, sweep, views
+from bumpdemo.report.cases import (
+    BUDGET,
+    SWEEP_GROUP,
+    VIEWS,
+    Config,
+    Plan,
+    View,
+    all_configs,
+    plan,
+    sweep,
+    tessellation_sweep,
+    views,
+)
 from bumpdemo.report.measure import (
+    Measurement,
     Report,
-    Result,
     accuracy,
     capture,
     error_stats,
@@ -33,12 +47,16 @@ from bumpdemo.report.measure import (
 )
 from bumpdemo.report.output import (
     CSV_COLUMNS,
+    budget,
+    budget_png,
     csv_text,
     findings,
     markdown_text,
     pareto_front,
     plot_png,
     summarise,
+    sweep_png,
+    tessellation,
     write_report,
 )
 from bumpdemo.techniques import TECHNIQUES
@@ -83,24 +101,27 @@ def test_quick_report_writes_every_output(quick):
         assert (out / name).is_file() and str(out / name) in proc.stdout
     md = (out / "report.md").read_text()
     assert "### dot3" in md and "### emboss" in md and "**" in md  # grouped, front in bold
+    assert "## Error budget" in md and "## Tessellation sweep" in md
     assert "llvmpipe" in md or "GL:" in md  # the machine is stated
-    assert len((out / "findings.md").read_text().strip().split("\n\n")) == 3
+    assert len((out / "findings.md").read_text().strip().split("\n\n")) == 5
+    plots = ("error_vs_time.png", "error_budget.png", "tessellation.png")
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        assert not (out / "error_vs_time.png").exists()
+        assert not any((out / name).exists() for name in plots)
         hint = [line for line in proc.stderr.splitlines() if "bumpdemo[report]" in line]
         assert len(hint) == 1
     else:
         from PIL import Image
 
-        with Image.open(out / "error_vs_time.png") as img:
-            assert img.format == "PNG" and min(img.size) > 300
+        for name in plots:
+            with Image.open(out / name) as img:
+                assert img.format == "PNG" and min(img.size) > 300, name
 
 
 def test_quick_report_prints_one_progress_line_per_configuration(quick):
     _, proc, _ = quick
-    configs = sweep(quick=True)
+    configs = all_configs(quick=True)
     lines = [line for line in proc.stderr.splitlines() if line.startswith("[")]
     assert len(lines) == len(configs)
     assert lines[-1].startswith(f"[{len(configs)}/{len(configs)}]")
@@ -110,8 +131,8 @@ def test_quick_report_prints_one_progress_line_per_configuration(quick):
 def test_csv_has_every_technique_view_and_setting(quick):
     _, _, rows = quick
     assert tuple(rows[0]) == CSV_COLUMNS
-    assert {r["technique"] for r in rows} == set(TECHNIQUES)
-    configs = sweep(quick=True)
+    assert set(TECHNIQUES) <= {r["technique"] for r in rows}
+    configs = all_configs(quick=True)
     expected_views = {v.name for v in views(quick=True)} | {"all"}
     for c in configs:
         got = {r["view"] for r in rows if (r["technique"], r["setting"]) == (c.technique,
@@ -157,6 +178,10 @@ def test_quick_report_orderings(quick):
     assert rmse("dot3", "cube=64") < rmse("emboss", "k=0.01") < rmse("textured", "no bumps")
     assert rmse("dot3", "geforce256") > rmse("dot3", "cube=64")  # exponent 8 vs 32
     assert rmse("dot3", "mesh=16x8") > rmse("dot3", "cube=64")
+    # Against the exact torus, the mesh's faceting is most of dot3's error.
+    assert 0 < rmse("perpixel", "mesh=64x32") < rmse("dot3", "cube=64")
+    for technique in ("perpixel", "dot3", "emboss"):
+        assert rmse(technique, "mesh=8x4") > rmse(technique, "mesh=128x64")
     # GL memory: a bigger cube map costs more; emboss builds no normal or cube map.
     mem = {s: int(_row(rows, "dot3", s)["texture_bytes"]) for s in ("cube=8", "cube=256")}
     assert mem["cube=256"] - mem["cube=8"] == 6 * (256**2 - 8**2) * 3
@@ -283,14 +308,14 @@ def test_config_scenes():
 # ---- outputs from a synthetic report (no GL) ----------------------------------------------
 def _synthetic_report() -> Report:
     """Every quick configuration on two views with made-up but ordered numbers."""
-    configs = sweep(quick=True)
+    configs = all_configs(quick=True)
     two = (View("front", "f"), View("far", "far away"))
     results = []
     for i, c in enumerate(configs):
         for j, v in enumerate(two):
             err = 0.0 if c.technique == "reference" else 1.0 + (i * 7 % 11) + j
-            results.append(Result(v.name, c, err, 4 * err, None, 1000, 1.0 + i % 5 + j,
-                                  1000 * (i + 1), 500))
+            results.append(Measurement(v.name, c, err, 4 * err, None, 1000,
+                                       1.0 + i % 5 + j, 1000 * (i + 1), 500))
     machine = {"platform": "test", "cpu": "cpu", "cpu_count": "2", "python": "3",
                "gl_renderer": "fake GL", "gl_version": "0"}
     return Report(Plan(two, configs, (64, 64), 3), tuple(results), machine)
@@ -312,10 +337,10 @@ def test_summaries_csv_and_markdown_agree():
     assert "1. One." in md and "fake GL" in md
 
 
-def test_findings_are_three_sentences_with_numbers():
+def test_findings_are_five_sentences_with_numbers():
     report = _synthetic_report()
     sentences = findings(report, summarise(report.results))
-    assert len(sentences) == 3
+    assert len(sentences) == 5
     assert all(s.endswith(".") and any(ch.isdigit() for ch in s) for s in sentences)
 
 
@@ -327,10 +352,37 @@ def test_without_matplotlib_the_rest_is_still_written(tmp_path, monkeypatch):
     assert not list(tmp_path.glob(".*tmp"))  # atomic writes leave no temporaries
 
 
-def test_plot_is_a_png():
+def test_plots_are_pngs():
     pytest.importorskip("matplotlib")
-    png = plot_png(summarise(_synthetic_report().results), "test")
-    assert png is not None and png[:8] == b"\x89PNG\r\n\x1a\n"
+    summaries = summarise(_synthetic_report().results)
+    for make in (plot_png, budget_png, sweep_png):
+        png = make(summaries, "test")
+        assert png is not None and png[:8] == b"\x89PNG\r\n\x1a\n", make.__name__
+
+
+def test_budget_shares_add_up_to_each_chains_error():
+    summaries = summarise(_synthetic_report().results)
+    chains = budget(summaries)
+    assert [c.name for c, _ in chains] == [c.name for c in BUDGET]
+    by_name = {s.config.name: s for s in summaries}
+    for chain, steps in chains:
+        assert steps[0].source == "mesh faceting"
+        assert sum(st.share for st in steps) == pytest.approx(
+            by_name[chain.steps[-1].config.name].rmse)
+    dot3 = next(steps for c, steps in chains if c.name == "dot3 GeForce3")
+    assert dot3[-1].measured.config.name == "dot3 cube=64"  # the main table's row
+
+
+def test_tessellation_knee_is_the_coarsest_mesh_near_the_finest():
+    configs = tessellation_sweep(quick=False)
+    assert {c.group for c in configs} == {SWEEP_GROUP}
+    errors = [20.0, 8.0, 3.0, 2.05, 2.02, 2.0, 2.0]
+    dot3 = [c for c in configs if c.technique == "dot3"]
+    assert len(dot3) == len(errors)
+    rows = [Measurement("all", c, e, e, None, 1, float(k + 1), 0, 0)
+            for k, (c, e) in enumerate(zip(dot3, errors, strict=True))]
+    (line,) = tessellation(rows)
+    assert line.knee.config.label == "mesh=64x32"  # 2.05 is within 5 % of 2.0
 
 
 def test_config_name_and_settings_text():

@@ -5,8 +5,11 @@ normalisation cube map and signed mipmaps matter, and that a GeForce3 does in on
 pass what a GeForce 256 needs three for. This package turns those claims into
 numbers: it renders a fixed set of views (:mod:`.cases`) with every technique and a
 sweep of settings, measures each picture's error against the exact ``reference``
-and its frame time and GL memory (:mod:`.measure`), and writes a CSV, a Markdown
-table, an error-vs-time plot and three sentences of findings (:mod:`.output`).
+(the analytic torus, ray-cast) and its frame time and GL memory (:mod:`.measure`),
+splits dot3's and emboss's error into its sources by switching their
+approximations on one at a time (the error budget, with the intermediate
+techniques of :mod:`.stages`), sweeps the tessellation, and writes a CSV, a
+Markdown report, three plots and the findings (:mod:`.output`).
 
 ``run_report`` is the whole pipeline without the command line, for tests and
 notebooks; ``bumpdemo report`` (:mod:`bumpdemo.cli_report`) is its front end.
@@ -14,7 +17,8 @@ notebooks; ``bumpdemo report`` (:mod:`bumpdemo.cli_report`) is its front end.
 
 from __future__ import annotations
 
-from .cases import Config, Plan, View, plan
-from .measure import Report, Result, run_report
+from .cases import BUDGET, Chain, Config, Plan, Step, View, plan
+from .measure import Measurement, Report, run_report
 
-__all__ = ["Config", "Plan", "Report", "Result", "View", "plan", "run_report"]
+__all__ = ["BUDGET", "Chain", "Config", "Measurement", "Plan", "Report", "Step", "View",
+           "plan", "run_report"]

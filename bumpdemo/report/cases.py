@@ -25,14 +25,21 @@ stages stop at 8 (:func:`bumpdemo.techniques.dot3.specular_power`). So "2-stage 
 8-stage specular exponent" is measured against one and the same target look.
 
 Configurations (:class:`Config`): a technique plus scene ``settings``. Settings are
-applied to the candidate *and* to its reference render, so the reference is always
-the same scene — the same tessellation, the same specular on/off. Tessellation is
-therefore measured as *shading* error only (how badly a coarse mesh interpolates L,
-H and the tangent frame); a coarse mesh's polygonal silhouette is the same in both
-pictures and does not count. ``candidate_only`` settings go to the candidate alone:
-they ask the technique for a cheaper look than the target (one use: a GeForce3
-restricted to the GeForce 256's exponent 8 while the target stays at 32, which
-separates the exponent's error from the multipass arithmetic's).
+applied to the candidate *and* to its reference render; the reference is the exact
+``reference`` — the analytic torus, ray-cast — which does not read the mesh's
+tessellation, so every error includes the mesh's faceting (texture coordinates,
+position and frame interpolated across flat triangles, and the polygonal
+silhouette). Only settings that change the target look (specular off for the
+diffuse-target rows) change the reference. ``candidate_only`` settings go to the
+candidate alone: they ask the technique for a cheaper look than the target (a
+GeForce3 restricted to the GeForce 256's exponent 8 while the target stays at 32;
+the budget's steps, see :data:`BUDGET`).
+
+The **error budget** (:data:`BUDGET`): chains of configurations from the exact
+picture to a technique, each step switching one more approximation on, in a fixed
+order; each step is measured, and its share is the RMSE after it minus the RMSE
+before it. The **tessellation sweep** (:data:`SWEEP_MESHES`): ``perpixel``, dot3 and
+emboss on tori from 8×4 to 512×256 quads.
 
 Baselines, from which each sweep changes one thing: dot3 = GeForce3 single pass,
 cube map 64, signed mipmaps, float arithmetic, a 64×32 torus; emboss = three passes,
@@ -118,9 +125,13 @@ CUBE_SIZES = (8, 16, 32, 64, 128, 256, 512)
 QUICK_CUBE_SIZES = (8, 64, 256)
 EMBOSS_STRENGTHS = (0.005, 0.01, 0.02, 0.04)
 QUICK_EMBOSS_STRENGTHS = (0.01, 0.04)
-#: (rings, sides); 64×32 is the Scene default and the baseline.
-TESSELLATIONS = ((16, 8), (32, 16), (64, 32), (128, 64))
-QUICK_TESSELLATIONS = ((16, 8), (64, 32))
+#: (rings, sides) of the tessellation sweep; 64×32 is the Scene default.
+SWEEP_MESHES = ((8, 4), (16, 8), (32, 16), (64, 32), (128, 64), (256, 128), (512, 256))
+QUICK_SWEEP_MESHES = ((8, 4), (32, 16), (128, 64))
+#: The techniques of the tessellation sweep.
+SWEEP_TECHNIQUES = ("perpixel", "dot3", "emboss")
+#: The groups of rows that belong to the budget and the sweep, not the main table.
+BUDGET_GROUP, SWEEP_GROUP = "error budget", "tessellation sweep"
 
 #: Settings shared by the dot3 rows (the baseline), spelled out so the CSV says them.
 DOT3_BASE = {"profile": "geforce3", "cube_map": True, "cube_size": 64, "mipmaps": "signed",
@@ -142,24 +153,25 @@ def _mesh(rings: int, sides: int) -> str:
 
 
 def sweep(*, quick: bool) -> tuple[Config, ...]:
-    """The configurations, in report order (quick: fewer values on every axis).
+    """The main table's configurations, in report order (quick: fewer values per axis).
 
     Every axis appears in the quick sweep too, so the test of the quick report
     covers every group.
     """
     cubes = QUICK_CUBE_SIZES if quick else CUBE_SIZES
     strengths = QUICK_EMBOSS_STRENGTHS if quick else EMBOSS_STRENGTHS
-    meshes = QUICK_TESSELLATIONS if quick else TESSELLATIONS
     configs: list[Config] = [
         Config("reference", "self", "ground truth"),
         Config("wireframe", "lines", "no shading"),
         Config("textured", "no bumps", "floor"),
         Config("textured", "diffuse", "diffuse target", {"specular": False}),
+        Config("perpixel", "mesh=64x32", "faceting"),
     ]
     configs += [_dot3(f"cube={n}", "cube map size", cube_size=n) for n in cubes]
     configs += [
         _dot3("cube=off", "normalisation", cube_map=False),
         _dot3("cube=off mesh=16x8", "normalisation", cube_map=False, rings=16, sides=8),
+        _dot3("mesh=16x8", "normalisation", rings=16, sides=8),
         _dot3("mip=naive", "mipmaps", mipmaps="naive"),
         _dot3("mip=none", "mipmaps", mipmaps="none"),
         _dot3("precision=geforce", "precision", precision="geforce"),
@@ -169,16 +181,90 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
         _dot3("geforce3 n=8", "specular exponent", candidate_only={"shininess": 8.0}),
         _dot3("diffuse", "diffuse target", specular=False),
     ]
-    configs += [_dot3(_mesh(r, s), "tessellation", rings=r, sides=s)
-                for r, s in meshes if (r, s) != (64, 32)]
     configs += [_emboss(f"k={k:g}", "strength", emboss_strength=k) for k in strengths]
     configs += [
         _emboss("multitexture", "path", emboss_path="multitexture"),
         _emboss("diffuse", "diffuse target", specular=False),
     ]
-    configs += [_emboss(_mesh(r, s), "tessellation", rings=r, sides=s)
-                for r, s in meshes if (r, s) != (64, 32)]
     return tuple(configs)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of a budget chain: the approximation it switches on, and the result."""
+
+    source: str
+    config: Config
+
+
+@dataclass(frozen=True)
+class Chain:
+    """A budget bar: from the exact picture (error 0) through ``steps`` to ``name``."""
+
+    name: str
+    steps: tuple[Step, ...]
+
+
+def _stage(technique: str, label: str, **candidate: Any) -> Config:
+    return Config(technique, label, BUDGET_GROUP, dict(DOT3_BASE), candidate)
+
+
+FACETING = Step("mesh faceting", Config("perpixel", "mesh=64x32", "faceting"))
+PER_VERTEX = Step("per-vertex L/H", _stage("stage:per-vertex", "float map"))
+EIGHT_BIT = Step("8-bit normal map", _stage("stage:8-bit", "signed mips"))
+CUBE = Step("cube map 64², 8-bit", _stage("stage:cube", "signed mips"))
+
+
+def _budget() -> tuple[Chain, ...]:
+    """The budget chains (see the module docstring); the last step is the technique."""
+    dot3 = _dot3("cube=64", "cube map size", cube_size=64)
+    gf3 = (FACETING, PER_VERTEX, EIGHT_BIT, CUBE,
+           Step("power-of-two exponent", _stage("stage:exponent", "geforce3")),
+           Step("register combiners", dot3))
+    naive = (FACETING, PER_VERTEX, EIGHT_BIT,
+             Step("naive mipmaps", _stage("stage:8-bit", "naive mips", mipmaps="naive")),
+             Step("cube map 64², 8-bit", _stage("stage:cube", "naive mips", mipmaps="naive")),
+             Step("power-of-two exponent", _stage("stage:exponent", "naive mips",
+                                                  mipmaps="naive")),
+             Step("register combiners", _dot3("mip=naive", "mipmaps", mipmaps="naive")))
+    gf256 = (FACETING, PER_VERTEX, EIGHT_BIT, CUBE,
+             Step("power-of-two exponent", _stage("stage:exponent", "geforce256",
+                                                  profile="geforce256")),
+             Step("three passes (GeForce 256)", _dot3("geforce256", "profile",
+                                                      profile="geforce256")),
+             Step("9-bit registers", _dot3("geforce256 precision=geforce", "profile",
+                                           profile="geforce256", precision="geforce")))
+    no_spec = {"specular": False}
+    emboss = (FACETING,
+              Step("no specular", Config("perpixel", "no specular", BUDGET_GROUP, {},
+                                         no_spec)),
+              Step("per-vertex lighting", Config("stage:per-vertex", "no specular",
+                                                 BUDGET_GROUP, {}, no_spec)),
+              Step("first-order slope, shift", Config("stage:emboss-float", "float heights",
+                                                      BUDGET_GROUP, dict(EMBOSS_BASE))),
+              Step("8-bit heights", _emboss("k=0.01", "strength", emboss_strength=0.01)))
+    return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
+            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss))
+
+
+BUDGET: tuple[Chain, ...] = _budget()
+
+
+def tessellation_sweep(*, quick: bool) -> tuple[Config, ...]:
+    """The sweep's configurations: every technique of :data:`SWEEP_TECHNIQUES` per mesh."""
+    meshes = QUICK_SWEEP_MESHES if quick else SWEEP_MESHES
+    base = {"perpixel": {}, "dot3": DOT3_BASE, "emboss": EMBOSS_BASE}
+    return tuple(Config(t, _mesh(r, s), SWEEP_GROUP, {**base[t], "rings": r, "sides": s})
+                 for t in SWEEP_TECHNIQUES for r, s in meshes)
+
+
+def all_configs(*, quick: bool) -> tuple[Config, ...]:
+    """Every configuration a run measures, each once (the budget reuses main rows)."""
+    seen: dict[str, Config] = {}
+    for c in (*sweep(quick=quick), *(s.config for ch in BUDGET for s in ch.steps),
+              *tessellation_sweep(quick=quick)):
+        seen.setdefault(c.name, c)
+    return tuple(seen.values())
 
 
 def views(*, quick: bool) -> tuple[View, ...]:
@@ -223,5 +309,5 @@ def plan(*, quick: bool, size: tuple[int, int] | None = None,
     """
     frames = frames or (QUICK_FRAMES if quick else FULL_FRAMES)
     rounds = 1 if quick else min(FULL_ROUNDS, frames)
-    return Plan(views(quick=quick), sweep(quick=quick),
+    return Plan(views(quick=quick), all_configs(quick=quick),
                 size or (QUICK_SIZE if quick else FULL_SIZE), frames, rounds)

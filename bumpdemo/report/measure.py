@@ -1,7 +1,8 @@
 """Measuring one (view, configuration): error, frame time and GL memory.
 
-**Error** is measured against the ``reference`` technique rendered from the
-configuration's reference scene (see :mod:`.cases`), in 8-bit units (0..255):
+**Error** is measured against the exact ``reference`` technique (the analytic torus,
+ray-cast) rendered from the configuration's reference scene (see :mod:`.cases`), in
+8-bit units (0..255):
 
 * ``rmse`` — root mean square of the per-channel differences over the *covered*
   pixels;
@@ -12,7 +13,8 @@ configuration's reference scene (see :mod:`.cases`), in 8-bit units (0..255):
   only when the optional ``flip_evaluator`` package is importable (not a
   dependency; the column stays empty otherwise).
 
-*Covered* pixels are those where the reference or the candidate drew geometry,
+*Covered* pixels are those where the reference or the candidate drew geometry
+(so a coarse mesh's polygonal silhouette counts where it differs from the torus'),
 read from the **depth buffer** (depth < 1). Not from "differs from the background
 colour", as first proposed: a self-shadowed pixel lit only by the ambient term can
 be exactly the background colour (18, 20, 26) on this dark surface, and would then
@@ -44,6 +46,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 import os
 import platform
 import time
@@ -60,19 +63,23 @@ from ..mipmaps import mip_level_shapes
 from ..renderer import Renderer
 from ..scene import Scene
 from .cases import Config, Plan, View
+from .stages import install as install_stages
 
-#: Scene fields the ``reference`` technique does not read: reference renders of
-#: scenes that differ only in these are the same picture and are rendered once.
+#: Scene fields the ``reference`` technique does not read (it ray-casts the analytic
+#: torus, so the mesh's rings and sides too): reference renders of scenes that differ
+#: only in these are the same picture and are rendered once.
 REFERENCE_IGNORES = frozenset({"cube_map", "cube_size", "mipmaps", "precision", "profile",
-                               "emboss_strength", "emboss_path"})
+                               "emboss_strength", "emboss_path", "rings", "sides"})
 
 _MIPMAP_FILTERS = frozenset({moderngl.NEAREST_MIPMAP_NEAREST, moderngl.LINEAR_MIPMAP_NEAREST,
                              moderngl.NEAREST_MIPMAP_LINEAR, moderngl.LINEAR_MIPMAP_LINEAR})
 
 
 @dataclass(frozen=True)
-class Result:
-    """The measurements of one configuration on one view (see module docstring)."""
+class Measurement:
+    """The one result record: a configuration measured on one view, or — with ``view``
+    ``"all"`` — the aggregate over the views (:func:`bumpdemo.report.output.summarise`:
+    mean errors and times, total pixels, largest memory, ``pareto`` marked)."""
 
     view: str
     config: Config
@@ -83,6 +90,7 @@ class Result:
     frame_ms: float
     texture_bytes: int
     buffer_bytes: int
+    pareto: bool = False
 
     @property
     def gl_bytes(self) -> int:
@@ -91,10 +99,11 @@ class Result:
 
 @dataclass(frozen=True)
 class Report:
-    """All results of a run, with the plan and the machine they were measured on."""
+    """All per-view measurements of a run, with the plan and the machine they were
+    measured on."""
 
     plan: Plan
-    results: tuple[Result, ...]
+    results: tuple[Measurement, ...]
     machine: dict[str, str]
 
 
@@ -279,30 +288,20 @@ def machine_info(renderer: Renderer) -> dict[str, str]:
     }
 
 
-@dataclass(frozen=True)
-class Accuracy:
-    """The time-independent measurements of one (view, configuration)."""
-
-    rmse: float
-    p99: float
-    flip: float | None
-    covered: int
-    texture_bytes: int
-    buffer_bytes: int
-
-
 def accuracy(renderer: Renderer, view: View, config: Config, size: tuple[int, int],
-             reference: Capture) -> Accuracy:
-    """Error and GL memory of ``config`` on ``view`` against the given reference capture."""
+             reference: Capture) -> Measurement:
+    """Error and GL memory of ``config`` on ``view`` against the given reference capture
+    (``frame_ms`` is left NaN: the times are collected separately)."""
     cand = capture(renderer, config.candidate_scene(view), config.technique, size)
     covered = reference.covered | cand.covered
     rmse, p99 = error_stats(reference.rgb, cand.rgb, covered)
     flip = flip_error(reference.rgb, cand.rgb, covered)
     tex, buf = gl_memory(cand.slots)
-    return Accuracy(rmse, p99, flip, int(covered.sum()), tex, buf)
+    return Measurement(view.name, config, rmse, p99, flip, int(covered.sum()), math.nan,
+                       tex, buf)
 
 
-ConfigDone = Callable[[int, int, Config, list[Result]], None]
+ConfigDone = Callable[[int, int, Config, list[Measurement]], None]
 RoundDone = Callable[[int, int], None]
 
 
@@ -315,11 +314,12 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
     called after each round but the last; in the last, ``on_config(index from 1,
     count, config, its results)`` is called as each configuration is complete.
     """
-    acc: dict[tuple[int, int], Accuracy] = {}
+    acc: dict[tuple[int, int], Measurement] = {}
     times: dict[tuple[int, int], list[float]] = {}
     references: dict[tuple, Capture] = {}
-    results: list[Result] = []
+    results: list[Measurement] = []
     with Renderer(backend=backend) as renderer:
+        install_stages(renderer)
         machine = machine_info(renderer)
         for round_index in range(plan.rounds):
             last = round_index == plan.rounds - 1
@@ -337,8 +337,8 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
                         renderer, config.candidate_scene(view), config.technique, plan.size,
                         plan.frames_in_round(round_index)))
                 if last:
-                    done = [Result(view.name, config, **vars(acc[ci, vi]),
-                                   frame_ms=float(np.median(times[ci, vi])))
+                    done = [dataclasses.replace(acc[ci, vi],
+                                                frame_ms=float(np.median(times[ci, vi])))
                             for vi, view in enumerate(plan.views)]
                     results += done
                     if on_config is not None:

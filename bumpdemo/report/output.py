@@ -1,25 +1,39 @@
-"""The report's outputs: ``report.csv``, ``report.md``, ``error_vs_time.png``, ``findings.md``.
+"""The report's outputs: ``report.csv``, ``report.md``, three plots, ``findings.md``.
 
 * **report.csv** — one row per (view, configuration), then one aggregate row per
   configuration with ``view = all``: errors are the *mean* over the views, the frame
   time the mean of the per-view medians, memory the largest. The ``settings``
   column spells out every scene setting (``key=value;...``) so a script can check
   what was measured; ``pareto`` is 1 on the aggregate rows on the Pareto front.
-* **report.md** — the aggregate table grouped by technique, Pareto rows in bold; the
-  per-view RMSE; how it was measured; the findings.
+  Rows of every kind — the main sweep, the error budget's steps, the tessellation
+  sweep — are the same record (:class:`~.measure.Measurement`); ``group`` tells them
+  apart.
+* **report.md** — the main table grouped by technique, Pareto rows in bold; the
+  error budget per chain; the tessellation sweep; the per-view RMSE; how it was
+  measured; the findings.
 * **error_vs_time.png** — RMSE against frame time, one colour per technique, the
-  Pareto front drawn. Needs matplotlib (``pip install 'bumpdemo[report]'``); without
-  it the other files are still written.
-* **findings.md** — three sentences computed from the numbers (:func:`findings`).
+  Pareto front drawn; **error_budget.png** — the budget as stacked bars;
+  **tessellation.png** — error against frame time over the tessellation sweep.
+  They need matplotlib (``pip install 'bumpdemo[report]'``); without it the other
+  files are still written.
+* **findings.md** — sentences computed from the numbers (:func:`findings`).
 
-The Pareto front is taken over the *approximations* of the full look:
+The Pareto front is taken over the main table's *approximations* of the full look:
 ``reference`` (error 0 by definition — it is the target), ``wireframe`` (not a
-shading method) and the diffuse-target rows (measured against a diffuse-only
-reference: an easier question) are left out of it. Wireframe is also left out of
-the plot, whose error axis it would flatten; diffuse-target rows are drawn hollow.
-A row is on the front when no other row is at least as fast *and* at least as
+shading method), the diffuse-target rows (measured against a diffuse-only
+reference: an easier question) and the budget's intermediate stages (not
+techniques a user picks) are left out of it. Wireframe is also left out of the
+plot, whose error axis it would flatten; diffuse-target rows are drawn hollow. A
+row is on the front when no other row is at least as fast *and* at least as
 accurate (compared at the tables' precision), and strictly better in one. Frame
 times vary from run to run, so the front may too; the error columns do not.
+
+The budget's share of a step is the RMSE after it minus the RMSE before it (RMSE
+does not add up exactly, and a step can lower the error: then its share is
+negative, shown in the table and left out of the bars). The tessellation sweep marks,
+per technique, the coarsest mesh whose RMSE is within :data:`MESH_LIMITED` (5 %) of
+the finest mesh's: refining beyond it gains less than that, so the technique has
+stopped being limited by the mesh there.
 """
 
 from __future__ import annotations
@@ -31,12 +45,13 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ..imageio import atomic_write_bytes
-from .cases import Config
-from .measure import Report, Result
+from .cases import BUDGET, BUDGET_GROUP, SWEEP_GROUP, SWEEP_TECHNIQUES, Chain, Config
+from .measure import Measurement, Report
 
 #: Techniques outside the Pareto front (see module docstring).
 NOT_ON_FRONT = frozenset({"reference", "wireframe"})
@@ -45,46 +60,33 @@ NOT_PLOTTED = frozenset({"wireframe"})
 DIFFUSE_TARGET = "diffuse target"
 #: Colours per technique in the plot (colour-blind-safe Okabe–Ito hues).
 COLORS = {"textured": "#999999", "dot3": "#0072B2", "emboss": "#D55E00",
-          "reference": "#009E73", "wireframe": "#000000"}
+          "reference": "#009E73", "wireframe": "#000000", "perpixel": "#CC79A7"}
 PLOT_NAME = "error_vs_time.png"
-PLOT_HINT = (f"{PLOT_NAME} not written: matplotlib is not installed; "
-             "pip install 'bumpdemo[report]' for the plot")
+BUDGET_PLOT = "error_budget.png"
+SWEEP_PLOT = "tessellation.png"
+PLOT_HINT = (f"{PLOT_NAME}, {BUDGET_PLOT} and {SWEEP_PLOT} not written: matplotlib is "
+             "not installed; pip install 'bumpdemo[report]' for the plots")
+#: A technique has stopped being mesh-limited at the coarsest mesh within this
+#: fraction of its finest mesh's RMSE (module docstring).
+MESH_LIMITED = 0.05
 
 CSV_COLUMNS = ("view", "technique", "setting", "group", "settings", "rmse", "p99", "flip",
                "covered_px", "frame_ms", "texture_bytes", "buffer_bytes", "gl_bytes",
                "pareto", "width", "height", "frames")
 
 
-@dataclass(frozen=True)
-class Summary:
-    """One configuration over all views (means; see the module docstring)."""
-
-    config: Config
-    rmse: float
-    p99: float
-    flip: float | None
-    covered: int
-    frame_ms: float
-    texture_bytes: int
-    buffer_bytes: int
-    pareto: bool = False
-
-    @property
-    def gl_bytes(self) -> int:
-        return self.texture_bytes + self.buffer_bytes
-
-
 # ---- aggregation ------------------------------------------------------------------------
-def summarise(results: Sequence[Result]) -> list[Summary]:
-    """One :class:`Summary` per configuration, in the order first measured, front marked."""
-    by_config: dict[str, list[Result]] = {}
+def summarise(results: Sequence[Measurement]) -> list[Measurement]:
+    """One aggregate (``view="all"``) per configuration, in the order first measured,
+    front marked."""
+    by_config: dict[str, list[Measurement]] = {}
     for r in results:
         by_config.setdefault(r.config.name, []).append(r)
     rows = []
     for group in by_config.values():
         flips = [r.flip for r in group if r.flip is not None]
-        rows.append(Summary(
-            config=group[0].config,
+        rows.append(Measurement(
+            view="all", config=group[0].config,
             rmse=float(np.mean([r.rmse for r in group])),
             p99=float(np.mean([r.p99 for r in group])),
             flip=float(np.mean(flips)) if len(flips) == len(group) else None,
@@ -106,7 +108,13 @@ def on_front_eligible(config: Config) -> bool:
     """Whether a configuration competes for the Pareto front: an approximation of the
     full (diffuse + specular) target. Diffuse-target rows answer an easier question
     against another reference, so they are shown but never on the front."""
-    return config.technique not in NOT_ON_FRONT and config.group != DIFFUSE_TARGET
+    return (config.technique not in NOT_ON_FRONT and in_main_table(config)
+            and config.group != DIFFUSE_TARGET)
+
+
+def in_main_table(config: Config) -> bool:
+    """Rows of the main sweep (not only of the budget or the tessellation sweep)."""
+    return config.group not in (BUDGET_GROUP, SWEEP_GROUP)
 
 
 def pareto_front(points: Sequence[tuple[float, float]]) -> list[int]:
@@ -120,12 +128,68 @@ def pareto_front(points: Sequence[tuple[float, float]]) -> list[int]:
     return [int(i) for i in np.flatnonzero(~dominated)]
 
 
+# ---- error budget and tessellation sweep -------------------------------------------------
+@dataclass(frozen=True)
+class BudgetStep:
+    """One measured step of a budget chain: the aggregate after it, and its share."""
+
+    source: str
+    measured: Measurement
+    share: float  # RMSE after this step − RMSE before it
+
+
+def budget(summaries: Sequence[Measurement], chains: Sequence[Chain] = BUDGET
+           ) -> list[tuple[Chain, list[BudgetStep]]]:
+    """Every chain whose steps were all measured, with each step's share."""
+    by_name = {s.config.name: s for s in summaries}
+    out = []
+    for chain in chains:
+        if not all(step.config.name in by_name for step in chain.steps):
+            continue
+        steps, before = [], 0.0
+        for step in chain.steps:
+            m = by_name[step.config.name]
+            steps.append(BudgetStep(step.source, m, m.rmse - before))
+            before = m.rmse
+        out.append((chain, steps))
+    return out
+
+
+@dataclass(frozen=True)
+class SweepLine:
+    """One technique over the tessellation sweep, coarse to fine, and where it stops
+    being mesh-limited (module docstring)."""
+
+    technique: str
+    points: tuple[Measurement, ...]
+    knee: Measurement
+
+
+def mesh_of(m: Measurement) -> str:
+    return f"{m.config.settings['rings']}×{m.config.settings['sides']}"
+
+
+def tessellation(summaries: Sequence[Measurement]) -> list[SweepLine]:
+    """The sweep's lines, one per technique that has at least two meshes measured."""
+    lines = []
+    for technique in SWEEP_TECHNIQUES:
+        pts = sorted((s for s in summaries if s.config.group == SWEEP_GROUP
+                      and s.config.technique == technique),
+                     key=lambda s: s.config.settings["rings"] * s.config.settings["sides"])
+        if len(pts) < 2:
+            continue
+        finest = pts[-1].rmse
+        knee = next(p for p in pts if p.rmse <= (1.0 + MESH_LIMITED) * finest)
+        lines.append(SweepLine(technique, tuple(pts), knee))
+    return lines
+
+
 # ---- CSV ----------------------------------------------------------------------------------
 def _num(value: float | None, digits: int) -> str:
     return "" if value is None else f"{value:.{digits}f}"
 
 
-def csv_text(report: Report, summaries: Sequence[Summary]) -> str:
+def csv_text(report: Report, summaries: Sequence[Measurement]) -> str:
     """The CSV (see the module docstring for its two kinds of row)."""
     w, h = report.plan.size
     buf = io.StringIO()
@@ -133,20 +197,21 @@ def csv_text(report: Report, summaries: Sequence[Summary]) -> str:
     out.writerow(CSV_COLUMNS)
     common = (w, h, report.plan.frames)
 
-    def row(view: str, c: Config, m: Result | Summary, pareto: str) -> list[object]:
-        return [view, c.technique, c.label, c.group, c.settings_text(), _num(m.rmse, 4),
+    def row(m: Measurement, pareto: str) -> list[object]:
+        c = m.config
+        return [m.view, c.technique, c.label, c.group, c.settings_text(), _num(m.rmse, 4),
                 _num(m.p99, 2), _num(m.flip, 5), m.covered, _num(m.frame_ms, 4),
                 m.texture_bytes, m.buffer_bytes, m.gl_bytes, pareto, *common]
 
     for r in report.results:
-        out.writerow(row(r.view, r.config, r, ""))
+        out.writerow(row(r, ""))
     for s in summaries:
-        out.writerow(row("all", s.config, s, str(int(s.pareto))))
+        out.writerow(row(s, str(int(s.pareto))))
     return buf.getvalue()
 
 
 # ---- findings -----------------------------------------------------------------------------
-def _find(summaries: Iterable[Summary], technique: str, label: str) -> Summary | None:
+def _find(summaries: Iterable[Measurement], technique: str, label: str) -> Measurement | None:
     return next((s for s in summaries if s.config.technique == technique
                  and s.config.label == label), None)
 
@@ -160,25 +225,31 @@ def _times(a: float, b: float) -> str:
     return f"{ratio:.1f}× {'lower' if a < b else 'higher'}"
 
 
-def findings(report: Report, summaries: Sequence[Summary]) -> list[str]:
-    """Three sentences, every number taken from this run (fewer if a row is missing).
+def findings(report: Report, summaries: Sequence[Measurement]) -> list[str]:
+    """Five sentences, every number taken from this run (fewer if a row is missing).
 
-    1. the techniques against each other and the floor; 2. how large a cube map has
-    to be, and what no cube map costs; 3. signed vs naive mipmaps on the minified
-    view, and what the GeForce 256 (its exponent in particular) costs.
+    1. the techniques against the exact torus, and how much of dot3's error is the
+    mesh's; 2. how large a cube map has to be, and what no cube map costs; 3. signed
+    vs naive mipmaps on the minified view, and what the GeForce 256 (its exponent in
+    particular) costs; 4. the error budgets; 5. where each technique stops being
+    limited by the mesh.
     """
     out: list[str] = []
     n_views = len(report.plan.views)
     dot3, emboss = _find(summaries, "dot3", "cube=64"), _find(summaries, "emboss", "k=0.01")
     textured, ref = _find(summaries, "textured", "no bumps"), _find(summaries, "reference",
                                                                     "self")
-    if dot3 and emboss and textured and ref:
+    perpixel = _find(summaries, "perpixel", "mesh=64x32")
+    if dot3 and emboss and textured and ref and perpixel:
         out.append(
-            f"Averaged over {n_views} views, GeForce3 Dot3 has {_times(dot3.rmse, emboss.rmse)} "
-            f"error than three-pass emboss (RMSE {dot3.rmse:.1f} vs {emboss.rmse:.1f} "
-            f"8-bit levels; textured without bumps {textured.rmse:.1f}) at "
-            f"{dot3.frame_ms:.1f} vs {emboss.frame_ms:.1f} ms per frame, while the exact "
-            f"per-pixel reference itself takes {ref.frame_ms:.1f} ms on "
+            f"Against the exact, ray-cast torus and averaged over {n_views} views, GeForce3 "
+            f"Dot3 has {_times(dot3.rmse, emboss.rmse)} error than three-pass emboss (RMSE "
+            f"{dot3.rmse:.1f} vs {emboss.rmse:.1f} 8-bit levels; textured without bumps "
+            f"{textured.rmse:.1f}), but the exact formula per pixel on the same 64×32 mesh "
+            f"(`perpixel`) already scores {perpixel.rmse:.2f}: the mesh's faceting is "
+            f"{perpixel.rmse / dot3.rmse:.0%} of Dot3's error. Frame times: Dot3 "
+            f"{dot3.frame_ms:.1f}, emboss {emboss.frame_ms:.1f}, perpixel "
+            f"{perpixel.frame_ms:.1f} ms, the ray-cast reference {ref.frame_ms:.1f} ms on "
             f"{report.machine.get('gl_renderer', 'this GL')}."
         )
     cubes = sorted((s for s in summaries if s.config.group == "cube map size"),
@@ -217,6 +288,26 @@ def findings(report: Report, summaries: Sequence[Summary]) -> list[str]:
             f"{dot3.rmse:.1f} for the GeForce3's single pass, and its specular exponent 8 "
             f"(instead of 32) explains {cause}."
         )
+    chains = {chain.name: steps for chain, steps in budget(summaries)}
+    parts = []
+    for name in ("dot3 GeForce3", "emboss"):
+        steps = chains.get(name)
+        if steps:
+            shares = ", ".join(f"{st.source} {st.share:+.2f}" for st in steps)
+            parts.append(f"{name} (RMSE {steps[-1].measured.rmse:.2f}): {shares}")
+    if parts:
+        out.append("Error budget, each approximation switched on in turn and measured: "
+                   + "; ".join(parts) + ".")
+    lines = tessellation(summaries)
+    if lines:
+        first, last = mesh_of(lines[0].points[0]), mesh_of(lines[0].points[-1])
+        knees = ", ".join(
+            f"{line.technique} at {mesh_of(line.knee)} (RMSE {line.knee.rmse:.2f}, "
+            f"{line.knee.frame_ms:.1f} ms; {mesh_of(line.points[0])}: "
+            f"{line.points[0].rmse:.1f})" for line in lines)
+        out.append(f"Over tori of {first} to {last} quads, each technique stops being "
+                   f"limited by the mesh (within {MESH_LIMITED:.0%} of its {last} error) "
+                   f"at: {knees}.")
     return out
 
 
@@ -230,7 +321,7 @@ def _software(machine: dict[str, str]) -> bool:
     return any(name in renderer for name in ("llvmpipe", "softpipe", "swrast", "lavapipe"))
 
 
-def markdown_text(report: Report, summaries: Sequence[Summary], command: str,
+def markdown_text(report: Report, summaries: Sequence[Measurement], command: str,
                   sentences: Sequence[str], plot: bool = False) -> str:
     """The readable report (see the module docstring); ``plot``: link the PNG."""
     plan, m = report.plan, report.machine
@@ -268,14 +359,15 @@ def markdown_text(report: Report, summaries: Sequence[Summary], command: str,
     ref = next((s for s in summaries if s.config.technique == "reference"), None)
     header = ["setting", "axis", "RMSE", "P99", *(["FLIP"] if has_flip else []),
               "ms/frame", *(["× ref time"] if ref else []), "GL MiB"]
+    main = [s for s in summaries if in_main_table(s.config)]
     order: list[str] = []
-    for s in summaries:
+    for s in main:
         if s.config.technique not in order:
             order.append(s.config.technique)
     for technique in order:
         lines += [f"### {technique}", "", "| " + " | ".join(header) + " |",
                   "|" + "|".join(["---"] * 2 + ["---:"] * (len(header) - 2)) + "|"]
-        for s in (s for s in summaries if s.config.technique == technique):
+        for s in (s for s in main if s.config.technique == technique):
             cells = [s.config.label, s.config.group, f"{s.rmse:.2f}", f"{s.p99:.1f}",
                      *([f"{s.flip:.4f}" if s.flip is not None else ""] if has_flip else []),
                      f"{s.frame_ms:.2f}",
@@ -284,21 +376,24 @@ def markdown_text(report: Report, summaries: Sequence[Summary], command: str,
                 cells = [f"**{c}**" for c in cells]
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
+    lines += budget_markdown(summaries, plot=plot)
+    lines += sweep_markdown(summaries, plot=plot)
     view_names = [v.name for v in plan.views]
     per_view = {(r.config.name, r.view): r for r in report.results}
     lines += ["## RMSE per view", "",
               "| configuration | " + " | ".join(view_names) + " |",
               "|---|" + "---:|" * len(view_names)]
-    for s in summaries:
+    for s in main:
         lines.append(f"| {s.config.name} | " + " | ".join(
             f"{per_view[(s.config.name, v)].rmse:.2f}" for v in view_names) + " |")
     lines += [
         "", "## Views", "",
         *[f"- `{v.name}`: {v.description}" for v in plan.views],
         "", "## How it was measured", "",
-        "- Reference: the `reference` technique (the article's formula in float, per "
-        "pixel) on the same scene, including the same tessellation and specular "
-        "on/off, so geometry is never counted as shading error. Shininess 32: the "
+        "- Reference: the `reference` technique — the analytic torus ray-cast per pixel, "
+        "the article's formula in float at the exact hit — on the same scene (the same "
+        "specular on/off; it does not read the tessellation), so every error includes "
+        "the mesh's faceting and polygonal silhouette. Shininess 32: the "
         "GeForce3 profile reaches it exactly, the GeForce 256's two stages stop at 8. "
         "`geforce3 n=8` asks the GeForce3 for exponent 8 against the 32 target.",
         "- Covered pixels: where either picture has depth < 1. RMSE over their "
@@ -317,8 +412,58 @@ def markdown_text(report: Report, summaries: Sequence[Summary], command: str,
     return "\n".join(lines)
 
 
+def budget_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
+    """The error budget section: one table per chain."""
+    chains = budget(summaries)
+    if not chains:
+        return []
+    lines = ["## Error budget", "",
+             "Each chain starts at the exact picture (error 0) and switches on one more "
+             "approximation per step, in this fixed order; every step is rendered and "
+             "measured (RMSE, mean over the views, against `reference`). Share: the RMSE "
+             "after the step minus the RMSE before it. `stage:*` rows are the report's "
+             "intermediate techniques (`bumpdemo/report/stages.py`).", ""]
+    if plot:
+        lines += [f"![error budget]({BUDGET_PLOT})", ""]
+    for chain, steps in chains:
+        lines += [f"### {chain.name}", "", "| step | approximation switched on | measured as "
+                  "| RMSE after | share |", "|---:|---|---|---:|---:|"]
+        for k, st in enumerate(steps, start=1):
+            lines.append(f"| {k} | {st.source} | `{st.measured.config.name}` | "
+                         f"{st.measured.rmse:.2f} | {st.share:+.2f} |")
+        lines.append("")
+    return lines
+
+
+def sweep_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
+    """The tessellation sweep section: RMSE and frame time per mesh and technique."""
+    lines_ = tessellation(summaries)
+    if not lines_:
+        return []
+    out = ["## Tessellation sweep", "",
+           f"RMSE against `reference` and ms per frame (means over the views); **bold**: "
+           f"the coarsest mesh within {MESH_LIMITED:.0%} of the technique's finest-mesh "
+           "error, where it stops being limited by the mesh.", ""]
+    if plot:
+        out += [f"![error against frame time over the tessellation sweep]({SWEEP_PLOT})", ""]
+    out += ["| mesh | " + " | ".join(f"{line.technique} RMSE | {line.technique} ms"
+                                      for line in lines_) + " |",
+            "|---|" + "---:|---:|" * len(lines_)]
+    for k, first in enumerate(lines_[0].points):
+        cells = [mesh_of(first)]
+        for line in lines_:
+            pt = line.points[k] if k < len(line.points) else None
+            if pt is None:
+                cells += ["", ""]
+                continue
+            mark = "**" if pt is line.knee else ""
+            cells += [f"{mark}{pt.rmse:.2f}{mark}", f"{pt.frame_ms:.2f}"]
+        out.append("| " + " | ".join(cells) + " |")
+    return out + [""]
+
+
 # ---- plot ------------------------------------------------------------------------------------
-def plot_png(summaries: Sequence[Summary], title: str) -> bytes | None:
+def plot_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
     """The error-vs-time scatter as PNG bytes, or None without matplotlib.
 
     Log error axis (the errors span two decades); the exact reference, whose error
@@ -333,8 +478,9 @@ def plot_png(summaries: Sequence[Summary], title: str) -> bytes | None:
         from matplotlib import pyplot as plt
     except ImportError:
         return None
-    shown = [s for s in summaries if s.config.technique not in NOT_PLOTTED | {"reference"}]
-    references = [s for s in summaries if s.config.technique == "reference"]
+    main = [s for s in summaries if in_main_table(s.config)]
+    shown = [s for s in main if s.config.technique not in NOT_PLOTTED | {"reference"}]
+    references = [s for s in main if s.config.technique == "reference"]
     fig, ax = plt.subplots(figsize=(9.5, 6.2), dpi=110)
     try:
         for technique in dict.fromkeys(s.config.technique for s in shown):
@@ -379,7 +525,7 @@ _LABEL_OFFSETS = [(5, 6), (5, -6), (-5, 6), (-5, -6)] + [
     for dx in (5, -5, 30, -30)]
 
 
-def _place_labels(fig: object, ax: object, shown: Sequence[Summary]) -> None:
+def _place_labels(fig: object, ax: object, shown: Sequence[Measurement]) -> None:
     """Annotate each point at the first offset whose label overlaps no earlier label,
     no point and not the legend (the last offset is taken if every one does)."""
     fig.canvas.draw()  # type: ignore[attr-defined]  # fixes the limits and transforms
@@ -411,6 +557,98 @@ def _place_labels(fig: object, ax: object, shown: Sequence[Summary]) -> None:
             text.remove()
 
 
+def _pyplot() -> Any:
+    """matplotlib's pyplot on the Agg backend, or None without matplotlib."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from matplotlib import pyplot as plt
+    except ImportError:
+        return None
+    return plt
+
+
+#: One colour per budget source, in chain order (Okabe–Ito, then greys).
+_SOURCE_COLORS = ("#CC79A7", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00",
+                  "#E69F00", "#000000", "#777777", "#BBBBBB")
+
+
+def budget_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
+    """The error budget as horizontal stacked bars (PNG bytes; None without matplotlib
+    or without a complete chain). Negative shares are left out of the bars (module
+    docstring); each bar ends at its technique's RMSE, written beside it."""
+    plt = _pyplot()
+    chains = budget(summaries)
+    if plt is None or not chains:
+        return None
+    sources = list(dict.fromkeys(st.source for _, steps in chains for st in steps))
+    colors = {src: _SOURCE_COLORS[k % len(_SOURCE_COLORS)] for k, src in enumerate(sources)}
+    fig, ax = plt.subplots(figsize=(9.5, 1.2 + 0.75 * len(chains)), dpi=110)
+    try:
+        for row, (_, steps) in enumerate(reversed(chains)):
+            left = 0.0
+            for st in steps:
+                if st.share > 0:
+                    ax.barh(row, st.share, left=left, color=colors[st.source],
+                            edgecolor="white", linewidth=0.6)
+                    left += st.share
+            ax.text(left, row, f"  {steps[-1].measured.rmse:.2f}", va="center", fontsize=8)
+        ax.set_yticks(range(len(chains)), [c.name for c, _ in reversed(chains)], fontsize=8)
+        from matplotlib.patches import Patch
+
+        handles = [Patch(color=colors[src], label=src) for src in sources]
+        ax.set_xlabel("RMSE against the exact reference, 8-bit levels (mean over views); "
+                      "segment = the step's share")
+        ax.set_title(title, fontsize=10)
+        below = -0.35 if len(chains) > 2 else -0.6
+        ax.legend(handles=handles, fontsize=7, ncol=3, loc="upper center",
+                  bbox_to_anchor=(0.5, below), frameon=False)
+        ax.grid(True, axis="x", color="#e4e4e4", linewidth=0.5)
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return buf.getvalue()
+
+
+def sweep_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
+    """Error against frame time over the tessellation sweep, one line per technique,
+    each point labelled with its mesh, the mesh-limited knee ringed (PNG bytes)."""
+    plt = _pyplot()
+    lines = tessellation(summaries)
+    if plt is None or not lines:
+        return None
+    fig, ax = plt.subplots(figsize=(9.5, 6.0), dpi=110)
+    try:
+        for line in lines:
+            color = COLORS.get(line.technique)
+            xs = [p.frame_ms for p in line.points]
+            ys = [p.rmse for p in line.points]
+            ax.plot(xs, ys, "-o", color=color, label=line.technique, markersize=4)
+            for p in line.points:
+                ax.annotate(mesh_of(p), (p.frame_ms, p.rmse), xytext=(4, 4),
+                            textcoords="offset points", fontsize=6.5, color="#333333")
+            ax.scatter([line.knee.frame_ms], [line.knee.rmse], s=160, facecolors="none",
+                       edgecolors=color, linewidths=1.5, zorder=4)
+        ax.scatter([], [], s=120, facecolors="none", edgecolors="#555555",
+                   label=f"stops being mesh-limited (within {MESH_LIMITED:.0%} of finest)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("frame time, ms (median; mean over views)")
+        ax.set_ylabel("RMSE against the exact reference, 8-bit levels")
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, which="both", color="#e4e4e4", linewidth=0.5)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png")
+    finally:
+        plt.close(fig)
+    return buf.getvalue()
+
+
 # ---- writing ------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Written:
@@ -426,8 +664,8 @@ def write_report(report: Report, out_dir: Path, command: str) -> Written:
     summaries = summarise(report.results)
     sentences = findings(report, summaries)
     w, h = report.plan.size
-    png = plot_png(summaries, f"bumpdemo: error vs frame time ({w}×{h}, "
-                              f"{report.machine.get('gl_renderer', '')})")
+    where = f"{w}×{h}, {report.machine.get('gl_renderer', '')}"
+    png = plot_png(summaries, f"bumpdemo: error vs frame time ({where})")
     files = {
         "report.csv": csv_text(report, summaries).encode(),
         "report.md": markdown_text(report, summaries, command, sentences,
@@ -436,5 +674,11 @@ def write_report(report: Report, out_dir: Path, command: str) -> Written:
     }
     if png is not None:
         files[PLOT_NAME] = png
+        for name, data in ((BUDGET_PLOT, budget_png(summaries, f"bumpdemo: error budget "
+                                                               f"({where})")),
+                           (SWEEP_PLOT, sweep_png(summaries, f"bumpdemo: tessellation sweep "
+                                                             f"({where})"))):
+            if data is not None:
+                files[name] = data
     paths = tuple(atomic_write_bytes(out_dir / name, data) for name, data in files.items())
     return Written(paths, tuple(sentences), png is None)
