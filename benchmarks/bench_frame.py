@@ -4,12 +4,16 @@ Timed by wall clock around ``ctx.finish()`` (llvmpipe's GL_TIME_ELAPSED queries 
 measure rasterisation — NOTES §5), median of N frames after a warm-up. Printed:
 
 * floor: one flat-colour pass over the torus;
-* textured, dot3 (GeForce3 one pass, GeForce 256 three passes), reference;
+* textured, dot3 (GeForce3 one pass, GeForce 256 three passes), perpixel (the exact
+  formula on the mesh) and reference (the analytic torus ray-cast per pixel, fp64
+  where the context has it): how much the ground truth costs over the mesh;
 * emboss three-pass and multitexture, and their floor: three plain one-texture
   passes over the same torus, reading emboss's own three textures (bump map,
   inverted bump map, colour) with depth EQUAL and additive blending like emboss.
 
-Targets: dot3 ≤ reference; three-pass emboss ≤ 1.2× its floor; multitexture ≤ 0.9×.
+Targets: dot3 ≤ perpixel; three-pass emboss ≤ 1.2× its floor; multitexture ≤ 0.9×.
+The ray-cast reference has no target: it may be slower; its ratios to perpixel and
+dot3 are printed.
 
     python benchmarks/bench_frame.py [--frames 40] [--size 512x512]
 """
@@ -116,7 +120,8 @@ def main() -> None:
             ("textured", "textured", scene),
             ("dot3 GeForce3 (1 pass)", "dot3", scene),
             ("dot3 GeForce 256 (3 passes)", "dot3", scene.replace(profile="geforce256")),
-            ("reference", "reference", scene),
+            ("perpixel", "perpixel", scene),
+            ("reference (ray-cast)", "reference", scene),
             ("floor: 3 one-texture passes", "floor:3x one-texture", scene),
             ("emboss three-pass", "emboss", scene),
             ("emboss multitexture", "emboss", scene.replace(emboss_path="multitexture")),
@@ -128,9 +133,12 @@ def main() -> None:
     flat = times["floor: flat colour"]
     for label, t in times.items():
         print(f"  {label:<30} {t * 1000:7.2f} ms   {t / flat:5.2f}x flat")
-    ref, dot3 = times["reference"], times["dot3 GeForce3 (1 pass)"]
+    ref, dot3 = times["reference (ray-cast)"], times["dot3 GeForce3 (1 pass)"]
+    perpixel = times["perpixel"]
     floor3 = times["floor: 3 one-texture passes"]
-    print(f"  dot3 / reference               {dot3 / ref:5.2f}   (target <= 1.0)")
+    print(f"  dot3 / perpixel                {dot3 / perpixel:5.2f}   (target <= 1.0)")
+    print(f"  reference / perpixel           {ref / perpixel:5.2f}   (the ray cast's cost)")
+    print(f"  reference / dot3               {ref / dot3:5.2f}")
     print(f"  textured / flat                {times['textured'] / flat:5.2f}")
     print(f"  emboss three-pass / its floor  {times['emboss three-pass'] / floor3:5.2f}   "
           "(target <= 1.2)")

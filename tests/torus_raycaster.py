@@ -90,8 +90,8 @@ def cast(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0
     depth_per_t = d @ forward  # eye depth per unit t
     # Move the origin to the bounding sphere (radius 1) to keep the quartic tame.
     b = d @ eye
-    c = eye @ eye - 1.0
-    disc = b * b - c
+    perp = eye - b[..., None] * d
+    disc = 1.0 - np.sum(perp * perp, axis=-1)
     t_in = np.where(disc >= 0, -b - np.sqrt(np.maximum(disc, 0)), np.inf)
     shift = np.where(np.isfinite(t_in), np.maximum(t_in, 0.0), 0.0)
     o = eye + shift[..., None] * d

@@ -143,10 +143,12 @@ real first_hit(Quartic q, real s0, real s1) {
 }
 
 // Where the ray meets the sphere |p| = radius: (t_in, t_out), or t_in > t_out if never.
+// The discriminant is r² − |o − (o·d)d|² (the ray's distance from the centre), not
+// (o·d)² − |o|² + r²: from 1e8 away the latter cancels two 1e16 terms to O(1).
 vec2r sphere(vec3r o, vec3r d, real radius) {
     real b = dot(o, d);
-    real c = dot(o, o) - radius * radius;
-    real disc = b * b - c;
+    vec3r perp = o - b * d;
+    real disc = radius * radius - dot(perp, perp);
     if (disc < 0.0) return vec2r(1.0, -1.0);
     real s = sqrt(disc);
     return vec2r(-b - s, -b + s);

@@ -15,7 +15,9 @@ difference at all). The cases:
 * horn (R = r) and spindle (R < r) tori, the spindle seen from inside its lemon
   (visible only from there) and from inside its body; r/R = 1e-4 seen up close;
 * the close view scaled by 1e-5 and 1e5 (radii, camera and light together), which
-  must also give the unit scene's picture (golden tolerance).
+  must also give the unit scene's picture (golden tolerance); and the 1e5 view from
+  1e8 away (field of view narrowed to match), judged against the 1e5 picture, as
+  the caster's own unprojection gives out there.
 
 Also, since the mesh techniques define what "behaves like the mesh" means: with a
 fine mesh (256 × 128), ``perpixel`` must cover the same pixels as ``reference``
@@ -76,6 +78,17 @@ def test_reference_matches_the_caster(renderer, name):
 def test_scaled_scene_gives_the_same_picture(renderer, k):
     unit = renderer.render(CLOSE, "reference", SIZE)
     result = compare_images(renderer.render(H.scaled(CLOSE, k), "reference", SIZE), unit)
+    assert result.ok, result.summary
+
+
+def test_farther_cameras_keep_the_picture(renderer):
+    """Beyond 1e5 the caster's unprojection gives out (README, Limits); the reference
+    must still draw the 1e5 picture from 1e8 away with the view narrowed to match."""
+    near = CASES["camera 1e5 away"]
+    fov = np.degrees(2 * np.arctan(np.tan(np.radians(near.fov) / 2) * 1e-3))
+    far = near.replace(camera_distance=1e8, fov=float(fov))
+    expected = renderer.render(near, "reference", SIZE)
+    result = compare_images(renderer.render(far, "reference", SIZE), expected)
     assert result.ok, result.summary
 
 
