@@ -1,13 +1,15 @@
 """``bumpdemo report``: measure every technique's error, frame time and GL memory.
 
-Renders the fixed views and settings sweep of :mod:`bumpdemo.report.cases` and
-writes ``report.csv``, ``report.md``, ``findings.md`` and (with matplotlib)
-``error_vs_time.png`` into ``--out``. Progress goes to stderr: one line per timing
+Renders the fixed views, the settings sweep, the error budget's steps and the
+tessellation sweep of :mod:`bumpdemo.report.cases`, every error measured against
+the exact, ray-cast ``reference``, and writes ``report.csv``, ``report.md``,
+``findings.md`` and (with matplotlib) ``error_vs_time.png``, ``error_budget.png``
+and ``tessellation.png`` into ``--out``. Progress goes to stderr: one line per timing
 round, then one line per configuration as its numbers are complete (times are
 collected in rounds over the whole sweep, see :mod:`bumpdemo.report.measure`). The
-paths written and the findings go to stdout at the end. ``--quick`` (fewer views
-and settings, 128×128, 3 frames, one round) takes a few seconds and is what the
-tests run; the full run takes about a minute on two cores.
+paths written and the findings go to stdout at the end. ``--quick`` (fewer views,
+settings and meshes, 128×128, 3 frames, one round) takes about ten seconds and is
+what the tests run; the full run takes a few minutes on two cores.
 
 Nothing is written until every measurement is done, and then each file atomically,
 so an interrupted run leaves the previous report intact.
@@ -26,10 +28,12 @@ from .errors import BumpdemoError
 
 DESCRIPTION = (
     "Render a fixed set of views with every technique and a sweep of settings (cube map "
-    "size, mipmaps, precision, GeForce 256 vs GeForce3, emboss strength and path, "
-    "tessellation), and measure each one's error against the exact reference, its frame "
-    "time and its GL memory. Writes report.csv, report.md, findings.md and "
-    "error_vs_time.png (the plot needs matplotlib: pip install 'bumpdemo[report]')."
+    "size, mipmaps, precision, GeForce 256 vs GeForce3, emboss strength and path), and "
+    "measure each one's error against the exact, ray-cast reference, its frame time and "
+    "its GL memory; split dot3's and emboss's error into its sources (error budget) and "
+    "sweep the tessellation from 8x4 to 512x256 quads. Writes report.csv, report.md, "
+    "findings.md, error_vs_time.png, error_budget.png and tessellation.png (the plots "
+    "need matplotlib: pip install 'bumpdemo[report]')."
 )
 MAX_FRAMES = 1000
 
@@ -59,7 +63,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         "in up to 10 rounds over the sweep (default: 60; with --quick 3, "
                         "one round)")
     p.add_argument("--quick", action="store_true",
-                   help="fewer views and settings, small frames: a few seconds")
+                   help="fewer views, settings and meshes, small frames: about ten seconds")
     p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default="auto",
                    help="headless GL backend (default: auto = EGL, then OSMesa)")
     p.add_argument("--readme", metavar="PATH", default=None,

@@ -9,9 +9,11 @@
 * Coverage: the pixels covered by exactly one of the two are at most 0.5 % of the
   silhouette's neighbourhood (2 px either side of the caster's silhouette), and none
   lie outside it (no holes, no speckles).
-* No seam: the largest error over all interior pixels stays small (a seam line at
-  u = 0 or v = 0, as finite differences of wrapped texture coordinates give, is tens
-  of levels wide in the coarsest mips).
+* No seam: the close view shows the u = 0 seam, a more edge-on view the v = 0 one;
+  the largest error over all interior pixels stays ≤ 8 and ≤ 3 next to the seam.
+  (Checked to bite: with ``texture()``'s own finite differences instead of the
+  analytic derivatives, the wrap at the seam picks the coarsest mip and these tests
+  fail with a 56- and a 67-level line.)
 * Depth: the depth buffer holds the exact hit's depth.
 * The float path (a context without fp64) meets the same bounds on the close view.
 
@@ -26,11 +28,12 @@ import pytest
 
 from bumpdemo import Scene
 
-from .torus_raycaster import compare, shade
+from .torus_raycaster import cast, compare, shade, surface_frame
 
 SIZE = (192, 192)
 CLOSE = Scene(camera_distance=2.0)
 FAR = Scene(camera_distance=8.0)
+SEAM_V = Scene(camera_distance=2.0, model_rotation=(-80.0, 0.0, 18.0))
 BOUND_MEAN, BOUND_P99 = 0.5, 2.0
 MAX_INTERIOR = 8  # no seam line, no speckle
 
@@ -79,9 +82,19 @@ def test_close_view_magnified_pixels_match_the_caster(close):
     assert mean <= BOUND_MEAN and p99 <= BOUND_P99, (mean, p99)
 
 
-def test_close_view_has_no_seam_or_speckle(close):
-    _, result, _ = close
+@pytest.mark.parametrize("seam", ["u", "v"])
+def test_no_seam_line_and_no_speckle(renderer, close, seam):
+    """The close view shows the u = 0 seam; a more edge-on one the v = 0 seam (the
+    outer equator). Interior pixels within 0.02 rad of it exist and stay close."""
+    scene = CLOSE if seam == "u" else SEAM_V
+    _, result, _ = close if seam == "u" else check_against_caster(renderer, scene)
     assert result.stats(result.interior)[2] <= MAX_INTERIOR
+    hits = cast(scene, SIZE)
+    u, v, *_ = surface_frame(hits.point, hits.sheet, scene.major_radius / hits.unit)
+    angle = u if seam == "u" else v
+    near_seam = np.minimum(angle, 2 * np.pi - angle) < 0.02
+    assert (near_seam & result.interior).sum() >= 50
+    assert result.diff[near_seam & result.interior].max() <= 3
 
 
 def test_minified_view_matches_the_caster_with_its_level_of_detail(renderer):
@@ -96,8 +109,6 @@ def test_minified_view_matches_the_caster_with_its_level_of_detail(renderer):
 def test_depth_is_the_exact_hits(close):
     picture, result, depth = close
     near, far = CLOSE.clip_planes()
-    from .torus_raycaster import cast
-
     hits = cast(CLOSE, SIZE)
     z = (hits.t * hits.unit * (hits.direction @ -CLOSE._matrices()[2][:3, 2]))[hits.covered]
     expected = 0.5 * ((far + near) / (far - near) - 2 * far * near / ((far - near) * z)) + 0.5

@@ -50,7 +50,16 @@ from typing import Any
 import numpy as np
 
 from ..imageio import atomic_write_bytes
-from .cases import BUDGET, BUDGET_GROUP, SWEEP_GROUP, SWEEP_TECHNIQUES, Chain, Config
+from ..scene import Scene
+from .cases import (
+    BUDGET,
+    BUDGET_GROUP,
+    SWEEP_GROUP,
+    SWEEP_TECHNIQUES,
+    Chain,
+    Config,
+    tessellation_sweep,
+)
 from .measure import Measurement, Report
 
 #: Techniques outside the Pareto front (see module docstring).
@@ -69,6 +78,9 @@ PLOT_HINT = (f"{PLOT_NAME}, {BUDGET_PLOT} and {SWEEP_PLOT} not written: matplotl
 #: A technique has stopped being mesh-limited at the coarsest mesh within this
 #: fraction of its finest mesh's RMSE (module docstring).
 MESH_LIMITED = 0.05
+#: A cube map is "enough" within this many levels of RMSE of the best one: against
+#: the exact torus the mesh's faceting dominates, so a relative margin would hide it.
+CUBE_ENOUGH = 0.05
 
 CSV_COLUMNS = ("view", "technique", "setting", "group", "settings", "rmse", "p99", "flip",
                "covered_px", "frame_ms", "texture_bytes", "buffer_bytes", "gl_bytes",
@@ -165,17 +177,30 @@ class SweepLine:
     knee: Measurement
 
 
+def mesh(m: Measurement) -> tuple[int, int]:
+    """(rings, sides) a configuration draws (the Scene default where it does not say)."""
+    default = Scene()
+    return (int(m.config.settings.get("rings", default.rings)),
+            int(m.config.settings.get("sides", default.sides)))
+
+
 def mesh_of(m: Measurement) -> str:
-    return f"{m.config.settings['rings']}×{m.config.settings['sides']}"
+    rings, sides = mesh(m)
+    return f"{rings}×{sides}"
+
+
+#: The names of every tessellation-sweep configuration. Some are also main-table rows
+#: (``perpixel mesh=64x32``, ``dot3 mesh=16x8``), measured once under the main group.
+SWEEP_NAMES = frozenset(c.name for c in tessellation_sweep(quick=False))
 
 
 def tessellation(summaries: Sequence[Measurement]) -> list[SweepLine]:
     """The sweep's lines, one per technique that has at least two meshes measured."""
     lines = []
     for technique in SWEEP_TECHNIQUES:
-        pts = sorted((s for s in summaries if s.config.group == SWEEP_GROUP
+        pts = sorted((s for s in summaries if s.config.name in SWEEP_NAMES
                       and s.config.technique == technique),
-                     key=lambda s: s.config.settings["rings"] * s.config.settings["sides"])
+                     key=lambda s: mesh(s)[0] * mesh(s)[1])
         if len(pts) < 2:
             continue
         finest = pts[-1].rmse
@@ -259,12 +284,13 @@ def findings(report: Report, summaries: Sequence[Measurement]) -> list[str]:
                           _find(summaries, "dot3", "mesh=16x8"))
     if len(cubes) >= 2 and off and dot3:
         best = min(s.rmse for s in cubes)
-        enough = next(s for s in cubes if s.rmse <= 1.05 * best)
+        enough = next(s for s in cubes if s.rmse <= best + CUBE_ENOUGH)
         text = (f"A normalisation cube map of {enough.config.settings['cube_size']} texels "
-                f"per face is already within 5 % of the best (RMSE {enough.rmse:.2f} vs "
-                f"{best:.2f}; {cubes[0].config.settings['cube_size']} texels: "
-                f"{cubes[0].rmse:.2f}), and replacing it by the interpolated, unnormalised "
-                f"L changes RMSE by {off.rmse - dot3.rmse:+.2f} on the 64×32 torus")
+                f"per face is within {CUBE_ENOUGH} levels of the best (RMSE "
+                f"{enough.rmse:.2f} vs {best:.2f}; {cubes[0].config.settings['cube_size']} "
+                f"texels: {cubes[0].rmse:.2f}), and replacing it by the interpolated, "
+                f"unnormalised L changes RMSE by {off.rmse - dot3.rmse:+.2f} on the 64×32 "
+                "torus")
         if off_coarse and coarse:
             delta = off_coarse.rmse - coarse.rmse
             joint = "but" if abs(delta) > 2 * abs(off.rmse - dot3.rmse) else "and"
@@ -301,13 +327,16 @@ def findings(report: Report, summaries: Sequence[Measurement]) -> list[str]:
     lines = tessellation(summaries)
     if lines:
         first, last = mesh_of(lines[0].points[0]), mesh_of(lines[0].points[-1])
-        knees = ", ".join(
-            f"{line.technique} at {mesh_of(line.knee)} (RMSE {line.knee.rmse:.2f}, "
-            f"{line.knee.frame_ms:.1f} ms; {mesh_of(line.points[0])}: "
-            f"{line.points[0].rmse:.1f})" for line in lines)
-        out.append(f"Over tori of {first} to {last} quads, each technique stops being "
-                   f"limited by the mesh (within {MESH_LIMITED:.0%} of its {last} error) "
-                   f"at: {knees}.")
+
+        def knee(line: SweepLine) -> str:
+            where = (f"is still mesh-limited at {last}" if line.knee is line.points[-1]
+                     else f"stops at {mesh_of(line.knee)}")
+            return (f"{line.technique} {where} (RMSE {line.knee.rmse:.2f}, "
+                    f"{line.knee.frame_ms:.1f} ms; {first}: {line.points[0].rmse:.1f})")
+
+        out.append(f"Over tori of {first} to {last} quads, refining the mesh helps each "
+                   f"technique until its error is within {MESH_LIMITED:.0%} of its {last} "
+                   f"error: " + ", ".join(knee(line) for line in lines) + ".")
     return out
 
 
@@ -449,10 +478,12 @@ def sweep_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
     out += ["| mesh | " + " | ".join(f"{line.technique} RMSE | {line.technique} ms"
                                       for line in lines_) + " |",
             "|---|" + "---:|---:|" * len(lines_)]
-    for k, first in enumerate(lines_[0].points):
-        cells = [mesh_of(first)]
+    meshes = sorted({mesh(p) for line in lines_ for p in line.points},
+                    key=lambda m: m[0] * m[1])
+    for m in meshes:
+        cells = [f"{m[0]}×{m[1]}"]
         for line in lines_:
-            pt = line.points[k] if k < len(line.points) else None
+            pt = next((p for p in line.points if mesh(p) == m), None)
             if pt is None:
                 cells += ["", ""]
                 continue
