@@ -600,9 +600,6 @@ def _pyplot() -> Any:
     return plt
 
 
-#: One colour per budget source, in chain order (Okabe–Ito, then greys).
-_SOURCE_COLORS = ("#CC79A7", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00",
-                  "#E69F00", "#000000", "#777777", "#BBBBBB")
 
 
 def budget_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
@@ -614,7 +611,8 @@ def budget_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
     if plt is None or not chains:
         return None
     sources = list(dict.fromkeys(st.source for _, steps in chains for st in steps))
-    colors = {src: _SOURCE_COLORS[k % len(_SOURCE_COLORS)] for k, src in enumerate(sources)}
+    palette = plt.get_cmap("tab20").colors  # 20 distinct colours, one per source
+    colors = {src: palette[k % len(palette)] for k, src in enumerate(sources)}
     fig, ax = plt.subplots(figsize=(9.5, 1.2 + 0.75 * len(chains)), dpi=110)
     try:
         for row, (_, steps) in enumerate(reversed(chains)):
