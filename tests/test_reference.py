@@ -110,7 +110,8 @@ def test_depth_is_the_exact_hits(close):
     picture, result, depth = close
     near, far = CLOSE.clip_planes()
     hits = cast(CLOSE, SIZE)
-    z = (hits.t * hits.unit * (hits.direction @ -CLOSE._matrices()[2][:3, 2]))[hits.covered]
+    forward = -np.linalg.inv(CLOSE.modelview_matrix())[:3, 2]
+    z = (hits.t * hits.unit * (hits.direction @ forward))[hits.covered]  # eye depth
     expected = 0.5 * ((far + near) / (far - near) - 2 * far * near / ((far - near) * z)) + 0.5
     assert np.abs(depth[hits.covered] - expected).max() <= 1e-5
 

@@ -86,7 +86,7 @@ def cast(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0
     eye, d, unit = pixel_rays(scene, size, offset)
     R, r = scene.major_radius / unit, scene.minor_radius / unit
     near, far = (x / unit for x in scene.clip_planes())
-    forward = -scene._matrices()[2][:3, 2]
+    forward = -np.linalg.inv(scene.modelview_matrix())[:3, 2]
     depth_per_t = d @ forward  # eye depth per unit t
     # Move the origin to the bounding sphere (radius 1) to keep the quartic tame.
     b = d @ eye

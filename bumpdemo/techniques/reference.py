@@ -62,7 +62,7 @@ def ray_uniforms(scene: Scene, size: tuple[int, int]) -> RayUniforms:
     w, h = size
     aspect = w / max(h, 1)
     unit = scene.major_radius + scene.minor_radius
-    inverse_modelview = scene._matrices()[2]
+    inverse_modelview = np.linalg.inv(scene.modelview_matrix())
     right_axis, up_axis, back_axis = (inverse_modelview[:3, k] for k in range(3))
     tan_half = math.tan(math.radians(scene.fov) / 2)
     right = right_axis * (2.0 * tan_half * aspect / w)

@@ -65,7 +65,7 @@ const float TWO_PI = 6.28318530717958647692;
 // The torus' quartic along the ray o + s·d (|d| = 1, torus units):
 //   Q(s) = (|p|² + R² − r²)² − 4R²ρ² = F_outer(p) · F_lemon(p),
 //   F_outer = (ρ − R)² + z² − r²,  F_lemon = (ρ + R)² + z² − r²,
-// as s⁴ + c.x·s³ + c.y·s² + c.z·s + c.w. Q > 0 outside the tube and inside the lemon,
+// as s⁴ + c3·s³ + c2·s² + c1·s + c0. Q > 0 outside the tube and inside the lemon,
 // Q < 0 in the tube's body; so the visible crossings (see the culling note above)
 // are exactly those where Q falls from + to −.
 struct Quartic { real c3, c2, c1, c0; };
