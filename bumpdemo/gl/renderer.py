@@ -65,10 +65,15 @@ class Renderer:
             self._techniques[name] = tech
         return tech
 
-    def add_technique(self, technique: Technique) -> None:
-        """Draw with a technique made outside the registry (a pasted combiner setup),
-        under its ``name``; it is released with the renderer."""
-        self._techniques[technique.name] = technique
+    def has_technique(self, name: str) -> bool:
+        """Whether ``name`` has been created or added on this renderer."""
+        return name in self._techniques
+
+    def add_technique(self, technique: Technique, name: str | None = None) -> None:
+        """Draw with a technique made outside the registry (a pasted combiner setup, the
+        report's budget stages) under ``name`` (default: its own); it is released with
+        the renderer."""
+        self._techniques[name or technique.name] = technique
 
     # ---- drawing ----------------------------------------------------------------
     def draw(self, scene: Scene, technique: str, framebuffer: moderngl.Framebuffer,

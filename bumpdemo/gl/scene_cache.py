@@ -152,19 +152,22 @@ class SceneResources:
         return self.slot("height_texture", source_key(scene.heightfield),
                          lambda: upload_color(self.ctx, self.height(scene), swizzle="RRR1"))
 
-    def emboss_maps(self, scene: Scene) -> tuple[moderngl.Texture, moderngl.Texture]:
-        """Half-intensity bump and inverted bump textures (emboss passes 1 and 2)."""
+    def emboss_maps(self, scene: Scene, *, quantized: bool = True
+                    ) -> tuple[moderngl.Texture, moderngl.Texture]:
+        """Half-intensity bump and inverted bump textures (emboss passes 1 and 2); 8-bit
+        as on the card, or float (``quantized=False``, the report's error budget)."""
 
         def build() -> tuple[moderngl.Texture, moderngl.Texture]:
-            chains = emboss_mip_chains(self.height(scene), half_intensity=True)
-            # GL_LINEAR_MIPMAP_NEAREST, as NeHe's lesson 22 sets for its bump maps: the
-            # period's cheap mip filter (trilinear cost old cards a second fetch).
-            # Read as (L, L, L, 1), like GL_LUMINANCE.
+            chains = emboss_mip_chains(self.height(scene), half_intensity=True,
+                                       quantized=quantized)
+            # GL_LINEAR_MIPMAP_NEAREST, as NeHe's lesson 22 sets for its bump maps (the
+            # period's cheap mip filter); read as (L, L, L, 1), like GL_LUMINANCE.
             return tuple(upload_mipmapped_2d(  # type: ignore[return-value]
                 self.ctx, levels, filter=(moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR),
                 swizzle="RRR1") for levels in chains)
 
-        return self.slot("emboss_maps", source_key(scene.heightfield), build)
+        name = "emboss_maps" if quantized else "emboss_maps_float"
+        return self.slot(name, source_key(scene.heightfield), build)
 
     def normal_map(self, scene: Scene) -> moderngl.Texture:
         """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain."""

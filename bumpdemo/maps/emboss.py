@@ -55,8 +55,16 @@ def emboss_maps(height: np.ndarray, half_intensity: bool = True) -> tuple[np.nda
     return bump, inverted
 
 
+def emboss_maps_float(height: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The half-intensity (bump, inverted) maps unquantised, float32 in [0, 128/255]:
+    what the report's error budget uses to measure the 8-bit heights on their own."""
+    bump = (np.clip(np.asarray(height, dtype=np.float32), 0.0, 1.0)
+            * np.float32(127.5 / 255.0))
+    return bump, (np.float32(128.0 / 255.0) - bump).astype(np.float32)
+
+
 def emboss_mip_chains(
-    height: np.ndarray, half_intensity: bool = True
+    height: np.ndarray, half_intensity: bool = True, *, quantized: bool = True
 ) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Mip chains of (bump, inverted) that stay complementary at *every* level.
 
@@ -66,11 +74,12 @@ def emboss_mip_chains(
     brightening of minified emboss regions even with no shift at all. Here the
     *heights* are box-averaged in float and each level is encoded with
     :func:`emboss_maps`, so ``bump + inverted`` is exactly 128 (or 255) everywhere.
+    ``quantized=False`` encodes with :func:`emboss_maps_float` instead (half intensity).
     """
     level = np.asarray(height, dtype=np.float32)
     bumps, inverted = [], []
     while True:
-        b, i = emboss_maps(level, half_intensity)
+        b, i = emboss_maps(level, half_intensity) if quantized else emboss_maps_float(level)
         bumps.append(b)
         inverted.append(i)
         if level.shape == (1, 1):

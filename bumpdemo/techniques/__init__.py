@@ -17,6 +17,7 @@ _REGISTRY = {
     "textured": "simple:Textured",
     "dot3": "dot3.technique:Dot3",
     "emboss": "emboss.technique:Emboss",
+    "perpixel": "simple:PerPixel",
     "reference": "reference.technique:Reference",
 }
 

@@ -2,7 +2,11 @@
 
 `wireframe` is the torus' quad grid as lines (the article's first picture); `textured`
 is the colour texture with per-vertex fixed-function lighting and no bumps (its
-second picture, and the floor every bump technique is compared with).
+second picture, and the floor every bump technique is compared with); `perpixel` is
+the exact lighting formula per pixel on the triangle mesh — what one would write
+today (float normal map with float mips, L and H from the interpolated position, a
+true ``pow``; ``shaders/common/exact_shading.glsl``). It differs from the ray-cast
+``reference`` by the mesh's faceting only, which the report measures.
 """
 
 from __future__ import annotations
@@ -55,3 +59,9 @@ class Textured(SinglePass):
     name = "textured"
     shader = "textured/textured"
     textures = (("u_color_map", "color_texture"),)
+
+
+class PerPixel(SinglePass):
+    name = "perpixel"
+    shader = "perpixel/perpixel"
+    textures = (("u_normal_map", "float_normal_map"), ("u_color_map", "color_texture"))

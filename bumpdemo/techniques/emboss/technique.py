@@ -30,6 +30,8 @@ from ..base import Frame, Technique, frame_uniforms, set_uniforms
 
 class Emboss(Technique):
     name = "emboss"
+    #: 8-bit height maps, as on the card (the report's error budget also draws float ones).
+    quantized_heights = True
 
     def __init__(self, ctx: moderngl.Context, resources) -> None:  # noqa: ANN001
         super().__init__(ctx, resources)
@@ -51,7 +53,7 @@ class Emboss(Technique):
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
         mesh = self.resources.mesh(scene)
-        bump, inverted = self.resources.emboss_maps(scene)
+        bump, inverted = self.resources.emboss_maps(scene, quantized=self.quantized_heights)
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         shift = dict(u_mvp=frame.mvp, u_light_model=frame.light_model)

@@ -1,0 +1,95 @@
+"""The error budget's intermediate techniques: one approximation switched on at a time.
+
+The budget (:mod:`.budget`) walks from the exact ``reference`` to ``dot3`` and to
+``emboss`` through techniques that differ by one approximation each. Most steps
+are existing techniques or scene settings (``perpixel`` = the mesh's faceting,
+``mipmaps="naive"``, ``profile``, ``precision``, ``specular``); the ones no
+technique offers live here, report-only, registered on a renderer by
+:func:`install` under the names in :data:`STAGES`:
+
+* ``stage:per-vertex`` — dot3's vertex stage (L and H per vertex in tangent space,
+  interpolated), then the exact per-pixel formula with the float normal map and L, H
+  normalised exactly (``shaders/perpixel/stage.frag``);
+* ``stage:8-bit`` — the same with the 8-bit normal map and the scene's mip chain;
+* ``stage:cube`` — the same with L and H normalised by the 8-bit cube map;
+* ``stage:exponent`` — the same at the profile's power-of-two exponent;
+* ``stage:emboss-float`` — the emboss program with float height maps (no 8-bit
+  heights), so the first-order slope and its shift are measured apart from the
+  8-bit quantisation.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import moderngl
+import numpy as np
+
+from ..gl.programs import load_program
+from ..gl.renderer import Renderer
+from ..gl.scene_cache import SceneResources
+from ..techniques.base import Frame, Technique, set_uniforms
+from ..techniques.dot3.program import specular_power
+from ..techniques.emboss.technique import Emboss
+
+#: dot3.vert's variant that hands L and H on as texture coordinates 1 and 2.
+_DOT3_VERTEX = {"TEXCOORD0": "uv", "TEXCOORD1": "light_t", "TEXCOORD2": "half_t",
+                "NEED_L": True, "NEED_H": True, "NEED_PRIMARY": False, "NEED_SECONDARY": False}
+
+
+class Stage(Technique):
+    """dot3's per-vertex L/H with the exact per-pixel formula, some parts 8-bit."""
+
+    def __init__(self, ctx: moderngl.Context, resources: SceneResources, name: str, *,
+                 eight_bit: bool = False, cube: bool = False, power_of_two: bool = False
+                 ) -> None:
+        super().__init__(ctx, resources)
+        self.name = name  # type: ignore[misc]  # instances of one class, several names
+        self.eight_bit, self.cube, self.power_of_two = eight_bit, cube, power_of_two
+        self.prog = self.program(load_program(
+            ctx, "dot3/dot3.vert", "perpixel/stage.frag",
+            defines={**_DOT3_VERTEX, "STAGE_8BIT": eight_bit, "STAGE_CUBE": cube}))
+
+    def draw(self, frame: Frame) -> None:
+        scene = frame.scene
+        nmap = (self.resources.normal_map(scene) if self.eight_bit
+                else self.resources.float_normal_map(scene))
+        nmap.use(location=0)
+        self.resources.color_texture(scene).use(location=1)
+        if self.cube:
+            self.resources.cube_map(scene.cube_size).use(location=2)
+        shininess = float(specular_power(scene)) if self.power_of_two else scene.shininess
+        set_uniforms(self.prog, u_mvp=frame.mvp, u_light_model=frame.light_model,
+                     u_eye_model=frame.eye_model, u_light_color=np.asarray(scene.light_color),
+                     u_ambient=scene.ambient, u_shininess=shininess,
+                     u_specular=scene.specular, u_normal_map=0, u_color_map=1, u_cube_map=2)
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.vao(self.prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
+
+
+class FloatEmboss(Emboss):
+    """The emboss program reading float height maps."""
+
+    name = "stage:emboss-float"
+    quantized_heights = False
+
+
+STAGES: dict[str, Callable[[moderngl.Context, SceneResources], Technique]] = {
+    "stage:per-vertex": lambda ctx, res: Stage(ctx, res, "stage:per-vertex"),
+    "stage:8-bit": lambda ctx, res: Stage(ctx, res, "stage:8-bit", eight_bit=True),
+    "stage:cube": lambda ctx, res: Stage(ctx, res, "stage:cube", eight_bit=True, cube=True),
+    "stage:exponent": lambda ctx, res: Stage(ctx, res, "stage:exponent", eight_bit=True,
+                                             cube=True, power_of_two=True),
+    "stage:emboss-float": FloatEmboss,
+}
+
+
+def install(renderer: Renderer) -> None:
+    """Make the stages drawable by name on ``renderer`` (``renderer.draw(scene, name, …)``).
+
+    The renderer creates registry techniques itself; these report-only ones are put
+    into its technique table, where :meth:`Renderer.close` releases them too.
+    """
+    for name, make in STAGES.items():
+        if not renderer.has_technique(name):
+            renderer.add_technique(make(renderer.ctx, renderer.resources))
