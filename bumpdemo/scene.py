@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -40,22 +41,256 @@ MAX_MAGNITUDE = 1e30
 MIN_LENGTH = 1e-9
 #: The most quads a torus may have (rings × sides): 4 Mi quads are ~230 MB of vertices.
 MAX_QUADS = 1 << 22
+#: Words a switch accepts on the command line and in a scene file.
+SWITCH_WORDS = {"on": True, "off": False, "true": True, "false": False, "yes": True,
+                "no": False, "1": True, "0": False}
 
 
 class SceneError(BumpdemoError, ValueError):
     """A scene parameter is out of range (one line: which, and what is allowed)."""
 
 
-def _finite_vec(name: str, value: Any, size: int = 3) -> tuple[float, ...]:
+def show(value: Any, limit: int = 60) -> str:
+    """``repr(value)`` on one line and at most ``limit`` characters (for error messages)."""
+    text = " ".join(repr(value).split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _number(name: str, value: Any) -> float:
+    """A finite real number within ±MAX_MAGNITUDE (bools, strings and the like refused)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer,
+                                                                     np.floating)):
+        raise SceneError(f"scene: {name} must be a number, got {show(value)}")
     try:
-        vec = tuple(float(x) for x in value)
-    except (TypeError, ValueError):
-        raise SceneError(f"scene: {name} must be {size} numbers, got {value!r}") from None
-    if len(vec) != size or not all(math.isfinite(x) for x in vec):
-        raise SceneError(f"scene: {name} must be {size} finite numbers, got {value!r}")
-    if max(abs(x) for x in vec) > MAX_MAGNITUDE:
-        raise SceneError(f"scene: {name} must lie within ±{MAX_MAGNITUDE:g}, got {value!r}")
-    return vec
+        x = float(value)
+    except OverflowError:
+        x = math.inf
+    if math.isnan(x) or (math.isinf(x) and isinstance(value, (float, np.floating))):
+        raise SceneError(f"scene: {name} must be finite, got {show(value)}")
+    if not abs(x) <= MAX_MAGNITUDE:
+        raise SceneError(f"scene: {name} must lie within ±{MAX_MAGNITUDE:g}, got {show(value)}")
+    return x
+
+
+@dataclass(frozen=True)
+class Field:
+    """One scene setting: its type, default, allowed values and a line of help.
+
+    The one table of settings (:data:`FIELDS`) checks every :class:`Scene` at
+    construction, parses ``--set FIELD=VALUE`` and scene files, and is what
+    ``bumpdemo list`` prints and the viewer writes back as a ``shot`` command.
+    ``kind`` is one of "number", "integer", "switch", "choice", "vector", "image".
+    """
+
+    name: str
+    kind: str
+    default: Any
+    help: str
+    low: float | None = None  # inclusive, unless low_open
+    high: float | None = None  # inclusive, unless high_open
+    low_open: bool = False
+    high_open: bool = False
+    size: int = 0  # vectors: how many numbers
+    choices: tuple[str, ...] = ()
+    nonzero: bool = False  # vectors: no component may be 0
+    optional: bool = False  # images: None (= "default") allowed
+
+    # ---- describing ---------------------------------------------------------------
+    @property
+    def type_name(self) -> str:
+        return {"number": "float", "integer": "int", "switch": "on|off", "choice": "name",
+                "vector": f"{self.size} floats", "image": "name|path"}[self.kind]
+
+    def range_text(self) -> str:
+        """The allowed values, as ``bumpdemo list`` shows them."""
+        if self.kind == "choice":
+            return " | ".join(self.choices)
+        if self.kind == "switch":
+            return "on | off"
+        if self.kind == "image":
+            return "shipped name or image file" + (" (default: the asset's)" if self.optional
+                                                   else "")
+        low = self.low if self.low is not None else -MAX_MAGNITUDE
+        high = self.high if self.high is not None else MAX_MAGNITUDE
+        text = (f"{'(' if self.low_open else '['}{low:g}, {high:g}{')' if self.high_open else ']'}")
+        if self.kind == "vector":
+            text = f"each in {text}" + (", none 0" if self.nonzero else "")
+        return text
+
+    # ---- checking -----------------------------------------------------------------
+    def _in_range(self, label: str, x: float, value: Any) -> None:
+        low_bad = self.low is not None and (x <= self.low if self.low_open else x < self.low)
+        high_bad = self.high is not None and (x >= self.high if self.high_open
+                                              else x > self.high)
+        if low_bad or high_bad:
+            raise SceneError(f"scene: {label} must be in {self.range_text()}, got {show(value)}")
+
+    def check(self, value: Any) -> Any:
+        """``value`` normalised (floats, tuples, bools), or a one-line :class:`SceneError`."""
+        name = self.name
+        if self.kind == "number":
+            x = _number(name, value)
+            self._in_range(name, x, value)
+            return x
+        if self.kind == "integer":
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+                raise SceneError(f"scene: {name} must be an integer, got {show(value)}")
+            self._in_range(name, int(value), value)
+            return int(value)
+        if self.kind == "switch":
+            if not isinstance(value, (bool, np.bool_)):
+                raise SceneError(f"scene: {name} must be True or False, got {show(value)}")
+            return bool(value)
+        if self.kind == "choice":
+            if not isinstance(value, str) or value not in self.choices:
+                raise SceneError(f"scene: {name} must be one of {', '.join(self.choices)}, "
+                                 f"got {show(value)}")
+            return value
+        if self.kind == "vector":
+            if not isinstance(value, (tuple, list, np.ndarray)) or len(value) != self.size \
+                    or (isinstance(value, np.ndarray) and value.ndim != 1):
+                raise SceneError(f"scene: {name} must be {self.size} numbers, got {show(value)}")
+            vec = tuple(_number(name, x) for x in value)
+            for x in vec:
+                self._in_range(name, x, value)
+                if self.nonzero and x == 0:
+                    raise SceneError(f"scene: {name} must have no zero component, "
+                                     f"got {show(value)}")
+            return vec
+        return self._check_image(value)
+
+    def _check_image(self, value: Any) -> Any:
+        if value is None and self.optional:
+            return None
+        if isinstance(value, np.ndarray):
+            if value.ndim not in (2, 3) or value.size == 0 or not (
+                    np.issubdtype(value.dtype, np.number) or value.dtype == np.bool_):
+                raise SceneError(f"scene: {self.name} array must be a non-empty 2-D or 3-D "
+                                 f"numeric image, got {value.dtype} {value.shape}")
+            return value
+        if isinstance(value, str) and value.strip():
+            return value
+        if isinstance(value, Path) or (isinstance(value, os.PathLike)
+                                       and isinstance(os.fspath(value), str)):
+            return value
+        allowed = "a shipped asset name, a file path or an image array"
+        raise SceneError(f"scene: {self.name} must be {allowed}"
+                         f"{' (or None)' if self.optional else ''}, got {show(value)}")
+
+    # ---- text (command line, scene files) -------------------------------------------
+    def parse(self, text: str) -> Any:
+        """The value ``text`` spells (``--set``), checked; a one-line SceneError if not."""
+        word = text.strip()
+        try:
+            if self.kind == "number":
+                value: Any = float(word)
+            elif self.kind == "integer":
+                value = int(word, 10)
+            elif self.kind == "switch":
+                if word.lower() not in SWITCH_WORDS:
+                    raise ValueError
+                value = SWITCH_WORDS[word.lower()]
+            elif self.kind == "vector":
+                value = tuple(float(p) for p in word.split(","))
+            elif self.kind == "image":
+                value = None if self.optional and word == "default" else text
+            else:
+                value = word
+        except ValueError:
+            raise SceneError(f"scene: {self.name} takes {self.example()}, got {text!r}") from None
+        return self.check(value)
+
+    def example(self) -> str:
+        """How a value is spelled on the command line, e.g. ``X,Y,Z``."""
+        return {"number": "a number", "integer": "an integer", "switch": "on or off",
+                "choice": " | ".join(self.choices),
+                "vector": ",".join("XYZW"[: self.size]) + " (numbers)",
+                "image": "a shipped name or an image path"
+                         + (" (or default)" if self.optional else "")}[self.kind]
+
+    def format(self, value: Any) -> str | None:
+        """``value`` as :meth:`parse` reads it back; None where text cannot hold it (arrays)."""
+        if self.kind == "number":
+            return repr(float(value))
+        if self.kind == "integer":
+            return str(int(value))
+        if self.kind == "switch":
+            return "on" if value else "off"
+        if self.kind == "vector":
+            return ",".join(repr(float(x)) for x in value)
+        if self.kind == "image":
+            if value is None:
+                return "default"
+            return None if isinstance(value, np.ndarray) else os.fspath(value)
+        return str(value)
+
+    def is_default(self, value: Any) -> bool:
+        if isinstance(value, np.ndarray):
+            return False
+        return bool(value == self.default)
+
+
+_ANY = dict(low=-MAX_MAGNITUDE, high=MAX_MAGNITUDE)
+
+#: Every scene setting, in the order of :class:`Scene`'s fields.
+FIELDS: tuple[Field, ...] = (
+    # torus
+    Field("major_radius", "number", 1.0, "torus: radius of the tube's centre circle", low=0.0,
+          high=MAX_MAGNITUDE),
+    Field("minor_radius", "number", 0.4, "torus: radius of the tube", low=MIN_LENGTH,
+          high=MAX_MAGNITUDE),
+    Field("rings", "integer", 64, "quads around the torus (rings × sides <= 4194304)", low=3,
+          high=MAX_QUADS // 3),
+    Field("sides", "integer", 32, "quads around the tube", low=3, high=MAX_QUADS // 3),
+    Field("texture_repeat", "vector", (3.0, 1.0), "texture repeats around the torus, tube",
+          size=2, nonzero=True, **_ANY),
+    # model and camera
+    Field("model_rotation", "vector", (-62.0, 0.0, 18.0),
+          "torus rotation about x, y, z (degrees, applied x first)", size=3, **_ANY),
+    Field("camera_distance", "number", 3.8, "camera distance from the torus' centre",
+          low=MIN_LENGTH, high=MAX_MAGNITUDE),
+    Field("camera_azimuth", "number", 0.0, "camera angle about +y (degrees)", **_ANY),
+    Field("camera_elevation", "number", 0.0, "camera angle above the xz plane (degrees)",
+          **_ANY),
+    Field("fov", "number", 45.0, "vertical field of view (degrees)", low=0.0, high=180.0,
+          low_open=True, high_open=True),
+    # light
+    Field("light", "vector", (1.2, 2.2, 3.4), "point light position in world space", size=3,
+          **_ANY),
+    Field("light_color", "vector", (1.0, 1.0, 1.0), "light colour (RGB, 1 = white)", size=3,
+          low=0.0, high=MAX_MAGNITUDE),
+    # surface
+    Field("heightfield", "image", "bricks", "height field: shipped name or grey-scale image"),
+    Field("texture", "image", None, "colour texture (default: the height field's)",
+          optional=True),
+    Field("bump_scale", "number", 4.0, "normal-map slope (dot3, reference)", **_ANY),
+    Field("shininess", "number", 32.0, "specular exponent (dot3: a power of two)", low=0.0,
+          high=MAX_MAGNITUDE),
+    Field("ambient", "number", 0.12, "ambient light", low=0.0, high=MAX_MAGNITUDE),
+    # technique switches
+    Field("specular", "switch", True, "specular highlight (dot3, reference, textured)"),
+    Field("cube_map", "switch", True, "dot3: normalisation cube map (off: interpolated L)"),
+    Field("cube_size", "integer", 64, "dot3: cube-map texels per face side", low=1, high=4096),
+    Field("mipmaps", "choice", "signed", "dot3: normal-map mipmaps", choices=MIPMAP_MODES),
+    Field("precision", "choice", "float", "dot3: combiner arithmetic (geforce: 9-bit "
+          "registers)", choices=PRECISIONS),
+    Field("profile", "choice", "geforce3", "dot3: hardware profile (geforce256: three "
+          "passes)", choices=tuple(PROFILES_BY_NAME)),
+    Field("emboss_strength", "number", 0.01, "emboss: texture-coordinate shift", **_ANY),
+    Field("emboss_path", "choice", "three-pass", "emboss: three blended passes or "
+          "multitexture", choices=EMBOSS_PATHS),
+)
+FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
+_D = {f.name: f.default for f in FIELDS}
+
+
+def field(name: str) -> Field:
+    """The field ``name``; an unknown name is one line listing the valid ones."""
+    try:
+        return FIELDS_BY_NAME[name]
+    except KeyError:
+        raise SceneError(f"scene: unknown field {name!r}; valid fields: "
+                         f"{', '.join(FIELDS_BY_NAME)}") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,81 +306,58 @@ class Scene:
     array; ``texture=None`` takes the colour texture that belongs to the asset.
     The technique switches (``specular`` … ``emboss_path``) are part of the scene
     because they change the frame; each technique reads only the ones it knows.
+    Every field's type, default and range are in :data:`FIELDS`, which checks each
+    value at construction (one-line :class:`SceneError`).
     """
 
     # torus
-    major_radius: float = 1.0
-    minor_radius: float = 0.4
-    rings: int = 64
-    sides: int = 32
-    texture_repeat: tuple[float, float] = (3.0, 1.0)
+    major_radius: float = _D["major_radius"]
+    minor_radius: float = _D["minor_radius"]
+    rings: int = _D["rings"]
+    sides: int = _D["sides"]
+    texture_repeat: tuple[float, float] = _D["texture_repeat"]
     # model and camera
-    model_rotation: Vec3 = (-62.0, 0.0, 18.0)
-    camera_distance: float = 3.8
-    camera_azimuth: float = 0.0
-    camera_elevation: float = 0.0
-    fov: float = 45.0
+    model_rotation: Vec3 = _D["model_rotation"]
+    camera_distance: float = _D["camera_distance"]
+    camera_azimuth: float = _D["camera_azimuth"]
+    camera_elevation: float = _D["camera_elevation"]
+    fov: float = _D["fov"]
     # light
-    light: Vec3 = (1.2, 2.2, 3.4)
-    light_color: Vec3 = (1.0, 1.0, 1.0)
+    light: Vec3 = _D["light"]
+    light_color: Vec3 = _D["light_color"]
     # surface
-    heightfield: ImageSource = "bricks"
-    texture: ImageSource | None = None
-    bump_scale: float = 4.0
-    shininess: float = 32.0
-    ambient: float = 0.12
+    heightfield: ImageSource = _D["heightfield"]
+    texture: ImageSource | None = _D["texture"]
+    bump_scale: float = _D["bump_scale"]
+    shininess: float = _D["shininess"]
+    ambient: float = _D["ambient"]
     # technique switches
-    specular: bool = True
-    cube_map: bool = True
-    cube_size: int = 64
-    mipmaps: str = "signed"
-    precision: str = "float"
-    profile: str = "geforce3"
-    emboss_strength: float = 0.01
-    emboss_path: str = "three-pass"
+    specular: bool = _D["specular"]
+    cube_map: bool = _D["cube_map"]
+    cube_size: int = _D["cube_size"]
+    mipmaps: str = _D["mipmaps"]
+    precision: str = _D["precision"]
+    profile: str = _D["profile"]
+    emboss_strength: float = _D["emboss_strength"]
+    emboss_path: str = _D["emboss_path"]
 
     def __post_init__(self) -> None:
-        for name in ("model_rotation", "light", "light_color"):
-            object.__setattr__(self, name, _finite_vec(name, getattr(self, name)))
-        object.__setattr__(self, "texture_repeat", _finite_vec("texture_repeat",
-                                                               self.texture_repeat, 2))
-        for name in ("major_radius", "minor_radius", "camera_distance", "camera_azimuth",
-                     "camera_elevation", "fov", "bump_scale", "shininess", "ambient",
-                     "emboss_strength"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
-                raise SceneError(f"scene: {name} must be a number, got {value!r}")
-            if not math.isfinite(value):
-                raise SceneError(f"scene: {name} must be finite, got {value!r}")
-            if abs(value) > MAX_MAGNITUDE:
-                raise SceneError(f"scene: {name} must lie within ±{MAX_MAGNITUDE:g}, "
-                                 f"got {value!r}")
-        if self.minor_radius <= 0 or self.major_radius < 0:
-            raise SceneError("scene: torus radii must be major_radius >= 0, minor_radius > 0")
-        for name in ("minor_radius", "camera_distance"):
-            if 0 < getattr(self, name) < MIN_LENGTH:
-                raise SceneError(f"scene: {name} must be at least {MIN_LENGTH:g}, "
-                                 f"got {getattr(self, name)!r}")
-        for name in ("rings", "sides"):
-            count = getattr(self, name)
-            if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 3:
-                raise SceneError(f"scene: {name} must be an integer >= 3, got {count!r}")
-        if int(self.rings) * int(self.sides) > MAX_QUADS:
+        for f in FIELDS:
+            object.__setattr__(self, f.name, f.check(getattr(self, f.name)))
+        if self.rings * self.sides > MAX_QUADS:
             raise SceneError(f"scene: rings × sides must be at most {MAX_QUADS}, "
                              f"got {self.rings} × {self.sides}")
-        if not 0 < self.fov < 180:
-            raise SceneError(f"scene: fov must be between 0 and 180 degrees, got {self.fov}")
-        if self.camera_distance <= 0:
-            raise SceneError(f"scene: camera_distance must be > 0, got {self.camera_distance}")
-        if min(self.light_color) < 0 or self.shininess < 0 or self.ambient < 0:
-            raise SceneError("scene: light_color, shininess and ambient must be >= 0")
-        if not (isinstance(self.cube_size, int) and 1 <= self.cube_size <= 4096):
-            raise SceneError(f"scene: cube_size must be an integer 1..4096, got {self.cube_size}")
-        for name, allowed in (("mipmaps", MIPMAP_MODES), ("profile", tuple(PROFILES_BY_NAME)),
-                              ("precision", PRECISIONS), ("emboss_path", EMBOSS_PATHS)):
-            if getattr(self, name) not in allowed:
-                raise SceneError(f"scene: {name} must be one of {', '.join(allowed)}, "
-                                 f"got {getattr(self, name)!r}")
+
+    @classmethod
+    def from_text(cls, assignments: dict[str, str], base: Scene | None = None) -> Scene:
+        """``base`` (default: the default scene) with fields set from their text spelling."""
+        changes = {name: field(name).parse(text) for name, text in assignments.items()}
+        return (base or cls()).replace(**changes)
+
+    def changed_fields(self) -> dict[str, Any]:
+        """The fields that differ from the defaults, by name (in :data:`FIELDS` order)."""
+        return {f.name: getattr(self, f.name) for f in FIELDS
+                if not f.is_default(getattr(self, f.name))}
 
     def replace(self, **changes: Any) -> Scene:
         """A copy with some fields changed (``dataclasses.replace``)."""

@@ -57,3 +57,21 @@ def test_render_is_deterministic(renderer):
     a = renderer.render(Scene(), "textured", (96, 96))
     b = renderer.render(Scene(), "textured", (96, 96))
     assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("size", ["64", (64.0, 64), (True, 8), (8,), None, (2**70, 8)])
+def test_render_size_must_be_two_integers(renderer, size):
+    from bumpdemo.errors import BumpdemoError
+
+    with pytest.raises(BumpdemoError, match="size"):
+        renderer.render(Scene(), "wireframe", size)
+
+
+def test_a_closed_renderer_says_so_and_closes_once():
+    from bumpdemo.errors import BumpdemoError
+
+    with require_backend("auto") as r:
+        r.render(Scene(), "wireframe", (8, 8))
+    r.close()  # a second close does nothing
+    with pytest.raises(BumpdemoError, match="this Renderer is closed"):
+        r.render(Scene(), "wireframe", (8, 8))

@@ -57,7 +57,9 @@ def test_shot_all_writes_a_labelled_sheet(tmp_path):
     proc = run_cli("shot", "--technique", "all", "--size", "64x64", "--out", str(out))
     assert proc.returncode == 0, proc.stderr
     img = np.asarray(Image.open(out))
-    assert img.shape[1] >= len(TECHNIQUES) * 64 and img.shape[0] > 64
+    columns = min(len(TECHNIQUES), 3)  # a grid, at most three tiles wide
+    rows = -(-len(TECHNIQUES) // columns)
+    assert columns * 64 < img.shape[1] < (columns + 1) * 64 and img.shape[0] > rows * 64
 
 
 def test_shot_light_moves_the_highlight(tmp_path):

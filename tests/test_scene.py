@@ -87,3 +87,51 @@ def test_to_tangent_space_is_dot_with_frame():
     t, b, n = np.eye(3)
     v = np.array([[2.0, -3.0, 5.0]])
     np.testing.assert_allclose(to_tangent_space(v, t[None], b[None], n[None]), v)
+
+
+@pytest.mark.parametrize("bad", [
+    dict(light=(10**400, 0, 0)), dict(light="123"), dict(light={"x": 1, "y": 2, "z": 3}),
+    dict(texture_repeat=(0, 0)), dict(specular="no"), dict(cube_map=1),
+    dict(heightfield=None), dict(heightfield=123), dict(heightfield=[[0.0, 1.0]]),
+    dict(texture=3.5), dict(light=np.zeros((3, 3))), dict(rings=2.0), dict(fov=10**400),
+    dict(camera_distance="3"), dict(emboss_path="two-pass"), dict(rings=4096, sides=2048),
+])
+def test_every_field_is_checked_at_construction_in_one_line(bad):
+    from bumpdemo.scene import SceneError
+
+    with pytest.raises(SceneError) as info:
+        Scene(**bad)
+    message = str(info.value)
+    assert "\n" not in message and message.startswith("scene: ") and len(message) < 200
+
+
+def test_field_table_is_the_scene():
+    import dataclasses
+
+    from bumpdemo.scene import FIELDS
+
+    assert [f.name for f in dataclasses.fields(Scene)] == [f.name for f in FIELDS]
+    scene = Scene()
+    for f in FIELDS:
+        assert getattr(scene, f.name) == f.default
+        text = f.format(f.default)
+        assert f.parse(text) == f.default, f.name  # text round-trips
+        assert f.range_text() and f.help and f.type_name
+
+
+def test_fields_from_text_and_back():
+    from bumpdemo.scene import SceneError
+    from bumpdemo.scene_text import assignments
+
+    scene = Scene.from_text({"profile": "geforce256", "specular": "off", "light": "1,-2,3e2",
+                             "rings": "24", "texture": "default", "shininess": "0.1"})
+    assert (scene.profile, scene.specular, scene.light, scene.rings) == (
+        "geforce256", False, (1.0, -2.0, 300.0), 24)
+    written, skipped = assignments(scene)
+    assert skipped == [] and "profile=geforce256" in written and "specular=off" in written
+    again = Scene.from_text(dict(item.split("=", 1) for item in written))
+    assert again.changed_fields() == scene.changed_fields()
+    with pytest.raises(SceneError, match="unknown field 'colour'; valid fields: major_radius"):
+        Scene.from_text({"colour": "red"})
+    with pytest.raises(SceneError, match="specular takes on or off"):
+        Scene.from_text({"specular": "maybe"})

@@ -13,12 +13,14 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import BumpdemoError
+from ..gl.context import BACKENDS
 from ..gl.renderer import MAX_SIZE
 from ..gl.scene_cache import color_source
 from ..maps.assets import asset_names
 from ..maps.heightfield import resolve_source
 from ..maps.images import open_image
-from ..scene import Scene
+from ..scene import FIELDS_BY_NAME, Scene, SceneError, field
+from ..scene_text import read_scene_file
 from ..techniques import check_technique
 
 PROG = "bumpdemo"
@@ -81,8 +83,62 @@ def existing_image(text: str) -> str:
 
 
 def heightfield_argument(text: str) -> str:
-    """A shipped height field's name, or an image path (checked as :func:`existing_image`)."""
+    """A shipped asset's name, or an image path (checked as :func:`existing_image`)."""
     return text if text in asset_names() else existing_image(text)
+
+
+def scene_assignment(text: str) -> tuple[str, object]:
+    """argparse type of ``--set FIELD=VALUE``: the field and its value, parsed by the
+    field's type and checked (image fields: a shipped name or an existing image)."""
+    name, sep, value = text.partition("=")
+    try:
+        if not sep:
+            raise SceneError(f"--set needs FIELD=VALUE, got {text!r} (fields: "
+                             f"{', '.join(FIELDS_BY_NAME)})")
+        f = field(name.strip())
+        if f.kind == "image" and not (f.optional and value == "default"):
+            value = heightfield_argument(value)
+        return f.name, f.parse(value)
+    except BumpdemoError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def scene_file(text: str) -> dict[str, object]:
+    """argparse type of ``--scene FILE.toml``: the fields the file sets, checked."""
+    try:
+        return read_scene_file(text)
+    except BumpdemoError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _default(name: str) -> str:
+    return str(field(name).format(field(name).default))
+
+
+BACKEND_HELP = (f"headless GL backend (default: auto = {', then '.join(BACKENDS)}; "
+                "the environment variable BUMPDEMO_BACKEND pins what auto means)")
+
+
+def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
+    """The scene options every rendering subcommand takes: --scene, --set and the three
+    most used fields as options of their own (applied in that order: file, options, --set).
+    """
+    group = parser.add_argument_group(
+        "scene", "every scene field can be set; `bumpdemo list` shows them with their "
+        "types, defaults and ranges")
+    group.add_argument("--scene", type=scene_file, metavar="FILE.toml",
+                       help="read scene fields from a TOML file (FIELD = value lines)")
+    group.add_argument("--set", type=scene_assignment, action="append", default=[],
+                       dest="assignments", metavar="FIELD=VALUE",
+                       help="set one scene field, e.g. --set profile=geforce256 (repeatable)")
+    group.add_argument("--light", type=parse_vec3, metavar="X,Y,Z",
+                       help=f"light position in world space (default: {_default('light')})")
+    group.add_argument("--heightfield", type=heightfield_argument, metavar="NAME|PATH",
+                       help=f"shipped height field ({', '.join(asset_names())}) or a "
+                            f"grey-scale image (default: {_default('heightfield')})")
+    group.add_argument("--texture", type=heightfield_argument, metavar="NAME|PATH",
+                       help="colour texture: shipped name or image (default: the one "
+                            "matching the height field)")
 
 
 def technique_name(text: str) -> str:
@@ -94,13 +150,16 @@ def technique_name(text: str) -> str:
 
 
 SCENE_ARGUMENTS = ("light", "heightfield", "texture")
-"""The scene fields that ``shot`` and ``view`` take as options."""
+"""The scene fields that ``shot``, ``view`` and ``turntable`` take as options."""
 
 
 def scene_from_args(args: argparse.Namespace) -> Scene:
-    """The default scene with the scene options given on the command line."""
-    changes = {name: getattr(args, name) for name in SCENE_ARGUMENTS
-               if getattr(args, name, None) is not None}
+    """The default scene with the scene file, the scene options and then each ``--set``
+    applied, in that order (a later one wins)."""
+    changes = dict(getattr(args, "scene", None) or {})
+    changes.update({name: getattr(args, name) for name in SCENE_ARGUMENTS
+                    if getattr(args, name, None) is not None})
+    changes.update(getattr(args, "assignments", None) or [])
     return Scene(**changes)
 
 

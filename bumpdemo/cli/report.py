@@ -22,11 +22,12 @@ import time
 from pathlib import Path
 
 from ..errors import BumpdemoError
+from ..gl.context import BACKENDS
 from ..maps.images import atomic_write_bytes
 from ..report.cases import plan as make_plan
 from ..report.measure import Result, run_report
 from ..report.output import PLOT_HINT, write_report
-from .common import parse_size
+from .common import BACKEND_HELP, parse_size
 
 DESCRIPTION = (
     "Render a fixed set of views with every technique and a sweep of settings (cube map "
@@ -64,8 +65,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         "one round)")
     p.add_argument("--quick", action="store_true",
                    help="fewer views and settings, small frames: a few seconds")
-    p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default="auto",
-                   help="headless GL backend (default: auto = EGL, then OSMesa)")
+    p.add_argument("--backend", choices=("auto", *BACKENDS), default="auto",
+                   help=BACKEND_HELP)
     p.add_argument("--readme", metavar="PATH", default=None,
                    help="also rewrite the findings between the <!-- report:findings --> "
                         "markers of this Markdown file (the project's README.md)")

@@ -40,7 +40,7 @@ from .common import (
     scene_from_args,
     technique_name,
 )
-from .sheet import compose_sheet
+from .sheet import render_sheet
 
 DEFAULT_SIZE = (800, 600)
 SHEET_SIZE = (512, 512)  # per technique, as ``bumpdemo shot`` renders by default
@@ -121,7 +121,7 @@ def write_sheet(folder: Path, size: tuple[int, int] = SHEET_SIZE) -> Path:
     """The ``shot --technique all`` sheet of the default scene, as a new file in ``folder``."""
     scene = Scene()
     with Renderer() as renderer:
-        image = compose_sheet({name: renderer.render(scene, name, size) for name in TECHNIQUES})
+        image = render_sheet(renderer, scene, size)
     return write_new_png(image, sheet_names(folder))
 
 

@@ -1,11 +1,19 @@
-"""The one place that creates OpenGL contexts without a display.
+"""The one place that creates OpenGL contexts for headless frames.
 
-``create_headless_context("auto")`` tries EGL (Mesa's llvmpipe through libEGL and a
-surfaceless display), then OSMesa (Debian ``libosmesa6``: a core-profile context made
-with ``OSMesaCreateContextAttribs`` and handed to moderngl through a loader built on
-``OSMesaGetProcAddress``). Every renderer draws into its own framebuffer object, so
-neither backend needs a window surface. When no backend works, the error names each
-one tried, why it failed, and the Debian packages that fix it.
+``create_headless_context("auto")`` tries, in order:
+
+1. ``egl`` — Mesa's llvmpipe (or a GPU) through libEGL and a surfaceless display;
+2. ``osmesa`` — Debian ``libosmesa6``: a core-profile context made with
+   ``OSMesaCreateContextAttribs`` and handed to moderngl through a loader built on
+   ``OSMesaGetProcAddress``;
+3. ``native`` — moderngl's own standalone context for the platform: GLX on X11
+   (needs an X server, e.g. Xvfb), CGL on macOS, WGL on Windows;
+4. ``glfw`` — a hidden glfw window's context (any platform glfw supports).
+
+Every renderer draws into its own framebuffer object, so no backend needs a visible
+surface. When none works, the error names each one tried, why it failed, and a fix
+that fits the platform (apt commands only on Debian-like systems). The environment
+variable ``BUMPDEMO_BACKEND`` pins the backend that "auto" means.
 """
 
 from __future__ import annotations
@@ -13,20 +21,61 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
-from typing import Literal
+import shutil
+import sys
+from pathlib import Path
+from typing import Any, Literal
 
 import moderngl
 
 from ..errors import BackendUnavailable
 
-Backend = Literal["auto", "egl", "osmesa"]
-BACKENDS: tuple[str, ...] = ("egl", "osmesa")
+Backend = Literal["auto", "egl", "osmesa", "native", "glfw"]
+#: The backends, in the order "auto" tries them.
+BACKENDS: tuple[str, ...] = ("egl", "osmesa", "native", "glfw")
 GL_REQUIRE = 330
 
-_FIXES = {
+_APT_FIXES = {
     "egl": "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri",
     "osmesa": "apt-get install libosmesa6",
 }
+
+
+def debian_like(os_release: Path = Path("/etc/os-release")) -> bool:
+    """Whether this is Debian, Ubuntu or a derivative (where apt-get is the fix)."""
+    try:
+        text = os_release.read_text(errors="replace").lower()
+    except OSError:
+        return shutil.which("apt-get") is not None
+    ids = [line.split("=", 1)[1].strip().strip('"') for line in text.splitlines()
+           if line.startswith(("id=", "id_like="))]
+    return any(word in ("debian", "ubuntu") for value in ids for word in value.split())
+
+
+def _fix(backend: str) -> str | None:
+    """The fix for one backend on this platform, or None where there is nothing to say."""
+    if not sys.platform.startswith("linux"):
+        return None
+    if backend in _APT_FIXES:
+        return _APT_FIXES[backend] if debian_like() else None
+    if not os.environ.get("DISPLAY"):
+        return "start an X server (e.g. Xvfb :99 &) and set DISPLAY"
+    return None
+
+
+def platform_fix() -> str:
+    """What to do when no backend works, for the platform this runs on."""
+    if sys.platform == "darwin":
+        return ("macOS's own OpenGL (CGL) should work: run from a logged-in session, "
+                "or pip install glfw for the glfw backend")
+    if sys.platform == "win32":
+        return ("install your graphics card's driver (OpenGL 3.3 or newer), or Mesa's "
+                "llvmpipe opengl32.dll beside python.exe")
+    if debian_like():
+        return ("apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 "
+                "(or run an X server and set DISPLAY)")
+    return ("install Mesa's EGL (libEGL and the DRI drivers) or OSMesa with your package "
+            "manager, or run an X server and set DISPLAY")
 
 # OSMesa constants (GL/osmesa.h).
 _OSMESA_FORMAT = 0x22
@@ -92,19 +141,72 @@ class _OSMesaLoader:
             self._handle = None
 
 
-def _create(backend: str) -> tuple[moderngl.Context, object]:
-    """The context and whatever must stay alive with it (OSMesa's loader)."""
+class _HiddenGlfwWindow:
+    """A never-shown 1×1 glfw window whose GL 3.3 core context moderngl draws with."""
+
+    def __init__(self) -> None:
+        import glfw
+
+        errors: list[str] = []
+        glfw.set_error_callback(lambda code, text: errors.append(
+            text.decode(errors="replace") if isinstance(text, bytes) else str(text)))
+        try:
+            if not glfw.init():
+                raise RuntimeError(f"glfw cannot initialise ({_last(errors)})")
+            glfw.default_window_hints()
+            for hint, value in ((glfw.VISIBLE, False), (glfw.CONTEXT_VERSION_MAJOR, 3),
+                                (glfw.CONTEXT_VERSION_MINOR, 3),
+                                (glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE),
+                                (glfw.OPENGL_FORWARD_COMPAT, True)):
+                glfw.window_hint(hint, value)
+            window = glfw.create_window(1, 1, "bumpdemo (hidden)", None, None)
+            if not window:
+                glfw.terminate()
+                raise RuntimeError(f"glfw cannot make a GL 3.3 window ({_last(errors)})")
+        finally:
+            glfw.set_error_callback(None)
+        glfw.make_context_current(window)
+        self.glfw, self.window = glfw, window
+
+    def release(self) -> None:
+        if self.window is not None:
+            self.glfw.destroy_window(self.window)
+            self.glfw.terminate()
+            self.window = None
+
+
+def _last(errors: list[str]) -> str:
+    return errors[-1] if errors else "no reason given"
+
+
+def _create(backend: str) -> tuple[moderngl.Context, Any]:
+    """The context and whatever must stay alive with it (OSMesa's loader, glfw's window)."""
     if backend == "egl":
         return moderngl.create_context(standalone=True, backend="egl", require=GL_REQUIRE), None
-    loader = _OSMesaLoader()
-    return moderngl.create_context(standalone=True, context=loader, require=GL_REQUIRE), loader
+    if backend == "osmesa":
+        loader = _OSMesaLoader()
+        return (moderngl.create_context(standalone=True, context=loader, require=GL_REQUIRE),
+                loader)
+    if backend == "native":
+        if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            raise RuntimeError("GLX needs an X server and DISPLAY is unset")
+        return moderngl.create_context(standalone=True, require=GL_REQUIRE), None
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
+                                                 or os.environ.get("WAYLAND_DISPLAY")):
+        raise RuntimeError("no display for a hidden window (DISPLAY and WAYLAND_DISPLAY unset)")
+    window = _HiddenGlfwWindow()
+    try:
+        return moderngl.create_context(require=GL_REQUIRE), window
+    except BaseException:
+        window.release()
+        raise
 
 
 def create_headless_context(backend: Backend | str = "auto") -> moderngl.Context:
     """A GL 3.3+ core moderngl context with no display.
 
-    ``backend`` is "auto" (EGL, then OSMesa; the environment variable
-    ``BUMPDEMO_BACKEND`` can pin it), "egl" or "osmesa". Raises
+    ``backend`` is "auto" (EGL, OSMesa, native, glfw in turn; the environment variable
+    ``BUMPDEMO_BACKEND`` can pin it) or one of :data:`BACKENDS`. Raises
     :class:`BackendUnavailable` with one line naming every backend tried.
     """
     if backend == "auto":
@@ -114,21 +216,34 @@ def create_headless_context(backend: Backend | str = "auto") -> moderngl.Context
             f"unknown GL backend {backend!r}; use one of auto, {', '.join(BACKENDS)}"
         )
     tried = BACKENDS if backend == "auto" else (backend,)
-    failures = []
+    failures: list[str] = []
+    fixes_shown: set[str] = set()
     for name in tried:
         try:
             ctx, keepalive = _create(name)
         except Exception as exc:  # any failure of a backend means: try the next one
             reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            failures.append(f"{name}: {reason} (fix: {_FIXES[name]})")
+            fix = _fix(name)
+            shown = f" (fix: {fix})" if fix and fix not in fixes_shown else ""
+            fixes_shown.add(fix or "")
+            failures.append(f"{name}: {reason}{shown}")
             continue
         ctx.extra = {"backend": name, "keepalive": keepalive}
         return ctx
-    raise BackendUnavailable("no headless OpenGL 3.3 backend works — " + "; ".join(failures))
+    raise BackendUnavailable(f"no headless OpenGL 3.3 backend works — {'; '.join(failures)}"
+                             f" — {platform_fix()}")
+
+
+def release_context(ctx: moderngl.Context) -> None:
+    """Release a context made by :func:`create_headless_context`, and what kept it alive."""
+    keepalive = ctx.extra.get("keepalive") if isinstance(ctx.extra, dict) else None
+    ctx.release()
+    if keepalive is not None and hasattr(keepalive, "release"):
+        keepalive.release()
 
 
 def context_backend(ctx: moderngl.Context) -> str:
-    """Which backend made ``ctx`` ("egl", "osmesa" or "window")."""
+    """Which backend made ``ctx`` (one of :data:`BACKENDS`, or "window")."""
     extra = ctx.extra if isinstance(ctx.extra, dict) else {}
     return str(extra.get("backend", "window"))
 

@@ -15,10 +15,10 @@ import moderngl
 import numpy as np
 
 from ..errors import BumpdemoError
-from ..scene import Scene
+from ..scene import Scene, show
 from ..techniques import check_technique, technique_class
 from ..techniques.base import Frame, Technique
-from .context import create_headless_context, make_current
+from .context import create_headless_context, make_current, release_context
 from .scene_cache import SceneResources
 from .target import OffscreenTarget
 
@@ -29,10 +29,13 @@ MAX_SIZE = 8192
 
 def check_size(size: tuple[int, int]) -> tuple[int, int]:
     """Validate a frame size (w, h) — one-line error for a person."""
-    try:
-        w, h = (int(x) for x in size)
-    except (TypeError, ValueError):
-        raise BumpdemoError(f"size must be two integers (width, height), got {size!r}") from None
+    bad = BumpdemoError(f"size must be two integers (width, height), got {show(size)}")
+    if isinstance(size, (str, bytes)) or not hasattr(size, "__len__") or len(size) != 2:
+        raise bad
+    if not all(isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_))
+               for x in size):
+        raise bad  # floats are not truncated, strings not split into digits
+    w, h = (int(x) for x in size)
     if not (1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE):
         raise BumpdemoError(f"size {w}x{h} is out of range; use 1..{MAX_SIZE} per side")
     return w, h
@@ -53,10 +56,17 @@ class Renderer:
         self.resources = SceneResources(self.ctx)
         self._techniques: dict[str, Technique] = {}
         self.target = OffscreenTarget(self.ctx)
+        self._closed = False
 
     # ---- techniques -------------------------------------------------------------
+    def _check_open(self) -> None:
+        if self._closed:
+            raise BumpdemoError("this Renderer is closed; make a new one (or render inside "
+                                "its `with` block)")
+
     def technique(self, name: str) -> Technique:
         """The technique ``name`` on this context, created on first use."""
+        self._check_open()
         tech = self._techniques.get(name)
         if tech is None:
             cls = technique_class(name)
@@ -69,6 +79,7 @@ class Renderer:
     def draw(self, scene: Scene, technique: str, framebuffer: moderngl.Framebuffer,
              size: tuple[int, int]) -> None:
         """Draw one frame into ``framebuffer`` (its full ``size``), clearing it first."""
+        self._check_open()
         make_current(self.ctx)  # another context may have been used meanwhile
         tech = self.technique(technique)
         framebuffer.use()
@@ -95,13 +106,18 @@ class Renderer:
                ) -> np.ndarray:
         """One frame as a (h, w, 3) uint8 picture, row 0 at the top."""
         size = check_size(size)
+        self._check_open()
         make_current(self.ctx)
         self.draw(scene, technique, self.framebuffer(size), size)
         return self.target.read()
 
     # ---- lifetime -----------------------------------------------------------------
     def close(self) -> None:
-        """Release every GL object this renderer made (and its context, if it made it)."""
+        """Release every GL object this renderer made (and its context, if it made it).
+        Closing again does nothing."""
+        if self._closed:
+            return
+        self._closed = True
         make_current(self.ctx)
         for tech in self._techniques.values():
             tech.release()
@@ -109,7 +125,7 @@ class Renderer:
         self.resources.release()
         self.target.release()
         if self._owns_ctx:
-            self.ctx.release()
+            release_context(self.ctx)
 
     def __enter__(self) -> Renderer:
         return self

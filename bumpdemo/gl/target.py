@@ -41,6 +41,14 @@ class OffscreenTarget:
         data = self.fbo.read(components=3, alignment=1)
         return np.ascontiguousarray(np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1])
 
+    def read_coverage(self) -> np.ndarray:
+        """Which pixels the last frame drew geometry into: (h, w) bool, row 0 at the top
+        (depth below the cleared 1.0)."""
+        assert self.fbo is not None and self.size is not None
+        w, h = self.size
+        depth = self.fbo.read(components=1, attachment=-1, dtype="f4", alignment=1)
+        return np.frombuffer(depth, np.float32).reshape(h, w)[::-1] < 1.0
+
     def release(self) -> None:
         for obj in (self.fbo, self.color, self.depth):
             if obj is not None:

@@ -88,6 +88,11 @@ class Technique:
     """Base class: subclasses set ``name`` and implement :meth:`draw`."""
 
     name: ClassVar[str] = ""
+    #: One line on what it is (``bumpdemo list``, the sheet's legend).
+    summary: ClassVar[str] = ""
+    #: The scene's technique switches it reads, in the order the HUD and the comparison
+    #: sheet show them (the torus, camera, light and surface fields are read by all).
+    switches: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, ctx: moderngl.Context, resources: SceneResources) -> None:
         self.ctx = ctx

@@ -47,11 +47,13 @@ class SinglePass(Technique):
 
 class Wireframe(SinglePass):
     name = "wireframe"
+    summary = "the torus' edges, unlit: the tessellation every technique draws"
     shader = "wireframe/wireframe"
     primitive = "edges"
 
 
 class Textured(SinglePass):
     name = "textured"
+    summary = "colour texture with per-vertex (Gouraud) diffuse light, no bumps"
     shader = "textured/textured"
     textures = (("u_color_map", "color_texture"),)

@@ -31,6 +31,8 @@ from ..base import Frame, Technique, set_uniforms
 
 class Emboss(Technique):
     name = "emboss"
+    summary = "emboss bump mapping: three blended passes on any card (the second program)"
+    switches = ("emboss_path", "emboss_strength")
 
     def __init__(self, ctx: moderngl.Context, resources) -> None:  # noqa: ANN001
         super().__init__(ctx, resources)

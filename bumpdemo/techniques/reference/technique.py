@@ -18,6 +18,8 @@ from ..base import Frame, Technique, set_uniforms
 
 class Reference(Technique):
     name = "reference"
+    summary = "the same formula exactly per pixel in float: what the others are measured against"
+    switches = ("specular", "shininess", "bump_scale")
 
     def __init__(self, ctx: moderngl.Context, resources) -> None:  # noqa: ANN001
         super().__init__(ctx, resources)
