@@ -112,9 +112,16 @@ class Field:
                                                    else "")
         low = self.low if self.low is not None else -MAX_MAGNITUDE
         high = self.high if self.high is not None else MAX_MAGNITUDE
-        text = (f"{'(' if self.low_open else '['}{low:g}, {high:g}{')' if self.high_open else ']'}")
+        if self.kind == "integer":
+            text = f"{low:.0f}..{high:.0f}"
+        elif low == -MAX_MAGNITUDE and high == MAX_MAGNITUDE:
+            text = f"|x| <= {MAX_MAGNITUDE:g}"
+        else:
+            text = (f"{'(' if self.low_open else '['}{low:g}, {high:g}"
+                    f"{')' if self.high_open else ']'}")
         if self.kind == "vector":
-            text = f"each in {text}" + (", none 0" if self.nonzero else "")
+            text = f"each {'' if text.startswith('|') else 'in '}{text}" + (
+                ", none 0" if self.nonzero else "")
         return text
 
     # ---- checking -----------------------------------------------------------------
@@ -268,7 +275,7 @@ FIELDS: tuple[Field, ...] = (
           high=MAX_MAGNITUDE),
     Field("ambient", "number", 0.12, "ambient light", low=0.0, high=MAX_MAGNITUDE),
     # technique switches
-    Field("specular", "switch", True, "specular highlight (dot3, reference, textured)"),
+    Field("specular", "switch", True, "specular highlight (dot3, reference)"),
     Field("cube_map", "switch", True, "dot3: normalisation cube map (off: interpolated L)"),
     Field("cube_size", "integer", 64, "dot3: cube-map texels per face side", low=1, high=4096),
     Field("mipmaps", "choice", "signed", "dot3: normal-map mipmaps", choices=MIPMAP_MODES),

@@ -11,11 +11,11 @@ import argparse
 from collections.abc import Sequence
 
 from .. import __version__
-from . import normalmap, report, shot, view
+from . import list_command, normalmap, report, shot, turntable, view
 from .common import PROG, OneLineParser, guarded
 
 #: The subcommand modules, in the order ``--help`` lists them.
-SUBCOMMANDS = (shot, normalmap, view, report)
+SUBCOMMANDS = (shot, turntable, view, list_command, normalmap, report)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -28,6 +28,7 @@ from ..report.cases import plan as make_plan
 from ..report.measure import Result, run_report
 from ..report.output import PLOT_HINT, write_report
 from .common import BACKEND_HELP, parse_size
+from .progress import time_left
 
 DESCRIPTION = (
     "Render a fixed set of views with every technique and a sweep of settings (cube map "
@@ -148,13 +149,16 @@ def run(args: argparse.Namespace) -> int:
         p99 = sum(r.p99 for r in done) / len(done)
         ms = sum(r.frame_ms for r in done) / len(done)
         mib = max(r.gl_bytes for r in done) / 2**20
+        fraction = (plan.rounds - 1 + index / count) / plan.rounds
         print(f"[{index:>{len(str(count))}}/{count}] {done[0].config.name:<{width}}  "
-              f"rmse {rmse:6.2f}  p99 {p99:5.1f}  {ms:6.2f} ms  {mib:5.2f} MiB",
+              f"rmse {rmse:6.2f}  p99 {p99:5.1f}  {ms:6.2f} ms  {mib:5.2f} MiB  "
+              f"({time_left(time.perf_counter() - started, fraction)})",
               file=sys.stderr, flush=True)
 
     def timing_round(done: int, rounds: int) -> None:
-        print(f"timing round {done}/{rounds} done ({time.perf_counter() - started:.0f} s)",
-              file=sys.stderr, flush=True)
+        elapsed = time.perf_counter() - started
+        print(f"timing round {done}/{rounds} done ({elapsed:.0f} s, "
+              f"{time_left(elapsed, done / rounds)})", file=sys.stderr, flush=True)
 
     report = run_report(plan, backend=args.backend, on_config=progress,
                         on_round=timing_round)

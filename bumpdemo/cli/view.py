@@ -33,10 +33,8 @@ from ..viewer import NoDisplay, ViewerOptions, run, sheet_names, write_new_png
 from ..viewer.controls import help_text
 from .common import (
     PROG,
-    existing_image,
-    heightfield_argument,
+    add_scene_arguments,
     parse_size,
-    parse_vec3,
     scene_from_args,
     technique_name,
 )
@@ -79,14 +77,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "switched and tuned live.",
         epilog=_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter)
     view.add_argument("--technique", type=technique_name, default=None, metavar="NAME",
-                      help="technique to start with (default: dot3, else emboss)")
-    view.add_argument("--heightfield", type=heightfield_argument, metavar="NAME|PATH",
-                      help="shipped height field name (H cycles them) or a grey-scale image "
-                           "(default: bricks)")
-    view.add_argument("--texture", type=existing_image, metavar="PATH",
-                      help="colour texture image (default: the one matching the height field)")
-    view.add_argument("--light", type=parse_vec3, metavar="X,Y,Z",
-                      help="light position in world space at the start (default: the scene's)")
+                      help=f"technique to start with: {', '.join(TECHNIQUES)} "
+                           f"(default: {default_technique()})")
     view.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                       help="window size in screen units (default: {}x{})".format(*DEFAULT_SIZE))
     view.add_argument("--fullscreen", action="store_true",
@@ -96,6 +88,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     view.add_argument("--paused", action="store_true",
                       help="start with the light animation paused (P resumes): the frame "
                            "then stays exactly the default scene's")
+    add_scene_arguments(view)
     view.add_argument("--soak", type=_soak_frames, default=0, help=argparse.SUPPRESS)
     view.set_defaults(handler=run_view)
 

@@ -1,0 +1,188 @@
+"""``bumpdemo turntable``: an animated loop of the torus turning (or the light, or the
+camera going round), one technique or several side by side.
+
+One renderer draws every frame (one GL context, every map built once); the frames are
+encoded by Pillow into an animated GIF, PNG (APNG) or WebP, chosen by the extension of
+``--out``, and written atomically. A progress line with the time left goes to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, ImageDraw
+
+from ..errors import BumpdemoError
+from ..gl.context import BACKENDS
+from ..gl.renderer import Renderer
+from ..maps.images import atomic_write_bytes, check_writable
+from ..scene import Scene
+from ..techniques import TECHNIQUES, check_technique
+from .common import (
+    BACKEND_HELP,
+    add_scene_arguments,
+    parse_size,
+    refuse_to_overwrite_an_input,
+    scene_from_args,
+)
+from .progress import Progress
+from .sheet import _font
+
+ORBITS = ("model", "light", "camera")
+#: Pillow's format name for each output extension.
+FORMATS = {".gif": "GIF", ".png": "PNG", ".apng": "PNG", ".webp": "WEBP"}
+MAX_FRAMES = 3600
+LABEL_COLOR = (230, 232, 236)
+
+
+def _frames(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of frames, got {text!r}"
+                                         ) from None
+    if not 1 <= n <= MAX_FRAMES:
+        raise argparse.ArgumentTypeError(f"frames must be 1..{MAX_FRAMES}, got {n}")
+    return n
+
+
+def _fps(text: str) -> float:
+    try:
+        fps = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected frames per second, got {text!r}") from None
+    if not 0.1 <= fps <= 100:  # GIF holds delays in 1/100 s
+        raise argparse.ArgumentTypeError(f"fps must be 0.1..100, got {text}")
+    return fps
+
+
+def technique_list(text: str) -> tuple[str, ...]:
+    """``all``, one name, or names separated by commas (side by side)."""
+    if text == "all":
+        return TECHNIQUES
+    try:
+        return tuple(check_technique(name.strip()) for name in text.split(","))
+    except BumpdemoError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def output_format(path: Path) -> str:
+    """Pillow's format for ``path``'s extension; one line for one it cannot animate."""
+    try:
+        return FORMATS[path.suffix.lower()]
+    except KeyError:
+        raise BumpdemoError(f"{path}: unknown animation format {path.suffix or '(none)'!r}; "
+                            f"use {', '.join(sorted(set(FORMATS) - {'.apng'}))}") from None
+
+
+def rotate_about(v: tuple[float, float, float], axis: np.ndarray, degrees: float
+                 ) -> tuple[float, float, float]:
+    """``v`` turned by ``degrees`` about the unit ``axis`` (Rodrigues' formula)."""
+    a = math.radians(degrees)
+    x = np.asarray(v, dtype=np.float64)
+    turned = (x * math.cos(a) + np.cross(axis, x) * math.sin(a)
+              + axis * float(axis @ x) * (1 - math.cos(a)))
+    return tuple(float(c) for c in turned)  # type: ignore[return-value]
+
+
+def orbit_scene(scene: Scene, orbit: str, fraction: float) -> Scene:
+    """``scene`` a ``fraction`` of the way round one turn of ``orbit``.
+
+    model: the torus turns about y (``model_rotation``'s second angle); camera: the
+    camera goes round the torus (``camera_azimuth``); light: the light circles about
+    the axis from the torus to the camera, so it stays on the viewer's side (as the
+    viewer's animated light does).
+    """
+    degrees = 360.0 * fraction
+    if orbit == "model":
+        rx, ry, rz = scene.model_rotation
+        return scene.replace(model_rotation=(rx, (ry + degrees + 180.0) % 360.0 - 180.0, rz))
+    if orbit == "camera":
+        return scene.replace(camera_azimuth=(scene.camera_azimuth + degrees + 180.0) % 360.0
+                             - 180.0)
+    eye = scene.eye_position()
+    return scene.replace(light=rotate_about(scene.light, eye / np.linalg.norm(eye), degrees))
+
+
+def _labelled(frames: list[np.ndarray], names: tuple[str, ...]) -> np.ndarray:
+    """Frames side by side; with several, each named in its top-left corner."""
+    row = np.concatenate(frames, axis=1) if len(frames) > 1 else frames[0]
+    if len(frames) == 1:
+        return row
+    image = Image.fromarray(row)
+    draw = ImageDraw.Draw(image)
+    w = frames[0].shape[1]
+    font = _font(max(10, w // 16))
+    for k, name in enumerate(names):
+        draw.text((k * w + w // 32, w // 40), name, fill=LABEL_COLOR, font=font)
+    return np.asarray(image)
+
+
+def encode_animation(frames: list[np.ndarray], fmt: str, fps: float) -> bytes:
+    """The frames as one looping animation in Pillow format ``fmt``."""
+    images = [Image.fromarray(f) for f in frames]
+    duration = round(1000.0 / fps)
+    options: dict[str, object] = {"save_all": True, "append_images": images[1:],
+                                  "duration": duration, "loop": 0}
+    if fmt == "GIF":
+        # One adaptive palette for the whole loop: no flicker between frames.
+        palette = images[len(images) // 2].quantize(colors=255, method=Image.Quantize.MEDIANCUT)
+        images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+        options.update(append_images=images[1:], optimize=False, disposal=1)
+    elif fmt == "WEBP":
+        options.update(lossless=False, quality=90, method=4)
+    elif fmt == "PNG":
+        options.update(compress_level=6)
+    buf = io.BytesIO()
+    images[0].save(buf, format=fmt, **options)
+    return buf.getvalue()
+
+
+def run(args: argparse.Namespace) -> int:
+    """Render the loop, encode it, write it atomically; print its path."""
+    out = check_writable(args.out)
+    fmt = output_format(out)
+    scene = scene_from_args(args)
+    refuse_to_overwrite_an_input(out, scene)
+    names: tuple[str, ...] = args.technique
+    frames = []
+    progress = Progress(args.frames, "turntable")
+    with Renderer(backend=args.backend) as renderer:
+        for k in range(args.frames):
+            frame_scene = orbit_scene(scene, args.orbit, k / args.frames)
+            tiles = [renderer.render(frame_scene, name, args.size) for name in names]
+            frames.append(_labelled(tiles, names))
+            progress.step(k + 1)
+    atomic_write_bytes(out, encode_animation(frames, fmt, args.fps))
+    print(out)
+    return 0
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """Register ``turntable``."""
+    p = subparsers.add_parser(
+        "turntable", help="render an animated loop (GIF, PNG or WebP) of the torus turning",
+        description="Render a looping animation: the torus turns (or the light, or the "
+                    "camera, goes round), one technique or several side by side.")
+    p.add_argument("--technique", type=technique_list, default=("dot3", "emboss"),
+                   metavar="NAME[,NAME...]|all",
+                   help=f"technique(s) side by side: {', '.join(TECHNIQUES)}, or all "
+                        "(default: dot3,emboss)")
+    p.add_argument("--frames", type=_frames, default=36, metavar="N",
+                   help="frames in one turn (default: 36)")
+    p.add_argument("--fps", type=_fps, default=12.0, metavar="F",
+                   help="frames per second (default: 12)")
+    p.add_argument("--size", type=parse_size, default=(256, 256), metavar="WxH",
+                   help="size of each technique's frame (default: 256x256)")
+    p.add_argument("--orbit", choices=ORBITS, default="model",
+                   help="what goes round: the torus (model), the light, or the camera "
+                        "(default: model)")
+    p.add_argument("--out", required=True, metavar="PATH",
+                   help="output file: .gif, .png (animated PNG) or .webp")
+    p.add_argument("--backend", choices=("auto", *BACKENDS), default="auto", help=BACKEND_HELP)
+    add_scene_arguments(p)
+    p.set_defaults(handler=run)

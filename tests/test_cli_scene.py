@@ -1,0 +1,83 @@
+"""Every scene field from the command line (``--set``, ``--scene FILE.toml``, shipped
+asset names), ``bumpdemo list``, ``--help`` with the real defaults, and ``turntable``;
+all through subprocesses."""
+
+from __future__ import annotations
+
+import numpy as np
+from PIL import Image
+
+from bumpdemo import Scene
+from tests.test_cli import assert_one_line_error, run_cli
+
+
+def test_set_and_scene_file_reach_every_renderer_setting(tmp_path, renderer):
+    (tmp_path / "gf256.toml").write_text('profile = "geforce256"\nlight = [2.0, 1.0, 3.0]\n'
+                                         'camera_azimuth = 30\nspecular = "on"\n')
+    proc = run_cli("shot", "--technique", "dot3", "--size", "64x48", "--out", "a.png",
+                   "--scene", "gf256.toml", "--heightfield", "rivets", "--set", "rings=24",
+                   "--set", "camera_azimuth=-20", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    expected = renderer.render(Scene(profile="geforce256", light=(2, 1, 3), rings=24,
+                                     camera_azimuth=-20, heightfield="rivets"), "dot3", (64, 48))
+    assert np.array_equal(np.asarray(Image.open(tmp_path / "a.png")), expected)
+    assert not np.array_equal(expected, renderer.render(Scene(), "dot3", (64, 48)))
+
+
+def test_scene_setting_errors_are_one_line(tmp_path):
+    (tmp_path / "bad.toml").write_text("cube_size = 0\n")
+    (tmp_path / "broken.toml").write_text("profile = \n")
+    cases = [(["--set", "colour=red"], "unknown field 'colour'; valid fields: major_radius"),
+             (["--set", "specular=perhaps"], "specular takes on or off"),
+             (["--set", "rings"], "--set needs FIELD=VALUE"),
+             (["--set", "rings=4096", "--set", "sides=2048"], "rings × sides"),
+             (["--scene", "bad.toml"], "bad.toml: scene: cube_size must be in 1..4096"),
+             (["--scene", "broken.toml"], "broken.toml: not a TOML scene file"),
+             (["--heightfield", "bricksx"], "no such file")]
+    for args, needle in cases:
+        proc = run_cli("shot", "--out", "o.png", "--size", "8x8", *args, cwd=tmp_path)
+        assert_one_line_error(proc, needle)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "broken.toml"]
+
+
+def test_list_and_help_show_the_real_defaults():
+    from bumpdemo.scene import FIELDS
+    from bumpdemo.techniques import TECHNIQUES
+
+    listing = run_cli("list")
+    assert listing.returncode == 0, listing.stderr
+    for name in (*TECHNIQUES, "bricks", "rivets", "stone"):
+        assert f"  {name} " in listing.stdout
+    rows = {line.split()[0]: line for line in listing.stdout.splitlines()
+            if line.startswith("  ") and line.split()[0] in {f.name for f in FIELDS}}
+    assert len(rows) == len(FIELDS)
+    assert "1..4096" in rows["cube_size"] and "geforce3 | geforce256" in rows["profile"]
+    assert "1.2,2.2,3.4" in rows["light"] and "(0, 180)" in rows["fov"]
+    shot_help = run_cli("shot", "--help").stdout
+    assert all(name in shot_help for name in TECHNIQUES)
+    assert "(default: 1.2,2.2,3.4)" in " ".join(shot_help.split())
+    for command in ("view", "turntable"):
+        text = " ".join(run_cli(command, "--help").stdout.split())
+        assert "--set FIELD=VALUE" in text and "--scene FILE.toml" in text and "bricks" in text
+
+
+def test_turntable_writes_an_animation_in_the_format_of_the_extension(tmp_path):
+    proc = run_cli("turntable", "--technique", "dot3,emboss", "--frames", "4", "--size",
+                   "48x40", "--fps", "10", "--out", "t.gif", "--set", "rings=24", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "turntable 4/4 100 %" in proc.stderr and "left" in proc.stderr
+    gif = Image.open(tmp_path / "t.gif")
+    assert (gif.n_frames, gif.size, gif.info["duration"]) == (4, (96, 40), 100)
+    frames = []
+    for k in range(4):
+        gif.seek(k)
+        frames.append(np.asarray(gif.convert("RGB")).astype(int))
+    assert all(np.abs(frames[0] - f).mean() > 1 for f in frames[1:])  # it turns
+    proc = run_cli("turntable", "--technique", "textured", "--frames", "3", "--size", "32x32",
+                   "--orbit", "light", "--out", "t.png", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    apng = Image.open(tmp_path / "t.png")
+    assert apng.format == "PNG" and apng.n_frames == 3 and apng.size == (32, 32)
+    assert_one_line_error(run_cli("turntable", "--out", "t.bmp", cwd=tmp_path),
+                          "unknown animation format '.bmp'")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.gif", "t.png"]
