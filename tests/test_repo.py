@@ -43,3 +43,55 @@ def test_readme_api_example_runs(renderer):
     assert image.shape == (512, 512, 3) and image.dtype == np.uint8 and image.std() > 5
     assert len(frames) == 12 and not np.array_equal(frames[0], frames[3])
     assert mesh.position.shape == (65 * 33, 3)
+
+
+def test_package_metadata_is_ready_to_publish():
+    import tomllib
+
+    import bumpdemo
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert "version" not in project and project["dynamic"] == ["version"]  # defined once
+    assert re.fullmatch(r"\d+\.\d+\.\d+", bumpdemo.__version__)
+    license_text = (ROOT / "LICENSE").read_text()
+    assert license_text.startswith("MIT License") and project["license"] == {"text": "MIT"}
+    assert "License :: OSI Approved :: MIT License" in project["classifiers"]
+    assert "urls" not in project  # no made-up homepage
+    assert any(d.startswith("matplotlib") for d in project["optional-dependencies"]["test"])
+    assert any(d.startswith("tomli") and "python_version < '3.11'" in d
+               for d in project["dependencies"])
+
+
+def test_bootstrap_installs_python3_venv_where_venv_is_missing(tmp_path):
+    """tools/bootstrap.sh against stubs of dpkg-query, apt-get, sudo and a python whose
+    venv module cannot bootstrap pip (Debian without python3-venv)."""
+    import os
+    import shutil
+    import subprocess
+
+    (tmp_path / "tools").mkdir()
+    shutil.copy(ROOT / "tools" / "bootstrap.sh", tmp_path / "tools")
+    bin_dir, log = tmp_path / "bin", tmp_path / "log"
+    bin_dir.mkdir()
+    stubs = {
+        "dpkg-query": 'case "${@: -1}" in *-venv) exit 1;; *) echo "install ok installed";; esac',
+        "apt-get": 'echo "apt-get $*" >> "$LOG"',
+        "sudo": '"$@"',
+        "python3": 'case "$*" in *ensurepip*) exit 1;; *version_info*) echo 3.11;;'
+                   ' --version) echo Python 3.11;; "-m venv .venv") mkdir -p .venv/bin &&'
+                   ' cp "$0" .venv/bin/python;; *"-m pip"*) echo "pip $*" >> "$LOG";; esac',
+    }
+    for name, body in stubs.items():
+        (bin_dir / name).write_text(f"#!/bin/bash\n{body}\n")
+        (bin_dir / name).chmod(0o755)
+    env = dict(os.environ, PATH=f"{bin_dir}:/usr/bin:/bin", LOG=str(log))
+    proc = subprocess.run(["bash", "tools/bootstrap.sh"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    calls = log.read_text().splitlines()
+    assert any(c.startswith("apt-get install") and c.endswith(" python3.11-venv")
+               for c in calls), calls
+    assert any("pip install" in c and "-e .[test]" in c for c in calls), calls
+    said = [line for line in proc.stderr.splitlines() if line.startswith("bootstrap: ")]
+    assert any("installing system packages: python3.11-venv" in s for s in said), said
+    assert any("creating the virtual environment" in s for s in said), said

@@ -25,6 +25,9 @@ def test_wheel_install_renders_a_shot(tmp_path):
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
                     "-q", "-w", str(dist), str(ROOT)], check=True, timeout=120)
     wheel = next(dist.glob("bumpdemo-*.whl"))
+    import bumpdemo
+
+    assert wheel.name.startswith(f"bumpdemo-{bumpdemo.__version__}-")  # hatchling read it
     import zipfile
 
     names = zipfile.ZipFile(wheel).namelist()

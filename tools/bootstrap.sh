@@ -1,23 +1,46 @@
 #!/usr/bin/env bash
 # Set up bumpdemo on a fresh Debian/Ubuntu machine: the system libraries for headless
-# GL (EGL, OSMesa) and the real-window tests (Xvfb, xdotool), then a virtual
-# environment in .venv with the project and its test extra. Safe to run again.
+# GL (EGL, OSMesa) and the real-window tests (Xvfb, xdotool), Python's venv module
+# (python3-venv) where it is missing, then a virtual environment in .venv with the
+# project and its test extra. Safe to run again; says what it does on stderr.
+# Elsewhere (another Linux, macOS, Windows): python3 -m venv .venv && .venv/bin/pip
+# install -e '.[test]' — bumpdemo then renders through the native or glfw context.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-
-packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 libosmesa6 xvfb xdotool)
-missing=()
-for p in "${packages[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-    echo "bootstrap: installing ${missing[*]}" >&2
-    sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
-        "${missing[@]}" >/dev/null
-fi
+say() { echo "bootstrap: $*" >&2; }
 
 python=${PYTHON:-python3}
-[ -x .venv/bin/python ] || "$python" -m venv .venv
+packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 libosmesa6 xvfb xdotool)
+if [ ! -x .venv/bin/python ] && ! "$python" -c "import ensurepip, venv" 2>/dev/null; then
+    # Debian splits venv's pip bootstrap into python3-venv (or python3.X-venv).
+    version=$("$python" -c 'import sys; print(f"{sys.version_info[0]}.{sys.version_info[1]}")')
+    packages+=("python${version}-venv")
+fi
+if command -v dpkg-query >/dev/null; then
+    missing=()
+    for p in "${packages[@]}"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \
+            || missing+=("$p")
+    done
+    if ((${#missing[@]})); then
+        sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
+        say "installing system packages: ${missing[*]} (apt-get${sudo:+, with sudo})"
+        $sudo apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
+            "${missing[@]}" >/dev/null
+    else
+        say "system packages present: ${packages[*]}"
+    fi
+else
+    say "no dpkg here: install Mesa's EGL or OSMesa (or run an X server) and Xvfb yourself"
+fi
+
+if [ -x .venv/bin/python ]; then
+    say "using the existing virtual environment .venv"
+else
+    say "creating the virtual environment .venv with $("$python" --version 2>&1)"
+    "$python" -m venv .venv
+fi
+say "installing bumpdemo (editable) with its test extra into .venv"
 .venv/bin/python -m pip install -q --disable-pip-version-check -e '.[test]'
+say "done: .venv/bin/bumpdemo --help, .venv/bin/python -m pytest -q"
