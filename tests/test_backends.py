@@ -8,8 +8,11 @@ import pytest
 from bumpdemo import Scene
 from bumpdemo.errors import BackendUnavailable
 from bumpdemo.gl.context import context_backend, create_headless_context
+from tests import test_viewer_window
 from tests.conftest import require_backend
 from tests.imagecompare import compare_images
+
+display = test_viewer_window.display  # the private Xvfb server fixture
 
 
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
@@ -75,3 +78,67 @@ def test_a_closed_renderer_says_so_and_closes_once():
     r.close()  # a second close does nothing
     with pytest.raises(BumpdemoError, match="this Renderer is closed"):
         r.render(Scene(), "wireframe", (8, 8))
+
+
+def _hide_egl_and_osmesa(folder):
+    """A folder of files named like libEGL and libOSMesa that are not libraries: first on
+    LD_LIBRARY_PATH, the dynamic loader finds them before the real ones and fails, as on
+    a machine where neither is installed (ctypes.util.find_library still names them)."""
+    folder.mkdir()
+    for name in ("libEGL.so", "libEGL.so.1", "libOSMesa.so", "libOSMesa.so.6",
+                 "libOSMesa.so.8"):
+        (folder / name).write_text("hidden by tests/test_backends.py\n")
+    return str(folder)
+
+
+_RENDER = """
+import sys, numpy as np
+from bumpdemo import Renderer, Scene
+from bumpdemo.gl.context import context_backend
+with Renderer() as r:
+    print(context_backend(r.ctx), r.ctx.version_code)
+    np.save(sys.argv[1], r.render(Scene(), "dot3", (128, 96)))
+"""
+
+
+def test_native_context_renders_like_egl_where_egl_and_osmesa_are_missing(display, renderer,
+                                                                          tmp_path):
+    import subprocess
+    import sys
+
+    hidden = _hide_egl_and_osmesa(tmp_path / "hidden")
+    env = dict(test_viewer_window._env(display), LD_LIBRARY_PATH=hidden)
+    env.pop("BUMPDEMO_BACKEND", None)
+    proc = subprocess.run([sys.executable, "-c", _RENDER, str(tmp_path / "native.npy")],
+                          env=env, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    backend, version = proc.stdout.split()
+    assert backend == "native" and int(version) >= 330
+    native = np.load(tmp_path / "native.npy")
+    egl = renderer.render(Scene(), "dot3", (128, 96))
+    assert egl.std() > 5
+    result = compare_images(native, egl)
+    assert result.ok, result.summary
+    # With no display either, every backend is named in one line with a fix.
+    env.pop("DISPLAY")
+    proc = subprocess.run([sys.executable, "-m", "bumpdemo", "shot", "--out", "x.png"],
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr
+    for name in ("egl:", "osmesa:", "native:", "glfw:", "DISPLAY"):
+        assert name in lines[0], lines[0]
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_fix_is_apt_only_on_debian_like_systems(tmp_path, monkeypatch):
+    import bumpdemo.gl.context as context
+
+    debian, fedora = tmp_path / "debian", tmp_path / "fedora"
+    debian.write_text('ID=ubuntu\nID_LIKE=debian\n')
+    fedora.write_text('ID="fedora"\n')
+    assert context.debian_like(debian) and not context.debian_like(fedora)
+    monkeypatch.setattr(context, "debian_like", lambda *a: False)
+    monkeypatch.setattr(context, "_create", lambda name: (_ for _ in ()).throw(OSError("no")))
+    with pytest.raises(BackendUnavailable) as info:
+        context.create_headless_context("auto")
+    assert "apt-get" not in str(info.value) and "package manager" in str(info.value)
