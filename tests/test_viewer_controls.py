@@ -267,12 +267,82 @@ def test_hud_lines():
     assert lines[0].startswith("emboss") and "bricks" in lines[0]
     scene = Scene()
     assert f"emboss shift {scene.emboss_strength:.4f}" in lines[1] and "60 fps" in lines[2]
-    assert f"bump scale {scene.bump_scale:.2f}" in hud_lines(state("dot3"))[1]
-    assert "paused" in hud_lines(state(animate=False))[2]
+    dot3 = "\n".join(hud_lines(state("dot3")))
+    assert f"bump scale {scene.bump_scale:.2f}" in dot3
+    assert "paused" in hud_lines(state(animate=False))[-1]
     assert hud_lines(state(hud="off")) == ()
     help_lines = hud_lines(state(hud="help"))
     assert sum("\t" in line for line in help_lines) == len(c.help_rows())
     assert "saved x.png" in hud_lines(state(message="saved x.png"))
+
+
+def test_hud_shows_only_the_switches_the_technique_reads():
+    from bumpdemo.viewer.hud import hud_lines
+
+    def shown(technique):
+        return " ".join(hud_lines(state(technique)))
+
+    dot3, emboss, textured = shown("dot3"), shown("emboss"), shown("textured")
+    for switch in ("profile geforce3", "precision float", "specular on", "cube map on",
+                   "cube size 64", "mipmaps signed", "bump scale"):
+        assert switch in dot3 and switch not in emboss and switch not in textured
+    assert "emboss path three-pass" in emboss and "emboss shift" not in dot3
+    assert "specular on" in shown("reference") and "cube map" not in shown("reference")
+    assert len(hud_lines(state("textured"))) == 2  # technique, light: nothing else to say
+
+
+def test_new_keys_profile_precision_vsync_reset_and_print():
+    s = press(state(), c.KEY_G)
+    assert s.scene.profile == "geforce256" and press(s, c.KEY_G).scene.profile == "geforce3"
+    s = press(state(), c.KEY_E)
+    assert s.scene.precision == "geforce" and press(s, c.KEY_E).scene.precision == "float"
+    s = press(state(), c.KEY_V)
+    assert s.vsync is False and s.requests == ("vsync",) and "vsync off" in s.message
+    home = Scene(camera_distance=5.0, camera_azimuth=10.0)
+    moved = c.scroll(c.drag(state().replace(scene=home, home=home), c.MOUSE_BUTTON_LEFT, 30,
+                            20), 2)
+    assert moved.scene.camera_azimuth != 10.0 and moved.scene.camera_distance != 5.0
+    back = press(moved.replace(scene=moved.scene.replace(light=(0, 1, 2))), c.KEY_R)
+    assert (back.scene.camera_distance, back.scene.camera_azimuth,
+            back.scene.camera_elevation) == (5.0, 10.0, 0.0)
+    assert back.scene.light == (0.0, 1.0, 2.0)  # the light stays where it was put
+    assert press(state(), c.KEY_ENTER).requests == ("print-command",)
+    assert press(state(), c.KEY_KP_ENTER).requests == ("print-command",)
+
+
+def test_light_marker_follows_the_light():
+    from bumpdemo.viewer.hud import light_marker
+
+    scene = Scene()
+    ahead = scene.replace(light=(0.0, 0.0, 1.0))  # on the camera's axis, in front
+    assert light_marker(ahead, (640, 480)) == pytest.approx((320, 240))
+    x, y = light_marker(scene.replace(light=(0.5, 0.5, 1.0)), (640, 480))
+    # Independent: the pinhole projection for a camera on +z looking at the origin.
+    f = 240 / np.tan(np.radians(scene.fov / 2))
+    assert (x, y) == pytest.approx((320 + f * 0.5 / 2.8, 240 - f * 0.5 / 2.8))
+    right = light_marker(scene.replace(light=(1e6, 0.0, 1.0)), (640, 480), inset=10)
+    assert right == pytest.approx((630, 240), abs=0.5)  # off screen: on the edge
+    behind = light_marker(scene.replace(light=(2.0, 0.0, 9.0)), (640, 480))
+    assert behind[0] == pytest.approx(640)  # behind the camera, to the right
+
+
+def test_hud_does_not_hide_the_torus_at_640x480(renderer):
+    """The status block and the key table's panel, as laid out at 640×480, cover none of
+    the torus' pixels (its coverage rendered at the size the frame is drawn)."""
+    from bumpdemo.viewer.hud import MARGIN, hud_lines, layout, rasterise
+
+    size = (640, 480)
+    for mode in ("status", "help"):
+        for technique in ("dot3", "emboss"):
+            text = rasterise(hud_lines(state(technique, hud=mode), fps=60.0))
+            view, hud = layout(size, (text.shape[1], text.shape[0]), mode)
+            renderer.render(Scene(), technique, (view[2], view[3]))
+            torus = np.zeros(size[::-1], bool)
+            torus[view[1]:view[1] + view[3], view[0]:view[0] + view[2]] = \
+                renderer.target.read_coverage()
+            assert torus.sum() > 0.15 * view[2] * view[3]
+            x, y, w, h = hud
+            assert not torus[y:y + h + MARGIN, x:x + w + MARGIN].any(), (mode, technique)
 
 
 def test_hud_raster_is_text_on_a_translucent_box():

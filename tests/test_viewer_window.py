@@ -270,4 +270,54 @@ def test_plain_bumpdemo_without_display_writes_the_sheet(renderer, tmp_path):
     assert proc.stdout.strip() == str(written)
     assert (tmp_path / "bumpdemo-sheet.png").read_bytes() == b"an older sheet"
     sheet = np.asarray(Image.open(written))
-    assert sheet.shape[1] >= 512 * len(TECHNIQUES) and sheet.shape[0] > 512
+    columns = min(len(TECHNIQUES), 3)  # the sheet is a grid, three tiles wide at most
+    rows = -(-len(TECHNIQUES) // columns)
+    assert sheet.shape[1] >= 512 * columns and sheet.shape[0] > 512 * rows
+
+
+def test_enter_prints_the_shot_command_that_remakes_the_view(display, tmp_path):
+    """Keys change profile and precision; Enter prints a `bumpdemo shot` command (the HUD
+    says so) that, run, gives the screenshot of the same view."""
+    import shlex
+
+    viewer = ViewerProcess(display, tmp_path, "--size", "160x120", "--no-vsync", "--paused",
+                           "--heightfield", "rivets", "--set", "camera_azimuth=25")
+    try:
+        viewer.keys("g", "e", "Return", "x")
+        _wait_for([tmp_path / "bumpdemo-0001.png"], viewer)
+        viewer.quit()
+        code, out, err = viewer.finish()
+    finally:
+        viewer.kill()
+    assert code == 0, err
+    commands = [line for line in out.splitlines() if line.startswith("bumpdemo shot ")]
+    assert len(commands) == 1, out
+    words = shlex.split(commands[0])
+    for needle in ("profile=geforce256", "precision=geforce", "heightfield=rivets",
+                   "camera_azimuth=25.0"):
+        assert needle in words, words
+    words[words.index("--out") + 1] = "remade.png"
+    proc = subprocess.run([sys.executable, "-m", "bumpdemo", *words[1:]], cwd=tmp_path,
+                          env=_env(None), capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    shot = np.asarray(Image.open(tmp_path / "bumpdemo-0001.png").convert("RGB"))
+    remade = np.asarray(Image.open(tmp_path / "remade.png"))
+    result = compare_images(shot, remade)
+    assert result.ok, result.summary
+
+
+def test_the_display_check_applies_on_linux_only(tmp_path):
+    """Told it runs on macOS, `view` without DISPLAY does not stop at the variable: glfw
+    is tried and its own error is reported in one line."""
+    from bumpdemo.viewer.options import display_problem
+
+    assert display_problem("darwin") is None and display_problem("win32") is None
+    code = ("import sys; sys.platform = 'darwin'; from bumpdemo.cli import main; "
+            "sys.exit(main(['view']))")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=_env(None),
+                          capture_output=True, text=True, timeout=60)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr
+    # (glfw, told it is on macOS, looks for its macOS library: its error is what shows.)
+    assert lines[0].startswith("bumpdemo: error: ") and "glfw" in lines[0], lines
+    assert "DISPLAY and WAYLAND_DISPLAY are unset" not in lines[0]

@@ -30,8 +30,9 @@ from typing import Any
 import moderngl
 
 from ..errors import BumpdemoError
-from ..gl.renderer import Renderer
+from ..gl.renderer import BACKGROUND, Renderer
 from ..maps.assets import asset_names
+from ..scene_text import shot_command
 from ..techniques import TECHNIQUES, check_technique
 from .controls import (
     KEY_1,
@@ -40,12 +41,15 @@ from .controls import (
     KEY_4,
     KEY_5,
     KEY_C,
+    KEY_E,
     KEY_EQUAL,
     KEY_F1,
+    KEY_G,
     KEY_H,
     KEY_M,
     KEY_MINUS,
     KEY_P,
+    KEY_R,
     KEY_S,
     KEY_SPACE,
     MOD_SHIFT,
@@ -58,7 +62,7 @@ from .controls import (
     scroll,
 )
 from .files import screenshot_names, write_new_png
-from .hud import Hud, TexturedQuad, hud_lines
+from .hud import MARKER_SIZE, Hud, TexturedQuad, hud_lines, layout, light_marker
 from .options import NoDisplay, ViewerOptions, display_problem
 
 TITLE = "bumpdemo"
@@ -128,7 +132,8 @@ class Viewer:
         self._glfw_errors: list[str] = []
         glfw.set_error_callback(self._on_glfw_error)
         if not glfw.init():
-            raise NoDisplay(f"no display: glfw cannot initialise ({self._last_glfw_error()})")
+            raise NoDisplay(f"no display: glfw cannot initialise ({self._last_glfw_error()})"
+                            + self._display_hint())
         try:
             self.window = self._open_window(options)
         except BaseException:
@@ -148,7 +153,8 @@ class Viewer:
             raise
         self.state = ViewState(scene=options.scene, technique=options.technique,
                                techniques=TECHNIQUES, heightfields=tuple(asset_names()),
-                               animate=not options.paused)
+                               animate=not options.paused, vsync=options.vsync,
+                               home=options.scene)
         self._fb_size: tuple[int, int] = tuple(glfw.get_framebuffer_size(self.window))
         self._hud_scale = self._content_scale()
         self._dirty = True
@@ -173,7 +179,12 @@ class Viewer:
             print(f"bumpdemo: glfw: {text}", file=sys.stderr)
 
     def _last_glfw_error(self) -> str:
-        return self._glfw_errors[-1] if self._glfw_errors else "no reason given"
+        text = self._glfw_errors[-1] if self._glfw_errors else "no reason given"
+        return " ".join(text.split())  # one line, whatever the platform says
+
+    @staticmethod
+    def _display_hint() -> str:
+        return "" if sys.platform.startswith("linux") else "; does this session have a desktop?"
 
     def _open_window(self, options: ViewerOptions) -> Any:
         glfw = self.glfw
@@ -243,6 +254,11 @@ class Viewer:
                 self.glfw.set_window_should_close(self.window, True)
             elif request == "screenshot":
                 self.screenshot()
+            elif request == "vsync":
+                self.glfw.swap_interval(1 if state.vsync else 0)
+                self._frame_period = self._refresh_period() if state.vsync else 0.0
+            elif request == "print-command":
+                self.print_command()
 
     def _on_key(self, window: Any, key: int, scancode: int, action: int, mods: int) -> None:
         if action == self.glfw.RELEASE:
@@ -295,14 +311,24 @@ class Viewer:
             return False
         size = (w, h)
         state = self.state
-        fbo = self.canvas.ensure(size)
-        self.renderer.draw(state.scene, state.technique, fbo, size)
+        self.hud.update(hud_lines(state, self._fps), self._hud_scale)
+        view, hud_rect = layout(size, self.hud.size, state.hud, self._hud_scale)
+        view_size = (view[2], view[3])
+        fbo = self.canvas.ensure(view_size)
+        self.renderer.draw(state.scene, state.technique, fbo, view_size)
         assert self.canvas.color is not None
         self.ctx.screen.use()
         self.ctx.viewport = (0, 0, w, h)  # the screen object's own size is from start-up
-        self.quad.draw(self.canvas.color, (0, 0, w, h), size, flip_y=True, blend=False)
-        self.hud.update(hud_lines(state, self._fps), self._hud_scale)
-        self.hud.draw(size, self._hud_scale)
+        if view_size != size:
+            self.ctx.clear(*BACKGROUND)
+        self.quad.draw(self.canvas.color, view, size, flip_y=True, blend=False)
+        if state.hud != "off":
+            marker = light_marker(state.scene, view_size,
+                                  inset=MARKER_SIZE * self._hud_scale / 2 + 2)
+            if marker is not None:
+                self.hud.draw_marker((view[0] + marker[0], view[1] + marker[1]), size,
+                                     self._hud_scale)
+        self.hud.draw(size, self._hud_scale, hud_rect)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.disable(moderngl.BLEND)
         self._dirty = False
@@ -329,6 +355,16 @@ class Viewer:
             print(f"screenshot {path.name} {state.technique} {w}x{h}", flush=True)
             message = f"saved {path.name}"
         self.state = self.state.replace(message=message)
+        self._message_time = time.perf_counter()
+        self._dirty = True
+
+    def print_command(self) -> None:
+        """Print the ``bumpdemo shot`` command that renders the current view exactly
+        (at the window's framebuffer size, as a screenshot would be)."""
+        w, h = self._fb_size
+        size = (max(w, 1), max(h, 1))
+        print(shot_command(self.state.scene, self.state.technique, size), flush=True)
+        self.state = self.state.replace(message="shot command printed to the terminal")
         self._message_time = time.perf_counter()
         self._dirty = True
 
@@ -415,7 +451,7 @@ class Soak:
     """
 
     KEYS = (KEY_1, KEY_2, KEY_3, KEY_4, KEY_5, KEY_SPACE, KEY_S, KEY_C, KEY_M, KEY_EQUAL,
-            KEY_MINUS, KEY_H, KEY_F1, KEY_P, KEY_SPACE)
+            KEY_MINUS, KEY_H, KEY_G, KEY_E, KEY_R, KEY_F1, KEY_P, KEY_SPACE)
     SIZES: tuple[tuple[int, int] | None, ...] = ((160, 120), (1, 1), (200, 90), None,
                                                  (64, 180), (128, 128))
     KEY_EVERY = 8

@@ -19,6 +19,8 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from ..combiners.precision import PRECISIONS
+from ..combiners.profiles import PROFILES_BY_NAME
 from ..maps.mipmaps import MIPMAP_MODES
 from ..scene import Scene
 
@@ -29,18 +31,24 @@ KEY_MINUS = 45
 KEY_EQUAL = 61  # "+" is Shift + "=" on a US keyboard
 KEY_1, KEY_2, KEY_3, KEY_4, KEY_5, KEY_6, KEY_7, KEY_8, KEY_9 = range(49, 58)
 KEY_C = 67
+KEY_E = 69
+KEY_G = 71
 KEY_H = 72
 KEY_M = 77
 KEY_P = 80
+KEY_R = 82
 KEY_S = 83
+KEY_V = 86
 KEY_X = 88
 KEY_ESCAPE = 256
+KEY_ENTER = 257
 KEY_TAB = 258
 KEY_F1 = 290
 KEY_F12 = 301
 KEY_KP_1 = 321  # KP_1 .. KP_9 are 321 .. 329
 KEY_KP_SUBTRACT = 333
 KEY_KP_ADD = 334
+KEY_KP_ENTER = 335
 MOD_SHIFT = 0x1
 MOD_CONTROL = 0x2
 MOD_ALT = 0x4
@@ -72,9 +80,11 @@ LIGHT_SPEED = 40.0  # light animation, degrees per second about the camera's vie
 class ViewState:
     """Everything the viewer shows, as one value; every control returns a new one.
 
-    ``requests`` carries one-shot actions for the window ("screenshot", "quit"); the
-    app performs and clears them. ``message`` is a short line for the HUD, for what
-    the status lines do not show (a missing technique, a saved screenshot).
+    ``requests`` carries one-shot actions for the window ("screenshot", "quit",
+    "vsync", "print-command"); the app performs and clears them. ``message`` is a short
+    line for the HUD, for what the status lines do not show (a missing technique, a
+    saved screenshot). ``home`` is the scene the viewer started with: R returns the
+    camera to it.
     """
 
     scene: Scene
@@ -85,6 +95,8 @@ class ViewState:
     hud: str = "status"
     message: str = ""
     requests: tuple[str, ...] = ()
+    vsync: bool = True
+    home: Scene | None = None
 
     def replace(self, **changes: object) -> ViewState:
         return dataclasses.replace(self, **changes)  # type: ignore[arg-type]
@@ -179,6 +191,40 @@ def _next_heightfield(state: ViewState, key: int) -> ViewState:
     return state.with_scene(heightfield=name, texture=None)
 
 
+def _cycle(values: tuple[str, ...], current: str) -> str:
+    k = values.index(current) if current in values else -1
+    return values[(k + 1) % len(values)]
+
+
+def _profile(state: ViewState, key: int) -> ViewState:
+    return state.with_scene(profile=_cycle(tuple(PROFILES_BY_NAME), state.scene.profile))
+
+
+def _precision(state: ViewState, key: int) -> ViewState:
+    return state.with_scene(precision=_cycle(PRECISIONS, state.scene.precision))
+
+
+def _vsync(state: ViewState, key: int) -> ViewState:
+    vsync = not state.vsync
+    return state.replace(vsync=vsync, message=f"vsync {'on' if vsync else 'off'}"
+                         ).request("vsync")
+
+
+#: The fields R puts back as they were at the start: where the camera is and looks.
+VIEW_FIELDS = ("camera_distance", "camera_azimuth", "camera_elevation", "model_rotation",
+               "fov")
+
+
+def _reset_view(state: ViewState, key: int) -> ViewState:
+    home = state.home or Scene()
+    return state.with_scene(**{name: getattr(home, name) for name in VIEW_FIELDS}
+                            ).replace(message="view reset")
+
+
+def _print_command(state: ViewState, key: int) -> ViewState:
+    return state.request("print-command")
+
+
 def _pause(state: ViewState, key: int) -> ViewState:
     return state.replace(animate=not state.animate)
 
@@ -208,25 +254,30 @@ class Binding:
 
 
 KEY_TABLE: tuple[Binding, ...] = (
-    Binding((KEY_SPACE, KEY_TAB), "Space / Tab", "toggle dot3 <-> emboss (the two programs)",
+    Binding((KEY_SPACE, KEY_TAB), "Space / Tab", "toggle dot3 <-> emboss",
             _toggle_programs),
     Binding((*range(KEY_1, KEY_9 + 1), *range(KEY_KP_1, KEY_KP_1 + 9)), "1 .. 5",
-            "wireframe / textured / dot3 / emboss / reference", _digit),
+            "techniques wireframe .. reference", _digit),
     Binding((KEY_S,), "S", "specular on / off", _specular),
-    Binding((KEY_C,), "C", "normalisation cube map on / off", _cube_map),
-    Binding((KEY_M,), "M", "mipmaps: signed -> naive -> none", _mipmaps),
+    Binding((KEY_C,), "C", "cube map on / off", _cube_map),
+    Binding((KEY_M,), "M", "mipmaps signed / naive / none", _mipmaps),
     Binding((KEY_EQUAL, KEY_KP_ADD), "+ / -", "bump strength up / down", _bump_up, repeat=True),
     Binding((KEY_MINUS, KEY_KP_SUBTRACT), "", "", _bump_down, repeat=True),
+    Binding((KEY_G,), "G", "profile geforce3 / geforce256", _profile),
+    Binding((KEY_E,), "E", "precision float / geforce", _precision),
     Binding((KEY_H,), "H", "next height field", _next_heightfield),
     Binding((KEY_P,), "P", "pause / resume the light", _pause),
-    Binding((KEY_F12, KEY_X), "F12 / X", "screenshot -> bumpdemo-NNNN.png", _screenshot),
-    Binding((KEY_F1, KEY_SLASH), "F1 / ?", "HUD: status -> + keys -> off", _hud),
+    Binding((KEY_R,), "R", "reset the camera", _reset_view),
+    Binding((KEY_V,), "V", "vsync on / off", _vsync),
+    Binding((KEY_ENTER, KEY_KP_ENTER), "Enter", "print the shot command", _print_command),
+    Binding((KEY_F12, KEY_X), "F12 / X", "screenshot bumpdemo-NNNN.png", _screenshot),
+    Binding((KEY_F1, KEY_SLASH), "F1 / ?", "HUD: status / keys / off", _hud),
     Binding((KEY_ESCAPE,), "Esc", "quit", _quit),
 )
 
 #: The mouse, for the help texts (the functions below implement it).
 MOUSE_TABLE: tuple[tuple[str, str], ...] = (
-    ("left drag", "orbit the camera around the torus"),
+    ("left drag", "orbit the camera"),
     ("right / shift drag", "move the light"),
     ("wheel", "zoom"),
 )

@@ -1,7 +1,11 @@
 """The viewer's heads-up display: status text rasterised by Pillow, drawn as a quad.
 
 :func:`hud_lines` says what the HUD shows for a :class:`~.controls.ViewState` (pure
-text: technique, the scene's switches, the light, FPS, the key table). :func:`rasterise`
+text: technique, the switches *that technique reads*, the light, FPS, the key table).
+:func:`layout` places it: the status in the top-left corner over the frame; the key
+table in a panel to the left, with the frame drawn beside it at the window's aspect,
+so the table never hides the torus. :func:`light_marker` is where the light appears
+on screen (a ring is drawn there). :func:`rasterise`
 turns lines into an RGBA picture with Pillow's default font. :class:`Hud` keeps that
 picture in a texture and re-rasterises only when the text changes, never per frame;
 :class:`TexturedQuad` draws a texture as a screen rectangle given in pixels (the HUD,
@@ -14,6 +18,7 @@ table), aligned across lines, since the default font is proportional.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -22,6 +27,8 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from ..gl.programs import load_program
+from ..scene import Scene
+from ..techniques import technique_class
 from .controls import ViewState, help_rows
 
 FONT_SIZE = 12  # pixels at content scale 1
@@ -30,6 +37,9 @@ PADDING = 6
 BACKGROUND = (10, 12, 16, 170)
 FOREGROUND = (235, 237, 240, 255)
 ACCENT = (255, 214, 120, 255)  # the first line: the technique
+MARKER_SIZE = 15  # pixels at scale 1: the light's ring
+SWITCHES_PER_LINE = 3
+Rect = tuple[int, int, int, int]  # x, y from the top left, width, height
 
 
 def _source_name(source: object) -> str:
@@ -42,32 +52,102 @@ def _source_name(source: object) -> str:
     return Path(str(source)).name
 
 
+def _switch(scene: Scene, name: str) -> str:
+    value = getattr(scene, name)
+    if name == "bump_scale":
+        return f"bump scale {value:.2f}"
+    if name == "emboss_strength":
+        return f"emboss shift {value:.4f}"
+    if isinstance(value, bool):
+        return f"{name.replace('_', ' ')} {'on' if value else 'off'}"
+    if isinstance(value, float):
+        return f"{name.replace('_', ' ')} {value:g}"
+    return f"{name.replace('_', ' ')} {value}"
+
+
+def switch_lines(state: ViewState) -> list[str]:
+    """The switches the current technique reads, a few to a line (none: no line)."""
+    items = [_switch(state.scene, name) for name in technique_class(state.technique).switches]
+    return ["   ".join(items[k:k + SWITCHES_PER_LINE])
+            for k in range(0, len(items), SWITCHES_PER_LINE)]
+
+
 def hud_lines(state: ViewState, fps: float | None = None) -> tuple[str, ...]:
     """The HUD's text for ``state`` (empty when the HUD is off). ``fps`` None: not measured."""
     if state.hud == "off":
         return ()
     scene = state.scene
-    on = {True: "on", False: "off"}
-    strength = (f"emboss shift {scene.emboss_strength:.4f}" if state.technique == "emboss"
-                else f"bump scale {scene.bump_scale:.2f}")
     if state.animate:
         light = "light animating" + (f"   {fps:.0f} fps" if fps is not None else "")
     else:
         light = "light paused (P), drawing on demand"
-    lines = [
-        f"{state.technique}   -   height field {_source_name(scene.heightfield)}",
-        f"specular {on[scene.specular]}   cube map {on[scene.cube_map]}   "
-        f"mipmaps {scene.mipmaps}   {strength}",
-        light,
-    ]
+    if state.hud != "help":
+        light += "      F1 / ? : keys"
+    lines = [f"{state.technique}   -   height field {_source_name(scene.heightfield)}",
+             *switch_lines(state), light]
     if state.message:
         lines.append(state.message)
     if state.hud == "help":
         lines.append("")
         lines.extend(f"{keys}\t{what}" for keys, what in help_rows())
-    else:
-        lines.append("F1 / ? : keys")
     return tuple(lines)
+
+
+def layout(size: tuple[int, int], hud_size: tuple[int, int], mode: str, scale: int = 1
+           ) -> tuple[Rect, Rect]:
+    """(where the frame goes, where the HUD goes) in a window framebuffer of ``size``.
+
+    Status: the frame fills the window, the HUD sits in the top-left corner. Help: the
+    HUD is a panel on the left and the frame, at the window's aspect (so the torus is
+    whole, only smaller), fills the rest, centred; where the window is too narrow for
+    that, the frame fills the window as in the status mode.
+    """
+    w, h = size
+    m = MARGIN * scale
+    hud = (m, m, *hud_size)
+    panel = hud_size[0] + 2 * m
+    if mode == "help" and w - panel >= w // 3:
+        vw = w - panel
+        vh = max(1, min(h, round(vw * h / w)))
+        return (panel, (h - vh) // 2, vw, vh), hud
+    return (0, 0, w, h), hud
+
+
+def light_marker(scene: Scene, size: tuple[int, int], inset: float = 0.0
+                 ) -> tuple[float, float] | None:
+    """Where the light is in a frame of ``size`` (pixels from the top left).
+
+    A light outside the frame (or behind the camera) is shown on the frame's edge, in
+    its direction, ``inset`` pixels in; None only where it has no direction (on the
+    camera's axis, behind it).
+    """
+    w, h = size
+    clip = scene.projection_matrix(w / max(h, 1)) @ scene.view_matrix() @ np.append(
+        scene.light, 1.0)
+    if clip[3] > 1e-9 * max(1.0, float(abs(clip[:3]).max())):
+        x, y = clip[0] / clip[3], clip[1] / clip[3]
+    else:  # behind the camera: (clip x, clip y) is still its direction on the screen
+        x, y = clip[0], clip[1]
+    reach = max(abs(x), abs(y))
+    if reach > 1.0 or clip[3] <= 0:
+        if not (reach > 0 and math.isfinite(reach)):
+            return None
+        x, y = x / reach, y / reach  # onto the frame's edge
+    hx, hy = max(0.0, 0.5 * w - inset), max(0.0, 0.5 * h - inset)
+    return 0.5 * w + x * hx, 0.5 * h - y * hy
+
+
+def marker_image(scale: int = 1) -> np.ndarray:
+    """The light's marker: a yellow ring with a dark rim and a dot, RGBA."""
+    n = MARKER_SIZE * scale
+    image = Image.new("RGBA", (n, n), (0, 0, 0, 0))
+    draw = ImageDraw.Draw(image)
+    draw.ellipse((0, 0, n - 1, n - 1), outline=(0, 0, 0, 200), width=max(1, 3 * scale))
+    draw.ellipse((scale, scale, n - 1 - scale, n - 1 - scale), outline=ACCENT,
+                 width=max(1, 2 * scale) - (scale > 1))
+    c = n // 2
+    draw.ellipse((c - scale, c - scale, c + scale, c + scale), fill=ACCENT)
+    return np.asarray(image)
 
 
 def load_font(size: int) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
@@ -154,6 +234,8 @@ class Hud:
         self._key: tuple[tuple[str, ...], int] | None = None
         #: How often the text was rasterised (tests and the benchmark read it).
         self.rasterisations = 0
+        self._marker: moderngl.Texture | None = None
+        self._marker_scale = 0
 
     def update(self, lines: tuple[str, ...], scale: int = 1) -> None:
         """Set the text; does nothing if it is what the texture already shows."""
@@ -174,19 +256,42 @@ class Hud:
         self.texture = self.ctx.texture(size, 4, image.tobytes())
         self.texture.filter = moderngl.NEAREST, moderngl.NEAREST
 
-    def draw(self, viewport: tuple[int, int], scale: int = 1) -> None:
-        """Blend the HUD into the top-left corner of the bound framebuffer."""
+    @property
+    def size(self) -> tuple[int, int]:
+        """The HUD's size in pixels ((0, 0) when it shows nothing)."""
+        if self.texture is None or not self._key or not self._key[0]:
+            return 0, 0
+        return self.texture.size
+
+    def draw(self, viewport: tuple[int, int], scale: int = 1,
+             rect: Rect | None = None) -> None:
+        """Blend the HUD into ``rect`` (default: the top-left corner) of the framebuffer."""
         if self.texture is None or not self._key or not self._key[0]:
             return
         w, h = self.texture.size
         m = MARGIN * scale
-        self.quad.draw(self.texture, (m, m, w, h), viewport, flip_y=False, blend=True)
+        self.quad.draw(self.texture, rect or (m, m, w, h), viewport, flip_y=False, blend=True)
+
+    def draw_marker(self, at: tuple[float, float], viewport: tuple[int, int],
+                    scale: int = 1) -> None:
+        """Blend the light's ring centred on ``at`` (pixels from the top left)."""
+        if self._marker is None or self._marker_scale != scale:
+            if self._marker is not None:
+                self._marker.release()
+            image = marker_image(scale)
+            self._marker = self.ctx.texture((image.shape[1], image.shape[0]), 4,
+                                            image.tobytes())
+            self._marker_scale = scale
+        n = self._marker.size[0]
+        self.quad.draw(self._marker, (round(at[0] - n / 2), round(at[1] - n / 2), n, n),
+                       viewport, flip_y=False, blend=True)
 
     def release(self) -> None:
-        if self.texture is not None:
-            self.texture.release()
-            self.texture = None
+        for texture in (self.texture, self._marker):
+            if texture is not None:
+                texture.release()
+        self.texture = self._marker = None
         self._key = None
 
 
-__all__ = ["Hud", "TexturedQuad", "hud_lines", "rasterise"]
+__all__ = ["Hud", "TexturedQuad", "hud_lines", "layout", "light_marker", "rasterise"]

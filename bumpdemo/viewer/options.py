@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -28,8 +29,14 @@ class NoDisplay(BumpdemoError):
     """No window can be opened here (no display, or glfw cannot make a GL 3.3 window)."""
 
 
-def display_problem() -> str | None:
-    """Why no window can be opened, judged from the environment alone; None if it may work."""
-    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+def display_problem(platform: str | None = None) -> str | None:
+    """Why no window can be opened, judged from the environment alone; None if it may work.
+
+    Only on Linux (X11 or Wayland) does an unset variable mean no display; macOS and
+    Windows always have one where a user is logged in, and glfw says so if not.
+    """
+    platform = sys.platform if platform is None else platform
+    if platform.startswith("linux") and not (os.environ.get("DISPLAY")
+                                             or os.environ.get("WAYLAND_DISPLAY")):
         return "no display (DISPLAY and WAYLAND_DISPLAY are unset)"
     return None
