@@ -81,3 +81,21 @@ def test_turntable_writes_an_animation_in_the_format_of_the_extension(tmp_path):
     assert_one_line_error(run_cli("turntable", "--out", "t.bmp", cwd=tmp_path),
                           "unknown animation format '.bmp'")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.gif", "t.png"]
+
+
+def test_progress_line_estimates_the_time_left():
+    import io
+
+    from bumpdemo.cli.progress import Progress, time_left
+
+    now = [100.0]
+    stream = io.StringIO()
+    progress = Progress(10, "work", stream=stream, clock=lambda: now[0])
+    for done in range(1, 11):
+        now[0] += 0.5  # half a second a step
+        progress.step(done)
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "work  1/10  10 %  0.5 s, about 4.5 s left"
+    assert lines[-1] == "work 10/10 100 %  5.0 s, done"
+    assert len(lines) == 4  # into a file: a line every 2 s at most (1, 5, 9), and the last
+    assert time_left(60.0, 0.25) == "about 3 min left" and time_left(1, 0) == "time left unknown"

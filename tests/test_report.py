@@ -13,6 +13,7 @@ import csv
 import io
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -104,6 +105,8 @@ def test_quick_report_prints_one_progress_line_per_configuration(quick):
     assert len(lines) == len(configs)
     assert lines[-1].startswith(f"[{len(configs)}/{len(configs)}]")
     assert all("rmse" in line and " ms" in line for line in lines)
+    assert all(re.search(r"\(about [\d.]+ (s|min) left\)$", line) for line in lines), lines
+    assert lines[-1].endswith("(about 0.0 s left)")  # the estimate reaches the end
 
 
 def test_csv_has_every_technique_view_and_setting(quick):
