@@ -24,23 +24,43 @@ def test_set_and_scene_file_reach_every_renderer_setting(tmp_path, renderer):
     assert not np.array_equal(expected, renderer.render(Scene(), "dot3", (64, 48)))
 
 
-def test_scene_setting_errors_are_one_line(tmp_path):
+def _main_error(capsys, *argv: str) -> str:
+    """``bumpdemo ARGV`` in this process: exit status 2 and one line on stderr."""
+    import pytest
+
+    from bumpdemo.cli import main
+
+    with pytest.raises(SystemExit) as info:
+        main(list(argv))
+    err = capsys.readouterr().err.strip().splitlines()
+    assert info.value.code == 2 and len(err) == 1, err
+    return err[0]
+
+
+def test_scene_setting_errors_are_one_line(tmp_path, capsys, monkeypatch):
     (tmp_path / "bad.toml").write_text("cube_size = 0\n")
     (tmp_path / "broken.toml").write_text("profile = \n")
-    cases = [(["--set", "colour=red"], "unknown field 'colour'; valid fields: major_radius"),
-             (["--set", "specular=perhaps"], "specular takes on or off"),
-             (["--set", "rings"], "--set needs FIELD=VALUE"),
-             (["--set", "rings=4096", "--set", "sides=2048"], "rings × sides"),
-             (["--scene", "bad.toml"], "bad.toml: scene: cube_size must be in 1..4096"),
-             (["--scene", "broken.toml"], "broken.toml: not a TOML scene file"),
-             (["--heightfield", "bricksx"], "no such file")]
-    for args, needle in cases:
+    for args, needle in [(["--set", "colour=red"], "unknown field 'colour'; valid fields: "
+                                                   "major_radius"),
+                         (["--scene", "broken.toml"], "broken.toml: not a TOML scene file")]:
         proc = run_cli("shot", "--out", "o.png", "--size", "8x8", *args, cwd=tmp_path)
         assert_one_line_error(proc, needle)
+    monkeypatch.chdir(tmp_path)
+    for args, needle in [(["--set", "specular=perhaps"], "specular takes on or off"),
+                         (["--set", "rings"], "--set needs FIELD=VALUE"),
+                         (["--scene", "bad.toml"], "bad.toml: scene: cube_size must be in "
+                                                   "1..4096"),
+                         (["--heightfield", "bricksx"], "no such file")]:
+        assert needle in _main_error(capsys, "shot", "--out", "o.png", *args)
+    # Each field passes its own check; the pair does not: Scene says so, in one line.
+    proc = run_cli("shot", "--out", "o.png", "--set", "rings=4096", "--set", "sides=2048",
+                   cwd=tmp_path)
+    assert_one_line_error(proc, "rings × sides must be at most 4194304")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "broken.toml"]
 
 
 def test_list_and_help_show_the_real_defaults():
+    from bumpdemo.cli import build_parser
     from bumpdemo.scene import FIELDS
     from bumpdemo.techniques import TECHNIQUES
 
@@ -56,8 +76,9 @@ def test_list_and_help_show_the_real_defaults():
     shot_help = run_cli("shot", "--help").stdout
     assert all(name in shot_help for name in TECHNIQUES)
     assert "(default: 1.2,2.2,3.4)" in " ".join(shot_help.split())
+    sub = next(a for a in build_parser()._actions if a.__class__.__name__ == "_SubParsersAction")
     for command in ("view", "turntable"):
-        text = " ".join(run_cli(command, "--help").stdout.split())
+        text = " ".join(sub.choices[command].format_help().split())
         assert "--set FIELD=VALUE" in text and "--scene FILE.toml" in text and "bricks" in text
 
 

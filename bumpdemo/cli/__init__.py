@@ -11,7 +11,8 @@ import argparse
 from collections.abc import Sequence
 
 from .. import __version__
-from . import list_command, normalmap, report, shot, turntable, view
+from . import list as list_command
+from . import normalmap, report, shot, turntable, view
 from .common import PROG, OneLineParser, guarded
 
 #: The subcommand modules, in the order ``--help`` lists them.
