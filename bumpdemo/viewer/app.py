@@ -169,6 +169,7 @@ class Viewer:
         self._closed = False
         self._install_callbacks()
         self._set_title()
+        glfw.show_window(self.window)
 
     # ---- window ---------------------------------------------------------------------
     def _on_glfw_error(self, code: int, description: bytes) -> None:
@@ -203,7 +204,12 @@ class Viewer:
             if mode is not None:
                 width, height = mode.size.width, mode.size.height
                 glfw.window_hint(glfw.REFRESH_RATE, mode.refresh_rate)
-        window = glfw.create_window(width, height, TITLE, monitor, None)
+        # Hidden until the viewer is ready for input (shown at the end of __init__), and
+        # titled with the technique from the start: whoever finds the window by its name
+        # (a test, a window-manager rule) finds it complete.
+        glfw.window_hint(glfw.VISIBLE, False)
+        window = glfw.create_window(width, height, f"{TITLE} \u2014 {options.technique}",
+                                    monitor, None)
         if not window:
             raise NoDisplay("no display: glfw cannot open an OpenGL 3.3 core window "
                             f"({self._last_glfw_error()})")
