@@ -187,8 +187,7 @@ def breakdown(viewer) -> None:  # noqa: ANN001 - Viewer, its window current
     import numpy as np
 
     from bumpdemo.gl.scene_cache import color_source, source_key
-    from bumpdemo.techniques import Frame
-    from bumpdemo.techniques.base import set_uniforms
+    from bumpdemo.techniques.base import Frame, set_uniforms
     from bumpdemo.viewer import controls
     from bumpdemo.viewer.hud import hud_lines
 

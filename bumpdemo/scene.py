@@ -9,7 +9,6 @@ position (``glGetFloatv(GL_MODELVIEW_MATRIX)`` inverted), not by a shortcut.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import os
 from dataclasses import dataclass
@@ -135,6 +134,12 @@ class Field:
     def check(self, value: Any) -> Any:
         """``value`` normalised (floats, tuples, bools), or a one-line :class:`SceneError`."""
         name = self.name
+        if type(value) is float and self.kind == "number" and not (self.low_open
+                                                                   or self.high_open):
+            # The common case, fast (the viewer makes a scene a frame): a float in range.
+            if (self.low if self.low is not None else -MAX_MAGNITUDE) <= value <= (
+                    self.high if self.high is not None else MAX_MAGNITUDE):
+                return value
         if self.kind == "number":
             x = _number(name, value)
             self._in_range(name, x, value)
@@ -351,9 +356,7 @@ class Scene:
     def __post_init__(self) -> None:
         for f in FIELDS:
             object.__setattr__(self, f.name, f.check(getattr(self, f.name)))
-        if self.rings * self.sides > MAX_QUADS:
-            raise SceneError(f"scene: rings × sides must be at most {MAX_QUADS}, "
-                             f"got {self.rings} × {self.sides}")
+        self._check_together()
 
     @classmethod
     def from_text(cls, assignments: dict[str, str], base: Scene | None = None) -> Scene:
@@ -367,8 +370,21 @@ class Scene:
                 if not f.is_default(getattr(self, f.name))}
 
     def replace(self, **changes: Any) -> Scene:
-        """A copy with some fields changed (``dataclasses.replace``)."""
-        return dataclasses.replace(self, **changes)
+        """A copy with some fields changed, like ``dataclasses.replace``; only the changed
+        fields are checked again (this scene's are already), so the viewer's scene per
+        frame stays cheap."""
+        new = object.__new__(Scene)
+        new.__dict__.update(self.__dict__)
+        for name, value in changes.items():
+            object.__setattr__(new, name, field(name).check(value))
+        new._check_together()
+        return new
+
+    def _check_together(self) -> None:
+        """The limits that involve more than one field."""
+        if self.rings * self.sides > MAX_QUADS:
+            raise SceneError(f"scene: rings × sides must be at most {MAX_QUADS}, "
+                             f"got {self.rings} × {self.sides}")
 
     # ---- matrices -------------------------------------------------------------
     def model_matrix(self) -> np.ndarray:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import cache
 from pathlib import Path
 
 import moderngl
@@ -65,9 +66,14 @@ def _switch(scene: Scene, name: str) -> str:
     return f"{name.replace('_', ' ')} {value}"
 
 
+@cache
+def _switches(technique: str) -> tuple[str, ...]:
+    return technique_class(technique).switches
+
+
 def switch_lines(state: ViewState) -> list[str]:
     """The switches the current technique reads, a few to a line (none: no line)."""
-    items = [_switch(state.scene, name) for name in technique_class(state.technique).switches]
+    items = [_switch(state.scene, name) for name in _switches(state.technique)]
     return ["   ".join(items[k:k + SWITCHES_PER_LINE])
             for k in range(0, len(items), SWITCHES_PER_LINE)]
 
