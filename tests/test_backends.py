@@ -76,8 +76,10 @@ def test_a_closed_renderer_says_so_and_closes_once():
     with require_backend("auto") as r:
         r.render(Scene(), "wireframe", (8, 8))
     r.close()  # a second close does nothing
-    with pytest.raises(BumpdemoError, match="this Renderer is closed"):
-        r.render(Scene(), "wireframe", (8, 8))
+    for use in (lambda: r.render(Scene(), "wireframe", (8, 8)), lambda: r.technique("dot3"),
+                lambda: r.framebuffer((8, 8))):
+        with pytest.raises(BumpdemoError, match="this Renderer is closed"):
+            use()
 
 
 def _hide_egl_and_osmesa(folder):

@@ -5,8 +5,8 @@ the emboss program, switched and tuned from the keyboard (the key table is in th
 epilog of ``bumpdemo view --help``, from :mod:`bumpdemo.viewer.controls`).
 
 Plain ``bumpdemo`` (:func:`default_command`) opens the viewer too; where no window
-can be opened (no ``DISPLAY``/``WAYLAND_DISPLAY``, or glfw cannot make a GL 3.3
-window) it says so in one line on stderr and renders the comparison sheet of
+can be opened (on Linux no ``DISPLAY``/``WAYLAND_DISPLAY``; anywhere, glfw cannot
+make a GL 3.3 window) it says so in one line on stderr and renders the comparison sheet of
 ``bumpdemo shot --technique all`` into the current folder instead, as
 ``bumpdemo-sheet.png`` (or ``-1``, ``-2`` …: it never overwrites), prints the path
 and exits 0. ``bumpdemo view`` without a display is an error (exit 2), same reason.

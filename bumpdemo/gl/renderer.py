@@ -100,6 +100,7 @@ class Renderer:
 
     def framebuffer(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         """The offscreen framebuffer of ``size`` (kept while the size stays the same)."""
+        self._check_open()
         return self.target.ensure(size)
 
     def render(self, scene: Scene, technique: str, size: tuple[int, int] = (512, 512)
