@@ -120,3 +120,25 @@ def test_progress_line_estimates_the_time_left():
     assert lines[-1] == "work 10/10 100 %  5.0 s, done"
     assert len(lines) == 4  # into a file: a line every 2 s at most (1, 5, 9), and the last
     assert time_left(60.0, 0.25) == "about 3 min left" and time_left(1, 0) == "time left unknown"
+
+
+def test_readme_geforce256_command_makes_the_readme_picture(tmp_path):
+    """The README's `--set profile=geforce256` example renders its GeForce 256 golden."""
+    import re
+    import shlex
+    from pathlib import Path
+
+    from tests.imagecompare import compare_images
+
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "README.md").read_text()
+    line = next(line for line in re.findall(r"^bumpdemo shot .*$", text, re.M)
+                if "profile=geforce256" in line)
+    proc = run_cli(*shlex.split(line)[1:], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    out = shlex.split(line)[shlex.split(line).index("--out") + 1]
+    made = np.asarray(Image.open(tmp_path / out))
+    golden = np.asarray(Image.open(root / "tests" / "golden" / "dot3_geforce256.png")
+                        .convert("RGB"))
+    result = compare_images(made, golden)
+    assert result.ok, result.summary
