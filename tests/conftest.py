@@ -7,7 +7,9 @@ is a broken CI, not a reason to skip.
 
 from __future__ import annotations
 
+import importlib.util
 import os
+import shutil
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -20,6 +22,7 @@ from bumpdemo.errors import BackendUnavailable
 from bumpdemo.gl.context import make_current
 from bumpdemo.gl.renderer import Renderer
 from bumpdemo.maps.images import encode_png, write_png
+from tests.helpers import start_xvfb, stop
 from tests.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
@@ -110,3 +113,27 @@ def golden(request: pytest.FixtureRequest, renderer: Renderer) -> Callable[..., 
             pytest.fail(f"{name}: {result.summary}; see {', '.join(map(str, files.values()))}")
 
     return check
+
+
+def need(what: str) -> None:
+    if IN_CI:
+        pytest.fail(f"{what} (CI must provide it: see tools/bootstrap.sh)")
+    pytest.skip(what)
+
+
+@pytest.fixture(scope="module")
+def display() -> Iterator[str]:
+    """A private Xvfb server ``-screen 0 800x600x24``; stopped after the module."""
+    missing = [tool for tool in ("Xvfb", "xdotool") if shutil.which(tool) is None]
+    if missing:
+        need(f"{' and '.join(missing)} not installed (apt-get install xvfb xdotool)")
+    if importlib.util.find_spec("glfw") is None:
+        need("the glfw Python package is not installed")
+    try:
+        proc, name = start_xvfb()
+    except RuntimeError as exc:
+        pytest.fail(str(exc))
+    try:
+        yield name
+    finally:
+        stop(proc)

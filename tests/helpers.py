@@ -8,6 +8,7 @@ import subprocess
 import time
 import zlib
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -146,3 +147,17 @@ def shade_row(ctx: moderngl.Context, vertex: str, fragment: str, width: int,
     finally:
         for obj in (vao, prog, fbo, target):
             obj.release()
+
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def display_env(display: str | None) -> dict[str, str]:
+    """This environment for a subprocess on X display ``display`` (none: no display),
+    with the checkout importable and Mesa's software GLX."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("DISPLAY", "WAYLAND_DISPLAY", "XDG_SESSION_TYPE")}
+    env.update(PYTHONPATH=str(ROOT), LIBGL_ALWAYS_SOFTWARE="1", PYGLFW_LIBRARY_VARIANT="x11")
+    if display:
+        env["DISPLAY"] = display
+    return env

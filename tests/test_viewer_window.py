@@ -20,22 +20,18 @@ Xvfb and xdotool missing: skipped on a developer's machine, a failure under
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import re
-import shutil
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
-import pytest
 from PIL import Image
 
 from bumpdemo.scene import Scene
-from tests.helpers import start_xvfb, stop
+from tests.helpers import display_env
 from tests.imagecompare import compare_images
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,41 +39,9 @@ IN_CI = os.environ.get("CI") == "true"
 SIZE = (256, 256)
 
 
-def _need(what: str) -> None:
-    if IN_CI:
-        pytest.fail(f"{what} (CI must provide it: see tools/bootstrap.sh)")
-    pytest.skip(what)
-
-
-@pytest.fixture(scope="module")
-def display() -> Iterator[str]:
-    """A private Xvfb server ``-screen 0 800x600x24``; stopped after the module."""
-    missing = [tool for tool in ("Xvfb", "xdotool") if shutil.which(tool) is None]
-    if missing:
-        _need(f"{' and '.join(missing)} not installed (apt-get install xvfb xdotool)")
-    if importlib.util.find_spec("glfw") is None:
-        _need("the glfw Python package is not installed")
-    try:
-        proc, name = start_xvfb()
-    except RuntimeError as exc:
-        pytest.fail(str(exc))
-    try:
-        yield name
-    finally:
-        stop(proc)
-
-
-def _env(display: str | None) -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("DISPLAY", "WAYLAND_DISPLAY", "XDG_SESSION_TYPE")}
-    env.update(PYTHONPATH=str(ROOT), LIBGL_ALWAYS_SOFTWARE="1", PYGLFW_LIBRARY_VARIANT="x11")
-    if display:
-        env["DISPLAY"] = display
-    return env
-
 
 def _xdotool(display: str, *args: str, timeout: float = 20) -> str:
-    proc = subprocess.run(["xdotool", *args], env=_env(display), capture_output=True,
+    proc = subprocess.run(["xdotool", *args], env=display_env(display), capture_output=True,
                           text=True, timeout=timeout)
     assert proc.returncode == 0, (args, proc.stderr)
     return proc.stdout
@@ -89,7 +53,7 @@ class ViewerProcess:
     def __init__(self, display: str, cwd: Path, *args: str) -> None:
         self.display = display
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "bumpdemo", "view", *args], cwd=cwd, env=_env(display),
+            [sys.executable, "-m", "bumpdemo", "view", *args], cwd=cwd, env=display_env(display),
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             out = _xdotool(display, "search", "--sync", "--onlyvisible", "--name", "^bumpdemo")
@@ -228,7 +192,7 @@ def test_soak_does_not_grow_gl_objects(display, tmp_path):
 def test_view_without_display_is_a_one_line_error(tmp_path):
     for display in (None, ":987"):  # unset; and set to a server that is not there
         proc = subprocess.run([sys.executable, "-m", "bumpdemo", "view"], cwd=tmp_path,
-                              env=_env(display), capture_output=True, text=True, timeout=60)
+                              env=display_env(display), capture_output=True, text=True, timeout=60)
         lines = proc.stderr.strip().splitlines()
         assert proc.returncode == 2 and len(lines) == 1, proc.stderr
         assert lines[0].startswith("bumpdemo: error: no display"), lines
@@ -240,7 +204,7 @@ def test_plain_bumpdemo_without_display_writes_the_sheet(renderer, tmp_path):
 
     (tmp_path / "bumpdemo-sheet.png").write_bytes(b"an older sheet")
     code = "import sys; from bumpdemo.cli.view import default_command; sys.exit(default_command())"
-    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=_env(None),
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=display_env(None),
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     err = proc.stderr.strip().splitlines()
@@ -249,4 +213,54 @@ def test_plain_bumpdemo_without_display_writes_the_sheet(renderer, tmp_path):
     assert proc.stdout.strip() == str(written)
     assert (tmp_path / "bumpdemo-sheet.png").read_bytes() == b"an older sheet"
     sheet = np.asarray(Image.open(written))
-    assert sheet.shape[1] >= 512 * len(TECHNIQUES) and sheet.shape[0] > 512
+    columns = min(len(TECHNIQUES), 3)  # the sheet is a grid, three tiles wide at most
+    rows = -(-len(TECHNIQUES) // columns)
+    assert sheet.shape[1] >= 512 * columns and sheet.shape[0] > 512 * rows
+
+
+def test_enter_prints_the_shot_command_that_remakes_the_view(display, tmp_path):
+    """Keys change profile and precision; Enter prints a `bumpdemo shot` command (the HUD
+    says so) that, run, gives the screenshot of the same view."""
+    import shlex
+
+    viewer = ViewerProcess(display, tmp_path, "--size", "160x120", "--no-vsync", "--paused",
+                           "--heightfield", "rivets", "--set", "camera_azimuth=25")
+    try:
+        viewer.keys("g", "e", "Return", "x")
+        _wait_for([tmp_path / "bumpdemo-0001.png"], viewer)
+        viewer.quit()
+        code, out, err = viewer.finish()
+    finally:
+        viewer.kill()
+    assert code == 0, err
+    commands = [line for line in out.splitlines() if line.startswith("bumpdemo shot ")]
+    assert len(commands) == 1, out
+    words = shlex.split(commands[0])
+    for needle in ("profile=geforce256", "precision=geforce", "heightfield=rivets",
+                   "camera_azimuth=25.0"):
+        assert needle in words, words
+    words[words.index("--out") + 1] = "remade.png"
+    proc = subprocess.run([sys.executable, "-m", "bumpdemo", *words[1:]], cwd=tmp_path,
+                          env=display_env(None), capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    shot = np.asarray(Image.open(tmp_path / "bumpdemo-0001.png").convert("RGB"))
+    remade = np.asarray(Image.open(tmp_path / "remade.png"))
+    result = compare_images(shot, remade)
+    assert result.ok, result.summary
+
+
+def test_the_display_check_applies_on_linux_only(tmp_path):
+    """Told it runs on macOS, `view` without DISPLAY does not stop at the variable: glfw
+    is tried and its own error is reported in one line."""
+    from bumpdemo.viewer.options import display_problem
+
+    assert display_problem("darwin") is None and display_problem("win32") is None
+    code = ("import sys; sys.platform = 'darwin'; from bumpdemo.cli import main; "
+            "sys.exit(main(['view']))")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=display_env(None),
+                          capture_output=True, text=True, timeout=60)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr
+    # (glfw, told it is on macOS, looks for its macOS library: its error is what shows.)
+    assert lines[0].startswith("bumpdemo: error: ") and "glfw" in lines[0], lines
+    assert "DISPLAY and WAYLAND_DISPLAY are unset" not in lines[0]

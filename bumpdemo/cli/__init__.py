@@ -11,11 +11,12 @@ import argparse
 from collections.abc import Sequence
 
 from .. import __version__
-from . import combiners, normalmap, report, shot, view
+from . import combiners, normalmap, report, shot, turntable, view
+from . import list as list_command
 from .common import PROG, OneLineParser, guarded
 
 #: The subcommand modules, in the order ``--help`` lists them.
-SUBCOMMANDS = (shot, normalmap, view, report, combiners)
+SUBCOMMANDS = (shot, turntable, view, list_command, normalmap, report, combiners)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -29,7 +29,8 @@ from ..maps.images import atomic_write_bytes
 from ..report.cases import plan as make_plan
 from ..report.measure import Measurement, run_report
 from ..report.output import PLOT_HINT, write_report
-from .common import parse_size
+from .common import BACKEND_HELP, parse_size
+from .progress import time_left
 
 DESCRIPTION = (
     "Render a fixed set of views with every technique and a sweep of settings (cube map "
@@ -70,7 +71,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--quick", action="store_true",
                    help="fewer views, settings and meshes, small frames: about ten seconds")
     p.add_argument("--backend", choices=("auto", *BACKENDS), default="auto",
-                   help="headless GL backend (default: auto = EGL, then OSMesa)")
+                   help=BACKEND_HELP)
     p.add_argument("--readme", metavar="PATH", default=None,
                    help="also rewrite the findings between the <!-- report:findings --> "
                         "markers of this Markdown file (the project's README.md)")
@@ -152,13 +153,16 @@ def run(args: argparse.Namespace) -> int:
         p99 = sum(r.p99 for r in done) / len(done)
         ms = sum(r.frame_ms for r in done) / len(done)
         mib = max(r.gl_bytes for r in done) / 2**20
+        fraction = (plan.rounds - 1 + index / count) / plan.rounds
         print(f"[{index:>{len(str(count))}}/{count}] {done[0].config.name:<{width}}  "
-              f"rmse {rmse:6.2f}  p99 {p99:5.1f}  {ms:6.2f} ms  {mib:5.2f} MiB",
+              f"rmse {rmse:6.2f}  p99 {p99:5.1f}  {ms:6.2f} ms  {mib:5.2f} MiB  "
+              f"({time_left(time.perf_counter() - started, fraction)})",
               file=sys.stderr, flush=True)
 
     def timing_round(done: int, rounds: int) -> None:
-        print(f"timing round {done}/{rounds} done ({time.perf_counter() - started:.0f} s)",
-              file=sys.stderr, flush=True)
+        elapsed = time.perf_counter() - started
+        print(f"timing round {done}/{rounds} done ({elapsed:.0f} s, "
+              f"{time_left(elapsed, done / rounds)})", file=sys.stderr, flush=True)
 
     report = run_report(plan, backend=args.backend, on_config=progress,
                         on_round=timing_round)

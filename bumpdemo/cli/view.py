@@ -5,8 +5,8 @@ the emboss program, switched and tuned from the keyboard (the key table is in th
 epilog of ``bumpdemo view --help``, from :mod:`bumpdemo.viewer.controls`).
 
 Plain ``bumpdemo`` (:func:`default_command`) opens the viewer too; where no window
-can be opened (no ``DISPLAY``/``WAYLAND_DISPLAY``, or glfw cannot make a GL 3.3
-window) it says so in one line on stderr and renders the comparison sheet of
+can be opened (on Linux no ``DISPLAY``/``WAYLAND_DISPLAY``; anywhere, glfw cannot
+make a GL 3.3 window) it says so in one line on stderr and renders the comparison sheet of
 ``bumpdemo shot --technique all`` into the current folder instead, as
 ``bumpdemo-sheet.png`` (or ``-1``, ``-2`` …: it never overwrites), prints the path
 and exits 0. ``bumpdemo view`` without a display is an error (exit 2), same reason.
@@ -33,14 +33,12 @@ from ..viewer import NoDisplay, ViewerOptions, run, sheet_names, write_new_png
 from ..viewer.controls import help_text
 from .common import (
     PROG,
-    existing_image,
-    heightfield_argument,
+    add_scene_arguments,
     parse_size,
-    parse_vec3,
     scene_from_args,
     technique_name,
 )
-from .sheet import compose_sheet
+from .sheet import render_sheet
 
 DEFAULT_SIZE = (800, 600)
 SHEET_SIZE = (512, 512)  # per technique, as ``bumpdemo shot`` renders by default
@@ -76,14 +74,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "switched and tuned live.",
         epilog=_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter)
     view.add_argument("--technique", type=technique_name, default=None, metavar="NAME",
-                      help="technique to start with (default: dot3, else emboss)")
-    view.add_argument("--heightfield", type=heightfield_argument, metavar="NAME|PATH",
-                      help="shipped height field name (H cycles them) or a grey-scale image "
-                           "(default: bricks)")
-    view.add_argument("--texture", type=existing_image, metavar="PATH",
-                      help="colour texture image (default: the one matching the height field)")
-    view.add_argument("--light", type=parse_vec3, metavar="X,Y,Z",
-                      help="light position in world space at the start (default: the scene's)")
+                      help=f"technique to start with: {', '.join(TECHNIQUES)} "
+                           f"(default: {default_technique()})")
     view.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                       help="window size in screen units (default: {}x{})".format(*DEFAULT_SIZE))
     view.add_argument("--fullscreen", action="store_true",
@@ -93,6 +85,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     view.add_argument("--paused", action="store_true",
                       help="start with the light animation paused (P resumes): the frame "
                            "then stays exactly the default scene's")
+    add_scene_arguments(view)
     view.add_argument("--soak", type=_soak_frames, default=0, help=argparse.SUPPRESS)
     view.set_defaults(handler=run_view)
 
@@ -118,7 +111,7 @@ def write_sheet(folder: Path, size: tuple[int, int] = SHEET_SIZE) -> Path:
     """The ``shot --technique all`` sheet of the default scene, as a new file in ``folder``."""
     scene = Scene()
     with Renderer() as renderer:
-        image = compose_sheet({name: renderer.render(scene, name, size) for name in TECHNIQUES})
+        image = render_sheet(renderer, scene, size)
     return write_new_png(image, sheet_names(folder))
 
 

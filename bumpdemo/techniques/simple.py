@@ -51,17 +51,21 @@ class SinglePass(Technique):
 
 class Wireframe(SinglePass):
     name = "wireframe"
+    summary = "the torus' edges, unlit: the tessellation every technique draws"
     shader = "wireframe/wireframe"
     primitive = "edges"
 
 
 class Textured(SinglePass):
     name = "textured"
+    summary = "colour texture with per-vertex (Gouraud) diffuse light, no bumps"
     shader = "textured/textured"
     textures = (("u_color_map", "color_texture"),)
 
 
 class PerPixel(SinglePass):
     name = "perpixel"
+    summary = "the exact formula per pixel on the triangle mesh: what one writes today"
+    switches = ("specular", "shininess", "bump_scale")
     shader = "perpixel/perpixel"
     textures = (("u_normal_map", "float_normal_map"), ("u_color_map", "color_texture"))
