@@ -1,0 +1,238 @@
+"""The layering rules of docs/architecture.md, checked on the source.
+
+* The NumPy layers import and work with moderngl and glfw unavailable.
+* No import cycle in the package, function-level imports counted.
+* Function-level imports only for moderngl, glfw and optional extras.
+* Each vocabulary (technique names, profiles, precisions, mipmap modes, emboss paths,
+  backends) is spelled out once; everything else imports it.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "bumpdemo"
+
+#: Top-level modules a function may import lazily: the GL bindings, the window library,
+#: and optional extras (plot, perceptual metric, TOML on 3.10).
+LAZY_ALLOWED = {"moderngl", "glfw", "matplotlib", "flip_evaluator", "tomli", "tomllib"}
+
+
+def module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def imports(name: str) -> list[tuple[str, bool]]:
+    """(imported bumpdemo module, at function level?) for every import in module ``name``."""
+    path = MODULES[name]
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found: list[tuple[str, bool]] = []
+
+    def visit(node: ast.AST, in_function: bool) -> None:
+        for child in ast.iter_child_nodes(node):
+            nested = in_function or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef))
+            if isinstance(child, ast.Import):
+                found.extend((a.name, nested) for a in child.names)
+            elif isinstance(child, ast.ImportFrom):
+                if child.level:
+                    base = package.split(".")[: len(package.split(".")) - child.level + 1]
+                    target = ".".join(base + ([child.module] if child.module else []))
+                else:
+                    target = child.module or ""
+                for alias in child.names:
+                    sub = f"{target}.{alias.name}"
+                    found.append((sub if sub in MODULES else target, nested))
+            visit(child, nested)
+
+    visit(tree, False)
+    return found
+
+
+def test_no_import_cycles():
+    graph = {name: {t for t, _ in imports(name) if t in MODULES and t != name}
+             for name in MODULES}
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    cycles: list[list[str]] = []
+
+    def strongconnect(v: str) -> None:  # Tarjan
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in graph[v]:
+            if w not in index:
+                strongconnect(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                cycles.append(sorted(component))
+
+    sys.setrecursionlimit(10_000)
+    for v in graph:
+        if v not in index:
+            strongconnect(v)
+    assert not cycles, f"import cycles: {cycles}"
+
+
+def test_function_level_imports_only_for_gl_window_and_extras():
+    lazy = [(name, target) for name in MODULES for target, nested in imports(name)
+            if nested and target.split(".")[0] not in LAZY_ALLOWED]
+    assert not lazy, f"function-level imports of other modules: {lazy}"
+
+
+NUMPY_LAYERS = ["bumpdemo.scene", "bumpdemo.geometry", "bumpdemo.transforms"] + sorted(
+    n for n in MODULES if n.startswith(("bumpdemo.maps", "bumpdemo.shading",
+                                        "bumpdemo.combiners")))
+
+EXERCISE = """
+import sys
+sys.modules["moderngl"] = None  # any import of it now raises ImportError
+sys.modules["glfw"] = None
+import importlib
+for name in {names!r}:
+    importlib.import_module(name)
+import numpy as np
+from bumpdemo import Scene, torus
+from bumpdemo.combiners import compile_glsl, evaluate
+from bumpdemo.maps.cubemap import normalization_cubemap
+from bumpdemo.maps.emboss import emboss_maps
+from bumpdemo.maps.heightfield import load_heightfield
+from bumpdemo.maps.mipmaps import normal_map_mip_chain
+from bumpdemo.maps.normalmap import normal_map_rgba
+from bumpdemo.shading.blending import composite
+from bumpdemo.shading.per_pixel import shade_dot3
+from bumpdemo.techniques.dot3.program import GEFORCE256, build_passes, evaluate_passes
+scene = Scene(heightfield="rivets")
+assert scene.light_model_space().shape == (3,)
+mesh = torus(1.0, 0.4, rings=8, sides=4)
+height = load_heightfield("rivets")
+rgba = normal_map_rgba(height, 4.0)
+levels = normal_map_mip_chain(rgba, "signed")
+cube = normalization_cubemap(8)
+bump, inverted = emboss_maps(height)
+c = shade_dot3([0, 0, 1], 1.0, [0, 0, 1], [0, 0, 1], 1.0, 1.0, 0.1, 8)
+passes = build_passes(GEFORCE256)
+assert "void main" in passes[0].fragment_shader()
+print("ok", len(levels), cube.shape, float(np.max(c)))
+"""
+
+
+def test_numpy_layers_work_without_moderngl_and_glfw():
+    code = EXERCISE.format(names=NUMPY_LAYERS)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=ROOT, timeout=60)
+    assert proc.returncode == 0 and proc.stdout.startswith("ok"), proc.stderr[-2000:]
+    assert "moderngl" not in proc.stderr
+
+
+#: vocabulary → (the one module that spells it out, its words).
+VOCABULARIES = {
+    "technique names": ("bumpdemo.techniques", {"wireframe", "textured", "dot3", "emboss",
+                                                "reference", "perpixel"}),
+    "profiles": ("bumpdemo.combiners.profiles", {"geforce3", "geforce256"}),
+    "precisions": ("bumpdemo.combiners.precision", {"float", "geforce"}),
+    "mipmap modes": ("bumpdemo.maps.mipmaps", {"signed", "naive", "none"}),
+    "emboss paths": ("bumpdemo.scene", {"three-pass", "multitexture"}),
+    "backends": ("bumpdemo.gl.context", {"egl", "osmesa", "native", "glfw"}),
+}
+
+
+def spellings(name: str, words: set[str]) -> tuple[int, int]:
+    """(sequences, tables) in module ``name`` that list *every* word of a vocabulary:
+    tuple/list/set literals (a respelled list of choices) and dict literals keyed by
+    all of them (a table, which is how a vocabulary with data is defined). Subsets —
+    a selection such as the techniques a sweep covers — are not a definition."""
+    sequences = tables = 0
+    for node in ast.walk(ast.parse(MODULES[name].read_text(encoding="utf-8"))):
+        is_table = isinstance(node, ast.Dict)
+        items = (node.keys if is_table else node.elts
+                 if isinstance(node, (ast.Tuple, ast.List, ast.Set)) else [])
+        strings = {i.value for i in items if isinstance(i, ast.Constant)
+                   and isinstance(i.value, str)}
+        if words <= strings:
+            tables += is_table
+            sequences += not is_table
+    return sequences, tables
+
+
+@pytest.mark.parametrize("vocabulary", sorted(VOCABULARIES))
+def test_each_vocabulary_is_defined_once(vocabulary):
+    home, words = VOCABULARIES[vocabulary]
+    respelled = {name: n for name in MODULES if name != home
+                 and (n := spellings(name, words)[0])}
+    assert not respelled, f"{vocabulary} respelled in {respelled} (import it from {home})"
+    assert sum(spellings(home, words)) == 1, f"{home} must define {vocabulary} once"
+
+
+def test_golden_comparison_skips_off_llvmpipe():
+    from tests.conftest import golden_renderer_problem
+
+    class Ctx:
+        def __init__(self, renderer: str) -> None:
+            self.info = {"GL_RENDERER": renderer}
+
+    assert golden_renderer_problem(Ctx("llvmpipe (LLVM 15.0.6, 256 bits)")) is None
+    problem = golden_renderer_problem(Ctx("NVIDIA GeForce RTX 4090/PCIe/SSE2"))
+    assert problem and "NVIDIA GeForce RTX 4090" in problem
+
+
+#: docs/architecture.md's layers: what each part of the package may import (besides
+#: ``bumpdemo.errors``, which every part may use).
+LAYERS = {
+    "bumpdemo.transforms": set(),
+    "bumpdemo.geometry": set(),
+    "bumpdemo.combiners": set(),
+    "bumpdemo.maps": set(),
+    "bumpdemo.shading": {"bumpdemo.combiners"},
+    "bumpdemo.scene": {"bumpdemo.combiners", "bumpdemo.maps", "bumpdemo.transforms"},
+    "bumpdemo.scene_text": {"bumpdemo.scene", "bumpdemo.maps"},
+    "bumpdemo.gl": {"bumpdemo.geometry", "bumpdemo.maps", "bumpdemo.scene"},
+    "bumpdemo.techniques": {"bumpdemo.combiners", "bumpdemo.geometry", "bumpdemo.gl",
+                            "bumpdemo.maps", "bumpdemo.scene", "bumpdemo.shading",
+                            "bumpdemo.transforms"},
+    "bumpdemo.gl.renderer": {"bumpdemo.gl", "bumpdemo.scene", "bumpdemo.techniques"},
+    "bumpdemo.report": {"bumpdemo.gl", "bumpdemo.maps", "bumpdemo.scene",
+                        "bumpdemo.techniques", "bumpdemo.shading", "bumpdemo.geometry"},
+    "bumpdemo.viewer": {"bumpdemo.gl", "bumpdemo.maps", "bumpdemo.scene",
+                        "bumpdemo.scene_text", "bumpdemo.techniques", "bumpdemo.combiners"},
+}
+
+
+def part(name: str) -> str:
+    """The LAYERS entry a module belongs to (the longest matching prefix)."""
+    return max((p for p in LAYERS if name == p or name.startswith(p + ".")), key=len,
+               default=name)
+
+
+def test_layers_import_only_what_docs_architecture_allows():
+    wrong = []
+    for name in MODULES:
+        home = part(name)
+        if home not in LAYERS:
+            continue  # the package root, __main__ and the CLI sit on top of everything
+        for target, _ in imports(name):
+            there = part(target)
+            if (target in MODULES and there != home and target != "bumpdemo.errors"
+                    and there not in LAYERS[home]
+                    and not any(there.startswith(p + ".") for p in LAYERS[home])):
+                wrong.append(f"{name} -> {target}")
+    assert not wrong, wrong
