@@ -190,7 +190,7 @@ def test_bad_outputs(tool, capsys, height_png, tmp_path):
     (tmp_path / "folder.png").mkdir()
     cases = [tmp_path / "no" / "such" / "dir" / "o.png",  # folder missing
              tmp_path / "folder.png",  # a folder
-             tmp_path / "o.tga"]  # not .png
+             tmp_path / "o.xyz"]  # no format of that name
     locked = tmp_path / "locked"
     locked.mkdir()
     locked.chmod(0o500)
@@ -203,16 +203,16 @@ def test_bad_outputs(tool, capsys, height_png, tmp_path):
         assert list(locked.iterdir()) == []
     finally:
         locked.chmod(0o700)
-    assert not (tmp_path / "o.tga").exists()
+    assert not (tmp_path / "o.xyz").exists()
 
 
 def test_write_failure_leaves_no_file(tool, capsys, height_png, tmp_path, monkeypatch):
-    import bumpdemo.maps.images as imageio
+    import bumpdemo.outputs as outputs
 
     def fail(*_a, **_k):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(imageio.os, "replace", fail)
+    monkeypatch.setattr(outputs, "_write_all", fail)  # the disk fills up mid-write
     code, _, err = run_tool(tool, capsys, height_png, tmp_path / "o.png")
     assert code == 2 and "No space left" in err and len(err.splitlines()) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in"]  # no temporary left behind

@@ -11,8 +11,9 @@ import argparse
 from collections.abc import Sequence
 
 from .. import __version__
+from ..outputs import protect_std_fds
 from . import normalmap, report, shot, view
-from .common import PROG, OneLineParser, guarded
+from .common import PROG, OneLineParser, cwd_exists, guarded
 
 #: The subcommand modules, in the order ``--help`` lists them.
 SUBCOMMANDS = (shot, normalmap, view, report)
@@ -29,6 +30,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``bumpdemo`` console script and ``python -m bumpdemo``."""
+    protect_std_fds()  # no file of ours may become fd 1 when stdout was closed
+    if not cwd_exists():
+        return 2
     args = build_parser().parse_args(argv)
     # Plain `bumpdemo`: the viewer; without a display, the comparison sheet.
     handler = getattr(args, "handler", None) or (lambda _args: view.default_command())

@@ -8,16 +8,21 @@ import argparse
 import math
 import os
 import re
+import signal
 import sys
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from types import FrameType
 
 from ..errors import BumpdemoError
 from ..gl.renderer import MAX_SIZE
 from ..gl.scene_cache import color_source
 from ..maps.assets import asset_names
-from ..maps.heightfield import resolve_source
+from ..maps.heightfield import ResampledWarning, resolve_source
 from ..maps.images import open_image
+from ..outputs import silence_stdout
 from ..scene import Scene
 from ..techniques import check_technique
 
@@ -30,31 +35,99 @@ class OneLineParser(argparse.ArgumentParser):
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
-        self._negative_number_matcher = re.compile(r"^-\.?\d[\d.,eExX+-]*$")
+        # -3,0,1 and -inf,0,0 are values (refused or not by their type), not options.
+        self._negative_number_matcher = re.compile(r"^-(\.?\d|inf|nan)", re.IGNORECASE)
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
-    """Run a command; a :class:`BumpdemoError` becomes one line and exit status 2."""
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP: handled like Ctrl-C (clean up, one line), exit 128 + signal."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _terminate(signum: int, frame: FrameType | None) -> None:
+    raise Terminated(signum)
+
+
+@contextmanager
+def _one_line_warnings(prog: str) -> Iterator[None]:
+    """Our own warnings (a resampled image) as one ``prog: warning: ...`` line."""
+    with warnings.catch_warnings():
+        shown = warnings.showwarning
+
+        def show(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001, ANN202
+            if issubclass(category, ResampledWarning):
+                print(f"{prog}: warning: {message}", file=sys.stderr)
+            else:
+                shown(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = show
+        yield
+
+
+def cwd_exists(prog: str = PROG) -> bool:
+    """Whether the current folder exists; if not, says so in one line."""
     try:
-        return int(run() or 0)
+        os.getcwd()
+    except OSError:
+        print(f"{prog}: error: the current folder no longer exists (deleted?); cd to an "
+              "existing folder", file=sys.stderr)
+        return False
+    return True
+
+
+def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
+    """Run a command; a :class:`BumpdemoError` becomes one line and exit status 2.
+
+    So does running out of memory and a stdout that cannot take the output; SIGTERM
+    and SIGHUP are handled like SIGINT (the command stops, cleans up, says so in one
+    line).
+    """
+    if not cwd_exists(prog):
+        return 2
+    try:
+        for name in ("SIGTERM", "SIGHUP"):
+            if hasattr(signal, name):
+                signal.signal(getattr(signal, name), _terminate)
+    except ValueError:  # not the main thread: leave signals alone
+        pass
+    try:
+        with _one_line_warnings(prog):
+            code = int(run() or 0)
+        try:
+            if sys.stdout is not None:  # None: stdout was closed when we started
+                sys.stdout.flush()
+        except OSError as exc:
+            silence_stdout()
+            raise BumpdemoError(f"stdout: cannot write ({exc.strerror or exc})") from None
+        return code
     except BumpdemoError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except MemoryError:
+        print(f"{prog}: error: out of memory; use a smaller --size or smaller images",
+              file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        if isinstance(exc, Terminated):
+            print(f"{prog}: terminated (signal {exc.signum})", file=sys.stderr)
+            return 128 + exc.signum
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
 
 
 def parse_size(text: str) -> tuple[int, int]:
-    """``"640x480"`` → (640, 480)."""
-    parts = text.lower().split("x")
-    try:
-        w, h = (int(p) for p in parts)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"size must look like 512x512, got {text!r}") from None
+    """``"640x480"`` → (640, 480): ASCII digits and one x, nothing else (no spaces,
+    underscores or other digits that ``int()`` would take)."""
+    m = re.fullmatch(r"([0-9]{1,9})[xX]([0-9]{1,9})", text)
+    if m is None:
+        raise argparse.ArgumentTypeError(f"size must look like 512x512, got {text!r}")
+    w, h = int(m.group(1)), int(m.group(2))
     if not (1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE):
         raise argparse.ArgumentTypeError(f"size {text!r} out of range 1..{MAX_SIZE} per side")
     return w, h

@@ -17,12 +17,11 @@ import argparse
 import math
 import sys
 import warnings
-from pathlib import Path
 
 from ..errors import BumpdemoError
 from ..maps.heightfield import ResampledWarning, load_heightfield, resolve_source
-from ..maps.images import check_writable, write_png
 from ..maps.normalmap import DEFAULT_METHOD, DEFAULT_SCALE, METHODS, normal_map_rgba
+from ..outputs import check_output, emit, write_image
 from .common import same_file
 
 DESCRIPTION = (
@@ -47,7 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("height", metavar="HEIGHT",
                         help="height field image (any format Pillow reads) or a shipped "
                              "asset name such as bricks")
-    parser.add_argument("out", metavar="OUT", help="output normal map, a .png file")
+    parser.add_argument("out", metavar="OUT",
+                        help="output normal map, format by extension (.png, .tga, .bmp, …; "
+                             "lossless ones keep the encoding exact); - writes PNG to stdout")
     parser.add_argument("--scale", type=positive_finite_float, default=DEFAULT_SCALE,
                         metavar="S",
                         help="bump strength: texel widths per full black-to-white height "
@@ -76,14 +77,11 @@ def run(args: argparse.Namespace) -> int:
     notice printed as one ``<prog>: warning: ...`` line on stderr.
     """
     prog = getattr(args, "prog_name", "bumpdemo")
-    out = Path(args.out)
-    if out.suffix.lower() != ".png":
-        raise BumpdemoError(f"{out}: the normal map is written as PNG; give a name ending in .png")
+    target = check_output(args.out)  # format by extension; - is PNG on stdout
     src = resolve_source(args.height)  # an asset name stands for its file: protect it too
-    if same_file(src, out):
-        raise BumpdemoError(f"{out}: is the input height field; refusing to overwrite it, "
+    if target.path is not None and same_file(src, target.path):
+        raise BumpdemoError(f"{target}: is the input height field; refusing to overwrite it, "
                             "choose another OUT")
-    check_writable(out)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ResampledWarning)
         height = load_heightfield(src)
@@ -93,11 +91,12 @@ def run(args: argparse.Namespace) -> int:
         else:
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     rgba = normal_map_rgba(height, args.scale, wrap=args.wrap, method=args.method)
-    try:
-        write_png(out, rgba[..., :3], flip=True)  # GL row order → top row first
-    except OSError as exc:
-        raise BumpdemoError(f"{out}: cannot be written ({exc.strerror or exc})") from None
+    write_image(rgba[..., :3], target, flip=True)  # GL row order → top row first
     rows, cols = height.shape
-    print(f"{out} ({cols}x{rows}, method {args.method}, scale {args.scale:g}, "
-          f"{'wrap' if args.wrap else 'no wrap'})")
+    line = (f"{target} ({cols}x{rows}, method {args.method}, scale {args.scale:g}, "
+            f"{'wrap' if args.wrap else 'no wrap'})")
+    if target.stdout:
+        print(f"{prog}: wrote {line}", file=sys.stderr)
+    else:
+        emit(line)
     return 0

@@ -6,7 +6,7 @@ import argparse
 
 from ..gl.context import BACKENDS
 from ..gl.renderer import Renderer
-from ..maps.images import check_writable, write_png
+from ..outputs import check_output, emit, write_image
 from ..techniques import TECHNIQUES, check_technique
 from .common import (
     existing_image,
@@ -15,22 +15,27 @@ from .common import (
     refuse_to_overwrite_an_input,
     scene_from_args,
 )
-from .sheet import compose_sheet
+from .sheet import check_sheet_size, compose_sheet
 
 
 def run(args: argparse.Namespace) -> int:
-    """Render and write the PNG; print its path."""
+    """Render and write the picture (format by extension, ``-``: PNG on stdout); print
+    its path."""
     check_technique(args.technique, allow_all=True)
-    out = check_writable(args.out)
+    target = check_output(args.out)
+    if args.technique == "all":
+        check_sheet_size(len(TECHNIQUES), args.size)
     scene = scene_from_args(args)
-    refuse_to_overwrite_an_input(out, scene)
+    if target.path is not None:
+        refuse_to_overwrite_an_input(target.path, scene)
     with Renderer(backend=args.backend) as renderer:
         if args.technique == "all":
             image = compose_sheet({n: renderer.render(scene, n, args.size) for n in TECHNIQUES})
         else:
             image = renderer.render(scene, args.technique, args.size)
-    write_png(out, image, flip=False)
-    print(out)
+    write_image(image, target)
+    if not target.stdout:
+        emit(str(target))
     return 0
 
 
@@ -42,7 +47,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                       help="technique to render, or all for a labelled sheet (default: all)")
     shot.add_argument("--size", type=parse_size, default=(512, 512), metavar="WxH",
                       help="frame size in pixels (default: 512x512)")
-    shot.add_argument("--out", required=True, metavar="PATH", help="output PNG file")
+    shot.add_argument("--out", required=True, metavar="PATH",
+                      help="output file, format by extension (.png, .jpg, .webp, …); "
+                           "- writes PNG to stdout")
     shot.add_argument("--light", type=parse_vec3, metavar="X,Y,Z",
                       help="light position in world space (default: the scene's)")
     shot.add_argument("--heightfield", type=existing_image, metavar="PATH",

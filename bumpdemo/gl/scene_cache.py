@@ -12,6 +12,7 @@ none is made.
 from __future__ import annotations
 
 import hashlib
+import os
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +22,7 @@ import moderngl
 import numpy as np
 
 from ..geometry import torus
+from ..inputs import is_stdin
 from ..maps.assets import asset_names, asset_path
 from ..maps.cubemap import normalization_cubemap
 from ..maps.emboss import emboss_mip_chains
@@ -40,11 +42,14 @@ def source_key(source: ImageSource | None) -> Hashable:
     if isinstance(source, np.ndarray):
         digest = hashlib.blake2b(np.ascontiguousarray(source).tobytes(), digest_size=16)
         return ("array", source.shape, str(source.dtype), digest.hexdigest())
+    if is_stdin(source):
+        return ("stdin",)
     path = Path(source)
-    if path.exists():
+    try:
         stat = path.stat()
-        return ("file", str(path.resolve()), stat.st_mtime_ns, stat.st_size)
-    return ("name", str(source))
+    except (OSError, ValueError):
+        return ("name", str(source))
+    return ("file", os.path.realpath(path), stat.st_mtime_ns, stat.st_size, stat.st_ino)
 
 
 def color_source(scene: Scene) -> ImageSource:
@@ -91,6 +96,8 @@ class SceneResources:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._slots: dict[str, tuple[Hashable, Any]] = {}
+        #: Images with a longer side (after resampling) are refused from the header.
+        self.max_texture_size = int(ctx.info.get("GL_MAX_TEXTURE_SIZE") or 2048)
 
     def slot(self, name: str, key: Hashable, build: Callable[[], T]) -> T:
         """The value in slot ``name`` for ``key``, building (and replacing) it if needed."""
@@ -141,14 +148,16 @@ class SceneResources:
             key = source_key(color_source(scene))
 
         def build() -> moderngl.Texture:
-            return upload_color(self.ctx, load_color_texture(color_source(scene)))
+            return upload_color(self.ctx, load_color_texture(color_source(scene),
+                                                              self.max_texture_size))
 
         return self.slot("color_texture", key, build)
 
     def height(self, scene: Scene) -> np.ndarray:
         """The scene's height field (float, GL row order): shared by emboss and dot3."""
         src = scene.heightfield
-        return self.slot("height", source_key(src), lambda: load_heightfield(src))
+        return self.slot("height", source_key(src),
+                         lambda: load_heightfield(src, self.max_texture_size))
 
     def emboss_maps(self, scene: Scene) -> tuple[moderngl.Texture, moderngl.Texture]:
         """Half-intensity bump and inverted bump textures (emboss passes 1 and 2)."""

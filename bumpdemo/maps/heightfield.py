@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import os
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import Union
 
@@ -42,6 +43,7 @@ import numpy as np
 from PIL import Image
 
 from ..errors import BumpdemoError
+from ..inputs import display_name, input_state
 from . import assets, images
 
 Source = Union[str, "os.PathLike[str]", np.ndarray]
@@ -76,11 +78,13 @@ def is_power_of_two(n: int) -> bool:
 def resolve_source(source: str | os.PathLike[str], kind: str = "height") -> Path:
     """The file a path or shipped-asset name stands for (``kind``: "height" or "color").
 
-    An existing file wins over an asset of the same name. Raises :class:`BumpdemoError`
-    when neither exists.
+    An existing file wins over an asset of the same name; ``-`` (stdin) stands for
+    itself. Raises :class:`BumpdemoError` when neither exists, or the path cannot be
+    looked at (a symlink loop, no permission).
     """
     path = Path(source)
-    if path.exists():
+    state, _ = input_state(source)
+    if state != "missing":
         return path
     name = str(source)
     if os.sep not in name and "/" not in name and "." not in name:
@@ -95,28 +99,26 @@ def resolve_source(source: str | os.PathLike[str], kind: str = "height") -> Path
     raise BumpdemoError(f"{path}: no such file; check the path")
 
 
-def _open(path: Path) -> Image.Image:  # checked, not decoded
-    # imageio checks existence, readability, zero size and MAX_PIXELS from the header
-    # (and turns Pillow's own DecompressionBombError into the same one-line error).
-    return images.open_image(path)
-
-
-def _decode(path: Path, img, convert):  # noqa: ANN001, ANN202
-    """``convert(img)`` with Pillow's decoding errors turned into one-line errors."""
+def _load(path: Path, convert: Callable[[Image.Image], np.ndarray],
+          max_side: int | None) -> np.ndarray:
+    """Read, check the size from the header (as resampled to powers of two, against
+    the pixel limit and ``max_side``), and only then decode."""
+    data = images.image_bytes(path)
+    img = images.open_image(path, data)
     try:
-        with warnings.catch_warnings():
-            # Between MAX_PIXELS and Pillow's own limit cannot happen (imageio refuses
-            # first), but never let a DecompressionBombWarning escape as noise.
-            warnings.simplefilter("ignore", category=Warning)
-            img.load()
-        return convert(img)
-    except _BadValues as exc:  # the file is fine, its values are not
-        raise BumpdemoError(f"{path}: {exc}") from None
-    except (OSError, ValueError, SyntaxError, EOFError, MemoryError) as exc:
-        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise BumpdemoError(f"{path}: image data is damaged or truncated ({reason})") from None
-    finally:
+        images.check_size(display_name(path), *img.size, power_of_two=True,
+                          max_side=max_side)
+    except BaseException:
         img.close()
+        raise
+
+    def checked(im: Image.Image) -> np.ndarray:
+        try:
+            return convert(im)
+        except _BadValues as exc:  # the file is fine, its values are not
+            raise BumpdemoError(f"{display_name(path)}: {exc}") from None
+
+    return images.decode(path, img, data, checked)
 
 
 def _grey_from_image(img) -> np.ndarray:  # noqa: ANN001
@@ -138,6 +140,8 @@ def _grey_from_image(img) -> np.ndarray:  # noqa: ANN001
         return a.copy()
     if mode in ("1", "LA", "La"):
         return np.asarray(img.convert("L"), dtype=_F32) / _F32(255)
+    if mode not in _RGB_MODES:
+        raise _BadValues(f"image mode {mode} is not supported; save it as grey or RGB")
     rgb = np.asarray(img.convert("RGB"), dtype=_F32)
     return _luminance(rgb) / _F32(255)
 
@@ -213,11 +217,18 @@ def _resample(a: np.ndarray, name: str, stacklevel: int = 3) -> np.ndarray:
 # ---------------------------------------------------------------------------- public
 
 
-def load_heightfield(source: Source) -> np.ndarray:
+def _check_array_size(a: np.ndarray, what: str, max_side: int | None) -> None:
+    h, w = a.shape[:2]
+    if h and w:
+        images.check_size(what, w, h, power_of_two=True, max_side=max_side)
+
+
+def load_heightfield(source: Source, max_side: int | None = None) -> np.ndarray:
     """float32 (h, w) heights in [0, 1], GL row order, power-of-two sides.
 
-    See the module docstring for what ``source`` may be and the policies. Raises
-    :class:`BumpdemoError` (one line) for anything a user can get wrong.
+    See the module docstring for what ``source`` may be and the policies. ``max_side``
+    (a GL context's ``GL_MAX_TEXTURE_SIZE``) refuses larger images from the header.
+    Raises :class:`BumpdemoError` (one line) for anything a user can get wrong.
     """
     if isinstance(source, np.ndarray):
         a = np.asarray(source)
@@ -225,23 +236,35 @@ def load_heightfield(source: Source) -> np.ndarray:
             raise BumpdemoError(
                 f"height field array must be 2-D (rows, columns), got shape {a.shape}"
             )
+        _check_array_size(a, "height field array", max_side)
         try:
             h = _array_to_unit(a, "height field array")
         except ValueError as exc:
             raise BumpdemoError(str(exc)) from None
         return _resample(h, "height field array")
     path = resolve_source(source, "height")
-    img = _open(path)
-
-    def convert(im):  # noqa: ANN001, ANN202
-        return _grey_from_image(im)
-
-    h = _decode(path, img, convert)
+    h = _load(path, _grey_from_image, max_side)
     h = np.ascontiguousarray(h[::-1])  # file rows top-first → GL order
-    return _resample(h, str(path))
+    return _resample(h, display_name(path))
 
 
-def load_color_texture(source: Source) -> np.ndarray:
+#: Modes Pillow converts to RGB faithfully (8 bits per channel, or a palette).
+_RGB_MODES = frozenset({"RGB", "RGBA", "RGBa", "RGBX", "P", "PA", "CMYK", "YCbCr", "HSV",
+                        "BGR;15", "BGR;16", "BGR;24"})
+
+
+def _rgb_from_image(img: Image.Image) -> np.ndarray:
+    """uint8 (h, w, 3), file row order. Grey of any depth is scaled like a height field
+    (16-bit by 65535, float in [0, 1]) and repeated into RGB, not clipped at 255."""
+    if img.mode in _RGB_MODES:
+        return np.asarray(img.convert("RGB"))
+    if img.mode in ("1", "L", "LA", "La", "I", "F") or img.mode.startswith("I;16"):
+        grey = _to_bytes(_grey_from_image(img))
+        return np.repeat(grey[..., None], 3, axis=2)
+    raise _BadValues(f"colour mode {img.mode} is not supported; save it as RGB")
+
+
+def load_color_texture(source: Source, max_side: int | None = None) -> np.ndarray:
     """uint8 (h, w, 3) RGB, GL row order, power-of-two sides.
 
     ``source`` as for :func:`load_heightfield` (an asset name picks
@@ -257,6 +280,7 @@ def load_color_texture(source: Source) -> np.ndarray:
                 f"colour texture array must be (h, w, 3|4) or (h, w), got shape {source.shape}"
             )
         a = a[..., :3]
+        _check_array_size(a, "colour texture array", max_side)
         if a.dtype == np.uint8:
             if a.size == 0:
                 raise BumpdemoError(f"colour texture array is empty (shape {a.shape})")
@@ -268,9 +292,8 @@ def load_color_texture(source: Source) -> np.ndarray:
                 raise BumpdemoError(str(exc)) from None
         return _resample_rgb(np.ascontiguousarray(rgb), "colour texture array")
     path = resolve_source(source, "color")
-    img = _open(path)
-    rgb = _decode(path, img, lambda im: np.asarray(im.convert("RGB")))
-    return _resample_rgb(np.ascontiguousarray(rgb[::-1]), str(path))
+    rgb = _load(path, _rgb_from_image, max_side)
+    return _resample_rgb(np.ascontiguousarray(rgb[::-1]), display_name(path))
 
 
 def _to_bytes(unit: np.ndarray) -> np.ndarray:

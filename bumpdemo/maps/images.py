@@ -1,4 +1,4 @@
-"""Reading and writing images the way every command needs: safely.
+"""Reading images the way every command needs: safely, from the header first.
 
 Conventions used throughout bumpdemo:
 
@@ -6,55 +6,133 @@ Conventions used throughout bumpdemo:
   Files are stored top row first, so :func:`read_image` and :func:`write_png` flip.
   Rendered frames (``render()``) are the exception: they are ordinary pictures,
   row 0 at the top, and are written with ``flip=False``.
-* Output is written atomically: a temporary file in the destination folder, then
-  ``os.replace``. A failed or interrupted write never leaves half a PNG, and an
-  existing file is only replaced by a complete one.
+* Input files are read through :mod:`bumpdemo.inputs` (regular files or stdin only,
+  bounded), then opened by Pillow from memory. The size is checked from the header
+  (:func:`check_size`), before anything is decoded.
+* A PNG is checked before it is decoded (:mod:`.pngcheck`): every chunk's CRC, and
+  that the image data holds every row (Pillow fills missing rows with zeros).
+* Output goes through :mod:`bumpdemo.outputs` (atomic, formats by extension); the
+  functions here that write are kept for the callers that write PNG.
 """
 
 from __future__ import annotations
 
 import io
 import os
-import tempfile
+import struct
 import warnings
+import zlib
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
-from PIL import Image, UnidentifiedImageError
+from PIL import Image
 
+from .. import outputs
 from ..errors import BumpdemoError
+from ..inputs import display_name, read_input
+from .pngcheck import PNG_SIGNATURE, check_png
+
+T = TypeVar("T")
 
 #: Refuse images above this many pixels before decoding them (decompression bombs).
 MAX_PIXELS = 64 * 1024 * 1024
+#: Largest image file read: an uncompressed 16-bit RGBA image at the pixel limit.
+MAX_FILE_BYTES = MAX_PIXELS * 8 + (1 << 20)
+
+#: What Pillow raises on a damaged file, besides OSError (the fuzz test found them).
+DECODE_ERRORS = (OSError, ValueError, SyntaxError, EOFError, struct.error, IndexError,
+                 KeyError, TypeError, ZeroDivisionError, OverflowError, zlib.error,
+                 NotImplementedError, AttributeError, RuntimeError, MemoryError)
 
 
-def _open(path: Path) -> Image.Image:
-    if not path.exists():
-        raise BumpdemoError(f"{path}: no such file; check the path")
-    if path.is_dir():
-        raise BumpdemoError(f"{path}: is a folder, not an image file")
+def _reason(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0][:200] if text else type(exc).__name__
+
+
+def image_bytes(source: str | os.PathLike[str]) -> bytes:
+    """The file's bytes (a regular file or stdin, bounded; one-line errors)."""
+    return read_input(source, MAX_FILE_BYTES)
+
+
+def check_size(name: str, w: int, h: int, *, power_of_two: bool = False,
+               max_side: int | None = None) -> tuple[int, int]:
+    """The size the image will have (``power_of_two``: rounded up, as the loaders
+    resample), checked against :data:`MAX_PIXELS` and ``max_side`` (the GL context's
+    ``GL_MAX_TEXTURE_SIZE``). One-line errors; nothing is decoded."""
+    if w <= 0 or h <= 0:
+        raise BumpdemoError(f"{name}: image has zero size ({w}x{h})")
+    if w * h > MAX_PIXELS:
+        raise BumpdemoError(f"{name}: image is {w}x{h}, above the {MAX_PIXELS} pixel "
+                            "limit; scale it down first")
+    nw, nh = w, h
+    if power_of_two:
+        nw, nh = 1 << (w - 1).bit_length(), 1 << (h - 1).bit_length()
+        if nw * nh > MAX_PIXELS:
+            raise BumpdemoError(f"{name}: {w}x{h} would be resampled to {nw}x{nh}, above "
+                                f"the {MAX_PIXELS} pixel limit; scale it to a power of two "
+                                "first")
+    if max_side is not None and max(nw, nh) > max_side:
+        grown = f" (resampled to {nw}x{nh})" if (nw, nh) != (w, h) else ""
+        raise BumpdemoError(f"{name}: image is {w}x{h}{grown}, above this GL's largest "
+                            f"texture side {max_side} (GL_MAX_TEXTURE_SIZE); scale it down")
+    return nw, nh
+
+
+def open_image(source: str | os.PathLike[str], data: bytes | None = None) -> Image.Image:
+    """The Pillow image of ``source`` (its bytes read if not given), header checked
+    (readable, an image, sane size), not yet decoded."""
+    name = display_name(source)
+    if data is None:
+        data = image_bytes(source)
     try:
         with warnings.catch_warnings():  # our own pixel limit below speaks for us
-            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
-            img = Image.open(path)
-    except UnidentifiedImageError:
-        raise BumpdemoError(f"{path}: not an image Pillow can read; give a PNG, TGA or JPEG"
-                            ) from None
+            warnings.simplefilter("ignore")
+            img = Image.open(io.BytesIO(data))
     except Image.DecompressionBombError:
-        raise BumpdemoError(f"{path}: image is far above the {MAX_PIXELS} pixel limit; "
+        raise BumpdemoError(f"{name}: image is far above the {MAX_PIXELS} pixel limit; "
                             "scale it down first") from None
-    except OSError as exc:
-        raise BumpdemoError(f"{path}: cannot be read ({exc}); check the file") from None
-    w, h = img.size
-    if w == 0 or h == 0 or w * h > MAX_PIXELS:
+    except Image.UnidentifiedImageError:
+        raise BumpdemoError(f"{name}: not an image Pillow can read; give a PNG, TGA or JPEG"
+                            ) from None
+    except DECODE_ERRORS as exc:
+        raise BumpdemoError(f"{name}: not a readable image ({_reason(exc)}); check the file"
+                            ) from None
+    try:
+        w, h = img.size
+        check_size(name, int(w), int(h))
+    except BaseException:
         img.close()
-    if w == 0 or h == 0:
-        raise BumpdemoError(f"{path}: image has zero size ({w}x{h})")
-    if w * h > MAX_PIXELS:
-        raise BumpdemoError(
-            f"{path}: image is {w}x{h}, above the {MAX_PIXELS} pixel limit; scale it down first"
-        )
+        raise
     return img
+
+
+def decode(source: str | os.PathLike[str], img: Image.Image, data: bytes,
+           convert: Callable[[Image.Image], T]) -> T:
+    """``convert(img)`` after a full load, with every decoding failure one line.
+
+    ``data`` are the file's bytes: a PNG is checked first (:func:`check_png`)."""
+    name = display_name(source)
+    try:
+        if data.startswith(PNG_SIGNATURE):
+            problem = check_png(data)
+            if problem:
+                raise BumpdemoError(f"{name}: image data is damaged or truncated ({problem})")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            img.load()
+            return convert(img)
+    except BumpdemoError:
+        raise
+    except DECODE_ERRORS as exc:
+        if isinstance(exc, MemoryError):
+            raise BumpdemoError(f"{name}: out of memory decoding it; scale it down") from None
+        raise BumpdemoError(f"{name}: image data is damaged or truncated ({_reason(exc)})"
+                            ) from None
+    finally:
+        img.close()
 
 
 def read_image(path: str | os.PathLike[str], mode: str = "RGB") -> np.ndarray:
@@ -63,66 +141,22 @@ def read_image(path: str | os.PathLike[str], mode: str = "RGB") -> np.ndarray:
     ``mode`` is a Pillow mode ("RGB", "RGBA", "L"). Errors are :class:`BumpdemoError`
     with one line naming the file.
     """
-    path = Path(path)
-    img = _open(path)
-    try:
-        img.load()
-        arr = np.asarray(img.convert(mode))
-    except (OSError, ValueError, SyntaxError) as exc:
-        raise BumpdemoError(f"{path}: image data is damaged or truncated ({exc})") from None
+    data = image_bytes(path)
+    img = open_image(path, data)
+    arr = decode(path, img, data, lambda im: np.asarray(im.convert(mode)))
     return np.ascontiguousarray(arr[::-1])
 
 
-def open_image(path: str | os.PathLike[str]) -> Image.Image:
-    """The Pillow image for ``path``, checked (exists, readable, sane size), not yet decoded."""
-    return _open(Path(path))
-
-
+# ---- writing (kept for the PNG writers; the logic lives in bumpdemo.outputs) ---------
 def check_writable(path: str | os.PathLike[str]) -> Path:
     """Fail early, with one line, if ``path`` cannot be written as an output file."""
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    if path.is_dir():
-        raise BumpdemoError(f"{path}: is a folder; give a file name such as {path / 'out.png'}")
-    if not folder.is_dir():
-        raise BumpdemoError(f"{path}: folder {folder} does not exist; create it first")
-    if not os.access(folder, os.W_OK):
-        raise BumpdemoError(f"{path}: folder {folder} is not writable; choose another --out")
-    if path.exists() and not os.access(path, os.W_OK):
-        raise BumpdemoError(f"{path}: file is not writable; choose another --out")
-    return path
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    outputs.check_output_file(path)
+    return Path(path)
 
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` to ``path`` via a temporary file and rename (never half a file)."""
-    path = check_writable(path)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as exc:
-        raise BumpdemoError(f"{path}: cannot write there ({exc.strerror}); choose another "
-                            "output path") from None
-    try:
-        # mkstemp makes the file 0600; give it the mode a plain open() would have
-        # (or keep the mode of the file it replaces).
-        mode = path.stat().st_mode & 0o777 if path.exists() else 0o666 & ~_umask()
-        os.fchmod(fd, mode)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
-        raise BumpdemoError(f"{path}: writing failed ({exc.strerror}); nothing was written, "
-                            "choose another output path") from None
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    """Write ``data`` to ``path`` atomically (see :mod:`bumpdemo.outputs`)."""
+    return outputs.write_bytes(path, data)
 
 
 def encode_png(image: np.ndarray, *, flip: bool) -> bytes:
@@ -130,12 +164,7 @@ def encode_png(image: np.ndarray, *, flip: bool) -> bytes:
     arr = np.asarray(image)
     if arr.dtype != np.uint8:
         raise TypeError(f"encode_png needs uint8 data, got {arr.dtype}")
-    if flip:
-        arr = arr[::-1]
-    buf = io.BytesIO()
-    # compress_level 1: a frame is written in a few ms; the files are still small.
-    Image.fromarray(np.ascontiguousarray(arr)).save(buf, format="PNG", compress_level=1)
-    return buf.getvalue()
+    return outputs.encode_image(arr, "PNG", flip=flip)
 
 
 def write_png(path: str | os.PathLike[str], image: np.ndarray, *, flip: bool) -> Path:
