@@ -212,6 +212,27 @@ def _real_target(path: Path) -> Path:
         raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})") from None
 
 
+def folder_write_problem(folder: Path, *, as_folder: bool = False) -> str | None:
+    """Why a file (``as_folder``: a folder) cannot be created in ``folder``, found by
+    trying (``os.access`` says yes to root in /proc and read-only folders); None if it can."""
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return "permission denied"
+    probe = _temp_name(folder)
+    try:
+        with signals_held():
+            if as_folder:
+                os.mkdir(probe, 0o700)
+                os.rmdir(probe)
+            elif _tmpfile_linkable(folder):
+                os.close(os.open(folder, os.O_TMPFILE | os.O_WRONLY | os.O_CLOEXEC, 0o600))
+            else:
+                os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+                os.unlink(probe)
+    except OSError as exc:
+        return os_reason(exc)
+    return None
+
+
 def check_output_file(text: str | os.PathLike[str]) -> Path:
     """The regular file a write to ``text`` replaces (or creates), checked now, before any
     work: see the module docstring. Raises a one-line :class:`BumpdemoError`."""
@@ -254,9 +275,10 @@ def check_output_file(text: str | os.PathLike[str]) -> Path:
     if len(os.fsencode(real.name)) > name_max:
         raise BumpdemoError(f"{given}: file name is longer than the {name_max} bytes this "
                             "file system allows; choose a shorter name")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise BumpdemoError(f"{given}: folder {folder} is not writable; choose another "
-                            "output path")
+    problem = folder_write_problem(folder)
+    if problem:
+        raise BumpdemoError(f"{given}: folder {folder} is not writable ({problem}); choose "
+                            "another output path")
     if st is not None and not os.access(real, os.W_OK):
         raise BumpdemoError(f"{given}: file is not writable; choose another output path")
     return real

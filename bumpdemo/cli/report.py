@@ -9,24 +9,30 @@ paths written and the findings go to stdout at the end. ``--quick`` (fewer views
 and settings, 128×128, 3 frames, one round) takes a few seconds and is what the
 tests run; the full run takes about a minute on two cores.
 
-Nothing is written until every measurement is done, and then each file atomically,
-so an interrupted run leaves the previous report intact.
+Every target (the folder, each report file, ``--readme``) is checked before anything
+is measured. Nothing is written until every measurement is done; then every file is
+written aside and they are swapped in together (:func:`bumpdemo.outputs.write_files`),
+so an interrupted or failed run leaves the previous report intact and creates no
+empty folder.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import stat
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import BumpdemoError
-from ..maps.images import atomic_write_bytes
+from ..inputs import describe_mode, is_stdin, os_reason, read_input
+from ..outputs import check_output_file, emit, folder_write_problem, write_files
 from ..report.cases import plan as make_plan
 from ..report.measure import Result, run_report
-from ..report.output import PLOT_HINT, write_report
-from .common import parse_size
+from ..report.output import PLOT_HINT, REPORT_FILES, report_files
+from .common import parse_size, same_file
 
 DESCRIPTION = (
     "Render a fixed set of views with every technique and a sweep of settings (cube map "
@@ -73,49 +79,85 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     return p
 
 
-def prepare_out_dir(text: str) -> Path:
-    """The output folder, created if missing; one-line errors for a file or no access."""
+def check_out_dir(text: str) -> Path:
+    """The output folder, checked before the long run but not yet created (a failed
+    run leaves no empty folder): an existing folder whose report files can all be
+    replaced, or a missing one whose nearest existing parent is a writable folder."""
     out = Path(text)
-    if out.exists() and not out.is_dir():
-        raise BumpdemoError(f"{out}: is a file; --out needs a folder (it is created if "
-                            "missing)")
     try:
-        out.mkdir(parents=True, exist_ok=True)
+        st = os.stat(out)
+    except FileNotFoundError:
+        st = None
     except OSError as exc:
-        raise BumpdemoError(f"{out}: cannot create the output folder ({exc.strerror}); "
-                            "choose another --out") from None
-    if not os.access(out, os.W_OK):
-        raise BumpdemoError(f"{out}: folder is not writable; choose another --out")
+        raise BumpdemoError(f"{out}: cannot be used as the output folder "
+                            f"({os_reason(exc)}); choose another --out") from None
+    if st is not None and not stat.S_ISDIR(st.st_mode):
+        what = "a file" if stat.S_ISREG(st.st_mode) else describe_mode(st.st_mode)
+        raise BumpdemoError(f"{out}: is {what}; --out needs a folder (it is created if "
+                            "missing)")
+    if st is None:
+        parent = next((p for p in out.absolute().parents if p.exists()), None)
+        if parent is None or not parent.is_dir():
+            raise BumpdemoError(f"{out}: no existing folder to create it in; choose "
+                                "another --out")
+        problem = folder_write_problem(parent, as_folder=True)
+        if problem:
+            raise BumpdemoError(f"{out}: cannot be created in {parent} ({problem}); "
+                                "choose another --out")
+        return out
+    problem = folder_write_problem(out)
+    if problem:
+        raise BumpdemoError(f"{out}: folder is not writable ({problem}); choose another "
+                            "--out")
+    for name in REPORT_FILES:
+        check_output_file(out / name)
     return out
 
 
+#: The longest --readme read (a README is a few kB; /dev/zero is refused anyway).
+MAX_README_BYTES = 16 * 1024 * 1024
 README_BEGIN = "<!-- report:findings -->"
 README_END = "<!-- /report:findings -->"
 
 
-def check_readme(text: str | None) -> Path | None:
-    """The ``--readme`` file, checked before the long run: it exists and has the markers."""
-    if text is None:
-        return None
-    path = Path(text)
+def _readme_text(path: Path) -> str:
+    data = read_input(path, MAX_README_BYTES)
     try:
-        body = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise BumpdemoError(f"{path}: cannot read it ({exc.strerror}); check --readme"
+        body = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise BumpdemoError(f"{path}: is not UTF-8 text (byte {exc.start}); check --readme"
                             ) from None
     if README_BEGIN not in body or README_END not in body:
         raise BumpdemoError(f"{path}: has no {README_BEGIN} … {README_END} block; add "
                             "one where the findings belong")
+    return body
+
+
+def check_readme(text: str | None) -> Path | None:
+    """The ``--readme`` file, checked before the long run: a regular UTF-8 file with the
+    markers, which can be replaced (through a symlink: its target)."""
+    if text is None:
+        return None
+    path = Path(text)
+    if is_stdin(text):
+        raise BumpdemoError(f"{text}: --readme must be a file, it is rewritten in place")
+    _readme_text(path)
+    check_output_file(path)
     return path
+
+
+def readme_with(path: Path, findings: Sequence[str]) -> bytes:
+    """``path``'s text (read again now) with its findings block replaced, numbered."""
+    body = _readme_text(path)
+    head, rest = body.split(README_BEGIN, 1)
+    _, tail = rest.split(README_END, 1)
+    lines = "\n".join(f"{k}. {sentence}" for k, sentence in enumerate(findings, 1))
+    return f"{head}{README_BEGIN}\n{lines}\n{README_END}{tail}".encode()
 
 
 def update_readme(path: Path, findings: list[str]) -> None:
     """Replace the findings block of ``path`` with ``findings``, numbered (atomically)."""
-    body = path.read_text(encoding="utf-8")
-    head, rest = body.split(README_BEGIN, 1)
-    _, tail = rest.split(README_END, 1)
-    lines = "\n".join(f"{k}. {sentence}" for k, sentence in enumerate(findings, 1))
-    atomic_write_bytes(path, f"{head}{README_BEGIN}\n{lines}\n{README_END}{tail}".encode())
+    write_files({check_output_file(path): readme_with(path, findings)})
 
 
 def command_line(args: argparse.Namespace) -> str:
@@ -132,8 +174,11 @@ def command_line(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Measure, then write the outputs. Returns 0; raises BumpdemoError on bad input."""
-    out = prepare_out_dir(args.out)
+    out = check_out_dir(args.out)  # every target checked before measuring
     readme = check_readme(args.readme)
+    if readme is not None and any(same_file(readme, out / name) for name in REPORT_FILES):
+        raise BumpdemoError(f"{readme}: is one of the report's own files; give the README "
+                            "that quotes the findings")
     plan = make_plan(quick=args.quick, size=args.size, frames=args.frames)
     width = max(len(c.name) for c in plan.configs)
     print(f"bumpdemo report: {len(plan.configs)} configurations x {len(plan.views)} views "
@@ -157,16 +202,19 @@ def run(args: argparse.Namespace) -> int:
 
     report = run_report(plan, backend=args.backend, on_config=progress,
                         on_round=timing_round)
-    written = write_report(report, out, command_line(args))
+    # Everything is written aside, then swapped in together: all or nothing.
+    files, findings, plot_missing = report_files(report, command_line(args))
+    targets = {out / name: data for name, data in files.items()}
+    if readme is not None:
+        targets[check_output_file(readme)] = readme_with(readme, findings)
+    paths = write_files(targets, make_folders=[out])
     m = report.machine
     print(f"bumpdemo report: done in {time.perf_counter() - started:.1f} s on "
           f"{m['gl_renderer']}, {m['cpu_count']} CPUs", file=sys.stderr)
-    if written.plot_missing:
+    if plot_missing:
         print(f"bumpdemo: note: {PLOT_HINT}", file=sys.stderr)
-    if readme is not None:
-        update_readme(readme, list(written.findings))
-    for path in written.paths:
-        print(path)
-    for sentence in written.findings:
-        print(sentence)
+    for path in paths[:len(files)]:
+        emit(str(path))
+    for sentence in findings:
+        emit(sentence)
     return 0

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..maps.images import atomic_write_bytes
+from ..outputs import write_files
 from .cases import Config
 from .measure import Report, Result
 
@@ -421,8 +421,12 @@ class Written:
     plot_missing: bool
 
 
-def write_report(report: Report, out_dir: Path, command: str) -> Written:
-    """Write every output into ``out_dir`` (which must exist), each file atomically."""
+#: Every file the report may write into its folder (checked before measuring).
+REPORT_FILES = ("report.csv", "report.md", "findings.md", PLOT_NAME)
+
+
+def report_files(report: Report, command: str) -> tuple[dict[str, bytes], tuple[str, ...], bool]:
+    """Every output's name and bytes, the findings, and whether the plot is missing."""
     summaries = summarise(report.results)
     sentences = findings(report, summaries)
     w, h = report.plan.size
@@ -436,5 +440,13 @@ def write_report(report: Report, out_dir: Path, command: str) -> Written:
     }
     if png is not None:
         files[PLOT_NAME] = png
-    paths = tuple(atomic_write_bytes(out_dir / name, data) for name, data in files.items())
-    return Written(paths, tuple(sentences), png is None)
+    return files, tuple(sentences), png is None
+
+
+def write_report(report: Report, out_dir: Path, command: str) -> Written:
+    """Write every output into ``out_dir`` (created if missing), all or nothing: each
+    file is written aside and they are swapped in together (:func:`write_files`)."""
+    files, sentences, plot_missing = report_files(report, command)
+    paths = write_files({out_dir / name: data for name, data in files.items()},
+                        make_folders=[out_dir])
+    return Written(tuple(paths), sentences, plot_missing)

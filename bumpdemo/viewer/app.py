@@ -30,7 +30,7 @@ from typing import Any
 import moderngl
 
 from ..errors import BumpdemoError
-from ..gl.renderer import Renderer
+from ..gl.renderer import MAX_SIZE, Renderer
 from ..maps.assets import asset_names
 from ..techniques import TECHNIQUES, check_technique
 from .controls import (
@@ -113,6 +113,30 @@ def _live_moderngl_objects() -> list[Any]:
             and not isinstance(getattr(o, "mglo", None), moderngl.InvalidObject)]
 
 
+# ---- the render target's size ---------------------------------------------------------
+def gl_size_limit(ctx: moderngl.Context) -> int:
+    """The longest side this context can render into and sample (the offscreen canvas is
+    a texture with a depth renderbuffer, drawn through a viewport)."""
+    info = ctx.info
+    dims = info.get("GL_MAX_VIEWPORT_DIMS") or (MAX_SIZE, MAX_SIZE)
+    limits = [MAX_SIZE, *(int(x) for x in dims)]
+    for name in ("GL_MAX_TEXTURE_SIZE", "GL_MAX_RENDERBUFFER_SIZE"):
+        if info.get(name):
+            limits.append(int(info[name]))
+    return min(limits)
+
+
+def canvas_size(window: tuple[int, int], limit: int) -> tuple[int, int]:
+    """The offscreen frame for a window framebuffer of ``window``: the same, or scaled
+    down (aspect kept) so that no side exceeds ``limit``; the window shows it stretched."""
+    w, h = window
+    longest = max(w, h)
+    if longest <= limit:
+        return w, h
+    k = limit / longest
+    return max(1, min(limit, round(w * k))), max(1, min(limit, round(h * k)))
+
+
 # ---- the viewer ----------------------------------------------------------------------
 class Viewer:
     """The window, its GL context and renderers, the controls' state, and the loop."""
@@ -140,6 +164,7 @@ class Viewer:
             self.ctx = moderngl.create_context(require=330)
             self.renderer = Renderer(ctx=self.ctx)
             self.canvas = self.renderer.target
+            self.size_limit = gl_size_limit(self.ctx)
             self.quad = TexturedQuad(self.ctx)
             self.hud = Hud(self.ctx, self.quad)
         except BaseException:
@@ -294,9 +319,10 @@ class Viewer:
         if w <= 0 or h <= 0:
             return False
         size = (w, h)
+        frame = canvas_size(size, self.size_limit)  # a huge window: a stretched frame
         state = self.state
-        fbo = self.canvas.ensure(size)
-        self.renderer.draw(state.scene, state.technique, fbo, size)
+        fbo = self.canvas.ensure(frame)
+        self.renderer.draw(state.scene, state.technique, fbo, frame)
         assert self.canvas.color is not None
         self.ctx.screen.use()
         self.ctx.viewport = (0, 0, w, h)  # the screen object's own size is from start-up
@@ -318,6 +344,7 @@ class Viewer:
             self._message_time = time.perf_counter()
             return
         state = self.state
+        w, h = canvas_size((w, h), self.size_limit)
         fbo = self.canvas.ensure((w, h))
         self.renderer.draw(state.scene, state.technique, fbo, (w, h))
         try:
@@ -482,4 +509,4 @@ def run(options: ViewerOptions) -> int:
         viewer.close()
 
 
-__all__ = ["Soak", "Viewer", "gl_object_counts", "run"]
+__all__ = ["Soak", "Viewer", "canvas_size", "gl_object_counts", "gl_size_limit", "run"]

@@ -20,7 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..maps.mipmaps import MIPMAP_MODES
-from ..scene import Scene
+from ..scene import MAX_MAGNITUDE, Scene
 
 # ---- GLFW key, modifier and button codes (values of glfw.KEY_* etc.) ---------------
 KEY_SPACE = 32
@@ -268,6 +268,20 @@ def _rotate_y(v: tuple[float, float, float], degrees: float) -> tuple[float, flo
     return (c * x + s * z, y, -s * x + c * z)
 
 
+def fit_light(light: tuple[float, ...], fallback: tuple[float, float, float]
+              ) -> tuple[float, float, float]:
+    """``light`` scaled down (direction kept) until every component is within the scene's
+    range: rotating a light of (1e30, 1e30, 1e30) puts up to 1.7e30 into one axis, and
+    a range error must never end the viewer. ``fallback`` if it is not finite."""
+    if len(light) != 3 or not all(math.isfinite(x) for x in light):
+        return fallback
+    biggest = max(abs(x) for x in light)
+    if biggest > MAX_MAGNITUDE:
+        k = MAX_MAGNITUDE / biggest
+        light = tuple(min(max(x * k, -MAX_MAGNITUDE), MAX_MAGNITUDE) for x in light)
+    return light  # type: ignore[return-value]
+
+
 def move_light(state: ViewState, d_azimuth: float, d_elevation: float) -> ViewState:
     """Turn the light about the world's +y axis, and raise it (degrees); keeps its distance."""
     light = _rotate_y(state.scene.light, d_azimuth)
@@ -280,7 +294,7 @@ def move_light(state: ViewState, d_azimuth: float, d_elevation: float) -> ViewSt
                                      (-LIGHT_ELEVATION_LIMIT, LIGHT_ELEVATION_LIMIT)))
             light = (r * math.cos(el) * math.sin(az), r * math.sin(el),
                      r * math.cos(el) * math.cos(az))
-    return state.with_scene(light=light)
+    return state.with_scene(light=fit_light(light, state.scene.light))
 
 
 def drag(state: ViewState, button: int, dx: float, dy: float, mods: int = 0) -> ViewState:
@@ -325,4 +339,4 @@ def advance(state: ViewState, dt: float) -> ViewState:
                  axis[0] * v[1] - axis[1] * v[0])
     light = tuple(float(x * c + kc * s_ + k * k_dot_v * (1 - c))  # Rodrigues' rotation
                   for x, kc, k in zip(v, k_cross_v, axis, strict=True))
-    return state.with_scene(light=light)
+    return state.with_scene(light=fit_light(light, v))
