@@ -49,11 +49,17 @@ class _OSMesaLoader:
     """
 
     def __init__(self) -> None:
-        name = ctypes.util.find_library("OSMesa") or "libOSMesa.so.8"
-        try:
-            lib = ctypes.CDLL(name)
-        except OSError:
-            lib = ctypes.CDLL("libOSMesa.so.6")  # older Debian soname
+        found = ctypes.util.find_library("OSMesa")
+        names = [found] if found else ["libOSMesa.so.8", "libOSMesa.so.6"]  # .6: older Debian
+        errors = []
+        for name in names:
+            try:
+                lib = ctypes.CDLL(name)
+                break
+            except OSError as exc:  # name every failure, not just the last fallback's
+                errors.append(str(exc).strip() or name)
+        else:
+            raise OSError("libOSMesa cannot be loaded: " + "; ".join(errors))
         lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
         lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
         lib.OSMesaMakeCurrent.restype = ctypes.c_ubyte

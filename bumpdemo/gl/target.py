@@ -11,6 +11,8 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from ..errors import BumpdemoError
+
 
 class OffscreenTarget:
     """Colour texture + depth renderbuffer + framebuffer of one size at a time."""
@@ -26,11 +28,16 @@ class OffscreenTarget:
         """The framebuffer of ``size`` (w, h), made on first use or a size change."""
         if self.fbo is None or self.size != size:
             self.release()
-            self.color = self.ctx.texture(size, 4)
-            self.color.filter = moderngl.NEAREST, moderngl.NEAREST
-            self.depth = self.ctx.depth_renderbuffer(size)
-            self.fbo = self.ctx.framebuffer(color_attachments=[self.color],
-                                            depth_attachment=self.depth)
+            try:
+                self.color = self.ctx.texture(size, 4)
+                self.color.filter = moderngl.NEAREST, moderngl.NEAREST
+                self.depth = self.ctx.depth_renderbuffer(size)
+                self.fbo = self.ctx.framebuffer(color_attachments=[self.color],
+                                                depth_attachment=self.depth)
+            except moderngl.Error as exc:  # the driver could not allocate it
+                self.release()
+                raise BumpdemoError(f"cannot make a {size[0]}x{size[1]} frame ({exc}); out "
+                                    "of GL memory? use a smaller --size") from None
             self.size = size
         return self.fbo
 
@@ -38,8 +45,11 @@ class OffscreenTarget:
         """The frame as an ordinary (h, w, 3) uint8 picture, row 0 at the top."""
         assert self.fbo is not None and self.size is not None
         w, h = self.size
-        data = self.fbo.read(components=3, alignment=1)
-        return np.ascontiguousarray(np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1])
+        # Into our own buffer: NumPy raises MemoryError where moderngl's own read would
+        # crash on a failed allocation.
+        data = np.empty((h, w, 3), np.uint8)
+        self.fbo.read_into(data, components=3, alignment=1)
+        return np.ascontiguousarray(data[::-1])
 
     def release(self) -> None:
         for obj in (self.fbo, self.color, self.depth):

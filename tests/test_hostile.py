@@ -1,0 +1,686 @@
+"""Hostile input and hostile places (issue 12): every promise of the README holds.
+
+Each numbered kind of the issue has a test here that failed before the fix; the
+hostile files are made inside the tests (none is shipped). The viewer's kinds (3, 4)
+are in tests/test_viewer_window.py (the window) and at the end of this module (the
+pure parts). Most commands run in-process through ``cli.main`` (fast); what needs a
+process of its own (signals, a closed or full stdout, a deleted current folder, a
+memory limit, a FIFO that could block) runs as a subprocess with a timeout.
+
+| kind | what is tried                                              | promise            |
+|------|------------------------------------------------------------|--------------------|
+| 1    | --out on a device, FIFO, socket, folder, symlink, dangling | refused / through  |
+|      | link; - to stdout; formats by extension; frames            |                    |
+| 2    | 65535x1024 header as height field and texture              | refused by GL size |
+| 5    | Pillow ValueErrors, non-UTF-8 README, deleted cwd, long    | one line, exit 2   |
+|      | names, full / closed stdout, a memory limit                |                    |
+| 6    | FIFO as every input, /dev/zero as README, bounded reads    | no hang, one line  |
+| 7    | report: blocked report.md, bad README, ENOSPC, SIGTERM in  | all or nothing     |
+|      | the write phase, no empty --out left                       |                    |
+| 8    | 4097x8193 header (resampled past the limit)                | refused by header  |
+| 9    | half the rows, bad IDAT CRC, float / 16-bit / every mode   | refused / correct  |
+| 10   | SIGTERM and SIGKILL while writing, stale temporaries       | nothing left       |
+| 12   | warnings, -inf, loops, sizes, trailing /, /dev/stdin,      | one line / works   |
+|      | OSMesa message, an unreadable sheet                        |                    |
+"""
+
+from __future__ import annotations
+
+import errno
+import io
+import os
+import signal
+import socket
+import stat
+import struct
+import subprocess
+import sys
+import time
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from bumpdemo import cli
+from bumpdemo.errors import BumpdemoError
+from bumpdemo.maps.heightfield import load_color_texture, load_heightfield
+
+ROOT = Path(__file__).resolve().parents[1]
+IS_ROOT = os.geteuid() == 0
+
+
+# ------------------------------------------------------------------------ helpers
+def chunk(kind: bytes, data: bytes) -> bytes:
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def png_raw(width: int, height: int, rows: bytes | None = None, *, depth: int = 8,
+            color: int = 0, extra: bytes = b"") -> bytes:
+    """A hand-made PNG: the IHDR for (width, height), then ``extra`` chunks, then one IDAT
+    of ``rows`` (already filtered), or none at all: a header-only file (nothing to
+    decode, so only a check from the header can refuse it quickly)."""
+    ihdr = struct.pack(">IIBBBBB", width, height, depth, color, 0, 0, 0)
+    idat = chunk(b"IDAT", zlib.compress(rows)) if rows is not None else b""
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + extra + idat + chunk(b"IEND", b"")
+
+
+def grey_rows(width: int, height: int, value: int = 200) -> bytes:
+    return b"".join(b"\0" + bytes([value]) * width for _ in range(height))
+
+
+def main(capsys, *args: str) -> tuple[int, str, str]:
+    """``bumpdemo ARGS`` in-process: (exit code, stdout, stderr)."""
+    try:
+        code = cli.main(list(args))
+    except SystemExit as exc:  # argparse
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def assert_one_line(code: int, err: str, needle: str = "") -> str:
+    """Exit 2 and one line on stderr (``report``'s own progress line aside)."""
+    lines = [x for x in err.strip().splitlines() if not x.startswith("bumpdemo report: ")]
+    assert code == 2, (code, err)
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert needle.lower() in lines[0].lower(), lines[0]
+    return lines[0]
+
+
+def run(*args: str, cwd: Path | None = None, timeout: float = 30,
+        **kw) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env.pop("DISPLAY", None)
+    return subprocess.run([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=env,
+                          timeout=timeout, capture_output=kw.pop("capture_output", True),
+                          **kw)
+
+
+def leftovers(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith(".bumpdemo-"))
+
+
+@pytest.fixture
+def height_png(tmp_path) -> Path:
+    path = tmp_path / "h.png"
+    rng = np.random.default_rng(12)
+    Image.fromarray(rng.integers(0, 256, (16, 16), dtype=np.uint8)).save(path)
+    return path
+
+
+# ------------------------------------------------------------- 1: output targets
+def test_1_special_outputs_are_refused_and_left_alone(capsys, tmp_path, height_png):
+    fifo = tmp_path / "fifo.png"
+    os.mkfifo(fifo)
+    sock_path = tmp_path / "sock.png"
+    sock = socket.socket(socket.AF_UNIX)
+    sock.bind(str(sock_path))
+    folder = tmp_path / "folder.png"
+    folder.mkdir()
+    targets = [fifo, sock_path, folder]
+    if IS_ROOT:  # the issue's /dev/null, made here: a character device node 1,3
+        dev = tmp_path / "null.png"
+        os.mknod(dev, stat.S_IFCHR | 0o666, os.makedev(1, 3))
+        targets.append(dev)
+    try:
+        before = {p: os.lstat(p).st_mode for p in targets}
+        for target in targets:
+            code, _, err = main(capsys, "normalmap", str(height_png), str(target))
+            assert_one_line(code, err, str(target))
+        assert {p: os.lstat(p).st_mode for p in targets} == before  # nothing replaced
+    finally:
+        sock.close()
+    assert leftovers(tmp_path) == []
+
+
+def test_1_a_symlink_is_written_through(capsys, tmp_path, height_png):
+    real = tmp_path / "real.png"
+    real.write_bytes(b"old")
+    real.chmod(0o640)
+    link = tmp_path / "link.png"
+    link.symlink_to(real.name)
+    code, out, err = main(capsys, "normalmap", str(height_png), str(link))
+    assert code == 0, err
+    assert link.is_symlink() and os.readlink(link) == "real.png"  # the link stays
+    assert Image.open(real).size == (16, 16)  # its target was replaced
+    assert stat.S_IMODE(real.stat().st_mode) == 0o640  # keeping its mode
+    dangling = tmp_path / "dangling.png"
+    dangling.symlink_to("made.png")
+    assert main(capsys, "normalmap", str(height_png), str(dangling))[0] == 0
+    assert dangling.is_symlink() and Image.open(tmp_path / "made.png").size == (16, 16)
+    assert leftovers(tmp_path) == []
+
+
+def test_1_dash_writes_png_to_stdout(tmp_path, height_png):
+    proc = run("normalmap", str(height_png), "-")
+    assert proc.returncode == 0, proc.stderr
+    assert Image.open(io.BytesIO(proc.stdout)).size == (16, 16)
+    assert proc.stdout.startswith(b"\x89PNG")
+
+
+def test_1_dash_refuses_a_terminal(capsys, height_png, monkeypatch):
+    from bumpdemo import outputs
+
+    monkeypatch.setattr(outputs.os, "isatty", lambda fd: fd == 1)
+    code, _, err = main(capsys, "normalmap", str(height_png), "-")
+    assert_one_line(code, err, "terminal")
+
+
+@pytest.mark.parametrize("ext,fmt", [(".jpg", "JPEG"), (".bmp", "BMP"), (".tga", "TGA"),
+                                     (".webp", "WEBP"), (".tif", "TIFF")])
+def test_1_the_format_follows_the_extension(capsys, tmp_path, height_png, ext, fmt):
+    out = tmp_path / f"n{ext}"
+    code, _, err = main(capsys, "normalmap", str(height_png), str(out))
+    assert code == 0, err
+    assert Image.open(out).format == fmt
+
+
+def test_1_an_unknown_extension_is_one_line_and_writes_nothing(capsys, tmp_path, height_png):
+    for name in ("n.xyz", "noext"):
+        code, _, err = main(capsys, "normalmap", str(height_png), str(tmp_path / name))
+        assert_one_line(code, err, ".png")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["h.png"]
+
+
+def test_1_frames_are_written_as_an_animation(tmp_path):
+    from bumpdemo import outputs
+
+    frames = [np.full((8, 8, 3), v, np.uint8) for v in (0, 120, 240)]
+    for name in ("a.gif", "a.png", "a.webp"):
+        outputs.write_image(frames, tmp_path / name)
+        assert getattr(Image.open(tmp_path / name), "n_frames", 1) == 3
+    with pytest.raises(BumpdemoError, match="animation"):
+        outputs.write_image(frames, tmp_path / "a.bmp")
+
+
+# ----------------------------------------------------- 2, 8: sizes from the header
+def test_2_images_beyond_gl_max_texture_size_are_refused_from_the_header(renderer, tmp_path):
+    from bumpdemo.scene import Scene
+
+    limit = int(renderer.ctx.info["GL_MAX_TEXTURE_SIZE"])
+    wide = tmp_path / "wide.png"
+    wide.write_bytes(png_raw(65535, 1024))  # 1 KB; within the pixel limit once resampled
+    for scene in (Scene(heightfield=str(wide)), Scene(texture=str(wide))):
+        started = time.perf_counter()
+        with pytest.raises(BumpdemoError, match=f"GL_MAX_TEXTURE_SIZE.*|.*{limit}"):
+            renderer.render(scene, "textured" if scene.texture else "emboss", (8, 8))
+        assert time.perf_counter() - started < 1.0  # nothing was decoded
+    assert renderer.resources.max_texture_size == limit  # asked from the context
+
+
+def test_8_resampling_past_the_pixel_limit_is_refused_from_the_header(tmp_path):
+    npot = tmp_path / "npot.png"
+    npot.write_bytes(png_raw(4097, 8193))  # would become 8192x16384
+    for load in (load_heightfield, load_color_texture):
+        started = time.perf_counter()
+        with pytest.raises(BumpdemoError, match="resampled to 8192x16384"):
+            load(str(npot))
+        assert time.perf_counter() - started < 1.0
+
+
+# ---------------------------------------------------- 5: one line, never a traceback
+def pillow_value_errors(folder: Path) -> dict[str, Path]:
+    """Files Pillow rejects with ValueError (or worse) rather than OSError."""
+    text = zlib.compress(b"\0" * (2 << 20))  # a zTXt chunk that inflates to 2 MB
+    files = {
+        "ztxt.png": png_raw(4, 4, grey_rows(4, 4), extra=chunk(b"zTXt", b"k\0\0" + text)),
+        "ihdr.png": b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", b"\0\0\0\4\0\0"),
+        "header.pgm": b"P5\n4 -4\n255\n" + bytes(16),
+        "dims.pgm": b"P5\n99999999999 4\n255\n" + bytes(16),
+    }
+    tif = io.BytesIO()
+    Image.new("L", (4, 4)).save(tif, format="TIFF")
+    data = bytearray(tif.getvalue())
+    # ImageWidth (tag 256) → 0: the TIFF says it has no columns.
+    at = data.find(struct.pack("<HH", 256, 3))
+    data[at + 8:at + 10] = b"\0\0"
+    files["dims.tif"] = bytes(data)
+    paths = {}
+    for name, blob in files.items():
+        paths[name] = folder / name
+        paths[name].write_bytes(blob)
+    return paths
+
+
+def test_5_files_pillow_rejects_with_value_error_are_one_line(capsys, tmp_path):
+    for name, path in pillow_value_errors(tmp_path).items():
+        code, _, err = main(capsys, "normalmap", str(path), str(tmp_path / "o.png"))
+        assert_one_line(code, err, name)
+        code, _, err = main(capsys, "shot", "--heightfield", str(path), "--out",
+                            str(tmp_path / "o.png"))
+        line = assert_one_line(code, err, name)
+        assert "invalid existing_image value" not in line
+        for load in (load_heightfield, load_color_texture):  # the API: BumpdemoError
+            with pytest.raises(BumpdemoError):
+                load(str(path))
+    assert not (tmp_path / "o.png").exists()
+
+
+def test_5_non_utf8_readme_is_one_line_before_measuring(capsys, tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_bytes(b"<!-- report:findings -->\n\xff\xfe\n<!-- /report:findings -->\n")
+    code, _, err = main(capsys, "report", "--quick", "--out", str(tmp_path / "r"),
+                        "--readme", str(readme))
+    assert_one_line(code, err, "UTF-8")
+    assert not (tmp_path / "r").exists()
+
+
+def test_5_a_deleted_current_folder_is_one_line(tmp_path):
+    gone = tmp_path / "gone"
+    gone.mkdir()
+    script = ("import os, sys; os.chdir(sys.argv[1]); os.rmdir(sys.argv[1]); "
+              "from bumpdemo.cli import main; sys.exit(main(['shot', '--out', 'x.png']))")
+    proc = subprocess.run([sys.executable, "-c", script, str(gone)], capture_output=True,
+                          text=True, timeout=30, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert_one_line(proc.returncode, proc.stderr, "current folder")
+
+
+def test_5_long_names(capsys, tmp_path, height_png):
+    legal = tmp_path / ("n" * 246 + ".png")  # 250 bytes: legal, so it must work
+    code, _, err = main(capsys, "normalmap", str(height_png), str(legal))
+    assert code == 0, err
+    assert legal.exists() and leftovers(tmp_path) == []
+    code, _, err = main(capsys, "normalmap", str(height_png), str(tmp_path / ("n" * 300 + ".png")))
+    assert_one_line(code, err, "too long")
+    code, _, err = main(capsys, "normalmap", str(tmp_path / ("m" * 300 + ".png")), "o.png")
+    assert_one_line(code, err, "too long")
+
+
+@pytest.mark.parametrize("where", ["full", "closed", "broken"])
+def test_5_stdout_full_closed_or_broken(tmp_path, height_png, where):
+    out = tmp_path / "o.png"
+    args = ["normalmap", str(height_png), str(out)]
+    if where == "full":
+        with open("/dev/full", "wb") as full:
+            proc = run(*args, stdout=full, stderr=subprocess.PIPE, capture_output=False)
+        assert_one_line(proc.returncode, proc.stderr.decode(), "stdout")
+    elif where == "closed":
+        proc = run(*args, preexec_fn=lambda: os.close(1))
+        assert proc.returncode == 0 and proc.stderr == b"", proc.stderr
+        proc = run("normalmap", str(height_png), "-", preexec_fn=lambda: os.close(1))
+        assert_one_line(proc.returncode, proc.stderr.decode(), "stdout is closed")
+    else:
+        read, write = os.pipe()
+        os.close(read)
+        proc = run("normalmap", str(height_png), "-", stdout=write, stderr=subprocess.PIPE,
+                   capture_output=False)
+        os.close(write)
+        assert_one_line(proc.returncode, proc.stderr.decode(), "stdout")
+    assert Image.open(out).size == (16, 16) if where != "broken" else True
+
+
+def test_5_memory_error_under_a_memory_limit_is_one_line(tmp_path):
+    import resource
+
+    big = tmp_path / "big.png"
+    Image.new("L", (8192, 4096)).save(big)  # 32 Mi pixels; its normal map needs GBs
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (450 << 20, 450 << 20))  # needs ~650 MB
+
+    proc = run("normalmap", str(big), str(tmp_path / "o.png"), preexec_fn=limit, timeout=60)
+    assert_one_line(proc.returncode, proc.stderr.decode(), "memory")
+    assert not (tmp_path / "o.png").exists() and leftovers(tmp_path) == []
+
+
+# ----------------------------------------------------------- 6: hangs, bounded reads
+def test_6_a_fifo_as_any_input_is_refused_without_blocking(capsys, tmp_path):
+    fifo = tmp_path / "in.png"
+    os.mkfifo(fifo)
+    readme = tmp_path / "README.md"
+    os.mkfifo(readme)
+    cases = [("normalmap", str(fifo), str(tmp_path / "o.png")),
+             ("shot", "--heightfield", str(fifo), "--out", str(tmp_path / "o.png")),
+             ("shot", "--texture", str(fifo), "--out", str(tmp_path / "o.png")),
+             ("report", "--quick", "--out", str(tmp_path / "r"), "--readme", str(readme))]
+    for args in cases:  # a subprocess each: a regression must not hang the suite
+        proc = run(*args, timeout=20)
+        assert_one_line(proc.returncode, proc.stderr.decode(), "FIFO")
+
+
+def test_6_reads_are_bounded(capsys, tmp_path):
+    from bumpdemo.inputs import read_input
+
+    code, _, err = main(capsys, "report", "--quick", "--out", str(tmp_path / "r"),
+                        "--readme", "/dev/zero")
+    assert_one_line(code, err, "character device")
+    big = tmp_path / "big.bin"
+    big.write_bytes(bytes(2048))
+    with pytest.raises(BumpdemoError, match="limit"):
+        read_input(big, limit=1024)
+    assert read_input(big, limit=4096) == bytes(2048)
+
+
+# ------------------------------------------------------- 7: report, all or nothing
+def fake_measurement(monkeypatch, files: dict[str, bytes] | None = None) -> None:
+    """Skip the measuring (it is not what is tested): the write phase gets these files."""
+    from types import SimpleNamespace
+
+    import bumpdemo.cli.report as report_cli
+
+    files = files or {"report.csv": b"new csv", "report.md": b"new md",
+                      "findings.md": b"new findings"}
+    machine = {"gl_renderer": "fake", "cpu_count": "2"}
+    monkeypatch.setattr(report_cli, "run_report",
+                        lambda *a, **k: SimpleNamespace(machine=machine))
+    monkeypatch.setattr(report_cli, "report_files",
+                        lambda report, command: (dict(files), ("One.", "Two."), False))
+
+
+def old_report(folder: Path) -> dict[str, bytes]:
+    folder.mkdir()
+    old = {"report.csv": b"old csv", "report.md": b"old md", "findings.md": b"old findings"}
+    for name, data in old.items():
+        (folder / name).write_bytes(data)
+    return old
+
+
+def contents(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file()}
+
+
+def test_7_every_target_is_checked_before_measuring(capsys, tmp_path):
+    out = tmp_path / "r"
+    old = old_report(out)
+    (out / "error_vs_time.png").mkdir()  # a blocked target
+    code, _, err = main(capsys, "report", "--quick", "--out", str(out))
+    assert_one_line(code, err, "error_vs_time.png")  # one line: nothing was measured
+    assert contents(out) == old
+    for bad_out in (str(tmp_path / "file"), "/proc/bumpdemo-report"):
+        (tmp_path / "file").write_bytes(b"x")
+        code, _, err = main(capsys, "report", "--quick", "--out", bad_out)
+        assert_one_line(code, err)
+    plain = tmp_path / "plain.md"
+    plain.write_text("no markers")
+    code, _, err = main(capsys, "report", "--quick", "--out", str(tmp_path / "new"),
+                        "--readme", str(plain))
+    assert_one_line(code, err, "report:findings")
+    assert not (tmp_path / "new").exists()  # no empty folder left
+
+
+@pytest.mark.skipif(not IS_ROOT, reason="chmod shows a read-only README to a user; this "
+                    "is the root case (a read-only file system)")
+def test_7_read_only_readme_found_before_measuring_as_root(capsys, tmp_path):
+    mnt = tmp_path / "ro"
+    mnt.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(mnt)],
+                      capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here")
+    try:
+        (mnt / "README.md").write_text("<!-- report:findings -->\n<!-- /report:findings -->\n")
+        subprocess.run(["mount", "-o", "remount,ro", str(mnt)], check=True)
+        code, _, err = main(capsys, "report", "--quick", "--out", str(tmp_path / "r"),
+                            "--readme", str(mnt / "README.md"))
+        assert_one_line(code, err, "README.md")
+        assert not (tmp_path / "r").exists()
+    finally:
+        subprocess.run(["umount", str(mnt)], check=False)
+
+
+def test_7_a_failure_in_the_write_phase_changes_nothing(capsys, tmp_path, monkeypatch):
+    from bumpdemo import outputs
+
+    out = tmp_path / "r"
+    old = old_report(out)
+    readme = tmp_path / "README.md"
+    readme.write_text("a\n<!-- report:findings -->\n1. old\n<!-- /report:findings -->\nb\n")
+    before = readme.read_bytes()
+    fake_measurement(monkeypatch)
+    real_write = outputs._write_all
+    calls = []
+
+    def disk_fills_up(fd: int, data: bytes) -> None:
+        calls.append(1)
+        if len(calls) == 3:  # the third file: the disk is full
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real_write(fd, data)
+
+    monkeypatch.setattr(outputs, "_write_all", disk_fills_up)
+    code, _, err = main(capsys, "report", "--out", str(out), "--readme", str(readme))
+    assert_one_line(code, err, "No space left")
+    assert contents(out) == old and readme.read_bytes() == before
+    assert leftovers(out) == [] and leftovers(tmp_path) == []
+    monkeypatch.setattr(outputs, "_write_all", real_write)  # and when the disk has room:
+    code, out_text, err = main(capsys, "report", "--out", str(out), "--readme", str(readme))
+    assert code == 0, err
+    assert contents(out)["report.md"] == b"new md"
+    assert "1. One.\n2. Two." in readme.read_text()
+    # A new --out folder whose write fails is removed again.
+    calls.clear()
+    monkeypatch.setattr(outputs, "_write_all", disk_fills_up)
+    code, _, err = main(capsys, "report", "--out", str(tmp_path / "a" / "b"))
+    assert code == 2 and not (tmp_path / "a").exists()
+
+
+def test_7_and_10_sigterm_in_the_write_phase_leaves_the_old_report(tmp_path):
+    out = tmp_path / "r"
+    old = old_report(out)
+    script = f"""
+import sys, time, types
+sys.path.insert(0, {str(ROOT)!r})
+import bumpdemo.cli.report as rc, bumpdemo.outputs as o
+machine = {{"gl_renderer": "x", "cpu_count": "1"}}
+rc.run_report = lambda *a, **k: types.SimpleNamespace(machine=machine)
+names = ("report.csv", "report.md", "findings.md")
+rc.report_files = lambda r, c: ({{n: b"new" for n in names}}, (), False)
+real, n = o._write_all, [0]
+def slow(fd, data):
+    real(fd, data)
+    n[0] += 1
+    if n[0] == 2:
+        print("writing", flush=True)
+        time.sleep(30)
+o._write_all = slow
+from bumpdemo.cli import main
+sys.exit(main(["report", "--out", {str(out)!r}]))
+"""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        assert proc.stdout.readline() == "writing\n"
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=20)
+        if sig == signal.SIGTERM:
+            assert proc.returncode == 128 + signal.SIGTERM
+            assert "Traceback" not in err
+            assert err.strip().splitlines()[-1] == f"bumpdemo: terminated (signal {int(sig)})"
+        assert contents(out) == old
+        assert leftovers(out) == []  # O_TMPFILE: even SIGKILL leaves nothing behind
+
+
+# ------------------------------------------------------------------- 9: bad data
+def test_9_damaged_pngs_are_refused(tmp_path):
+    half = tmp_path / "half.png"
+    half.write_bytes(png_raw(16, 16, grey_rows(16, 8)))  # a clean stream of 8 of 16 rows
+    data = bytearray(png_raw(16, 16, grey_rows(16, 16)))
+    at = data.find(b"IDAT")
+    data[at + 8] ^= 0x01  # one bit of the compressed data; the CRC no longer matches
+    crc = tmp_path / "crc.png"
+    crc.write_bytes(bytes(data))
+    good = tmp_path / "good.png"
+    good.write_bytes(png_raw(16, 16, grey_rows(16, 16)))
+    assert float(load_heightfield(str(good)).min()) == pytest.approx(200 / 255)
+    for path, needle in ((half, "rows are missing"), (crc, "CRC")):
+        for load in (load_heightfield, load_color_texture):
+            with pytest.raises(BumpdemoError, match=needle):
+                load(str(path))
+
+
+def test_9_every_accepted_mode_converts_correctly(tmp_path):
+    grey = np.array([[0.0, 0.25], [0.5, 1.0]], np.float32)
+    words = (grey * 65535).astype(np.uint16)  # 16-bit grey: 0, 16383, 32767, 65535
+    octets = (grey * 255).astype(np.uint8)
+    cases = {
+        "f.tif": (Image.fromarray(grey, mode="F"), grey),
+        "i16.png": (Image.fromarray(words), words / np.float32(65535)),
+        "i32.tif": (Image.fromarray(words.astype(np.int32), mode="I"), words / np.float32(65535)),
+        "l.png": (Image.fromarray(octets), octets / np.float32(255)),
+        "la.png": (Image.fromarray(octets).convert("LA"), octets / np.float32(255)),
+        "one.png": (Image.fromarray(grey >= 0.5), (grey >= 0.5).astype(np.float32)),
+    }
+    for name, (img, expected) in cases.items():
+        path = tmp_path / name
+        img.save(path)
+        rgb = load_color_texture(str(path))[::-1]  # back to file row order
+        want = np.floor(expected * 255 + 0.5).astype(np.uint8)
+        np.testing.assert_array_equal(rgb, np.repeat(want[..., None], 3, axis=2), name)
+        np.testing.assert_allclose(load_heightfield(str(path))[::-1], expected, atol=1 / 255)
+    colour = np.array([[[255, 0, 0], [0, 255, 0]], [[0, 0, 255], [10, 20, 30]]], np.uint8)
+    for mode in ("RGB", "RGBA", "P", "CMYK"):
+        path = tmp_path / f"c_{mode}.tif"
+        img = Image.fromarray(colour)
+        (img.convert("P", palette=Image.Palette.ADAPTIVE) if mode == "P"
+         else img.convert(mode)).save(path)
+        got = load_color_texture(str(path))[::-1].astype(int)
+        assert np.abs(got - colour).max() <= (2 if mode != "P" else 0), mode
+    nan = tmp_path / "nan.tif"
+    Image.fromarray(np.array([[np.nan, 0.5], [0.5, 0.5]], np.float32), mode="F").save(nan)
+    with pytest.raises(BumpdemoError, match="NaN"):
+        load_color_texture(str(nan))  # was: rendered black
+
+
+# ------------------------------------------------------------- 10: no temp files
+def test_10_sigterm_while_shot_writes_leaves_nothing(tmp_path):
+    out = tmp_path / "o.png"
+    out.write_bytes(b"old")
+    script = f"""
+import sys, time
+sys.path.insert(0, {str(ROOT)!r})
+import bumpdemo.outputs as o
+real = o._write_all
+def slow(fd, data):
+    real(fd, data[:10])
+    print("writing", flush=True)
+    time.sleep(30)
+o._write_all = slow
+o._LINKABLE.clear()
+if sys.argv[1] == "named":  # the fallback where O_TMPFILE is missing
+    o._tmpfile_linkable = lambda folder: False
+from bumpdemo.cli import main
+sys.exit(main(["normalmap", "bricks", {str(out)!r}]))
+"""
+    for kind in ("tmpfile", "named"):
+        proc = subprocess.Popen([sys.executable, "-c", script, kind], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        assert proc.stdout.readline() == "writing\n"
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=20)
+        assert proc.returncode == 143 and err.strip() == "bumpdemo: terminated (signal 15)"
+        assert out.read_bytes() == b"old" and leftovers(tmp_path) == [], kind
+
+
+def test_10_stale_temporaries_of_dead_processes_are_cleaned(tmp_path, monkeypatch):
+    from bumpdemo import outputs
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    stale = tmp_path / f".bumpdemo-{dead.pid}-0123abcd.tmp"
+    alive = tmp_path / f".bumpdemo-{os.getppid()}-0123abcd.tmp"  # pytest's parent lives
+    fresh = tmp_path / f".bumpdemo-{dead.pid}-4567abcd.tmp"
+    other = tmp_path / f".bumpdemo-{dead.pid}-notours.tmp"
+    for p in (stale, alive, fresh, other):
+        p.write_bytes(b"x")
+    old = time.time() - 3600
+    for p in (stale, alive, other):
+        os.utime(p, (old, old))
+    monkeypatch.setattr(outputs, "_tmpfile_linkable", lambda folder: False)
+    outputs.write_bytes(tmp_path / "o.txt", b"data")
+    assert (tmp_path / "o.txt").read_bytes() == b"data"
+    assert leftovers(tmp_path) == sorted(p.name for p in (alive, fresh, other))
+
+
+# ---------------------------------------------------------------- 12: smaller ones
+def test_12_npot_notice_is_one_clean_line_in_shot(capsys, tmp_path):
+    npot = tmp_path / "npot.png"
+    Image.fromarray(np.full((12, 20), 128, np.uint8)).save(npot)
+    code, _, err = main(capsys, "shot", "--technique", "emboss", "--size", "16x16",
+                        "--heightfield", str(npot), "--out", str(tmp_path / "o.png"))
+    assert code == 0
+    assert err.strip().splitlines() == [f"bumpdemo: warning: {npot}: 20x12 is not a power "
+                                        "of two; resampled to 32x16"]
+
+
+def test_12_argument_spelling(capsys, tmp_path):
+    code, _, err = main(capsys, "shot", "--light", "-inf,0,0", "--out", "o.png")
+    assert_one_line(code, err, "finite")
+    for size in ("512 x 512", "1_000x512", "\uff15\uff11\uff12x512", " 64x64", "64x64\n"):
+        code, _, err = main(capsys, "shot", "--size", size, "--out", "o.png")
+        assert_one_line(code, err, "512x512")
+    loop = tmp_path / "loop.png"
+    loop.symlink_to("loop2.png")
+    (tmp_path / "loop2.png").symlink_to("loop.png")
+    code, _, err = main(capsys, "normalmap", str(loop), str(tmp_path / "o.png"))
+    assert_one_line(code, err, "symlink loop")
+    code, _, err = main(capsys, "shot", "--heightfield", str(loop), "--out", "o.png")
+    assert_one_line(code, err, "symlink loop")
+
+
+def test_12_trailing_slash_outputs(capsys, tmp_path, height_png):
+    existing = tmp_path / "existing.png"
+    existing.write_bytes(b"keep")
+    for out in (f"{existing}/", f"{tmp_path / 'new'}/"):
+        code, _, err = main(capsys, "normalmap", str(height_png), out)
+        assert_one_line(code, err, "folder")
+    assert existing.read_bytes() == b"keep" and not (tmp_path / "new").exists()
+
+
+def test_12_dev_stdin_from_a_pipe_is_read_once(tmp_path, height_png):
+    for name in ("/dev/stdin", "-"):
+        proc = run("normalmap", name, str(tmp_path / "o.png"), input=height_png.read_bytes())
+        assert proc.returncode == 0, proc.stderr
+        assert Image.open(tmp_path / "o.png").size == (16, 16)
+
+
+def test_12_osmesa_error_names_the_real_failure(monkeypatch):
+    import ctypes
+    import ctypes.util
+
+    from bumpdemo.errors import BackendUnavailable
+    from bumpdemo.gl import context
+
+    def cdll(name, *a, **k):
+        raise OSError(f"{name}: undefined symbol: glapi_broken")
+
+    monkeypatch.setattr(ctypes.util, "find_library", lambda name: "libOSMesa.so.8")
+    monkeypatch.setattr(ctypes, "CDLL", cdll)
+    with pytest.raises(BackendUnavailable) as info:
+        context.create_headless_context("osmesa")
+    assert "undefined symbol: glapi_broken" in str(info.value)
+    assert "so.6" not in str(info.value)
+
+
+def test_12_a_sheet_bumpdemo_cannot_read_back_is_refused_first(capsys, tmp_path):
+    code, _, err = main(capsys, "shot", "--technique", "all", "--size", "8192x8192",
+                        "--out", str(tmp_path / "s.png"))
+    assert_one_line(code, err, "pixel limit")
+    assert list(tmp_path.iterdir()) == []
+
+
+# --------------------------------------------------- 3, 4: the viewer's pure parts
+def test_3_the_canvas_is_clamped_to_the_gl_limit():
+    from bumpdemo.viewer.app import canvas_size
+
+    assert canvas_size((800, 600), 8192) == (800, 600)
+    assert canvas_size((17000, 64), 16384) == (16384, 62)
+    assert canvas_size((100, 40000), 8192) == (20, 8192)
+    assert canvas_size((40000, 1), 8192) == (8192, 1)
+
+
+def test_4_the_light_never_leaves_the_scene_range():
+    from bumpdemo.scene import MAX_MAGNITUDE, Scene
+    from bumpdemo.viewer.controls import (
+        MOUSE_BUTTON_RIGHT,
+        ViewState,
+        advance,
+        drag,
+    )
+
+    state = ViewState(scene=Scene(light=(1e30, 1e30, 1e30)), technique="dot3",
+                      techniques=("dot3",), heightfields=("bricks",), animate=True)
+    for step in range(200):  # animation and right-drags, as a user would
+        state = advance(state, 0.1)
+        state = drag(state, MOUSE_BUTTON_RIGHT, 37.0, -23.0 if step % 2 else 41.0)
+        assert max(abs(x) for x in state.scene.light) <= MAX_MAGNITUDE
+    assert np.linalg.norm(state.scene.light) > 1e29  # still (nearly) at infinity
