@@ -202,7 +202,10 @@ def test_2_images_beyond_gl_max_texture_size_are_refused_from_the_header(rendere
     limit = int(renderer.ctx.info["GL_MAX_TEXTURE_SIZE"])
     wide = tmp_path / "wide.png"
     wide.write_bytes(png_raw(65535, 1024))  # 1 KB; within the pixel limit once resampled
-    for scene in (Scene(heightfield=str(wide)), Scene(texture=str(wide))):
+    real = tmp_path / "real.png"
+    Image.new("L", (65535, 2), 128).save(real)  # a real one, decodable: was drawn wrong
+    for scene in (Scene(heightfield=str(wide)), Scene(texture=str(wide)),
+                  Scene(heightfield=str(real))):
         started = time.perf_counter()
         with pytest.raises(BumpdemoError, match=f"GL_MAX_TEXTURE_SIZE.*|.*{limit}"):
             renderer.render(scene, "textured" if scene.texture else "emboss", (8, 8))

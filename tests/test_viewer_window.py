@@ -271,3 +271,25 @@ def test_plain_bumpdemo_without_display_writes_the_sheet(renderer, tmp_path):
     assert (tmp_path / "bumpdemo-sheet.png").read_bytes() == b"an older sheet"
     sheet = np.asarray(Image.open(written))
     assert sheet.shape[1] >= 512 * len(TECHNIQUES) and sheet.shape[0] > 512
+
+
+def test_a_huge_window_and_a_light_at_infinity_keep_the_viewer_running(display, tmp_path):
+    """Issue 12, kinds 3 and 4: a window wider than the largest framebuffer (17000 px)
+    and the README's light at infinity, animated and right-dragged, end nothing: the
+    canvas is clamped to the GL limits, the light is kept within the scene's range."""
+    viewer = ViewerProcess(display, tmp_path, "--size", "160x48", "--no-vsync",
+                           "--light", "1e30,1e30,1e30")
+    try:
+        _xdotool(display, "windowsize", "--sync", viewer.window, "17000", "48")
+        _xdotool(display, "mousemove", "--window", viewer.window, "80", "20",
+                 "mousedown", "3", "mousemove_relative", "--", "300", "-40", "mouseup", "3")
+        time.sleep(1.0)  # the light animates meanwhile
+        viewer.keys("x")
+        _wait_for([tmp_path / "bumpdemo-0001.png"], viewer)
+        viewer.quit()
+        code, out, err = viewer.finish()
+    finally:
+        viewer.kill()
+    assert code == 0 and "Traceback" not in err and "error" not in err, err
+    width, height = Image.open(tmp_path / "bumpdemo-0001.png").size
+    assert 8192 >= width > 160 and height >= 1  # clamped, aspect kept
