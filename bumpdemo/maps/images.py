@@ -18,11 +18,15 @@ Conventions used throughout bumpdemo:
 from __future__ import annotations
 
 import io
+import logging
 import os
 import struct
+import sys
+import tempfile
 import warnings
 import zlib
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TypeVar
 
@@ -35,6 +39,10 @@ from ..inputs import display_name, read_input
 from .pngcheck import PNG_SIGNATURE, check_png
 
 T = TypeVar("T")
+
+# Pillow logs some refusals ("More samples per pixel than can be decoded") at WARNING;
+# with no handler, Python would print them as extra lines beside our one-line error.
+logging.getLogger("PIL").addHandler(logging.NullHandler())
 
 #: Refuse images above this many pixels before decoding them (decompression bombs).
 MAX_PIXELS = 64 * 1024 * 1024
@@ -88,7 +96,7 @@ def open_image(source: str | os.PathLike[str], data: bytes | None = None) -> Ima
     if data is None:
         data = image_bytes(source)
     try:
-        with warnings.catch_warnings():  # our own pixel limit below speaks for us
+        with warnings.catch_warnings(), c_stderr():  # our own messages speak for us
             warnings.simplefilter("ignore")
             img = Image.open(io.BytesIO(data))
     except Image.DecompressionBombError:
@@ -109,27 +117,68 @@ def open_image(source: str | os.PathLike[str], data: bytes | None = None) -> Ima
     return img
 
 
+class _Said:
+    """What C decoders wrote to stderr during a decode."""
+
+    text = ""
+
+    def first_line(self) -> str:
+        lines = [x.strip() for x in self.text.splitlines() if x.strip()]
+        return lines[0][:200] if lines else "no reason given"
+
+
+@contextmanager
+def c_stderr() -> Iterator[_Said]:
+    """Capture file descriptor 2 while C decoders (libtiff, libjpeg) run: they print
+    warnings there, which would break the one-line promise. The text is handed back."""
+    said = _Said()
+    try:
+        saved = os.dup(2)
+    except OSError:
+        yield said
+        return
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield said
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            said.text = sink.read(1 << 16).decode(errors="replace")
+
+
 def decode(source: str | os.PathLike[str], img: Image.Image, data: bytes,
            convert: Callable[[Image.Image], T]) -> T:
     """``convert(img)`` after a full load, with every decoding failure one line.
 
     ``data`` are the file's bytes: a PNG is checked first (:func:`check_png`)."""
     name = display_name(source)
+    said = _Said()
     try:
         if data.startswith(PNG_SIGNATURE):
             problem = check_png(data)
             if problem:
                 raise BumpdemoError(f"{name}: image data is damaged or truncated ({problem})")
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), c_stderr() as said:
             warnings.simplefilter("ignore")
-            img.load()
-            return convert(img)
+            try:
+                img.load()
+            finally:
+                sys.stderr.flush()
+        if any(word in said.text for word in ("Corrupt", "premature end")):  # libjpeg
+            raise BumpdemoError(f"{name}: image data is damaged or truncated "
+                                f"({said.first_line()})")
+        return convert(img)
     except BumpdemoError:
         raise
     except DECODE_ERRORS as exc:
         if isinstance(exc, MemoryError):
             raise BumpdemoError(f"{name}: out of memory decoding it; scale it down") from None
-        raise BumpdemoError(f"{name}: image data is damaged or truncated ({_reason(exc)})"
+        reason = _reason(exc)
+        if said.text and ("decoder error" in reason or reason == type(exc).__name__):
+            reason = said.first_line()  # what libtiff / libjpeg said is more telling
+        raise BumpdemoError(f"{name}: image data is damaged or truncated ({reason})"
                             ) from None
     finally:
         img.close()

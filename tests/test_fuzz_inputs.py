@@ -1,0 +1,33 @@
+"""Fuzzed image inputs (issue 12): 200 mutated PNG, TIFF and PGM files, fixed seed.
+
+Every case goes through the height-field loader, the colour-texture loader and
+``bumpdemo normalmap`` (in-process, stderr captured at the file descriptor, so what C
+decoders print counts too). Each result must be a picture or one line with exit 2:
+never a traceback, a hang or partial output (see ``tools/fuzz_inputs.py``, which runs
+thousands with any seed).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+TOOL = Path(__file__).resolve().parents[1] / "tools" / "fuzz_inputs.py"
+
+
+def load_tool():  # noqa: ANN201
+    spec = importlib.util.spec_from_file_location("fuzz_inputs_tool", TOOL)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_fuzzed_inputs_are_pictures_or_one_line(tmp_path):
+    figures = load_tool().run_cases(200, seed=12, folder=tmp_path)
+    print("\n".join(figures.lines()))
+    assert not figures.broken, "\n".join(figures.lines())
+    assert sum(figures.outcomes.values()) == 600
+    # Both outcomes occur, and every mutation was tried: the fuzz is not vacuous.
+    assert figures.outcomes["picture"] > 50 and figures.outcomes["refused"] > 200
+    assert len(figures.mutations) == 11

@@ -1,0 +1,420 @@
+#!/usr/bin/env python3
+"""Fuzz bumpdemo's image inputs: mutated PNG, TIFF and PGM files, thousands of them.
+
+    python tools/fuzz_inputs.py --cases 5000 --seed 12 [--keep DIR]
+
+Each case is a valid seed file (made here: 8- and 16-bit grey, RGB, palette and
+interlaced PNGs, grey / float / RGB TIFFs, binary and ASCII PGMs) mutated the way a
+damaged or hostile file is: flipped bytes, truncation, inserted junk, a chunk length,
+a CRC, the dimensions (with the CRC fixed so that the size itself is what is tried),
+bit depth and colour type, strips and tags of a TIFF, the header of a PGM, a text
+chunk that inflates to megabytes. Every case goes through the height-field loader,
+the colour-texture loader (both with the GL's largest texture side, 16384) and
+``bumpdemo normalmap`` in-process. The promise checked:
+
+* a result is a picture (the right dtype, power-of-two sides, values in range) or a
+  one-line :class:`~bumpdemo.errors.BumpdemoError` (``normalmap``: exit 2, one line on
+  stderr, no output file and no temporary left);
+* never another exception (a traceback), never a hang (10 s per case), never partial
+  output.
+
+Prints the figures (cases, seed, outcomes, mutations) and exits 1 if any case broke
+the promise, listing the first few (``--keep`` saves them for a bug report).
+``tests/test_fuzz_inputs.py`` runs 200 cases of the same generator.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import os
+import random
+import signal
+import struct
+import sys
+import tempfile
+import time
+import warnings
+import zlib
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from bumpdemo.cli import main as cli_main  # noqa: E402
+from bumpdemo.errors import BumpdemoError  # noqa: E402
+from bumpdemo.maps.heightfield import load_color_texture, load_heightfield  # noqa: E402
+
+MAX_SIDE = 16384
+CASE_SECONDS = 10
+
+
+# ---------------------------------------------------------------------------- seeds
+def _save(img: Image.Image, fmt: str, **options: object) -> bytes:
+    buf = io.BytesIO()
+    img.save(buf, format=fmt, **options)
+    return buf.getvalue()
+
+
+def seed_files(rng: np.random.Generator) -> dict[str, bytes]:
+    """Small valid files of every kind the mutations start from."""
+    grey = rng.integers(0, 256, (16, 16), dtype=np.uint8)
+    rgb = rng.integers(0, 256, (10, 12, 3), dtype=np.uint8)
+    words = rng.integers(0, 65536, (8, 8), dtype=np.uint16)
+    unit = rng.random((8, 8), dtype=np.float32)
+    return {
+        "grey.png": _save(Image.fromarray(grey), "PNG"),
+        "rgb.png": _save(Image.fromarray(rgb), "PNG"),
+        "grey16.png": _save(Image.fromarray(words), "PNG"),
+        "palette.png": _save(Image.fromarray(rgb).convert("P"), "PNG"),
+        "interlaced.png": _save(Image.fromarray(grey), "PNG", interlace=1),
+        "grey.tif": _save(Image.fromarray(grey), "TIFF"),
+        "float.tif": _save(Image.fromarray(unit, mode="F"), "TIFF"),
+        "rgb.tif": _save(Image.fromarray(rgb), "TIFF", compression="tiff_lzw"),
+        "grey.pgm": _save(Image.fromarray(grey), "PPM"),
+        "grey16.pgm": b"P5\n8 8\n65535\n" + words.astype(">u2").tobytes(),
+        "ascii.pgm": b"P2\n4 4\n255\n" + " ".join(str(v) for v in grey[:4, :4].ravel()).encode(),
+    }
+
+
+# ------------------------------------------------------------------------ mutations
+def _chunks(data: bytes) -> list[tuple[int, int, bytes]]:
+    """(offset, length, type) of every PNG chunk that fits in ``data``."""
+    out, pos = [], 8
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        out.append((pos, length, kind))
+        if kind == b"IEND" or length > len(data):
+            break
+        pos += 12 + length
+    return out
+
+
+def _chunk(kind: bytes, body: bytes) -> bytes:
+    return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))
+
+
+def _fix_crc(data: bytearray, pos: int, length: int) -> None:
+    end = pos + 8 + length
+    if end + 4 <= len(data):
+        data[end:end + 4] = struct.pack(">I", zlib.crc32(bytes(data[pos + 4:end])))
+
+
+def _dimension(rng: random.Random) -> int:
+    return rng.choice([0, 1, 2, 3, 7, 15, 17, 255, 4097, 16385, 65535, 65536, 99999,
+                       2**31 - 1, 2**31, 2**32 - 1, rng.randrange(1, 70000)])
+
+
+def flip_bytes(data: bytes, rng: random.Random) -> bytes:
+    b = bytearray(data)
+    for _ in range(rng.randint(1, 8)):
+        b[rng.randrange(len(b))] ^= 1 << rng.randrange(8)
+    return bytes(b)
+
+
+def truncate(data: bytes, rng: random.Random) -> bytes:
+    return data[:rng.randrange(len(data))]
+
+
+def insert_junk(data: bytes, rng: random.Random) -> bytes:
+    at = rng.randrange(len(data))
+    junk = bytes(rng.randrange(256) for _ in range(rng.randint(1, 64)))
+    return data[:at] + junk + data[at:]
+
+
+def duplicate_slice(data: bytes, rng: random.Random) -> bytes:
+    a = rng.randrange(len(data))
+    b = min(len(data), a + rng.randint(1, 256))
+    return data[:b] + data[a:b] * rng.randint(1, 4) + data[b:]
+
+
+def png_chunk_length(data: bytes, rng: random.Random) -> bytes:
+    chunks = _chunks(data)
+    if not chunks:
+        return flip_bytes(data, rng)
+    pos, length, _ = rng.choice(chunks)
+    new = rng.choice([0, length - 1, length + 1, 2**31 - 1, 2**32 - 1, rng.randrange(2**32)])
+    return data[:pos] + struct.pack(">I", max(0, new) % 2**32) + data[pos + 4:]
+
+
+def png_crc(data: bytes, rng: random.Random) -> bytes:
+    chunks = _chunks(data)
+    if not chunks:
+        return flip_bytes(data, rng)
+    pos, length, _ = rng.choice(chunks)
+    at = pos + 8 + length
+    b = bytearray(data)
+    if at + 4 <= len(b):
+        b[at + rng.randrange(4)] ^= 0xFF
+    return bytes(b)
+
+
+def png_dimensions(data: bytes, rng: random.Random) -> bytes:
+    """New width/height (and sometimes depth and colour type), CRC fixed."""
+    b = bytearray(data)
+    if len(b) < 33 or b[12:16] != b"IHDR":
+        return flip_bytes(data, rng)
+    b[16:20] = struct.pack(">I", _dimension(rng) % 2**32)
+    if rng.random() < 0.7:
+        b[20:24] = struct.pack(">I", _dimension(rng) % 2**32)
+    if rng.random() < 0.3:
+        b[24] = rng.choice([0, 1, 2, 4, 8, 16, 3, 32])
+        b[25] = rng.choice([0, 2, 3, 4, 6, 1, 7])
+    _fix_crc(b, 8, 13)
+    return bytes(b)
+
+
+def png_rows(data: bytes, rng: random.Random) -> bytes:
+    """The image data recompressed with rows missing or extra (a clean stream, CRC fixed)."""
+    try:
+        img = Image.open(io.BytesIO(data))
+        img.load()
+    except Exception:  # noqa: BLE001  # a seed only
+        return flip_bytes(data, rng)
+    raw = _save(img, "PNG", compress_level=0)
+    idat = [c for c in _chunks(raw) if c[2] == b"IDAT"]
+    if not idat:
+        return flip_bytes(data, rng)
+    pos, length, _ = idat[0]
+    stream = zlib.decompress(raw[pos + 8:pos + 8 + length])
+    cut = rng.choice([len(stream) // 2, len(stream) - 1, len(stream) + 17, 0])
+    new = stream[:cut] if cut <= len(stream) else stream + bytes(cut - len(stream))
+    return raw[:pos] + _chunk(b"IDAT", zlib.compress(new)) + raw[pos + 12 + length:]
+
+
+def png_text_bomb(data: bytes, rng: random.Random) -> bytes:
+    kind = rng.choice([b"zTXt", b"iCCP", b"iTXt"])
+    blob = zlib.compress(b"\0" * rng.choice([1 << 20, 4 << 20, 16 << 20]))
+    body = {b"zTXt": b"k\0\0" + blob, b"iCCP": b"p\0\0" + blob,
+            b"iTXt": b"k\0\1\0\0\0" + blob}[kind]
+    return data[:33] + _chunk(kind, body) + data[33:]
+
+
+def tiff_tags(data: bytes, rng: random.Random) -> bytes:
+    """A random value in a random IFD entry (width, length, bits, strips, …)."""
+    b = bytearray(data)
+    if len(b) < 8 or b[:2] not in (b"II", b"MM"):
+        return flip_bytes(data, rng)
+    end = "<" if b[:2] == b"II" else ">"
+    (ifd,) = struct.unpack(end + "I", b[4:8])
+    if ifd + 2 > len(b):
+        return flip_bytes(data, rng)
+    (count,) = struct.unpack(end + "H", b[ifd:ifd + 2])
+    if count == 0 or ifd + 2 + 12 * count > len(b):
+        return flip_bytes(data, rng)
+    k = rng.randrange(count)
+    entry = ifd + 2 + 12 * k
+    value = rng.choice([0, 1, 3, 16, 32, 64, 65535, 2**31, 2**32 - 1, rng.randrange(2**32)])
+    b[entry + 8:entry + 12] = struct.pack(end + "I", value % 2**32)
+    if rng.random() < 0.3:  # the type and count too
+        b[entry + 2:entry + 8] = struct.pack(end + "HI", rng.randrange(20), rng.randrange(2**32))
+    return bytes(b)
+
+
+def pgm_header(data: bytes, rng: random.Random) -> bytes:
+    if not data.startswith((b"P2", b"P5")):
+        return flip_bytes(data, rng)
+    parts = data.split(maxsplit=4)
+    if len(parts) < 4:
+        return flip_bytes(data, rng)
+    magic, body = parts[0], parts[4] if len(parts) > 4 else b""
+    dims = [str(rng.choice([_dimension(rng), -3, 4])).encode() for _ in range(2)]
+    maxval = str(rng.choice([0, 1, 255, 256, 65535, 65536, -1, 10**12])).encode()
+    junk = rng.choice([b"", b"#c\n", b"x"])
+    return magic + b"\n" + junk + dims[0] + b" " + dims[1] + b"\n" + maxval + b"\n" + body
+
+
+MUTATIONS: dict[str, Callable[[bytes, random.Random], bytes]] = {
+    f.__name__: f for f in (flip_bytes, truncate, insert_junk, duplicate_slice,
+                            png_chunk_length, png_crc, png_dimensions, png_rows,
+                            png_text_bomb, tiff_tags, pgm_header)
+}
+_FOR = {".png": ("png_chunk_length", "png_crc", "png_dimensions", "png_rows", "png_text_bomb"),
+        ".tif": ("tiff_tags",), ".pgm": ("pgm_header",)}
+
+
+def make_case(seeds: dict[str, bytes], rng: random.Random) -> tuple[str, str, bytes]:
+    """(seed name, mutation name, mutated bytes)."""
+    name = rng.choice(sorted(seeds))
+    own = _FOR[Path(name).suffix]
+    mutation = rng.choice(own * 2 + ("flip_bytes", "truncate", "insert_junk",
+                                     "duplicate_slice"))
+    data = seeds[name]
+    if not data:
+        return name, mutation, data
+    return name, mutation, MUTATIONS[mutation](data, rng)
+
+
+# --------------------------------------------------------------------------- oracle
+@dataclass
+class Outcome:
+    kind: str  # "picture", "refused" or "broken"
+    detail: str = ""
+
+
+class _Hang(Exception):
+    pass
+
+
+@contextlib.contextmanager
+def _deadline(seconds: int):  # noqa: ANN202
+    def alarm(signum, frame):  # noqa: ANN001, ANN202
+        raise _Hang(f"no answer within {seconds} s")
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def _check_picture(a: np.ndarray, colour: bool) -> str | None:
+    h, w = a.shape[:2]
+    if h & (h - 1) or w & (w - 1) or max(h, w) > MAX_SIDE:
+        return f"bad size {w}x{h}"
+    if colour:
+        return None if a.dtype == np.uint8 and a.ndim == 3 and a.shape[2] == 3 else "bad rgb"
+    if a.dtype != np.float32 or a.ndim != 2:
+        return "bad height array"
+    if not np.isfinite(a).all() or a.min() < 0 or a.max() > 1:
+        return "height values outside [0, 1]"
+    return None
+
+
+def try_loader(load: Callable, path: Path, colour: bool) -> Outcome:
+    try:
+        with _deadline(CASE_SECONDS), warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the resampling notice
+            a = load(str(path), max_side=MAX_SIDE)
+    except BumpdemoError as exc:
+        text = str(exc)
+        if not text or "\n" in text:
+            return Outcome("broken", f"{load.__name__}: error is not one line: {text!r}")
+        return Outcome("refused", text)
+    except _Hang as exc:
+        return Outcome("broken", f"{load.__name__}: hang: {exc}")
+    except Exception as exc:  # noqa: BLE001  # exactly what the promise forbids
+        return Outcome("broken", f"{load.__name__}: {type(exc).__name__}: {exc}")
+    problem = _check_picture(a, colour)
+    return Outcome("broken", f"{load.__name__}: {problem}") if problem else Outcome("picture")
+
+
+@contextlib.contextmanager
+def _fd2_into(sink: io.StringIO):  # noqa: ANN202
+    """Everything written to stderr, by Python or by C libraries (libtiff), into ``sink``."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as tmp:
+        os.dup2(tmp.fileno(), 2)
+        try:
+            with contextlib.redirect_stderr(sink):
+                yield
+        finally:
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            tmp.seek(0)
+            sink.write(tmp.read().decode(errors="replace"))
+
+
+def try_normalmap(path: Path, out: Path) -> Outcome:
+    err = io.StringIO()
+    try:
+        with _deadline(CASE_SECONDS), _fd2_into(err), contextlib.redirect_stdout(io.StringIO()):
+            code = cli_main(["normalmap", str(path), str(out)])
+    except _Hang as exc:
+        return Outcome("broken", f"normalmap: hang: {exc}")
+    except BaseException as exc:  # noqa: BLE001
+        return Outcome("broken", f"normalmap: {type(exc).__name__}: {exc}")
+    lines = err.getvalue().strip().splitlines()
+    lines = [x for x in lines if ": warning: " not in x]
+    temps = [p.name for p in out.parent.iterdir() if p.name.startswith(".bumpdemo-")]
+    if temps:
+        return Outcome("broken", f"normalmap left temporaries {temps}")
+    if code == 0:
+        try:
+            with Image.open(out) as im:
+                im.load()
+        except Exception as exc:  # noqa: BLE001
+            return Outcome("broken", f"normalmap wrote a bad file: {exc}")
+        out.unlink()
+        return Outcome("picture")
+    if code == 2 and len(lines) == 1 and not out.exists():
+        return Outcome("refused", lines[0])
+    return Outcome("broken", f"normalmap: exit {code}, stderr {lines!r}, "
+                             f"output {'exists' if out.exists() else 'absent'}")
+
+
+@dataclass
+class Figures:
+    cases: int
+    seed: int
+    outcomes: Counter
+    mutations: Counter
+    broken: list[tuple[str, str, str]]
+    seconds: float
+
+    def lines(self) -> list[str]:
+        runs = sum(self.outcomes.values())
+        out = [f"fuzz: {self.cases} cases (seed {self.seed}), {runs} runs (3 per case: "
+               f"height field, colour texture, normalmap) in {self.seconds:.1f} s",
+               "fuzz: outcomes " + ", ".join(f"{k} {v}" for k, v in sorted(self.outcomes.items())),
+               "fuzz: mutations " + ", ".join(f"{k} {v}" for k, v in
+                                              sorted(self.mutations.items()))]
+        out += [f"fuzz: BROKEN {seed} / {mutation}: {detail}"
+                for seed, mutation, detail in self.broken[:20]]
+        return out
+
+
+def run_cases(count: int, seed: int, folder: Path, keep: Path | None = None) -> Figures:
+    """``count`` cases from ``seed`` in ``folder``; the figures (see the module docstring)."""
+    rng = random.Random(seed)
+    seeds = seed_files(np.random.default_rng(seed))
+    outcomes: Counter = Counter()
+    mutations: Counter = Counter()
+    broken = []
+    started = time.perf_counter()
+    out_dir = folder / "out"
+    out_dir.mkdir(exist_ok=True)
+    for k in range(count):
+        name, mutation, data = make_case(seeds, rng)
+        mutations[mutation] += 1
+        path = folder / f"case{Path(name).suffix}"
+        path.write_bytes(data)
+        results = (try_loader(load_heightfield, path, False),
+                   try_loader(load_color_texture, path, True),
+                   try_normalmap(path, out_dir / "n.png"))
+        for r in results:
+            outcomes[r.kind] += 1
+            if r.kind == "broken":
+                broken.append((name, mutation, r.detail))
+                if keep is not None:
+                    keep.mkdir(parents=True, exist_ok=True)
+                    (keep / f"{k:05d}-{mutation}-{name}").write_bytes(data)
+    return Figures(count, seed, outcomes, mutations, broken, time.perf_counter() - started)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cases", type=int, default=3000)
+    parser.add_argument("--seed", type=int, default=12)
+    parser.add_argument("--keep", type=Path, default=None,
+                        help="save the files that broke the promise here")
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="bumpdemo-fuzz-") as tmp:
+        figures = run_cases(args.cases, args.seed, Path(tmp), args.keep)
+    for line in figures.lines():
+        print(line)
+    return 1 if figures.broken else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
