@@ -122,7 +122,8 @@ def open_regular(path: str | os.PathLike[str]) -> int:
         if not stat.S_ISREG(st.st_mode):
             raise BumpdemoError(f"{path}: is {describe_mode(st.st_mode)}, not a regular file; "
                                 "give a file (or - for stdin)")
-        os.set_blocking(fd, True)
+        # Left non-blocking: ordinary files ignore it, and a "file" that would block a
+        # read (/proc/kmsg) then fails at once instead of hanging.
     except BaseException:
         os.close(fd)
         raise

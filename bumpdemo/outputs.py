@@ -194,22 +194,42 @@ class OutputTarget:
         return self.given
 
 
+def _shared_folder_link(link: Path, st: os.stat_result) -> bool:
+    """A symlink the kernel's ``protected_symlinks`` rule would not follow: in a sticky,
+    world-writable folder (such as /tmp), owned neither by us nor by the folder's owner.
+    Resolving the link ourselves must not bypass that protection (as root it stops a
+    link planted by another user from redirecting the write to, say, /etc/passwd)."""
+    try:
+        folder = os.stat(link.parent)
+    except OSError:
+        return False
+    shared = folder.st_mode & stat.S_ISVTX and folder.st_mode & stat.S_IWOTH
+    return bool(shared) and st.st_uid not in (os.geteuid(), folder.st_uid)
+
+
 def _real_target(path: Path) -> Path:
-    """The file a write to ``path`` should replace: symlinks followed, even dangling ones."""
-    try:
-        os.lstat(path)
-    except FileNotFoundError:
-        return path
-    except OSError as exc:
-        raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})") from None
-    if not path.is_symlink():
-        return path
-    try:
-        return Path(os.path.realpath(path, strict=True))
-    except FileNotFoundError:
-        return Path(os.path.realpath(path))  # dangling: write the file it names
-    except OSError as exc:
-        raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})") from None
+    """The file a write to ``path`` should replace: the final component's symlinks
+    followed (even to a target that does not exist yet), hop by hop."""
+    for _ in range(40):
+        try:
+            st = os.lstat(path)
+        except FileNotFoundError:
+            return path
+        except OSError as exc:
+            raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
+                                ) from None
+        if not stat.S_ISLNK(st.st_mode):
+            return path
+        if _shared_folder_link(path, st):
+            raise BumpdemoError(f"{path}: is a symlink of another user in a shared folder; "
+                                "refusing to follow it, choose another output path")
+        try:
+            path = path.parent / os.readlink(path)
+        except OSError as exc:
+            raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
+                                ) from None
+    raise BumpdemoError(f"{path}: cannot be used as output (too many levels of symbolic "
+                        "links (a symlink loop?))")
 
 
 def folder_write_problem(folder: Path, *, as_folder: bool = False) -> str | None:

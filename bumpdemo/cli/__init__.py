@@ -33,7 +33,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     protect_std_fds()  # no file of ours may become fd 1 when stdout was closed
     if not cwd_exists():
         return 2
-    args = build_parser().parse_args(argv)
-    # Plain `bumpdemo`: the viewer; without a display, the comparison sheet.
-    handler = getattr(args, "handler", None) or (lambda _args: view.default_command())
-    return guarded(lambda: handler(args))
+
+    def command() -> int | None:  # parsing too: it may read stdin, and be interrupted
+        args = build_parser().parse_args(argv)
+        # Plain `bumpdemo`: the viewer; without a display, the comparison sheet.
+        handler = getattr(args, "handler", None) or (lambda _args: view.default_command())
+        return handler(args)
+
+    return guarded(command)

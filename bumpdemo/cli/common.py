@@ -39,7 +39,12 @@ class OneLineParser(argparse.ArgumentParser):
         self._negative_number_matcher = re.compile(r"^-(\.?\d|inf|nan)", re.IGNORECASE)
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        self.exit(2, f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
+
+
+def one_line(text: str) -> str:
+    """``text`` with control characters (a newline in a file name) escaped: one line."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
 
 
 class Terminated(KeyboardInterrupt):
@@ -62,7 +67,7 @@ def _one_line_warnings(prog: str) -> Iterator[None]:
 
         def show(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001, ANN202
             if issubclass(category, ResampledWarning):
-                print(f"{prog}: warning: {message}", file=sys.stderr)
+                print(f"{prog}: warning: {one_line(str(message))}", file=sys.stderr)
             else:
                 shown(message, category, filename, lineno, file, line)
 
@@ -107,7 +112,7 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
             raise BumpdemoError(f"stdout: cannot write ({exc.strerror or exc})") from None
         return code
     except BumpdemoError as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
+        print(f"{prog}: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     except MemoryError:
         print(f"{prog}: error: out of memory; use a smaller --size or smaller images",
