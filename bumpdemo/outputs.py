@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import errno
 import io
+import itertools
 import os
 import re
 import secrets
@@ -36,7 +37,7 @@ import signal
 import stat
 import sys
 import time
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -317,8 +318,13 @@ def check_output(text: str | os.PathLike[str], *, frames: bool = False) -> Outpu
         return OutputTarget(given, None, "PNG")
     real = check_output_file(given)
     fmt = image_format(given, frames)
-    encode_image(np.zeros((2, 2, 3), np.uint8) if not frames
-                 else [np.zeros((2, 2, 3), np.uint8)] * 2, fmt)  # can it hold RGB at all?
+    probe = np.zeros((2, 2, 3), np.uint8)
+    try:  # can this format hold an RGB picture at all (some need 1-bit, some a plugin)?
+        encode_image([probe, probe] if frames else probe, fmt)
+    except BumpdemoError as exc:
+        reason = str(exc).split(f" as {fmt} (", 1)[-1].rsplit(");", 1)[0]
+        raise BumpdemoError(f"{given}: Pillow cannot write an RGB picture as {fmt} "
+                            f"({reason}); choose another extension, such as .png") from None
     return OutputTarget(given, real, fmt)
 
 
@@ -571,6 +577,63 @@ def write_files(files: Mapping[Path, bytes], make_folders: Sequence[Path] = ()) 
                 pass
         raise
     return list(files)
+
+
+def _create_exclusive(path: Path, data: bytes) -> bool:
+    """Create ``path`` with ``data`` unless it exists (False then). Not atomic: the last
+    resort where a complete file cannot be hard-linked to its name."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0),
+                     0o666)
+    except FileExistsError:
+        return False
+    try:
+        _write_all(fd, data)
+    except BaseException:
+        os.close(fd)
+        os.unlink(path)
+        raise
+    os.close(fd)
+    return True
+
+
+def write_new(data: bytes, candidates: Iterable[Path]) -> Path:
+    """Write ``data`` under the first candidate name that does not exist yet, never
+    replacing anything, also against another process racing for the same name: the
+    complete file is hard-linked to its name, which fails if the name is taken. The
+    candidates share one folder. Nothing is left behind (see :class:`_Pending`)."""
+    names = iter(candidates)
+    first = next(names)
+    problem = folder_write_problem(first.parent)
+    if problem:
+        raise BumpdemoError(f"{first.parent}: folder is not writable ({problem}); run from "
+                            "a writable folder")
+    pending = _Pending(first, data)
+    try:
+        for path in itertools.chain([first], names):
+            if os.path.lexists(path):
+                continue
+            with signals_held():
+                try:
+                    if pending.fd is not None:
+                        _link_fd(pending.fd, path)
+                    else:
+                        assert pending.temp is not None
+                        os.link(pending.temp, path)
+                except FileExistsError:
+                    continue
+                except OSError as exc:  # no hard links here (FAT, some FUSE): claim the
+                    if exc.errno in (errno.ENOENT, errno.EACCES, errno.EROFS):  # name
+                        raise
+                    if not _create_exclusive(path, data):
+                        continue
+            return path
+    except OSError as exc:
+        raise BumpdemoError(f"{first.parent}: cannot write there ({os_reason(exc)}); run "
+                            "from a writable folder") from None
+    finally:
+        pending.discard()
+    raise AssertionError("ran out of candidate names")  # pragma: no cover
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:

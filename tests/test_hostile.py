@@ -687,3 +687,40 @@ def test_4_the_light_never_leaves_the_scene_range():
         state = drag(state, MOUSE_BUTTON_RIGHT, 37.0, -23.0 if step % 2 else 41.0)
         assert max(abs(x) for x in state.scene.light) <= MAX_MAGNITUDE
     assert np.linalg.norm(state.scene.light) > 1e29  # still (nearly) at infinity
+
+
+# ------------------------------------------------ attacks on the promises themselves
+def test_a_newline_in_a_name_keeps_the_error_one_line(capsys, tmp_path, height_png):
+    code, _, err = main(capsys, "normalmap", str(height_png), str(tmp_path / "no\ndir" / "o.png"))
+    assert_one_line(code, err, "no\\ndir")
+    code, _, err = main(capsys, "shot", "--heightfield", "bad\nname.png", "--out", "o.png")
+    assert_one_line(code, err, "bad\\nname")
+
+
+@pytest.mark.skipif(not IS_ROOT, reason="planting another user's symlink needs root")
+def test_a_foreign_symlink_in_a_shared_folder_is_not_followed(capsys, tmp_path, height_png):
+    shared = tmp_path / "tmp"
+    shared.mkdir()
+    shared.chmod(0o1777)  # like /tmp
+    victim = tmp_path / "passwd"
+    victim.write_bytes(b"root:x:0:0")
+    planted = shared / "o.png"
+    planted.symlink_to(victim)
+    os.lchown(planted, 4242, 4242)  # another user's link
+    code, _, err = main(capsys, "normalmap", str(height_png), str(planted))
+    assert_one_line(code, err, "another user")
+    assert victim.read_bytes() == b"root:x:0:0"
+    os.lchown(planted, 0, 0)  # our own link in the same folder is followed
+    assert main(capsys, "normalmap", str(height_png), str(planted))[0] == 0
+    assert Image.open(victim).size == (16, 16)
+
+
+@pytest.mark.skipif(not IS_ROOT, reason="only root can replace another user's file")
+def test_1_a_replaced_file_keeps_its_owner_and_mode(capsys, tmp_path, height_png):
+    out = tmp_path / "theirs.png"
+    out.write_bytes(b"old")
+    os.chown(out, 4242, 4343)
+    out.chmod(0o604)
+    assert main(capsys, "normalmap", str(height_png), str(out))[0] == 0
+    st = out.stat()
+    assert (st.st_uid, st.st_gid, stat.S_IMODE(st.st_mode)) == (4242, 4343, 0o604)

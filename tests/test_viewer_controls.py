@@ -360,24 +360,33 @@ def test_write_new_png_sheet_names(tmp_path):
 
 def test_write_new_png_loses_a_race_gracefully(tmp_path, monkeypatch):
     """A name taken between the exists() check and the link is skipped, not overwritten."""
-    real_link = os.link
+    import bumpdemo.outputs as outputs
 
-    def racing_link(src, dst):  # noqa: ANN001, ANN202
-        if Path(dst).name == "bumpdemo-sheet.png":
-            Path(dst).write_bytes(b"theirs")  # another process got there first
-        return real_link(src, dst)
+    def racing(real):  # noqa: ANN001, ANN202
+        def link(src, dst, *args, **kwargs):  # noqa: ANN001, ANN202
+            if Path(dst).name == "bumpdemo-sheet.png" and not Path(dst).exists():
+                Path(dst).write_bytes(b"theirs")  # another process got there first
+            return real(src, dst, *args, **kwargs)
+        return link
 
-    monkeypatch.setattr(os, "link", racing_link)
+    monkeypatch.setattr(os, "link", racing(os.link))  # a named temporary's link
+    monkeypatch.setattr(outputs, "_link_fd", racing(outputs._link_fd))  # an O_TMPFILE's
     path = write_new_png(np.zeros((2, 2, 3), np.uint8), sheet_names(tmp_path))
     assert path.name == "bumpdemo-sheet-1.png"
     assert (tmp_path / "bumpdemo-sheet.png").read_bytes() == b"theirs"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bumpdemo-sheet-1.png",
+                                                           "bumpdemo-sheet.png"]
 
 
 def test_write_new_png_without_hard_links(tmp_path, monkeypatch):
-    def no_links(src, dst):  # noqa: ANN001, ANN202
+    import bumpdemo.outputs as outputs
+
+    def no_links(src, dst, *args, **kwargs):  # noqa: ANN001, ANN202
         raise PermissionError(1, "Operation not permitted")
 
     monkeypatch.setattr(os, "link", no_links)
+    monkeypatch.setattr(outputs, "_link_fd", no_links)
+    monkeypatch.setattr(outputs, "_LINKABLE", {})  # probed again: no O_TMPFILE naming
     (tmp_path / "bumpdemo-sheet.png").write_bytes(b"keep")
     path = write_new_png(np.zeros((2, 2, 3), np.uint8), sheet_names(tmp_path))
     assert path.name == "bumpdemo-sheet-1.png" and path.read_bytes()[:4] == b"\x89PNG"

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import re
 from collections.abc import Iterable, Iterator
 from itertools import count
@@ -10,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import BumpdemoError
 from ..maps.images import encode_png
+from ..outputs import write_new
 
 SCREENSHOT_PATTERN = re.compile(r"bumpdemo-(\d{4,})\.png")
 
@@ -34,36 +33,7 @@ def sheet_names(folder: Path) -> Iterator[Path]:
 def write_new_png(image: np.ndarray, candidates: Iterable[Path]) -> Path:
     """Write ``image`` (row 0 at the top) to the first candidate path that does not exist.
 
-    Never overwrites, also against another process racing for the same name: the
-    PNG is written completely to a temporary file, then hard-linked to its name
-    (which fails if the name exists). Where hard links are not supported the name
-    is claimed with an exclusive create instead.
+    Never overwrites, also against another process racing for the same name, and
+    leaves no temporary file (:func:`bumpdemo.outputs.write_new`).
     """
-    data = encode_png(image, flip=False)
-    for path in candidates:
-        if path.exists():
-            continue
-        folder = path.parent
-        if not os.access(folder, os.W_OK):
-            raise BumpdemoError(f"{folder}: folder is not writable; run from a writable folder")
-        tmp = folder / f".{path.name}.{os.getpid()}.tmp"
-        try:
-            tmp.write_bytes(data)
-            try:
-                os.link(tmp, path)
-            except FileExistsError:
-                continue
-            except OSError:  # no hard links on this file system
-                try:
-                    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-                except FileExistsError:
-                    continue
-                with os.fdopen(fd, "wb") as fh:
-                    fh.write(data)
-            return path
-        except OSError as exc:
-            raise BumpdemoError(f"{path}: cannot write ({exc.strerror}); "
-                                "run from a writable folder") from None
-        finally:
-            tmp.unlink(missing_ok=True)
-    raise AssertionError("candidate names are endless")  # pragma: no cover
+    return write_new(encode_png(image, flip=False), candidates)
