@@ -255,6 +255,8 @@ def test_5_files_pillow_rejects_with_value_error_are_one_line(capsys, tmp_path):
                             str(tmp_path / "o.png"))
         line = assert_one_line(code, err, name)
         assert "invalid existing_image value" not in line
+        code, _, err = main(capsys, "view", "--texture", str(path))
+        assert "invalid existing_image value" not in assert_one_line(code, err, name)
         for load in (load_heightfield, load_color_texture):  # the API: BumpdemoError
             with pytest.raises(BumpdemoError):
                 load(str(path))
@@ -314,6 +316,18 @@ def test_5_stdout_full_closed_or_broken(tmp_path, height_png, where):
     assert Image.open(out).size == (16, 16) if where != "broken" else True
 
 
+def test_5_a_really_full_disk(capsys, tmp_path):
+    mnt = tmp_path / "full"
+    small_tmpfs(mnt, "32k")
+    try:
+        (mnt / "o.png").write_bytes(b"old")
+        code, _, err = main(capsys, "normalmap", "bricks", str(mnt / "o.png"))  # ~150 KB
+        assert_one_line(code, err, "No space left")
+        assert (mnt / "o.png").read_bytes() == b"old" and leftovers(mnt) == []
+    finally:
+        subprocess.run(["umount", str(mnt)], check=False)
+
+
 def test_5_memory_error_under_a_memory_limit_is_one_line(tmp_path):
     import resource
 
@@ -338,9 +352,19 @@ def test_6_a_fifo_as_any_input_is_refused_without_blocking(capsys, tmp_path):
              ("shot", "--heightfield", str(fifo), "--out", str(tmp_path / "o.png")),
              ("shot", "--texture", str(fifo), "--out", str(tmp_path / "o.png")),
              ("report", "--quick", "--out", str(tmp_path / "r"), "--readme", str(readme))]
-    for args in cases:  # a subprocess each: a regression must not hang the suite
-        proc = run(*args, timeout=20)
-        assert_one_line(proc.returncode, proc.stderr.decode(), "FIFO")
+    def hung(signum, frame):  # noqa: ANN001, ANN202  # a regression must not hang the suite
+        raise AssertionError("blocked on a FIFO")
+
+    old = signal.signal(signal.SIGALRM, hung)
+    try:
+        for args in cases:
+            signal.alarm(10)
+            code, _, err = main(capsys, *args)
+            signal.alarm(0)
+            assert_one_line(code, err, "FIFO")
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
 
 
 def test_6_reads_are_bounded(capsys, tmp_path):
@@ -403,14 +427,25 @@ def test_7_every_target_is_checked_before_measuring(capsys, tmp_path):
     assert not (tmp_path / "new").exists()  # no empty folder left
 
 
-@pytest.mark.skipif(not IS_ROOT, reason="chmod shows a read-only README to a user; this "
-                    "is the root case (a read-only file system)")
-def test_7_read_only_readme_found_before_measuring_as_root(capsys, tmp_path):
-    mnt = tmp_path / "ro"
+def small_tmpfs(mnt: Path, size: str) -> None:
+    """Mount a tmpfs of ``size`` on ``mnt`` (root), or skip."""
     mnt.mkdir()
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(mnt)],
-                      capture_output=True).returncode != 0:
+    if not IS_ROOT or subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs",
+                                      str(mnt)], capture_output=True).returncode != 0:
         pytest.skip("cannot mount a tmpfs here")
+
+
+def test_7_read_only_readme_found_before_measuring(capsys, tmp_path):
+    if not IS_ROOT:  # a user: the permission bits say it
+        readme = tmp_path / "README.md"
+        readme.write_text("<!-- report:findings -->\n<!-- /report:findings -->\n")
+        readme.chmod(0o444)
+        code, _, err = main(capsys, "report", "--quick", "--out", str(tmp_path / "r"),
+                            "--readme", str(readme))
+        assert_one_line(code, err, "README.md")
+        return
+    mnt = tmp_path / "ro"  # root: only a read-only file system says no
+    small_tmpfs(mnt, "64k")
     try:
         (mnt / "README.md").write_text("<!-- report:findings -->\n<!-- /report:findings -->\n")
         subprocess.run(["mount", "-o", "remount,ro", str(mnt)], check=True)
