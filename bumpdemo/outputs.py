@@ -99,7 +99,12 @@ def silence_stdout() -> None:
 def emit(line: str) -> None:
     """Print a line on stdout; a full or broken stdout is a one-line error."""
     try:
-        print(line, flush=True)
+        try:
+            print(line, flush=True)
+        except UnicodeEncodeError:  # a file name that is not valid in this locale
+            sys.stdout.flush()
+            sys.stdout.buffer.write(os.fsencode(line) + b"\n")
+            sys.stdout.flush()
     except OSError as exc:
         silence_stdout()
         raise BumpdemoError(f"stdout: cannot write ({os_reason(exc)}); the output files "

@@ -301,6 +301,10 @@ def test_5_stdout_full_closed_or_broken(tmp_path, height_png, where):
         with open("/dev/full", "wb") as full:
             proc = run(*args, stdout=full, stderr=subprocess.PIPE, capture_output=False)
         assert_one_line(proc.returncode, proc.stderr.decode(), "stdout")
+        with open("/dev/full", "wb") as full:  # stderr full too: the status still says it
+            proc = run("normalmap", str(height_png), str(tmp_path / "no" / "o.png"),
+                       stderr=full, capture_output=False)
+        assert proc.returncode == 2
     elif where == "closed":
         proc = run(*args, preexec_fn=lambda: os.close(1))
         assert proc.returncode == 0 and proc.stderr == b"", proc.stderr

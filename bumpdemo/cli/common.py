@@ -67,7 +67,7 @@ def _one_line_warnings(prog: str) -> Iterator[None]:
 
         def show(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001, ANN202
             if issubclass(category, ResampledWarning):
-                print(f"{prog}: warning: {one_line(str(message))}", file=sys.stderr)
+                tell(f"{prog}: warning: {one_line(str(message))}")
             else:
                 shown(message, category, filename, lineno, file, line)
 
@@ -75,13 +75,22 @@ def _one_line_warnings(prog: str) -> Iterator[None]:
         yield
 
 
+def tell(line: str) -> None:
+    """One line on stderr; a stderr that cannot take it (full, broken) is not our error to
+    report — the exit status still says what happened."""
+    try:
+        print(line, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
 def cwd_exists(prog: str = PROG) -> bool:
     """Whether the current folder exists; if not, says so in one line."""
     try:
         os.getcwd()
     except OSError:
-        print(f"{prog}: error: the current folder no longer exists (deleted?); cd to an "
-              "existing folder", file=sys.stderr)
+        tell(f"{prog}: error: the current folder no longer exists (deleted?); cd to an "
+             "existing folder")
         return False
     return True
 
@@ -112,17 +121,16 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
             raise BumpdemoError(f"stdout: cannot write ({exc.strerror or exc})") from None
         return code
     except BumpdemoError as exc:
-        print(f"{prog}: error: {one_line(str(exc))}", file=sys.stderr)
+        tell(f"{prog}: error: {one_line(str(exc))}")
         return 2
     except MemoryError:
-        print(f"{prog}: error: out of memory; use a smaller --size or smaller images",
-              file=sys.stderr)
+        tell(f"{prog}: error: out of memory; use a smaller --size or smaller images")
         return 2
     except KeyboardInterrupt as exc:
         if isinstance(exc, Terminated):
-            print(f"{prog}: terminated (signal {exc.signum})", file=sys.stderr)
+            tell(f"{prog}: terminated (signal {exc.signum})")
             return 128 + exc.signum
-        print(f"{prog}: interrupted", file=sys.stderr)
+        tell(f"{prog}: interrupted")
         return 130
 
 
