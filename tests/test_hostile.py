@@ -181,6 +181,9 @@ def test_1_an_unknown_extension_is_one_line_and_writes_nothing(capsys, tmp_path,
     for name in ("n.xyz", "noext"):
         code, _, err = main(capsys, "normalmap", str(height_png), str(tmp_path / name))
         assert_one_line(code, err, ".png")
+        code, _, err = main(capsys, "shot", "--technique", "textured", "--size", "8x8",
+                            "--out", str(tmp_path / name))
+        assert_one_line(code, err, ".png")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["h.png"]
 
 
@@ -415,10 +418,13 @@ def contents(folder: Path) -> dict[str, bytes]:
 def test_7_every_target_is_checked_before_measuring(capsys, tmp_path):
     out = tmp_path / "r"
     old = old_report(out)
-    (out / "error_vs_time.png").mkdir()  # a blocked target
+    (out / "report.md").unlink()
+    (out / "report.md").mkdir()  # a blocked target
+    del old["report.md"]
     code, _, err = main(capsys, "report", "--quick", "--out", str(out))
-    assert_one_line(code, err, "error_vs_time.png")  # one line: nothing was measured
-    assert contents(out) == old
+    line = assert_one_line(code, err, "report.md")
+    assert "bumpdemo report:" not in err, line  # refused before measuring
+    assert contents(out) == old  # report.csv untouched
     for bad_out in (str(tmp_path / "file"), "/proc/bumpdemo-report"):
         (tmp_path / "file").write_bytes(b"x")
         code, _, err = main(capsys, "report", "--quick", "--out", bad_out)
