@@ -207,12 +207,12 @@ def test_bad_outputs(tool, capsys, height_png, tmp_path):
 
 
 def test_write_failure_leaves_no_file(tool, capsys, height_png, tmp_path, monkeypatch):
-    import bumpdemo.outputs as outputs
+    import bumpdemo.atomic as atomic
 
     def fail(*_a, **_k):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(outputs, "_write_all", fail)  # the disk fills up mid-write
+    monkeypatch.setattr(atomic, "write_all", fail)  # the disk fills up mid-write
     code, _, err = run_tool(tool, capsys, height_png, tmp_path / "o.png")
     assert code == 2 and "No space left" in err and len(err.splitlines()) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in"]  # no temporary left behind

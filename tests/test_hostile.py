@@ -468,7 +468,7 @@ def test_7_read_only_readme_found_before_measuring(capsys, tmp_path):
 
 
 def test_7_a_failure_in_the_write_phase_changes_nothing(capsys, tmp_path, monkeypatch):
-    from bumpdemo import outputs
+    from bumpdemo import atomic
 
     out = tmp_path / "r"
     old = old_report(out)
@@ -476,7 +476,7 @@ def test_7_a_failure_in_the_write_phase_changes_nothing(capsys, tmp_path, monkey
     readme.write_text("a\n<!-- report:findings -->\n1. old\n<!-- /report:findings -->\nb\n")
     before = readme.read_bytes()
     fake_measurement(monkeypatch)
-    real_write = outputs._write_all
+    real_write = atomic.write_all
     calls = []
 
     def disk_fills_up(fd: int, data: bytes) -> None:
@@ -485,19 +485,19 @@ def test_7_a_failure_in_the_write_phase_changes_nothing(capsys, tmp_path, monkey
             raise OSError(errno.ENOSPC, "No space left on device")
         real_write(fd, data)
 
-    monkeypatch.setattr(outputs, "_write_all", disk_fills_up)
+    monkeypatch.setattr(atomic, "write_all", disk_fills_up)
     code, _, err = main(capsys, "report", "--out", str(out), "--readme", str(readme))
     assert_one_line(code, err, "No space left")
     assert contents(out) == old and readme.read_bytes() == before
     assert leftovers(out) == [] and leftovers(tmp_path) == []
-    monkeypatch.setattr(outputs, "_write_all", real_write)  # and when the disk has room:
+    monkeypatch.setattr(atomic, "write_all", real_write)  # and when the disk has room:
     code, out_text, err = main(capsys, "report", "--out", str(out), "--readme", str(readme))
     assert code == 0, err
     assert contents(out)["report.md"] == b"new md"
     assert "1. One.\n2. Two." in readme.read_text()
     # A new --out folder whose write fails is removed again.
     calls.clear()
-    monkeypatch.setattr(outputs, "_write_all", disk_fills_up)
+    monkeypatch.setattr(atomic, "write_all", disk_fills_up)
     code, _, err = main(capsys, "report", "--out", str(tmp_path / "a" / "b"))
     assert code == 2 and not (tmp_path / "a").exists()
 
@@ -508,19 +508,19 @@ def test_7_and_10_sigterm_in_the_write_phase_leaves_the_old_report(tmp_path):
     script = f"""
 import sys, time, types
 sys.path.insert(0, {str(ROOT)!r})
-import bumpdemo.cli.report as rc, bumpdemo.outputs as o
+import bumpdemo.cli.report as rc, bumpdemo.atomic as a
 machine = {{"gl_renderer": "x", "cpu_count": "1"}}
 rc.run_report = lambda *a, **k: types.SimpleNamespace(machine=machine)
 names = ("report.csv", "report.md", "findings.md")
 rc.report_files = lambda r, c: ({{n: b"new" for n in names}}, (), False)
-real, n = o._write_all, [0]
+real, n = a.write_all, [0]
 def slow(fd, data):
     real(fd, data)
     n[0] += 1
     if n[0] == 2:
         print("writing", flush=True)
         time.sleep(30)
-o._write_all = slow
+a.write_all = slow
 from bumpdemo.cli import main
 sys.exit(main(["report", "--out", {str(out)!r}]))
 """
@@ -596,16 +596,16 @@ def test_10_sigterm_while_shot_writes_leaves_nothing(tmp_path):
     script = f"""
 import sys, time
 sys.path.insert(0, {str(ROOT)!r})
-import bumpdemo.outputs as o
-real = o._write_all
+import bumpdemo.atomic as a
+real = a.write_all
 def slow(fd, data):
     real(fd, data[:10])
     print("writing", flush=True)
     time.sleep(30)
-o._write_all = slow
-o._LINKABLE.clear()
+a.write_all = slow
+a._LINKABLE.clear()
 if sys.argv[1] == "named":  # the fallback where O_TMPFILE is missing
-    o._tmpfile_linkable = lambda folder: False
+    a._tmpfile_linkable = lambda folder: False
 from bumpdemo.cli import main
 sys.exit(main(["normalmap", "bricks", {str(out)!r}]))
 """
@@ -620,7 +620,7 @@ sys.exit(main(["normalmap", "bricks", {str(out)!r}]))
 
 
 def test_10_stale_temporaries_of_dead_processes_are_cleaned(tmp_path, monkeypatch):
-    from bumpdemo import outputs
+    from bumpdemo import atomic, outputs
 
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
@@ -633,7 +633,7 @@ def test_10_stale_temporaries_of_dead_processes_are_cleaned(tmp_path, monkeypatc
     old = time.time() - 3600
     for p in (stale, alive, other):
         os.utime(p, (old, old))
-    monkeypatch.setattr(outputs, "_tmpfile_linkable", lambda folder: False)
+    monkeypatch.setattr(atomic, "_tmpfile_linkable", lambda folder: False)
     outputs.write_bytes(tmp_path / "o.txt", b"data")
     assert (tmp_path / "o.txt").read_bytes() == b"data"
     assert leftovers(tmp_path) == sorted(p.name for p in (alive, fresh, other))
