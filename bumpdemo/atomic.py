@@ -178,14 +178,19 @@ class _Pending:
                 return
         raise FileExistsError(errno.EEXIST, "no free temporary name")
 
-    def commit(self) -> None:
-        """Give the file its name (replacing what was there); call with signals held."""
+    def verify(self) -> None:
+        """The target is still a regular file or absent (it may have been swapped since
+        it was checked); OSError otherwise."""
         try:
             st = os.lstat(self.target)
         except FileNotFoundError:
-            st = None
-        if st is not None and not stat.S_ISREG(st.st_mode):  # swapped in since the check
-            raise IsADirectoryError(errno.EISDIR, f"became {describe_mode(st.st_mode)}")
+            return
+        if not stat.S_ISREG(st.st_mode):
+            raise IsADirectoryError(errno.EISDIR, f"it became {describe_mode(st.st_mode)}")
+
+    def commit(self) -> None:
+        """Give the file its name (replacing what was there); call with signals held."""
+        self.verify()
         if self.fd is not None:
             try:
                 _link_fd(self.fd, self.target)  # a new name: no temporary name at all
@@ -302,6 +307,12 @@ def write_files(files: Mapping[Path, bytes], make_folders: Sequence[Path] = ()) 
         for path, data in files.items():
             pending.append(_Pending(path, data))
         with signals_held():
+            for p in pending:  # every target once more before the first rename
+                try:
+                    p.verify()
+                except OSError as exc:
+                    raise BumpdemoError(f"{p.target}: cannot be replaced ({os_reason(exc)}); "
+                                        "nothing was written") from None
             for i, p in enumerate(pending):
                 try:
                     p.commit()
