@@ -104,12 +104,22 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
     """
     if not cwd_exists(prog):
         return 2
+    previous = {}
     try:
         for name in ("SIGTERM", "SIGHUP"):
             if hasattr(signal, name):
-                signal.signal(getattr(signal, name), _terminate)
+                number = getattr(signal, name)
+                previous[number] = signal.signal(number, _terminate)
     except ValueError:  # not the main thread: leave signals alone
         pass
+    try:
+        return _guarded(run, prog)
+    finally:  # a signal after the command is done must not raise outside it
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+
+
+def _guarded(run: Callable[[], int | None], prog: str) -> int:
     try:
         with _one_line_warnings(prog):
             code = int(run() or 0)
