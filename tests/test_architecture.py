@@ -101,7 +101,7 @@ def test_function_level_imports_only_for_gl_window_and_extras():
 
 NUMPY_LAYERS = ["bumpdemo.scene", "bumpdemo.geometry", "bumpdemo.transforms"] + sorted(
     n for n in MODULES if n.startswith(("bumpdemo.maps", "bumpdemo.shading",
-                                        "bumpdemo.combiners")))
+                                        "bumpdemo.combiners", "bumpdemo.files")))
 
 EXERCISE = """
 import sys
@@ -201,18 +201,19 @@ LAYERS = {
     "bumpdemo.transforms": set(),
     "bumpdemo.geometry": set(),
     "bumpdemo.combiners": set(),
-    "bumpdemo.maps": set(),
+    "bumpdemo.files": set(),
+    "bumpdemo.maps": {"bumpdemo.files"},
     "bumpdemo.shading": {"bumpdemo.combiners"},
     "bumpdemo.scene": {"bumpdemo.combiners", "bumpdemo.maps", "bumpdemo.transforms"},
     "bumpdemo.scene_text": {"bumpdemo.scene", "bumpdemo.maps"},
-    "bumpdemo.gl": {"bumpdemo.geometry", "bumpdemo.maps", "bumpdemo.scene"},
+    "bumpdemo.gl": {"bumpdemo.files", "bumpdemo.geometry", "bumpdemo.maps", "bumpdemo.scene"},
     "bumpdemo.techniques": {"bumpdemo.combiners", "bumpdemo.geometry", "bumpdemo.gl",
                             "bumpdemo.maps", "bumpdemo.scene", "bumpdemo.shading",
                             "bumpdemo.transforms"},
     "bumpdemo.gl.renderer": {"bumpdemo.gl", "bumpdemo.scene", "bumpdemo.techniques"},
-    "bumpdemo.report": {"bumpdemo.gl", "bumpdemo.maps", "bumpdemo.scene",
+    "bumpdemo.report": {"bumpdemo.files", "bumpdemo.gl", "bumpdemo.maps", "bumpdemo.scene",
                         "bumpdemo.techniques", "bumpdemo.shading", "bumpdemo.geometry"},
-    "bumpdemo.viewer": {"bumpdemo.gl", "bumpdemo.maps", "bumpdemo.scene",
+    "bumpdemo.viewer": {"bumpdemo.files", "bumpdemo.gl", "bumpdemo.maps", "bumpdemo.scene",
                         "bumpdemo.scene_text", "bumpdemo.techniques", "bumpdemo.combiners"},
 }
 

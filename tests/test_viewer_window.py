@@ -264,3 +264,26 @@ def test_the_display_check_applies_on_linux_only(tmp_path):
     # (glfw, told it is on macOS, looks for its macOS library: its error is what shows.)
     assert lines[0].startswith("bumpdemo: error: ") and "glfw" in lines[0], lines
     assert "DISPLAY and WAYLAND_DISPLAY are unset" not in lines[0]
+
+
+def test_a_huge_window_and_a_light_at_infinity_keep_the_viewer_running(display, tmp_path):
+    """Issue 12, kinds 3 and 4: a window wider than the largest framebuffer (17000 px)
+    and the README's light at infinity, animated and right-dragged, end nothing: the
+    canvas is clamped to the GL limits, the light is kept within the scene's range."""
+    viewer = ViewerProcess(display, tmp_path, "--size", "160x48", "--no-vsync",
+                           "--light", "1e30,1e30,1e30")
+    try:
+        _xdotool(display, "windowsize", "--sync", viewer.window, "17000", "48")
+        _xdotool(display, "mousemove", "--window", viewer.window, "80", "20",
+                 "mousedown", "3", "mousemove_relative", "--", "300", "-40", "mouseup", "3")
+        time.sleep(1.0)  # the light animates meanwhile
+        viewer.keys("x")
+        _wait_for([tmp_path / "bumpdemo-0001.png"], viewer)
+        viewer.quit()
+        code, out, err = viewer.finish()
+    finally:
+        viewer.kill()
+    assert code == 0 and "Traceback" not in err and "error" not in err, err
+    width, height = Image.open(tmp_path / "bumpdemo-0001.png").size
+    assert 8192 >= width > 160 and height >= 1  # clamped, aspect kept
+

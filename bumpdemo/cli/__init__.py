@@ -11,9 +11,10 @@ import argparse
 from collections.abc import Sequence
 
 from .. import __version__
+from ..files.outputs import protect_std_fds
 from . import combiners, normalmap, report, shot, turntable, view
 from . import list as list_command
-from .common import PROG, OneLineParser, guarded
+from .common import PROG, OneLineParser, cwd_exists, guarded
 
 #: The subcommand modules, in the order ``--help`` lists them.
 SUBCOMMANDS = (shot, turntable, view, list_command, normalmap, report, combiners)
@@ -30,7 +31,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``bumpdemo`` console script and ``python -m bumpdemo``."""
-    args = build_parser().parse_args(argv)
-    # Plain `bumpdemo`: the viewer; without a display, the comparison sheet.
-    handler = getattr(args, "handler", None) or (lambda _args: view.default_command())
-    return guarded(lambda: handler(args))
+    protect_std_fds()  # no file of ours may become fd 1 when stdout was closed
+    if not cwd_exists():
+        return 2
+
+    def command() -> int | None:  # parsing too: it may read stdin, and be interrupted
+        args = build_parser().parse_args(argv)
+        # Plain `bumpdemo`: the viewer; without a display, the comparison sheet.
+        handler = getattr(args, "handler", None) or (lambda _args: view.default_command())
+        return handler(args)
+
+    return guarded(command)

@@ -14,7 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from ..errors import BumpdemoError
 from ..gl.renderer import Renderer
+from ..maps.images import MAX_PIXELS
 from ..scene import FIELDS_BY_NAME, Scene
 from ..techniques import TECHNIQUES, technique_class
 
@@ -98,24 +100,67 @@ def _wrap(draw: ImageDraw.ImageDraw, text: str, font: object, width: int) -> lis
     return [*lines, line] if line else lines
 
 
+@dataclass(frozen=True)
+class Layout:
+    """Where the parts of a sheet go: the grid, the text sizes, the caption height."""
+
+    columns: int
+    rows: int
+    gap: int
+    title_px: int
+    text_px: int
+    line: int
+    caption: int
+    legend: int
+    width: int
+    height: int
+
+
+def layout(count: int, size: tuple[int, int], caption_lines: int, legend_lines: int
+           ) -> Layout:
+    """The layout of ``count`` tiles of ``size`` (w, h) whose captions wrap to at most
+    ``caption_lines`` setting lines and whose legend takes ``legend_lines``."""
+    w, h = size
+    columns = min(count, MAX_COLUMNS)
+    rows = math.ceil(count / columns)
+    title_px, text_px, gap = max(10, round(w / 16)), max(9, round(w / 28)), max(4, w // 40)
+    line = round(text_px * 1.3)
+    caption = round(title_px * 1.4) + line * (caption_lines + 1) + gap
+    legend = line * legend_lines + 2 * gap
+    width = columns * w + (columns + 1) * gap
+    height = rows * (h + caption) + (rows + 1) * gap + legend
+    return Layout(columns, rows, gap, title_px, text_px, line, caption, legend, width, height)
+
+
+#: Caption and legend lines assumed before the captions are known (a sheet's settings
+#: wrap to three lines at most at any tile size; the legend to two).
+MAX_CAPTION_LINES, MAX_LEGEND_LINES = 4, 3
+
+
+def check_sheet_size(count: int, size: tuple[int, int]) -> None:
+    """Refuse, before rendering, a sheet bumpdemo could not read back (pixel limit)."""
+    box = layout(count, size, MAX_CAPTION_LINES, MAX_LEGEND_LINES)
+    if box.width * box.height > MAX_PIXELS:
+        side = int(size[0] * (MAX_PIXELS / (box.width * box.height)) ** 0.5 * 0.98)
+        raise BumpdemoError(f"a sheet of {count} frames of {size[0]}x{size[1]} would be "
+                            f"about {box.width}x{box.height}, above the {MAX_PIXELS} pixel "
+                            f"limit bumpdemo reads; use --size {side}x{side} or less, or "
+                            "one --technique")
+
+
 def compose_sheet(tiles: list[Tile]) -> np.ndarray:
     """The tiles in a grid (at most :data:`MAX_COLUMNS` wide), captions under each frame
     and the RMSE legend at the bottom; text scales with the tile."""
     h, w = tiles[0].image.shape[:2]
-    columns = min(len(tiles), MAX_COLUMNS)
-    rows = math.ceil(len(tiles) / columns)
-    title_px = max(10, round(w / 16))
-    text_px = max(9, round(w / 28))
-    gap = max(4, w // 40)
-    title_font, text_font = _font(title_px), _font(text_px)
     probe = ImageDraw.Draw(Image.new("RGB", (1, 1)))
+    first = layout(len(tiles), (w, h), 0, 0)
+    title_font, text_font = _font(first.title_px), _font(first.text_px)
+    gap, columns = first.gap, first.columns
     wrapped = [_wrap(probe, t.settings, text_font, w - 2 * gap) for t in tiles]
-    line = round(text_px * 1.3)
-    caption = round(title_px * 1.4) + line * (max(map(len, wrapped)) + 1) + gap
     legend_lines = _wrap(probe, LEGEND, text_font, columns * (w + gap) - 2 * gap)
-    legend = line * len(legend_lines) + 2 * gap
-    width = columns * w + (columns + 1) * gap
-    height = rows * (h + caption) + (rows + 1) * gap + legend
+    box = layout(len(tiles), (w, h), max(map(len, wrapped)), len(legend_lines))
+    title_px, line, caption = box.title_px, box.line, box.caption
+    legend, width, height = box.legend, box.width, box.height
     sheet = Image.new("RGB", (width, height), BACKGROUND)
     draw = ImageDraw.Draw(sheet)
     for k, (tile, lines) in enumerate(zip(tiles, wrapped, strict=True)):

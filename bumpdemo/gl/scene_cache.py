@@ -12,6 +12,7 @@ none is made.
 from __future__ import annotations
 
 import hashlib
+import os
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,6 +21,7 @@ from typing import Any, TypeVar
 import moderngl
 import numpy as np
 
+from ..files.inputs import is_stdin
 from ..geometry import torus
 from ..maps.assets import asset_names, asset_path
 from ..maps.cubemap import normalization_cubemap
@@ -40,11 +42,14 @@ def source_key(source: ImageSource | None) -> Hashable:
     if isinstance(source, np.ndarray):
         digest = hashlib.blake2b(np.ascontiguousarray(source).tobytes(), digest_size=16)
         return ("array", source.shape, str(source.dtype), digest.hexdigest())
+    if is_stdin(source):
+        return ("stdin",)
     path = Path(source)
-    if path.exists():
+    try:
         stat = path.stat()
-        return ("file", str(path.resolve()), stat.st_mtime_ns, stat.st_size)
-    return ("name", str(source))
+    except (OSError, ValueError):
+        return ("name", str(source))
+    return ("file", os.path.realpath(path), stat.st_mtime_ns, stat.st_size, stat.st_ino)
 
 
 def color_source(scene: Scene) -> ImageSource:
@@ -89,6 +94,8 @@ class SceneResources:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._slots: dict[str, tuple[Hashable, Any]] = {}
+        #: Images with a longer side (after resampling) are refused from the header.
+        self.max_texture_size = int(ctx.info.get("GL_MAX_TEXTURE_SIZE") or 2048)
 
     def slot(self, name: str, key: Hashable, build: Callable[[], T]) -> T:
         """The value in slot ``name`` for ``key``, building (and replacing) it if needed."""
@@ -137,14 +144,16 @@ class SceneResources:
             key = source_key(color_source(scene))
 
         def build() -> moderngl.Texture:
-            return upload_color(self.ctx, load_color_texture(color_source(scene)))
+            return upload_color(self.ctx, load_color_texture(color_source(scene),
+                                                              self.max_texture_size))
 
         return self.slot("color_texture", key, build)
 
     def height(self, scene: Scene) -> np.ndarray:
         """The scene's height field (float, GL row order): shared by emboss and dot3."""
         src = scene.heightfield
-        return self.slot("height", source_key(src), lambda: load_heightfield(src))
+        return self.slot("height", source_key(src),
+                         lambda: load_heightfield(src, self.max_texture_size))
 
     def height_texture(self, scene: Scene) -> moderngl.Texture:
         """The height field as a grey texture reading (h, h, h, 1), with mipmaps (a source

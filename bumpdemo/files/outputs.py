@@ -1,0 +1,328 @@
+"""Every file bumpdemo writes goes through here: output targets, formats, stdout.
+
+What holds for an output path (``--out``, ``normalmap``'s OUT, ``report``'s files):
+
+* ``-`` writes the picture (PNG) to standard output; refused when stdout is a
+  terminal or closed.
+* A name ending in ``/`` is refused (it names a folder), and so is an existing
+  output that is not a regular file (a folder, a device such as ``/dev/null``, a
+  FIFO, a socket): bumpdemo never replaces one of those by a file, not even as root.
+* A **symlink is written through**: the file it points to is replaced, the link
+  stays. A dangling link creates its target; a symlink loop is a one-line error.
+* The **format follows the extension** for every format Pillow can write (``.png``,
+  ``.jpg``, ``.bmp``, ``.tif``, ``.webp``, ``.gif`` …); an unknown or missing extension
+  is refused before any work is done. Frames (a list of pictures) need a format that
+  holds several (``.gif``, ``.png`` as APNG, ``.webp``).
+* Everything is checked before any work (:func:`check_output`, :func:`check_output_file`),
+  encoded completely in memory, and only then written, **atomically**
+  (:mod:`bumpdemo.files.atomic`: never half a file, nothing left behind, a set of files all
+  or nothing).
+* :func:`emit` prints a result line; a full or broken stdout is a one-line error.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import stat
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from ..errors import BumpdemoError
+from . import atomic
+from .atomic import folder_write_problem, write_files, write_new
+from .inputs import describe_mode, os_reason
+
+__all__ = ["STDOUT", "OutputTarget", "check_output", "check_output_file", "emit",
+           "encode_image", "folder_write_problem", "image_format", "protect_std_fds",
+           "silence_stdout", "writable_extensions", "write_bytes", "write_files",
+           "write_image", "write_new"]
+
+STDOUT = "-"
+#: Standard descriptors that were closed when the command started (see protect_std_fds).
+_CLOSED_AT_START: set[int] = set()
+
+
+def protect_std_fds() -> None:
+    """Put /dev/null on stdin/stdout/stderr where they are closed, so that no file we
+    open gets descriptor 1 (anything printed would land in it). Remembered, so that
+    ``--out -`` with a closed stdout is still refused."""
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            _CLOSED_AT_START.add(fd)
+            null = os.open(os.devnull, os.O_RDWR)
+            if null != fd:
+                os.dup2(null, fd)
+                os.close(null)
+
+
+def silence_stdout() -> None:
+    """After stdout failed: point it at /dev/null so that the exit flush cannot fail again."""
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 1)
+        os.close(null)
+    except OSError:
+        pass
+
+
+def emit(line: str) -> None:
+    """Print a line on stdout; a full or broken stdout is a one-line error."""
+    try:
+        try:
+            print(line, flush=True)
+        except UnicodeEncodeError:  # a file name that is not valid in this locale
+            sys.stdout.flush()
+            sys.stdout.buffer.write(os.fsencode(line) + b"\n")
+            sys.stdout.flush()
+    except OSError as exc:
+        silence_stdout()
+        raise BumpdemoError(f"stdout: cannot write ({os_reason(exc)}); the output files "
+                            "were written") from None
+
+
+# ---------------------------------------------------------------------------- formats
+_COMMON = (".png", ".jpg", ".webp", ".bmp", ".tga", ".tif", ".gif", ".ppm")
+
+
+def _writable_formats(frames: bool) -> dict[str, str]:
+    """extension → Pillow format, for the formats Pillow can write (several frames)."""
+    Image.init()
+    able = Image.SAVE_ALL if frames else Image.SAVE
+    return {ext: fmt for ext, fmt in Image.registered_extensions().items() if fmt in able}
+
+
+def writable_extensions(frames: bool = False) -> list[str]:
+    return sorted(_writable_formats(frames))
+
+
+def image_format(path: str | os.PathLike[str], frames: bool = False) -> str:
+    """The Pillow format the extension of ``path`` asks for; one line if none writes it."""
+    if str(path) == STDOUT:
+        return "PNG"
+    ext = Path(path).suffix.lower()
+    fmt = _writable_formats(frames).get(ext)
+    if fmt is None:
+        kind = "an animation" if frames else "a picture"
+        what = f"extension {ext}" if ext else "no extension"
+        known = writable_extensions(frames)
+        common = [e for e in _COMMON if e in known]
+        more = len(known) - len(common)
+        raise BumpdemoError(f"{path}: {what}; {kind} can be written as "
+                            f"{', '.join(common)}" + (f" or {more} more Pillow formats"
+                                                      if more > 0 else ""))
+    return fmt
+
+
+def _pil_images(image: np.ndarray | Sequence[np.ndarray], flip: bool) -> list[Image.Image]:
+    frames = [image] if isinstance(image, np.ndarray) else list(image)
+    if not frames:
+        raise ValueError("no frames to write")
+    out = []
+    for frame in frames:
+        arr = np.asarray(frame)
+        if arr.dtype != np.uint8:
+            raise TypeError(f"images are written from uint8 data, got {arr.dtype}")
+        out.append(Image.fromarray(np.ascontiguousarray(arr[::-1] if flip else arr)))
+    return out
+
+
+def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
+                 flip: bool = False, fps: float = 25.0) -> bytes:
+    """The file bytes of a uint8 picture, or of frames (an animation), in ``fmt``."""
+    images = _pil_images(image, flip)
+    buf = io.BytesIO()
+    options: dict[str, object] = {}
+    if fmt == "PNG":
+        options["compress_level"] = 1  # a frame in a few ms; files still small
+    elif fmt == "JPEG":
+        options["quality"] = 95
+    elif fmt == "WEBP":
+        options["lossless"] = True
+    if len(images) > 1 or not isinstance(image, np.ndarray):
+        options.update(save_all=True, append_images=images[1:], loop=0,
+                       duration=max(1, round(1000 / fps)))
+    try:
+        images[0].save(buf, format=fmt, **options)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        w, h = images[0].size
+        raise BumpdemoError(f"cannot write a {w}x{h} {images[0].mode} picture as {fmt} "
+                            f"({reason}); choose another extension, such as .png") from None
+    return buf.getvalue()
+
+
+# ---------------------------------------------------------------------------- targets
+@dataclass(frozen=True)
+class OutputTarget:
+    """A checked output: ``path`` is the regular file to replace (a symlink's target),
+    or None for stdout; ``given`` is what the user wrote."""
+
+    given: str
+    path: Path | None
+    format: str
+
+    @property
+    def stdout(self) -> bool:
+        return self.path is None
+
+    def __str__(self) -> str:
+        return self.given
+
+
+def _shared_folder_link(link: Path, st: os.stat_result) -> bool:
+    """A symlink the kernel's ``protected_symlinks`` rule would not follow: in a sticky,
+    world-writable folder (such as /tmp), owned neither by us nor by the folder's owner.
+    Resolving the link ourselves must not bypass that protection (as root it stops a
+    link planted by another user from redirecting the write to, say, /etc/passwd)."""
+    try:
+        folder = os.stat(link.parent)
+    except OSError:
+        return False
+    shared = folder.st_mode & stat.S_ISVTX and folder.st_mode & stat.S_IWOTH
+    return bool(shared) and st.st_uid not in (os.geteuid(), folder.st_uid)
+
+
+def _real_target(path: Path) -> Path:
+    """The file a write to ``path`` should replace: the final component's symlinks
+    followed (even to a target that does not exist yet), hop by hop."""
+    for _ in range(40):
+        try:
+            st = os.lstat(path)
+        except FileNotFoundError:
+            return path
+        except OSError as exc:
+            raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
+                                ) from None
+        if not stat.S_ISLNK(st.st_mode):
+            return path
+        if _shared_folder_link(path, st):
+            raise BumpdemoError(f"{path}: is a symlink of another user in a shared folder; "
+                                "refusing to follow it, choose another output path")
+        try:
+            path = path.parent / os.readlink(path)
+        except OSError as exc:
+            raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
+                                ) from None
+    raise BumpdemoError(f"{path}: cannot be used as output (too many levels of symbolic "
+                        "links (a symlink loop?))")
+
+
+def check_output_file(text: str | os.PathLike[str]) -> Path:
+    """The regular file a write to ``text`` replaces (or creates), checked now, before any
+    work: see the module docstring. Raises a one-line :class:`BumpdemoError`."""
+    given = os.fspath(text)
+    if not given:
+        raise BumpdemoError("output path is empty; give a file name")
+    if "\0" in given:
+        raise BumpdemoError(f"{given!r}: not a valid file name")
+    if given.endswith(("/", os.sep)) or Path(given).name in ("", ".", ".."):
+        raise BumpdemoError(f"{given}: names a folder; give a file name such as "
+                            f"{Path(given) / 'out.png'}")
+    real = _real_target(Path(given))
+    folder = real.parent
+    try:
+        st = os.stat(real)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise BumpdemoError(f"{given}: cannot be used as output ({os_reason(exc)})") from None
+    if st is not None and stat.S_ISDIR(st.st_mode):
+        raise BumpdemoError(f"{given}: is a folder; give a file name such as "
+                            f"{Path(given) / 'out.png'}")
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise BumpdemoError(f"{given}: is {describe_mode(st.st_mode)}, not a regular file; "
+                            "refusing to replace it, choose another output path")
+    try:
+        fst = os.stat(folder)
+    except FileNotFoundError:
+        raise BumpdemoError(f"{given}: folder {folder} does not exist; create it first"
+                            ) from None
+    except OSError as exc:
+        raise BumpdemoError(f"{given}: folder {folder} cannot be used ({os_reason(exc)})"
+                            ) from None
+    if not stat.S_ISDIR(fst.st_mode):
+        raise BumpdemoError(f"{given}: {folder} is not a folder; check the path")
+    try:
+        name_max = os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        name_max = 255
+    if len(os.fsencode(real.name)) > name_max:
+        raise BumpdemoError(f"{given}: file name is longer than the {name_max} bytes this "
+                            "file system allows; choose a shorter name")
+    problem = folder_write_problem(folder)
+    if problem:
+        raise BumpdemoError(f"{given}: folder {folder} is not writable ({problem}); choose "
+                            "another output path")
+    if st is not None and not os.access(real, os.W_OK):
+        raise BumpdemoError(f"{given}: file is not writable; choose another output path")
+    return real
+
+
+def check_output(text: str | os.PathLike[str], *, frames: bool = False) -> OutputTarget:
+    """An image output (``-`` for stdout), checked before any work: the target (see
+    :func:`check_output_file`) and that its extension names a format Pillow writes."""
+    given = os.fspath(text)
+    if given == STDOUT:
+        if 1 in _CLOSED_AT_START:
+            raise BumpdemoError("stdout is closed; give an output file instead of -")
+        if os.isatty(1):
+            raise BumpdemoError("stdout is a terminal; redirect it (> out.png) or give "
+                                "an output file instead of -")
+        return OutputTarget(given, None, "PNG")
+    real = check_output_file(given)
+    fmt = image_format(given, frames)
+    probe = np.zeros((2, 2, 3), np.uint8)
+    try:  # can this format hold an RGB picture at all (some need 1-bit, some a plugin)?
+        encode_image([probe, probe] if frames else probe, fmt)
+    except BumpdemoError as exc:
+        reason = str(exc).split(f" as {fmt} (", 1)[-1].rsplit(");", 1)[0]
+        raise BumpdemoError(f"{given}: Pillow cannot write an RGB picture as {fmt} "
+                            f"({reason}); choose another extension, such as .png") from None
+    return OutputTarget(given, real, fmt)
+
+
+def as_target(target: OutputTarget | str | os.PathLike[str], *, frames: bool = False
+              ) -> OutputTarget:
+    return target if isinstance(target, OutputTarget) else check_output(target, frames=frames)
+
+
+# ---------------------------------------------------------------------------- writing
+def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (checks the target first)."""
+    real = check_output_file(path)
+    write_files({real: data})
+    return Path(os.fspath(path))
+
+
+def _write_stdout(data: bytes) -> None:
+    try:
+        if sys.stdout is not None:
+            sys.stdout.flush()
+        atomic.write_all(1, data)
+    except OSError as exc:
+        silence_stdout()
+        raise BumpdemoError(f"stdout: cannot write the picture ({os_reason(exc)})") from None
+
+
+def write_image(image: np.ndarray | Sequence[np.ndarray],
+                target: OutputTarget | str | os.PathLike[str], *, flip: bool = False,
+                fps: float = 25.0) -> OutputTarget:
+    """Write a uint8 picture, or frames (a list: an animation), to ``target`` in the format
+    its extension names; ``-`` is stdout (PNG). ``flip=True`` for GL-row-order arrays.
+    Everything is encoded before anything is touched; the file is replaced atomically."""
+    frames = not isinstance(image, np.ndarray)
+    target = as_target(target, frames=frames)
+    data = encode_image(image, target.format, flip=flip, fps=fps)
+    if target.path is None:
+        _write_stdout(data)
+    else:
+        write_files({target.path: data})
+    return target
