@@ -16,6 +16,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 import pytest
+from hypothesis import settings
 from PIL import Image
 
 from bumpdemo.errors import BackendUnavailable
@@ -24,6 +25,12 @@ from bumpdemo.gl.renderer import Renderer
 from bumpdemo.maps.images import encode_png, write_png
 from tests.helpers import start_xvfb, stop
 from tests.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
+
+# Property tests explore new examples on a developer's machine; in CI they replay a
+# fixed set, so that a submission's result does not depend on the draw.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI") == "true":
+    settings.load_profile("ci")
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
 FAILURE_DIR = Path(__file__).parent / "_failures"

@@ -72,7 +72,7 @@ def test_errors_are_one_line_and_write_nothing(tmp_path):
      "texture unit 3: GeForce 256 / GeForce2 has 2 texture units"),
     (["dot3_onepass.rc", "--profile", "geforce256"], "TEXTURE2 needs texture unit 2"),
     (["stage_constants_mux.rc", "--profile", "geforce256"], "NV_register_combiners2"),
-    (["dot3.rc", "--out", "picture.jpg"], "give a name ending in .png"),
+    (["dot3.rc", "--out", "picture.xyz"], "extension .xyz; a picture can be written as"),
 ])
 def test_more_errors(capsys, argv, message):
     assert main(["combiners", *argv]) == 2

@@ -100,7 +100,7 @@ def test_turntable_writes_an_animation_in_the_format_of_the_extension(tmp_path):
     apng = Image.open(tmp_path / "t.png")
     assert apng.format == "PNG" and apng.n_frames == 3 and apng.size == (32, 32)
     assert_one_line_error(run_cli("turntable", "--out", "t.bmp", cwd=tmp_path),
-                          "unknown animation format '.bmp'")
+                          "extension .bmp; an animation can be written as")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.gif", "t.png"]
 
 

@@ -374,11 +374,17 @@ def render(ctx, config, registers, *, targets=ALL_2D, precision="float", cubes=N
     """Draw ``config`` compiled to GLSL with per-pixel ``registers`` (SIZE, SIZE, 4)."""
     import moderngl
 
-    program = ctx.program(vertex_shader=VERTEX_SHADER,
-                          fragment_shader=compile_glsl(config, targets, precision=precision))
+    source = compile_glsl(config, targets, precision=precision)
+    program = ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
     resources = used_resources(config, targets)
     members = set(program)
-    assert {*resources.samplers, *resources.uniforms} <= members
+    # Every sampler and uniform the shader really reads is reported, and every reported
+    # one is declared. The converse is the driver's business: its optimiser may drop
+    # one whose value cannot change the output (a mux between two zeros, say).
+    reported = {*resources.samplers, *resources.uniforms}
+    uniforms = {m for m in members if isinstance(program[m], moderngl.Uniform)}
+    assert uniforms - {"u_size"} <= reported
+    assert all(f" {name};" in source for name in reported)
     keep = []
     for unit, reg in enumerate(TEXTURES):
         name = f"u_texture{unit}"

@@ -9,6 +9,7 @@ the torus with the texture units bound by name. Errors are one line, exit status
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -31,9 +32,10 @@ from ..combiners import (
 )
 from ..combiners.bindings import DEFAULT_BINDINGS, SOURCES, check_bindings, texture_targets
 from ..errors import BumpdemoError
+from ..files.inputs import read_input
+from ..files.outputs import check_output, emit, write_image
 from ..gl.renderer import Renderer
 from ..maps.assets import asset_path, data_dir
-from ..maps.images import check_writable, write_png
 from ..scene import Scene
 from ..techniques.combiner_setup import CombinerSetupTechnique
 
@@ -72,7 +74,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p = subparsers.add_parser(
         "combiners", help="read period register-combiner code (C or RC1.0), print or render it",
         description=DESCRIPTION + ", ".join(shipped_examples()) + ".")
-    p.add_argument("file", metavar="FILE", help="a C or RC1.0 file, or a shipped example name")
+    p.add_argument("file", metavar="FILE", help="a C or RC1.0 file (- reads standard input), or a shipped "
+                   "example name")
     p.add_argument("--print", dest="form", choices=("c", "rc", "glsl"),
                    help="print the setup as C calls, an RC1.0 script or the compiled GLSL")
     p.add_argument("--profile", choices=PROFILE_NAMES, default="geforce3",
@@ -81,15 +84,20 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                    metavar="UNIT=SOURCE",
                    help=f"texture unit 0..3 bound to one of {', '.join(SOURCES)} "
                         "(repeatable)")
-    p.add_argument("--out", metavar="PNG", help="render the setup on the torus to a PNG")
+    p.add_argument("--out", metavar="PATH", help="render the setup on the torus to a picture "
+                   "(format by extension; - writes PNG to stdout)")
     p.set_defaults(handler=run)
     return p
 
 
+#: Setups are small texts; a larger FILE is refused before it is read.
+MAX_SOURCE_BYTES = 16 << 20
+
+
 def resolve(name: str) -> Path:
-    """FILE as given, else the shipped example of that name."""
+    """FILE as given (``-``: standard input), else the shipped example of that name."""
     path = Path(name)
-    if path.is_file():
+    if name == "-" or os.path.lexists(path):
         return path
     if "/" not in name and name in shipped_examples():
         return asset_path(f"{EXAMPLES}/{name}")
@@ -99,12 +107,10 @@ def resolve(name: str) -> Path:
 
 def load(path: Path, profile_name: str) -> tuple[CombinerConfig, str, list[str]]:
     """(configuration, "RC1.0" | "C", notes about skipped statements)."""
-    try:
-        text = path.read_text(encoding="utf-8")
+    try:  # a regular file or stdin, bounded, never blocking on a FIFO
+        text = read_input(path, MAX_SOURCE_BYTES).decode("utf-8")
     except UnicodeDecodeError:
         raise BumpdemoError(f"{path}: is not a text file (expected C or RC1.0)") from None
-    except OSError as exc:
-        raise BumpdemoError(f"{path}: cannot be read ({exc.strerror or exc})") from None
     profile = PROFILES_BY_NAME[profile_name]
     try:
         if is_rc(text):
@@ -145,12 +151,7 @@ def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int,
 
 def run(args: argparse.Namespace) -> int:
     path = resolve(args.file)
-    out = None
-    if args.out is not None:
-        out = check_writable(args.out)
-        if out.suffix.lower() != ".png":
-            raise BumpdemoError(f"{out}: the picture is written as PNG; give a name ending "
-                                "in .png")
+    out = None if args.out is None else check_output(args.out)  # format by extension
     config, kind, notes = load(path, args.profile)
     for note in notes:
         print(f"bumpdemo: note: {note}", file=sys.stderr)
@@ -175,8 +176,9 @@ def run(args: argparse.Namespace) -> int:
               f"{'; per-stage constants' if config.per_stage_constants else ''}. "
               "Show it with --print c|rc|glsl, draw it with --out PNG.")
     if out is not None:
-        write_png(out, render_setup(config, bindings), flip=False)
-        print(out)
+        write_image(render_setup(config, bindings), out)
+        if not out.stdout:
+            emit(str(out))
     return 0
 
 

@@ -158,6 +158,22 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def frame_count(maximum: int, option: str = "frames") -> Callable[[str], int]:
+    """argparse type: a whole number of frames, 1..``maximum``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number of {option}, got "
+                                             f"{text!r}") from None
+        if not 1 <= value <= maximum:
+            raise argparse.ArgumentTypeError(f"{option} must be 1..{maximum}, got {value}")
+        return value
+
+    return parse
+
+
 def parse_vec3(text: str) -> tuple[float, float, float]:
     """``"1,2,3"`` → (1.0, 2.0, 3.0), finite numbers only."""
     try:

@@ -35,7 +35,7 @@ from ..gl.context import BACKENDS
 from ..report.cases import plan as make_plan
 from ..report.measure import Measurement, run_report
 from ..report.output import PLOT_HINT, REPORT_FILES, report_files
-from .common import BACKEND_HELP, parse_size, same_file
+from .common import BACKEND_HELP, frame_count, parse_size, same_file
 from .progress import time_left
 
 DESCRIPTION = (
@@ -50,17 +50,6 @@ DESCRIPTION = (
 MAX_FRAMES = 1000
 
 
-def frame_count(text: str) -> int:
-    """argparse type: an integer number of frames, 1..MAX_FRAMES."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of frames, got {text!r}"
-                                         ) from None
-    if not 1 <= value <= MAX_FRAMES:
-        raise argparse.ArgumentTypeError(f"frames must be 1..{MAX_FRAMES}, got {value}")
-    return value
-
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``report`` subcommand on ``bumpdemo``'s subparsers."""
@@ -70,7 +59,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                    help="output folder, created if missing (default: ./report)")
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH",
                    help="frame size (default: 384x384; with --quick 128x128)")
-    p.add_argument("--frames", type=frame_count, default=None, metavar="N",
+    p.add_argument("--frames", type=frame_count(MAX_FRAMES), default=None, metavar="N",
                    help="timed frames per view and configuration, median taken, collected "
                         "in up to 10 rounds over the sweep (default: 60; with --quick 3, "
                         "one round)")

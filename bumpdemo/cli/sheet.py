@@ -12,13 +12,14 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
+from PIL import Image, ImageDraw
 
 from ..errors import BumpdemoError
 from ..gl.renderer import Renderer
 from ..maps.images import MAX_PIXELS
 from ..scene import FIELDS_BY_NAME, Scene
 from ..techniques import TECHNIQUES, technique_class
+from ..viewer.hud import load_font
 
 REFERENCE = "reference"
 BACKGROUND = (18, 20, 24)
@@ -74,12 +75,6 @@ def sheet_tiles(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> list
         tiles.append(Tile(name, image, settings_text(scene, name), rmse))
     return tiles
 
-
-def _font(size: int) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
-    try:
-        return ImageFont.load_default(size=size)
-    except (TypeError, ImportError, OSError):  # Pillow < 10.1, or no FreeType
-        return ImageFont.load_default()
 
 
 def _wrap(draw: ImageDraw.ImageDraw, text: str, font: object, width: int) -> list[str]:
@@ -154,7 +149,7 @@ def compose_sheet(tiles: list[Tile]) -> np.ndarray:
     h, w = tiles[0].image.shape[:2]
     probe = ImageDraw.Draw(Image.new("RGB", (1, 1)))
     first = layout(len(tiles), (w, h), 0, 0)
-    title_font, text_font = _font(first.title_px), _font(first.text_px)
+    title_font, text_font = load_font(first.title_px), load_font(first.text_px)
     gap, columns = first.gap, first.columns
     wrapped = [_wrap(probe, t.settings, text_font, w - 2 * gap) for t in tiles]
     legend_lines = _wrap(probe, LEGEND, text_font, columns * (w + gap) - 2 * gap)

@@ -9,45 +9,33 @@ encoded by Pillow into an animated GIF, PNG (APNG) or WebP, chosen by the extens
 from __future__ import annotations
 
 import argparse
-import io
 import math
-from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
 
 from ..errors import BumpdemoError
+from ..files.outputs import check_output, emit, write_image
 from ..gl.context import BACKENDS
 from ..gl.renderer import Renderer
-from ..maps.images import atomic_write_bytes, check_writable
 from ..scene import Scene
 from ..techniques import TECHNIQUES, check_technique
+from ..viewer.hud import load_font
 from .common import (
     BACKEND_HELP,
     add_scene_arguments,
+    frame_count,
     parse_size,
     refuse_to_overwrite_an_input,
     scene_from_args,
 )
 from .progress import Progress
-from .sheet import _font
 
 ORBITS = ("model", "light", "camera")
 #: Pillow's format name for each output extension.
-FORMATS = {".gif": "GIF", ".png": "PNG", ".apng": "PNG", ".webp": "WEBP"}
 MAX_FRAMES = 3600
 LABEL_COLOR = (230, 232, 236)
 
-
-def _frames(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of frames, got {text!r}"
-                                         ) from None
-    if not 1 <= n <= MAX_FRAMES:
-        raise argparse.ArgumentTypeError(f"frames must be 1..{MAX_FRAMES}, got {n}")
-    return n
 
 
 def _fps(text: str) -> float:
@@ -69,14 +57,6 @@ def technique_list(text: str) -> tuple[str, ...]:
     except BumpdemoError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
-
-def output_format(path: Path) -> str:
-    """Pillow's format for ``path``'s extension; one line for one it cannot animate."""
-    try:
-        return FORMATS[path.suffix.lower()]
-    except KeyError:
-        raise BumpdemoError(f"{path}: unknown animation format {path.suffix or '(none)'!r}; "
-                            f"use {', '.join(sorted(set(FORMATS) - {'.apng'}))}") from None
 
 
 def rotate_about(v: tuple[float, float, float], axis: np.ndarray, degrees: float
@@ -116,38 +96,19 @@ def _labelled(frames: list[np.ndarray], names: tuple[str, ...]) -> np.ndarray:
     image = Image.fromarray(row)
     draw = ImageDraw.Draw(image)
     w = frames[0].shape[1]
-    font = _font(max(10, w // 16))
+    font = load_font(max(10, w // 16))
     for k, name in enumerate(names):
         draw.text((k * w + w // 32, w // 40), name, fill=LABEL_COLOR, font=font)
     return np.asarray(image)
 
 
-def encode_animation(frames: list[np.ndarray], fmt: str, fps: float) -> bytes:
-    """The frames as one looping animation in Pillow format ``fmt``."""
-    images = [Image.fromarray(f) for f in frames]
-    duration = round(1000.0 / fps)
-    options: dict[str, object] = {"save_all": True, "append_images": images[1:],
-                                  "duration": duration, "loop": 0}
-    if fmt == "GIF":
-        # One adaptive palette for the whole loop: no flicker between frames.
-        palette = images[len(images) // 2].quantize(colors=255, method=Image.Quantize.MEDIANCUT)
-        images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
-        options.update(append_images=images[1:], optimize=False, disposal=1)
-    elif fmt == "WEBP":
-        options.update(lossless=False, quality=90, method=4)
-    elif fmt == "PNG":
-        options.update(compress_level=6)
-    buf = io.BytesIO()
-    images[0].save(buf, format=fmt, **options)
-    return buf.getvalue()
-
 
 def run(args: argparse.Namespace) -> int:
     """Render the loop, encode it, write it atomically; print its path."""
-    out = check_writable(args.out)
-    fmt = output_format(out)
+    target = check_output(args.out, frames=True)  # the format follows the extension
     scene = scene_from_args(args)
-    refuse_to_overwrite_an_input(out, scene)
+    if target.path is not None:
+        refuse_to_overwrite_an_input(target.path, scene)
     names: tuple[str, ...] = args.technique
     frames = []
     progress = Progress(args.frames, "turntable")
@@ -157,8 +118,9 @@ def run(args: argparse.Namespace) -> int:
             tiles = [renderer.render(frame_scene, name, args.size) for name in names]
             frames.append(_labelled(tiles, names))
             progress.step(k + 1)
-    atomic_write_bytes(out, encode_animation(frames, fmt, args.fps))
-    print(out)
+    write_image(frames, target, fps=args.fps)
+    if not target.stdout:
+        emit(str(target))
     return 0
 
 
@@ -172,7 +134,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    metavar="NAME[,NAME...]|all",
                    help=f"technique(s) side by side: {', '.join(TECHNIQUES)}, or all "
                         "(default: dot3,emboss)")
-    p.add_argument("--frames", type=_frames, default=36, metavar="N",
+    p.add_argument("--frames", type=frame_count(MAX_FRAMES), default=36, metavar="N",
                    help="frames in one turn (default: 36)")
     p.add_argument("--fps", type=_fps, default=12.0, metavar="F",
                    help="frames per second (default: 12)")

@@ -136,17 +136,25 @@ def _pil_images(image: np.ndarray | Sequence[np.ndarray], flip: bool) -> list[Im
 
 def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
                  flip: bool = False, fps: float = 25.0) -> bytes:
-    """The file bytes of a uint8 picture, or of frames (an animation), in ``fmt``."""
+    """The file bytes of a uint8 picture, or of frames (a looping animation), in ``fmt``."""
     images = _pil_images(image, flip)
+    animation = not isinstance(image, np.ndarray)
     buf = io.BytesIO()
     options: dict[str, object] = {}
     if fmt == "PNG":
-        options["compress_level"] = 1  # a frame in a few ms; files still small
+        options["compress_level"] = 6 if animation else 1  # a frame in a few ms
     elif fmt == "JPEG":
         options["quality"] = 95
-    elif fmt == "WEBP":
-        options["lossless"] = True
-    if len(images) > 1 or not isinstance(image, np.ndarray):
+    elif fmt == "WEBP":  # an animation lossy (a tenth of the size), a picture lossless
+        options.update({"lossless": False, "quality": 90, "method": 4} if animation
+                       else {"lossless": True})
+    if animation:
+        if fmt == "GIF":
+            # One adaptive palette for the whole loop: no flicker between frames.
+            palette = images[len(images) // 2].quantize(colors=255,
+                                                        method=Image.Quantize.MEDIANCUT)
+            images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+            options.update(optimize=False, disposal=1)
         options.update(save_all=True, append_images=images[1:], loop=0,
                        duration=max(1, round(1000 / fps)))
     try:

@@ -542,11 +542,9 @@ def plot_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
         ax.legend(loc="best", fontsize=8, framealpha=0.9)
         _place_labels(fig, ax, shown)
         fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png")
+        return _png(fig)
     finally:
         plt.close(fig)
-    return buf.getvalue()
 
 
 #: Label offsets (points) tried in turn: beside the point above the Pareto staircase
@@ -586,6 +584,13 @@ def _place_labels(fig: object, ax: object, shown: Sequence[Measurement]) -> None
                 taken.append(box)
                 break
             text.remove()
+
+
+def _png(fig: Any, **savefig: Any) -> bytes:
+    """A matplotlib figure as PNG bytes."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", **savefig)
+    return buf.getvalue()
 
 
 def _pyplot() -> Any:
@@ -635,11 +640,9 @@ def budget_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
                   bbox_to_anchor=(0.5, below), frameon=False)
         ax.grid(True, axis="x", color="#e4e4e4", linewidth=0.5)
         fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", bbox_inches="tight")
+        return _png(fig, bbox_inches="tight")
     finally:
         plt.close(fig)
-    return buf.getvalue()
 
 
 def sweep_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
@@ -671,11 +674,9 @@ def sweep_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
         ax.grid(True, which="both", color="#e4e4e4", linewidth=0.5)
         ax.legend(fontsize=8)
         fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png")
+        return _png(fig)
     finally:
         plt.close(fig)
-    return buf.getvalue()
 
 
 # ---- writing ------------------------------------------------------------------------------------
