@@ -150,9 +150,17 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
                        else {"lossless": True})
     if animation:
         if fmt == "GIF":
-            # One adaptive palette for the whole loop: no flicker between frames.
-            palette = images[len(images) // 2].quantize(colors=255,
-                                                        method=Image.Quantize.MEDIANCUT)
+            # One adaptive palette for the whole loop (no flicker between frames), made
+            # from up to 16 of its frames side by side so that every frame's colours count.
+            step = max(1, len(images) // 16)
+            sample = [im.convert("RGB").resize((max(1, im.width // 4), max(1, im.height // 4)))
+                      for im in images[::step]]
+            strip = Image.new("RGB", (sum(im.width for im in sample), sample[0].height))
+            x = 0
+            for im in sample:
+                strip.paste(im, (x, 0))
+                x += im.width
+            palette = strip.quantize(colors=255, method=Image.Quantize.MEDIANCUT)
             images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
             options.update(optimize=False, disposal=1)
         options.update(save_all=True, append_images=images[1:], loop=0,
