@@ -256,8 +256,8 @@ class Binding:
 KEY_TABLE: tuple[Binding, ...] = (
     Binding((KEY_SPACE, KEY_TAB), "Space / Tab", "toggle dot3 <-> emboss",
             _toggle_programs),
-    Binding((*range(KEY_1, KEY_9 + 1), *range(KEY_KP_1, KEY_KP_1 + 9)), "1 .. 5",
-            "techniques wireframe .. reference", _digit),
+    Binding((*range(KEY_1, KEY_9 + 1), *range(KEY_KP_1, KEY_KP_1 + 9)), "1 .. 6",
+            "wireframe .. reference, perpixel", _digit),
     Binding((KEY_S,), "S", "specular on / off", _specular),
     Binding((KEY_C,), "C", "cube map on / off", _cube_map),
     Binding((KEY_M,), "M", "mipmaps signed / naive / none", _mipmaps),
