@@ -181,7 +181,7 @@ def test_shortcuts_and_repeat_are_ignored():
 
 def test_help_lists_every_key():
     text = c.help_text()
-    for label in ("Space / Tab", "1 .. 5", "S", "C", "M", "+ / -", "H", "P", "F12 / X",
+    for label in ("Space / Tab", "1 .. 6", "S", "C", "M", "+ / -", "H", "P", "F12 / X",
                   "F1 / ?", "Esc", "left drag", "right / shift drag", "wheel"):
         assert label in text
     documented = {b.action for b in c.KEY_TABLE if b.label}

@@ -74,8 +74,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p = subparsers.add_parser(
         "combiners", help="read period register-combiner code (C or RC1.0), print or render it",
         description=DESCRIPTION + ", ".join(shipped_examples()) + ".")
-    p.add_argument("file", metavar="FILE", help="a C or RC1.0 file (- reads standard input), or a shipped "
-                   "example name")
+    p.add_argument("file", metavar="FILE",
+                   help="a C or RC1.0 file (- reads standard input), or a shipped example name")
     p.add_argument("--print", dest="form", choices=("c", "rc", "glsl"),
                    help="print the setup as C calls, an RC1.0 script or the compiled GLSL")
     p.add_argument("--profile", choices=PROFILE_NAMES, default="geforce3",
