@@ -63,7 +63,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``normalmap`` subcommand on ``bumpdemo``'s subparsers."""
-    p = subparsers.add_parser("normalmap", help="make a Dot3 normal map PNG from a height field",
+    p = subparsers.add_parser("normalmap", help="make a Dot3 normal map image from a height field",
                               description=DESCRIPTION)
     add_arguments(p)
     p.set_defaults(handler=run, prog_name="bumpdemo")
