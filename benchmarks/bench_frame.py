@@ -1,7 +1,8 @@
 """Median wall time per 512×512 frame for every technique, with the floors, in one run.
 
 Timed by wall clock around ``ctx.finish()`` (llvmpipe's GL_TIME_ELAPSED queries do not
-measure rasterisation — NOTES §5), median of N frames after a warm-up. Printed:
+measure rasterisation — docs/techniques.md, "Measuring on llvmpipe"), median of N
+frames after a warm-up. Printed:
 
 * floor: one flat-colour pass over the torus;
 * textured, dot3 (GeForce3 one pass, GeForce 256 three passes), perpixel (the exact

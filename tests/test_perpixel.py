@@ -25,6 +25,7 @@ from bumpdemo.maps.heightfield import load_heightfield
 from bumpdemo.maps.normalmap import normal_map
 from bumpdemo.shading.per_pixel import shade_dot3
 from bumpdemo.techniques.base import Frame, set_uniforms
+from tests.torus_raycaster import bilinear
 
 CAPTURE = """#version 330 core
 in vec3 v_position;
@@ -49,18 +50,6 @@ def dome_field(n: int = 16) -> np.ndarray:
     r2 = ((x - n / 2) ** 2 + (y - n / 2) ** 2) / (n / 3) ** 2
     return np.exp(-2.0 * r2).astype(np.float32)
 
-
-def bilinear_wrap(tex: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """GL_LINEAR + GL_REPEAT lookup of a (h, w, c) texture at (n, 2) coordinates."""
-    h, w = tex.shape[:2]
-    x = uv[:, 0] * w - 0.5
-    y = uv[:, 1] * h - 0.5
-    x0, y0 = np.floor(x), np.floor(y)
-    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
-    x0, y0 = x0.astype(int) % w, y0.astype(int) % h
-    x1, y1 = (x0 + 1) % w, (y0 + 1) % h
-    return ((tex[y0, x0] * (1 - fx) + tex[y0, x1] * fx) * (1 - fy)
-            + (tex[y1, x0] * (1 - fx) + tex[y1, x1] * fx) * fy)
 
 
 def capture(renderer, scene: Scene, size: tuple[int, int]) -> list[np.ndarray]:
@@ -124,7 +113,7 @@ def test_perpixel_matches_numpy_per_pixel(renderer):
     half_t = l_hat + v_hat
 
     vectors = normal_map(load_heightfield(height), scene.bump_scale).vectors.astype(np.float64)
-    filtered = bilinear_wrap(vectors, st[:, :2])
+    filtered = bilinear(vectors, st[:, :2])
     mag = np.linalg.norm(filtered, axis=1)
     expected = shade_dot3(filtered / mag[:, None], mag, light_t, half_t, color[0, 0] / 255.0,
                           np.array(scene.light_color), scene.ambient, scene.shininess)

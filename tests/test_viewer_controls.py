@@ -194,7 +194,7 @@ def test_view_help_epilog_has_the_key_table():
     parser = build_parser()
     sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
     if "view" not in sub.choices:
-        pytest.skip("cli_view is not registered in bumpdemo.cli._SUBCOMMAND_MODULES yet")
+        pytest.skip("view is not registered in bumpdemo.cli.SUBCOMMANDS")
     help_text = sub.choices["view"].format_help()
     assert c.help_text() in help_text
     for flag in ("--technique", "--heightfield", "--texture", "--size", "--fullscreen",

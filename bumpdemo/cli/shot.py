@@ -41,8 +41,9 @@ def run(args: argparse.Namespace) -> int:
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """Register ``shot``."""
-    shot = subparsers.add_parser("shot", help="render a technique (or the sheet of all) to a picture",
-                                 description="Render the scene headless and write a PNG.")
+    shot = subparsers.add_parser(
+        "shot", help="render a technique (or the sheet of all) to a picture",
+        description="Render the scene headless and write a picture (format by extension).")
     shot.add_argument("--technique", default="all", metavar="NAME|all",
                       help=f"technique to render: {', '.join(TECHNIQUES)}; or all for the "
                            "labelled comparison sheet (default: all)")

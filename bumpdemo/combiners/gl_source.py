@@ -4,7 +4,7 @@ The article lists its register-combiner setups as ``glCombinerParameteriNV``,
 ``glCombinerParameterfvNV``, ``glCombinerInputNV``, ``glCombinerOutputNV`` and
 ``glFinalCombinerInputNV`` calls; :func:`gl_calls` writes any configuration that
 way, starting from GL's initial state, so that a setup can be compared with the
-article line by line (``bumpdemo.dot3_program.describe`` prints whole passes).
+article line by line (``bumpdemo.techniques.dot3.program.describe`` prints whole passes).
 """
 
 from __future__ import annotations

@@ -29,7 +29,7 @@ are collected in ``rounds`` passes over the whole sweep (a shared machine's busy
 phases then hit every configuration alike), each pass starting with one untimed
 warm-up frame, so texture building and shader compilation never count. It includes the small
 Python-side work per frame (matrices, uniforms). ``GL_TIME_ELAPSED`` queries are
-not used: on llvmpipe they miss the rasterisation (NOTES §5).
+not used: on llvmpipe they miss the rasterisation (docs/techniques.md, "Measuring on llvmpipe").
 
 **GL memory** is what the technique *reads* for this scene: every GL texture and
 buffer handed out by the renderer's :class:`~bumpdemo.gl.scene_cache.SceneResources`

@@ -1,5 +1,5 @@
 // The article's lighting formula, exactly, in float — shared by `perpixel` (on the
-// triangle mesh) and `reference` (on the ray-cast analytic torus). bumpdemo/blinn.py
+// triangle mesh) and `reference` (on the ray-cast analytic torus). bumpdemo/shading/per_pixel.py
 // is its NumPy twin; keep them identical:
 //
 //   C = D_m · D_l · min(1, a + s·mag·max(0, N'·L) + s·max(0, N'·H)^n)

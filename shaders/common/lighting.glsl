@@ -3,7 +3,7 @@
 // normalize() of a zero vector is undefined in GLSL; the demo's light may sit
 // exactly on a vertex. This returns 0 there — and for any v whose components are all
 // below 1e-15, which is rounding noise at the scenes' scales (Scene keeps lengths
-// >= 1e-9) — like bumpdemo.lighting.safe_normalize. v is first divided by its largest
+// >= 1e-9) — like bumpdemo.shading.per_vertex.safe_normalize. v is first divided by its largest
 // component, so |v|² cannot overflow: a light at 1e30 gave |L|² = inf and L = 0.
 vec3 safe_normalize(vec3 v) {
     float m = max(max(abs(v.x), abs(v.y)), abs(v.z));

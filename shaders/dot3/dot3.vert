@@ -18,7 +18,7 @@ in vec3 in_binormal;
 in vec2 in_texcoord;
 
 // TEXCOORD<i> names what unit i's coordinates carry: uv, light_t or half_t
-// (bumpdemo.dot3_program's texcoord_sources); undefined = the unit is unused.
+// (bumpdemo.techniques.dot3.program's texcoord_sources); undefined = the unit is unused.
 #ifdef TEXCOORD0
 out vec4 v_texcoord0;
 #endif

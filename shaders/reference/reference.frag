@@ -3,7 +3,7 @@
 // (common/exact_shading.glsl) is evaluated at the exact hit: texture coordinates from
 // its exact (u, v), the analytic tangent frame, L and H from the hit point, depth from
 // the hit, the mip level from the exact texture-coordinate derivatives (ray
-// differentials, so no seam at u = 0 or v = 0). bumpdemo/techniques/reference.py
+// differentials, so no seam at u = 0 or v = 0). bumpdemo/techniques/reference/technique.py
 // explains the uniforms; tests/torus_raycaster.py is an independent NumPy twin.
 //
 // Numerics. Everything is in torus units (lengths divided by R + r on the CPU), and
