@@ -1,7 +1,5 @@
 """``python -m bumpdemo`` — the same as the ``bumpdemo`` command."""
 
-import sys
+from .cli import run
 
-from .cli import main
-
-sys.exit(main())
+run()

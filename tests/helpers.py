@@ -359,15 +359,15 @@ void main() {
 
 
 def driver_color_levels(renderer, scene: Scene) -> list[np.ndarray]:  # noqa: ANN001
-    """The colour texture's mip levels as the driver built them (see torus_raycaster.shade)."""
+    """The colour texture's mip levels (RGB) as GL holds them, read back level by level
+    (see torus_raycaster.shade)."""
+    from bumpdemo.gl.textures import read_level
+
     tex = renderer.resources.color_texture(scene)
-    w, h = tex.size
     levels, k = [], 0
     while True:
-        lw, lh = max(1, w >> k), max(1, h >> k)
-        data = np.frombuffer(tex.read(level=k, alignment=1), np.uint8)
-        levels.append(data.reshape(lh, lw, -1)[..., :3].copy())
-        if (lw, lh) == (1, 1):
+        levels.append(read_level(renderer.ctx, tex, k)[..., :3].copy())
+        if levels[-1].shape[:2] == (1, 1):
             return levels
         k += 1
 

@@ -24,7 +24,10 @@ PACKAGE = ROOT / "bumpdemo"
 
 #: Top-level modules a function may import lazily: the GL bindings, the window library,
 #: and optional extras (plot, perceptual metric, TOML on 3.10).
-LAZY_ALLOWED = {"moderngl", "glfw", "matplotlib", "flip_evaluator", "tomli", "tomllib"}
+LAZY_ALLOWED = {"moderngl", "glcontext", "glfw", "matplotlib", "flip_evaluator", "tomli",
+                "tomllib",
+                # standard-library modules only a rare path needs (docs/architecture.md)
+                "shutil", "ctypes", "tempfile"}
 
 
 def module_name(path: Path) -> str:

@@ -19,7 +19,11 @@ def ctx(gl_ctx):  # noqa: ANN001, ANN201
 
 
 def read_level(tex, level: int, shape, dtype=np.uint8) -> np.ndarray:
-    return np.frombuffer(tex.read(level=level), dtype).reshape(shape)
+    from bumpdemo.gl.textures import read_level as read
+
+    out = read(tex.ctx, tex, level)
+    assert out.dtype == dtype
+    return out.reshape(shape)
 
 
 VERT = """#version 330
@@ -127,7 +131,7 @@ def test_colour_and_grey(ctx):
     tex = upload_color(ctx, rgb)
     try:
         assert np.array_equal(read_level(tex, 0, rgb.shape), rgb)
-        assert read_level(tex, 3, (1, 1, 3)).shape == (1, 1, 3)  # driver mipmaps exist
+        assert read_level(tex, 3, (1, 1, 3)).shape == (1, 1, 3)  # the chain goes to 1x1
         assert tex.filter == (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
     finally:
         tex.release()
@@ -137,5 +141,83 @@ def test_colour_and_grey(ctx):
         tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         got = sample(ctx, tex, [(2.5 / 4, 1.5 / 4, 0.0)])[0]
         assert np.allclose(got, [gray[1, 2] / 255] * 3 + [1.0], atol=1e-6)  # (L, L, L, 1)
+    finally:
+        tex.release()
+
+
+COLOUR_SHAPES = [(8, 8, 3), (64, 16, 4), (1, 8, 4), (16, 1, 1), (32, 128, 2)]
+
+
+@pytest.mark.parametrize("shape", COLOUR_SHAPES)
+def test_colour_levels_are_ours_on_both_upload_paths(ctx, shape, monkeypatch):
+    """upload_color's levels are color_mip_chain's, byte for byte, whether they go
+    through glTexImage2D or (a context without a raw loader) moderngl's allocate-and-
+    overwrite; and no 8-bit power-of-two texture asks the driver for mipmaps."""
+    import moderngl
+
+    from bumpdemo.gl import textures
+    from bumpdemo.maps.mipmaps import color_mip_chain
+
+    def refuse(*_a, **_k):  # noqa: ANN002, ANN003, ANN202
+        raise AssertionError("glGenerateMipmap called")
+
+    rgb = np.random.default_rng(sum(shape)).integers(0, 256, shape, dtype=np.uint8)
+    chain = color_mip_chain(rgb)
+    assert [c.shape[:2] for c in chain] == [(max(1, shape[0] >> k), max(1, shape[1] >> k))
+                                            for k in range(len(chain))]
+    with monkeypatch.context() as m:
+        m.setattr(moderngl.Texture, "build_mipmaps", refuse)
+        tex = textures.upload_color(ctx, rgb)
+    try:
+        for k, level in enumerate(chain):
+            assert np.array_equal(textures.read_level(ctx, tex, k), level), k
+    finally:
+        tex.release()
+    monkeypatch.setattr(textures, "_raw_gl", lambda _ctx: None)
+    tex = textures.upload_color(ctx, rgb)
+    try:
+        for k, level in enumerate(chain):
+            assert np.array_equal(textures.read_level(ctx, tex, k), level), k
+    finally:
+        tex.release()
+
+
+def test_colour_chain_is_a_box_filter():
+    """Against a float64 box mean of the level-0 texels each texel covers: each halving
+    rounds half up, so a level made by n halvings is at most n/2 steps above the exact
+    mean and never below it; a flat texture stays flat."""
+    from bumpdemo.maps.mipmaps import color_mip_chain
+
+    rng = np.random.default_rng(7)
+    rgb = rng.integers(0, 256, (64, 32, 3), dtype=np.uint8)
+    for k, level in enumerate(color_mip_chain(rgb)):
+        h, w = level.shape[:2]
+        exact = rgb.astype(np.float64).reshape(h, 64 // h, w, 32 // w, 3).mean(axis=(1, 3))
+        halvings = (64 // h).bit_length() - 1 + (32 // w).bit_length() - 1
+        error = level - exact
+        assert error.max() <= 0.5 * halvings + 1e-9 and error.min() >= -1e-9, k
+    for value in (0, 1, 127, 255):
+        flat = np.full((16, 8, 4), value, np.uint8)
+        assert all((lv == value).all() for lv in color_mip_chain(flat))
+    with pytest.raises(ValueError, match="power-of-two"):
+        color_mip_chain(np.zeros((6, 8, 3), np.uint8))
+    with pytest.raises(ValueError, match="uint8"):
+        color_mip_chain(np.zeros((8, 8, 3), np.float32))
+
+
+def test_colour_chain_matches_llvmpipe(ctx):
+    """On llvmpipe, color_mip_chain is what glGenerateMipmap makes, bit for bit: the
+    colour goldens did not move when the driver stopped making these levels."""
+    if "llvmpipe" not in ctx.info["GL_RENDERER"]:
+        pytest.skip("the rounding compared is llvmpipe's")
+    from bumpdemo.maps.mipmaps import color_mip_chain
+
+    rgb = np.random.default_rng(11).integers(0, 256, (64, 128, 4), dtype=np.uint8)
+    tex = ctx.texture((128, 64), 4, rgb)
+    try:
+        tex.build_mipmaps()
+        for k, level in enumerate(color_mip_chain(rgb)):
+            got = np.frombuffer(tex.read(level=k), np.uint8).reshape(level.shape)
+            assert np.array_equal(got, level), k
     finally:
         tex.release()

@@ -16,14 +16,16 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from types import ModuleType
+from typing import NoReturn
 
 from .. import __version__
 from ..errors import did_you_mean
 from ..files.cache import disable_cache
-from ..files.outputs import protect_std_fds
+from ..files.outputs import EXIT_CLOSED_PIPE, protect_std_fds
 from ..gl.context import CONTEXT_LISTENERS, describe_context
 from .common import PROG, OneLineParser, cwd_exists, guarded, tell
 
@@ -69,8 +71,29 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def run() -> NoReturn:
+    """The ``bumpdemo`` console script and ``python -m bumpdemo``: :func:`main`, then a
+    quick exit.
+
+    When main returns, every file it wrote is closed and renamed into place and stdout
+    is flushed; what is left is Python's teardown of ~250 modules and the GL driver's
+    (llvmpipe joins its rasteriser threads and frees its JIT): 35-70 ms, a tenth of a
+    shot. So the streams are flushed once more and the process ends with ``os._exit``.
+    An exception main lets out (a bug) still ends the normal way, with its traceback.
+    """
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):
+            code = code or EXIT_CLOSED_PIPE
+    os._exit(code)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``bumpdemo`` console script and ``python -m bumpdemo``."""
+    """The command line, in-process: the exit status of the command ``argv`` (default
+    ``sys.argv[1:]``) names. :func:`run` is the process around it."""
     protect_std_fds()  # no file of ours may become fd 1 when stdout was closed
     if not cwd_exists():
         return 2

@@ -33,6 +33,7 @@ What holds for an output path (``--out``, ``normalmap``'s OUT, ``report``'s file
 
 from __future__ import annotations
 
+import importlib
 import io
 import os
 import stat
@@ -184,15 +185,50 @@ def writable_extensions(frames: bool = False) -> list[str]:
     return sorted(_writable_formats(frames))
 
 
+#: The Pillow plugin of each common extension (PIL.<name>ImagePlugin).
+_PLUGINS = {".png": "Png", ".apng": "Png", ".jpg": "Jpeg", ".jpeg": "Jpeg", ".gif": "Gif",
+            ".bmp": "Bmp", ".ppm": "Ppm", ".webp": "WebP", ".tif": "Tiff", ".tiff": "Tiff"}
+#: A file extension of each of those plugins' formats.
+_EXTENSION_OF = {"PNG": ".png", "JPEG": ".jpg", "GIF": ".gif", "BMP": ".bmp", "PPM": ".ppm",
+                 "WEBP": ".webp", "TIFF": ".tif"}
+
+
+def _load_plugin(ext: str) -> None:
+    """Register the Pillow plugin for ``ext``: that plugin alone where it is a common
+    one (a .png shot imports PngImagePlugin only), else preinit()'s five. Both are far
+    cheaper than init() (which registered_extensions() calls), importing all forty: a
+    tenth of a shot's start-up. Full init maps these extensions the same way
+    (tests/test_startup.py)."""
+    name = _PLUGINS.get(ext)
+    if name is not None:
+        try:
+            importlib.import_module(f"PIL.{name}ImagePlugin")
+            return
+        except ImportError:
+            pass
+    Image.preinit()
+
+
+def _save(image: Image.Image, buf: io.BytesIO, fmt: str, options: dict[str, object]) -> None:
+    """``image.save(buf, format=fmt)``, without the five plugins Pillow's save() imports
+    whenever it is given a format: for a common format the buffer is given a file name
+    of that format's extension instead, and Pillow imports that one plugin."""
+    ext = _EXTENSION_OF.get(fmt)
+    if ext is not None:
+        _load_plugin(ext)
+    if ext is None or Image.EXTENSION.get(ext) != fmt:
+        image.save(buf, format=fmt, **options)
+        return
+    buf.name = f"picture{ext}"  # type: ignore[attr-defined]
+    image.save(buf, **options)
+
+
 def image_format(path: str | os.PathLike[str], frames: bool = False) -> str:
     """The Pillow format the extension of ``path`` asks for; one line if none writes it."""
     if str(path) == STDOUT:
         return "PNG"
     ext = Path(path).suffix.lower()
-    # The common formats first: Pillow's preinit() loads five plugins, where init() (which
-    # registered_extensions() calls) imports all forty, a tenth of a shot's start-up.
-    # Full init maps these extensions the same way (tests/test_startup.py).
-    Image.preinit()
+    _load_plugin(ext)
     fmt = Image.EXTENSION.get(ext)
     if fmt is None or fmt not in (Image.SAVE_ALL if frames else Image.SAVE):
         fmt = _writable_formats(frames).get(ext)
@@ -258,7 +294,7 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
             delay = max(GIF_MIN_DELAY_MS, delay)
         options.update(save_all=True, append_images=images[1:], loop=0, duration=delay)
     try:
-        images[0].save(buf, format=fmt, **options)
+        _save(images[0], buf, fmt, options)
     except (OSError, ValueError, KeyError, TypeError) as exc:
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         w, h = images[0].size

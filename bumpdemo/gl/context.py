@@ -19,9 +19,7 @@ variable ``BUMPDEMO_BACKEND`` pins the backend that "auto" means.
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import os
-import shutil
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -46,6 +44,8 @@ def debian_like(os_release: Path = Path("/etc/os-release")) -> bool:
     try:
         text = os_release.read_text(errors="replace").lower()
     except OSError:
+        import shutil  # here, not at the top: 5 ms of every shot's start-up
+
         return shutil.which("apt-get") is not None
     ids = [line.split("=", 1)[1].strip().strip('"') for line in text.splitlines()
            if line.startswith(("id=", "id_like="))]
@@ -98,6 +98,8 @@ class _OSMesaLoader:
     """
 
     def __init__(self) -> None:
+        import ctypes.util  # here, not at the top: 10 ms (subprocess, tempfile) of a shot
+
         found = ctypes.util.find_library("OSMesa")
         names = [found] if found else ["libOSMesa.so.8", "libOSMesa.so.6"]  # .6: older Debian
         errors = []
@@ -204,11 +206,38 @@ def _egl_libraries() -> dict[str, str]:
     return dict(_EGL_SONAMES)
 
 
+#: glcontext's EGL settings and the environment variables that override them.
+_EGL_ENVIRONMENT = {"libgl": ("GLCONTEXT_LINUX_LIBGL", str),
+                    "libegl": ("GLCONTEXT_LINUX_LIBEGL", str),
+                    "glversion": ("GLCONTEXT_GLVERSION", int),
+                    "device_index": ("GLCONTEXT_DEVICE_INDEX", int)}
+
+
+def _create_egl() -> moderngl.Context:
+    """An EGL context. Where the usual sonames load, glcontext's EGL loader is made here
+    and handed to moderngl: glcontext's own backend lookup imports ``ctypes.util`` (with
+    subprocess and tempfile: 10 ms of a shot) only to find libraries we already named.
+    Its environment variables are read as it reads them."""
+    libs = _egl_libraries()
+    try:
+        from glcontext import egl
+    except ImportError:
+        libs = {}
+    if not libs:
+        return moderngl.create_context(standalone=True, backend="egl", require=GL_REQUIRE,
+                                       **libs)
+    settings: dict[str, Any] = {"mode": "standalone", "glversion": GL_REQUIRE, **libs}
+    for key, (variable, kind) in _EGL_ENVIRONMENT.items():
+        if variable in os.environ:
+            settings[key] = kind(os.environ[variable])
+    return moderngl.create_context(standalone=True, require=GL_REQUIRE,
+                                   context=egl.create_context(**settings))
+
+
 def _create(backend: str) -> tuple[moderngl.Context, Any]:
     """The context and whatever must stay alive with it (OSMesa's loader, glfw's window)."""
     if backend == "egl":
-        return moderngl.create_context(standalone=True, backend="egl", require=GL_REQUIRE,
-                                       **_egl_libraries()), None
+        return _create_egl(), None
     if backend == "osmesa":
         loader = _OSMesaLoader()
         return (moderngl.create_context(standalone=True, context=loader, require=GL_REQUIRE),

@@ -2,8 +2,17 @@
 
 The article's custom mipmaps are "handed to OpenGL level by level with
 ``glTexImage2D``" instead of letting ``gluBuild2DMipmaps`` average signed vectors as
-colours. :func:`upload_mipmapped_2d` does exactly that. Colour and grey textures may
-use the driver's box filter (``build_mipmaps``), which is right for them.
+colours. :func:`upload_mipmapped_2d` does exactly that, and so does :func:`upload_color`
+with the box-filtered chain of :func:`bumpdemo.maps.mipmaps.color_mip_chain`: no
+texture of ours asks the driver to generate mipmaps (``glGenerateMipmap`` makes
+llvmpipe compile a blit shader per format, 150-230 ms of a process's start), except
+float grey textures, which keep the driver's filter.
+
+moderngl 5.13 cannot allocate a mip level without generating it, so the levels go
+through ``glTexImage2D`` itself, loaded from the context's own GL loader
+(:class:`_RawGL`); where a context has no such loader, the old way (``build_mipmaps``
+to allocate, then every level overwritten) is used. moderngl then does not know the
+levels exist and refuses ``Texture.read(level=k)``: :func:`read_level` reads any level.
 
 All arrays are uploaded **as they are**, in GL row order (row 0 = t = 0): no flips
 here. Textures that tile (normal maps, colour, emboss maps on the wrapping torus)
@@ -15,12 +24,13 @@ The cube map filters seamlessly across face edges, unlike 2001 hardware
 
 from __future__ import annotations
 
+import ctypes
 from collections.abc import Sequence
 
 import moderngl
 import numpy as np
 
-from ..maps.mipmaps import mip_level_shapes
+from ..maps.mipmaps import color_mip_chain, is_power_of_two, mip_level_shapes
 
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 
@@ -30,6 +40,93 @@ NEAREST = (moderngl.NEAREST, moderngl.NEAREST)
 
 
 _DTYPES = {np.dtype(np.uint8): "f1", np.dtype(np.float32): "f4"}
+
+GL_TEXTURE_2D = 0x0DE1
+GL_TEXTURE0 = 0x84C0
+GL_TEXTURE_MAX_LEVEL = 0x813D
+GL_TEXTURE_INTERNAL_FORMAT = 0x1003
+GL_UNPACK_ALIGNMENT, GL_PACK_ALIGNMENT = 0x0CF5, 0x0D05
+_FORMATS = {1: 0x1903, 2: 0x8227, 3: 0x1907, 4: 0x1908}  # GL_RED, GL_RG, GL_RGB, GL_RGBA
+_TYPES = {"f1": 0x1401, "f4": 0x1406}  # GL_UNSIGNED_BYTE, GL_FLOAT
+
+_u, _i, _p = ctypes.c_uint, ctypes.c_int, ctypes.c_void_p
+_SIGNATURES = {
+    "glActiveTexture": (_u,),
+    "glBindTexture": (_u, _u),
+    "glPixelStorei": (_u, _i),
+    "glTexParameteri": (_u, _u, _i),
+    "glGetTexLevelParameteriv": (_u, _i, _u, ctypes.POINTER(_i)),
+    "glTexImage2D": (_u, _i, _i, _i, _i, _i, _u, _u, _p),
+    "glGetTexImage": (_u, _i, _u, _u, _p),
+}
+
+
+class _RawGL:
+    """The handful of GL 1.x entry points moderngl 5.13 does not expose, from the
+    context's own loader (the one moderngl loaded everything else with)."""
+
+    def __init__(self, load) -> None:  # noqa: ANN001 - glcontext's load(name) -> address
+        for name, args in _SIGNATURES.items():
+            address = load(name)
+            if not address:
+                raise LookupError(name)
+            setattr(self, name[2:], ctypes.CFUNCTYPE(None, *args)(address))
+
+    def bind(self, ctx: moderngl.Context, tex: moderngl.Texture) -> None:
+        """Bind ``tex`` on moderngl's scratch unit (which moderngl rebinds before use)."""
+        self.ActiveTexture(GL_TEXTURE0 + ctx.default_texture_unit)
+        self.BindTexture(GL_TEXTURE_2D, tex.glo)
+
+
+_RAW: dict[int, _RawGL | None] = {}
+
+
+def _raw_gl(ctx: moderngl.Context) -> _RawGL | None:
+    """The raw entry points for ``ctx``, or None where its loader cannot give them."""
+    key = id(ctx.mglo)
+    if key not in _RAW:
+        try:
+            _RAW[key] = _RawGL(ctx.mglo._context.load)
+        except (AttributeError, LookupError, TypeError):
+            _RAW[key] = None
+    return _RAW[key]
+
+
+def _write_levels(ctx: moderngl.Context, tex: moderngl.Texture, data: list[np.ndarray],
+                  dtype: str) -> None:
+    """Levels 1.. of ``tex`` (level 0 is already there) set to ``data[1:]``."""
+    raw = _raw_gl(ctx)
+    if raw is None:
+        tex.build_mipmaps(0, len(data) - 1)  # allocation only; overwritten below
+        for i, a in enumerate(data[1:], start=1):
+            tex.write(a, level=i)
+        return
+    raw.bind(ctx, tex)
+    internal = ctypes.c_int()
+    raw.GetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_INTERNAL_FORMAT,
+                               ctypes.byref(internal))
+    raw.PixelStorei(GL_UNPACK_ALIGNMENT, 1)
+    for i, a in enumerate(data[1:], start=1):
+        raw.TexImage2D(GL_TEXTURE_2D, i, internal.value, a.shape[1], a.shape[0], 0,
+                       _FORMATS[a.shape[2]], _TYPES[dtype], a.ctypes.data)
+    raw.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, len(data) - 1)
+
+
+def read_level(ctx: moderngl.Context, tex: moderngl.Texture, level: int) -> np.ndarray:
+    """Level ``level`` of a 2-D texture made here, as a (h, w, components) array of its
+    dtype, whether or not moderngl knows the level exists."""
+    dtype = np.dtype(np.uint8 if tex.dtype == "f1" else np.float32)
+    w, h = max(1, tex.width >> level), max(1, tex.height >> level)
+    raw = _raw_gl(ctx)
+    if raw is None:
+        data = tex.read(level=level, alignment=1)
+        return np.frombuffer(data, dtype).reshape(h, w, tex.components).copy()
+    out = np.empty((h, w, tex.components), dtype)
+    raw.bind(ctx, tex)
+    raw.PixelStorei(GL_PACK_ALIGNMENT, 1)
+    raw.GetTexImage(GL_TEXTURE_2D, level, _FORMATS[tex.components], _TYPES[tex.dtype],
+                    out.ctypes.data)
+    return out
 
 
 def _image(arr: np.ndarray, what: str) -> tuple[np.ndarray, int, str]:
@@ -63,10 +160,8 @@ def upload_mipmapped_2d(
 
     ``levels[i]`` must have OpenGL's size for level i (``max(1, w >> i)`` ×
     ``max(1, h >> i)``); a chain may stop before 1×1 (the texture's max level is then
-    ``len(levels) − 1``). moderngl 5.13 cannot allocate a level without generating it
-    and refuses ``write(level=i)`` beyond the levels it knows, so ``build_mipmaps`` is
-    called once purely to allocate storage — every level it produced is then
-    overwritten by ours (the readback test checks this byte for byte).
+    ``len(levels) − 1``). Levels past 0 go through ``glTexImage2D`` (module docstring;
+    the read-back test checks every level byte for byte).
     """
     if len(levels) == 0:
         raise ValueError("upload_mipmapped_2d needs at least one level")
@@ -85,9 +180,7 @@ def upload_mipmapped_2d(
         data.append(a)
     tex = ctx.texture((w, h), comps, first, dtype=dtype)
     if len(data) > 1:
-        tex.build_mipmaps(0, len(data) - 1)  # allocation only; overwritten below
-        for i, a in enumerate(data[1:], start=1):
-            tex.write(a, level=i)
+        _write_levels(ctx, tex, data, dtype)
     tex.filter = filter if len(data) > 1 else (filter[1], filter[1])
     tex.repeat_x = tex.repeat_y = repeat
     if swizzle is not None:
@@ -99,9 +192,13 @@ def upload_color(
     ctx: moderngl.Context, rgb: np.ndarray, mipmaps: bool = True, *, repeat: bool = True,
     swizzle: str | None = None,
 ) -> moderngl.Texture:
-    """A colour (or grey) texture; its mipmaps come from the driver's box filter (right
-    for colour and for heights). ``swizzle`` as for :func:`upload_mipmapped_2d`."""
+    """A colour (or grey) texture with box-filtered mipmaps (right for colour and for
+    heights): :func:`~bumpdemo.maps.mipmaps.color_mip_chain` for 8-bit data with
+    power-of-two sides, the driver's filter otherwise. ``swizzle`` as for
+    :func:`upload_mipmapped_2d`."""
     a, comps, dtype = _image(rgb, "colour texture")
+    if mipmaps and dtype == "f1" and all(map(is_power_of_two, a.shape[:2])):
+        return upload_mipmapped_2d(ctx, color_mip_chain(a), repeat=repeat, swizzle=swizzle)
     tex = ctx.texture((a.shape[1], a.shape[0]), comps, a, dtype=dtype)
     if mipmaps:
         tex.build_mipmaps()

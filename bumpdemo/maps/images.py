@@ -23,7 +23,6 @@ import logging
 import os
 import struct
 import sys
-import tempfile
 import warnings
 import zlib
 from collections.abc import Callable, Iterator
@@ -143,6 +142,8 @@ def c_stderr() -> Iterator[_Said]:
     except OSError:
         yield said
         return
+    import tempfile  # here: tempfile (with shutil and random) is 8 ms of a shot's start
+
     with tempfile.TemporaryFile() as sink:
         os.dup2(sink.fileno(), 2)
         try:

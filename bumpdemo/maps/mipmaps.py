@@ -178,6 +178,29 @@ def naive_mip_chain(rgba_level0: np.ndarray) -> list[np.ndarray]:
     return levels
 
 
+def color_mip_chain(rgb_level0: np.ndarray) -> list[np.ndarray]:
+    """A colour (or grey) texture's box-filtered mip chain, down to 1×1, in uint8.
+
+    Each level halves the one above along x, then along y, each halving taking the mean
+    of two texels rounded half up: ``(a + b + 1) >> 1``. That is a box filter with
+    llvmpipe's rounding (its ``glGenerateMipmap`` is two such lerps; this gives its
+    levels bit for bit), made here so that the levels are the same on every driver and
+    the driver compiles no mipmap generator for them.
+    """
+    a = _check_level0(rgb_level0, (1, 2, 3, 4), "color_mip_chain")
+    if a.dtype != np.uint8:
+        raise ValueError(f"color_mip_chain needs uint8 data, got {a.dtype}")
+    level = a.astype(np.uint16)
+    levels = [np.ascontiguousarray(a)]
+    while level.shape[:2] != (1, 1):
+        if level.shape[1] > 1:
+            level = (level[:, 0::2] + level[:, 1::2] + 1) >> 1
+        if level.shape[0] > 1:
+            level = (level[0::2] + level[1::2] + 1) >> 1
+        levels.append(level.astype(np.uint8))
+    return levels
+
+
 def float_mip_chain(vectors: np.ndarray) -> list[np.ndarray]:
     """Exact reference: plain means of the float vectors, *not* renormalised.
 
