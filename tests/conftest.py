@@ -12,6 +12,7 @@ import compileall
 import importlib.util
 import os
 import shutil
+import sys
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -39,6 +40,12 @@ if os.environ.get("CI") == "true":
 # inherited BUMPDEMO_CACHE=off does not hide the cache from the tests that need it).
 TEST_CACHE = Path(tempfile.mkdtemp(prefix="bumpdemo-test-cache-"))
 os.environ["BUMPDEMO_CACHE_DIR"] = str(TEST_CACHE / "bumpdemo")
+# Mesa keeps its compiled shaders in $XDG_CACHE_HOME/mesa_shader_cache; pointing
+# XDG_CACHE_HOME at the fresh folder would hide that cache too, and llvmpipe would JIT
+# every shader variant again (50-90 ms each, hundreds of them: a third of the suite).
+# MESA_SHADER_CACHE_DIR keeps Mesa where it was (it appends mesa_shader_cache itself).
+os.environ.setdefault("MESA_SHADER_CACHE_DIR", os.environ.get("XDG_CACHE_HOME")
+                      or str(Path.home() / ".cache"))
 os.environ["XDG_CACHE_HOME"] = str(TEST_CACHE)
 os.environ.pop("BUMPDEMO_CACHE", None)
 atexit.register(shutil.rmtree, TEST_CACHE, ignore_errors=True)
@@ -49,6 +56,10 @@ atexit.register(shutil.rmtree, TEST_CACHE, ignore_errors=True)
 # so the xdist workers doing the same at once is safe, and up-to-date files are skipped.
 for _package in ("bumpdemo", "tests"):
     compileall.compile_dir(Path(__file__).resolve().parents[1] / _package, quiet=1)
+# The same for pytest's assertion rewriting: it keeps each rewritten test module in
+# __pycache__ unless bytecode writing is off, and rewrites all of them (4 s a worker)
+# in every session otherwise. The test modules are imported after this file.
+sys.dont_write_bytecode = False
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
 FAILURE_DIR = Path(__file__).parent / "_failures"

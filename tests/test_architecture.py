@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import ast
+import functools
 import re
 import subprocess
 import sys
@@ -38,10 +39,18 @@ def module_name(path: Path) -> str:
 MODULES = {module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
 
 
-def imports(name: str) -> list[tuple[str, bool]]:
+@functools.cache
+def syntax(name: str) -> ast.Module:
+    """Module ``name``'s syntax tree, parsed once per session (every test here reads
+    the same files; callers must not change the tree)."""
+    return ast.parse(MODULES[name].read_text(encoding="utf-8"))
+
+
+@functools.cache
+def imports(name: str) -> tuple[tuple[str, bool], ...]:
     """(imported bumpdemo module, at function level?) for every import in module ``name``."""
     path = MODULES[name]
-    tree = ast.parse(path.read_text(encoding="utf-8"))
+    tree = syntax(name)
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found: list[tuple[str, bool]] = []
 
@@ -63,7 +72,7 @@ def imports(name: str) -> list[tuple[str, bool]]:
 
     visit(tree, False)
     found.extend((target, True) for target in lazy_table(name))
-    return found
+    return tuple(found)
 
 
 #: The documented lazy-import tables (docs/architecture.md): module → the name of a dict
@@ -77,7 +86,7 @@ def lazy_table(name: str) -> list[str]:
     """The modules listed in ``name``'s lazy-import table (none if it has none)."""
     if name not in LAZY_TABLES:
         return []
-    for node in ast.walk(ast.parse(MODULES[name].read_text(encoding="utf-8"))):
+    for node in ast.walk(syntax(name)):
         target = (node.targets[0] if isinstance(node, ast.Assign) else node.target
                   if isinstance(node, ast.AnnAssign) else None)
         if isinstance(target, ast.Name) and target.id == LAZY_TABLES[name]:
@@ -208,23 +217,35 @@ def spellings(name: str, words: set[str]) -> tuple[int, int]:
     all of them (a table, which is how a vocabulary with data is defined). Subsets —
     a selection such as the techniques a sweep covers — are not a definition.
     ``TechniqueInfo("name", …)`` calls that register every word are a table too."""
-    sequences = tables = 0
-    tree = ast.parse(MODULES[name].read_text(encoding="utf-8"))
-    registered = {node.args[0].value for node in ast.walk(tree)
-                  if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "TechniqueInfo"
-                  and node.args and isinstance(node.args[0], ast.Constant)}
-    if words <= registered:
-        tables += 1
-    for node in ast.walk(tree):
-        is_table = isinstance(node, ast.Dict)
-        items = (node.keys if is_table else node.elts
-                 if isinstance(node, (ast.Tuple, ast.List, ast.Set)) else [])
-        strings = {i.value for i in items if isinstance(i, ast.Constant)
-                   and isinstance(i.value, str)}
+    registered, literals = _literals(name)
+    tables = int(words <= registered)
+    sequences = 0
+    for is_table, strings in literals:
         if words <= strings:
             tables += is_table
             sequences += not is_table
     return sequences, tables
+
+
+@functools.cache
+def _literals(name: str) -> tuple[frozenset[str], tuple[tuple[bool, frozenset[str]], ...]]:
+    """Module ``name``'s ``TechniqueInfo`` names, and the strings of each of its
+    collection literals (is it a dict?, its string keys or items)."""
+    tree = syntax(name)
+    registered = frozenset(
+        node.args[0].value for node in ast.walk(tree)
+        if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "TechniqueInfo"
+        and node.args and isinstance(node.args[0], ast.Constant))
+    literals = []
+    for node in ast.walk(tree):
+        is_table = isinstance(node, ast.Dict)
+        items = (node.keys if is_table else node.elts
+                 if isinstance(node, (ast.Tuple, ast.List, ast.Set)) else [])
+        strings = frozenset(i.value for i in items if isinstance(i, ast.Constant)
+                            and isinstance(i.value, str))
+        if strings:
+            literals.append((is_table, strings))
+    return registered, tuple(literals)
 
 
 @pytest.mark.parametrize("vocabulary", sorted(VOCABULARIES))
