@@ -219,10 +219,10 @@ def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | 
     """The picture `reference` should draw, rounded to 8 bits (background uncovered).
 
     ``color_levels``: the colour texture's mip levels (uint8) as the GPU holds them.
-    They are the driver's (``glGenerateMipmap``), whose rounding is its own — Mesa's
-    levels come out 0.1–0.5 of a level brighter per level than a box filter rounded
-    to nearest — so tests pass the levels read back from GL (texels, not shading);
-    without them a box filter (:func:`box_chain`) stands in.
+    They are bumpdemo's ``color_mip_chain`` (each halving rounded half up, llvmpipe's
+    own rounding), whose levels come out 0.1–0.5 of a level brighter per level than a
+    box filter rounded to nearest — so tests pass the levels read back from GL (texels,
+    not shading); without them a box filter (:func:`box_chain`) stands in.
     """
     hits = cast(scene, size)
     R = scene.major_radius / hits.unit

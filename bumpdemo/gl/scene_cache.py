@@ -164,10 +164,9 @@ class SceneResources:
 
         def build() -> moderngl.Texture:
             rgb = color_texture_of(color_source(scene), self.max_texture_size)
-            # Uploaded as opaque RGBA, not RGB: the same texel values (and mip levels, the
-            # driver filters each channel alone), but one format with the normal map, so
-            # a driver that compiles its mipmap generator per format on first use
-            # (llvmpipe: ~65 ms a format) does so once per process, not twice.
+            # Uploaded as opaque RGBA, not RGB: the same texel values and mip levels
+            # (maps.mipmaps.color_mip_chain filters each channel alone), in the normal
+            # map's format.
             opaque = np.empty((*rgb.shape[:2], 4), np.uint8)
             opaque[..., :3] = rgb
             opaque[..., 3] = 255

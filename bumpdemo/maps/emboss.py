@@ -68,8 +68,9 @@ def emboss_mip_chains(
 ) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Mip chains of (bump, inverted) that stay complementary at *every* level.
 
-    The driver's ``build_mipmaps`` rounds each level of each texture on its own, and
-    those roundings pile up level by level: measured on llvmpipe, bump + inverted
+    A box filter that rounds each level of each texture on its own (the driver's
+    ``build_mipmaps``, or :func:`~bumpdemo.maps.mipmaps.color_mip_chain`) lets those
+    roundings pile up level by level: measured on llvmpipe, bump + inverted
     drifted up to 136/255 instead of 128 at the smaller levels, which shows as a
     brightening of minified emboss regions even with no shift at all. Here the
     *heights* are box-averaged in float and each level is encoded with
