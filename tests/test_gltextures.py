@@ -221,3 +221,22 @@ def test_colour_chain_matches_llvmpipe(ctx):
             assert np.array_equal(got, level), k
     finally:
         tex.release()
+
+
+@pytest.mark.parametrize("backend", ["egl", "osmesa"])
+def test_both_headless_loaders_give_the_raw_level_upload(gl_ctx, backend):
+    """EGL's glcontext loader and our OSMesa loader both hand out glTexImage2D, so
+    neither backend falls back to build_mipmaps (and its per-format shader compile)."""
+    from bumpdemo.errors import BackendUnavailable
+    from bumpdemo.gl.context import create_headless_context, make_current, release_context
+    from bumpdemo.gl.textures import _raw_gl
+
+    try:
+        other = create_headless_context(backend)
+    except BackendUnavailable as exc:
+        pytest.skip(str(exc))
+    try:
+        assert _raw_gl(other) is not None
+    finally:
+        release_context(other)
+        make_current(gl_ctx)

@@ -25,6 +25,7 @@ The cube map filters seamlessly across face edges, unlike 2001 hardware
 from __future__ import annotations
 
 import ctypes
+import weakref
 from collections.abc import Sequence
 
 import moderngl
@@ -78,15 +79,20 @@ class _RawGL:
         self.BindTexture(GL_TEXTURE_2D, tex.glo)
 
 
-_RAW: dict[int, _RawGL | None] = {}
+#: Per context (weakly: a released context's entry goes with it, and a new context
+#: never finds another's, possibly another library's, function pointers).
+_RAW: weakref.WeakKeyDictionary[moderngl.Context, _RawGL | None] = weakref.WeakKeyDictionary()
 
 
 def _raw_gl(ctx: moderngl.Context) -> _RawGL | None:
     """The raw entry points for ``ctx``, or None where its loader cannot give them."""
-    key = id(ctx.mglo)
+    key = ctx
     if key not in _RAW:
+        loader = getattr(ctx.mglo, "_context", None)
+        # moderngl asks its loaders for load_opengl_function (glcontext's also have load)
+        load = getattr(loader, "load_opengl_function", None) or getattr(loader, "load", None)
         try:
-            _RAW[key] = _RawGL(ctx.mglo._context.load)
+            _RAW[key] = _RawGL(load)
         except (AttributeError, LookupError, TypeError):
             _RAW[key] = None
     return _RAW[key]
