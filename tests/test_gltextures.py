@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -226,17 +228,23 @@ def test_colour_chain_matches_llvmpipe(ctx):
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
 def test_both_headless_loaders_give_the_raw_level_upload(gl_ctx, backend):
     """EGL's glcontext loader and our OSMesa loader both hand out glTexImage2D, so
-    neither backend falls back to build_mipmaps (and its per-format shader compile)."""
-    from bumpdemo.errors import BackendUnavailable
-    from bumpdemo.gl.context import create_headless_context, make_current, release_context
-    from bumpdemo.gl.textures import _raw_gl
+    neither backend falls back to build_mipmaps (and its per-format shader compile).
+    In a process of its own: an OSMesa context released here would leave the shared
+    EGL one unusable (the two Mesa front ends share one GL dispatch)."""
+    import subprocess
+    import sys
 
-    try:
-        other = create_headless_context(backend)
-    except BackendUnavailable as exc:
-        pytest.skip(str(exc))
-    try:
-        assert _raw_gl(other) is not None
-    finally:
-        release_context(other)
-        make_current(gl_ctx)
+    code = ("import sys\n"
+            "from bumpdemo.errors import BackendUnavailable\n"
+            "from bumpdemo.gl.context import create_headless_context\n"
+            "from bumpdemo.gl.textures import _raw_gl\n"
+            "try:\n"
+            "    ctx = create_headless_context(sys.argv[1])\n"
+            "except BackendUnavailable as exc:\n"
+            "    print(exc); sys.exit(3)\n"
+            "sys.exit(0 if _raw_gl(ctx) is not None else 1)\n")
+    done = subprocess.run([sys.executable, "-c", code, backend], capture_output=True,
+                          text=True, timeout=60)
+    if done.returncode == 3 and os.environ.get("CI") != "true":
+        pytest.skip(done.stdout.strip())
+    assert done.returncode == 0, done.stdout + done.stderr
