@@ -137,3 +137,21 @@ def test_lazily_imported_combiner_names_are_the_functions_themselves():
             "from bumpdemo.combiners import *\n"
             "assert callable(read_c) and callable(embedded_scripts) and callable(c_source)\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def test_the_quick_exit_loses_no_output_and_keeps_the_status(renderer, tmp_path):
+    """The process ends with os._exit after main (bumpdemo.cli.run): a picture on a
+    pipe, a long text on a pipe and an error's status and line arrive whole."""
+    from tests.helpers import run_bumpdemo, run_bumpdemo_process
+
+    args = ["--technique", "dot3", "--size", "96x80", "--set", "light=1,2,3"]
+    piped = run_bumpdemo_process("shot", *args, "--out", "-", text=False)
+    assert piped.returncode == 0 and piped.stderr == b""
+    (tmp_path / "f.png").write_bytes(b"")
+    assert run_bumpdemo_process("shot", *args, "--out", tmp_path / "f.png").returncode == 0
+    assert piped.stdout == (tmp_path / "f.png").read_bytes()
+    long = run_bumpdemo_process("completion", "bash")
+    assert long.returncode == 0 and long.stdout == run_bumpdemo("completion", "bash").stdout
+    assert len(long.stdout) > 4096  # more than one pipe write's worth
+    bad = run_bumpdemo_process("shot", "--size", "0x0")
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
