@@ -167,21 +167,20 @@ def test_colour_levels_are_ours_on_both_upload_paths(ctx, shape, monkeypatch):
     chain = color_mip_chain(rgb)
     assert [c.shape[:2] for c in chain] == [(max(1, shape[0] >> k), max(1, shape[1] >> k))
                                             for k in range(len(chain))]
+
+    def uploaded_levels_are_the_chain() -> None:
+        tex = textures.upload_color(ctx, rgb)
+        try:
+            for k, level in enumerate(chain):
+                assert np.array_equal(textures.read_level(ctx, tex, k), level), k
+        finally:
+            tex.release()
+
     with monkeypatch.context() as m:
         m.setattr(moderngl.Texture, "build_mipmaps", refuse)
-        tex = textures.upload_color(ctx, rgb)
-    try:
-        for k, level in enumerate(chain):
-            assert np.array_equal(textures.read_level(ctx, tex, k), level), k
-    finally:
-        tex.release()
+        uploaded_levels_are_the_chain()
     monkeypatch.setattr(textures, "_raw_gl", lambda _ctx: None)
-    tex = textures.upload_color(ctx, rgb)
-    try:
-        for k, level in enumerate(chain):
-            assert np.array_equal(textures.read_level(ctx, tex, k), level), k
-    finally:
-        tex.release()
+    uploaded_levels_are_the_chain()
 
 
 def test_colour_chain_is_a_box_filter():
