@@ -247,3 +247,26 @@ def test_both_headless_loaders_give_the_raw_level_upload(gl_ctx, backend):
     if done.returncode == 3 and os.environ.get("CI") != "true":
         pytest.skip(done.stdout.strip())
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_a_failed_raw_call_is_a_moderngl_error(ctx):
+    """The raw path checks glGetError as moderngl does for its own calls: a level the
+    texture cannot have is an error, not an array of whatever memory held."""
+    import moderngl
+
+    from bumpdemo.gl.textures import read_level, upload_color, upload_mipmapped_2d
+    from bumpdemo.maps.mipmaps import color_mip_chain
+
+    tex = upload_color(ctx, np.zeros((8, 8, 3), np.uint8))
+    try:
+        with pytest.raises(moderngl.Error, match="reading mip level 40"):
+            read_level(ctx, tex, 40)
+        partial = upload_mipmapped_2d(ctx, color_mip_chain(np.ones((8, 8, 3), np.uint8))[:2])
+        try:  # a level inside GL's range that this chain stops before
+            with pytest.raises(moderngl.Error, match="no such level"):
+                read_level(ctx, partial, 2)
+        finally:
+            partial.release()
+        assert read_level(ctx, tex, 3).shape == (1, 1, 3)  # and the next call is clean
+    finally:
+        tex.release()

@@ -45,20 +45,21 @@ _DTYPES = {np.dtype(np.uint8): "f1", np.dtype(np.float32): "f4"}
 GL_TEXTURE_2D = 0x0DE1
 GL_TEXTURE0 = 0x84C0
 GL_TEXTURE_MAX_LEVEL = 0x813D
-GL_TEXTURE_INTERNAL_FORMAT = 0x1003
+GL_TEXTURE_INTERNAL_FORMAT, GL_TEXTURE_WIDTH = 0x1003, 0x1000
 GL_UNPACK_ALIGNMENT, GL_PACK_ALIGNMENT = 0x0CF5, 0x0D05
 _FORMATS = {1: 0x1903, 2: 0x8227, 3: 0x1907, 4: 0x1908}  # GL_RED, GL_RG, GL_RGB, GL_RGBA
 _TYPES = {"f1": 0x1401, "f4": 0x1406}  # GL_UNSIGNED_BYTE, GL_FLOAT
 
 _u, _i, _p = ctypes.c_uint, ctypes.c_int, ctypes.c_void_p
-_SIGNATURES = {
-    "glActiveTexture": (_u,),
-    "glBindTexture": (_u, _u),
-    "glPixelStorei": (_u, _i),
-    "glTexParameteri": (_u, _u, _i),
-    "glGetTexLevelParameteriv": (_u, _i, _u, ctypes.POINTER(_i)),
-    "glTexImage2D": (_u, _i, _i, _i, _i, _i, _u, _u, _p),
-    "glGetTexImage": (_u, _i, _u, _u, _p),
+_SIGNATURES = {  # name: (result, arguments)
+    "glActiveTexture": (None, (_u,)),
+    "glBindTexture": (None, (_u, _u)),
+    "glPixelStorei": (None, (_u, _i)),
+    "glTexParameteri": (None, (_u, _u, _i)),
+    "glGetTexLevelParameteriv": (None, (_u, _i, _u, ctypes.POINTER(_i))),
+    "glTexImage2D": (None, (_u, _i, _i, _i, _i, _i, _u, _u, _p)),
+    "glGetTexImage": (None, (_u, _i, _u, _u, _p)),
+    "glGetError": (_u, ()),
 }
 
 
@@ -67,16 +68,26 @@ class _RawGL:
     context's own loader (the one moderngl loaded everything else with)."""
 
     def __init__(self, load) -> None:  # noqa: ANN001 - glcontext's load(name) -> address
-        for name, args in _SIGNATURES.items():
+        for name, (result, args) in _SIGNATURES.items():
             address = load(name)
             if not address:
                 raise LookupError(name)
-            setattr(self, name[2:], ctypes.CFUNCTYPE(None, *args)(address))
+            setattr(self, name[2:], ctypes.CFUNCTYPE(result, *args)(address))
 
     def bind(self, ctx: moderngl.Context, tex: moderngl.Texture) -> None:
-        """Bind ``tex`` on moderngl's scratch unit (which moderngl rebinds before use)."""
+        """Bind ``tex`` on moderngl's scratch unit (which moderngl rebinds before use),
+        with no GL error left over from before."""
+        for _ in range(8):  # glGetError hands one flag a call; a lost context repeats
+            if not self.GetError():
+                break
         self.ActiveTexture(GL_TEXTURE0 + ctx.default_texture_unit)
         self.BindTexture(GL_TEXTURE_2D, tex.glo)
+
+    def check(self, what: str) -> None:
+        """Raise moderngl.Error (what moderngl raises for its own calls) if GL failed."""
+        error = self.GetError()
+        if error:
+            raise moderngl.Error(f"{what} failed (GL error 0x{error:04x})")
 
 
 #: Per context (weakly: a released context's entry goes with it, and a new context
@@ -116,6 +127,7 @@ def _write_levels(ctx: moderngl.Context, tex: moderngl.Texture, data: list[np.nd
         raw.TexImage2D(GL_TEXTURE_2D, i, internal.value, a.shape[1], a.shape[0], 0,
                        _FORMATS[a.shape[2]], _TYPES[dtype], a.ctypes.data)
     raw.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, len(data) - 1)
+    raw.check(f"uploading {len(data) - 1} mip levels")
 
 
 def read_level(ctx: moderngl.Context, tex: moderngl.Texture, level: int) -> np.ndarray:
@@ -127,11 +139,17 @@ def read_level(ctx: moderngl.Context, tex: moderngl.Texture, level: int) -> np.n
     if raw is None:
         data = tex.read(level=level, alignment=1)
         return np.frombuffer(data, dtype).reshape(h, w, tex.components).copy()
-    out = np.empty((h, w, tex.components), dtype)
     raw.bind(ctx, tex)
+    width = ctypes.c_int()
+    raw.GetTexLevelParameteriv(GL_TEXTURE_2D, level, GL_TEXTURE_WIDTH, ctypes.byref(width))
+    raw.check(f"reading mip level {level}")
+    if width.value != w:  # 0: a level the chain does not have
+        raise moderngl.Error(f"reading mip level {level}: the texture has no such level")
+    out = np.empty((h, w, tex.components), dtype)
     raw.PixelStorei(GL_PACK_ALIGNMENT, 1)
     raw.GetTexImage(GL_TEXTURE_2D, level, _FORMATS[tex.components], _TYPES[tex.dtype],
                     out.ctypes.data)
+    raw.check(f"reading mip level {level}")
     return out
 
 
