@@ -358,7 +358,7 @@ void main() {
 """
 
 
-def driver_color_levels(renderer, scene: Scene) -> list[np.ndarray]:  # noqa: ANN001
+def gl_color_levels(renderer, scene: Scene) -> list[np.ndarray]:  # noqa: ANN001
     """The colour texture's mip levels (RGB) as GL holds them, read back level by level
     (see torus_raycaster.shade)."""
     from bumpdemo.gl.textures import read_level

@@ -270,3 +270,20 @@ def test_a_failed_raw_call_is_a_moderngl_error(ctx):
         assert read_level(ctx, tex, 3).shape == (1, 1, 3)  # and the next call is clean
     finally:
         tex.release()
+
+
+def test_a_level_gl_refuses_is_one_line_and_writes_nothing(ctx, monkeypatch, tmp_path):
+    """An upload GL refuses (here: a bad pixel format, standing in for an allocation
+    that fails) is a BumpdemoError; from the command line one line, exit 2, no file."""
+    from bumpdemo.errors import BumpdemoError
+    from bumpdemo.gl import textures
+    from tests.helpers import assert_one_line_error, run_bumpdemo
+
+    monkeypatch.setattr(textures, "_FORMATS", {n: 0x1234 for n in range(1, 5)})
+    with pytest.raises(BumpdemoError, match=r"cannot make a 8x8 texture .*GL error 0x0500"):
+        textures.upload_color(ctx, np.zeros((8, 8, 3), np.uint8))
+    out = tmp_path / "x.png"
+    proc = run_bumpdemo("shot", "--technique", "dot3", "--size", "16x16", "--no-cache",
+                        "--out", out)
+    assert_one_line_error(proc, "texture")
+    assert not out.exists() and list(tmp_path.iterdir()) == []

@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 
 from bumpdemo import Scene
-from tests.helpers import driver_color_levels, render_with_depth
+from tests.helpers import gl_color_levels, render_with_depth
 from tests.torus_raycaster import cast, compare, shade, surface_frame
 
 SIZE = (192, 192)
@@ -40,7 +40,7 @@ MAX_INTERIOR = 8  # no seam line, no speckle
 
 def check_against_caster(renderer, scene: Scene, size=SIZE, technique="reference"):  # noqa: ANN001, ANN201
     image, depth = render_with_depth(renderer, scene, technique, size)
-    picture = shade(scene, size, driver_color_levels(renderer, scene))
+    picture = shade(scene, size, gl_color_levels(renderer, scene))
     result = compare(image, depth < 1.0, picture)
     assert picture.covered.mean() > 0.05 and image[picture.covered].std() > 10  # not flat
     assert result.stray == 0, f"{result.stray} holes or speckles"

@@ -155,3 +155,20 @@ def test_the_quick_exit_loses_no_output_and_keeps_the_status(renderer, tmp_path)
     assert len(long.stdout) > 4096  # more than one pipe write's worth
     bad = run_bumpdemo_process("shot", "--size", "0x0")
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_each_common_format_is_encoded_as_itself():
+    """encode_image names the buffer after the format's extension so that Pillow loads
+    that plugin alone: every common format must come out as that format."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    from bumpdemo.files.outputs import COMMON_FORMATS, encode_image, image_format
+
+    picture = np.arange(8 * 6 * 3, dtype=np.uint8).reshape(6, 8, 3)
+    for fmt, (ext, _, more) in COMMON_FORMATS.items():
+        assert all(image_format(f"x{e}") == fmt for e in (ext, *more)), fmt
+        with Image.open(io.BytesIO(encode_image(picture, fmt))) as img:
+            assert img.format == fmt and img.size == (8, 6), fmt

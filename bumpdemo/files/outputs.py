@@ -153,7 +153,16 @@ def emit(line: str) -> None:
 
 
 # ---------------------------------------------------------------------------- formats
-_COMMON = (".png", ".jpg", ".webp", ".bmp", ".tga", ".tif", ".gif", ".ppm")
+#: The common formats, in the order messages name them: Pillow format → (its usual
+#: extension, its plugin module ``PIL.<name>ImagePlugin``, its other extensions).
+COMMON_FORMATS: dict[str, tuple[str, str, tuple[str, ...]]] = {
+    "PNG": (".png", "Png", (".apng",)), "JPEG": (".jpg", "Jpeg", (".jpeg",)),
+    "WEBP": (".webp", "WebP", ()), "BMP": (".bmp", "Bmp", ()), "TGA": (".tga", "Tga", ()),
+    "TIFF": (".tif", "Tiff", (".tiff",)), "GIF": (".gif", "Gif", ()), "PPM": (".ppm", "Ppm", ()),
+}
+_COMMON = tuple(ext for ext, _, _ in COMMON_FORMATS.values())
+#: Extension → plugin, for the common formats' extensions.
+_PLUGINS = {e: plugin for ext, plugin, more in COMMON_FORMATS.values() for e in (ext, *more)}
 #: Video containers Pillow does not write: an animation asked for in one of them is
 #: refused with the way to get it (an animated PNG, lossless, converted by ffmpeg).
 VIDEO_EXTENSIONS = (".mp4", ".m4v", ".mov", ".mkv", ".webm", ".avi")
@@ -185,14 +194,6 @@ def writable_extensions(frames: bool = False) -> list[str]:
     return sorted(_writable_formats(frames))
 
 
-#: The Pillow plugin of each common extension (PIL.<name>ImagePlugin).
-_PLUGINS = {".png": "Png", ".apng": "Png", ".jpg": "Jpeg", ".jpeg": "Jpeg", ".gif": "Gif",
-            ".bmp": "Bmp", ".ppm": "Ppm", ".webp": "WebP", ".tif": "Tiff", ".tiff": "Tiff"}
-#: A file extension of each of those plugins' formats.
-_EXTENSION_OF = {"PNG": ".png", "JPEG": ".jpg", "GIF": ".gif", "BMP": ".bmp", "PPM": ".ppm",
-                 "WEBP": ".webp", "TIFF": ".tif"}
-
-
 def _load_plugin(ext: str) -> None:
     """Register the Pillow plugin for ``ext``: that plugin alone where it is a common
     one (a .png shot imports PngImagePlugin only), else preinit()'s five. Both are far
@@ -213,7 +214,7 @@ def _save(image: Image.Image, buf: io.BytesIO, fmt: str, options: dict[str, obje
     """``image.save(buf, format=fmt)``, without the five plugins Pillow's save() imports
     whenever it is given a format: for a common format the buffer is given a file name
     of that format's extension instead, and Pillow imports that one plugin."""
-    ext = _EXTENSION_OF.get(fmt)
+    ext = COMMON_FORMATS[fmt][0] if fmt in COMMON_FORMATS else None
     if ext is not None:
         _load_plugin(ext)
     if ext is None or Image.EXTENSION.get(ext) != fmt:

@@ -31,6 +31,7 @@ from collections.abc import Sequence
 import moderngl
 import numpy as np
 
+from ..errors import BumpdemoError
 from ..maps.mipmaps import color_mip_chain, is_power_of_two, mip_level_shapes
 
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
@@ -97,21 +98,21 @@ _RAW: weakref.WeakKeyDictionary[moderngl.Context, _RawGL | None] = weakref.WeakK
 
 def _raw_gl(ctx: moderngl.Context) -> _RawGL | None:
     """The raw entry points for ``ctx``, or None where its loader cannot give them."""
-    key = ctx
-    if key not in _RAW:
+    if ctx not in _RAW:
         loader = getattr(ctx.mglo, "_context", None)
         # moderngl asks its loaders for load_opengl_function (glcontext's also have load)
         load = getattr(loader, "load_opengl_function", None) or getattr(loader, "load", None)
         try:
-            _RAW[key] = _RawGL(load)
+            _RAW[ctx] = _RawGL(load)
         except (AttributeError, LookupError, TypeError):
-            _RAW[key] = None
-    return _RAW[key]
+            _RAW[ctx] = None
+    return _RAW[ctx]
 
 
-def _write_levels(ctx: moderngl.Context, tex: moderngl.Texture, data: list[np.ndarray],
-                  dtype: str) -> None:
-    """Levels 1.. of ``tex`` (level 0 is already there) set to ``data[1:]``."""
+def _write_levels(ctx: moderngl.Context, tex: moderngl.Texture, data: list[np.ndarray]
+                  ) -> None:
+    """Levels 1.. of ``tex`` (level 0 is already there) set to ``data[1:]``; a level GL
+    cannot take is one line (BumpdemoError), as a frame it cannot allocate is."""
     raw = _raw_gl(ctx)
     if raw is None:
         tex.build_mipmaps(0, len(data) - 1)  # allocation only; overwritten below
@@ -125,9 +126,14 @@ def _write_levels(ctx: moderngl.Context, tex: moderngl.Texture, data: list[np.nd
     raw.PixelStorei(GL_UNPACK_ALIGNMENT, 1)
     for i, a in enumerate(data[1:], start=1):
         raw.TexImage2D(GL_TEXTURE_2D, i, internal.value, a.shape[1], a.shape[0], 0,
-                       _FORMATS[a.shape[2]], _TYPES[dtype], a.ctypes.data)
+                       _FORMATS[a.shape[2]], _TYPES[tex.dtype], a.ctypes.data)
     raw.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, len(data) - 1)
-    raw.check(f"uploading {len(data) - 1} mip levels")
+    try:
+        raw.check(f"uploading {len(data) - 1} mip levels")
+    except moderngl.Error as exc:
+        tex.release()
+        raise BumpdemoError(f"cannot make a {tex.width}x{tex.height} texture ({exc}); out of "
+                            "GL memory? use smaller maps") from None
 
 
 def read_level(ctx: moderngl.Context, tex: moderngl.Texture, level: int) -> np.ndarray:
@@ -204,7 +210,7 @@ def upload_mipmapped_2d(
         data.append(a)
     tex = ctx.texture((w, h), comps, first, dtype=dtype)
     if len(data) > 1:
-        _write_levels(ctx, tex, data, dtype)
+        _write_levels(ctx, tex, data)
     tex.filter = filter if len(data) > 1 else (filter[1], filter[1])
     tex.repeat_x = tex.repeat_y = repeat
     if swizzle is not None:

@@ -32,7 +32,7 @@ import pytest
 
 from bumpdemo import Scene
 from tests.extremes import harness as H
-from tests.helpers import driver_color_levels, render_with_depth
+from tests.helpers import gl_color_levels, render_with_depth
 from tests.imagecompare import compare_images
 from tests.torus_raycaster import compare, shade
 
@@ -64,7 +64,7 @@ def test_reference_matches_the_caster(renderer, name):
     scene = CASES[name]
     image, depth = render_with_depth(renderer, scene, size=SIZE)
     assert np.isfinite(depth).all() and depth.min() >= 0.0
-    picture = shade(scene, SIZE, driver_color_levels(renderer, scene))
+    picture = shade(scene, SIZE, gl_color_levels(renderer, scene))
     result = compare(image, depth < 1.0, picture)
     assert picture.covered.mean() > 0.1
     assert result.stray == 0, f"{result.stray} holes or speckles"
