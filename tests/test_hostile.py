@@ -400,8 +400,9 @@ def fake_measurement(monkeypatch, files: dict[str, bytes] | None = None) -> None
     machine = {"gl_renderer": "fake", "cpu_count": "2"}
     monkeypatch.setattr(report_cli, "run_report",
                         lambda *a, **k: SimpleNamespace(machine=machine))
+    monkeypatch.setattr(report_cli, "plot_jobs", lambda report: [])
     monkeypatch.setattr(report_cli, "report_files",
-                        lambda report, command: (dict(files), ("One.", "Two."), False))
+                        lambda report, command, plots: (dict(files), ("One.", "Two."), False))
     # The heat maps render for real otherwise (seconds), and their maps go through the
     # on-disk cache, whose writes would count among the write phase's.
     monkeypatch.setattr(report_cli, "measure_where", lambda *a, **k: None)
@@ -518,7 +519,8 @@ import bumpdemo.cli.report as rc, bumpdemo.files.atomic as a
 machine = {{"gl_renderer": "x", "cpu_count": "1"}}
 rc.run_report = lambda *a, **k: types.SimpleNamespace(machine=machine)
 names = ("report.csv", "report.md", "findings.md")
-rc.report_files = lambda r, c: ({{n: b"new" for n in names}}, (), False)
+rc.plot_jobs = lambda r: []
+rc.report_files = lambda r, c, plots: ({{n: b"new" for n in names}}, (), False)
 # (the heat maps too, as in fake_measurement: else they render for real, and their map
 # cache's writes would be among the writes counted here)
 rc.measure_where = lambda *a, **k: None
@@ -779,3 +781,39 @@ def test_1_a_replaced_file_keeps_its_owner_and_mode(capsys, tmp_path, height_png
     assert main(capsys, "normalmap", str(height_png), str(out))[0] == 0
     st = out.stat()
     assert (st.st_uid, st.st_gid, stat.S_IMODE(st.st_mode)) == (4242, 4343, 0o604)
+
+
+# ------------------------------------------------------- the report's plot helpers
+def test_ctrl_c_or_a_kill_of_the_report_leaves_no_plot_helper(tmp_path):
+    """The report forks two plot helpers before its first line. Ctrl-C (SIGINT to the whole
+    process group, as a terminal sends it) is one line, status 130, no helper traceback;
+    after a SIGKILL of the report alone the helpers see their pipes close and exit. In
+    both cases no process of the group is left."""
+
+    for sig, whole_group in ((signal.SIGINT, True), (signal.SIGKILL, False)):
+        proc = subprocess.Popen([sys.executable, "-m", "bumpdemo", "report", "--quick",
+                                 "--out", str(tmp_path / f"r{int(sig)}")],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                start_new_session=True, cwd=ROOT)
+        try:
+            # The helpers are forked before the first line.
+            while not proc.stderr.readline().startswith("bumpdemo report: "):
+                assert proc.poll() is None, proc.stderr.read()
+            (os.killpg if whole_group else os.kill)(proc.pid, sig)
+            _, err = proc.communicate(timeout=30)
+            deadline = time.monotonic() + 10
+            while True:  # the helpers (same group) are gone too
+                try:
+                    os.killpg(proc.pid, 0)
+                except ProcessLookupError:
+                    break
+                assert time.monotonic() < deadline, "a plot helper outlived the report"
+                time.sleep(0.02)
+        finally:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+        if sig == signal.SIGINT:
+            assert proc.returncode == 130, err
+            assert "Traceback" not in err and err.strip().splitlines()[-1] == \
+                "bumpdemo: interrupted", err
+        assert not (tmp_path / f"r{int(sig)}").exists()

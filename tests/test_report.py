@@ -307,6 +307,29 @@ def test_recording_slots_sees_what_each_technique_reads(renderer):
     assert "slot" not in vars(resources)
 
 
+def test_the_views_of_a_configuration_read_the_same_maps(make_renderer):
+    """The report skips the warm-up frame between two views of one configuration
+    (measure module docstring): that holds only if the views change nothing but
+    uniforms. For one configuration of every technique the full report times (the
+    budget's steps too), every view reads the very same mesh, textures and cube map."""
+    from bumpdemo.report.stages import install as install_steps
+
+    one_each = {c.technique: c for c in reversed(all_configs(quick=False))}
+    with make_renderer() as renderer, keeping_every_slot(renderer.resources):
+        install_steps(renderer)
+        for config in one_each.values():
+            # Drawn once first: the maps are built then (and the CPU data they are built
+            # from is read then only).
+            capture(renderer, config.candidate_scene(VIEWS[-1]), config.technique, (8, 8))
+            seen = []
+            for view in VIEWS:
+                got = capture(renderer, config.candidate_scene(view), config.technique,
+                              (8, 8)).slots
+                seen.append({name: id(value) for name, value in got.items()})
+            assert seen[0] and all(s == seen[0] for s in seen), config.name
+    assert len(one_each) >= 8, sorted(one_each)
+
+
 def test_errors_are_deterministic(renderer):
     from bumpdemo.gl.context import make_current
 

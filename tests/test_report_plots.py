@@ -8,6 +8,7 @@ renderer (``get_window_extent``), as drawn into the PNG."""
 from __future__ import annotations
 
 import csv
+import os
 import re
 from pathlib import Path
 
@@ -224,3 +225,89 @@ def test_labels_crowding_the_legend_corner_move_the_legend_out():
             ax.get_window_extent(renderer).x1  # moved out, to the right
     finally:
         plt.close(fig)
+
+
+# ---- the helper processes that draw the plots (bumpdemo.report.plot_workers) -----------
+def _doubled(data: bytes) -> bytes:
+    return data * 2
+
+
+def _nothing() -> None:
+    return None
+
+
+def _fails_in_a_helper(parent: int) -> bytes:
+    if os.getpid() != parent:
+        raise RuntimeError("only in the helper")
+    return b"drawn here"
+
+
+def _kills_its_helper(parent: int) -> bytes:
+    if os.getpid() != parent:
+        os._exit(3)
+    return b"drawn here after the helper died"
+
+
+def test_plot_workers_give_what_drawing_here_gives():
+    """Every job's result in job order, whichever process drew it: a job that raises in
+    a helper, or kills it, is drawn here; the helpers are reaped at the end."""
+    from bumpdemo.report.plot_workers import PlotWorkers
+
+    me = os.getpid()
+    jobs = [("a", _doubled, (b"x",)), ("b", _nothing, ()), ("c", _fails_in_a_helper, (me,)),
+            ("d", _kills_its_helper, (me,)), ("e", _doubled, (b"yz",))]
+    with PlotWorkers(2) as workers:
+        pids = [pid for pid, _, _ in workers._workers]
+        assert len(pids) == 2
+        workers.send(jobs)
+        got = workers.results()
+    assert got == {"a": b"xx", "b": None, "c": b"drawn here",
+                   "d": b"drawn here after the helper died", "e": b"yzyz"}
+    assert list(got) == list("abcde")
+    for pid in pids:  # reaped: no zombie left behind
+        with pytest.raises(ChildProcessError):
+            os.waitpid(pid, os.WNOHANG)
+
+
+def test_plot_workers_ignore_ctrl_c_and_end_with_the_report():
+    """A helper survives the SIGINT a Ctrl-C sends the whole process group (the report
+    handles it), and leaving the block ends a waiting helper at once, and one still
+    drawing too when the block is left by an exception."""
+    import signal
+    import time
+
+    from bumpdemo.report.plot_workers import PlotWorkers
+
+    start = time.perf_counter()
+    with PlotWorkers(1) as workers:
+        (pid, _, _), = workers._workers
+        os.kill(pid, signal.SIGINT)
+        time.sleep(0.05)
+        assert os.waitpid(pid, os.WNOHANG) == (0, 0)  # still there
+    with pytest.raises(ChildProcessError):
+        os.waitpid(pid, os.WNOHANG)
+    with pytest.raises(KeyboardInterrupt), PlotWorkers(1) as workers:
+        workers.send([("slow", time.sleep, (30,))])
+        raise KeyboardInterrupt
+    assert time.perf_counter() - start < 5
+
+
+def _small_figure(plt, title: str):  # noqa: ANN001, ANN202
+    fig, ax = plt.subplots(figsize=(2, 1.5), dpi=50)
+    ax.plot([1, 2, 3], [3, 1, 2], marker="o")
+    ax.set_title(title)
+    return fig
+
+
+def test_a_plot_drawn_by_a_helper_is_the_same_png(plt):
+    """The bytes a helper sends are the bytes drawing the figure here gives (a small
+    figure through the report's own figure-to-PNG path)."""
+    from bumpdemo.report.output import _figure_png
+    from bumpdemo.report.plot_workers import PlotWorkers
+
+    job = ("small", _figure_png, (_small_figure, "drawn twice"))
+    with PlotWorkers(1) as workers:
+        workers.send([job])
+        sent = workers.results()["small"]
+    assert sent is not None and sent.startswith(b"\x89PNG")
+    assert sent == _figure_png(*job[2])

@@ -45,7 +45,8 @@ from ..report.cases import Plan
 from ..report.cases import plan as make_plan
 from ..report.heatmaps import HEATMAP_FILES, measure_where, with_where
 from ..report.measure import Measurement, default_jobs, run_report
-from ..report.output import PLOT_HINT, REPORT_FILES, report_files
+from ..report.output import PLOT_HINT, REPORT_FILES, plot_jobs, report_files
+from ..report.plot_workers import PlotWorkers
 from .common import BACKEND_HELP, frame_count, parse_size
 from .progress import RoundPace, describe_left
 
@@ -207,6 +208,9 @@ def run(args: argparse.Namespace) -> int:
     plan = make_plan(quick=args.quick, size=args.size, frames=args.frames)
     width = max(len(c.name) for c in plan.configs)
     jobs = args.jobs or default_jobs()
+    # Forked now, before any GL context, and asleep until the plots are theirs to draw
+    # (a helper left behind by an interruption ends when its pipe closes).
+    workers = PlotWorkers()
     print(f"bumpdemo report: {len(plan.configs)} configurations x {len(plan.views)} views "
           f"at {plan.size[0]}x{plan.size[1]}, {frames_text(plan)}; errors in {jobs} "
           f"process{'es' if jobs > 1 else ''}", file=sys.stderr, flush=True)
@@ -228,16 +232,19 @@ def run(args: argparse.Namespace) -> int:
               f"{cases_left} cases still settling, at most {describe_left(left)})",
               file=sys.stderr, flush=True)
 
-    report = run_report(plan, backend=args.backend, on_config=progress,
-                        on_round=timing_round, jobs=jobs)
-    print("bumpdemo report: heat maps and the error split by region", file=sys.stderr,
-          flush=True)
-    where = measure_where(plan, backend=args.backend)
-    # The estimates covered the measuring; the plots take a few seconds more.
-    print(f"bumpdemo report: measured in {pace.elapsed():.1f} s; writing the tables and "
-          "plots", file=sys.stderr, flush=True)
+    with workers:
+        report = run_report(plan, backend=args.backend, on_config=progress,
+                            on_round=timing_round, jobs=jobs)
+        workers.send(plot_jobs(report))  # drawn while the heat maps are measured
+        print("bumpdemo report: heat maps and the error split by region", file=sys.stderr,
+              flush=True)
+        where = measure_where(plan, backend=args.backend)
+        # The estimates covered the measuring; the plots take a second or so more.
+        print(f"bumpdemo report: measured in {pace.elapsed():.1f} s; writing the tables "
+              "and plots", file=sys.stderr, flush=True)
+        plots = workers.results()
     # Everything is written aside, then swapped in together: all or nothing.
-    files, findings, plot_missing = report_files(report, command_line(args))
+    files, findings, plot_missing = report_files(report, command_line(args), plots)
     files, findings = with_where(files, findings, where)
     targets = {out / name: data for name, data in files.items()}
     if readme is not None:

@@ -38,9 +38,16 @@ the ray-cast reference and the 512×256 meshes stop at the time limit instead of
 taking as many frames as the cheap ones. The frames are collected in up to
 ``plan.rounds`` passes over the cases not yet stable (a shared machine's busy
 phases then hit every configuration alike). The first frame of a case is the one
-its error is measured on (it builds the textures and compiles the shaders), and
-each later pass starts with one untimed warm-up frame, so texture building and
-shader compilation never count. Every texture, mesh and cube map a run builds is
+its error is measured on (it builds the textures and compiles the shaders); in a
+later pass, a case that follows another configuration starts with one untimed
+warm-up frame (the driver's state, shader variants and caches switch over), so
+texture building and shader compilation never count. A case that follows the same
+configuration on another view does not: the views differ only in camera, pose and
+light (uniforms), so it draws with the programs, textures and mesh the frame before
+it used (``tests/test_report.py`` checks that the views of every configuration read
+the same maps). That keeps a full run's untimed frames to about one per
+configuration and pass instead of one per case (measured: 1187 of them, 6.3 s, went
+to about 250). Every texture, mesh and cube map a run builds is
 kept until the run ends (:func:`keeping_every_slot`): a configuration that comes
 back in a later pass finds its maps built. The quick report times a fixed 3
 frames, one pass.
@@ -301,9 +308,10 @@ def capture(renderer: Renderer, scene: Scene, technique: str, size: tuple[int, i
 
 def frame_times_ms(renderer: Renderer, scene: Scene, technique: str, size: tuple[int, int],
                    frames: int, warm_up: bool = True) -> list[float]:
-    """Wall times (ms) of ``frames`` frames, each draw to ``ctx.finish()``, after a warm-up
-    frame (which rebuilds whatever another configuration replaced; ``warm_up=False``
-    when this very scene was just drawn, as the error's capture does)."""
+    """Wall times (ms) of ``frames`` frames, each draw to ``ctx.finish()``, after an
+    untimed warm-up frame (``warm_up=False`` when the frame before drew with the same
+    programs and maps: this very scene's capture, or the same configuration on another
+    view; module docstring)."""
     fbo = renderer.framebuffer(size)
     ctx = renderer.ctx
     if warm_up:
@@ -484,16 +492,21 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
                     acc.update(_worker_result(future, share, renderer, plan, references))
         pending = cases
         finished = 0
+        drawn_here: set[Case] = set()  # drawn in this process (errors may come from workers)
         for round_index in range(plan.rounds):
             frames = plan.frames_in_round(round_index)
+            previous = None  # the configuration of the case timed just before
             for case in pending:
                 config, view = plan.configs[case[0]], plan.views[case[1]]
                 fresh = case not in acc
-                if fresh:  # its capture is this round's warm-up frame
+                if fresh:  # its capture is its warm-up frame
                     acc[case] = _case_accuracy(renderer, plan, references, case)
+                warm_up = not fresh and (case not in drawn_here or previous != case[0])
                 times[case] += frame_times_ms(renderer, config.candidate_scene(view),
                                               config.technique, plan.size, frames,
-                                              warm_up=not fresh or round_index > 0)
+                                              warm_up=warm_up)
+                drawn_here.add(case)
+                previous = case[0]
             last = round_index == plan.rounds - 1
             still = [case for case in pending if not (last or settled(times[case], plan))]
             for case in pending:

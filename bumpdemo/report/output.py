@@ -47,7 +47,7 @@ import dataclasses
 import io
 import itertools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -871,13 +871,30 @@ class Written:
 REPORT_FILES = ("report.csv", "report.md", "findings.md", PLOT_NAME, BUDGET_PLOT, SWEEP_PLOT)
 
 
-def report_files(report: Report, command: str) -> tuple[dict[str, bytes], tuple[str, ...], bool]:
-    """Every output's name and bytes, the findings, and whether the plot is missing."""
+def plot_jobs(report: Report) -> list[tuple[str, Any, tuple[Any, ...]]]:
+    """The report's plots as (file name, drawing function, arguments): the error-vs-time
+    scatter first, then the budget and the sweep (:mod:`.plot_workers` draws them)."""
     summaries = summarise(report.results)
-    sentences = findings(report, summaries)
     w, h = report.plan.size
     where = f"{w}×{h}, {report.machine.get('gl_renderer', '')}"
-    png = plot_png(summaries, f"bumpdemo: error vs frame time ({where})")
+    return [(PLOT_NAME, plot_png, (summaries, f"bumpdemo: error vs frame time ({where})")),
+            (BUDGET_PLOT, budget_png, (summaries, f"bumpdemo: error budget ({where})")),
+            (SWEEP_PLOT, sweep_png, (summaries, f"bumpdemo: tessellation sweep ({where})"))]
+
+
+def report_files(report: Report, command: str,
+                 plots: Mapping[str, bytes | None] | None = None
+                 ) -> tuple[dict[str, bytes], tuple[str, ...], bool]:
+    """Every output's name and bytes, the findings, and whether the plot is missing.
+
+    ``plots``: the PNGs of :func:`plot_jobs`, drawn elsewhere (None: drawn now). Without
+    the error-vs-time plot (no matplotlib) no plot is written.
+    """
+    summaries = summarise(report.results)
+    sentences = findings(report, summaries)
+    if plots is None:
+        plots = {name: draw(*args) for name, draw, args in plot_jobs(report)}
+    png = plots.get(PLOT_NAME)
     files = {
         "report.csv": csv_text(report, summaries).encode(),
         "report.md": markdown_text(report, summaries, command, sentences,
@@ -886,10 +903,8 @@ def report_files(report: Report, command: str) -> tuple[dict[str, bytes], tuple[
     }
     if png is not None:
         files[PLOT_NAME] = png
-        for name, data in ((BUDGET_PLOT, budget_png(summaries, f"bumpdemo: error budget "
-                                                               f"({where})")),
-                           (SWEEP_PLOT, sweep_png(summaries, f"bumpdemo: tessellation sweep "
-                                                             f"({where})"))):
+        for name in (BUDGET_PLOT, SWEEP_PLOT):
+            data = plots.get(name)
             if data is not None:
                 files[name] = data
     return files, tuple(sentences), png is None

@@ -1,0 +1,180 @@
+"""The report's plots drawn in helper processes, alongside the heat maps.
+
+Drawing the three plots takes longer than anything the report does after measuring
+(matplotlib's import alone is 0.3-0.6 s, each figure 0.3-0.5 s). Two helper
+processes draw them while the report renders its heat maps, so that on two cores the
+plots cost about the time of the longest one instead of the sum.
+
+The helpers are forked *before* measuring, while the process has no GL context (a
+fork of a process with a driver's threads is unsafe), and wait, asleep, on a pipe:
+they take no CPU while frames are timed. After the measuring, each gets its share of
+the plots to draw (the summaries and titles, pickled) and sends back PNG bytes — the
+very bytes drawing them here gives (``tests/test_report_plots.py``). A helper that cannot
+draw (it died, matplotlib raised) sends nothing for its plots and they are drawn here
+instead, so an error surfaces as it would without helpers. Ctrl-C and SIGTERM are
+the report's to handle: the helpers ignore SIGINT, die quietly on SIGTERM and exit
+when their pipe closes (the report ended, however it ended). Without ``os.fork``
+(Windows) or where it fails, everything is drawn here.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import sys
+import warnings
+from collections.abc import Callable, Sequence
+from typing import Any
+
+#: A plot: its file name, the function drawing it (PNG bytes or None) and its arguments.
+PlotJob = tuple[str, Callable[..., "bytes | None"], tuple[Any, ...]]
+
+
+def _read_all(fd: int) -> bytes:
+    chunks = []
+    while chunk := os.read(fd, 1 << 20):
+        chunks.append(chunk)
+    return b"".join(chunks)
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
+
+
+def _serve(jobs_fd: int, out_fd: int) -> None:
+    """The helper: wait for a list of jobs, draw each, send ``{name: bytes | None}``
+    (a job that raised is left out: drawn again by the parent)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if hasattr(signal, "SIGHUP"):
+        signal.signal(signal.SIGHUP, signal.SIG_DFL)
+    data = _read_all(jobs_fd)
+    if not data:  # the report ended without plots
+        return
+    results: dict[str, bytes | None] = {}
+    for name, draw, args in pickle.loads(data):
+        try:
+            results[name] = draw(*args)
+        except Exception:  # noqa: BLE001 - the parent draws it again and reports it
+            pass
+    _write_all(out_fd, pickle.dumps(results))
+
+
+class PlotWorkers:
+    """Helper processes forked now, given their plots later by :meth:`send`.
+
+    Use as a context manager: leaving it ends the helpers (by closing their pipes) and
+    reaps them, whatever happened.
+    """
+
+    def __init__(self, count: int = 2) -> None:
+        self._workers: list[tuple[int, int, int]] = []  # (pid, jobs write end, results read end)
+        self._jobs: list[PlotJob] = []
+        if not hasattr(os, "fork"):
+            return
+        for _ in range(count):
+            try:
+                worker = self._fork(self._workers)
+            except OSError:  # no processes left, no memory: draw here instead
+                break
+            self._workers.append(worker)
+
+    @staticmethod
+    def _fork(siblings: Sequence[tuple[int, int, int]]) -> tuple[int, int, int]:
+        """One helper. It closes its copies of the earlier helpers' pipe ends: a copy
+        of a sibling's job pipe kept open would keep that sibling from ever seeing
+        the end of its jobs."""
+        jobs_r, jobs_w = os.pipe()
+        out_r, out_w = os.pipe()
+        for stream in (sys.stdout, sys.stderr):  # nothing buffered is written twice
+            try:
+                stream.flush()
+            except (OSError, ValueError, AttributeError):
+                pass
+        try:
+            with warnings.catch_warnings():
+                # Python 3.12+ warns of fork() in a process with threads (here only
+                # OpenBLAS's, which it handles); the helper runs no GL and no locks.
+                warnings.simplefilter("ignore", DeprecationWarning)
+                pid = os.fork()
+        except OSError:
+            for fd in (jobs_r, jobs_w, out_r, out_w):
+                os.close(fd)
+            raise
+        if pid == 0:  # the helper: never returns
+            code = 0
+            try:
+                for fd in (jobs_w, out_r, *(f for _, *ends in siblings for f in ends)):
+                    os.close(fd)
+                _serve(jobs_r, out_w)
+            except BaseException:  # noqa: BLE001 - quietly: the parent draws instead
+                code = 1
+            finally:
+                os._exit(code)
+        os.close(jobs_r)
+        os.close(out_w)
+        return pid, jobs_w, out_r
+
+    def send(self, jobs: Sequence[PlotJob]) -> None:
+        """Hand ``jobs`` to the helpers in contiguous shares (three plots, two helpers:
+        the first plot, then the other two) and return at once; collect with
+        :meth:`results`. Without helpers, nothing happens until then."""
+        self._jobs = list(jobs)
+        n, w = len(self._jobs), len(self._workers)
+        shares = [self._jobs[k * n // w:(k + 1) * n // w] for k in range(w)]
+        for _pid, jobs_w, _ in self._workers:
+            share = shares.pop(0)
+            try:
+                _write_all(jobs_w, pickle.dumps(share))
+            except (OSError, pickle.PicklingError, AttributeError, TypeError):
+                pass  # the helper gets EOF and exits; its plots are drawn here
+        for k, (pid, jobs_w, out_r) in enumerate(self._workers):
+            os.close(jobs_w)
+            self._workers[k] = (pid, -1, out_r)
+
+    def results(self) -> dict[str, bytes | None]:
+        """Every sent job's PNG bytes (or None: nothing to plot, no matplotlib), from the
+        helpers where they drew it, drawn here otherwise."""
+        results: dict[str, bytes | None] = {}
+        for _, _, out_r in self._workers:
+            try:
+                data = _read_all(out_r)
+                results.update(pickle.loads(data) if data else {})
+            except (OSError, pickle.UnpicklingError, EOFError, ValueError):
+                pass
+        self.close()
+        for name, draw, args in self._jobs:
+            if name not in results:
+                results[name] = draw(*args)
+        return {name: results[name] for name, _, _ in self._jobs}
+
+    def close(self, kill: bool = False) -> None:
+        """End and reap the helpers: closing its pipe ends a waiting one; ``kill`` ends
+        one that may still be drawing (the report is being interrupted)."""
+        workers, self._workers = self._workers, []
+        for pid, jobs_w, out_r in workers:
+            for fd in (jobs_w, out_r):
+                if fd >= 0:
+                    try:
+                        os.close(fd)
+                    except OSError:
+                        pass
+            if kill:
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except OSError:
+                    pass
+        for pid, _, _ in workers:
+            try:
+                os.waitpid(pid, 0)
+            except (ChildProcessError, InterruptedError):
+                pass
+
+    def __enter__(self) -> PlotWorkers:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, *exc: object) -> None:
+        self.close(kill=exc_type is not None)
