@@ -46,8 +46,8 @@ configuration on another view does not: the views differ only in camera, pose an
 light (uniforms), so it draws with the programs, textures and mesh the frame before
 it used (``tests/test_report.py`` checks that the views of every configuration read
 the same maps). That keeps a full run's untimed frames to about one per
-configuration and pass instead of one per case (measured: 1187 of them, 6.3 s, went
-to about 250). Every texture, mesh and cube map a run builds is
+configuration and pass instead of one per case (measured on one full run: 1187 of
+them, 6.3 s, became 438, 2.6 s). Every texture, mesh and cube map a run builds is
 kept until the run ends (:func:`keeping_every_slot`): a configuration that comes
 back in a later pass finds its maps built. The quick report times a fixed 3
 frames, one pass.
