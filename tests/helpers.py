@@ -407,13 +407,23 @@ class ViewerProcess:
         self.proc = subprocess.Popen(
             [sys.executable, *program, *args], cwd=cwd, env=display_env(display),
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        try:
-            out = xdotool(display, "search", "--sync", "--onlyvisible", "--name", "^bumpdemo")
-        except (AssertionError, subprocess.TimeoutExpired):
-            self.proc.kill()
-            raise AssertionError(f"no viewer window appeared: {self.proc.communicate()}") \
-                from None
-        self.window = out.split()[0]
+        self.window = self._wait_for_window()
+
+    def _wait_for_window(self, timeout: float = 20) -> str:
+        """The viewer's window id, once it is mapped. Polled every 20 ms (``xdotool
+        search --sync`` looks only every half second: 1 s per viewer here), and a
+        viewer that exits first fails at once, with what it said."""
+        deadline = time.monotonic() + timeout
+        while True:
+            proc = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "^bumpdemo"],
+                                  env=display_env(self.display), capture_output=True,
+                                  text=True, timeout=timeout)
+            if proc.returncode == 0 and proc.stdout.split():
+                return proc.stdout.split()[0]
+            if self.proc.poll() is not None or time.monotonic() > deadline:
+                self.proc.kill()
+                raise AssertionError(f"no viewer window appeared: {self.proc.communicate()}")
+            time.sleep(0.02)
 
     def keys(self, *keys: str) -> None:
         if self.proc.poll() is not None:
