@@ -28,7 +28,7 @@ PACKAGE = ROOT / "bumpdemo"
 LAZY_ALLOWED = {"moderngl", "glcontext", "glfw", "matplotlib", "flip_evaluator", "tomli",
                 "tomllib",
                 # standard-library modules only a rare path needs (docs/architecture.md)
-                "shutil", "ctypes", "tempfile"}
+                "shutil", "ctypes", "tempfile", "difflib"}
 
 
 def module_name(path: Path) -> str:
@@ -79,7 +79,8 @@ def imports(name: str) -> tuple[tuple[str, bool], ...]:
 #: literal whose values are modules of bumpdemo that it imports on demand, through
 #: importlib. Their edges count as function-level imports (for the cycle check too), and
 #: are the only function-level imports of bumpdemo's own modules allowed.
-LAZY_TABLES = {"bumpdemo.cli": "SUBCOMMANDS", "bumpdemo.cli.shot": "LAZY"}
+LAZY_TABLES = {"bumpdemo.cli": "SUBCOMMANDS", "bumpdemo.cli.shot": "LAZY",
+               "bumpdemo.techniques.dot3.recipes": "LAZY"}
 
 
 def lazy_table(name: str) -> list[str]:

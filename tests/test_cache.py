@@ -9,6 +9,7 @@ neither read nor write; the tests never touch the user's real cache.
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -197,8 +198,6 @@ def test_a_damaged_entry_is_rebuilt_never_trusted(tmp_path, folder, reference_sh
 
 
 def _entry_key(data: bytes) -> str:
-    import json
-
     start = len(cache.MAGIC) + 4
     length = int.from_bytes(data[len(cache.MAGIC):start], "little")
     return json.loads(data[start:start + length])["key"]
@@ -329,3 +328,29 @@ def test_a_changed_file_is_a_new_key(folder, tmp_path):
     assert cached.heightfield_of(path).max() == pytest.approx(10 / 255)
     Image.fromarray(np.full((8, 8), 200, np.uint8)).save(path)
     assert cached.heightfield_of(path).max() == pytest.approx(200 / 255)
+
+
+def test_cached_dot3_passes_equal_the_compiled_ones_and_bad_ones_are_made_again(folder):
+    """dot3's compiled passes (techniques/dot3/recipes.py) come back from the cache equal
+    to freshly compiled ones, for every profile, with and without specular and cube
+    map; an entry that decodes (checksum right) but is not a list of well-formed passes
+    is compiled again and replaced."""
+    from bumpdemo.techniques.dot3 import recipes
+
+    settings = [(profile, specular, cube, precision, 8 if specular else None)
+                for profile in ("geforce3", "geforce256") for specular in (True, False)
+                for cube in (True, False) for precision in ("float", "geforce")][::3]
+    for s in settings:
+        fresh = recipes.compile_recipes(*s)
+        assert recipes.pass_recipes(*s) == fresh  # cold: compiled and stored
+        assert recipes.pass_recipes(*s) == fresh  # warm: read back
+    assert len(entries(folder)) == len(settings)
+    key = f"dot3-passes {recipes.code_version()} {settings[0]!r}"
+    fresh = recipes.compile_recipes(*settings[0])
+    good = json.loads(bytes(recipes._encode(fresh)[0]))
+    for bad in ([], [{"fragment": 1}], [{**good[0], "blend": ["ONE"]}],
+                [{**good[0], "extra": 1}], [{**good[0], "vertex_defines": {"X": 1.5}}],
+                {"not": "a list"}, "text"):
+        cache.store(key, [np.frombuffer(json.dumps(bad).encode(), np.uint8).copy()])
+        assert recipes.pass_recipes(*settings[0]) == fresh, bad
+        assert recipes._decode(cache.load(key)) == fresh  # replaced by a good entry

@@ -143,3 +143,20 @@ def test_a_video_extension_lists_the_formats_and_how_to_convert(capsys, tmp_path
     assert "ffmpeg -f apng -i" in line and str(tmp_path / "t.png") in line, line
     line = error_line(capsys, "turntable", "-o", tmp_path / "t.xyz")
     assert ".gif" in line and "ffmpeg" not in line, line
+
+
+@pytest.mark.parametrize("columns", [None, "50", "0", "-3", "wide", "200"])
+def test_help_is_as_wide_as_argparse_would_make_it(monkeypatch, columns):
+    """The parser sizes its help without importing shutil (start-up time); the width is
+    shutil.get_terminal_size's, whatever COLUMNS says (stdout is not a terminal here)."""
+    import shutil
+
+    from bumpdemo.cli.common import terminal_columns
+
+    if columns is None:
+        monkeypatch.delenv("COLUMNS", raising=False)
+    else:
+        monkeypatch.setenv("COLUMNS", columns)
+    assert terminal_columns() == shutil.get_terminal_size().columns
+    wrapped = build_parser(["shot", "--help"]).format_help().splitlines()
+    assert max(map(len, wrapped)) <= terminal_columns()

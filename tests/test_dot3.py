@@ -8,7 +8,6 @@ import pytest
 from bumpdemo import Scene
 from bumpdemo.maps.normalmap import normal_map
 from bumpdemo.techniques.dot3.program import specular_power
-from bumpdemo.techniques.dot3.technique import vertex_defines
 
 
 @pytest.mark.parametrize("heightfield", ["bricks", "rivets", "stone"])
@@ -33,7 +32,7 @@ def test_specular_power_is_a_reachable_power_of_two():
 
 
 def _program_sources(tech, scene):
-    return [(c.plan, c.program) for c in tech.passes(scene)]
+    return [(c.recipe, c.program) for c in tech.passes(scene)]
 
 
 def test_specular_off_computes_and_samples_no_half_vector(make_renderer):
@@ -41,12 +40,12 @@ def test_specular_off_computes_and_samples_no_half_vector(make_renderer):
         scene = Scene(specular=False)
         r.render(scene, "dot3", (32, 32))
         tech = r.technique("dot3")
-        for plan, prog in _program_sources(tech, scene):
-            source = plan.fragment_shader()
+        for recipe, prog in _program_sources(tech, scene):
+            source = recipe.fragment
             assert "u_texture2" not in source and "v_texcoord2" not in source
             assert "v_secondary" not in source
             assert "u_texture2" not in prog
-            defines = vertex_defines(plan)
+            defines = recipe.vertex_defines
             assert not defines["NEED_H"] and "v_texcoord2" not in defines["TEXCOORD_OUTPUTS"]
             assert "half_t" not in defines["TEXCOORD_ASSIGNMENTS"]
         # One pass on the GeForce3 without specular; and the GeForce 256 needs two.

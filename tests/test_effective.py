@@ -17,6 +17,7 @@ gives 1/8 + (N'·H)^n, so n = log(out − 1/8) / log(N'·H).
 
 from __future__ import annotations
 
+import functools
 import sys
 from typing import Any
 
@@ -29,7 +30,7 @@ from bumpdemo.maps.normalmap import normal_map, normal_map_rgba
 from bumpdemo.scene import Scene
 from bumpdemo.techniques import effective_settings, registry, technique_class
 from bumpdemo.techniques.base import active_uniforms
-from bumpdemo.techniques.dot3.program import evaluate_passes
+from bumpdemo.techniques.dot3.program import build_passes, evaluate_passes, max_specular_exponent
 
 SIZE = (40, 32)
 
@@ -144,10 +145,35 @@ def measured_exponent(passes: list) -> int:  # noqa: ANN001
     return int(np.round(exponents[0]))
 
 
+@functools.cache
+def dot3_plans() -> tuple[tuple[tuple[str, ...], tuple[Any, ...], str], ...]:
+    """Every dot3 pass plan the settings can ask for (profile, specular, cube map or
+    interpolated L, exponent), with each precision's fragment shaders: to tell which
+    plan the renderer drew from the shaders it compiled (its cached recipes hold GLSL,
+    not the plan)."""
+    out = []
+    for profile in PROFILES_BY_NAME.values():
+        powers = [2 ** k for k in range(max_specular_exponent(profile).bit_length())]
+        for specular, exponents in ((True, powers), (False, [None])):
+            for normalize in ("cubemap", "interpolated"):
+                for n in exponents:
+                    passes = tuple(build_passes(profile, specular=specular,
+                                                normalize=normalize, exponent=n))
+                    for precision in ("float", "geforce"):
+                        out.append((tuple(p.fragment_shader(precision) for p in passes),
+                                    passes, precision))
+    return tuple(out)
+
+
 def check_dot3(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]) -> None:  # noqa: ANN001
     compiled = tech.passes(scene)  # the plan just drawn (cached: nothing is recompiled)
-    plan = [c.plan for c in compiled]
-    roles = {role for p in plan for role in p.texture_bindings if role}
+    drawn = tuple(record.fragment[id(c.program)] for c in compiled)
+    matches = [(plan, precision) for fragments, plan, precision in dot3_plans()
+               if fragments == drawn]
+    assert len(matches) == 1, len(matches)
+    plan, precision = matches[0]
+    roles = {role for c in compiled for role in c.recipe.texture_bindings if role}
+    assert [c.recipe.texture_bindings for c in compiled] == [p.texture_bindings for p in plan]
     reads_h = "cube:H" in roles or any(p.secondary == "half_t_rc" for p in plan)
     received: dict[str, Any] = {
         "profile": next(name for name, profile in PROFILES_BY_NAME.items()
@@ -155,11 +181,8 @@ def check_dot3(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]
         "specular": reads_h,
         "cube_map": "cube:L" in roles,
         "bump_scale": None, "mipmaps": None,  # checked on the uploaded normal map below
+        "precision": precision,
     }
-    precisions = {p for c in compiled for p in ("float", "geforce")
-                  if record.fragment[id(c.program)] == c.plan.fragment_shader(p)}
-    assert len(precisions) == 1, precisions
-    received["precision"] = precisions.pop()
     if reads_h:
         received["shininess"] = measured_exponent(plan)
     if "cube:L" in roles or "cube:H" in roles:

@@ -42,8 +42,8 @@ def test_command_lines_without_a_known_first_word_get_the_whole_parser(argv):
     assert list(subparsers(cli.build_parser(argv))) == list(cli.SUBCOMMANDS)
 
 
-def modules_after(code: str) -> set[str]:
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+def modules_after(code: str, **env_vars: str) -> set[str]:
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **env_vars)
     code += "\nimport sys; print(' '.join(sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, timeout=120, check=True)
@@ -65,6 +65,30 @@ def test_shot_imports_neither_other_commands_nor_the_report_nor_the_c_reader(ren
                 # Pillow's plugins beyond the five its preinit() loads (a .png output)
                 "PIL.PdfImagePlugin", "PIL.TiffImagePlugin", "PIL.WebPImagePlugin"}
     assert not unwanted & mods, sorted(unwanted & mods)
+
+
+def test_a_second_dot3_shot_imports_no_combiner_compiler(renderer, tmp_path):
+    """dot3's compiled passes are cached (techniques/dot3/recipes.py): the first shot with
+    some settings compiles them, the next imports neither the pass plan nor the
+    combiners' builder, records or GLSL compiler, and draws the same picture. Nor does a
+    shot import what only a typo (difflib), a missing backend or an image to decode
+    (shutil) or another hash than BLAKE2 (OpenSSL's _hashlib) needs."""
+    cache = {"BUMPDEMO_CACHE_DIR": str(tmp_path / "cache")}
+    compiler = {"bumpdemo.techniques.dot3.program", "bumpdemo.combiners.builder",
+                "bumpdemo.combiners.records", "bumpdemo.combiners.glsl",
+                "bumpdemo.combiners.config", "bumpdemo.combiners.dataflow"}
+    shots = []
+    for run in ("first", "second"):
+        shots.append(tmp_path / f"{run}.png")
+        mods = modules_after("from bumpdemo.cli import main; main(['shot', '--technique', "
+                             f"'dot3', '--size', '16x16', '--out', {str(shots[-1])!r}])",
+                             **cache)
+        assert (compiler <= mods) if run == "first" else not (compiler & mods), run
+        # (A first shot decodes the shipped images: with a C decoder's warnings caught
+        # through a temporary file, so tempfile, and shutil with it.)
+        rare = {"difflib", "_hashlib"} | ({"shutil"} if run == "second" else set())
+        assert not rare & mods, (run, rare & mods)
+    assert shots[0].read_bytes() == shots[1].read_bytes()
 
 
 @pytest.mark.parametrize("extra", [["--technique", "all", "--size", "8x8"],

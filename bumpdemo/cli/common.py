@@ -54,6 +54,22 @@ PROG = "bumpdemo"
 SHORT_OPTIONS = {"--out": "-o", "--technique": "-t", "--size": "-s", "--verbose": "-v"}
 
 
+def terminal_columns() -> int:
+    """The terminal's width, as :func:`shutil.get_terminal_size` gives it (``COLUMNS``
+    if it is a positive number, else stdout's terminal, else 80), which argparse uses
+    for help text; without importing shutil (``tests/test_cli_help.py`` compares)."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
 class OneLineParser(argparse.ArgumentParser):
     """argparse, but a usage error is one line, ``bumpdemo: error: ... (see bumpdemo CMD
     --help)`` (exit status 2); values such as ``--light -3,0,1`` are taken as numbers, not
@@ -66,6 +82,12 @@ class OneLineParser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
         # -3,0,1 and -inf,0,0 are values (refused or not by their type), not options.
         self._negative_number_matcher = re.compile(r"^-(\.?\d|inf|nan)", re.IGNORECASE)
+
+    def _get_formatter(self) -> argparse.HelpFormatter:
+        # argparse makes a formatter for every add_argument (to check its metavar), and
+        # a formatter without a width imports shutil (5 ms with its compression
+        # modules) to ask the terminal: the width is given here instead, by the same rule.
+        return self.formatter_class(prog=self.prog, width=terminal_columns() - 2)
 
     def add_argument(self, *names: str, **kwargs: Any) -> argparse.Action:  # type: ignore[override]
         short = SHORT_OPTIONS.get(names[0]) if len(names) == 1 else None

@@ -9,7 +9,8 @@ GeForce's per-pixel arithmetic so that it runs, and can be read, anywhere:
 * :mod:`.profiles` — the hardware profiles (GeForce 256 / GeForce2, GeForce3);
 * :mod:`.precision` — the precisions: float, or GeForce quantisation;
 * :mod:`.records` and :mod:`.config` — the state the calls set, as immutable records;
-* :mod:`.validation` — the extension's errors (:class:`CombinerError`);
+* :mod:`.validation` — the extension's errors (:class:`CombinerError`, defined in
+  :mod:`.error` so that the light modules raise it alone);
 * :mod:`.builder` — :class:`CombinerSetup`, the calls as a builder;
 * :mod:`.c_source` — a setup as C calls, parsed (on GL's initial state) and printed;
 * :mod:`.rc_source` — a setup as an nvparse ``!!RC1.0`` script, printed and parsed;
@@ -30,11 +31,7 @@ from __future__ import annotations
 from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
-from .builder import CombinerSetup
-from .config import CombinerConfig, validate
-from .glsl import compile_glsl
-from .interpreter import evaluate
-from .mappings import MAPPINGS, InputMapping
+from .error import CombinerError
 from .precision import PRECISIONS, Precision
 from .profiles import (
     GEFORCE3,
@@ -43,14 +40,6 @@ from .profiles import (
     PROFILES,
     PROFILES_BY_NAME,
     HardwareProfile,
-)
-from .reads import initial_reads
-from .records import (
-    CombinerInput,
-    CombinerOutput,
-    FinalCombiner,
-    GeneralStage,
-    PortionState,
 )
 from .registers import (
     ALPHA,
@@ -101,10 +90,9 @@ from .registers import (
     Scale,
     Variable,
 )
-from .shader_inputs import ShaderResources, uniform_values, used_resources
-from .validation import CombinerError
 
 if TYPE_CHECKING:
+    from .builder import CombinerSetup
     from .c_source import (
         CSourceError,
         GLState,
@@ -115,14 +103,38 @@ if TYPE_CHECKING:
         parse_c,
         read_c,
     )
+    from .config import CombinerConfig, validate
+    from .glsl import compile_glsl
+    from .interpreter import evaluate
+    from .mappings import MAPPINGS, InputMapping
     from .rc_source import RCSourceError, embedded_scripts, is_rc, parse_rc, rc_source
+    from .reads import initial_reads
+    from .records import (
+        CombinerInput,
+        CombinerOutput,
+        FinalCombiner,
+        GeneralStage,
+        PortionState,
+    )
+    from .shader_inputs import ShaderResources, uniform_values, used_resources
 
-#: The readers and printers of period code (C calls, nvparse RC1.0), imported on first
-#: use: a frame needs neither, and they are the package's largest modules. Each has a
-#: function that shares its module's name (``c_source``, ``rc_source``): importing the
-#: submodule binds the module there, so all of its names are bound here at once, the
-#: function last.
+#: Imported on first use: the vocabulary above (registers, profiles, precisions, the
+#: error) is what a scene needs; the builder, the compiler and the interpreter are
+#: needed by a frame that compiles a setup (a dot3 frame whose shaders are cached does
+#: not), and the readers and printers of period code (C calls, nvparse RC1.0), the
+#: package's largest modules, by no frame at all. Two have a function that shares its
+#: module's name (``c_source``, ``rc_source``): importing the submodule binds the
+#: module there, so all of its names are bound here at once, the function last.
 _LAZY = {
+    ".builder": ("CombinerSetup",),
+    ".config": ("CombinerConfig", "validate"),
+    ".glsl": ("compile_glsl",),
+    ".interpreter": ("evaluate",),
+    ".mappings": ("MAPPINGS", "InputMapping"),
+    ".reads": ("initial_reads",),
+    ".records": ("CombinerInput", "CombinerOutput", "FinalCombiner", "GeneralStage",
+                 "PortionState"),
+    ".shader_inputs": ("ShaderResources", "uniform_values", "used_resources"),
     ".c_source": ("CSourceError", "GLState", "ParsedC", "gl_calls", "initial_state",
                   "parse_c", "read_c", "c_source"),
     ".rc_source": ("RCSourceError", "embedded_scripts", "is_rc", "parse_rc", "rc_source"),

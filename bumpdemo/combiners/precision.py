@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .validation import CombinerError
+from .error import CombinerError
 
 #: "float" or "geforce" (checked by :func:`check_precision`).
 Precision = str

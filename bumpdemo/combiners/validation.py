@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ..errors import BumpdemoError
+from .error import CombinerError
 from .profiles import HardwareProfile
 from .records import RGBA, CombinerInput, CombinerOutput
 from .registers import (
@@ -36,10 +36,6 @@ from .registers import (
     Scale,
     Variable,
 )
-
-
-class CombinerError(BumpdemoError):
-    """A combiner configuration that the extension (or the hardware profile) rejects."""
 
 
 def clamp_color(rgba: Sequence[float]) -> RGBA:

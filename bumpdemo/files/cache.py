@@ -23,7 +23,6 @@ cache info`` says where it is and whether it is usable.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import stat
@@ -35,6 +34,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import BumpdemoError
+
+try:  # hashlib itself loads OpenSSL's _hashlib (6 ms of start-up) for hashes not used here
+    from _blake2 import blake2b
+except ImportError:  # a Python without CPython's module: the same function
+    from hashlib import blake2b
 from .atomic import folder_write_problem, write_files
 
 #: Bumped when the entry format changes (old entries are then simply not found).
@@ -79,7 +83,7 @@ def cache_folder() -> Path | None:
 
 
 def key_digest(key: str) -> str:
-    return hashlib.blake2b(key.encode("utf-8"), digest_size=20).hexdigest()
+    return blake2b(key.encode("utf-8"), digest_size=20).hexdigest()
 
 
 def encode_entry(key: str, arrays: Sequence[np.ndarray]) -> bytes:
@@ -89,7 +93,7 @@ def encode_entry(key: str, arrays: Sequence[np.ndarray]) -> bytes:
     header = {"format": CACHE_FORMAT, "key": key,
               "arrays": [{"dtype": a.dtype.str, "shape": list(a.shape), "nbytes": a.nbytes}
                          for a in parts],
-              "blake2b": hashlib.blake2b(payload, digest_size=32).hexdigest()}
+              "blake2b": blake2b(payload, digest_size=32).hexdigest()}
     text = json.dumps(header, separators=(",", ":")).encode("ascii")
     return MAGIC + len(text).to_bytes(4, "little") + text + payload
 
@@ -107,7 +111,7 @@ def decode_entry(data: bytes, key: str) -> list[np.ndarray] | None:
                 or header.get("key") != key):
             return None
         payload = memoryview(data)[start + length:]
-        if hashlib.blake2b(payload, digest_size=32).hexdigest() != header["blake2b"]:
+        if blake2b(payload, digest_size=32).hexdigest() != header["blake2b"]:
             return None
         buffer = bytearray(payload)  # writable arrays, like freshly built ones
         arrays, offset = [], 0

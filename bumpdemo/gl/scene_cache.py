@@ -12,7 +12,6 @@ never asks for a normal map, so none is made.
 
 from __future__ import annotations
 
-import hashlib
 import os
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
@@ -22,6 +21,7 @@ from typing import Any, TypeVar
 import moderngl
 import numpy as np
 
+from ..files.cache import blake2b
 from ..files.inputs import is_stdin
 from ..geometry import torus
 from ..maps.assets import asset_names
@@ -45,7 +45,7 @@ def source_key(source: ImageSource | None) -> Hashable:
     if source is None:
         return None
     if isinstance(source, np.ndarray):
-        digest = hashlib.blake2b(np.ascontiguousarray(source).tobytes(), digest_size=16)
+        digest = blake2b(np.ascontiguousarray(source).tobytes(), digest_size=16)
         return ("array", source.shape, str(source.dtype), digest.hexdigest())
     if is_stdin(source):
         return ("stdin",)

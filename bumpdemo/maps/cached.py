@@ -17,7 +17,6 @@ is not cached either, so the warning is given on every run.
 
 from __future__ import annotations
 
-import hashlib
 import os
 import stat
 import sys
@@ -30,6 +29,7 @@ import numpy as np
 import PIL
 
 from ..files import cache as disk
+from ..files.cache import blake2b
 from ..files.inputs import is_stdin
 from . import cubemap, emboss, heightfield, images, mipmaps, normalmap
 from .heightfield import Source, load_color_texture, load_heightfield, resolve_source
@@ -42,7 +42,7 @@ BUILDERS = (cubemap, emboss, heightfield, images, mipmaps, normalmap)
 def code_version() -> str:
     """A digest of the builders' source (and of the cache's), NumPy's and Pillow's
     versions; "" if a source file cannot be read (then nothing is cached)."""
-    digest = hashlib.blake2b(digest_size=16)
+    digest = blake2b(digest_size=16)
     digest.update(f"{disk.CACHE_FORMAT} numpy {np.__version__} pillow {PIL.__version__}"
                   .encode())
     for module in (*BUILDERS, disk, sys.modules[__name__]):
@@ -55,7 +55,7 @@ def code_version() -> str:
 
 def array_digest(a: np.ndarray) -> str:
     a = np.ascontiguousarray(a)
-    h = hashlib.blake2b(a.tobytes(), digest_size=20)
+    h = blake2b(a.tobytes(), digest_size=20)
     h.update(f"{a.dtype.str} {a.shape}".encode())
     return h.hexdigest()
 
@@ -82,7 +82,7 @@ def file_digest(path: Path) -> str | None:
     try:
         if not stat.S_ISREG(os.fstat(fd).st_mode):
             return None
-        h = hashlib.blake2b(digest_size=20)
+        h = blake2b(digest_size=20)
         while chunk := os.read(fd, 1 << 20):
             h.update(chunk)
         return h.hexdigest()

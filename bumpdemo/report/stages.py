@@ -31,7 +31,7 @@ from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
 from ..rendering import Renderer
 from ..techniques.base import Frame, Technique, frame_uniforms, set_uniforms, texcoord_defines
-from ..techniques.dot3.program import specular_power
+from ..techniques.dot3.exponent import specular_power
 from ..techniques.emboss.technique import Emboss
 
 #: dot3.vert's variant that hands L and H on as texture coordinates 1 and 2.

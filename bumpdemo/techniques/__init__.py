@@ -226,7 +226,7 @@ register_technique(TechniqueInfo(
     switches=("profile", "precision", "specular", "shininess", "cube_map", "cube_size",
               "mipmaps", "bump_scale"),
     needs={**_SHININESS_NEEDS, "cube_size": "cube_map"},
-    effective="bumpdemo.techniques.dot3.program:effective_values",
+    effective="bumpdemo.techniques.dot3.exponent:effective_values",
     key=3, plot_color="#0072B2",
     goldens={"dot3": {}, "dot3_geforce256": {"profile": "geforce256"},
              "dot3_no_specular": {"specular": False},

@@ -21,37 +21,18 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from ...combiners.profiles import PROFILES_BY_NAME
 from ...gl.programs import load_program
 from ...scene import Scene
-from ..base import (
-    Frame,
-    Technique,
-    frame_uniforms,
-    set_uniforms,
-    source_texture,
-    texcoord_defines,
-)
-from .program import Pass, build_passes, specular_power
+from ..base import Frame, Technique, frame_uniforms, set_uniforms, source_texture
+from .exponent import specular_power
+from .recipes import PassRecipe, pass_recipes
 
 _DEPTH_FUNC = {"less": "<", "equal": "=="}
 
 
-def vertex_defines(p: Pass) -> dict[str, object]:
-    """The vertex shader variant for one pass: only the outputs its combiners read."""
-    varyings = set(p.resources().varyings)
-    sources = [source if f"v_texcoord{unit}" in varyings else None
-               for unit, source in enumerate(p.texcoord_sources)]
-    primary = "v_primary" in varyings
-    secondary = "v_secondary" in varyings
-    return {**texcoord_defines(sources), "NEED_PRIMARY": primary,
-            "NEED_SECONDARY": secondary, "NEED_L": primary or "light_t" in sources,
-            "NEED_H": secondary or "half_t" in sources}
-
-
 @dataclass
 class CompiledPass:
-    plan: Pass
+    recipe: PassRecipe
     program: moderngl.Program
 
 
@@ -73,14 +54,11 @@ class Dot3(Technique):
                specular_power(scene) if scene.specular else None)
         plan = self._plans.pop(key, None)
         if plan is None:
-            plans = build_passes(PROFILES_BY_NAME[scene.profile], specular=scene.specular,
-                                 normalize="cubemap" if scene.cube_map else "interpolated",
-                                 exponent=key[-1])
             plan = [
-                CompiledPass(p, self.program(load_program(
-                    self.ctx, "dot3/dot3.vert", fragment_source=p.fragment_shader(
-                        scene.precision), defines=vertex_defines(p))))
-                for p in plans
+                CompiledPass(r, self.program(load_program(
+                    self.ctx, "dot3/dot3.vert", fragment_source=r.fragment,
+                    defines=r.vertex_defines)))
+                for r in pass_recipes(*key)
             ]
             while len(self._plans) >= self.MAX_PLANS:
                 self._release_plan(self._plans.pop(next(iter(self._plans))))
@@ -106,7 +84,7 @@ class Dot3(Technique):
         shared = frame_uniforms(frame)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         for compiled in self.passes(scene):
-            p, prog = compiled.plan, compiled.program
+            p, prog = compiled.recipe, compiled.program
             samplers = {}
             for unit, role in enumerate(p.texture_bindings):
                 if role is None or f"u_texture{unit}" not in prog:
