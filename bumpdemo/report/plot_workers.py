@@ -27,6 +27,10 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
+#: What the helpers handle their own way (blocked across the fork, see _fork).
+_SIGNALS = {signal.SIGINT, signal.SIGTERM} | ({signal.SIGHUP} if hasattr(signal, "SIGHUP")
+                                              else set())
+
 #: A plot: its file name, the function drawing it (PNG bytes or None) and its arguments.
 PlotJob = tuple[str, Callable[..., "bytes | None"], tuple[Any, ...]]
 
@@ -47,10 +51,6 @@ def _write_all(fd: int, data: bytes) -> None:
 def _serve(jobs_fd: int, out_fd: int) -> None:
     """The helper: wait for a list of jobs, draw each, send ``{name: bytes | None}``
     (a job that raised is left out: drawn again by the parent)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    if hasattr(signal, "SIGHUP"):
-        signal.signal(signal.SIGHUP, signal.SIG_DFL)
     data = _read_all(jobs_fd)
     if not data:  # the report ended without plots
         return
@@ -94,19 +94,28 @@ class PlotWorkers:
                 stream.flush()
             except (OSError, ValueError, AttributeError):
                 pass
+        # No signal between the fork and the helper's own dispositions: a Ctrl-C then
+        # would raise KeyboardInterrupt in the child's copy of the caller (its at-fork
+        # hooks, or before the try below) and print a traceback or run on as a copy.
+        old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
         try:
             with warnings.catch_warnings():
                 # Python 3.12+ warns of fork() in a process with threads (here only
                 # OpenBLAS's, which it handles); the helper runs no GL and no locks.
                 warnings.simplefilter("ignore", DeprecationWarning)
                 pid = os.fork()
-        except OSError:
+        except BaseException:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
             for fd in (jobs_r, jobs_w, out_r, out_w):
                 os.close(fd)
             raise
         if pid == 0:  # the helper: never returns
             code = 0
             try:
+                signal.signal(signal.SIGINT, signal.SIG_IGN)  # the report handles Ctrl-C
+                for number in _SIGNALS - {signal.SIGINT}:
+                    signal.signal(number, signal.SIG_DFL)  # SIGTERM, SIGHUP: end quietly
+                signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
                 for fd in (jobs_w, out_r, *(f for _, *ends in siblings for f in ends)):
                     os.close(fd)
                 _serve(jobs_r, out_w)
@@ -114,6 +123,7 @@ class PlotWorkers:
                 code = 1
             finally:
                 os._exit(code)
+        signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
         os.close(jobs_r)
         os.close(out_w)
         return pid, jobs_w, out_r
