@@ -27,7 +27,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -55,9 +55,19 @@ def height_fields(draw):  # noqa: ANN001, ANN201
     return draw(hnp.arrays(np.dtype(kind), shape))
 
 
+def _spikes() -> np.ndarray:
+    """The example Hypothesis found: a steep field whose 2×1 sums nearly cancel, so a
+    texel's mag rounds to 0 while its sum is not zero (its direction is kept)."""
+    h = np.full((3, 16), 0.5, np.float32)
+    h[0, 0] = h[0, 12] = 0.0
+    h[1, 14] = 1.0
+    return h
+
+
 @SETTINGS
 @given(height=height_fields(), log_scale=st.floats(-6, 30), negative=st.booleans(),
        zero=st.booleans(), method=st.sampled_from(METHODS))
+@example(height=_spikes(), log_scale=5.0, negative=False, zero=False, method="central")
 def test_any_height_field_gives_unit_normals_and_sound_chains(height, log_scale, negative,
                                                                zero, method):
     scale = 0.0 if zero else (-1.0 if negative else 1.0) * 10.0 ** log_scale
@@ -73,10 +83,21 @@ def test_any_height_field_gives_unit_normals_and_sound_chains(height, log_scale,
     assert np.isfinite(m.vectors).all()
     assert np.abs(np.linalg.norm(m.vectors, axis=-1) - 1).max() <= 1e-5
     assert (m.vectors[..., 2] >= 0).all()
-    for level in chain[1:]:
+    for above, level in zip(chain[:-1], chain[1:], strict=True):
         length = np.linalg.norm(decode_normals(level), axis=-1)
         assert (np.abs(length - 1) <= STEP + 1e-6).all()
-        assert (level[level[..., 3] == 0][:, :3] == (128, 128, 255)).all()
+        # The children's mag-weighted sum, exactly (docs: "a sum of zero ... flat"):
+        # where it cancels, the texel is the flat normal with mag 0. (A sum that does
+        # not cancel but whose mean rounds to mag 0 keeps its direction: mag 0 makes
+        # it count for nothing either way.)
+        weighted = (above[..., :3].astype(np.int64) - 128) * above[..., 3:4]
+        fh, fw = (2 if above.shape[0] > 1 else 1), (2 if above.shape[1] > 1 else 1)
+        sums = weighted.reshape(level.shape[0], fh, level.shape[1], fw, 3).sum(axis=(1, 3))
+        cancelled = (sums == 0).all(axis=-1)
+        assert (level[cancelled] == (128, 128, 255, 0)).all()
+        # mag 0 otherwise only for a mean weighted vector shorter than half a step.
+        small = np.linalg.norm(sums, axis=-1) < 0.5 * 127 * fh * fw * (1 + 1e-6)
+        assert (small[(level[..., 3] == 0) & ~cancelled]).all()
     assert all(np.isfinite(level).all() for level in floats)
     assert all(((b.astype(int) + i) == 128).all() for b, i in zip(bumps, inverted, strict=True))
 
