@@ -292,6 +292,30 @@ def test_plot_workers_ignore_ctrl_c_and_end_with_the_report():
     assert time.perf_counter() - start < 5
 
 
+def _hangs_in_a_helper(parent: int) -> bytes:
+    import time
+
+    if os.getpid() != parent:
+        time.sleep(60)
+    return b"drawn here: the helper did not answer"
+
+
+def test_a_helper_that_hangs_is_killed_and_its_plots_drawn_here(monkeypatch):
+    import time
+
+    from bumpdemo.report import plot_workers
+
+    monkeypatch.setattr(plot_workers, "RESULT_TIMEOUT", 0.3)
+    start = time.perf_counter()
+    with plot_workers.PlotWorkers(1) as workers:
+        (pid, _, _), = workers._workers
+        workers.send([("hang", _hangs_in_a_helper, (os.getpid(),))])
+        assert workers.results() == {"hang": b"drawn here: the helper did not answer"}
+    assert time.perf_counter() - start < 10
+    with pytest.raises(ChildProcessError):
+        os.waitpid(pid, os.WNOHANG)
+
+
 def _small_figure(plt, title: str):  # noqa: ANN001, ANN202
     fig, ax = plt.subplots(figsize=(2, 1.5), dpi=50)
     ax.plot([1, 2, 3], [3, 1, 2], marker="o")

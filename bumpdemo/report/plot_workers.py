@@ -3,7 +3,7 @@
 Drawing the three plots takes longer than anything the report does after measuring
 (matplotlib's import alone is 0.3-0.6 s, each figure 0.3-0.5 s). Two helper
 processes draw them while the report renders its heat maps, so that on two cores the
-plots cost about the time of the longest one instead of the sum.
+plots cost about the time of the longer share instead of the sum.
 
 The helpers are forked *before* measuring, while the process has no GL context (a
 fork of a process with a driver's threads is unsafe), and wait, asleep, on a pipe:
@@ -11,7 +11,8 @@ they take no CPU while frames are timed. After the measuring, each gets its shar
 the plots to draw (the summaries and titles, pickled) and sends back PNG bytes — the
 very bytes drawing them here gives (``tests/test_report_plots.py``). A helper that cannot
 draw (it died, matplotlib raised) sends nothing for its plots and they are drawn here
-instead, so an error surfaces as it would without helpers. Ctrl-C and SIGTERM are
+instead, so an error surfaces as it would without helpers; so are those of a helper
+that has not answered after :data:`RESULT_TIMEOUT` (it is killed). Ctrl-C and SIGTERM are
 the report's to handle: the helpers ignore SIGINT, die quietly on SIGTERM and exit
 when their pipe closes (the report ended, however it ended). Without ``os.fork``
 (Windows) or where it fails, everything is drawn here.
@@ -21,8 +22,10 @@ from __future__ import annotations
 
 import os
 import pickle
+import select
 import signal
 import sys
+import time
 import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -35,11 +38,23 @@ _SIGNALS = {signal.SIGINT, signal.SIGTERM} | ({signal.SIGHUP} if hasattr(signal,
 PlotJob = tuple[str, Callable[..., "bytes | None"], tuple[Any, ...]]
 
 
-def _read_all(fd: int) -> bytes:
+#: How long the report waits for its helpers' plots before drawing them itself (they
+#: take a few seconds; a helper that hangs must not hang the report).
+RESULT_TIMEOUT = 120.0
+
+
+def _read_all(fd: int, deadline: float | None = None) -> bytes:
+    """Everything until end of file; TimeoutError once ``deadline`` (monotonic) passes."""
     chunks = []
-    while chunk := os.read(fd, 1 << 20):
+    while True:
+        if deadline is not None:
+            ready, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
+            if not ready:
+                raise TimeoutError("a plot helper did not answer")
+        chunk = os.read(fd, 1 << 20)
+        if not chunk:
+            return b"".join(chunks)
         chunks.append(chunk)
-    return b"".join(chunks)
 
 
 def _write_all(fd: int, data: bytes) -> None:
@@ -149,13 +164,14 @@ class PlotWorkers:
         """Every sent job's PNG bytes (or None: nothing to plot, no matplotlib), from the
         helpers where they drew it, drawn here otherwise."""
         results: dict[str, bytes | None] = {}
+        deadline = time.monotonic() + RESULT_TIMEOUT
         for _, _, out_r in self._workers:
             try:
-                data = _read_all(out_r)
+                data = _read_all(out_r, deadline)
                 results.update(pickle.loads(data) if data else {})
-            except (OSError, pickle.UnpicklingError, EOFError, ValueError):
+            except (OSError, pickle.UnpicklingError, EOFError, ValueError):  # TimeoutError too
                 pass
-        self.close()
+        self.close(kill=True)  # each has answered or is past its time
         for name, draw, args in self._jobs:
             if name not in results:
                 results[name] = draw(*args)
