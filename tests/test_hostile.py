@@ -784,6 +784,27 @@ def test_1_a_replaced_file_keeps_its_owner_and_mode(capsys, tmp_path, height_png
 
 
 # ------------------------------------------------------- the report's plot helpers
+def _live_in_group(pgid: int) -> bool:
+    """Whether a process of group ``pgid`` still runs. A zombie does not count: an
+    orphaned helper that has exited waits for the machine's init to reap it, which
+    some containers' init never does."""
+    proc = Path("/proc")
+    if not (proc / "self" / "stat").exists():  # no procfs: any member, zombies too
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return False
+        return True
+    for stat_file in proc.glob("[0-9]*/stat"):
+        try:
+            fields = stat_file.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue  # gone meanwhile
+        if int(fields[2]) == pgid and fields[0] != "Z":  # fields: state, ppid, pgrp, ...
+            return True
+    return False
+
+
 def test_ctrl_c_or_a_kill_of_the_report_leaves_no_plot_helper(tmp_path):
     """The report forks two plot helpers before its first line. Ctrl-C (SIGINT to the whole
     process group, as a terminal sends it) is one line, status 130, no helper traceback;
@@ -802,11 +823,7 @@ def test_ctrl_c_or_a_kill_of_the_report_leaves_no_plot_helper(tmp_path):
             (os.killpg if whole_group else os.kill)(proc.pid, sig)
             _, err = proc.communicate(timeout=30)
             deadline = time.monotonic() + 10
-            while True:  # the helpers (same group) are gone too
-                try:
-                    os.killpg(proc.pid, 0)
-                except ProcessLookupError:
-                    break
+            while _live_in_group(proc.pid):  # the helpers (same group) are gone too
                 assert time.monotonic() < deadline, "a plot helper outlived the report"
                 time.sleep(0.02)
         finally:
