@@ -3,7 +3,9 @@
 The per-pixel half is a register-combiner setup (:mod:`bumpdemo.techniques.dot3.program`, built
 with the ``glCombinerInputNV``/``glCombinerOutputNV``-style API of
 :mod:`bumpdemo.combiners`) compiled to a fragment shader; the per-vertex half is
-``shaders/dot3/dot3.vert``. Texture units, as on the card: the normal map with
+``shaders/dot3/dot3.vert``. What the compiler makes of each pass is cached on disk
+(:mod:`bumpdemo.techniques.dot3.recipes`), so a frame whose settings were drawn
+before needs neither the setup nor the compiler. Texture units, as on the card: the normal map with
 signed mipmaps (RGB = N', A = mag), the normalisation cube map looked up with L and
 with H, and the colour texture. On the GeForce3 profile this is one pass; on the
 GeForce 256 profile (2 units, 2 stages) it is three passes joined by framebuffer
@@ -49,7 +51,8 @@ class Dot3(Technique):
         self._plans: dict[tuple, list[CompiledPass]] = {}
 
     def passes(self, scene: Scene) -> list[CompiledPass]:
-        """The compiled pass plan for the scene's settings (compiled on first use)."""
+        """The pass plan for the scene's settings, its programs linked on first use from
+        the passes' recipes (:mod:`.recipes`: cached on disk, else compiled now)."""
         key = (scene.profile, scene.specular, scene.cube_map, scene.precision,
                specular_power(scene) if scene.specular else None)
         plan = self._plans.pop(key, None)
