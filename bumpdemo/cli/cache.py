@@ -35,8 +35,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     cache = subparsers.add_parser(
         "cache", help="show or clear the cache of built maps",
         description="The cache of built maps (normal maps, mip chains, cube maps, decoded "
-                    "images), reused by later runs; BUMPDEMO_CACHE=off or --no-cache "
-                    "turns it off.")
+                    "images) and of dot3's compiled shaders, reused by later runs; "
+                    "BUMPDEMO_CACHE=off or --no-cache turns it off.")
     actions = cache.add_subparsers(dest="action", metavar="ACTION", required=True,
                                    parser_class=type(cache))
     info_parser = actions.add_parser("info", help="where the cache is, its size and state")

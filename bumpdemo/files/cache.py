@@ -27,7 +27,7 @@ import json
 import os
 import stat
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -80,6 +80,19 @@ def cache_folder() -> Path | None:
     if sys.platform == "darwin":
         return home / "Library" / "Caches" / "bumpdemo"
     return home / ".cache" / "bumpdemo"
+
+
+def source_digest(header: str, files: Iterable[Path]) -> str:
+    """The code part of a key: a digest of ``header`` (formats, library versions) and of
+    each source file's name and bytes; "" if one cannot be read (then nothing is
+    cached, rather than kept under a key that would outlive an edit)."""
+    digest = blake2b(header.encode(), digest_size=16)
+    try:
+        for file in files:
+            digest.update(file.name.encode() + b"\0" + file.read_bytes())
+    except OSError:
+        return ""
+    return digest.hexdigest()
 
 
 def key_digest(key: str) -> str:

@@ -42,15 +42,9 @@ BUILDERS = (cubemap, emboss, heightfield, images, mipmaps, normalmap)
 def code_version() -> str:
     """A digest of the builders' source (and of the cache's), NumPy's and Pillow's
     versions; "" if a source file cannot be read (then nothing is cached)."""
-    digest = blake2b(digest_size=16)
-    digest.update(f"{disk.CACHE_FORMAT} numpy {np.__version__} pillow {PIL.__version__}"
-                  .encode())
-    for module in (*BUILDERS, disk, sys.modules[__name__]):
-        try:
-            digest.update(Path(module.__file__ or "").read_bytes())
-        except OSError:
-            return ""
-    return digest.hexdigest()
+    return disk.source_digest(
+        f"{disk.CACHE_FORMAT} numpy {np.__version__} pillow {PIL.__version__}",
+        [Path(module.__file__ or "") for module in (*BUILDERS, disk, sys.modules[__name__])])
 
 
 def array_digest(a: np.ndarray) -> str:

@@ -21,12 +21,16 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ...combiners.profiles import PROFILES_BY_NAME
 from ...files import cache as disk
 from ..base import texcoord_defines
+
+if TYPE_CHECKING:
+    from .program import Pass
 
 #: Imported on a cache miss only (a lazy-import table, docs/architecture.md): the pass
 #: plan, and through it the combiner builder and compiler.
@@ -53,12 +57,11 @@ class PassRecipe:
     vertex_defines: dict[str, str | bool]  # for shaders/dot3/dot3.vert
 
 
-def vertex_defines(p: object) -> dict[str, str | bool]:
-    """The vertex shader variant for one pass (a :class:`.program.Pass`): only the
-    outputs its combiners read."""
-    varyings = set(p.resources().varyings)  # type: ignore[attr-defined]
+def vertex_defines(p: Pass) -> dict[str, str | bool]:
+    """The vertex shader variant for one pass: only the outputs its combiners read."""
+    varyings = set(p.resources().varyings)
     sources = [source if f"v_texcoord{unit}" in varyings else None
-               for unit, source in enumerate(p.texcoord_sources)]  # type: ignore[attr-defined]
+               for unit, source in enumerate(p.texcoord_sources)]
     primary = "v_primary" in varyings
     secondary = "v_secondary" in varyings
     return {**texcoord_defines(sources), "NEED_PRIMARY": primary,
@@ -84,15 +87,11 @@ def compile_recipes(profile: str, specular: bool, cube_map: bool, precision: str
 def code_version() -> str:
     """A digest of the source that decides a recipe; "" if any of it cannot be read
     (then nothing is cached)."""
-    digest = disk.blake2b(f"{RECIPE_FORMAT} {disk.CACHE_FORMAT}".encode(), digest_size=16)
-    try:
-        for name in _SOURCES:
-            path = _PACKAGE / name
-            for file in sorted(path.glob("*.py")) if path.is_dir() else [path]:
-                digest.update(file.name.encode() + b"\0" + file.read_bytes())
-    except OSError:
-        return ""
-    return digest.hexdigest()
+    files = []
+    for name in _SOURCES:
+        path = _PACKAGE / name
+        files += sorted(path.glob("*.py")) if path.is_dir() else [path]
+    return disk.source_digest(f"{RECIPE_FORMAT} {disk.CACHE_FORMAT}", files)
 
 
 def _encode(recipes: Sequence[PassRecipe]) -> list[np.ndarray]:
