@@ -26,6 +26,7 @@ from bumpdemo.errors import BackendUnavailable
 from bumpdemo.gl.context import make_current
 from bumpdemo.maps.images import encode_png, write_png
 from bumpdemo.rendering import Renderer
+from tests import zygote
 from tests.helpers import golden_renderer_problem, start_xvfb, stop
 from tests.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
 
@@ -60,6 +61,9 @@ for _package in ("bumpdemo", "tests"):
 # __pycache__ unless bytecode writing is off, and rewrites all of them (4 s a worker)
 # in every session otherwise. The test modules are imported after this file.
 sys.dont_write_bytecode = False
+# The interpreter that forks the tests' `python -m bumpdemo` processes (tests/zygote.py),
+# started now, with the environment above, so that it has imported by the first test.
+zygote.start()
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
 FAILURE_DIR = Path(__file__).parent / "_failures"

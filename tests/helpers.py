@@ -34,6 +34,7 @@ from bumpdemo.combiners import (
     Register,
 )
 from bumpdemo.scene import Scene
+from tests import zygote
 
 
 def png_chunk(kind: bytes, data: bytes) -> bytes:
@@ -310,8 +311,8 @@ def run_bumpdemo_process(*args: object, cwd: str | os.PathLike[str] | None = Non
         kwargs["input"] = stdin.decode() if text else stdin
     elif "stdin" not in popen:
         kwargs["stdin"] = subprocess.DEVNULL
-    return subprocess.run([sys.executable, "-m", "bumpdemo", *map(str, args)], cwd=cwd,
-                          env=full, text=text, timeout=timeout, **kwargs)
+    return zygote.run([sys.executable, "-m", "bumpdemo", *map(str, args)], cwd=cwd,
+                      env=full, text=text, timeout=timeout, **kwargs)
 
 
 def assert_one_line_error(proc: subprocess.CompletedProcess, needle: str) -> None:
@@ -404,7 +405,7 @@ class ViewerProcess:
     def __init__(self, display: str, cwd: Path, *args: str,
                  program: tuple[str, ...] = ("-m", "bumpdemo", "view")) -> None:
         self.display = display
-        self.proc = subprocess.Popen(
+        self.proc = zygote.popen(
             [sys.executable, *program, *args], cwd=cwd, env=display_env(display),
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.window = self._wait_for_window()

@@ -25,6 +25,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from tests import zygote
+
 ROOT = Path(__file__).resolve().parents[1]
 CLOSED_PIPE = 141  # 128 + SIGPIPE, bumpdemo.files.outputs.EXIT_CLOSED_PIPE
 
@@ -63,8 +65,8 @@ def env(tmp: Path) -> dict[str, str]:
 
 def bumpdemo(args: list[str], tmp: Path, **kw: object) -> subprocess.CompletedProcess[bytes]:
     kw.setdefault("stderr", subprocess.PIPE)
-    return subprocess.run([sys.executable, "-m", "bumpdemo", *args], env=env(tmp),
-                          cwd=tmp, timeout=120, **kw)  # type: ignore[call-overload]
+    return zygote.run([sys.executable, "-m", "bumpdemo", *args], env=env(tmp), cwd=tmp,
+                      timeout=120, **kw)
 
 
 def one_error_line(proc: subprocess.CompletedProcess[bytes], needle: str) -> None:
@@ -95,8 +97,7 @@ def test_a_full_stdout_is_one_line(command, pictures, tmp_path):
 
 @pytest.mark.parametrize("command", COMMANDS)
 def test_a_closed_stdout_is_one_line(command, pictures, tmp_path):
-    proc = bumpdemo(text_commands(pictures)[command], tmp_path, stdout=subprocess.DEVNULL,
-                    preexec_fn=lambda: os.close(1))
+    proc = bumpdemo(text_commands(pictures)[command], tmp_path, closed=(1,))
     one_error_line(proc, "stdout is closed")
 
 

@@ -46,6 +46,7 @@ from PIL import Image
 from bumpdemo import cli
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.maps.heightfield import load_color_texture, load_heightfield
+from tests import zygote
 from tests.helpers import run_bumpdemo
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -94,9 +95,8 @@ def run(*args: str, cwd: Path | None = None, timeout: float = 30,
         **kw) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     env.pop("DISPLAY", None)
-    return subprocess.run([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=env,
-                          timeout=timeout, capture_output=kw.pop("capture_output", True),
-                          **kw)
+    return zygote.run([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=env,
+                      timeout=timeout, capture_output=kw.pop("capture_output", True), **kw)
 
 
 def leftovers(folder: Path) -> list[str]:
@@ -310,9 +310,9 @@ def test_5_stdout_full_closed_or_broken(tmp_path, height_png, where):
                        stderr=full, capture_output=False)
         assert proc.returncode == 2
     elif where == "closed":
-        proc = run(*args, preexec_fn=lambda: os.close(1))
+        proc = run(*args, closed=(1,))
         assert proc.returncode == 0 and proc.stderr == b"", proc.stderr
-        proc = run("normalmap", str(height_png), "-", preexec_fn=lambda: os.close(1))
+        proc = run("normalmap", str(height_png), "-", closed=(1,))
         assert_one_line(proc.returncode, proc.stderr.decode(), "stdout is closed")
     else:
         read, write = os.pipe()

@@ -42,6 +42,7 @@ from PIL import Image
 
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.scene import MAX_MAGNITUDE, Scene, SceneError
+from tests import zygote
 from tests.helpers import run_bumpdemo
 
 from .test_hostile import (
@@ -63,9 +64,9 @@ def bumpdemo(*args: str, cwd: Path, timeout: float = 60, env: dict[str, str] | N
     """``python -m bumpdemo ARGS`` as a process of its own (no display)."""
     full = dict(os.environ, PYTHONPATH=str(ROOT), **(env or {}))
     full.pop("DISPLAY", None)
-    return subprocess.run([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=full,
-                          input=stdin, capture_output=True, timeout=timeout,
-                          stdin=None if stdin is not None else subprocess.DEVNULL)
+    return zygote.run([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=full,
+                      input=stdin, capture_output=True, timeout=timeout,
+                      **({} if stdin is not None else {"stdin": subprocess.DEVNULL}))
 
 
 def no_alarm_hang(seconds: int = 10):  # noqa: ANN201
@@ -238,10 +239,10 @@ def test_B_variant_scene_from_a_terminal_stdin_is_one_line(tmp_path):
 
     parent, child = pty.openpty()
     try:
-        proc = subprocess.run([sys.executable, "-m", "bumpdemo", "shot", "--scene", "-",
-                               "--out", "o.png"], cwd=tmp_path, stdin=child,
-                              env=dict(os.environ, PYTHONPATH=str(ROOT)),
-                              capture_output=True, timeout=60)
+        proc = zygote.run([sys.executable, "-m", "bumpdemo", "shot", "--scene", "-",
+                           "--out", "o.png"], cwd=tmp_path, stdin=child,
+                          env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                          capture_output=True, timeout=60)
     finally:
         os.close(parent)
         os.close(child)

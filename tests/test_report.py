@@ -65,6 +65,7 @@ from bumpdemo.report.output import (
     write_report,
 )
 from bumpdemo.techniques import TECHNIQUES
+from tests import zygote
 from tests.helpers import run_bumpdemo
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -73,8 +74,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
     path = os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))
     env = dict(os.environ, PYTHONPATH=path, MPLBACKEND="Agg")
-    return subprocess.run([sys.executable, "-m", "bumpdemo", *args], capture_output=True,
-                          text=True, env=env, timeout=120)
+    return zygote.run([sys.executable, "-m", "bumpdemo", *args], capture_output=True,
+                      text=True, env=env, timeout=120)
 
 
 # ---- the quick report, end to end ------------------------------------------------------
