@@ -169,3 +169,12 @@ def display() -> Iterator[str]:
         yield name
     finally:
         stop(proc)
+
+
+@pytest.fixture
+def noise_png(tmp_path: Path) -> Path:
+    """A 16×16 grey PNG of seeded noise (the hostile tests' height field)."""
+    path = tmp_path / "h.png"
+    rng = np.random.default_rng(12)
+    Image.fromarray(rng.integers(0, 256, (16, 16), dtype=np.uint8)).save(path)
+    return path

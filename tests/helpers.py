@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import csv
 import itertools
 import os
+import re
 import select
 import subprocess
 import sys
@@ -18,21 +20,48 @@ import numpy as np
 
 from bumpdemo.combiners import (
     ALPHA,
+    BIAS_BY_NEGATIVE_ONE_HALF,
+    BLUE,
+    CONSTANT_COLOR0,
+    CONSTANT_COLOR1,
+    E_TIMES_F,
+    FOG,
+    GEFORCE3,
+    PRIMARY_COLOR,
     RGB,
     SCALE_BY_ONE_HALF,
+    SCALE_BY_TWO,
+    SECONDARY_COLOR,
     SIGNED_IDENTITY,
     SPARE0,
+    SPARE0_PLUS_SECONDARY_COLOR,
     SPARE1,
+    TEXTURE0,
+    TEXTURE1,
+    TEXTURE2,
+    TEXTURE3,
+    UNSIGNED_IDENTITY,
     UNSIGNED_INVERT,
     ZERO,
     A,
     B,
+    Bias,
     C,
+    CombinerConfig,
     CombinerSetup,
     D,
+    E,
+    F,
     G,
+    Mapping,
     Register,
+    Scale,
+    compile_glsl,
+    uniform_values,
+    used_resources,
 )
+from bumpdemo.report.cases import all_configs
+from bumpdemo.report.measure import Measurement
 from bumpdemo.scene import Scene
 from tests import zygote
 
@@ -116,6 +145,13 @@ def sine_bumps(size: int, period: int, scale: float) -> tuple[np.ndarray, np.nda
         -scale * 0.5 * k * np.cos(k * x) * np.sin(k * y),
         -scale * 0.5 * k * np.sin(k * x) * np.cos(k * y), 1.0), axis=-1)
     return h, exact / np.linalg.norm(exact, axis=-1, keepdims=True)
+
+
+def bumpdemo_main(capsys, *argv: object) -> tuple[int, str, str]:  # noqa: ANN001
+    """(exit status, stdout, stderr) of ``bumpdemo ARGV`` run in-process (capsys)."""
+    from bumpdemo.cli import main
+
+    return run_entry(main, capsys, *argv)
 
 
 def run_entry(main: Callable[[list[str]], int], capsys, *argv: object  # noqa: ANN001
@@ -326,6 +362,54 @@ def assert_one_line_error(proc: subprocess.CompletedProcess, needle: str) -> Non
 
 
 # ---- helpers that several test modules share (moved from the module that had them) ----
+#: Whether the tests run as root (who writes into read-only folders).
+IS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
+
+
+def assert_one_line(code: int, err: str, needle: str = "") -> str:
+    """Exit 2 and one line on stderr (``report``'s own progress line aside)."""
+    lines = [x for x in err.strip().splitlines() if not x.startswith("bumpdemo report: ")]
+    assert code == 2, (code, err)
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert needle.lower() in lines[0].lower(), lines[0]
+    return lines[0]
+
+
+def fake_measurement(monkeypatch, files: dict[str, bytes] | None = None) -> None:
+    """Skip the measuring (it is not what is tested): the write phase gets these files."""
+    from types import SimpleNamespace
+
+    import bumpdemo.cli.report as report_cli
+
+    files = files or {"report.csv": b"new csv", "report.md": b"new md",
+                      "findings.md": b"new findings"}
+    machine = {"gl_renderer": "fake", "cpu_count": "2"}
+    monkeypatch.setattr(report_cli, "run_report",
+                        lambda *a, **k: SimpleNamespace(machine=machine))
+    monkeypatch.setattr(report_cli, "plot_jobs", lambda report: [])
+    monkeypatch.setattr(report_cli, "report_files",
+                        lambda report, command, plots: (dict(files), ("One.", "Two."), False))
+    # The heat maps render for real otherwise (seconds), and their maps go through the
+    # on-disk cache, whose writes would count among the write phase's.
+    monkeypatch.setattr(report_cli, "measure_where", lambda *a, **k: None)
+    monkeypatch.setattr(report_cli, "with_where",
+                        lambda files, findings, where: (files, tuple(findings)))
+
+
+def old_report(folder: Path) -> dict[str, bytes]:
+    folder.mkdir()
+    old = {"report.csv": b"old csv", "report.md": b"old md", "findings.md": b"old findings"}
+    for name, data in old.items():
+        (folder / name).write_bytes(data)
+    return old
+
+
+def contents(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file()}
+
+
+
+
 def golden_renderer_problem(ctx: moderngl.Context) -> str | None:
     """Why this context cannot be held to the goldens (None: it can). They were made
     with Mesa's llvmpipe; another rasteriser differs in the last bit of filtering and
@@ -468,3 +552,230 @@ def wait_for_files(paths: list[Path], viewer: ViewerProcess, timeout: float = 30
             raise AssertionError(f"the viewer exited early: {viewer.proc.communicate()}")
         assert time.monotonic() < deadline, f"screenshots missing: {paths}"
         time.sleep(0.05)
+
+
+# ---- the combiner GPU harness (tests/test_combiner_glsl.py, tests/extremes) ---------------
+SIZE = 64
+TEXTURES = (TEXTURE0, TEXTURE1, TEXTURE2, TEXTURE3)
+ALL_2D = ("2d", "2d", "2d", "2d")
+READABLE = (ZERO, CONSTANT_COLOR0, CONSTANT_COLOR1, FOG, PRIMARY_COLOR, SECONDARY_COLOR,
+            *TEXTURES, SPARE0, SPARE1)
+WRITABLE = (PRIMARY_COLOR, SECONDARY_COLOR, *TEXTURES, SPARE0, SPARE1)
+SCALE_BIAS = [(s, Bias.NONE) for s in Scale] + [(Scale.NONE, BIAS_BY_NEGATIVE_ONE_HALF),
+                                                 (SCALE_BY_TWO, BIAS_BY_NEGATIVE_ONE_HALF)]
+
+
+def random_config(seed: int) -> CombinerConfig:
+    """A valid setup drawing every feature at random (GeForce3 profile)."""
+    rng = np.random.default_rng(seed)
+
+    def pick(options):
+        return options[rng.integers(len(options))]
+
+    cfg = CombinerSetup(GEFORCE3)
+    for stage in range(int(rng.integers(1, 5))):
+        for portion in (RGB, ALPHA):
+            for variable in (A, B, C, D):
+                reg = pick(READABLE)
+                usages = (RGB, ALPHA) if portion is RGB else (ALPHA, BLUE)
+                usage = pick(usages) if reg is not FOG else usages[0 if portion is RGB else 1]
+                cfg.input(stage, portion, variable, reg, pick(list(Mapping)), usage)
+            dots = portion is RGB and rng.random() < 0.4
+            names = pick([("ab",), ("cd",), ("ab", "cd")] if dots else
+                         [("ab",), ("sum",), ("ab", "cd"), ("cd", "sum"), ("ab", "cd", "sum")])
+            targets = rng.choice(len(WRITABLE), size=len(names), replace=False)
+            outputs = {n: WRITABLE[t] for n, t in zip(names, targets, strict=True)}
+            scale, bias = pick(SCALE_BIAS)
+            cfg.output(stage, portion, scale=scale, bias=bias, mux=bool(rng.random() < 0.5),
+                       ab_dot=dots and bool(rng.random() < 0.7), cd_dot=dots and "cd" in names,
+                       **outputs)
+    for variable in (A, B, C, D, E, F, G):
+        options = READABLE + ((E_TIMES_F,) if variable in (A, B, C, D) else ()) + (
+            (SPARE0_PLUS_SECONDARY_COLOR,) if variable is not G else ())
+        reg = pick(options)
+        if variable is G:
+            usage = BLUE if reg is not FOG and rng.random() < 0.3 else ALPHA
+        else:
+            usage = RGB if reg in (E_TIMES_F, SPARE0_PLUS_SECONDARY_COLOR) else pick((RGB, ALPHA))
+        cfg.final_input(variable, reg, pick((UNSIGNED_IDENTITY, UNSIGNED_INVERT)), usage)
+    cfg.color_sum_clamp(bool(rng.random() < 0.7))
+    return cfg.build()
+
+
+VERTEX_SHADER = """
+#version 330 core
+in vec2 in_pixel;
+in vec4 in_primary;
+in vec4 in_secondary;
+in vec4 in_coords1;
+uniform vec2 u_size;
+out vec4 v_texcoord0;
+out vec4 v_texcoord1;
+out vec4 v_texcoord2;
+out vec4 v_texcoord3;
+out vec4 v_primary;
+out vec4 v_secondary;
+void main() {
+    vec2 uv = (in_pixel + 0.5) / u_size;   // this pixel's texel centre
+    gl_Position = vec4(uv * 2.0 - 1.0, 0.0, 1.0);
+    v_texcoord0 = vec4(uv, 0.0, 1.0);
+    v_texcoord1 = in_coords1.w > 0.0 ? in_coords1 : vec4(uv, 0.0, 1.0);
+    v_texcoord2 = vec4(uv, 0.0, 1.0);
+    v_texcoord3 = vec4(uv, 0.0, 1.0);
+    v_primary = in_primary;
+    v_secondary = in_secondary;
+}
+"""
+
+
+def render(ctx, config, registers, *, targets=ALL_2D, precision="float", cubes=None,
+           coords1=None) -> np.ndarray:
+    """Draw ``config`` compiled to GLSL with per-pixel ``registers`` (SIZE, SIZE, 4)."""
+    import moderngl
+
+    source = compile_glsl(config, targets, precision=precision)
+    program = ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
+    resources = used_resources(config, targets)
+    members = set(program)
+    # Every sampler and uniform the shader really reads is reported, and every reported
+    # one is declared. The converse is the driver's business: its optimiser may drop
+    # one whose value cannot change the output (a mux between two zeros, say).
+    reported = {*resources.samplers, *resources.uniforms}
+    uniforms = {m for m in members if isinstance(program[m], moderngl.Uniform)}
+    assert uniforms - {"u_size"} <= reported
+    assert all(f" {name};" in source for name in reported)
+    keep = []
+    for unit, reg in enumerate(TEXTURES):
+        name = f"u_texture{unit}"
+        if name not in members:
+            continue
+        if targets[unit] == "cube":
+            texture = cubes[unit]
+        else:
+            texture = ctx.texture((SIZE, SIZE), 4, registers[reg].astype("f4").tobytes(),
+                                  dtype="f4")
+        texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        texture.use(unit)
+        program[name].value = unit
+        keep.append(texture)
+    for name, reg in (("u_constant0", CONSTANT_COLOR0), ("u_constant1", CONSTANT_COLOR1),
+                      ("u_fog", FOG)):
+        if name in members:
+            program[name].value = tuple(float(x) for x in registers[reg])
+    for name, value in uniform_values(config).items():
+        if name.startswith("u_stage"):  # per-stage constants: the configuration's own
+            program[name].value = value
+    program["u_size"].value = (SIZE, SIZE)
+    ys, xs = np.mgrid[0:SIZE, 0:SIZE]
+    attributes = {
+        "in_pixel": np.stack([xs, ys], -1).reshape(-1, 2),
+        "in_primary": registers.get(PRIMARY_COLOR, np.zeros((SIZE, SIZE, 4))).reshape(-1, 4),
+        "in_secondary": registers.get(SECONDARY_COLOR, np.zeros((SIZE, SIZE, 4))).reshape(-1, 4),
+        "in_coords1": (coords1 if coords1 is not None else np.zeros((SIZE, SIZE, 4))
+                       ).reshape(-1, 4),
+    }
+    buffers = [(ctx.buffer(v.astype("f4").tobytes()), f"{v.shape[1]}f", name)
+               for name, v in attributes.items() if name in members]
+    vao = ctx.vertex_array(program, buffers)
+    target = ctx.texture((SIZE, SIZE), 4, dtype="f4")
+    fbo = ctx.framebuffer(color_attachments=[target])
+    fbo.use()
+    fbo.clear(-7.0, -7.0, -7.0, -7.0)  # any pixel not drawn shows up
+    vao.render(moderngl.POINTS)
+    out = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4").reshape(SIZE, SIZE, 4)
+    for obj in (vao, fbo, target, program, *keep, *(b for b, _, _ in buffers)):
+        obj.release()
+    return out.astype(np.float64)
+
+
+def random_registers(rng, low=-1.5, high=1.5) -> dict[Register, np.ndarray]:
+    regs = {reg: rng.uniform(low, high, (SIZE, SIZE, 4))
+            for reg in (*TEXTURES, PRIMARY_COLOR, SECONDARY_COLOR)}
+    regs |= {reg: rng.uniform(low, high, 4) for reg in (CONSTANT_COLOR0, CONSTANT_COLOR1, FOG)}
+    return regs
+
+
+# ---- the report's plots, checked (tests/test_report_plots.py, tests/test_report.py) -------
+REPORT_CSV = ROOT / "docs" / "report" / "report.csv"
+
+
+def summaries_from_csv(path: Path = REPORT_CSV) -> list[Measurement]:
+    """The aggregate rows (``view = all``) of a report's CSV, as measurements."""
+    configs = {(c.technique, c.label): c for c in all_configs(quick=False)}
+    out = []
+    with path.open(newline="") as fh:
+        for row in csv.DictReader(fh):
+            if row["view"] != "all":
+                continue
+            config = configs[row["technique"], row["setting"]]
+            assert config.group == row["group"], (config, row["group"])
+            out.append(Measurement(
+                "all", config, float(row["rmse"]),
+                float(row["p99"]), float(row["flip"]) if row["flip"] else None,
+                int(row["covered_px"]), float(row["frame_ms"]), int(row["texture_bytes"]),
+                int(row["buffer_bytes"]), row["pareto"] == "1"))
+    return out
+
+
+def _texts(fig):
+    """Every text drawn, with its box in pixels: the axes' own texts (point and value
+    labels), legends, titles, axis labels and the tick labels inside the view."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    texts = [*fig.texts, *(t for legend in fig.legends for t in legend.get_texts())]
+    for ax in fig.axes:
+        texts += [*ax.texts, ax.title, ax.xaxis.label, ax.yaxis.label]
+        if ax.get_legend() is not None:
+            texts += ax.get_legend().get_texts()
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            for tick in (*axis.get_major_ticks(), *axis.get_minor_ticks()):
+                if lo <= tick.get_loc() <= hi:
+                    texts.append(tick.label1)
+    return [(t, _text_box(t, renderer)) for t in texts
+            if t.get_visible() and t.get_text().strip()], renderer
+
+
+def _text_box(text, renderer):
+    from matplotlib.text import Text
+
+    return Text.get_window_extent(text, renderer)  # the text alone, not a leader line
+
+
+def check_layout(fig) -> None:
+    """No label overlaps another label or the legend or leaves the axes; no text leaves
+    the figure."""
+    texts, renderer = _texts(fig)
+    figure_box = fig.bbox
+    for text, box in texts:
+        assert (box.x0 >= figure_box.x0 - 0.5 and box.x1 <= figure_box.x1 + 0.5
+                and box.y0 >= figure_box.y0 - 0.5 and box.y1 <= figure_box.y1 + 0.5), \
+            f"{text.get_text()!r} leaves the figure: {box} not in {figure_box}"
+    for ax in fig.axes:
+        inside = ax.get_window_extent(renderer)
+        labels = [(t, _text_box(t, renderer)) for t in ax.texts if t.get_visible()]
+        for t, box in labels:
+            assert (box.x0 >= inside.x0 and box.x1 <= inside.x1 and box.y0 >= inside.y0
+                    and box.y1 <= inside.y1), \
+                f"label {t.get_text()!r} crosses the axes' edge: {box} not in {inside}"
+        for i, (a, box_a) in enumerate(labels):
+            for b, box_b in labels[i + 1:]:
+                assert not box_a.overlaps(box_b), \
+                    f"labels {a.get_text()!r} and {b.get_text()!r} overlap"
+        legend = ax.get_legend()
+        if legend is not None:
+            legend_box = legend.get_window_extent(renderer)
+            for t, box in labels:
+                assert not box.overlaps(legend_box), f"{t.get_text()!r} under the legend"
+
+
+def check_plain_ticks(fig) -> None:
+    """A log axis's tick labels are plain numbers ("0.5", "20"), not "2×10⁰"."""
+    texts, _ = _texts(fig)
+    ticks = {id(tick.label1) for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)
+             if axis.get_scale() == "log"
+             for tick in (*axis.get_major_ticks(), *axis.get_minor_ticks())}
+    shown = [t.get_text() for t, _ in texts if id(t) in ticks]
+    assert shown or not ticks
+    for text in shown:
+        assert re.fullmatch(r"[−-]?\d+(\.\d+)?", text), f"tick label {text!r} is not plain"

@@ -24,7 +24,6 @@ import pytest
 
 from bumpdemo.combiners import (
     ALPHA,
-    BIAS_BY_NEGATIVE_ONE_HALF,
     BLUE,
     CONSTANT_COLOR0,
     CONSTANT_COLOR1,
@@ -35,7 +34,6 @@ from bumpdemo.combiners import (
     GEFORCE3,
     PRIMARY_COLOR,
     RGB,
-    SCALE_BY_TWO,
     SECONDARY_COLOR,
     SIGNED_IDENTITY,
     SPARE0,
@@ -71,11 +69,16 @@ from bumpdemo.combiners import (
     uniform_values,
     used_resources,
 )
-from tests.helpers import observe
-
-SIZE = 64
-TEXTURES = (TEXTURE0, TEXTURE1, TEXTURE2, TEXTURE3)
-ALL_2D = ("2d", "2d", "2d", "2d")
+from tests.helpers import (
+    ALL_2D,
+    SCALE_BIAS,
+    SIZE,
+    VERTEX_SHADER,
+    observe,
+    random_config,
+    random_registers,
+    render,
+)
 
 # --------------------------------------------------------------- source inspection
 
@@ -246,50 +249,6 @@ def final_config(variant: int) -> CombinerConfig:
     return cfg.build()
 
 
-READABLE = (ZERO, CONSTANT_COLOR0, CONSTANT_COLOR1, FOG, PRIMARY_COLOR, SECONDARY_COLOR,
-            *TEXTURES, SPARE0, SPARE1)
-WRITABLE = (PRIMARY_COLOR, SECONDARY_COLOR, *TEXTURES, SPARE0, SPARE1)
-SCALE_BIAS = [(s, Bias.NONE) for s in Scale] + [(Scale.NONE, BIAS_BY_NEGATIVE_ONE_HALF),
-                                                 (SCALE_BY_TWO, BIAS_BY_NEGATIVE_ONE_HALF)]
-
-
-def random_config(seed: int) -> CombinerConfig:
-    """A valid setup drawing every feature at random (GeForce3 profile)."""
-    rng = np.random.default_rng(seed)
-
-    def pick(options):
-        return options[rng.integers(len(options))]
-
-    cfg = CombinerSetup(GEFORCE3)
-    for stage in range(int(rng.integers(1, 5))):
-        for portion in (RGB, ALPHA):
-            for variable in (A, B, C, D):
-                reg = pick(READABLE)
-                usages = (RGB, ALPHA) if portion is RGB else (ALPHA, BLUE)
-                usage = pick(usages) if reg is not FOG else usages[0 if portion is RGB else 1]
-                cfg.input(stage, portion, variable, reg, pick(list(Mapping)), usage)
-            dots = portion is RGB and rng.random() < 0.4
-            names = pick([("ab",), ("cd",), ("ab", "cd")] if dots else
-                         [("ab",), ("sum",), ("ab", "cd"), ("cd", "sum"), ("ab", "cd", "sum")])
-            targets = rng.choice(len(WRITABLE), size=len(names), replace=False)
-            outputs = {n: WRITABLE[t] for n, t in zip(names, targets, strict=True)}
-            scale, bias = pick(SCALE_BIAS)
-            cfg.output(stage, portion, scale=scale, bias=bias, mux=bool(rng.random() < 0.5),
-                       ab_dot=dots and bool(rng.random() < 0.7), cd_dot=dots and "cd" in names,
-                       **outputs)
-    for variable in (A, B, C, D, E, F, G):
-        options = READABLE + ((E_TIMES_F,) if variable in (A, B, C, D) else ()) + (
-            (SPARE0_PLUS_SECONDARY_COLOR,) if variable is not G else ())
-        reg = pick(options)
-        if variable is G:
-            usage = BLUE if reg is not FOG and rng.random() < 0.3 else ALPHA
-        else:
-            usage = RGB if reg in (E_TIMES_F, SPARE0_PLUS_SECONDARY_COLOR) else pick((RGB, ALPHA))
-        cfg.final_input(variable, reg, pick((UNSIGNED_IDENTITY, UNSIGNED_INVERT)), usage)
-    cfg.color_sum_clamp(bool(rng.random() < 0.7))
-    return cfg.build()
-
-
 def stage_constants_config(variant: int) -> CombinerConfig:
     """NV_register_combiners2: each stage reads its own constants, the final the global ones;
     stage 1 muxes between them on spare0.a."""
@@ -327,105 +286,12 @@ CONFIGS = (
 # ------------------------------------------------------------------------ GPU harness
 
 
-VERTEX_SHADER = """
-#version 330 core
-in vec2 in_pixel;
-in vec4 in_primary;
-in vec4 in_secondary;
-in vec4 in_coords1;
-uniform vec2 u_size;
-out vec4 v_texcoord0;
-out vec4 v_texcoord1;
-out vec4 v_texcoord2;
-out vec4 v_texcoord3;
-out vec4 v_primary;
-out vec4 v_secondary;
-void main() {
-    vec2 uv = (in_pixel + 0.5) / u_size;   // this pixel's texel centre
-    gl_Position = vec4(uv * 2.0 - 1.0, 0.0, 1.0);
-    v_texcoord0 = vec4(uv, 0.0, 1.0);
-    v_texcoord1 = in_coords1.w > 0.0 ? in_coords1 : vec4(uv, 0.0, 1.0);
-    v_texcoord2 = vec4(uv, 0.0, 1.0);
-    v_texcoord3 = vec4(uv, 0.0, 1.0);
-    v_primary = in_primary;
-    v_secondary = in_secondary;
-}
-"""
-
-
 @pytest.fixture
 def ctx(gl_ctx):  # noqa: ANN001, ANN201
     """The one shared GL context (tests/conftest.py's ``gl_ctx``: current, skipped
     without a backend, a failure under CI=true); :func:`render` draws into its own
     framebuffer."""
     return gl_ctx
-
-
-def render(ctx, config, registers, *, targets=ALL_2D, precision="float", cubes=None,
-           coords1=None) -> np.ndarray:
-    """Draw ``config`` compiled to GLSL with per-pixel ``registers`` (SIZE, SIZE, 4)."""
-    import moderngl
-
-    source = compile_glsl(config, targets, precision=precision)
-    program = ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=source)
-    resources = used_resources(config, targets)
-    members = set(program)
-    # Every sampler and uniform the shader really reads is reported, and every reported
-    # one is declared. The converse is the driver's business: its optimiser may drop
-    # one whose value cannot change the output (a mux between two zeros, say).
-    reported = {*resources.samplers, *resources.uniforms}
-    uniforms = {m for m in members if isinstance(program[m], moderngl.Uniform)}
-    assert uniforms - {"u_size"} <= reported
-    assert all(f" {name};" in source for name in reported)
-    keep = []
-    for unit, reg in enumerate(TEXTURES):
-        name = f"u_texture{unit}"
-        if name not in members:
-            continue
-        if targets[unit] == "cube":
-            texture = cubes[unit]
-        else:
-            texture = ctx.texture((SIZE, SIZE), 4, registers[reg].astype("f4").tobytes(),
-                                  dtype="f4")
-        texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        texture.use(unit)
-        program[name].value = unit
-        keep.append(texture)
-    for name, reg in (("u_constant0", CONSTANT_COLOR0), ("u_constant1", CONSTANT_COLOR1),
-                      ("u_fog", FOG)):
-        if name in members:
-            program[name].value = tuple(float(x) for x in registers[reg])
-    for name, value in uniform_values(config).items():
-        if name.startswith("u_stage"):  # per-stage constants: the configuration's own
-            program[name].value = value
-    program["u_size"].value = (SIZE, SIZE)
-    ys, xs = np.mgrid[0:SIZE, 0:SIZE]
-    attributes = {
-        "in_pixel": np.stack([xs, ys], -1).reshape(-1, 2),
-        "in_primary": registers.get(PRIMARY_COLOR, np.zeros((SIZE, SIZE, 4))).reshape(-1, 4),
-        "in_secondary": registers.get(SECONDARY_COLOR, np.zeros((SIZE, SIZE, 4))).reshape(-1, 4),
-        "in_coords1": (coords1 if coords1 is not None else np.zeros((SIZE, SIZE, 4))
-                       ).reshape(-1, 4),
-    }
-    buffers = [(ctx.buffer(v.astype("f4").tobytes()), f"{v.shape[1]}f", name)
-               for name, v in attributes.items() if name in members]
-    vao = ctx.vertex_array(program, buffers)
-    target = ctx.texture((SIZE, SIZE), 4, dtype="f4")
-    fbo = ctx.framebuffer(color_attachments=[target])
-    fbo.use()
-    fbo.clear(-7.0, -7.0, -7.0, -7.0)  # any pixel not drawn shows up
-    vao.render(moderngl.POINTS)
-    out = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4").reshape(SIZE, SIZE, 4)
-    for obj in (vao, fbo, target, program, *keep, *(b for b, _, _ in buffers)):
-        obj.release()
-    return out.astype(np.float64)
-
-
-def random_registers(rng, low=-1.5, high=1.5) -> dict[Register, np.ndarray]:
-    regs = {reg: rng.uniform(low, high, (SIZE, SIZE, 4))
-            for reg in (*TEXTURES, PRIMARY_COLOR, SECONDARY_COLOR)}
-    regs |= {reg: rng.uniform(low, high, 4) for reg in (CONSTANT_COLOR0, CONSTANT_COLOR1, FOG)}
-    return regs
 
 
 def lattice(values: np.ndarray) -> np.ndarray:

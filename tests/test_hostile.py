@@ -43,14 +43,20 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from bumpdemo import cli
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.maps.heightfield import load_color_texture, load_heightfield
 from tests import zygote
-from tests.helpers import run_bumpdemo
+from tests.helpers import (
+    IS_ROOT,
+    assert_one_line,
+    contents,
+    fake_measurement,
+    old_report,
+    run_bumpdemo,
+)
+from tests.helpers import bumpdemo_main as main  # in-process: (status, stdout, stderr)
 
 ROOT = Path(__file__).resolve().parents[1]
-IS_ROOT = os.geteuid() == 0
 
 
 # ------------------------------------------------------------------------ helpers
@@ -72,25 +78,6 @@ def grey_rows(width: int, height: int, value: int = 200) -> bytes:
     return b"".join(b"\0" + bytes([value]) * width for _ in range(height))
 
 
-def main(capsys, *args: str) -> tuple[int, str, str]:
-    """``bumpdemo ARGS`` in-process: (exit code, stdout, stderr)."""
-    try:
-        code = cli.main(list(args))
-    except SystemExit as exc:  # argparse
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def assert_one_line(code: int, err: str, needle: str = "") -> str:
-    """Exit 2 and one line on stderr (``report``'s own progress line aside)."""
-    lines = [x for x in err.strip().splitlines() if not x.startswith("bumpdemo report: ")]
-    assert code == 2, (code, err)
-    assert len(lines) == 1 and "Traceback" not in err, err
-    assert needle.lower() in lines[0].lower(), lines[0]
-    return lines[0]
-
-
 def run(*args: str, cwd: Path | None = None, timeout: float = 30,
         **kw) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -103,16 +90,8 @@ def leftovers(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir() if p.name.startswith(".bumpdemo-"))
 
 
-@pytest.fixture
-def height_png(tmp_path) -> Path:
-    path = tmp_path / "h.png"
-    rng = np.random.default_rng(12)
-    Image.fromarray(rng.integers(0, 256, (16, 16), dtype=np.uint8)).save(path)
-    return path
-
-
 # ------------------------------------------------------------- 1: output targets
-def test_1_special_outputs_are_refused_and_left_alone(capsys, tmp_path, height_png):
+def test_1_special_outputs_are_refused_and_left_alone(capsys, tmp_path, noise_png):
     fifo = tmp_path / "fifo.png"
     os.mkfifo(fifo)
     sock_path = tmp_path / "sock.png"
@@ -128,7 +107,7 @@ def test_1_special_outputs_are_refused_and_left_alone(capsys, tmp_path, height_p
     try:
         before = {p: os.lstat(p).st_mode for p in targets}
         for target in targets:
-            code, _, err = main(capsys, "normalmap", str(height_png), str(target))
+            code, _, err = main(capsys, "normalmap", str(noise_png), str(target))
             assert_one_line(code, err, str(target))
         assert {p: os.lstat(p).st_mode for p in targets} == before  # nothing replaced
     finally:
@@ -136,51 +115,51 @@ def test_1_special_outputs_are_refused_and_left_alone(capsys, tmp_path, height_p
     assert leftovers(tmp_path) == []
 
 
-def test_1_a_symlink_is_written_through(capsys, tmp_path, height_png):
+def test_1_a_symlink_is_written_through(capsys, tmp_path, noise_png):
     real = tmp_path / "real.png"
     real.write_bytes(b"old")
     real.chmod(0o640)
     link = tmp_path / "link.png"
     link.symlink_to(real.name)
-    code, out, err = main(capsys, "normalmap", str(height_png), str(link))
+    code, out, err = main(capsys, "normalmap", str(noise_png), str(link))
     assert code == 0, err
     assert link.is_symlink() and os.readlink(link) == "real.png"  # the link stays
     assert Image.open(real).size == (16, 16)  # its target was replaced
     assert stat.S_IMODE(real.stat().st_mode) == 0o640  # keeping its mode
     dangling = tmp_path / "dangling.png"
     dangling.symlink_to("made.png")
-    assert main(capsys, "normalmap", str(height_png), str(dangling))[0] == 0
+    assert main(capsys, "normalmap", str(noise_png), str(dangling))[0] == 0
     assert dangling.is_symlink() and Image.open(tmp_path / "made.png").size == (16, 16)
     assert leftovers(tmp_path) == []
 
 
-def test_1_dash_writes_png_to_stdout(tmp_path, height_png):
-    proc = run_bumpdemo("normalmap", str(height_png), "-", text=False)
+def test_1_dash_writes_png_to_stdout(tmp_path, noise_png):
+    proc = run_bumpdemo("normalmap", str(noise_png), "-", text=False)
     assert proc.returncode == 0, proc.stderr
     assert Image.open(io.BytesIO(proc.stdout)).size == (16, 16)
     assert proc.stdout.startswith(b"\x89PNG")
 
 
-def test_1_dash_refuses_a_terminal(capsys, height_png, monkeypatch):
+def test_1_dash_refuses_a_terminal(capsys, noise_png, monkeypatch):
     from bumpdemo.files import outputs
 
     monkeypatch.setattr(outputs.os, "isatty", lambda fd: fd == 1)
-    code, _, err = main(capsys, "normalmap", str(height_png), "-")
+    code, _, err = main(capsys, "normalmap", str(noise_png), "-")
     assert_one_line(code, err, "terminal")
 
 
 @pytest.mark.parametrize("ext,fmt", [(".jpg", "JPEG"), (".bmp", "BMP"), (".tga", "TGA"),
                                      (".webp", "WEBP"), (".tif", "TIFF")])
-def test_1_the_format_follows_the_extension(capsys, tmp_path, height_png, ext, fmt):
+def test_1_the_format_follows_the_extension(capsys, tmp_path, noise_png, ext, fmt):
     out = tmp_path / f"n{ext}"
-    code, _, err = main(capsys, "normalmap", str(height_png), str(out))
+    code, _, err = main(capsys, "normalmap", str(noise_png), str(out))
     assert code == 0, err
     assert Image.open(out).format == fmt
 
 
-def test_1_an_unknown_extension_is_one_line_and_writes_nothing(capsys, tmp_path, height_png):
+def test_1_an_unknown_extension_is_one_line_and_writes_nothing(capsys, tmp_path, noise_png):
     for name in ("n.xyz", "noext"):
-        code, _, err = main(capsys, "normalmap", str(height_png), str(tmp_path / name))
+        code, _, err = main(capsys, "normalmap", str(noise_png), str(tmp_path / name))
         assert_one_line(code, err, ".png")
         code, _, err = main(capsys, "shot", "--technique", "textured", "--size", "8x8",
                             "--out", str(tmp_path / name))
@@ -286,38 +265,38 @@ def test_5_a_deleted_current_folder_is_one_line(tmp_path):
     assert_one_line(proc.returncode, proc.stderr, "current folder")
 
 
-def test_5_long_names(capsys, tmp_path, height_png):
+def test_5_long_names(capsys, tmp_path, noise_png):
     legal = tmp_path / ("n" * 246 + ".png")  # 250 bytes: legal, so it must work
-    code, _, err = main(capsys, "normalmap", str(height_png), str(legal))
+    code, _, err = main(capsys, "normalmap", str(noise_png), str(legal))
     assert code == 0, err
     assert legal.exists() and leftovers(tmp_path) == []
-    code, _, err = main(capsys, "normalmap", str(height_png), str(tmp_path / ("n" * 300 + ".png")))
+    code, _, err = main(capsys, "normalmap", str(noise_png), str(tmp_path / ("n" * 300 + ".png")))
     assert_one_line(code, err, "too long")
     code, _, err = main(capsys, "normalmap", str(tmp_path / ("m" * 300 + ".png")), "o.png")
     assert_one_line(code, err, "too long")
 
 
 @pytest.mark.parametrize("where", ["full", "closed", "broken"])
-def test_5_stdout_full_closed_or_broken(tmp_path, height_png, where):
+def test_5_stdout_full_closed_or_broken(tmp_path, noise_png, where):
     out = tmp_path / "o.png"
-    args = ["normalmap", str(height_png), str(out)]
+    args = ["normalmap", str(noise_png), str(out)]
     if where == "full":
         with open("/dev/full", "wb") as full:
             proc = run(*args, stdout=full, stderr=subprocess.PIPE, capture_output=False)
         assert_one_line(proc.returncode, proc.stderr.decode(), "stdout")
         with open("/dev/full", "wb") as full:  # stderr full too: the status still says it
-            proc = run("normalmap", str(height_png), str(tmp_path / "no" / "o.png"),
+            proc = run("normalmap", str(noise_png), str(tmp_path / "no" / "o.png"),
                        stderr=full, capture_output=False)
         assert proc.returncode == 2
     elif where == "closed":
         proc = run(*args, closed=(1,))
         assert proc.returncode == 0 and proc.stderr == b"", proc.stderr
-        proc = run("normalmap", str(height_png), "-", closed=(1,))
+        proc = run("normalmap", str(noise_png), "-", closed=(1,))
         assert_one_line(proc.returncode, proc.stderr.decode(), "stdout is closed")
     else:
         read, write = os.pipe()
         os.close(read)
-        proc = run("normalmap", str(height_png), "-", stdout=write, stderr=subprocess.PIPE,
+        proc = run("normalmap", str(noise_png), "-", stdout=write, stderr=subprocess.PIPE,
                    capture_output=False)
         os.close(write)
         assert_one_line(proc.returncode, proc.stderr.decode(), "stdout")
@@ -389,39 +368,6 @@ def test_6_reads_are_bounded(capsys, tmp_path):
 
 
 # ------------------------------------------------------- 7: report, all or nothing
-def fake_measurement(monkeypatch, files: dict[str, bytes] | None = None) -> None:
-    """Skip the measuring (it is not what is tested): the write phase gets these files."""
-    from types import SimpleNamespace
-
-    import bumpdemo.cli.report as report_cli
-
-    files = files or {"report.csv": b"new csv", "report.md": b"new md",
-                      "findings.md": b"new findings"}
-    machine = {"gl_renderer": "fake", "cpu_count": "2"}
-    monkeypatch.setattr(report_cli, "run_report",
-                        lambda *a, **k: SimpleNamespace(machine=machine))
-    monkeypatch.setattr(report_cli, "plot_jobs", lambda report: [])
-    monkeypatch.setattr(report_cli, "report_files",
-                        lambda report, command, plots: (dict(files), ("One.", "Two."), False))
-    # The heat maps render for real otherwise (seconds), and their maps go through the
-    # on-disk cache, whose writes would count among the write phase's.
-    monkeypatch.setattr(report_cli, "measure_where", lambda *a, **k: None)
-    monkeypatch.setattr(report_cli, "with_where",
-                        lambda files, findings, where: (files, tuple(findings)))
-
-
-def old_report(folder: Path) -> dict[str, bytes]:
-    folder.mkdir()
-    old = {"report.csv": b"old csv", "report.md": b"old md", "findings.md": b"old findings"}
-    for name, data in old.items():
-        (folder / name).write_bytes(data)
-    return old
-
-
-def contents(folder: Path) -> dict[str, bytes]:
-    return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file()}
-
-
 def test_7_every_target_is_checked_before_measuring(capsys, tmp_path):
     out = tmp_path / "r"
     old = old_report(out)
@@ -677,18 +623,18 @@ def test_12_argument_spelling(capsys, tmp_path):
     assert_one_line(code, err, "symlink loop")
 
 
-def test_12_trailing_slash_outputs(capsys, tmp_path, height_png):
+def test_12_trailing_slash_outputs(capsys, tmp_path, noise_png):
     existing = tmp_path / "existing.png"
     existing.write_bytes(b"keep")
     for out in (f"{existing}/", f"{tmp_path / 'new'}/"):
-        code, _, err = main(capsys, "normalmap", str(height_png), out)
+        code, _, err = main(capsys, "normalmap", str(noise_png), out)
         assert_one_line(code, err, "folder")
     assert existing.read_bytes() == b"keep" and not (tmp_path / "new").exists()
 
 
-def test_12_dev_stdin_from_a_pipe_is_read_once(tmp_path, height_png):
+def test_12_dev_stdin_from_a_pipe_is_read_once(tmp_path, noise_png):
     for name in ("/dev/stdin", "-"):
-        proc = run("normalmap", name, str(tmp_path / "o.png"), input=height_png.read_bytes())
+        proc = run("normalmap", name, str(tmp_path / "o.png"), input=noise_png.read_bytes())
         assert proc.returncode == 0, proc.stderr
         assert Image.open(tmp_path / "o.png").size == (16, 16)
 
@@ -747,15 +693,15 @@ def test_4_the_light_never_leaves_the_scene_range():
 
 
 # ------------------------------------------------ attacks on the promises themselves
-def test_a_newline_in_a_name_keeps_the_error_one_line(capsys, tmp_path, height_png):
-    code, _, err = main(capsys, "normalmap", str(height_png), str(tmp_path / "no\ndir" / "o.png"))
+def test_a_newline_in_a_name_keeps_the_error_one_line(capsys, tmp_path, noise_png):
+    code, _, err = main(capsys, "normalmap", str(noise_png), str(tmp_path / "no\ndir" / "o.png"))
     assert_one_line(code, err, "no\\ndir")
     code, _, err = main(capsys, "shot", "--heightfield", "bad\nname.png", "--out", "o.png")
     assert_one_line(code, err, "bad\\nname")
 
 
 @pytest.mark.skipif(not IS_ROOT, reason="planting another user's symlink needs root")
-def test_a_foreign_symlink_in_a_shared_folder_is_not_followed(capsys, tmp_path, height_png):
+def test_a_foreign_symlink_in_a_shared_folder_is_not_followed(capsys, tmp_path, noise_png):
     shared = tmp_path / "tmp"
     shared.mkdir()
     shared.chmod(0o1777)  # like /tmp
@@ -764,21 +710,21 @@ def test_a_foreign_symlink_in_a_shared_folder_is_not_followed(capsys, tmp_path, 
     planted = shared / "o.png"
     planted.symlink_to(victim)
     os.lchown(planted, 4242, 4242)  # another user's link
-    code, _, err = main(capsys, "normalmap", str(height_png), str(planted))
+    code, _, err = main(capsys, "normalmap", str(noise_png), str(planted))
     assert_one_line(code, err, "another user")
     assert victim.read_bytes() == b"root:x:0:0"
     os.lchown(planted, 0, 0)  # our own link in the same folder is followed
-    assert main(capsys, "normalmap", str(height_png), str(planted))[0] == 0
+    assert main(capsys, "normalmap", str(noise_png), str(planted))[0] == 0
     assert Image.open(victim).size == (16, 16)
 
 
 @pytest.mark.skipif(not IS_ROOT, reason="only root can replace another user's file")
-def test_1_a_replaced_file_keeps_its_owner_and_mode(capsys, tmp_path, height_png):
+def test_1_a_replaced_file_keeps_its_owner_and_mode(capsys, tmp_path, noise_png):
     out = tmp_path / "theirs.png"
     out.write_bytes(b"old")
     os.chown(out, 4242, 4343)
     out.chmod(0o604)
-    assert main(capsys, "normalmap", str(height_png), str(out))[0] == 0
+    assert main(capsys, "normalmap", str(noise_png), str(out))[0] == 0
     st = out.stat()
     assert (st.st_uid, st.st_gid, stat.S_IMODE(st.st_mode)) == (4242, 4343, 0o604)
 

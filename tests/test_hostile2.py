@@ -4,8 +4,9 @@
 Each reproducer of the issue is a test here that failed before the fix, followed by one
 variant the issue did not list (the C and RC readers' kinds are tested with them, in
 test_combiner_parse.py and test_cli_combiners.py). Most commands run in-process
-(:func:`tests.test_hostile.main`); what needs a process of its own (a stream encoding,
-stdin, the stderr of NumPy warnings) runs as a subprocess.
+(:func:`tests.helpers.bumpdemo_main`); what needs a
+process of its own (a stream encoding, stdin, the stderr of NumPy warnings) runs as a
+subprocess.
 
 | kind | what is tried                                                  | promise           |
 |------|----------------------------------------------------------------|-------------------|
@@ -43,18 +44,18 @@ from PIL import Image
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.scene import MAX_MAGNITUDE, Scene, SceneError
 from tests import zygote
-from tests.helpers import run_bumpdemo
-
-from .test_hostile import (
+from tests.helpers import (
     IS_ROOT,
-    ROOT,
     assert_one_line,
     contents,
     fake_measurement,
-    height_png,  # noqa: F401  (a fixture)
-    main,
     old_report,
+    run_bumpdemo,
 )
+from tests.helpers import bumpdemo_main as main  # in-process: (status, stdout, stderr)
+
+ROOT = Path(__file__).resolve().parents[1]
+
 
 README_OK = "intro\n<!-- report:findings -->\nold\n<!-- /report:findings -->\nend\n"
 
@@ -226,8 +227,8 @@ def test_B_variant_devices_and_folders_as_the_scene_file(capsys, tmp_path, speci
     assert_one_line(code, err, "folder" if special == "folder" else "device")
 
 
-def test_B_scene_from_stdin(tmp_path, height_png):  # noqa: F811
-    toml = f'fov = 30.0\nheightfield = "{height_png.name}"\n'.encode()
+def test_B_scene_from_stdin(tmp_path, noise_png):  # noqa: F811
+    toml = f'fov = 30.0\nheightfield = "{noise_png.name}"\n'.encode()
     proc = bumpdemo("shot", "--technique", "textured", "--size", "16x16", "--scene", "-",
                     "--out", "o.png", cwd=tmp_path, stdin=toml)
     assert proc.returncode == 0, proc.stderr
@@ -293,14 +294,14 @@ def test_C_variant_the_scene_file_under_another_name(capsys, tmp_path, monkeypat
     assert scene.read_text() == "fov = 30\n"
 
 
-def test_C_guard_out_hard_linked_to_the_texture(capsys, tmp_path, height_png):  # noqa: F811
+def test_C_guard_out_hard_linked_to_the_texture(capsys, tmp_path, noise_png):  # noqa: F811
     """Held before this round too: kept so the shared check keeps it."""
-    before = height_png.read_bytes()
+    before = noise_png.read_bytes()
     link = tmp_path / "out.png"
-    os.link(height_png, link)
-    code, _, err = main(capsys, "shot", "--texture", str(height_png), "--out", str(link))
+    os.link(noise_png, link)
+    code, _, err = main(capsys, "shot", "--texture", str(noise_png), "--out", str(link))
     assert_one_line(code, err, "input colour texture")
-    assert height_png.read_bytes() == before
+    assert noise_png.read_bytes() == before
 
 
 @pytest.mark.parametrize("args", [("--out", ""), ("--out", "r", "--readme", "")],

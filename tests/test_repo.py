@@ -127,3 +127,14 @@ def test_readme_stays_short_and_links_what_moved_to_docs():
                 "architecture", "layout"):
         assert f"](docs/{doc}.md)" in text, doc
         assert (ROOT / "docs" / f"{doc}.md").is_file(), doc
+
+
+def test_test_modules_share_helpers_through_helpers_and_conftest_only():
+    """What several test modules use lives in tests/helpers.py (functions) or
+    conftest.py (fixtures): a test module imported by another would run its module
+    fixtures and hide where a helper is defined."""
+    pattern = re.compile(r"^\s*(from\s+(\.|tests\.)(extremes\.)?test_\w+\s+import|"
+                         r"import\s+tests\.(extremes\.)?test_)", re.MULTILINE)
+    offenders = [str(p.relative_to(ROOT)) for p in sorted((ROOT / "tests").rglob("*.py"))
+                 if pattern.search(p.read_text(encoding="utf-8"))]
+    assert offenders == []

@@ -132,7 +132,7 @@ def test_quick_report_plots_have_no_clashing_labels(quick):
     (tests/test_report_plots.py does the same on the committed full run)."""
     pytest.importorskip("matplotlib")
     from bumpdemo.report.output import _pyplot, budget_figure, error_time_figure, sweep_figure
-    from tests.test_report_plots import check_layout, check_plain_ticks, summaries_from_csv
+    from tests.helpers import check_layout, check_plain_ticks, summaries_from_csv
 
     out, _, _ = quick
     summaries = summaries_from_csv(out / "report.csv")

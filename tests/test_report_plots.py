@@ -7,14 +7,13 @@ renderer (``get_window_extent``), as drawn into the PNG."""
 
 from __future__ import annotations
 
-import csv
 import os
 import re
 from pathlib import Path
 
 import pytest
 
-from bumpdemo.report.cases import all_configs, tessellation_sweep
+from bumpdemo.report.cases import tessellation_sweep
 from bumpdemo.report.measure import Measurement
 from bumpdemo.report.output import (
     MESH_LIMITED,
@@ -26,27 +25,9 @@ from bumpdemo.report.output import (
     sweep_markdown,
     tessellation,
 )
+from tests.helpers import check_layout, check_plain_ticks, summaries_from_csv
 
 ROOT = Path(__file__).resolve().parents[1]
-REPORT_CSV = ROOT / "docs" / "report" / "report.csv"
-
-
-def summaries_from_csv(path: Path = REPORT_CSV) -> list[Measurement]:
-    """The aggregate rows (``view = all``) of a report's CSV, as measurements."""
-    configs = {(c.technique, c.label): c for c in all_configs(quick=False)}
-    out = []
-    with path.open(newline="") as fh:
-        for row in csv.DictReader(fh):
-            if row["view"] != "all":
-                continue
-            config = configs[row["technique"], row["setting"]]
-            assert config.group == row["group"], (config, row["group"])
-            out.append(Measurement(
-                "all", config, float(row["rmse"]),
-                float(row["p99"]), float(row["flip"]) if row["flip"] else None,
-                int(row["covered_px"]), float(row["frame_ms"]), int(row["texture_bytes"]),
-                int(row["buffer_bytes"]), row["pareto"] == "1"))
-    return out
 
 
 @pytest.fixture(scope="module")
@@ -55,70 +36,6 @@ def plt():
     from bumpdemo.report.output import _pyplot
 
     return _pyplot()
-
-
-def _texts(fig):
-    """Every text drawn, with its box in pixels: the axes' own texts (point and value
-    labels), legends, titles, axis labels and the tick labels inside the view."""
-    fig.canvas.draw()
-    renderer = fig.canvas.get_renderer()
-    texts = [*fig.texts, *(t for legend in fig.legends for t in legend.get_texts())]
-    for ax in fig.axes:
-        texts += [*ax.texts, ax.title, ax.xaxis.label, ax.yaxis.label]
-        if ax.get_legend() is not None:
-            texts += ax.get_legend().get_texts()
-        for axis in (ax.xaxis, ax.yaxis):
-            lo, hi = sorted(axis.get_view_interval())
-            for tick in (*axis.get_major_ticks(), *axis.get_minor_ticks()):
-                if lo <= tick.get_loc() <= hi:
-                    texts.append(tick.label1)
-    return [(t, _text_box(t, renderer)) for t in texts
-            if t.get_visible() and t.get_text().strip()], renderer
-
-
-def _text_box(text, renderer):
-    from matplotlib.text import Text
-
-    return Text.get_window_extent(text, renderer)  # the text alone, not a leader line
-
-
-def check_layout(fig) -> None:
-    """No label overlaps another label or the legend or leaves the axes; no text leaves
-    the figure."""
-    texts, renderer = _texts(fig)
-    figure_box = fig.bbox
-    for text, box in texts:
-        assert (box.x0 >= figure_box.x0 - 0.5 and box.x1 <= figure_box.x1 + 0.5
-                and box.y0 >= figure_box.y0 - 0.5 and box.y1 <= figure_box.y1 + 0.5), \
-            f"{text.get_text()!r} leaves the figure: {box} not in {figure_box}"
-    for ax in fig.axes:
-        inside = ax.get_window_extent(renderer)
-        labels = [(t, _text_box(t, renderer)) for t in ax.texts if t.get_visible()]
-        for t, box in labels:
-            assert (box.x0 >= inside.x0 and box.x1 <= inside.x1 and box.y0 >= inside.y0
-                    and box.y1 <= inside.y1), \
-                f"label {t.get_text()!r} crosses the axes' edge: {box} not in {inside}"
-        for i, (a, box_a) in enumerate(labels):
-            for b, box_b in labels[i + 1:]:
-                assert not box_a.overlaps(box_b), \
-                    f"labels {a.get_text()!r} and {b.get_text()!r} overlap"
-        legend = ax.get_legend()
-        if legend is not None:
-            legend_box = legend.get_window_extent(renderer)
-            for t, box in labels:
-                assert not box.overlaps(legend_box), f"{t.get_text()!r} under the legend"
-
-
-def check_plain_ticks(fig) -> None:
-    """A log axis's tick labels are plain numbers ("0.5", "20"), not "2×10⁰"."""
-    texts, _ = _texts(fig)
-    ticks = {id(tick.label1) for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)
-             if axis.get_scale() == "log"
-             for tick in (*axis.get_major_ticks(), *axis.get_minor_ticks())}
-    shown = [t.get_text() for t, _ in texts if id(t) in ticks]
-    assert shown or not ticks
-    for text in shown:
-        assert re.fullmatch(r"[−-]?\d+(\.\d+)?", text), f"tick label {text!r} is not plain"
 
 
 @pytest.fixture(scope="module")

@@ -180,8 +180,8 @@ def test_random_combiner_setups_agree_on_gpu_and_in_numpy(renderer, seed):
 
     from bumpdemo.combiners import evaluate
     from bumpdemo.gl.context import make_current
-    from tests.test_combiner_glsl import random_config, random_registers
-    from tests.test_combiner_glsl import render as render_combiners
+    from tests.helpers import random_config, random_registers
+    from tests.helpers import render as render_combiners
 
     make_current(renderer.ctx)
     config = random_config(seed)
