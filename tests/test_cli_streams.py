@@ -9,6 +9,9 @@ real pipes and special files (docs/cli.md, "Streams").
 | stdout closed (``>&-``)                | one line ``stdout is closed``, 2           |
 | stderr is /dev/full (progress, notes)  | the command still succeeds                 |
 
+The processes are forked from the tests' warm interpreter (tests/zygote.py), which
+tests/test_zygote.py holds to a new one; the shell pipelines start a new interpreter.
+
 Each command that writes text is one parameter: help (top level and a subcommand),
 ``list``, ``combiners --print c``, ``compare`` (``--json``), ``cache info``,
 ``completion bash``.
