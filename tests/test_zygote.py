@@ -17,6 +17,9 @@ from tests import zygote
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBE = [sys.executable, "-m", "tests.zygote_probe"]
+# The probe reads /proc; the zygote needs AF_UNIX SOCK_SEQPACKET (elsewhere every run is a
+# real process, and there is nothing to compare).
+pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="Linux only")
 
 
 def both(*args: str, **kw: object) -> tuple[subprocess.CompletedProcess,
@@ -97,4 +100,18 @@ def test_a_changed_start_up_variable_gets_a_new_interpreter():
                         stderr=subprocess.PIPE)
     proc.communicate(timeout=60)
     assert not isinstance(proc, zygote.ZygotePopen)
-    assert not isinstance(zygote.popen([sys.executable, "-c", "pass"]), zygote.ZygotePopen)
+    with zygote.popen([sys.executable, "-c", "pass"]) as p:
+        assert not isinstance(p, zygote.ZygotePopen)
+
+
+def test_a_dead_zygote_gives_a_real_process_then_a_new_zygote():
+    dead = zygote._ZYGOTE.proc
+    assert dead is not None
+    dead.kill()
+    dead.wait()
+    runs = [zygote.run([*PROBE, "print"], capture_output=True, timeout=60) for _ in range(2)]
+    assert [r.returncode for r in runs] == [0, 0]
+    assert all(r.stdout == b"x" * 10000 + b"\n" for r in runs)
+    assert zygote._ZYGOTE.proc is not dead and zygote._ZYGOTE.proc.poll() is None
+    with zygote.popen([*PROBE], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as p:
+        assert isinstance(p, zygote.ZygotePopen)

@@ -208,8 +208,15 @@ def _main() -> None:
 
 
 # ---- the test worker's side ---------------------------------------------------------------
+class ZygoteUnavailable(OSError):
+    """The zygote cannot start this child (it could not start, or it is gone): the
+    caller starts a real process instead."""
+
+
 class _Zygote:
-    """The zygote this process started (one per process, started on first use)."""
+    """The zygote this process started (one per process, started on first use, started
+    again after it died). Where it cannot start at all (no SOCK_SEQPACKET, as on macOS),
+    every run gets a real process."""
 
     def __init__(self) -> None:
         self.lock = threading.Lock()
@@ -217,22 +224,34 @@ class _Zygote:
         self.proc: subprocess.Popen[bytes] | None = None
         self.env: dict[str, str] = {}
         self.owner = 0
+        self.impossible = False
 
     def start(self) -> None:
         """Start the zygote now (it imports while the caller goes on)."""
         with self.lock:
-            if self.control is not None and self.owner == os.getpid():
+            if self.impossible or (self.control is not None and self.owner == os.getpid()):
                 return
-            ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+            try:
+                ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+            except (OSError, AttributeError):
+                self.impossible = True
+                return
             self.env = dict(os.environ)
-            self.proc = subprocess.Popen(
-                [sys.executable, "-c", "from tests.zygote import _main; _main()",
-                 str(theirs.fileno())],
-                pass_fds=(theirs.fileno(),), cwd=ROOT, env=self.env,
-                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
-            theirs.close()
+            try:
+                self.proc = subprocess.Popen(
+                    [sys.executable, "-c", "from tests.zygote import _main; _main()",
+                     str(theirs.fileno())],
+                    pass_fds=(theirs.fileno(),), cwd=ROOT, env=self.env,
+                    stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
+            except OSError:
+                ours.close()
+                self.impossible = True
+                return
+            finally:
+                theirs.close()
+            if self.owner != os.getpid():
+                atexit.register(self.stop)
             self.control, self.owner = ours, os.getpid()
-            atexit.register(self.stop)
 
     def stop(self) -> None:
         """Close the zygote's socket (it exits) and wait for it."""
@@ -248,13 +267,23 @@ class _Zygote:
 
     def send(self, request: dict[str, Any], fds: Sequence[int]) -> None:
         self.start()
-        assert self.control is not None
         with self.lock:
-            socket.send_fds(self.control, [pickle.dumps(request)], list(fds))
+            if self.control is None:
+                raise ZygoteUnavailable(errno.ECHILD, "the test zygote is not running")
+            try:
+                socket.send_fds(self.control, [pickle.dumps(request)], list(fds))
+            except OSError as exc:  # it died: the next run starts a new one
+                self.control.close()
+                self.control = None
+                if self.proc is not None:
+                    self.proc.poll()  # reaped
+                raise ZygoteUnavailable(exc.errno, "the test zygote is gone") from exc
 
     def compatible(self, env: Mapping[str, str]) -> bool:
         """Whether a child with ``env`` starts as a new interpreter with it would."""
         self.start()
+        if self.impossible:
+            return False
         names = {n for n in (*env, *self.env)
                  if n.startswith(_STARTUP_PREFIXES) or n in _STARTUP_NAMES}
         return all(_same(n, env.get(n), self.env.get(n)) for n in names)
@@ -293,13 +322,16 @@ class ZygotePopen(subprocess.Popen):
             _ZYGOTE.send({"module": given["args"][2], "args": list(given["args"][3:]),
                           "env": env, "cwd": cwd,
                           "closed": self._closed}, [theirs.fileno(), *stdio])
+        except BaseException:
+            ours.close()
+            raise
         finally:
             theirs.close()
         self._report = ours
         pid = _recv_exact(ours, _PID.size)
         if pid is None:
             ours.close()
-            raise OSError(errno.EIO, "the test zygote did not start the child")
+            raise ZygoteUnavailable(errno.ECHILD, "the test zygote did not start the child")
         self.pid = _PID.unpack(pid)[0]
         self._close_pipe_fds(*(given[n] for n in ("p2cread", "p2cwrite", "c2pread",
                                                   "c2pwrite", "errread", "errwrite")))
@@ -360,7 +392,10 @@ def popen(args: Sequence[str], *, fresh: bool = False, closed: Sequence[int] = (
             and args[2] in MODULES
             and not _FRESH_ONLY & kwargs.keys() and os.name == "posix"
             and _ZYGOTE.compatible(os.environ if env is None else env)):
-        return ZygotePopen(args, closed=closed, **kwargs)
+        try:
+            return ZygotePopen(args, closed=closed, **kwargs)
+        except ZygoteUnavailable:
+            pass  # a real process, below
     if closed:
         kwargs["preexec_fn"] = lambda: [os.close(fd) for fd in closed]
     return subprocess.Popen(args, **kwargs)
