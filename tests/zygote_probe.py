@@ -35,6 +35,10 @@ def probe_state() -> dict[str, object]:
         "fds": fds[:3] + [fd for fd in fds[3:] if os.path.exists(f"/proc/self/fd/{fd}")],
         "pgrp_is_parent's": os.getpgrp() == os.getpgid(os.getppid()),
         "umask": os.umask(0o22),
+        # a GL driver loaded before the fork would be the zygote's, set up for its
+        # environment (the children get none loaded, like a new interpreter)
+        "gl_driver_loaded": any(name in Path("/proc/self/maps").read_text() for name in
+                                ("libEGL", "libGL", "libgallium", "swrast", "libOSMesa")),
     }
 
 
