@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 from pathlib import Path
 
 import pytest
@@ -231,6 +232,120 @@ def test_a_helper_that_hangs_is_killed_and_its_plots_drawn_here(monkeypatch):
     assert time.perf_counter() - start < 10
     with pytest.raises(ChildProcessError):
         os.waitpid(pid, os.WNOHANG)
+
+
+def _policy_to(path: str) -> None:
+    Path(path).write_text(str(os.sched_getscheduler(0)))
+
+
+def _policy() -> bytes:
+    return str(os.sched_getscheduler(0)).encode()
+
+
+def _slow(path: str) -> None:
+    import time
+
+    time.sleep(30)
+
+
+def _pid_after(seconds: float, parent: int) -> bytes:
+    import time
+
+    time.sleep(seconds)
+    return str(os.getpid()).encode() if os.getpid() != parent else b"here"
+
+
+def _pid_to_then_hang(path: str, parent: int) -> bytes:
+    import time
+
+    if os.getpid() != parent:
+        Path(path).write_text(str(os.getpid()))
+        time.sleep(60)
+    return b"drawn here"
+
+
+@pytest.mark.skipif(not hasattr(os, "SCHED_IDLE"), reason="no idle scheduling class")
+def test_helpers_prepare_at_idle_priority_and_draw_at_normal(tmp_path):
+    """The preparation runs in a thread of SCHED_IDLE (frames timed meanwhile are not
+    slowed); the plots are drawn at normal priority."""
+    from bumpdemo.report.plot_workers import PlotWorkers
+
+    record = tmp_path / "policy"
+    with PlotWorkers(1, prepare=lambda: _policy_to(str(record))) as workers:
+        workers.send([("policy", _policy, ())])
+        got = workers.results()
+    assert record.read_text() == str(os.SCHED_IDLE)
+    assert got == {"policy": str(os.SCHED_OTHER).encode()}
+
+
+def test_a_starved_preparation_leaves_the_plots_to_the_report(monkeypatch, tmp_path):
+    """A preparation still running PREPARE_GRACE after the plots arrived (no idle core
+    all along) does not keep the report waiting: the helper sends nothing and the plots
+    are drawn here."""
+    import time
+
+    from bumpdemo.report import plot_workers
+
+    monkeypatch.setattr(plot_workers, "PREPARE_GRACE", 0.2)
+    start = time.perf_counter()
+    with plot_workers.PlotWorkers(1, prepare=lambda: _slow(str(tmp_path))) as workers:
+        workers.send([("late", _pid_after, (0.0, os.getpid()))])
+        assert workers.results() == {"late": b"here"}
+    assert time.perf_counter() - start < 10
+
+
+def test_one_helper_draws_its_plots_at_once_in_processes_of_their_own():
+    """Three jobs of 0.6 s each, one helper: all three drawn in parallel (well under
+    the 1.8 s one after another), each in a process of its own, none here."""
+    import time
+
+    from bumpdemo.report.plot_workers import PlotWorkers
+
+    me = os.getpid()
+    with PlotWorkers(1) as workers:
+        start = time.perf_counter()
+        workers.send([(name, _pid_after, (0.6, me)) for name in "abc"])
+        got = workers.results()
+        took = time.perf_counter() - start
+    pids = set(got.values())
+    assert len(pids) == 3 and b"here" not in pids, got
+    assert took < 1.5, took
+
+
+def test_a_plot_process_ends_with_its_helper(monkeypatch, tmp_path):
+    """A helper killed while its forked drawers still draw (it hung: the report's
+    timeout) takes them with it; nothing is left running."""
+    import time
+
+    from bumpdemo.report import plot_workers
+
+    monkeypatch.setattr(plot_workers, "RESULT_TIMEOUT", 0.5)
+    pid_file = tmp_path / "drawer"
+    me = os.getpid()
+    with plot_workers.PlotWorkers(1) as workers:
+        workers.send([("a", _pid_to_then_hang, (str(tmp_path / "first"), me)),
+                      ("b", _pid_to_then_hang, (str(pid_file), me))])
+        assert workers.results() == {"a": b"drawn here", "b": b"drawn here"}
+    drawer = int(pid_file.read_text())
+    deadline = time.monotonic() + 5
+    while Path(f"/proc/{drawer}").exists() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    if sys.platform.startswith("linux"):
+        status = Path(f"/proc/{drawer}/status")
+        assert not status.exists() or "zombie" in status.read_text()
+
+
+def test_the_prepared_helper_draws_the_report_s_own_bytes(plt):
+    """The warm-up leaves no trace in the pixels: the error-vs-time plot of the committed
+    run, drawn by a prepared helper, is the PNG drawing it here gives."""
+    from bumpdemo.report.output import plot_png, prepare_plots
+    from bumpdemo.report.plot_workers import PlotWorkers
+
+    job = ("plot", plot_png, (summaries_from_csv(), "bumpdemo: error vs frame time"))
+    with PlotWorkers(1, prepare=prepare_plots) as workers:
+        workers.send([job])
+        sent = workers.results()["plot"]
+    assert sent is not None and sent == plot_png(*job[2])
 
 
 def _small_figure(plt, title: str):  # noqa: ANN001, ANN202

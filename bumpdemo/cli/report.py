@@ -45,7 +45,7 @@ from ..report.cases import Plan
 from ..report.cases import plan as make_plan
 from ..report.heatmaps import HEATMAP_FILES, measure_where, with_where
 from ..report.measure import Measurement, default_jobs, run_report
-from ..report.output import PLOT_HINT, REPORT_FILES, plot_jobs, report_files
+from ..report.output import PLOT_HINT, REPORT_FILES, plot_jobs, prepare_plots, report_files
 from ..report.plot_workers import PlotWorkers
 from .common import BACKEND_HELP, frame_count, parse_size
 from .progress import RoundPace, describe_left
@@ -208,9 +208,10 @@ def run(args: argparse.Namespace) -> int:
     plan = make_plan(quick=args.quick, size=args.size, frames=args.frames)
     width = max(len(c.name) for c in plan.configs)
     jobs = args.jobs or default_jobs()
-    # Forked now, before any GL context, and asleep until the plots are theirs to draw
-    # (a helper left behind by an interruption ends when its pipe closes).
-    workers = PlotWorkers()
+    # Forked now, before any GL context; it imports matplotlib at idle priority while
+    # frames are timed, then sleeps until the plots are its to draw, all at once (a
+    # helper left behind by an interruption ends when its pipe closes).
+    workers = PlotWorkers(1, prepare=prepare_plots)
     print(f"bumpdemo report: {len(plan.configs)} configurations x {len(plan.views)} views "
           f"at {plan.size[0]}x{plan.size[1]}, {frames_text(plan)}; errors in {jobs} "
           f"process{'es' if jobs > 1 else ''}", file=sys.stderr, flush=True)

@@ -546,6 +546,28 @@ def _pyplot() -> Any:
     return plt
 
 
+def prepare_plots() -> None:
+    """Import matplotlib and draw a throwaway figure with the report's kinds of parts (log
+    axis, markers, text, legend), so that its figures start warm: the font cache read,
+    Agg and the text layout set up. :mod:`.plot_workers` runs it at idle priority while
+    frames are timed; what it leaves (caches of fonts and text sizes) changes no pixel."""
+    plt = _pyplot()
+    if plt is None:
+        return
+    fig, ax = plt.subplots(figsize=(3, 2), dpi=110)
+    try:
+        ax.plot([1, 10], [2, 20], marker="o", label="warm")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.annotate("warm", (1, 2), xytext=(4, 4), textcoords="offset points")
+        ax.set_title("warm")
+        ax.legend()
+        fig.tight_layout()
+        _png(fig)
+    finally:
+        plt.close(fig)
+
+
 def _png(fig: Any, **savefig: Any) -> bytes:
     """A matplotlib figure as PNG bytes."""
     buf = io.BytesIO()

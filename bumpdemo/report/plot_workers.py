@@ -6,10 +6,16 @@ processes draw them while the report renders its heat maps, so that on two cores
 plots cost about the time of the longer share instead of the sum.
 
 The helpers are forked *before* measuring, while the process has no GL context (a
-fork of a process with a driver's threads is unsafe), and wait, asleep, on a pipe:
-they take no CPU while frames are timed. After the measuring, each gets its share of
-the plots to draw (the summaries and titles, pickled) and sends back PNG bytes — the
-very bytes drawing them here gives (``tests/test_report_plots.py``). A helper that cannot
+fork of a process with a driver's threads is unsafe). Meanwhile each prepares (imports
+matplotlib, draws a throwaway figure) in a thread of the lowest priority there is
+(Linux's ``SCHED_IDLE``: it runs only on a core nothing else wants, so the frames timed
+meanwhile are not slowed; at normal priority they were, up to 2×), then waits, asleep,
+on a pipe. After the measuring, each gets its share of the plots to draw (the
+summaries and titles, pickled), draws them at normal priority and sends back PNG bytes
+— the very bytes drawing them here gives (``tests/test_report_plots.py``). A helper
+whose preparation has not finished :data:`PREPARE_GRACE` seconds after its share
+arrived (a machine with no idle core all along: the thread may never run) sends
+nothing, and its plots are drawn here. A helper that cannot
 draw (it died, matplotlib raised) sends nothing for its plots and they are drawn here
 instead, so an error surfaces as it would without helpers; so are those of a helper
 that has not answered after :data:`RESULT_TIMEOUT` (it is killed). Ctrl-C and SIGTERM are
@@ -25,6 +31,7 @@ import pickle
 import select
 import signal
 import sys
+import threading
 import time
 import warnings
 from collections.abc import Callable, Sequence
@@ -41,6 +48,31 @@ PlotJob = tuple[str, Callable[..., "bytes | None"], tuple[Any, ...]]
 #: How long the report waits for its helpers' plots before drawing them itself (they
 #: take a few seconds; a helper that hangs must not hang the report).
 RESULT_TIMEOUT = 120.0
+#: How long a helper waits for its idle-priority preparation once its plots arrived
+#: (it takes about a second of idle time; a thread starved of it would keep its share of
+#: the plots waiting at no benefit: the report draws them itself instead).
+PREPARE_GRACE = 5.0
+
+
+def _prepare_idle(prepare: Callable[[], object]) -> None:
+    """Run ``prepare`` in this thread at idle priority (where the platform has it)."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))  # this thread only
+    except (AttributeError, OSError):
+        return  # no idle class: prepared when the plots arrive, at normal priority
+    try:
+        prepare()
+    except Exception:  # noqa: BLE001 - drawing will raise it again, where it is reported
+        pass
+
+
+def _prepared(prepare: Callable[[], object] | None) -> Any:
+    """A started thread preparing at idle priority, or None."""
+    if prepare is None:
+        return None
+    thread = threading.Thread(target=_prepare_idle, args=(prepare,), daemon=True)
+    thread.start()
+    return thread
 
 
 def _read_all(fd: int, deadline: float | None = None) -> bytes:
@@ -63,19 +95,88 @@ def _write_all(fd: int, data: bytes) -> None:
         view = view[os.write(fd, view):]
 
 
-def _serve(jobs_fd: int, out_fd: int) -> None:
-    """The helper: wait for a list of jobs, draw each, send ``{name: bytes | None}``
-    (a job that raised is left out: drawn again by the parent)."""
-    data = _read_all(jobs_fd)
-    if not data:  # the report ended without plots
-        return
+def _draw(jobs: Sequence[PlotJob]) -> dict[str, bytes | None]:
+    """``{name: bytes | None}`` of each job (one that raised is left out: the parent
+    draws it again and reports it)."""
     results: dict[str, bytes | None] = {}
-    for name, draw, args in pickle.loads(data):
+    for name, draw, args in jobs:
         try:
             results[name] = draw(*args)
         except Exception:  # noqa: BLE001 - the parent draws it again and reports it
             pass
-    _write_all(out_fd, pickle.dumps(results))
+    return results
+
+
+def _end_with_parent(parent: int) -> None:
+    """This process is killed when ``parent`` dies (Linux; elsewhere it ends when its
+    pipe to the parent breaks, after its plot)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:  # it died before the line above
+        os._exit(0)
+
+
+def _draw_in_parallel(jobs: Sequence[PlotJob]) -> dict[str, bytes | None]:
+    """The jobs drawn at once, the first here and each other one in a process forked
+    for it (matplotlib is imported by now: a fork costs milliseconds); a job whose
+    process failed is left out (the report draws it)."""
+    me, children = os.getpid(), []
+    for job in jobs[1:]:
+        read, write = os.pipe()
+        try:
+            pid = os.fork()
+        except OSError:
+            os.close(read)
+            os.close(write)
+            children.append((None, -1, job))
+            continue
+        if pid == 0:
+            code = 0
+            try:
+                os.close(read)
+                for _, fd, _ in children:
+                    if fd >= 0:
+                        os.close(fd)
+                _end_with_parent(me)
+                _write_all(write, pickle.dumps(_draw([job])))
+            except BaseException:  # noqa: BLE001 - quietly: the report draws it
+                code = 1
+            finally:
+                os._exit(code)
+        os.close(write)
+        children.append((pid, read, job))
+    results = _draw(jobs[:1])
+    for pid, read, job in children:
+        if pid is None:
+            results.update(_draw([job]))
+            continue
+        try:
+            data = _read_all(read)
+            results.update(pickle.loads(data) if data else {})
+        except (OSError, pickle.UnpicklingError, EOFError, ValueError):
+            pass
+        finally:
+            os.close(read)
+            os.waitpid(pid, 0)
+    return results
+
+
+def _serve(jobs_fd: int, out_fd: int, preparing: Any = None) -> None:
+    """The helper: wait for a list of jobs, draw them (at once, see
+    :func:`_draw_in_parallel`), send ``{name: bytes | None}``. ``preparing``: the
+    idle-priority thread preparing, waited for at most :data:`PREPARE_GRACE` s."""
+    data = _read_all(jobs_fd)
+    if not data:  # the report ended without plots
+        return
+    if preparing is not None:
+        preparing.join(PREPARE_GRACE)
+        if preparing.is_alive():  # starved of idle time: the report draws these itself
+            return
+    _write_all(out_fd, pickle.dumps(_draw_in_parallel(pickle.loads(data))))
 
 
 class PlotWorkers:
@@ -85,20 +186,23 @@ class PlotWorkers:
     reaps them, whatever happened.
     """
 
-    def __init__(self, count: int = 2) -> None:
+    def __init__(self, count: int = 2, prepare: Callable[[], object] | None = None) -> None:
+        """``count`` helpers, each running ``prepare`` (no arguments) at idle priority
+        while it waits (see the module's docstring)."""
         self._workers: list[tuple[int, int, int]] = []  # (pid, jobs write end, results read end)
         self._jobs: list[PlotJob] = []
         if not hasattr(os, "fork"):
             return
         for _ in range(count):
             try:
-                worker = self._fork(self._workers)
+                worker = self._fork(self._workers, prepare)
             except OSError:  # no processes left, no memory: draw here instead
                 break
             self._workers.append(worker)
 
     @staticmethod
-    def _fork(siblings: Sequence[tuple[int, int, int]]) -> tuple[int, int, int]:
+    def _fork(siblings: Sequence[tuple[int, int, int]],
+              prepare: Callable[[], object] | None = None) -> tuple[int, int, int]:
         """One helper. It closes its copies of the earlier helpers' pipe ends: a copy
         of a sibling's job pipe kept open would keep that sibling from ever seeing
         the end of its jobs."""
@@ -133,7 +237,7 @@ class PlotWorkers:
                 signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
                 for fd in (jobs_w, out_r, *(f for _, *ends in siblings for f in ends)):
                     os.close(fd)
-                _serve(jobs_r, out_w)
+                _serve(jobs_r, out_w, _prepared(prepare))
             except BaseException:  # noqa: BLE001 - quietly: the parent draws instead
                 code = 1
             finally:
