@@ -1,9 +1,12 @@
 """The report's plots drawn in helper processes, alongside the heat maps.
 
 Drawing the three plots takes longer than anything the report does after measuring
-(matplotlib's import alone is 0.3-0.6 s, each figure 0.3-0.5 s). Two helper
-processes draw them while the report renders its heat maps, so that on two cores the
-plots cost about the time of the longer share instead of the sum.
+(matplotlib's import alone is 0.7-1.0 s on this project's machines, each figure
+0.5-0.8 s). A helper process imports matplotlib while frames are timed and then draws
+the plots all at once, in processes forked for them, while the report renders its heat
+maps: on two cores they cost about the time of the longest plot, instead of the import
+and the sum of all. (:class:`PlotWorkers` makes ``count`` helpers, each drawing its
+share that way; the report uses one, so that matplotlib is imported once.)
 
 The helpers are forked *before* measuring, while the process has no GL context (a
 fork of a process with a driver's threads is unsafe). Meanwhile each prepares (imports
@@ -120,10 +123,12 @@ def _end_with_parent(parent: int) -> None:
         os._exit(0)
 
 
-def _draw_in_parallel(jobs: Sequence[PlotJob]) -> dict[str, bytes | None]:
+def _draw_in_parallel(jobs: Sequence[PlotJob], ours: Sequence[int] = ()
+                      ) -> dict[str, bytes | None]:
     """The jobs drawn at once, the first here and each other one in a process forked
     for it (matplotlib is imported by now: a fork costs milliseconds); a job whose
-    process failed is left out (the report draws it)."""
+    process failed is left out (the report draws it). ``ours``: this helper's pipe ends,
+    which a drawer closes (a copy kept would hide this helper's end from the report)."""
     me, children = os.getpid(), []
     for job in jobs[1:]:
         read, write = os.pipe()
@@ -137,10 +142,8 @@ def _draw_in_parallel(jobs: Sequence[PlotJob]) -> dict[str, bytes | None]:
         if pid == 0:
             code = 0
             try:
-                os.close(read)
-                for _, fd, _ in children:
-                    if fd >= 0:
-                        os.close(fd)
+                for fd in (read, *ours, *(fd for _, fd, _ in children if fd >= 0)):
+                    os.close(fd)
                 _end_with_parent(me)
                 _write_all(write, pickle.dumps(_draw([job])))
             except BaseException:  # noqa: BLE001 - quietly: the report draws it
@@ -176,7 +179,7 @@ def _serve(jobs_fd: int, out_fd: int, preparing: Any = None) -> None:
         preparing.join(PREPARE_GRACE)
         if preparing.is_alive():  # starved of idle time: the report draws these itself
             return
-    _write_all(out_fd, pickle.dumps(_draw_in_parallel(pickle.loads(data))))
+    _write_all(out_fd, pickle.dumps(_draw_in_parallel(pickle.loads(data), (jobs_fd, out_fd))))
 
 
 class PlotWorkers:
