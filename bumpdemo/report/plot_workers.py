@@ -69,7 +69,7 @@ def _prepare_idle(prepare: Callable[[], object]) -> None:
         pass
 
 
-def _prepared(prepare: Callable[[], object] | None) -> Any:
+def _prepared(prepare: Callable[[], object] | None) -> threading.Thread | None:
     """A started thread preparing at idle priority, or None."""
     if prepare is None:
         return None
@@ -168,7 +168,7 @@ def _draw_in_parallel(jobs: Sequence[PlotJob], ours: Sequence[int] = ()
     return results
 
 
-def _serve(jobs_fd: int, out_fd: int, preparing: Any = None) -> None:
+def _serve(jobs_fd: int, out_fd: int, preparing: threading.Thread | None = None) -> None:
     """The helper: wait for a list of jobs, draw them (at once, see
     :func:`_draw_in_parallel`), send ``{name: bytes | None}``. ``preparing``: the
     idle-priority thread preparing, waited for at most :data:`PREPARE_GRACE` s."""
