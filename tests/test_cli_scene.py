@@ -124,18 +124,18 @@ def test_turntable_writes_an_animation_in_the_format_of_the_extension(tmp_path):
                    "48x40", "--fps", "10", "--out", "t.gif", "--set", "rings=24", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "turntable 4/4 100 %" in proc.stderr and "left" in proc.stderr
-    gif = Image.open(tmp_path / "t.gif")
-    assert (gif.n_frames, gif.size, gif.info["duration"]) == (4, (96, 40), 100)
-    frames = []
-    for k in range(4):
-        gif.seek(k)
-        frames.append(np.asarray(gif.convert("RGB")).astype(int))
+    with Image.open(tmp_path / "t.gif") as gif:
+        assert (gif.n_frames, gif.size, gif.info["duration"]) == (4, (96, 40), 100)
+        frames = []
+        for k in range(4):
+            gif.seek(k)
+            frames.append(np.asarray(gif.convert("RGB")).astype(int))
     assert all(np.abs(frames[0] - f).mean() > 1 for f in frames[1:])  # it turns
     proc = run_cli("turntable", "--technique", "textured", "--frames", "3", "--size", "32x32",
                    "--orbit", "light", "--out", "t.png", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
-    apng = Image.open(tmp_path / "t.png")
-    assert apng.format == "PNG" and apng.n_frames == 3 and apng.size == (32, 32)
+    with Image.open(tmp_path / "t.png") as apng:
+        assert apng.format == "PNG" and apng.n_frames == 3 and apng.size == (32, 32)
     assert_one_line_error(run_cli("turntable", "--out", "t.bmp", cwd=tmp_path),
                           "extension .bmp; an animation can be written as")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.gif", "t.png"]
