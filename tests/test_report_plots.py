@@ -294,6 +294,20 @@ def test_a_starved_preparation_leaves_the_plots_to_the_report(monkeypatch, tmp_p
     assert time.perf_counter() - start < 10
 
 
+def test_no_plots_to_draw_leave_nothing_to_wait_for(tmp_path):
+    """A report with nothing to plot (no summaries, tests that fake the measuring) does
+    not wait on a helper still preparing: it answered in seconds before."""
+    import time
+
+    from bumpdemo.report.plot_workers import PlotWorkers
+
+    start = time.perf_counter()
+    with PlotWorkers(1, prepare=lambda: _slow(str(tmp_path))) as workers:
+        workers.send([])
+        assert workers.results() == {}
+    assert time.perf_counter() - start < 1.0
+
+
 def test_one_helper_draws_its_plots_at_once_in_processes_of_their_own():
     """Three jobs of 0.6 s each, one helper: all three drawn in parallel (well under
     the 1.8 s one after another), each in a process of its own, none here."""

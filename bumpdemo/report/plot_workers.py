@@ -259,6 +259,8 @@ class PlotWorkers:
         shares = [self._jobs[k * n // w:(k + 1) * n // w] for k in range(w)]
         for _pid, jobs_w, _ in self._workers:
             share = shares.pop(0)
+            if not share:  # nothing to draw: the helper sees the end at once and exits
+                continue
             try:
                 _write_all(jobs_w, pickle.dumps(share))
             except (OSError, pickle.PicklingError, AttributeError, TypeError):
@@ -271,6 +273,9 @@ class PlotWorkers:
         """Every sent job's PNG bytes (or None: nothing to plot, no matplotlib), from the
         helpers where they drew it, drawn here otherwise."""
         results: dict[str, bytes | None] = {}
+        if not self._jobs:  # nothing was sent: no helper has anything to answer
+            self.close(kill=True)
+            return results
         deadline = time.monotonic() + RESULT_TIMEOUT
         for _, _, out_r in self._workers:
             try:
