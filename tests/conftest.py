@@ -61,9 +61,16 @@ for _package in ("bumpdemo", "tests"):
 # __pycache__ unless bytecode writing is off, and rewrites all of them (4 s a worker)
 # in every session otherwise. The test modules are imported after this file.
 sys.dont_write_bytecode = False
-# The interpreter that forks the tests' `python -m bumpdemo` processes (tests/zygote.py),
-# started now, with the environment above, so that it has imported by the first test.
-zygote.start()
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Start the interpreter that forks the tests' `python -m bumpdemo` processes
+    (tests/zygote.py) now, with the environment above, so that it has imported by the
+    first test; only where tests run: an xdist controller runs none, and a zygote of its
+    own would only take a core from the workers while they start."""
+    if os.environ.get("PYTEST_XDIST_WORKER") or not getattr(config.option, "numprocesses",
+                                                           None):
+        zygote.start()
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
 FAILURE_DIR = Path(__file__).parent / "_failures"
