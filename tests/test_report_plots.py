@@ -381,3 +381,32 @@ def test_a_plot_drawn_by_a_helper_is_the_same_png(plt):
         sent = workers.results()["small"]
     assert sent is not None and sent.startswith(b"\x89PNG")
     assert sent == _figure_png(*job[2])
+
+
+def test_the_png_path_skips_only_a_draw_that_changes_no_pixel(plt):
+    """``_png`` drops the placeholder layout engine ``tight_layout`` leaves (savefig would
+    draw the figure once more for it): the PNG is byte for byte matplotlib's own savefig
+    of the same figure, a figure laid out as the report's are (tight layout, a legend in
+    a corner, annotations placed by measuring their text)."""
+    import io
+
+    from bumpdemo.report.output import PlotLabel, _png, place_labels
+
+    def figure():  # noqa: ANN202
+        fig = _small_figure(plt, "laid out")
+        ax = fig.axes[0]
+        ax.set_yscale("log")
+        ax.legend(["line"], loc="upper right", fontsize=6)
+        fig.tight_layout()
+        place_labels(fig, ax, [PlotLabel(2, 1, "low"), PlotLabel(1, 3, "high", True)])
+        return fig
+
+    ours, theirs = figure(), figure()
+    try:
+        assert ours.get_layout_engine() is not None  # what tight_layout leaves behind
+        buf = io.BytesIO()
+        theirs.savefig(buf, format="png")
+        assert _png(ours) == buf.getvalue()
+    finally:
+        plt.close(ours)
+        plt.close(theirs)

@@ -570,6 +570,14 @@ def prepare_plots() -> None:
 
 def _png(fig: Any, **savefig: Any) -> bytes:
     """A matplotlib figure as PNG bytes."""
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    # ``fig.tight_layout()`` leaves a placeholder layout engine behind, and with any
+    # engine set savefig draws the whole figure once more, unrendered, before drawing it
+    # (for engines that lay out at draw time). Ours are laid out by now: that draw only
+    # cost 0.1-0.15 s a plot. (The pixels are the same: tests/test_report_plots.py.)
+    if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+        fig.set_layout_engine(None)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", **savefig)
     return buf.getvalue()
