@@ -818,7 +818,6 @@ def budget_figure(plt: Any, summaries: Sequence[Measurement], title: str) -> Any
                         bbox_to_anchor=(0.5, 0.01), frameon=False)
     ax.grid(True, axis="x", color="#e4e4e4", linewidth=0.5)
     ax.set_xlim(0, None)
-    fig.draw_without_rendering()
     below = legend.get_window_extent(fig.canvas.get_renderer()).y1 / fig.bbox.height
     fig.tight_layout(rect=(0, below + 0.01, 1, 1))
     _fit_texts_right(fig, ax, totals)
@@ -827,8 +826,9 @@ def budget_figure(plt: Any, summaries: Sequence[Measurement], title: str) -> Any
 
 def _fit_texts_right(fig: Any, ax: Any, texts: Sequence[Any], pad_px: float = 6) -> None:
     """Widen the x axis until every text in ``texts`` ends inside the axes."""
-    for _ in range(4):
-        fig.draw_without_rendering()
+    for k in range(4):
+        if k:
+            fig.draw_without_rendering()
         renderer = fig.canvas.get_renderer()
         right = ax.get_window_extent(renderer).x1 - pad_px
         over = max(t.get_window_extent(renderer).x1 for t in texts) - right
