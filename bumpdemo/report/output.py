@@ -667,11 +667,13 @@ def place_labels(fig: Any, ax: Any, labels: Sequence[PlotLabel],
     also clear of ``soft`` (data points of lines, sampled: better not covered, but not
     forbidden). Returns the annotations. If some label finds no such offset (measured
     times can crowd a corner), the legend moves out to the right of the axes and every
-    label is placed again; only then is the offset overlapping least taken."""
+    label is placed again; only then is the offset overlapping least taken. ``fig`` must
+    be laid out already (``fig.tight_layout()``): the labels are measured where it is."""
     from matplotlib.text import Text
     from matplotlib.transforms import Bbox
 
-    fig.draw_without_rendering()  # fixes the limits and transforms
+    # The figure is laid out (``tight_layout``, which the callers run first, fixed the
+    # limits and transforms): extents need only a renderer, not another draw (0.15 s).
     renderer = fig.canvas.get_renderer()
     inside = ax.get_window_extent(renderer).padded(-2)
     centres = ax.transData.transform([(lab.x, lab.y) for lab in labels]) if labels else []
