@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import itertools
 import os
@@ -384,6 +385,7 @@ def fake_measurement(monkeypatch, files: dict[str, bytes] | None = None) -> None
     files = files or {"report.csv": b"new csv", "report.md": b"new md",
                       "findings.md": b"new findings"}
     machine = {"gl_renderer": "fake", "cpu_count": "2"}
+    monkeypatch.setattr(report_cli, "Renderer", lambda *a, **k: contextlib.nullcontext())
     monkeypatch.setattr(report_cli, "run_report",
                         lambda *a, **k: SimpleNamespace(machine=machine))
     monkeypatch.setattr(report_cli, "plot_jobs", lambda report: [])

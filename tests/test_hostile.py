@@ -459,10 +459,11 @@ def test_7_and_10_sigterm_in_the_write_phase_leaves_the_old_report(tmp_path):
     out = tmp_path / "r"
     old = old_report(out)
     script = f"""
-import sys, time, types
+import contextlib, sys, time, types
 sys.path.insert(0, {str(ROOT)!r})
 import bumpdemo.cli.report as rc, bumpdemo.files.atomic as a
 machine = {{"gl_renderer": "x", "cpu_count": "1"}}
+rc.Renderer = lambda *a, **k: contextlib.nullcontext()
 rc.run_report = lambda *a, **k: types.SimpleNamespace(machine=machine)
 names = ("report.csv", "report.md", "findings.md")
 rc.plot_jobs = lambda r: []

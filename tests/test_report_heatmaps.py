@@ -173,6 +173,22 @@ def test_measure_where_writes_a_grid_of_heat_maps(renderer):
         assert s.total_squares > 0 and sum(s.share(r) for r in hm.REGIONS) == pytest.approx(1)
 
 
+def test_heat_maps_drawn_after_measuring_in_the_same_renderer_are_the_same(renderer):
+    """The report draws its heat maps in the renderer that measured every configuration
+    (no second context): the grids and splits are those a fresh renderer gives."""
+    from bumpdemo.report.measure import run_report
+
+    plan = make_plan(quick=True, size=(48, 48), frames=1)
+    plan = dataclasses.replace(plan, views=plan.views[:2])
+    fresh = hm.measure_where(plan)
+    run_report(plan, renderer=renderer)  # every configuration, in the shared renderer
+    shared = hm.measure_where(plan, renderer=renderer)
+    assert shared.splits == fresh.splits
+    assert shared.images.keys() == fresh.images.keys()
+    for name, image in fresh.images.items():
+        assert np.array_equal(shared.images[name], image), name
+
+
 def test_a_heat_map_name_taken_by_a_folder_is_refused_before_measuring(tmp_path):
     from tests.helpers import run_bumpdemo
 

@@ -41,6 +41,7 @@ from ..files.outputs import (
     write_files,
 )
 from ..gl.context import BACKENDS
+from ..rendering import Renderer
 from ..report.cases import Plan
 from ..report.cases import plan as make_plan
 from ..report.heatmaps import HEATMAP_FILES, measure_where, with_where
@@ -233,13 +234,13 @@ def run(args: argparse.Namespace) -> int:
               f"{cases_left} cases still settling, at most {describe_left(left)})",
               file=sys.stderr, flush=True)
 
-    with workers:
+    with workers, Renderer(backend=args.backend) as renderer:  # one context for all
         report = run_report(plan, backend=args.backend, on_config=progress,
-                            on_round=timing_round, jobs=jobs)
+                            on_round=timing_round, jobs=jobs, renderer=renderer)
         workers.send(plot_jobs(report))  # drawn while the heat maps are measured
         print("bumpdemo report: heat maps and the error split by region", file=sys.stderr,
               flush=True)
-        where = measure_where(plan, backend=args.backend)
+        where = measure_where(plan, backend=args.backend, renderer=renderer)
         # The estimates covered the measuring; the plots take a second or so more.
         print(f"bumpdemo report: measured in {pace.elapsed():.1f} s; writing the tables "
               "and plots", file=sys.stderr, flush=True)

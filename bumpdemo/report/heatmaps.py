@@ -46,6 +46,7 @@ from ..rendering import Renderer
 from ..scene import Scene
 from ..techniques.base import Frame, Technique, set_uniforms, texcoord_defines
 from .cases import Config, Plan
+from .measure import using
 
 #: The techniques given a heat map, each by the sweep row that is its baseline.
 TECHNIQUES: tuple[tuple[str, str], ...] = (("dot3", "cube=64"), ("emboss", "k=0.01"),
@@ -273,11 +274,13 @@ def find_config(plan: Plan, technique: str, label: str) -> Config | None:
                 None)
 
 
-def measure_where(plan: Plan, backend: str = "auto") -> WhereResult:
+def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None = None
+                  ) -> WhereResult:
     """Render every technique of :data:`TECHNIQUES` on the plan's views: heat maps and
-    the error split (techniques whose baseline is not in the plan are left out)."""
+    the error split (techniques whose baseline is not in the plan are left out); in
+    ``renderer`` if given (the one that measured: :func:`~.measure.using`)."""
     images, splits = {}, []
-    with Renderer(backend=backend) as renderer:
+    with using(renderer, backend) as renderer:
         install(renderer)
         for technique, label in TECHNIQUES:
             config = find_config(plan, technique, label)

@@ -81,7 +81,7 @@ import platform
 import time
 from collections.abc import Callable, Hashable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from contextlib import contextmanager
+from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass
 from typing import Any
 
@@ -462,22 +462,32 @@ def _shares(cases: Sequence[Case], jobs: int) -> list[list[Case]]:
     return [list(cases[k:k + size]) for k in range(0, len(cases), size)]
 
 
+def using(renderer: Renderer | None, backend: str) -> AbstractContextManager[Renderer]:
+    """``renderer`` itself, left open for its owner to close, or a new renderer on
+    ``backend`` that the ``with`` block closes. The report measures and then draws its
+    heat maps in one renderer: a second would open a GL context and compile the
+    techniques' programs again (a tenth of the quick report's time after measuring)."""
+    return nullcontext(renderer) if renderer is not None else Renderer(backend=backend)
+
+
 def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None = None,
-               on_round: RoundDone | None = None, jobs: int = 1) -> Report:
+               on_round: RoundDone | None = None, jobs: int = 1,
+               renderer: Renderer | None = None) -> Report:
     """Measure every configuration of ``plan`` on every view.
 
     Errors are measured first (with ``jobs`` > 1, in that many processes); frame times
     are then collected in up to ``plan.rounds`` passes over the cases not yet stable
     (module docstring). ``on_round(r, rounds, cases left)`` is called after each pass
     that leaves cases to time; ``on_config(k, count, config, its results)`` as the
-    k-th configuration's numbers are complete (all its views stable).
+    k-th configuration's numbers are complete (all its views stable). ``renderer``: draw
+    in this one (:func:`using`) instead of a new one on ``backend``.
     """
     cases = [(ci, vi) for ci in range(len(plan.configs)) for vi in range(len(plan.views))]
     shares = _shares(cases, jobs) if jobs > 1 and len(cases) > 1 else [cases]
     times: dict[Case, list[float]] = {case: [] for case in cases}
     acc: dict[Case, Measurement] = {}
     results: dict[Case, Measurement] = {}
-    with Renderer(backend=backend) as renderer, keeping_every_slot(renderer.resources):
+    with using(renderer, backend) as renderer, keeping_every_slot(renderer.resources):
         install_steps(renderer)
         machine = machine_info(renderer)
         references: dict[tuple, Capture] = {}
