@@ -134,7 +134,9 @@ def torus(
         raise GeometryError("torus: texture_repeat must be non-zero")
     rings, sides = int(rings), int(sides)
 
-    # (rings + 1) × (sides + 1) grid: the last row/column duplicates the seam.
+    # (rings + 1) × (sides + 1) grid: the last row/column duplicates the seam. Each value
+    # is computed in float64 and rounded to float32 once, straight into the vertex
+    # arrays (no full-size float64 temporaries: at 2048×1024 they cost a second).
     fu = np.linspace(0.0, 1.0, rings + 1)
     fv = np.linspace(0.0, 1.0, sides + 1)
     u = (2 * np.pi * fu)[:, None]
@@ -142,29 +144,37 @@ def torus(
     cu, su, cv, sv = np.cos(u), np.sin(u), np.cos(v), np.sin(v)
     shape = (rings + 1, sides + 1)
     ring = R + r * cv
-    position = np.stack(np.broadcast_arrays(ring * cu, ring * su, r * sv), axis=-1)
-    tangent = np.stack(np.broadcast_arrays(-su, cu, np.zeros(shape)), axis=-1)
-    binormal = np.stack(np.broadcast_arrays(-sv * cu, -sv * su, cv), axis=-1)
-    normal = np.stack(np.broadcast_arrays(cv * cu, cv * su, sv), axis=-1)
-    texcoord = np.stack(np.broadcast_arrays(fu[:, None] * rep_s, fv[None, :] * rep_t), axis=-1)
+    position = _grid(shape, (ring, cu), (ring, su), r * sv)
+    tangent = _grid(shape, -su, cu, 0.0)
+    binormal = _grid(shape, (-sv, cu), (-sv, su), cv)
+    normal = _grid(shape, (cv, cu), (cv, su), sv)
+    texcoord = _grid(shape, fu[:, None] * rep_s, fv[None, :] * rep_t)
+    return TorusMesh(position=position, normal=normal, tangent=tangent, binormal=binormal,
+                     texcoord=texcoord, indices=_quad_indices(rings, sides))
 
-    i = np.arange(rings)[:, None]
-    j = np.arange(sides)[None, :]
-    a = i * (sides + 1) + j  # (u, v)
-    b = a + (sides + 1)  # (u + du, v)
-    c = a + 1  # (u, v + dv)
-    d = b + 1
-    # T × B = N outward, so (a → b → c) is counter-clockwise seen from outside.
-    quads = np.stack(np.broadcast_arrays(a, b, c, c, b, d), axis=-1).reshape(-1, 3)
 
-    def flat(x: np.ndarray) -> np.ndarray:
-        return np.ascontiguousarray(x.reshape(-1, x.shape[-1]), dtype=np.float32)
+def _grid(shape: tuple[int, int], *components: np.ndarray | float
+          | tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """A float32 vertex attribute of ``shape`` grid points, (points, components): each
+    component an array broadcast to the grid, or a pair whose product it is (multiplied
+    in float64, rounded once on the way in)."""
+    out = np.empty((*shape, len(components)), np.float32)
+    for k, part in enumerate(components):
+        if isinstance(part, tuple):
+            np.multiply(*part, out=out[..., k], casting="same_kind")
+        else:
+            out[..., k] = part
+    return out.reshape(-1, len(components))
 
-    return TorusMesh(
-        position=flat(position),
-        normal=flat(normal),
-        tangent=flat(tangent),
-        binormal=flat(binormal),
-        texcoord=flat(texcoord),
-        indices=np.ascontiguousarray(quads, dtype=np.uint32),
-    )
+
+def _quad_indices(rings: int, sides: int) -> np.ndarray:
+    """Two triangles per quad of the grid, (triangles, 3) uint32. With a = (u, v),
+    b = (u + du, v), c = (u, v + dv), d = (u + du, v + dv): T × B = N outward, so
+    (a → b → c) and (c → b → d) are counter-clockwise seen from outside."""
+    a = (np.arange(rings, dtype=np.uint32)[:, None] * np.uint32(sides + 1)
+         + np.arange(sides, dtype=np.uint32)[None, :])
+    step = np.uint32(sides + 1)
+    quads = np.empty((rings, sides, 6), np.uint32)
+    for k, offset in enumerate((0, step, 1, 1, step, step + 1)):  # a, b, c, c, b, d
+        np.add(a, np.uint32(offset), out=quads[..., k])
+    return quads.reshape(-1, 3)

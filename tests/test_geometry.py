@@ -96,3 +96,31 @@ def test_invalid_parameters_raise_value_error(kwargs):
 def test_edges_cover_the_grid():
     m = torus(1.0, 0.4, 8, 4)
     assert m.edges().shape == (2 * 8 * 4, 2)
+
+
+@pytest.mark.parametrize(("R", "r", "rings", "sides"), PARAMS[:3] + [(1.0, 0.4, 301, 157)])
+def test_every_attribute_is_the_float64_formula_rounded_once(R, r, rings, sides):
+    """The vertex arrays hold the analytic values computed in float64 and rounded to
+    float32 once (written straight into the arrays, they must round as an ``astype`` of
+    the float64 grid does), and the indices are the grid's two triangles per quad."""
+    m = torus(R, r, rings, sides, texture_repeat=(3.0, -2.5))
+    u, v = np.meshgrid(2 * np.pi * np.linspace(0, 1, rings + 1),
+                       2 * np.pi * np.linspace(0, 1, sides + 1), indexing="ij")
+    fu, fv = u / (2 * np.pi), v / (2 * np.pi)
+    ring = R + r * np.cos(v)
+    expected = {
+        "position": (ring * np.cos(u), ring * np.sin(u), r * np.sin(v)),
+        "tangent": (-np.sin(u), np.cos(u), np.zeros_like(u)),
+        "binormal": (-np.sin(v) * np.cos(u), -np.sin(v) * np.sin(u), np.cos(v)),
+        "normal": (np.cos(v) * np.cos(u), np.cos(v) * np.sin(u), np.sin(v)),
+        "texcoord": (fu * 3.0, fv * -2.5),
+    }
+    for name, parts in expected.items():
+        want = np.stack(parts, axis=-1).reshape(-1, len(parts)).astype(np.float32)
+        got = getattr(m, name)
+        assert got.dtype == np.float32 and got.flags.c_contiguous, name
+        assert np.array_equal(got.view(np.uint32), want.view(np.uint32)), name  # -0.0 too
+    quads = [(a, a + sides + 1, a + 1, a + 1, a + sides + 1, a + sides + 2)
+             for i in range(rings) for a in range(i * (sides + 1), i * (sides + 1) + sides)]
+    assert m.indices.dtype == np.uint32
+    assert np.array_equal(m.indices, np.array(quads, np.uint32).reshape(-1, 3))
