@@ -40,10 +40,14 @@ BASE = Scene()
 def assert_orthonormal_frames(mesh, atol: float = 1e-6) -> None:  # noqa: ANN001
     n, t, b = (np.asarray(x, np.float64) for x in (mesh.normal, mesh.tangent, mesh.binormal))
     assert all(np.isfinite(x).all() for x in (mesh.position, n, t, b, mesh.texcoord))
+
+    def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:  # row by row, no (n, 3) temporary
+        return np.einsum("ij,ij->i", x, y)
+
     for v in (n, t, b):
-        assert np.abs(np.linalg.norm(v, axis=1) - 1).max() <= atol
+        assert np.abs(np.sqrt(dot(v, v)) - 1).max() <= atol
     for x, y in ((n, t), (n, b), (t, b)):
-        assert np.abs(np.sum(x * y, axis=1)).max() <= atol
+        assert np.abs(dot(x, y)).max() <= atol
     assert np.abs(np.cross(t, b) - n).max() <= 2 * atol
 
 
