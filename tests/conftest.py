@@ -12,6 +12,7 @@ import compileall
 import importlib.util
 import os
 import shutil
+import signal
 import sys
 import tempfile
 from collections.abc import Callable, Iterator
@@ -64,10 +65,16 @@ sys.dont_write_bytecode = False
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    """Start the interpreter that forks the tests' `python -m bumpdemo` processes
-    (tests/zygote.py) now, with the environment above, so that it has imported by the
-    first test; only where tests run: an xdist controller runs none, and a zygote of its
-    own would only take a core from the workers while they start."""
+    """Let Ctrl-C reach the processes the tests start; start the interpreter that forks
+    the tests' `python -m bumpdemo` processes (tests/zygote.py) now, with the
+    environment above, so that it has imported by the first test, and only where tests
+    run: an xdist controller runs none, and a zygote of its own would only take a core
+    from the workers while they start."""
+    # A suite started as a background job (`pytest &` in a script: no job control)
+    # inherits SIGINT ignored, and so would every process a test starts (an ignored
+    # signal stays ignored across exec): the Ctrl-C tests would see a command run on.
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     if os.environ.get("PYTEST_XDIST_WORKER") or not getattr(config.option, "numprocesses",
                                                            None):
         zygote.start()
