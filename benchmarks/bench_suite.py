@@ -2,10 +2,11 @@
 -q`` at most half the old main's wall time with the same properties tested.
 
 "Old" is a pinned commit (default: the main the target was set against), checked out
-once as a detached git worktree (``--old-tree``, default /tmp/bumpdemo-suite-old-<commit>);
-"new" is this checkout. Both run with this interpreter (its packages) and the project's
-own pytest options (two xdist workers), alternating old, new, old, new … so a shared
-machine's load falls on both alike. Two comparisons, each printed with every run's wall
+once as a detached git worktree (``--old-tree``; by default the one ``bench_report.py``
+makes and reuses, /tmp/bumpdemo-report-old-<commit>); "new" is this checkout. Both run
+with this interpreter (its packages) and the project's own pytest options (two xdist
+workers), alternating old, new, old, new … so a shared machine's load falls on both
+alike. Two comparisons, each printed with every run's wall
 time, the medians and the ratio:
 
 * **the same tests**: the test ids both suites collect (the old suite's tests that still
@@ -31,20 +32,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench_report import old_tree  # this folder is the script's first import path
+
 ROOT = Path(__file__).resolve().parents[1]
 #: The main when the suite's speed target was set (its review pass before the one-place-
 #: per-concept work).
 OLD_COMMIT = "fd40bcc"
 TARGET = 0.5  # new wall time / old wall time, at most
-
-
-def old_tree(commit: str, path: Path | None) -> Path:
-    """A worktree of ``commit`` (made once; reused while it exists)."""
-    tree = path or Path(tempfile.gettempdir()) / f"bumpdemo-suite-old-{commit}"
-    if not (tree / "bumpdemo" / "__init__.py").is_file():
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree),
-                        commit], check=True, capture_output=True)
-    return tree
 
 
 def pytest_env(tree: Path) -> dict[str, str]:
