@@ -6,8 +6,8 @@ once as a detached git worktree (``--old-tree``; by default the one ``bench_repo
 makes and reuses, /tmp/bumpdemo-report-old-<commit>); "new" is this checkout. Both run
 with this interpreter (its packages) and the project's own pytest options (two xdist
 workers), alternating old, new, old, new … so a shared machine's load falls on both
-alike. Two comparisons, each printed with every run's wall
-time, the medians and the ratio:
+alike. Two comparisons, each printed with every run's wall time, the medians and the
+ratio:
 
 * **the same tests**: the test ids both suites collect (the old suite's tests that still
   exist under the same name; the later issues' tests are left out, as are old tests that

@@ -136,7 +136,7 @@ def torus(
 
     # (rings + 1) × (sides + 1) grid: the last row/column duplicates the seam. Each value
     # is computed in float64 and rounded to float32 once, straight into the vertex
-    # arrays (no full-size float64 temporaries: at 2048×1024 they cost a second).
+    # arrays (no full-size float64 temporaries: at 2048×1024 they cost 0.2-0.4 s).
     fu = np.linspace(0.0, 1.0, rings + 1)
     fv = np.linspace(0.0, 1.0, sides + 1)
     u = (2 * np.pi * fu)[:, None]

@@ -466,7 +466,7 @@ def using(renderer: Renderer | None, backend: str) -> AbstractContextManager[Ren
     """``renderer`` itself, left open for its owner to close, or a new renderer on
     ``backend`` that the ``with`` block closes. The report measures and then draws its
     heat maps in one renderer: a second would open a GL context and compile the
-    techniques' programs again (a tenth of the quick report's time after measuring)."""
+    techniques' programs again (0.16 s of the quick report's 1.2-1.5 s after measuring)."""
     return nullcontext(renderer) if renderer is not None else Renderer(backend=backend)
 
 
