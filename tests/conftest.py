@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import settings
 from PIL import Image
 
 from bumpdemo.errors import BackendUnavailable
@@ -31,11 +30,25 @@ from tests import zygote
 from tests.helpers import golden_renderer_problem, start_xvfb, stop
 from tests.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
 
-# Property tests explore new examples on a developer's machine; in CI they replay a
-# fixed set, so that a submission's result does not depend on the draw.
-settings.register_profile("ci", derandomize=True, print_blob=True)
-if os.environ.get("CI") == "true":
-    settings.load_profile("ci")
+# Before hypothesis is imported: pytest's assertion rewriting keeps each module it
+# rewrites in __pycache__ only while bytecode writing is on, and rewrites them all again
+# in every session otherwise (PYTHONDONTWRITEBYTECODE=1 on this project's machines). It
+# rewrites the test modules, imported after this file, and every module of a pytest
+# plugin's distribution too: hypothesis is 87 of them, 3.6 s in each xdist worker.
+sys.dont_write_bytecode = False
+
+
+def _hypothesis_profiles() -> None:
+    """Property tests explore new examples on a developer's machine; in CI they replay a
+    fixed set, so that a submission's result does not depend on the draw."""
+    from hypothesis import settings  # only now: see sys.dont_write_bytecode above
+
+    settings.register_profile("ci", derandomize=True, print_blob=True)
+    if os.environ.get("CI") == "true":
+        settings.load_profile("ci")
+
+
+_hypothesis_profiles()
 
 # Never the user's real cache of built maps: one fresh folder for this test session, in
 # the environment so that every subprocess a test starts inherits it too (and an
@@ -58,10 +71,6 @@ atexit.register(shutil.rmtree, TEST_CACHE, ignore_errors=True)
 # so the xdist workers doing the same at once is safe, and up-to-date files are skipped.
 for _package in ("bumpdemo", "tests"):
     compileall.compile_dir(Path(__file__).resolve().parents[1] / _package, quiet=1)
-# The same for pytest's assertion rewriting: it keeps each rewritten test module in
-# __pycache__ unless bytecode writing is off, and rewrites all of them (4 s a worker)
-# in every session otherwise. The test modules are imported after this file.
-sys.dont_write_bytecode = False
 
 
 def pytest_configure(config: pytest.Config) -> None:
