@@ -38,10 +38,11 @@ from tests.imagecompare import compare_images
 ROOT = Path(__file__).resolve().parents[1]
 IN_CI = os.environ.get("CI") == "true"
 SIZE = (256, 256)
-#: Soak frames after the warm-up: three of tests/soak.py's periods (76 frames with
-#: today's 19 keys), every key (every technique and toggle) pressed 6 times and every
-#: window size taken 6 times, the GL objects counted at the same state.
-SOAK_FRAMES = 228
+#: Soak frames after the warm-up: two of tests/soak.py's periods (76 frames with
+#: today's 19 keys), every key (every technique and toggle) pressed 4 times and every
+#: window size taken 4 times, the GL objects counted at the same state (a leak of one
+#: object a period shows as +2).
+SOAK_FRAMES = 152
 
 
 

@@ -42,8 +42,11 @@ def test_wheel_install_renders_a_shot(tmp_path, monkeypatch):
     venv = tmp_path / "venv"
     venv_module.create(venv, with_pip=False)
     py = venv / "bin" / "python"
+    # --no-compile: the shot below compiles what it imports anyway; pip's byte-compiling
+    # of every installed file was 0.5-0.7 s of this test.
     subprocess.run([sys.executable, "-m", "pip", "--python", str(py), "install", "-q",
-                    "--no-deps", "--no-index", str(wheel)], check=True, timeout=120)
+                    "--no-deps", "--no-index", "--no-compile", str(wheel)], check=True,
+                   timeout=120)
     # Dependencies (numpy, moderngl, pillow, glfw) come from this environment. A .pth
     # path line does not process that folder's own .pth files, so the checkout's
     # editable hook stays out.

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import io
 import os
 import random
@@ -195,9 +196,16 @@ def png_rows(data: bytes, rng: random.Random) -> bytes:
     return raw[:pos] + _chunk(b"IDAT", zlib.compress(new)) + raw[pos + 12 + length:]
 
 
+@functools.cache
+def _compressed_zeros(size: int) -> bytes:
+    """``size`` zero bytes, deflated: the same three bombs every time, compressed once
+    (0.1 s each; the fuzz test draws a few dozen)."""
+    return zlib.compress(b"\0" * size)
+
+
 def png_text_bomb(data: bytes, rng: random.Random) -> bytes:
     kind = rng.choice([b"zTXt", b"iCCP", b"iTXt"])
-    blob = zlib.compress(b"\0" * rng.choice([1 << 20, 4 << 20, 16 << 20]))
+    blob = _compressed_zeros(rng.choice([1 << 20, 4 << 20, 16 << 20]))
     body = {b"zTXt": b"k\0\0" + blob, b"iCCP": b"p\0\0" + blob,
             b"iTXt": b"k\0\1\0\0\0" + blob}[kind]
     return data[:33] + _chunk(kind, body) + data[33:]
