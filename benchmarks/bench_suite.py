@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -57,34 +58,49 @@ def collected(tree: Path) -> list[str]:
     return ids
 
 
-def run_suite(tree: Path, args: list[str]) -> tuple[float, str]:
-    """Wall seconds of ``python -m pytest -q ARGS`` in ``tree``, and its summary line."""
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def run_suite(tree: Path, args: list[str]) -> tuple[float, float, str]:
+    """Wall and CPU seconds of ``python -m pytest -q ARGS`` in ``tree``, and its summary
+    line. CPU is user + system of the suite and every process it waited for (workers,
+    the commands the tests start): a shared machine's load inflates it less than wall."""
+    cpu = _children_cpu()
     start = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                            *args], cwd=tree, env=pytest_env(tree), capture_output=True,
                           text=True)
     seconds = time.perf_counter() - start
+    cpu = _children_cpu() - cpu
     lines = [line for line in proc.stdout.splitlines() if line.strip()]
     summary = lines[-1] if lines else ""
     if proc.returncode != 0:
         sys.exit(f"bench_suite: {tree}: the suite failed:\n{proc.stdout[-3000:]}")
-    return seconds, re.sub(r"=+", "", summary).strip()
+    return seconds, cpu, re.sub(r"=+", "", summary).strip()
 
 
 def compare(name: str, old: Path, new: Path, args: dict[str, list[str]], pairs: int) -> None:
-    """Run old and new alternately ``pairs`` times; print each run and the ratio."""
-    times: dict[str, list[float]] = {"old": [], "new": []}
+    """Run old and new alternately ``pairs`` times; print each run and the ratios."""
+    wall: dict[str, list[float]] = {"old": [], "new": []}
+    cpu: dict[str, list[float]] = {"old": [], "new": []}
     for k in range(pairs):
         for side, tree in (("old", old), ("new", new)):
-            seconds, summary = run_suite(tree, args[side])
-            times[side].append(seconds)
-            print(f"  {name}, pair {k + 1} {side}: {seconds:6.1f} s  ({summary})", flush=True)
-    old_s, new_s = statistics.median(times["old"]), statistics.median(times["new"])
+            seconds, cpu_seconds, summary = run_suite(tree, args[side])
+            wall[side].append(seconds)
+            cpu[side].append(cpu_seconds)
+            print(f"  {name}, pair {k + 1} {side}: {seconds:6.1f} s wall, {cpu_seconds:6.1f} s "
+                  f"CPU  ({summary})", flush=True)
+    old_s, new_s = statistics.median(wall["old"]), statistics.median(wall["new"])
     ratio = new_s / old_s
     print(f"{name}: median old {old_s:.1f} s, new {new_s:.1f} s: new/old = {ratio:.2f} "
           f"(target <= {TARGET:g}: {'met' if ratio <= TARGET else 'NOT met'}); pairwise "
-          + ", ".join(f"{n / o:.2f}" for o, n in zip(times["old"], times["new"], strict=True))
-          + f"; load average now {os.getloadavg()[0]:.1f}", flush=True)
+          + ", ".join(f"{n / o:.2f}" for o, n in zip(wall["old"], wall["new"], strict=True))
+          + f"; CPU median old {statistics.median(cpu['old']):.1f} s, new "
+          f"{statistics.median(cpu['new']):.1f} s: new/old = "
+          f"{statistics.median(cpu['new']) / statistics.median(cpu['old']):.2f} (the target "
+          f"is wall time); load average now {os.getloadavg()[0]:.1f}", flush=True)
 
 
 def main() -> None:
