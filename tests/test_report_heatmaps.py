@@ -173,6 +173,38 @@ def test_measure_where_writes_a_grid_of_heat_maps(renderer):
         assert s.total_squares > 0 and sum(s.share(r) for r in hm.REGIONS) == pytest.approx(1)
 
 
+@pytest.mark.parametrize("w", [64, 128, 384])
+def test_grid_text_stays_in_its_tile_and_on_the_image(w):
+    """The quick report's 128-pixel tiles cannot hold "grazing: RMSE 3.26 · p99 17 · max
+    255" on one line, nor the image the split line: they wrap. No text pixel lies in
+    the gaps between tiles or in the right margin (before, labels ran into their
+    neighbours and captions off the image); at the full report's 384 pixels every label
+    stays on one line."""
+    magenta = np.array([255, 0, 255], np.uint8)
+    tiles = [(f"{view}: RMSE 13.26 · p99 170 · max 255", np.tile(magenta, (w, w, 1)))
+             for view in ("front", "grazing", "far")]
+    caption = ("dot3 (cube=64) against reference: where the error is\n"
+               "squared error: silhouette 47% (17.4% of pixels), mip transitions 14% "
+               "(11.1% of pixels), texture edges 36% (25.7% of pixels), interior 3% "
+               "(45.8% of pixels)\nper pixel the largest channel difference, 8-bit levels; "
+               "black: neither frame drew the torus")
+    grid = hm.grid_image("dot3", tiles, caption)
+    gap = max(4, w // 48)
+    assert grid.shape[1] == 3 * w + 4 * gap
+    text = np.any(grid != hm.BACKGROUND, axis=2)
+    assert not text[:, -gap:].any(), "text runs off the image"
+    tile_top = np.flatnonzero(np.all(grid[:, gap + w // 2] == magenta, axis=1))[0]
+    band = text[tile_top + w:]  # the labels, the colour bar and the caption
+    # The colour bar's strip: the first rows almost all coloured (text never is).
+    bar_top = np.flatnonzero(band.mean(axis=1) > 0.8)[0]
+    for k in range(1, 3):  # the gap after tile k, over the labels' band
+        x = k * (w + gap)
+        assert not band[:bar_top, x:x + gap].any(), f"a label runs into tile {k + 1}"
+    rows = np.flatnonzero(band[:bar_top].any(axis=1))
+    label_lines = 1 + np.count_nonzero(np.diff(rows) > 1)  # blank rows between lines
+    assert (label_lines == 1) == (w == 384), label_lines
+
+
 def test_heat_maps_drawn_after_measuring_in_the_same_renderer_are_the_same(renderer):
     """The report draws its heat maps in the renderer that measured every configuration
     (no second context): the grids and splits are those a fresh renderer gives."""

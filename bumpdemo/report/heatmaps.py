@@ -37,7 +37,7 @@ import moderngl
 import numpy as np
 from PIL import Image, ImageDraw
 
-from ..compare import color_bar, heat_map, measure
+from ..compare import color_bar, heat_map, measure, wrap_text
 from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
 from ..maps.fonts import load_font
@@ -234,31 +234,52 @@ def render_frames(renderer: Renderer, config: Config, scene_of: Scene, ref_scene
 def grid_image(technique: str, tiles: Sequence[tuple[str, np.ndarray]], caption: str
                ) -> np.ndarray:
     """The heat maps of one technique, one tile per view (named, with its figures), at
-    most three to a row, the colour bar and ``caption`` below."""
+    most three to a row, the colour bar and ``caption`` below (its first line is the
+    title). A label wider than its tile (the quick report's 128-pixel tiles) wraps at
+    its " · ", a caption line wider than the image at its ", " (the title at its ": "):
+    no text runs into a neighbour or off the image."""
     h, w = tiles[0][1].shape[:2]
     columns = min(3, len(tiles))
     rows = -(-len(tiles) // columns)
     gap, text_px = max(4, w // 48), max(10, w // 26)
     line = round(text_px * 1.35)
-    title_h = round(text_px * 1.8) + gap
     bar = color_bar(columns * w + (columns - 1) * gap, text_px=text_px)
     width = columns * w + (columns + 1) * gap
-    height = title_h + rows * (h + line + gap) + gap + bar.shape[0] + 2 * line + gap
+    font, title_font = load_font(text_px), load_font(round(text_px * 1.3))
+    probe = ImageDraw.Draw(Image.new("RGB", (1, 1)))
+    title = _wrapped(probe, caption.split("\n")[0], title_font, width - 2 * gap, (": ", " "))
+    title_h = len(title) * round(text_px * 1.8) + gap
+    labels = [_wrapped(probe, label, font, w - 4, (" · ", " ")) for label, _ in tiles]
+    label_h = line * max(map(len, labels))
+    below = [piece for text in caption.split("\n")[1:]
+             for piece in _wrapped(probe, text, font, width - 2 * gap, (", ", " "))]
+    height = title_h + rows * (h + label_h + gap) + gap + bar.shape[0] + len(below) * line + gap
     sheet = Image.new("RGB", (width, height), BACKGROUND)
     draw = ImageDraw.Draw(sheet)
-    draw.text((gap, gap), caption.split("\n")[0], fill=TITLE, font=load_font(round(text_px * 1.3)))
-    for k, (label, image) in enumerate(tiles):
+    for j, text in enumerate(title):
+        draw.text((gap, gap + j * round(text_px * 1.8)), text, fill=TITLE, font=title_font)
+    for k, ((_, image), lines) in enumerate(zip(tiles, labels, strict=True)):
         x = gap + (k % columns) * (w + gap)
-        y = title_h + (k // columns) * (h + line + gap)
+        y = title_h + (k // columns) * (h + label_h + gap)
         sheet.paste(Image.fromarray(image), (x, y))
-        draw.text((x + 2, y + h + 2), label, fill=TEXT, font=load_font(text_px))
-    y = title_h + rows * (h + line + gap) + gap
+        for j, text in enumerate(lines):
+            draw.text((x + 2, y + h + 2 + j * line), text, fill=TEXT, font=font)
+    y = title_h + rows * (h + label_h + gap) + gap
     sheet.paste(Image.fromarray(bar), (gap, y))
     y += bar.shape[0] + line // 3
-    for text in caption.split("\n")[1:]:
-        draw.text((gap, y), text, fill=TEXT, font=load_font(text_px))
+    for text in below:
+        draw.text((gap, y), text, fill=TEXT, font=font)
         y += line
     return np.asarray(sheet)
+
+
+def _wrapped(draw: ImageDraw.ImageDraw, text: str, font: object, width: int,
+             separators: tuple[str, str]) -> list[str]:
+    """``text`` in lines of at most ``width`` pixels: broken at the first separator, and
+    a piece still too wide at the second (a single word wider than that stays whole)."""
+    return [piece for part in wrap_text(draw, text, font, width, separators[:1])
+            for piece in (wrap_text(draw, part, font, width, separators[1:])
+                          if draw.textlength(part, font=font) > width else [part])]
 
 
 @dataclass(frozen=True)
