@@ -165,9 +165,10 @@ def test_measure_where_writes_a_grid_of_heat_maps(renderer):
     frames = hm.render_frames(renderer, config, scene, config.reference_scene(view), (64, 64))
     tile = heat_map(frames.reference, frames.candidate, frames.covered)
     grid = where.images["heatmap_dot3.png"]
-    # The second tile of the first row, found by its content.
+    # The second tile of the first row, found by its content (below the title, which
+    # wraps at this width: three lines).
     found = any(np.array_equal(grid[y:y + 64, x:x + 64], tile)
-                for y in range(0, 40) for x in range(60, 80))
+                for y in range(0, 120) for x in range(60, 80))
     assert found, "the grid does not hold the view's heat map"
     for s in where.splits:
         assert s.total_squares > 0 and sum(s.share(r) for r in hm.REGIONS) == pytest.approx(1)
