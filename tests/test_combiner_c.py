@@ -565,6 +565,7 @@ def test_the_reader_is_linear_in_its_input():
     "glCombinerParameteriNV(GL_NUM_GENERAL_COMBINERS_NV, " + "0xFFFFFFFF * " * 80_000 + "1);",
     "glEnable(" + "1 + " * 100_000 + "1);",  # variant: a long sum, no overflow
     "{" * 200_000,  # variant: unbalanced blocks
+    " \u00a0" * 20_000,  # the lexer's blank run took 9.4 s on these 40 KB: quadratic
 ])
 def test_hostile_texts_answer_fast_with_one_short_line(text):
     started = time.process_time()

@@ -258,15 +258,20 @@ class Token(NamedTuple):
     cond: str | None  # the undecidable #if… this token lies under, if any
 
 
+# A token with the blanks before it, in one match (half the matches of C's usual
+# spacing). After the blanks some branch always matches (\S is an operator at worst,
+# other whitespace and the end of the text are blanks), so the engine never gives the
+# blanks back to try again: linear in the text.
 _LEX = re.compile(r"""
   (?P<pp>^[ \t]*\#(?:[^\n\\]|\\(?:.|\n)?)*)
-| (?P<ws>\s*\n|[ \t\r\f\v]+|\\\n|//[^\n]*)
-| (?P<bc>/\*(?:[^*]|\*(?!/))*(?:\*/)?)
-| (?P<str>"(?:[^"\\\n]|\\.)*"?)
-| (?P<chr>'(?:[^'\\\n]|\\.)*'?)
-| (?P<num>\.?\d(?:[eEpP][-+]|[\w.])*)
-| (?P<id>[A-Za-z_]\w*)
-| (?P<op>->|::|<<|>>|<=|>=|==|!=|&&|\|\||\+\+|--|\#\#|\S)
+| [ \t\r\f\v]*(?:
+    (?P<ws>\n|\\\n|//[^\n]*|\s|\Z)
+  | (?P<bc>/\*(?:[^*]|\*(?!/))*(?:\*/)?)
+  | (?P<str>"(?:[^"\\\n]|\\.)*"?)
+  | (?P<chr>'(?:[^'\\\n]|\\.)*'?)
+  | (?P<num>\.?\d(?:[eEpP][-+]|[\w.])*)
+  | (?P<id>[A-Za-z_]\w*)
+  | (?P<op>->|::|<<|>>|<=|>=|==|!=|&&|\|\||\+\+|--|\#\#|\S))
 """, re.M | re.X)
 _DIRECTIVE = re.compile(r"[ \t]*#[ \t]*([A-Za-z_]\w*)?(.*)", re.S)
 _MACRO = re.compile(r"\s*([A-Za-z_]\w*)(\()?")
@@ -310,11 +315,11 @@ class _Lexer:
             index = match.lastindex
             if index == ws:
                 continue
-            start = match.start()
+            start = match.start(index)
             line = bisect_right(newlines, start)
             column = start - (newlines[line - 1] + 1 if line else 0) + 1
             line += 1
-            value = match.group()
+            value = match.group(index)
             if index == pp:
                 self._directive(value, line, out)
                 state = self.region
