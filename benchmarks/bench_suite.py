@@ -58,22 +58,32 @@ def collected(tree: Path) -> list[str]:
     return ids
 
 
-def _children_cpu() -> float:
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
+def _busy_cpu() -> float:
+    """CPU seconds the whole machine has been busy (Linux: /proc/stat, all but idle and
+    I/O wait). Not this process's children's rusage: the tests' zygote lets the kernel
+    reap the processes it forks, and a reaped-by-the-kernel child's time is counted
+    nowhere, so rusage would leave out every command the new suite runs that way."""
+    try:
+        fields = Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]
+    except OSError:
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return usage.ru_utime + usage.ru_stime
+    ticks = [int(x) for x in fields]
+    return (sum(ticks) - ticks[3] - ticks[4]) / os.sysconf("SC_CLK_TCK")
 
 
 def run_suite(tree: Path, args: list[str]) -> tuple[float, float, str]:
     """Wall and CPU seconds of ``python -m pytest -q ARGS`` in ``tree``, and its summary
-    line. CPU is user + system of the suite and every process it waited for (workers,
-    the commands the tests start): a shared machine's load inflates it less than wall."""
-    cpu = _children_cpu()
+    line. CPU is the machine's busy time during the run (:func:`_busy_cpu`): with the
+    suite alone on the machine, what the suite used, and less moved by a slow moment
+    than wall time."""
+    cpu = _busy_cpu()
     start = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                            *args], cwd=tree, env=pytest_env(tree), capture_output=True,
                           text=True)
     seconds = time.perf_counter() - start
-    cpu = _children_cpu() - cpu
+    cpu = _busy_cpu() - cpu
     lines = [line for line in proc.stdout.splitlines() if line.strip()]
     summary = lines[-1] if lines else ""
     if proc.returncode != 0:
@@ -99,8 +109,8 @@ def compare(name: str, old: Path, new: Path, args: dict[str, list[str]], pairs: 
           + ", ".join(f"{n / o:.2f}" for o, n in zip(wall["old"], wall["new"], strict=True))
           + f"; CPU median old {statistics.median(cpu['old']):.1f} s, new "
           f"{statistics.median(cpu['new']):.1f} s: new/old = "
-          f"{statistics.median(cpu['new']) / statistics.median(cpu['old']):.2f} (the target "
-          f"is wall time); load average now {os.getloadavg()[0]:.1f}", flush=True)
+          f"{statistics.median(cpu['new']) / statistics.median(cpu['old']):.2f} (machine busy "
+          f"time; the target is wall time); load average now {os.getloadavg()[0]:.1f}", flush=True)
 
 
 def main() -> None:
