@@ -52,6 +52,14 @@ def throwaway():  # noqa: ANN201
     assert "throwaway" not in registry()
 
 
+def _number_key_row(controls) -> tuple[str, str]:  # noqa: ANN001
+    """The help panel's number-key row: its label and its text, wrapped lines joined."""
+    rows = controls.help_rows()
+    at = next(k for k, row in enumerate(rows) if row[0].startswith("1 .. "))
+    end = next((k for k in range(at + 1, len(rows)) if rows[k][0]), len(rows))
+    return rows[at][0], " ".join(text for _, text in rows[at:end])
+
+
 def test_a_registered_technique_appears_everywhere(throwaway, renderer):
     import bumpdemo
     from bumpdemo.cli.list import lines
@@ -70,11 +78,14 @@ def test_a_registered_technique_appears_everywhere(throwaway, renderer):
                for line in lines())
     # the viewer: the first free number key, its help row, the soak presses it
     assert key >= 7 and key == len(c.digit_techniques())
-    rows = c.help_rows()
-    at = next(k for k, row in enumerate(rows) if row[0].startswith("1 .. "))
-    more = [text for label, text in rows[at + 1:at + 3] if not label]  # wrapped on
-    assert rows[at][0] == f"1 .. {key}"
-    assert " ".join([rows[at][1], *more]) == "wireframe .. reference, perpixel, throwaway"
+    label, text = _number_key_row(c)
+    unregister_technique("throwaway")
+    try:
+        label_before, text_before = _number_key_row(c)
+    finally:
+        register_technique(INFO)
+    assert (label, text) == (f"1 .. {key}", f"{text_before}, throwaway")
+    assert label_before == f"1 .. {key - 1}"
     state = c.ViewState(scene=Scene(), technique="dot3", techniques=technique_names())
     assert c.apply_key(state, c.KEY_1 + key - 1).technique == "throwaway"
     assert c.KEY_1 + key - 1 in soak_keys()

@@ -30,6 +30,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from bumpdemo.scene import Scene
+from bumpdemo.techniques import registry
 from bumpdemo.viewer import controls as c
 from bumpdemo.viewer import screenshot_names, sheet_names, write_new_png
 from bumpdemo.viewer.controls import ViewState, apply_key
@@ -330,8 +331,11 @@ def test_a_key_whose_switch_the_hud_does_not_show_says_what_it_changed():
     s = press(state("emboss"), c.KEY_G)
     assert s.scene.profile == "geforce256"
     assert s.message == "profile -> geforce256 (used by dot3)"
+    # every technique whose switches have it, in registry order (a contributor's too)
+    users = [name for name, info in registry().items() if "specular" in info.switches]
+    assert {"dot3", "perpixel", "reference"} <= set(users)
     assert press(state("emboss"), c.KEY_S).message == (
-        "specular -> off (used by dot3, perpixel, reference)")
+        f"specular -> off (used by {', '.join(users)})")
     assert press(state("textured"), c.KEY_EQUAL).message.startswith("bump scale -> 5 (used by")
     assert press(state("reference"), c.KEY_C).message == "cube map -> off (used by dot3)"
     assert press(state("dot3"), c.KEY_G).message == ""  # the HUD shows it
