@@ -29,7 +29,7 @@ from bumpdemo.maps.mipmaps import float_mip_chain, normal_map_mip_chain
 from bumpdemo.maps.normalmap import normal_map, normal_map_rgba
 from bumpdemo.scene import Scene
 from bumpdemo.techniques import effective_settings, registry, technique_class
-from bumpdemo.techniques.base import active_uniforms
+from bumpdemo.techniques.base import SCENE_UNIFORMS, active_uniforms
 from bumpdemo.techniques.dot3.program import build_passes, evaluate_passes, max_specular_exponent
 
 SIZE = (40, 32)
@@ -210,6 +210,11 @@ def check_exact(r, scene: Scene, record: Record, shown: dict[str, Any]) -> None:
     assert all(np.array_equal(a, np.asarray(b, np.float32))
                for a, b in zip(levels, expected, strict=True))
     received["bump_scale"] = shown["bump_scale"]
+    for name in shown.keys() - received.keys():  # a plain scene uniform (SCENE_UNIFORMS)
+        if f"u_{name}" in SCENE_UNIFORMS:  # shown, so its uniform must really be read
+            values = record.values(f"u_{name}")
+            assert values and all(np.array_equal(v, values[0]) for v in values), name
+            received[name] = values[0]
     assert received.keys() == shown.keys()
     for name, value in received.items():
         assert value == pytest.approx(shown[name], rel=1e-7), name  # float32 uniforms

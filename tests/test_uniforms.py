@@ -11,6 +11,7 @@ place it is added.
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import moderngl
 import numpy as np
@@ -169,12 +170,11 @@ def _with_a_new_field(original):  # noqa: ANN001, ANN202
     def read(name: str) -> str:
         text = original(name)
         if name == "common/exact_shading.glsl":
-            assert "return material * u_light_color * min(light, 1.0);" in text
-            text = text.replace("uniform bool u_specular;\n",
-                                "uniform bool u_specular;\n" + _GAIN_DECLARATION)
-            text = text.replace("return material * u_light_color * min(light, 1.0);",
-                                "return material * u_light_color * min(light, 1.0)"
-                                " * u_test_gain;")
+            # shade_terms' return value, whatever it says, times the gain
+            text, n = re.subn(r"(\nvec3 shade_terms\(.*?\n    return )([^;]*);",
+                              r"\1(\2) * u_test_gain;", text, count=1, flags=re.S)
+            assert n == 1, "shade_terms() and its return line are not where expected"
+            text = _GAIN_DECLARATION + text
         return text
 
     return read

@@ -29,6 +29,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from bumpdemo.combiners.profiles import PROFILE_NAMES
 from bumpdemo.scene import Scene
 from bumpdemo.techniques import registry
 from bumpdemo.viewer import controls as c
@@ -343,8 +344,12 @@ def test_a_key_whose_switch_the_hud_does_not_show_says_what_it_changed():
 
 
 def test_new_keys_profile_precision_vsync_reset_and_print():
-    s = press(state(), c.KEY_G)
-    assert s.scene.profile == "geforce256" and press(s, c.KEY_G).scene.profile == "geforce3"
+    s, seen = state(), []
+    for _ in PROFILE_NAMES:  # G steps through every profile and back to the first
+        s = press(s, c.KEY_G)
+        seen.append(s.scene.profile)
+    assert state().scene.profile == PROFILE_NAMES[0] == "geforce3"
+    assert seen == [*PROFILE_NAMES[1:], PROFILE_NAMES[0]] and seen[0] == "geforce256"
     s = press(state(), c.KEY_E)
     assert s.scene.precision == "geforce" and press(s, c.KEY_E).scene.precision == "float"
     s = press(state(), c.KEY_V)
