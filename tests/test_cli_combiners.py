@@ -16,7 +16,8 @@ import pytest
 from PIL import Image
 
 from bumpdemo.cli import main
-from bumpdemo.combiners import GEFORCE256, RCSourceError, compile_glsl, parse_c, parse_rc
+from bumpdemo.combiners import GEFORCE256, compile_glsl
+from bumpdemo.readers import RCSourceError, parse_c, parse_rc
 from bumpdemo.scene import Scene
 from bumpdemo.techniques.dot3.program import build_passes
 from tests.helpers import run_bumpdemo

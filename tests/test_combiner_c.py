@@ -41,7 +41,6 @@ from bumpdemo.combiners import (
     C,
     CombinerError,
     CombinerSetup,
-    CSourceError,
     D,
     G,
     Mapping,
@@ -49,13 +48,10 @@ from bumpdemo.combiners import (
     c_source,
     evaluate,
     gl_calls,
-    initial_state,
-    parse_c,
-    parse_rc,
-    read_c,
 )
 from bumpdemo.errors import BumpdemoError, clip
 from bumpdemo.maps.assets import asset_path
+from bumpdemo.readers import CSourceError, initial_state, parse_c, parse_rc, read_c
 
 from .helpers import gl_initial_setup
 

@@ -63,12 +63,11 @@ from bumpdemo.combiners import (
     compile_glsl,
     evaluate,
     gl_calls,
-    parse_c,
-    parse_rc,
     rc_source,
     uniform_values,
     used_resources,
 )
+from bumpdemo.readers import parse_c, parse_rc
 from tests.helpers import (
     ALL_2D,
     SCALE_BIAS,

@@ -47,25 +47,27 @@ from bumpdemo.combiners import (
     C,
     CombinerError,
     CombinerSetup,
-    CSourceError,
     D,
     E,
     F,
     G,
     Mapping,
-    RCSourceError,
     compile_glsl,
-    embedded_scripts,
     evaluate,
     gl_calls,
-    is_rc,
-    parse_c,
-    parse_rc,
     rc_source,
-    read_c,
     uniform_values,
 )
 from bumpdemo.maps.assets import asset_path
+from bumpdemo.readers import (
+    CSourceError,
+    RCSourceError,
+    embedded_scripts,
+    is_rc,
+    parse_c,
+    parse_rc,
+    read_c,
+)
 from bumpdemo.techniques.dot3.program import build_passes
 
 from .helpers import gl_initial_setup

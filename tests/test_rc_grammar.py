@@ -152,11 +152,10 @@ from bumpdemo.combiners import (
     E,
     F,
     G,
-    RCSourceError,
     Scale,
-    parse_rc,
     rc_source,
 )
+from bumpdemo.readers import RCSourceError, parse_rc
 
 UI, INV, SI = UNSIGNED_IDENTITY, UNSIGNED_INVERT, SIGNED_IDENTITY
 CS, EF = SPARE0_PLUS_SECONDARY_COLOR, E_TIMES_F

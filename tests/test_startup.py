@@ -58,10 +58,10 @@ def test_shot_imports_neither_other_commands_nor_the_report_nor_the_c_reader(ren
     assert out.exists() and "bumpdemo.cli.shot" in mods
     unwanted = {"bumpdemo.cli.report", "bumpdemo.cli.combiners", "bumpdemo.cli.turntable",
                 "bumpdemo.cli.view", "bumpdemo.cli.normalmap", "bumpdemo.cli.list",
-                "bumpdemo.report.measure", "bumpdemo.combiners.c_source", "glfw",
+                "bumpdemo.report.measure", "bumpdemo.readers", "glfw",
                 # needed by --technique all / --diff, a scene file, C or RC1.0 text only
-                "bumpdemo.cli.sheet", "bumpdemo.compare", "bumpdemo.combiners.rc_source",
-                "tomllib", "tomli", "numpy.typing",
+                "bumpdemo.cli.sheet", "bumpdemo.compare", "bumpdemo.combiners.c_printer",
+                "bumpdemo.combiners.rc_printer", "tomllib", "tomli", "numpy.typing",
                 # Pillow's plugins beyond the five its preinit() loads (a .png output)
                 "PIL.PdfImagePlugin", "PIL.TiffImagePlugin", "PIL.WebPImagePlugin"}
     assert not unwanted & mods, sorted(unwanted & mods)
@@ -146,20 +146,19 @@ def test_top_level_help_is_unchanged_by_the_lazy_table(capsys):
 
 def test_lazily_imported_combiner_names_are_the_functions_themselves():
     code = ("import sys, bumpdemo.combiners as c\n"
-            "assert 'bumpdemo.combiners.c_source' not in sys.modules\n"
-            "assert 'bumpdemo.combiners.rc_source' not in sys.modules\n"
-            "from bumpdemo.combiners import parse_c, gl_calls, ParsedC, c_source\n"
-            "cs = sys.modules['bumpdemo.combiners.c_source']\n"
-            "assert parse_c is cs.parse_c and gl_calls is cs.gl_calls and ParsedC is cs.ParsedC\n"
-            "assert c_source is cs.c_source and c.c_source is cs.c_source  # the function\n"
-            "assert 'bumpdemo.combiners.rc_source' not in sys.modules\n"
-            "from bumpdemo.combiners import is_rc, RCSourceError, rc_source\n"
-            "rs = sys.modules['bumpdemo.combiners.rc_source']\n"
+            "assert 'bumpdemo.combiners.c_printer' not in sys.modules\n"
+            "assert 'bumpdemo.combiners.rc_printer' not in sys.modules\n"
+            "from bumpdemo.combiners import gl_calls, c_source\n"
+            "cs = sys.modules['bumpdemo.combiners.c_printer']\n"
+            "assert gl_calls is cs.gl_calls and c_source is cs.c_source\n"
+            "assert c.c_source is cs.c_source  # the function\n"
+            "assert 'bumpdemo.combiners.rc_printer' not in sys.modules\n"
+            "from bumpdemo.combiners import rc_source\n"
+            "rs = sys.modules['bumpdemo.combiners.rc_printer']\n"
             "assert rc_source is rs.rc_source and c.rc_source is rs.rc_source  # the function\n"
-            "assert is_rc is rs.is_rc and RCSourceError is rs.RCSourceError\n"
-            "assert callable(rc_source) and callable(c.rc_source) and callable(c.parse_c)\n"
+            "assert callable(rc_source) and callable(c.rc_source) and callable(c.gl_calls)\n"
             "from bumpdemo.combiners import *\n"
-            "assert callable(read_c) and callable(embedded_scripts) and callable(c_source)\n")
+            "assert callable(c_source) and 'bumpdemo.readers' not in sys.modules\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 
 

@@ -104,7 +104,8 @@ def test_the_fifth_unit_is_drawn(renderer):
 
 
 def test_an_rc_script_round_trips_on_a_five_unit_card():
-    from bumpdemo.combiners import parse_rc, rc_source
+    from bumpdemo.combiners import rc_source
+    from bumpdemo.readers import parse_rc
 
     config = _showing(FIVE_UNITS, TEXTURE4)
     assert "tex4" in rc_source(config)

@@ -597,7 +597,8 @@ def re_sub_number(text: str, number: str, rng: random.Random) -> str:
 
 def try_rc(text: str) -> tuple[str, str]:
     """(outcome, detail) of one script through parse_rc and rc_source, both profiles."""
-    from bumpdemo.combiners import GEFORCE3, GEFORCE256, CombinerError, parse_rc, rc_source
+    from bumpdemo.combiners import GEFORCE3, GEFORCE256, CombinerError, rc_source
+    from bumpdemo.readers import parse_rc
 
     kinds = []
     for profile in (GEFORCE3, GEFORCE256):
@@ -678,7 +679,7 @@ def run_rc_cases(count: int, seed: int, keep: Path | None = None, huge: bool = T
 
 
 # ------------------------------------------------------------------ C source (--kind c)
-# The C reader (bumpdemo.combiners.c_source): mutations of the shipped examples and of
+# The C reader (bumpdemo.readers): mutations of the shipped examples and of
 # printed configurations, and texts generated from the calls' grammar, each read with
 # random constants=, variables=, aliases= and profile. The promise: a configuration
 # (which c_source() prints and parse_c() reads back to the same one) or a one-line
@@ -693,7 +694,7 @@ _C_HOSTILE = ["1/0", "1e999", "1e999*0", "-1e999", "0xFFFFFFFF*0xFFFFFFFF*0xFFFF
 
 
 def _c_names(rng: random.Random) -> str:
-    from bumpdemo.combiners.c_source import GL_NAMES
+    from bumpdemo.readers.combiner_calls import GL_NAMES
 
     return rng.choice(sorted(GL_NAMES))
 
@@ -726,11 +727,11 @@ def _c_vector(rng: random.Random) -> str:
 
 
 def _c_call(rng: random.Random) -> str:
-    from bumpdemo.combiners.c_source import _SIGNATURES
+    from bumpdemo.readers.combiner_calls import SIGNATURES
 
-    name = rng.choice(sorted(_SIGNATURES))
+    name = rng.choice(sorted(SIGNATURES))
     args = []
-    for param in _SIGNATURES[name]:
+    for param in SIGNATURES[name]:
         args.append(_c_vector(rng) if param == "params" else _c_expression(rng))
     if rng.random() < 0.1:
         args = args[:rng.randrange(len(args) + 1)]
@@ -767,8 +768,9 @@ def c_structured(rng: random.Random) -> str:
 
 def c_seed_texts() -> list[str]:
     """The shipped C examples and every shipped example printed back as C."""
-    from bumpdemo.combiners import c_source, parse_c, parse_rc
+    from bumpdemo.combiners import c_source
     from bumpdemo.maps.assets import asset_path
+    from bumpdemo.readers import parse_c, parse_rc
 
     texts = []
     for path in sorted(asset_path("combiners").iterdir()):
@@ -839,7 +841,8 @@ def _c_api(rng: random.Random) -> dict[str, object]:
 
 def try_c(text: str, kwargs: dict[str, object]) -> Outcome:
     """One read of ``text``: "ok", "error" (a one-line BumpdemoError) or "broken"."""
-    from bumpdemo.combiners import c_source, parse_c, read_c
+    from bumpdemo.combiners import c_source
+    from bumpdemo.readers import parse_c, read_c
 
     try:
         with _deadline(C_CASE_SECONDS):

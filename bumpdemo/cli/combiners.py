@@ -25,11 +25,7 @@ from ..combiners import (
     CombinerError,
     c_source,
     compile_glsl,
-    embedded_scripts,
-    is_rc,
-    parse_rc,
     rc_source,
-    read_c,
     used_resources,
 )
 from ..combiners.bindings import (
@@ -39,13 +35,14 @@ from ..combiners.bindings import (
     source_name,
     texture_targets,
 )
-from ..combiners.c_source import CALLS
 from ..combiners.registers import TEXTURES
 from ..errors import BumpdemoError, clip
 from ..files.inputs import read_input
 from ..files.outputs import check_output, emit, write_image, write_text
 from ..gl.context import BACKENDS
 from ..maps.assets import asset_path
+from ..readers import embedded_scripts, is_rc, parse_rc, read_c
+from ..readers.combiner_calls import CALLS
 from ..rendering import Renderer
 from ..scene import Scene, parse_float
 from ..techniques.combiner_setup import CombinerSetupTechnique

@@ -12,8 +12,8 @@ GeForce's per-pixel arithmetic so that it runs, and can be read, anywhere:
 * :mod:`.validation` — the extension's errors (:class:`CombinerError`, defined in
   :mod:`.error` so that the light modules raise it alone);
 * :mod:`.builder` — :class:`CombinerSetup`, the calls as a builder;
-* :mod:`.c_source` — a setup as C calls, parsed (on GL's initial state) and printed;
-* :mod:`.rc_source` — a setup as an nvparse ``!!RC1.0`` script, printed and parsed;
+* :mod:`.c_printer` — a setup printed as C calls (reading them: :mod:`bumpdemo.readers`);
+* :mod:`.rc_printer` — a setup printed as an nvparse ``!!RC1.0`` script;
 * :mod:`.reads` — which entering register values a setup reads;
 * :mod:`.interpreter` — :func:`evaluate`, the arithmetic in NumPy;
 * :mod:`.dataflow` — the compiler's constant propagation and liveness;
@@ -93,21 +93,12 @@ from .registers import (
 
 if TYPE_CHECKING:
     from .builder import CombinerSetup
-    from .c_source import (
-        CSourceError,
-        GLState,
-        ParsedC,
-        c_source,
-        gl_calls,
-        initial_state,
-        parse_c,
-        read_c,
-    )
+    from .c_printer import c_source, gl_calls
     from .config import CombinerConfig, validate
     from .glsl import compile_glsl
     from .interpreter import evaluate
     from .mappings import MAPPINGS, InputMapping
-    from .rc_source import RCSourceError, embedded_scripts, is_rc, parse_rc, rc_source
+    from .rc_printer import rc_source
     from .reads import initial_reads
     from .records import (
         CombinerInput,
@@ -121,10 +112,7 @@ if TYPE_CHECKING:
 #: Imported on first use: the vocabulary above (registers, profiles, precisions, the
 #: error) is what a scene needs; the builder, the compiler and the interpreter are
 #: needed by a frame that compiles a setup (a dot3 frame whose shaders are cached does
-#: not), and the readers and printers of period code (C calls, nvparse RC1.0), the
-#: package's largest modules, by no frame at all. Two have a function that shares its
-#: module's name (``c_source``, ``rc_source``): importing the submodule binds the
-#: module there, so all of its names are bound here at once, the function last.
+#: not), and the printers of period code (C calls, nvparse RC1.0) by no frame at all.
 _LAZY = {
     ".builder": ("CombinerSetup",),
     ".config": ("CombinerConfig", "validate"),
@@ -135,9 +123,8 @@ _LAZY = {
     ".records": ("CombinerInput", "CombinerOutput", "FinalCombiner", "GeneralStage",
                  "PortionState"),
     ".shader_inputs": ("ShaderResources", "uniform_values", "used_resources"),
-    ".c_source": ("CSourceError", "GLState", "ParsedC", "gl_calls", "initial_state",
-                  "parse_c", "read_c", "c_source"),
-    ".rc_source": ("RCSourceError", "embedded_scripts", "is_rc", "parse_rc", "rc_source"),
+    ".c_printer": ("c_source", "gl_calls"),
+    ".rc_printer": ("rc_source",),
 }
 
 
@@ -159,11 +146,11 @@ __all__ = [
     "SIGNED_NEGATE", "SPARE0", "SPARE0_PLUS_SECONDARY_COLOR", "SPARE1", "TEXTURE0", "TEXTURE1",
     "TEXTURE2", "TEXTURE3", "TEXTURE4", "TEXTURE5", "TEXTURE6", "TEXTURE7",
     "UNSIGNED_IDENTITY", "UNSIGNED_INVERT", "ZERO", "Bias",
-    "CSourceError", "GLState", "CombinerConfig", "CombinerError", "CombinerInput", "CombinerOutput",
+    "CombinerConfig", "CombinerError", "CombinerInput", "CombinerOutput",
     "CombinerSetup", "Component", "FinalCombiner", "GeneralStage", "HardwareProfile",
-    "InputMapping", "Mapping", "ParsedC", "PortionState", "Precision", "RCSourceError",
-    "Register", "Scale", "ShaderResources", "Variable", "compile_glsl", "embedded_scripts",
-    "c_source", "evaluate", "gl_calls", "initial_state",
-    "initial_reads", "is_rc", "parse_c", "parse_rc", "rc_source", "read_c", "uniform_values",
+    "InputMapping", "Mapping", "PortionState", "Precision",
+    "Register", "Scale", "ShaderResources", "Variable", "compile_glsl",
+    "c_source", "evaluate", "gl_calls",
+    "initial_reads", "rc_source", "uniform_values",
     "used_resources", "validate",
 ]

@@ -9,3 +9,12 @@ from ..errors import BumpdemoError
 
 class CombinerError(BumpdemoError):
     """A combiner configuration that the extension (or the hardware profile) rejects."""
+
+
+class CSourceError(CombinerError):
+    """C source that cannot be read as register-combiner calls (names the line)."""
+
+
+class CArgumentError(CSourceError, ValueError):
+    """A value given to the C reader or printer (constants, variables, aliases, state, a
+    function name) that it cannot use."""

@@ -1,38 +1,26 @@
-"""nvparse ``!!RC1.0`` scripts: :func:`parse_rc` reads one, :func:`rc_source` writes one.
-
-RC1.0 was nvparse's little language for register combiners: constants, one ``{ … }``
-block per general stage with ``rgb { … }`` and ``alpha { … }`` portions, then the
-final combiner as ``out.rgb = …; out.a = …;``. This reader is our own code, written
-after nvparse's grammar (``rc1.0_grammar.y``) and the meaning its actions give each
-production; every error names its line and column. The productions are listed in
-docs/combiners.md and tested one by one in tests/test_rc_grammar.py.
+"""nvparse's ``!!RC1.0`` grammar (``rc1.0_grammar.y``), production by production, with
+the defaults its actions fill in: :func:`parse_rc` reads a script into a combiner
+configuration, one token ahead, and stops at the first token that does not fit.
 """
 
 from __future__ import annotations
 
-import re
-import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
-from decimal import Decimal
 from typing import NoReturn
 
-from .builder import CombinerSetup
-from .config import CombinerConfig
-from .mappings import MAPPINGS
-from .profiles import GEFORCE3, HardwareProfile
-from .reads import reads_color_sum, stage_reads
-from .records import CombinerInput, PortionState
-from .registers import (
+from ..combiners.builder import CombinerSetup
+from ..combiners.config import CombinerConfig
+from ..combiners.error import CombinerError
+from ..combiners.profiles import GEFORCE3, HardwareProfile
+from ..combiners.rc_printer import HEADER
+from ..combiners.registers import (
     ALPHA,
     BLUE,
-    CONSTANTS,
     DISCARD,
     E_TIMES_F,
-    FINAL_VARIABLES,
     RGB,
     SPARE0_PLUS_SECONDARY_COLOR,
-    TEXTURES,
     A,
     B,
     Bias,
@@ -47,248 +35,11 @@ from .registers import (
     Scale,
     Variable,
 )
-from .validation import CombinerError
+from .rc10_tokens import REGISTER_WORDS, REGISTERS, RCSourceError, Token, fail_at, shown, tokens
 
-RC_NAMES: dict[Register, str] = {
-    Register.ZERO: "zero", Register.CONSTANT_COLOR0: "const0",
-    Register.CONSTANT_COLOR1: "const1", Register.FOG: "fog", Register.PRIMARY_COLOR: "col0",
-    Register.SECONDARY_COLOR: "col1", **{reg: f"tex{i}" for i, reg in enumerate(TEXTURES)},
-    Register.SPARE0: "spare0", Register.SPARE1: "spare1", Register.DISCARD: "discard",
-    Register.E_TIMES_F: "final_product", Register.SPARE0_PLUS_SECONDARY_COLOR: "color_sum",
-}
-"""Each register's RC1.0 name."""
-_REGISTERS = {name: reg for reg, name in RC_NAMES.items()}
 _MASKS = {"rgb": RGB, "a": ALPHA, "b": BLUE}
-_MASK_NAMES = {RGB: "rgb", ALPHA: "a", BLUE: "b"}
 _FUNCTIONS = {"unsigned": Mapping.UNSIGNED_IDENTITY, "unsigned_invert": Mapping.UNSIGNED_INVERT,
               "expand": Mapping.EXPAND_NORMAL, "half_bias": Mapping.HALF_BIAS_NORMAL}
-_NEGATED = {Mapping.EXPAND_NORMAL: Mapping.EXPAND_NEGATE,
-            Mapping.HALF_BIAS_NORMAL: Mapping.HALF_BIAS_NEGATE,
-            Mapping.SIGNED_IDENTITY: Mapping.SIGNED_NEGATE}
-_SCALES = {"scale_by_two": Scale.BY_TWO, "scale_by_four": Scale.BY_FOUR,
-           "scale_by_one_half": Scale.BY_ONE_HALF}
-HEADER = "!!RC1.0"
-
-
-class RCSourceError(CombinerError):
-    """An RC1.0 script that cannot be read (names line and column)."""
-
-
-# ----------------------------------------------------------------------- printing
-
-
-def _reg_text(inp: CombinerInput, default_usage: Component) -> str:
-    name = RC_NAMES[inp.reg]
-    return name if inp.usage is default_usage else f"{name}.{_MASK_NAMES[inp.usage]}"
-
-
-def _general_input(inp: CombinerInput, portion: Component) -> str:
-    return MAPPINGS[inp.mapping].rc.format(x=_reg_text(inp, RGB if portion is RGB else ALPHA))
-
-
-def _final_input(inp: CombinerInput, variable: Variable) -> str:
-    text = _reg_text(inp, ALPHA if variable is G else RGB)
-    return f"unsigned_invert({text})" if inp.mapping is Mapping.UNSIGNED_INVERT else text
-
-
-def _number(x: float) -> str:
-    """A float as nvparse's lexer reads it: digits and a point, never an exponent."""
-    text = repr(float(x))
-    if "e" in text or "E" in text:
-        text = format(Decimal(text), "f")
-    return text.removesuffix(".0")
-
-
-def _color(rgba: tuple[float, ...]) -> str:
-    return "(" + ", ".join(_number(x) for x in rgba) + ")"
-
-
-def _portion_lines(state: PortionState, portion: Component) -> list[str]:
-    out = state.output
-    suffix = "" if portion is RGB else ".a"
-
-    def dest(reg: Register) -> str:
-        return "discard" if reg is DISCARD else RC_NAMES[reg] + suffix
-
-    def product(x: Variable, y: Variable, dot: bool) -> str:
-        op = "." if dot else "*"
-        return f"{_general_input(state.input(x), portion)} {op} " \
-               f"{_general_input(state.input(y), portion)}"
-
-    lines = []
-    show_cd = state.needs_cd or out.cd_dot or out.mux
-    if state.needs_ab or show_cd or out.ab_dot:
-        lines.append(f"{dest(out.ab)} = {product(A, B, out.ab_dot)};")
-    if show_cd:
-        lines.append(f"{dest(out.cd)} = {product(C, D, out.cd_dot)};")
-    if out.sum is not DISCARD or out.mux:
-        lines.append(f"{dest(out.sum)} = {'mux' if out.mux else 'sum'}();")
-    scale = f"scale_by_{out.scale.name.removeprefix('BY_').lower()}"
-    if out.bias is Bias.BY_NEGATIVE_ONE_HALF:  # nvparse takes one bias/scale per portion
-        lines.append("bias_by_negative_one_half_scale_by_two();" if out.scale is Scale.BY_TWO
-                     else "bias_by_negative_one_half();")
-    elif out.scale is not Scale.NONE:
-        lines.append(f"{scale}();")
-    if lines and not any("=" in line for line in lines):  # a bias/scale needs a function
-        lines.insert(0, "discard = zero;")
-    return lines
-
-
-def _check_expressible(config: CombinerConfig) -> None:
-    """Refuse what nvparse's grammar cannot say (GL takes it, nvparse never makes it)."""
-    for index, stage in enumerate(config.stages):
-        for portion in (RGB, ALPHA):
-            out = stage.portion(portion).output
-            if out.mux and (out.ab_dot or out.cd_dot):
-                raise CombinerError(
-                    f"general combiner stage {index}, {portion.name} portion: a dot product "
-                    "with the mux flag set has no RC1.0 form (nvparse sets it only with two "
-                    "products and mux())")
-    final = config.final
-    if final.input(A).reg is SPARE0_PLUS_SECONDARY_COLOR:
-        raise CombinerError("final combiner: SPARE0_PLUS_SECONDARY_COLOR in variable A has no "
-                            "RC1.0 form (nvparse moves the colour sum off A)")
-    for variable in (E, F):
-        if variable in final.needed_variables and \
-                final.input(variable).reg is SPARE0_PLUS_SECONDARY_COLOR:
-            raise CombinerError(f"final combiner: SPARE0_PLUS_SECONDARY_COLOR in variable "
-                                f"{variable.name} has no RC1.0 form (nvparse refuses it in "
-                                "final_product)")
-
-
-def rc_source(config: CombinerConfig) -> str:
-    """``config`` as an nvparse ``!!RC1.0`` script; :func:`parse_rc` reads it back.
-
-    Raises :class:`CombinerError` for the few setups GL takes that nvparse's grammar has
-    no form for (a dot product with the mux flag, the colour sum in A, E or F)."""
-    _check_expressible(config)
-    lines = [HEADER]
-    used = {inp.reg for inp in config.final.inputs}  # the global constants' readers
-    if not config.per_stage_constants:
-        used |= {reg for stage in config.stages for reg, _ in stage_reads(stage)}
-    for index, reg in enumerate(CONSTANTS):
-        color = config.constant_color(index)
-        if any(color) or reg in used:
-            lines.append(f"{RC_NAMES[reg]} = {_color(color)};")
-    # nvparse gives a stage the global constant it does not set itself: a stage's own is
-    # written where it differs (and one at least, which turns per-stage constants on).
-    local = [[j for j in (0, 1) if stage.constants[j] != config.constant_color(j)]
-             for stage in config.stages] if config.per_stage_constants else []
-    if local and not any(local):
-        local[0] = [0]
-    for index, stage in enumerate(config.stages):
-        lines.append(f"{{  // general combiner stage {index}")
-        for j in local[index] if local else ():
-            lines.append(f"    {RC_NAMES[CONSTANTS[j]]} = {_color(stage.constants[j])};")
-        written = False
-        for portion, name in ((RGB, "rgb"), (ALPHA, "alpha")):
-            body = _portion_lines(stage.portion(portion), portion)
-            if body or (portion is ALPHA and not written):  # a stage has a portion
-                body = body or ["discard = zero;"]
-                written = True
-                lines += [f"    {name} {{", *(f"        {line}" for line in body), "    }"]
-        lines.append("}")
-    final = config.final
-    fin = {v: _final_input(final.input(v), v) for v in FINAL_VARIABLES}
-    default = {v: CombinerInput(usage=ALPHA if v is G else RGB) for v in FINAL_VARIABLES}
-    if final.input(E) != default[E] or final.input(F) != default[F] or \
-            any(final.input(v).reg is E_TIMES_F for v in (A, B, C, D)):
-        lines.append(f"final_product = {fin[E]} * {fin[F]};")
-    if final.color_sum_clamp and reads_color_sum(config):
-        lines.append("clamp_color_sum();")
-    is_default = {v: final.input(v) == default[v] for v in (A, B, C, D)}
-    if is_default[A] and is_default[B] and is_default[C]:
-        rgb = fin[D]
-    else:
-        first = f"{fin[A]} * {fin[B]}" if is_default[C] else \
-            f"lerp({fin[A]}, {fin[B]}, {fin[C]})"
-        rgb = first if is_default[D] else f"{first} + {fin[D]}"
-    lines += [f"out.rgb = {rgb};", f"out.a = {fin[G]};"]
-    return "\n".join(lines) + "\n"
-
-
-# ------------------------------------------------------------------------ reading
-#
-# The reader follows nvparse's own grammar (rc1.0_grammar.y) production by production,
-# with the defaults its actions fill in (rc1.0_general.cpp, rc1.0_final.cpp,
-# rc1.0_register.h); docs/combiners.md lists the productions. It reads one token
-# ahead, from a lazy tokenizer, and stops at the first token that does not fit: time
-# is linear in the text, memory is bounded (the grammar nests two braces deep, a
-# stage holds at most two constants, two portions and three operations, and the
-# stages are counted against the profile as they come).
-
-_WORD = re.compile(r"[A-Za-z0-9_]+")
-_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.[0-9]*|[0-9]*\.[0-9]+|[0-9]+)(?![A-Za-z0-9_])")
-_SKIP_ONE = r"[ \t\r\n]+|//[^\n]*|\#[^\n]*|/\*.*?\*/|!!RC1\.0"
-# Space, comments and later headers: a whole run in one match where the possessive
-# repeat exists (Python 3.11: no backtracking record, so memory stays bounded), else one
-# at a time in a loop (the same result, slower).
-_SKIP = re.compile(f"(?:{_SKIP_ONE})++" if sys.version_info >= (3, 11) else _SKIP_ONE, re.S)
-_MASK_SUFFIX = re.compile(r"\.(rgb|a|b)(?![A-Za-z0-9_])")
-_PUNCT = frozenset("{}();,.*-+=")
-#: The words nvparse's lexer knows as registers (``one`` included: rc1.0_tokens.l).
-_REGISTER_WORDS = frozenset({*_REGISTERS, "one"}) - {"final_product", "color_sum"}
-_MAX_SHOWN = 40
-
-
-def _shown(text: str) -> str:
-    """A token as an error names it: long ones cut, with their length."""
-    if len(text) <= _MAX_SHOWN:
-        return repr(text)
-    return repr(text[:_MAX_SHOWN]) + f"… ({len(text)} characters)"
-
-
-@dataclass(frozen=True)
-class Token:
-    kind: str  # "word" (a name, with its .rgb/.a/.b mask glued on), "number", "punct", "end"
-    text: str
-    line: int
-    column: int
-
-
-def _fail_at(line: int, column: int, message: str) -> RCSourceError:
-    return RCSourceError(f"line {line}, column {column}: {message}")
-
-
-def _tokens(text: str, pos: int) -> Iterator[Token]:
-    """nvparse's lexer (rc1.0_tokens.l), lazily from ``pos``: comments ``//``, ``#`` and
-    ``/* */``; a later ``!!RC1.0`` is eaten as nvparse eats it; numbers without
-    exponents; a register's mask is part of its token (``tex0.rgb``, never ``tex0 .rgb``)."""
-    line, line_start, n = 1, 0, len(text)
-    while True:
-        while (skip := _SKIP.match(text, pos)) is not None:  # space, comments, a header
-            end = skip.end()
-            newlines = text.count("\n", pos, end)
-            if newlines:
-                line += newlines
-                line_start = text.rindex("\n", pos, end) + 1
-            pos = end
-        if text.startswith("/*", pos):
-            raise _fail_at(line, pos - line_start + 1, "a /* comment is never closed")
-        column = pos - line_start + 1
-        if pos >= n:
-            yield Token("end", "end of script", line, column)
-            return
-        ch = text[pos]
-        m = _NUMBER.match(text, pos)
-        if m is not None:
-            yield Token("number", m.group(), line, column)
-            pos = m.end()
-            continue
-        m = _WORD.match(text, pos)
-        if m is not None:
-            word, pos = m.group(), m.end()
-            if word in _REGISTER_WORDS or word == "out":
-                mask = _MASK_SUFFIX.match(text, pos)
-                if mask is not None and word != "discard":
-                    word, pos = word + mask.group(), mask.end()
-            yield Token("word", word, line, column)
-            continue
-        if ch in _PUNCT:
-            yield Token("punct", ch, line, column)
-            pos += 1
-            continue
-        raise _fail_at(line, column, f"unexpected character {ch!r}")
 
 
 @dataclass(frozen=True)
@@ -374,8 +125,8 @@ class _Reader:
             stripped = text.lstrip()
             where = "" if not stripped.startswith(HEADER) else \
                 " (nvparse requires it as the very first characters, not after spaces)"
-            raise _fail_at(1, 1, f"an RC1.0 script starts with {HEADER}{where}")
-        self.stream = _tokens(text, len(HEADER))
+            raise fail_at(1, 1, f"an RC1.0 script starts with {HEADER}{where}")
+        self.stream = tokens(text, len(HEADER))
         self.here = next(self.stream)
         self.profile = profile
         self.setup = CombinerSetup(profile)
@@ -387,13 +138,13 @@ class _Reader:
     # ---- tokens
     def fail(self, message: str, token: Token | None = None) -> NoReturn:
         token = token or self.here
-        raise _fail_at(token.line, token.column, message)
+        raise fail_at(token.line, token.column, message)
 
     def take(self, *expected: str) -> Token:
         token = self.here
         if expected and token.text not in expected:
             wanted = " or ".join(repr(e) for e in expected)
-            self.fail(f"expected {wanted}, found {_shown(token.text)}")
+            self.fail(f"expected {wanted}, found {shown(token.text)}")
         if token.kind != "end":
             self.here = next(self.stream)
         return token
@@ -433,7 +184,7 @@ class _Reader:
             if self.at("const0", "const1"):
                 self.fail("global constants come first, before the general combiner stages "
                           "and the final combiner")
-            self.fail(f"expected the end of the script, found {_shown(self.here.text)}")
+            self.fail(f"expected the end of the script, found {shown(self.here.text)}")
         return self.finish()
 
     def _const_index(self) -> int:
@@ -448,7 +199,7 @@ class _Reader:
         while True:
             token = self.here
             if token.kind != "number":
-                self.fail(f"expected a number, found {_shown(token.text)}")
+                self.fail(f"expected a number, found {shown(token.text)}")
             self.take()
             values.append(float(token.text))
             if len(values) == 4:
@@ -487,10 +238,10 @@ class _Reader:
             portions.append(self.general_portion())
         if not portions:
             self.fail(f"expected an rgb {{...}} or alpha {{...}} portion, found "
-                      f"{_shown(self.here.text)}")
+                      f"{shown(self.here.text)}")
         if not self.at("}"):
             self.fail(f"expected '}}' (a stage has at most one rgb and one alpha portion), "
-                      f"found {_shown(self.here.text)}")
+                      f"found {shown(self.here.text)}")
         self.take("}")
         if len(portions) == 2 and portions[0].designator.text == portions[1].designator.text:
             self.fail("portion declared twice", portions[1].designator)
@@ -529,7 +280,7 @@ class _Reader:
                           "bias_by_negative_one_half_scale_by_two() does both)")
         if not self.at("}"):
             self.fail(f"expected '}}' (a portion has at most two products, then sum() or "
-                      f"mux(), then one bias/scale), found {_shown(self.here.text)}")
+                      f"mux(), then one bias/scale), found {shown(self.here.text)}")
         self.take("}")
         return _Portion(designator, ops, bias, scale)
 
@@ -537,16 +288,16 @@ class _Reader:
         """Register: a constVariable or regVariable token (its mask glued on)."""
         token = self.here
         name, _, mask = token.text.partition(".")
-        if token.kind != "word" or name not in _REGISTER_WORDS:
+        if token.kind != "word" or name not in REGISTER_WORDS:
             if name in ("final_product", "color_sum"):
                 self.fail(f"{name} exists only in the final combiner")
             self.fail(f"expected a register (tex0-tex3, col0, col1, spare0, spare1, const0, "
-                      f"const1, fog, zero, one, discard), found {_shown(token.text)}")
+                      f"const1, fog, zero, one, discard), found {shown(token.text)}")
         self.take()
         usage = _MASKS[mask] if mask else None
         if name == "one":
             return _Reg(Register.ZERO, usage, token, one=True)
-        return _Reg(_REGISTERS[name], usage, token)
+        return _Reg(REGISTERS[name], usage, token)
 
     def general_mapped(self) -> _Mapped:
         """GeneralMappedRegister: ``[-] reg``, ``[-] expand(reg)``, ``[-] half_bias(reg)``,
@@ -649,7 +400,7 @@ class _Reader:
             self.take("(")
         if self.at("final_product", "color_sum"):
             name = self.take()
-            reg = _Reg(_REGISTERS[name.text], None, name)
+            reg = _Reg(REGISTERS[name.text], None, name)
         else:
             reg = self.register()
         if wrapped:
@@ -702,8 +453,8 @@ class _Reader:
                 self.fail("general combiner stages come before the final combiner")
             what = "the final combiner (out.rgb = ...; and/or out.a = ...;)"
             if self.here is start:
-                self.fail(f"expected {what}, found {_shown(self.here.text)}")
-            self.fail(f"expected out.rgb or out.a, found {_shown(self.here.text)}")
+                self.fail(f"expected {what}, found {shown(self.here.text)}")
+            self.fail(f"expected out.rgb or out.a, found {shown(self.here.text)}")
         self.apply_final(clamp is not None, product, rgb, alpha)
 
     def final_rgb(self) -> dict[Variable, _Mapped]:
@@ -829,32 +580,3 @@ def parse_rc(text: str, *, profile: HardwareProfile = GEFORCE3) -> CombinerConfi
     and column, at the first token that does not fit.
     """
     return _Reader(text, profile).program()
-
-
-def is_rc(text: str) -> bool:
-    """Whether ``text`` is an RC1.0 script (its first token is ``!!RC1.0``)."""
-    head = text[:4096].removeprefix("\ufeff")
-    stripped = re.sub(r"\s+|//[^\n]*|/\*.*?\*/|#[^\n]*", "", head, flags=re.S)
-    return stripped.startswith(HEADER)
-
-
-_STRING = re.compile(r'"((?:\\.|[^"\\\n])*)"')
-_BETWEEN = re.compile(r"(?:\s|//[^\n]*|/\*.*?\*/)*", re.S)
-_ESCAPES = {"n": "\n", "t": "\t", "r": "\r", '"': '"', "\\": "\\", "'": "'", "0": ""}
-
-
-def embedded_scripts(text: str) -> list[tuple[int, str]]:
-    """RC1.0 scripts held in C string literals (``nvparse("!!RC1.0\\n" "{ …")``), with the
-    line each starts on; adjacent literals are joined as the C compiler joins them."""
-    scripts: list[tuple[int, str]] = []
-    pos = 0
-    while (match := _STRING.search(text, pos)) is not None:
-        start, parts, end = match.start(), [match.group(1)], match.end()
-        while (following := _STRING.match(text, _BETWEEN.match(text, end).end())) is not None:
-            parts.append(following.group(1))
-            end = following.end()
-        value = re.sub(r"\\(.)", lambda m: _ESCAPES.get(m.group(1), m.group(1)), "".join(parts))
-        if value.lstrip().startswith(HEADER):
-            scripts.append((text.count("\n", 0, start) + 1, value))
-        pos = end
-    return scripts
