@@ -1,29 +1,7 @@
-"""NVIDIA register combiners (NV_register_combiners, NV_register_combiners2), emulated.
-
-The article's Dot3 bump mapping is a register-combiner setup; this package models the
-GeForce's per-pixel arithmetic so that it runs, and can be read, anywhere:
-
-* :mod:`.registers` — the GL vocabulary: registers, portions and component usages,
-  variables, input mappings, output scale and bias;
-* :mod:`.mappings` — the input mappings as NumPy, GLSL and RC1.0 (one table);
-* :mod:`.profiles` — the hardware profiles (GeForce 256 / GeForce2, GeForce3);
-* :mod:`.precision` — the precisions: float, or GeForce quantisation;
-* :mod:`.records` and :mod:`.config` — the state the calls set, as immutable records;
-* :mod:`.validation` — the extension's errors (:class:`CombinerError`, defined in
-  :mod:`.error` so that the light modules raise it alone);
-* :mod:`.builder` — :class:`CombinerSetup`, the calls as a builder;
-* :mod:`.c_printer` — a setup printed as C calls (reading them: :mod:`bumpdemo.readers`);
-* :mod:`.rc_printer` — a setup printed as an nvparse ``!!RC1.0`` script;
-* :mod:`.reads` — which entering register values a setup reads;
-* :mod:`.interpreter` — :func:`evaluate`, the arithmetic in NumPy;
-* :mod:`.dataflow` — the compiler's constant propagation and liveness;
-* :mod:`.shader_inputs` — the samplers, uniforms and varyings a compiled shader declares;
-* :mod:`.bindings` — the named texture sources a drawn setup's units are bound to;
-* :mod:`.glsl` — :func:`compile_glsl`, the same arithmetic as a GLSL 330 shader.
-
-``from bumpdemo.combiners import *`` gives the GL-like names (``TEXTURE0``,
-``EXPAND_NORMAL``, ``A`` … ``G``, ``RGB``, ``SPARE0``, …) so that a setup reads like
-the original ``glCombinerInputNV`` calls. docs/combiners.md describes the model.
+"""NVIDIA register combiners (NV_register_combiners, NV_register_combiners2), emulated:
+the GL vocabulary, the state as immutable records, validation, a builder, a NumPy
+interpreter, a GLSL compiler, and printers of C and RC1.0. Reading C and RC1.0 is
+:mod:`bumpdemo.readers`; nothing here imports it. docs/combiners.md lists the modules.
 """
 
 from __future__ import annotations
