@@ -592,3 +592,55 @@ def test_a_seeded_sample_of_the_c_fuzzer_keeps_the_promise():
     assert figures.outcomes["ok"] > 10 and figures.outcomes["error"] > 100
     assert figures.seconds < 10
 
+
+
+# ------------------------------------------------- issue 31: the front end takes any calls
+
+
+def test_the_c_front_end_names_no_combiner_call():
+    """c_tokens, c_preprocessor, c_expressions and c_replay import of the combiners only
+    their error module: the calls and their enumerants are the call table's."""
+    import ast
+
+    folder = Path(__file__).resolve().parents[1] / "bumpdemo" / "readers"
+    for name in ("c_tokens", "c_preprocessor", "c_expressions", "c_replay"):
+        tree = ast.parse((folder / f"{name}.py").read_text(encoding="utf-8"))
+        imported = {node.module for node in ast.walk(tree)
+                    if isinstance(node, ast.ImportFrom) and node.level and node.module}
+        assert imported <= {"combiners.error", "errors", "c_tokens", "c_preprocessor",
+                            "c_expressions"}, (name, imported)
+        assert "glCombiner" not in (folder / f"{name}.py").read_text(encoding="utf-8")
+
+
+def test_another_call_table_plugs_into_the_c_front_end():
+    """A second extension's calls (here a toy glTexEnvi table) reuse the preprocessor,
+    the expressions, if/else on known variables and aliases, with no combiner in sight."""
+    from bumpdemo.readers.c_replay import Call, Replay
+
+    class TexEnvCall(Call):
+        def replay(self) -> None:
+            self.reader.seen.append((self.name, *(self.value(i) for i in range(3))))
+
+    class TexEnvReplay(Replay):
+        names = {"GL_TEXTURE_SHADER_NV": 0x86DE, "GL_SHADER_OPERATION_NV": 0x86DF,
+                 "GL_TEXTURE_2D": 0x0DE1}
+        name_of = {v: k for k, v in names.items()}
+        call_names = ("glTexEnvi",)
+        signatures = {"glTexEnvi": ("target", "pname", "param")}
+        call_type = TexEnvCall
+
+        def __init__(self, text: str, variables: dict[str, float]) -> None:
+            super().__init__(text, {}, variables, {"ts::env": "glTexEnvi"})
+            self.seen: list[tuple[object, ...]] = []
+
+    text = """#define OP GL_TEXTURE_2D
+    /* set up */ qglTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, OP);
+    if (fancy) { ts::env(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, OP + 1); }
+    glBindTexture(GL_TEXTURE_2D, 3);"""
+    replay = TexEnvReplay(text, {"fancy": 1})
+    replay.run()
+    assert replay.seen == [("glTexEnvi", 0x86DE, 0x86DF, 0x0DE1),
+                           ("glTexEnvi", 0x86DE, 0x86DF, 0x0DE2)]
+    assert [s.line for s in replay.ignored] == [4]
+    with pytest.raises(CSourceError, match="line 1: glTexEnvi: takes 3 arguments"):
+        TexEnvReplay("glTexEnvi(GL_TEXTURE_2D);", {}).run()

@@ -20,7 +20,7 @@ from .c_preprocessor import Preprocessor
 from .c_tokens import Token, closing, matching, split_callee, split_commas
 
 MAX_WRAPPERS = 8
-"""Wrapper calls (``GLCALL(glCombinerInputNV, …)``) unwrapped around one call."""
+"""Wrapper calls (``GLCALL(glCall, …)``, ``CHECK(glCall(…))``) unwrapped around one call."""
 
 
 class CArgumentTypeError(CSourceError, TypeError):
@@ -284,7 +284,7 @@ class Replay:
             name = self._resolve(callee)
             if name is not None:
                 return name, args
-            # A wrapper: GLCALL(glCombinerInputNV, …) or CHECK(glCombinerInputNV(…)).
+            # A wrapper: GLCALL(glCall, …) or CHECK(glCall(…)).
             if not args:
                 return None
             inner, after = split_callee(args[0])
@@ -438,7 +438,7 @@ class Call:
                 shown = clip(name or self._text(index), 40)
                 self.fail(f"{self._param(index)} is {shown!r}, a variable; pass its value as "
                           f"constants={{{shown!r}: (r, g, b, a)}}")
-        if integer:  # glCombinerParameterivNV colours: the full int range maps to [0, 1]
+        if integer:  # integer colours (the …iv calls): the int range maps to [0, 1]
             values = [v / 2147483647 for v in values]
         return values
 
