@@ -19,7 +19,7 @@ memory limit, a FIFO that could block) runs as a subprocess with a timeout.
 |      | the write phase, no empty --out left                       |                    |
 | 8    | 4097x8193 header (resampled past the limit)                | refused by header  |
 | 9    | half the rows, bad IDAT CRC, float / 16-bit / every mode   | refused / correct  |
-| 10   | SIGTERM and SIGKILL while writing, stale temporaries       | nothing left       |
+| 10   | SIGTERM and SIGKILL while writing; SIGTERM among renames   | old or new file    |
 | 12   | warnings, -inf, loops, sizes, trailing /, /dev/stdin,      | one line / works   |
 |      | OSMesa message, an unreadable sheet                        |                    |
 """
@@ -29,6 +29,7 @@ from __future__ import annotations
 import errno
 import io
 import os
+import re
 import signal
 import socket
 import stat
@@ -88,6 +89,11 @@ def run(*args: str, cwd: Path | None = None, timeout: float = 30,
 
 def leftovers(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir() if p.name.startswith(".bumpdemo-"))
+
+
+def only_temporaries(folder: Path) -> bool:
+    """What a SIGKILL may leave beside its target: ``.bumpdemo-XXXXXXXX.tmp`` files."""
+    return all(re.fullmatch(r"\.bumpdemo-[0-9a-f]{8}\.tmp", n) for n in leftovers(folder))
 
 
 # ------------------------------------------------------------- 1: output targets
@@ -493,8 +499,40 @@ sys.exit(main(["report", "--out", {str(out)!r}]))
             assert proc.returncode == 128 + signal.SIGTERM
             assert "Traceback" not in err
             assert err.strip().splitlines()[-1] == f"bumpdemo: terminated (signal {int(sig)})"
-        assert contents(out) == old
-        assert leftovers(out) == []  # O_TMPFILE: even SIGKILL leaves nothing behind
+        kept = {n: d for n, d in contents(out).items() if n not in leftovers(out)}
+        assert kept == old
+        # SIGTERM cleans up; SIGKILL may leave the temporaries (the promise since issue 31)
+        assert leftovers(out) == [] if sig == signal.SIGTERM else only_temporaries(out)
+
+
+def test_7_and_10_a_signal_among_the_renames_waits_until_all_are_in_place(tmp_path):
+    out = tmp_path / "r"
+    old_report(out)
+    script = f"""
+import contextlib, os, signal, sys, types
+sys.path.insert(0, {str(ROOT)!r})
+import bumpdemo.cli.report as rc
+rc.Renderer = lambda *a, **k: contextlib.nullcontext()
+rc.run_report = lambda *a, **k: types.SimpleNamespace(machine={{"gl_renderer": "x"}})
+rc.plot_jobs = lambda r: []
+names = ("report.csv", "report.md", "findings.md")
+rc.report_files = lambda r, c, plots: ({{n: b"new" for n in names}}, (), False)
+rc.measure_where = lambda *a, **k: None
+rc.with_where = lambda files, findings, where: (files, tuple(findings))
+real = os.replace
+def replace(src, dst):
+    real(src, dst)
+    if os.path.basename(dst) == "report.csv":  # the first of the set: SIGTERM now
+        os.kill(os.getpid(), signal.SIGTERM)
+os.replace = replace
+from bumpdemo.cli import main
+sys.exit(main(["report", "--out", {str(out)!r}]))
+"""
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=30)
+    assert proc.returncode == 128 + signal.SIGTERM, proc.stderr
+    assert contents(out) == dict.fromkeys(("report.csv", "report.md", "findings.md"), b"new")
+    assert leftovers(out) == []
 
 
 # ------------------------------------------------------------------- 9: bad data
@@ -549,53 +587,47 @@ def test_9_every_accepted_mode_converts_correctly(tmp_path):
 
 
 # ------------------------------------------------------------- 10: no temp files
-def test_10_sigterm_while_shot_writes_leaves_nothing(tmp_path):
+def test_10_sigterm_and_sigkill_while_shot_writes(tmp_path):
+    """SIGTERM mid-write: the old file, nothing beside it. SIGKILL (since issue 31): the
+    old file or, once renamed, the complete new one; at most one temporary beside it."""
     out = tmp_path / "o.png"
-    out.write_bytes(b"old")
     script = f"""
-import sys, time
+import os, sys, time
 sys.path.insert(0, {str(ROOT)!r})
 import bumpdemo.files.atomic as a
-real = a.write_all
-def slow(fd, data):
-    real(fd, data[:10])
+def stop(*args):
     print("writing", flush=True)
     time.sleep(30)
-a.write_all = slow
-a._LINKABLE.clear()
-if sys.argv[1] == "named":  # the fallback where O_TMPFILE is missing
-    a._tmpfile_linkable = lambda folder: False
+real_write, real_replace = a.write_all, os.replace
+if sys.argv[1] == "write":
+    a.write_all = lambda fd, data: (real_write(fd, data[:10]), stop())
+else:
+    os.replace = lambda src, dst: (real_replace(src, dst), stop())
 from bumpdemo.cli import main
 sys.exit(main(["normalmap", "bricks", {str(out)!r}]))
 """
-    for kind in ("tmpfile", "named"):
-        proc = subprocess.Popen([sys.executable, "-c", script, kind], stdout=subprocess.PIPE,
+    for sig, when in ((signal.SIGTERM, "write"), (signal.SIGKILL, "renamed"),
+                      (signal.SIGKILL, "write")):
+        out.write_bytes(b"old")
+        proc = subprocess.Popen([sys.executable, "-c", script, when], stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True)
         assert proc.stdout.readline() == "writing\n"
-        proc.send_signal(signal.SIGTERM)
+        proc.send_signal(sig)
         _, err = proc.communicate(timeout=20)
-        assert proc.returncode == 143 and err.strip() == "bumpdemo: terminated (signal 15)"
-        assert out.read_bytes() == b"old" and leftovers(tmp_path) == [], kind
+        if when == "renamed":
+            assert Image.open(out).size == (256, 256) and leftovers(tmp_path) == []
+            continue
+        assert out.read_bytes() == b"old"
+        if sig == signal.SIGTERM:
+            assert proc.returncode == 143 and err.strip() == "bumpdemo: terminated (signal 15)"
+            assert leftovers(tmp_path) == []
+        else:
+            assert proc.returncode == -signal.SIGKILL
+            assert only_temporaries(tmp_path) and len(leftovers(tmp_path)) == 1
+    from bumpdemo.files.outputs import write_bytes
 
-
-def test_10_stale_temporaries_of_dead_processes_are_cleaned(tmp_path, monkeypatch):
-    from bumpdemo.files import atomic, outputs
-
-    dead = subprocess.Popen([sys.executable, "-c", "pass"])
-    dead.wait()
-    stale = tmp_path / f".bumpdemo-{dead.pid}-0123abcd.tmp"
-    alive = tmp_path / f".bumpdemo-{os.getppid()}-0123abcd.tmp"  # pytest's parent lives
-    fresh = tmp_path / f".bumpdemo-{dead.pid}-4567abcd.tmp"
-    other = tmp_path / f".bumpdemo-{dead.pid}-notours.tmp"
-    for p in (stale, alive, fresh, other):
-        p.write_bytes(b"x")
-    old = time.time() - 3600
-    for p in (stale, alive, other):
-        os.utime(p, (old, old))
-    monkeypatch.setattr(atomic, "_tmpfile_linkable", lambda folder: False)
-    outputs.write_bytes(tmp_path / "o.txt", b"data")
-    assert (tmp_path / "o.txt").read_bytes() == b"data"
-    assert leftovers(tmp_path) == sorted(p.name for p in (alive, fresh, other))
+    write_bytes(out, b"new")  # a temporary left behind is in no one's way
+    assert out.read_bytes() == b"new" and len(leftovers(tmp_path)) == 1
 
 
 # ---------------------------------------------------------------- 12: smaller ones
@@ -702,21 +734,24 @@ def test_a_newline_in_a_name_keeps_the_error_one_line(capsys, tmp_path, noise_pn
 
 
 @pytest.mark.skipif(not IS_ROOT, reason="planting another user's symlink needs root")
-def test_a_foreign_symlink_in_a_shared_folder_is_not_followed(capsys, tmp_path, noise_png):
+def test_a_foreign_symlink_in_a_shared_folder_is_followed_like_any(capsys, tmp_path, noise_png):
+    """Until issue 31 this link was refused (a copy of the kernel's protected_symlinks
+    rule); that promise is retired: an output's symlink is followed wherever it points,
+    whoever owns it, and the file it points to keeps its mode and owner."""
     shared = tmp_path / "tmp"
     shared.mkdir()
     shared.chmod(0o1777)  # like /tmp
-    victim = tmp_path / "passwd"
-    victim.write_bytes(b"root:x:0:0")
+    victim = tmp_path / "target.png"
+    victim.write_bytes(b"old")
+    os.chown(victim, 4343, 4343)
+    victim.chmod(0o640)
     planted = shared / "o.png"
     planted.symlink_to(victim)
     os.lchown(planted, 4242, 4242)  # another user's link
-    code, _, err = main(capsys, "normalmap", str(noise_png), str(planted))
-    assert_one_line(code, err, "another user")
-    assert victim.read_bytes() == b"root:x:0:0"
-    os.lchown(planted, 0, 0)  # our own link in the same folder is followed
     assert main(capsys, "normalmap", str(noise_png), str(planted))[0] == 0
-    assert Image.open(victim).size == (16, 16)
+    st = victim.stat()
+    assert Image.open(victim).size == (16, 16) and planted.is_symlink()
+    assert (st.st_uid, stat.S_IMODE(st.st_mode)) == (4343, 0o640)
 
 
 @pytest.mark.skipif(not IS_ROOT, reason="only root can replace another user's file")

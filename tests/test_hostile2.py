@@ -16,8 +16,8 @@ subprocess.
 | B    | a FIFO, a device, stdin and a BOM as the scene file            | no hang / works   |
 | C    | --out = the scene file, texture (symlink, hard link); report   | refused, nothing  |
 |      | --out '' and a README hard-linked into the report              | overwritten       |
-| D    | another user's symlink in a sticky folder in the middle of     | refused           |
-|      | --out (shot, turntable, report), also behind our own link      |                   |
+| D    | a linked folder in the middle of --out (shot, turntable,       | written through   |
+|      | report), also behind a link to a link                          |                   |
 | E    | fov down to 5e-324, with a far camera                          | no NumPy lines    |
 | F    | turntable --orbit light with the light at 1e30                 | scaled as viewer  |
 | G    | Scene / replace / from_text / render / torus misuse, nested    | BumpdemoError,    |
@@ -45,7 +45,6 @@ from bumpdemo.errors import BumpdemoError
 from bumpdemo.scene import MAX_MAGNITUDE, Scene, SceneError
 from tests import zygote
 from tests.helpers import (
-    IS_ROOT,
     assert_one_line,
     contents,
     fake_measurement,
@@ -344,48 +343,26 @@ def test_C_the_shared_check_is_one_documented_function(tmp_path):
 
 
 # ------------------------------------------- D: every component of the output path
-def foreign_link_in_a_sticky_folder(tmp_path: Path) -> tuple[Path, Path]:
-    shared = tmp_path / "st"
-    shared.mkdir()
-    shared.chmod(0o1777)
-    victim = tmp_path / "victim"
-    victim.mkdir()
-    link = shared / "l"
-    link.symlink_to(victim)
-    os.lchown(link, 4242, 4242)
-    return link, victim
-
-
-@pytest.mark.skipif(not IS_ROOT, reason="planting another user's symlink needs root")
-@pytest.mark.parametrize("args", [
-    ("shot", "--technique", "dot3", "--size", "8x8", "--out", "{l}/x.png"),
-    ("turntable", "--frames", "1", "--size", "8x8", "--out", "{l}/x.gif"),
-    ("report", "--quick", "--out", "{l}"),
-    ("report", "--quick", "--out", "{l}/new"),
-], ids=["shot", "turntable", "report", "report-new-folder"])
-def test_D_another_users_link_inside_the_out_path_is_refused(capsys, tmp_path, monkeypatch,
-                                                             args):
-    link, victim = foreign_link_in_a_sticky_folder(tmp_path)
+# Until issue 31 another user's link in a sticky folder was refused here (a copy of the
+# kernel's protected_symlinks rule); that promise is retired: every link is followed.
+@pytest.mark.parametrize("args,made", [
+    (("shot", "--technique", "dot3", "--size", "8x8", "--out", "{l}/x.png"), "x.png"),
+    (("turntable", "--frames", "1", "--size", "8x8", "--out", "{l}/x.gif"), "x.gif"),
+    (("report", "--quick", "--out", "{l}"), "report.md"),
+    (("report", "--quick", "--out", "{l}/new"), "new/report.md"),
+    (("shot", "--technique", "dot3", "--size", "8x8", "--out", "{own}/x.png"), "x.png"),
+], ids=["shot", "turntable", "report", "report-new-folder", "behind-a-link-to-a-link"])
+def test_D_a_linked_folder_inside_the_out_path_is_written_through(capsys, tmp_path,
+                                                                  monkeypatch, args, made):
+    real = tmp_path / "real"
+    real.mkdir()
+    link, own = tmp_path / "l", tmp_path / "own"
+    link.symlink_to(real)
+    own.symlink_to(link)
     fake_measurement(monkeypatch)
-    code, _, err = main(capsys, *(a.format(l=link) for a in args))
-    assert_one_line(code, err, "another user")
-    assert list(victim.iterdir()) == []
-
-
-@pytest.mark.skipif(not IS_ROOT, reason="planting another user's symlink needs root")
-@pytest.mark.parametrize("spelling", ["{own}/x.png", "{l}/../st/x.png"],
-                         ids=["behind-our-own-link", "then-up-again"])
-def test_D_variant_the_foreign_link_reached_another_way(capsys, tmp_path, spelling):
-    link, victim = foreign_link_in_a_sticky_folder(tmp_path)
-    own = tmp_path / "own"
-    own.symlink_to(link)  # ours, in a private folder: followed, then the foreign one
-    out = spelling.format(own=own, l=link)
-    code, _, err = main(capsys, "shot", "--technique", "dot3", "--size", "8x8", "--out", out)
-    assert_one_line(code, err, "another user")
-    assert list(victim.iterdir()) == [] and not (tmp_path / "st" / "x.png").exists()
-    os.lchown(link, 0, 0)  # our own link in the shared folder is followed
-    assert main(capsys, "shot", "--technique", "dot3", "--size", "8x8", "--out",
-                str(link / "x.png"))[0] == 0
+    code, _, err = main(capsys, *(a.format(l=link, own=own) for a in args))
+    assert code == 0, err
+    assert (real / made).is_file() and link.is_symlink() and own.is_symlink()
 
 
 # ------------------------------------------------------------ E: no NumPy warnings

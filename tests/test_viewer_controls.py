@@ -486,8 +486,6 @@ def test_write_new_png_sheet_names(tmp_path):
 
 def test_write_new_png_loses_a_race_gracefully(tmp_path, monkeypatch):
     """A name taken between the exists() check and the link is skipped, not overwritten."""
-    import bumpdemo.files.atomic as atomic
-
     def racing(real):  # noqa: ANN001, ANN202
         def link(src, dst, *args, **kwargs):  # noqa: ANN001, ANN202
             if Path(dst).name == "bumpdemo-sheet.png" and not Path(dst).exists():
@@ -495,8 +493,7 @@ def test_write_new_png_loses_a_race_gracefully(tmp_path, monkeypatch):
             return real(src, dst, *args, **kwargs)
         return link
 
-    monkeypatch.setattr(os, "link", racing(os.link))  # a named temporary's link
-    monkeypatch.setattr(atomic, "_link_fd", racing(atomic._link_fd))  # an O_TMPFILE's
+    monkeypatch.setattr(os, "link", racing(os.link))  # the temporary's link to its name
     path = write_new_png(np.zeros((2, 2, 3), np.uint8), sheet_names(tmp_path))
     assert path.name == "bumpdemo-sheet-1.png"
     assert (tmp_path / "bumpdemo-sheet.png").read_bytes() == b"theirs"
@@ -505,14 +502,10 @@ def test_write_new_png_loses_a_race_gracefully(tmp_path, monkeypatch):
 
 
 def test_write_new_png_without_hard_links(tmp_path, monkeypatch):
-    import bumpdemo.files.atomic as atomic
-
     def no_links(src, dst, *args, **kwargs):  # noqa: ANN001, ANN202
         raise PermissionError(1, "Operation not permitted")
 
     monkeypatch.setattr(os, "link", no_links)
-    monkeypatch.setattr(atomic, "_link_fd", no_links)
-    monkeypatch.setattr(atomic, "_LINKABLE", {})  # probed again: no O_TMPFILE naming
     (tmp_path / "bumpdemo-sheet.png").write_bytes(b"keep")
     path = write_new_png(np.zeros((2, 2, 3), np.uint8), sheet_names(tmp_path))
     assert path.name == "bumpdemo-sheet-1.png" and path.read_bytes()[:4] == b"\x89PNG"

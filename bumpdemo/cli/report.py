@@ -34,7 +34,6 @@ from ..errors import BumpdemoError
 from ..files.inputs import describe_mode, is_stdin, os_reason, read_input
 from ..files.outputs import (
     check_output_file,
-    check_path_components,
     emit,
     folder_write_problem,
     refuse_overwriting_inputs,
@@ -101,7 +100,6 @@ def check_out_dir(text: str) -> Path:
     if not text:
         raise BumpdemoError("--out is empty; give a folder name (it is created if missing)")
     out = Path(text)
-    check_path_components(out)  # no other user's link in a shared folder, anywhere in it
     try:
         st = os.stat(out)
     except FileNotFoundError:

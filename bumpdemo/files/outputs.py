@@ -1,34 +1,8 @@
 """Every file bumpdemo writes goes through here: output targets, formats, stdout.
 
-What holds for an output path (``--out``, ``normalmap``'s OUT, ``report``'s files):
-
-* ``-`` writes the picture (PNG) to standard output; refused when stdout is a
-  terminal or closed.
-* A name ending in ``/`` is refused (it names a folder), and so is an existing
-  output that is not a regular file (a folder, a device such as ``/dev/null``, a
-  FIFO, a socket): bumpdemo never replaces one of those by a file, not even as root.
-* A **symlink is written through**: the file it points to is replaced, the link
-  stays. A dangling link creates its target; a symlink loop is a one-line error.
-* The **format follows the extension** for every format Pillow can write (``.png``,
-  ``.jpg``, ``.bmp``, ``.tif``, ``.webp``, ``.gif`` …); an unknown or missing extension
-  is refused before any work is done. Frames (a list of pictures) need a format that
-  holds several (``.gif``, ``.png`` as APNG, ``.webp``).
-* Everything is checked before any work (:func:`check_output`, :func:`check_output_file`),
-  encoded completely in memory, and only then written, **atomically**
-  (:mod:`bumpdemo.files.atomic`: never half a file, nothing left behind, a set of files all
-  or nothing).
-* **No output is ever one of the command's inputs**: every command hands the paths it
-  will write and the files it reads (scene file, height field, texture, script,
-  README …) to :func:`refuse_overwriting_inputs` before any work; the same file under
-  another name (a symlink, a hard link, ``./x`` for ``x``) is refused too.
-* A **symlink owned by another user in a shared folder** (sticky and world-writable,
-  such as /tmp) is never followed, wherever it sits in the path (the kernel's
-  ``protected_symlinks`` rule, which resolving a path ourselves must not bypass).
-* A format's **size limits** (WebP: 16383 pixels a side, GIF: 65535 …) are checked
-  before rendering (:func:`check_picture_size`).
-* **Text** (listings, ``--help``, ``--print``, result lines) goes through one writer,
-  :func:`write_text`: a full or closed stdout is a one-line error (exit 2), a pipe
-  whose reader went away a quiet exit (:data:`EXIT_CLOSED_PIPE`).
+Targets are checked before any work (regular files only, symlinks written through,
+never one of the command's inputs), pictures encoded in memory, then written by
+:mod:`bumpdemo.files.atomic`. What holds is listed in docs/promises.md; no GL here.
 """
 
 from __future__ import annotations
@@ -52,7 +26,7 @@ from .inputs import describe_mode, is_stdin, os_reason
 
 __all__ = ["MAX_SIDE", "STDOUT", "OutputTarget", "check_output", "check_output_file",
            "EXIT_CLOSED_PIPE", "GIF_MIN_DELAY_MS", "ReaderGone", "VIDEO_EXTENSIONS",
-           "check_path_components", "check_picture_size", "emit", "encode_image",
+           "check_picture_size", "emit", "encode_image",
            "folder_write_problem", "gif_fps_limit", "image_format", "protect_std_fds",
            "refuse_overwriting_inputs", "silence_stdout", "writable_extensions",
            "stdout_closed", "video_hint", "write_bytes", "write_files", "write_image", "write_new",
@@ -322,19 +296,6 @@ class OutputTarget:
         return self.given
 
 
-def _shared_folder_link(link: Path, st: os.stat_result) -> bool:
-    """A symlink the kernel's ``protected_symlinks`` rule would not follow: in a sticky,
-    world-writable folder (such as /tmp), owned neither by us nor by the folder's owner.
-    Resolving the link ourselves must not bypass that protection (as root it stops a
-    link planted by another user from redirecting the write to, say, /etc/passwd)."""
-    try:
-        folder = os.stat(link.parent)
-    except OSError:
-        return False
-    shared = folder.st_mode & stat.S_ISVTX and folder.st_mode & stat.S_IWOTH
-    return bool(shared) and st.st_uid not in (os.geteuid(), folder.st_uid)
-
-
 def _real_target(path: Path) -> Path:
     """The file a write to ``path`` should replace: the final component's symlinks
     followed (even to a target that does not exist yet), hop by hop."""
@@ -348,9 +309,6 @@ def _real_target(path: Path) -> Path:
                                 ) from None
         if not stat.S_ISLNK(st.st_mode):
             return path
-        if _shared_folder_link(path, st):
-            raise BumpdemoError(f"{path}: is a symlink of another user in a shared folder; "
-                                "refusing to follow it, choose another output path")
         try:
             path = path.parent / os.readlink(path)
         except OSError as exc:
@@ -358,51 +316,6 @@ def _real_target(path: Path) -> Path:
                                 ) from None
     raise BumpdemoError(f"{path}: cannot be used as output (too many levels of symbolic "
                         "links (a symlink loop?))")
-
-
-def check_path_components(path: str | os.PathLike[str]) -> None:
-    """Refuse a path whose resolution follows a symlink of another user in a shared
-    folder at *any* component (``st/link/x.png`` as well as ``st/link``), checked the way
-    the kernel walks it: each link's target walked in its turn. A component that does
-    not exist (yet) ends the walk; a loop is left to the later checks to report."""
-    try:
-        pending = list((Path(os.getcwd()) / os.fspath(path)).parts)  # ".." kept, as given
-    except (OSError, ValueError):
-        return  # no current folder, a NUL byte: reported by the checks that follow
-    current = Path(pending.pop(0))  # the root
-    hops = 0
-    while pending:
-        part = pending.pop(0)
-        if part in ("", "."):
-            continue
-        if part == "..":
-            current = current.parent
-            continue
-        candidate = current / part
-        try:
-            st = os.lstat(candidate)
-        except OSError:
-            return
-        if not stat.S_ISLNK(st.st_mode):
-            current = candidate
-            continue
-        if _shared_folder_link(candidate, st):
-            where = f"{candidate}: is" if os.fspath(path) == os.fspath(candidate) \
-                else f"{os.fspath(path)}: {candidate} is"
-            raise BumpdemoError(f"{where} a symlink of another user in a shared folder; "
-                                "refusing to follow it, choose another output path")
-        hops += 1
-        if hops > 40:
-            return
-        try:
-            target = Path(os.readlink(candidate))
-        except OSError:
-            return
-        if target.is_absolute():
-            current = Path(target.parts[0])
-            pending[:0] = list(target.parts[1:])
-        else:
-            pending[:0] = list(target.parts)
 
 
 def refuse_overwriting_inputs(
@@ -474,7 +387,6 @@ def check_output_file(text: str | os.PathLike[str]) -> Path:
     if given.endswith(("/", os.sep)) or Path(given).name in ("", ".", ".."):
         raise BumpdemoError(f"{given}: names a folder; give a file name such as "
                             f"{Path(given) / 'out.png'}")
-    check_path_components(given)
     real = _real_target(Path(given))
     folder = real.parent
     try:
