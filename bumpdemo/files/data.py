@@ -1,11 +1,7 @@
-"""Where the package's data folders are: ``shaders/`` and ``assets/``.
+"""Where the package's data folders ``shaders/`` and ``assets/`` are.
 
-In a checkout (and an editable install) they sit at the top level, beside the
-package. A wheel carries them inside the package as ``bumpdemo/_data/shaders`` and
-``bumpdemo/_data/assets`` (see ``pyproject.toml``). The packaged copy wins when
-present, so an installed wheel never reads a stray checkout. Shaders are looked up
-by :func:`bumpdemo.gl.programs.shader_path`, assets by
-:func:`bumpdemo.maps.assets.asset_path`.
+A checkout has them beside the package, a wheel inside it as ``bumpdemo/_data/``; the
+packaged copy wins, so an installed wheel never reads a stray checkout. Only paths here.
 """
 
 from __future__ import annotations

@@ -1,19 +1,8 @@
-"""Reading input files the safe way: regular files or stdin only, never blocking, bounded.
+"""Reading input files safely: regular files or stdin only, never blocking, bounded.
 
-Every file bumpdemo reads (images, ``report --readme``) comes through :func:`read_input`:
-
-* ``-`` is standard input, read **once** (the bytes are kept, so a check at argument
-  parsing and the later load see the same data); so is a path naming this process's
-  own standard input (``/dev/stdin``, ``/dev/fd/0``) when that is a pipe.
-* Anything else must be a **regular file**. The file is opened with ``O_NONBLOCK``
-  (opening a FIFO for reading would otherwise wait for a writer forever) and the
-  *opened* descriptor is checked with ``fstat``, so nothing can be swapped in
-  between a check and the read. FIFOs, devices, sockets and folders are refused.
-* Reads are **bounded**: a file (or stdin) above ``limit`` bytes is refused, checked
-  from its size first and again while reading (a file may grow meanwhile).
-* Every failure is a one-line :class:`~bumpdemo.errors.BumpdemoError` naming the file
-  and the reason the operating system gave (no such file, a symlink loop, permission
-  denied, a name too long …).
+Every file bumpdemo reads comes through :func:`read_input`: ``-`` (or a path to our own
+stdin pipe) is read once and kept; a path is opened ``O_NONBLOCK`` and checked on the
+open descriptor (FIFOs, devices, sockets, folders refused). Errors are one line; no GL.
 """
 
 from __future__ import annotations

@@ -80,20 +80,11 @@ def stdout_closed() -> bool:
 
 def write_text(text: str, *, end: str = "\n", after: str = "", required: bool = True,
                names: bool = False) -> None:
-    """The one writer of text on stdout (listings, ``--help``, ``--print``, result
-    lines), flushed at once so that a failure is this call's:
-
-    * a closed pipe (the reader went away) raises :class:`ReaderGone`: a quiet exit;
-    * a full or failing stdout (``> /dev/full``), or one closed at start (``>&-``), is
-      a one-line :class:`BumpdemoError` (exit 2); ``after`` is added to its message
-      (e.g. "; the output files were written"); with ``required=False`` (a line that
-      only reports what was done) a stdout closed at start is no error: nothing is
-      written.
-
-    A character stdout's encoding cannot hold is a backslash escape (see
-    :func:`bumpdemo.cli.common.tolerate_any_encoding`); with ``names=True`` (the text is
-    file names) the line is written as the bytes the file system has instead.
-    """
+    """The one writer of text on stdout, flushed at once. A closed pipe raises
+    :class:`ReaderGone` (a quiet exit); a full stdout, or one closed at start, is a
+    one-line :class:`BumpdemoError` with ``after`` added (no error with
+    ``required=False``). ``names=True``: text stdout cannot encode is written as the
+    file system's bytes."""
     if stdout_closed():
         if not required:
             return
@@ -169,11 +160,8 @@ def writable_extensions(frames: bool = False) -> list[str]:
 
 
 def _load_plugin(ext: str) -> None:
-    """Register the Pillow plugin for ``ext``: that plugin alone where it is a common
-    one (a .png shot imports PngImagePlugin only), else preinit()'s five. Both are far
-    cheaper than init() (which registered_extensions() calls), importing all forty: a
-    tenth of a shot's start-up. Full init maps these extensions the same way
-    (tests/test_startup.py)."""
+    """Register the Pillow plugin for ``ext``: that one alone for a common format, else
+    preinit()'s five; never init()'s forty (tests/test_startup.py checks the mapping)."""
     name = _PLUGINS.get(ext)
     if name is not None:
         try:
@@ -324,15 +312,10 @@ def refuse_overwriting_inputs(
         option: str = "--out") -> None:
     """Refuse, before any work, a command whose output would replace one of its inputs.
 
-    ``outputs``: every path the command writes (an :class:`OutputTarget` — stdout is
-    skipped — or a path; None is skipped). ``inputs``: ``(what, path)`` for every file it
-    reads, ``what`` naming it for the message ("scene file", "height field", "script");
-    None and stdin are skipped. Two paths clash when they name one existing file: the
-    same device and inode, so every spelling, symlink (followed) and hard link is
-    caught. A missing output cannot be an input (nothing would be lost). One-line
-    :class:`BumpdemoError`: "OUT: is the input WHAT (PATH); refusing to overwrite it,
-    choose another OPTION".
-    """
+    ``outputs``: the targets or paths it writes (stdout and None skipped); ``inputs``:
+    ``(what, path)`` for each file it reads, ``what`` naming it for the message (stdin
+    and None skipped). Paths clash when they resolve to one existing file (device and
+    inode: any spelling, symlink or hard link); a missing output loses nothing."""
     read = []
     for what, source in inputs:
         if source is None or is_stdin(source):
@@ -450,11 +433,6 @@ def check_output(text: str | os.PathLike[str], *, frames: bool = False) -> Outpu
     return OutputTarget(given, real, fmt)
 
 
-def as_target(target: OutputTarget | str | os.PathLike[str], *, frames: bool = False
-              ) -> OutputTarget:
-    return target if isinstance(target, OutputTarget) else check_output(target, frames=frames)
-
-
 # ---------------------------------------------------------------------------- writing
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically (checks the target first)."""
@@ -480,7 +458,8 @@ def write_image(image: np.ndarray | Sequence[np.ndarray],
     its extension names; ``-`` is stdout (PNG). ``flip=True`` for GL-row-order arrays.
     Everything is encoded before anything is touched; the file is replaced atomically."""
     frames = not isinstance(image, np.ndarray)
-    target = as_target(target, frames=frames)
+    if not isinstance(target, OutputTarget):
+        target = check_output(target, frames=frames)
     data = encode_image(image, target.format, flip=flip, fps=fps)
     if target.path is None:
         _write_stdout(data)
