@@ -121,6 +121,20 @@ def test_1_special_outputs_are_refused_and_left_alone(capsys, tmp_path, noise_pn
     assert leftovers(tmp_path) == []
 
 
+def test_1_a_target_swapped_for_a_special_file_after_the_check_is_left_alone(tmp_path):
+    """The write checks every target once more just before its rename: a FIFO put in
+    place of a checked output (a race) is refused in one line, not replaced."""
+    from bumpdemo.files.atomic import write_files
+
+    fifo, other = tmp_path / "o.png", tmp_path / "p.png"
+    other.write_bytes(b"old")
+    os.mkfifo(fifo)
+    with pytest.raises(BumpdemoError, match="became a FIFO") as info:
+        write_files({other: b"new", fifo: b"new"})
+    assert "\n" not in str(info.value) and stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert other.read_bytes() == b"old" and leftovers(tmp_path) == []
+
+
 def test_1_a_symlink_is_written_through(capsys, tmp_path, noise_png):
     real = tmp_path / "real.png"
     real.write_bytes(b"old")
