@@ -1,34 +1,8 @@
 """Every file bumpdemo writes goes through here: output targets, formats, stdout.
 
-What holds for an output path (``--out``, ``normalmap``'s OUT, ``report``'s files):
-
-* ``-`` writes the picture (PNG) to standard output; refused when stdout is a
-  terminal or closed.
-* A name ending in ``/`` is refused (it names a folder), and so is an existing
-  output that is not a regular file (a folder, a device such as ``/dev/null``, a
-  FIFO, a socket): bumpdemo never replaces one of those by a file, not even as root.
-* A **symlink is written through**: the file it points to is replaced, the link
-  stays. A dangling link creates its target; a symlink loop is a one-line error.
-* The **format follows the extension** for every format Pillow can write (``.png``,
-  ``.jpg``, ``.bmp``, ``.tif``, ``.webp``, ``.gif`` …); an unknown or missing extension
-  is refused before any work is done. Frames (a list of pictures) need a format that
-  holds several (``.gif``, ``.png`` as APNG, ``.webp``).
-* Everything is checked before any work (:func:`check_output`, :func:`check_output_file`),
-  encoded completely in memory, and only then written, **atomically**
-  (:mod:`bumpdemo.files.atomic`: never half a file, nothing left behind, a set of files all
-  or nothing).
-* **No output is ever one of the command's inputs**: every command hands the paths it
-  will write and the files it reads (scene file, height field, texture, script,
-  README …) to :func:`refuse_overwriting_inputs` before any work; the same file under
-  another name (a symlink, a hard link, ``./x`` for ``x``) is refused too.
-* A **symlink owned by another user in a shared folder** (sticky and world-writable,
-  such as /tmp) is never followed, wherever it sits in the path (the kernel's
-  ``protected_symlinks`` rule, which resolving a path ourselves must not bypass).
-* A format's **size limits** (WebP: 16383 pixels a side, GIF: 65535 …) are checked
-  before rendering (:func:`check_picture_size`).
-* **Text** (listings, ``--help``, ``--print``, result lines) goes through one writer,
-  :func:`write_text`: a full or closed stdout is a one-line error (exit 2), a pipe
-  whose reader went away a quiet exit (:data:`EXIT_CLOSED_PIPE`).
+Targets are checked before any work (regular files only, symlinks written through,
+never one of the command's inputs), pictures encoded in memory, then written by
+:mod:`bumpdemo.files.atomic`. What holds is listed in docs/promises.md; no GL here.
 """
 
 from __future__ import annotations
@@ -52,7 +26,7 @@ from .inputs import describe_mode, is_stdin, os_reason
 
 __all__ = ["MAX_SIDE", "STDOUT", "OutputTarget", "check_output", "check_output_file",
            "EXIT_CLOSED_PIPE", "GIF_MIN_DELAY_MS", "ReaderGone", "VIDEO_EXTENSIONS",
-           "check_path_components", "check_picture_size", "emit", "encode_image",
+           "check_picture_size", "emit", "encode_image",
            "folder_write_problem", "gif_fps_limit", "image_format", "protect_std_fds",
            "refuse_overwriting_inputs", "silence_stdout", "writable_extensions",
            "stdout_closed", "video_hint", "write_bytes", "write_files", "write_image", "write_new",
@@ -106,20 +80,11 @@ def stdout_closed() -> bool:
 
 def write_text(text: str, *, end: str = "\n", after: str = "", required: bool = True,
                names: bool = False) -> None:
-    """The one writer of text on stdout (listings, ``--help``, ``--print``, result
-    lines), flushed at once so that a failure is this call's:
-
-    * a closed pipe (the reader went away) raises :class:`ReaderGone`: a quiet exit;
-    * a full or failing stdout (``> /dev/full``), or one closed at start (``>&-``), is
-      a one-line :class:`BumpdemoError` (exit 2); ``after`` is added to its message
-      (e.g. "; the output files were written"); with ``required=False`` (a line that
-      only reports what was done) a stdout closed at start is no error: nothing is
-      written.
-
-    A character stdout's encoding cannot hold is a backslash escape (see
-    :func:`bumpdemo.cli.common.tolerate_any_encoding`); with ``names=True`` (the text is
-    file names) the line is written as the bytes the file system has instead.
-    """
+    """The one writer of text on stdout, flushed at once. A closed pipe raises
+    :class:`ReaderGone` (a quiet exit); a full stdout, or one closed at start, is a
+    one-line :class:`BumpdemoError` with ``after`` added (no error with
+    ``required=False``). ``names=True``: text stdout cannot encode is written as the
+    file system's bytes."""
     if stdout_closed():
         if not required:
             return
@@ -195,11 +160,8 @@ def writable_extensions(frames: bool = False) -> list[str]:
 
 
 def _load_plugin(ext: str) -> None:
-    """Register the Pillow plugin for ``ext``: that plugin alone where it is a common
-    one (a .png shot imports PngImagePlugin only), else preinit()'s five. Both are far
-    cheaper than init() (which registered_extensions() calls), importing all forty: a
-    tenth of a shot's start-up. Full init maps these extensions the same way
-    (tests/test_startup.py)."""
+    """Register the Pillow plugin for ``ext``: that one alone for a common format, else
+    preinit()'s five; never init()'s forty (tests/test_startup.py checks the mapping)."""
     name = _PLUGINS.get(ext)
     if name is not None:
         try:
@@ -322,19 +284,6 @@ class OutputTarget:
         return self.given
 
 
-def _shared_folder_link(link: Path, st: os.stat_result) -> bool:
-    """A symlink the kernel's ``protected_symlinks`` rule would not follow: in a sticky,
-    world-writable folder (such as /tmp), owned neither by us nor by the folder's owner.
-    Resolving the link ourselves must not bypass that protection (as root it stops a
-    link planted by another user from redirecting the write to, say, /etc/passwd)."""
-    try:
-        folder = os.stat(link.parent)
-    except OSError:
-        return False
-    shared = folder.st_mode & stat.S_ISVTX and folder.st_mode & stat.S_IWOTH
-    return bool(shared) and st.st_uid not in (os.geteuid(), folder.st_uid)
-
-
 def _real_target(path: Path) -> Path:
     """The file a write to ``path`` should replace: the final component's symlinks
     followed (even to a target that does not exist yet), hop by hop."""
@@ -348,9 +297,6 @@ def _real_target(path: Path) -> Path:
                                 ) from None
         if not stat.S_ISLNK(st.st_mode):
             return path
-        if _shared_folder_link(path, st):
-            raise BumpdemoError(f"{path}: is a symlink of another user in a shared folder; "
-                                "refusing to follow it, choose another output path")
         try:
             path = path.parent / os.readlink(path)
         except OSError as exc:
@@ -360,66 +306,16 @@ def _real_target(path: Path) -> Path:
                         "links (a symlink loop?))")
 
 
-def check_path_components(path: str | os.PathLike[str]) -> None:
-    """Refuse a path whose resolution follows a symlink of another user in a shared
-    folder at *any* component (``st/link/x.png`` as well as ``st/link``), checked the way
-    the kernel walks it: each link's target walked in its turn. A component that does
-    not exist (yet) ends the walk; a loop is left to the later checks to report."""
-    try:
-        pending = list((Path(os.getcwd()) / os.fspath(path)).parts)  # ".." kept, as given
-    except (OSError, ValueError):
-        return  # no current folder, a NUL byte: reported by the checks that follow
-    current = Path(pending.pop(0))  # the root
-    hops = 0
-    while pending:
-        part = pending.pop(0)
-        if part in ("", "."):
-            continue
-        if part == "..":
-            current = current.parent
-            continue
-        candidate = current / part
-        try:
-            st = os.lstat(candidate)
-        except OSError:
-            return
-        if not stat.S_ISLNK(st.st_mode):
-            current = candidate
-            continue
-        if _shared_folder_link(candidate, st):
-            where = f"{candidate}: is" if os.fspath(path) == os.fspath(candidate) \
-                else f"{os.fspath(path)}: {candidate} is"
-            raise BumpdemoError(f"{where} a symlink of another user in a shared folder; "
-                                "refusing to follow it, choose another output path")
-        hops += 1
-        if hops > 40:
-            return
-        try:
-            target = Path(os.readlink(candidate))
-        except OSError:
-            return
-        if target.is_absolute():
-            current = Path(target.parts[0])
-            pending[:0] = list(target.parts[1:])
-        else:
-            pending[:0] = list(target.parts)
-
-
 def refuse_overwriting_inputs(
         outputs: Iterable[OutputTarget | str | os.PathLike[str] | None],
         inputs: Iterable[tuple[str, str | os.PathLike[str] | None]], *,
         option: str = "--out") -> None:
     """Refuse, before any work, a command whose output would replace one of its inputs.
 
-    ``outputs``: every path the command writes (an :class:`OutputTarget` — stdout is
-    skipped — or a path; None is skipped). ``inputs``: ``(what, path)`` for every file it
-    reads, ``what`` naming it for the message ("scene file", "height field", "script");
-    None and stdin are skipped. Two paths clash when they name one existing file: the
-    same device and inode, so every spelling, symlink (followed) and hard link is
-    caught. A missing output cannot be an input (nothing would be lost). One-line
-    :class:`BumpdemoError`: "OUT: is the input WHAT (PATH); refusing to overwrite it,
-    choose another OPTION".
-    """
+    ``outputs``: the targets or paths it writes (stdout and None skipped); ``inputs``:
+    ``(what, path)`` for each file it reads, ``what`` naming it for the message (stdin
+    and None skipped). Paths clash when they resolve to one existing file (device and
+    inode: any spelling, symlink or hard link); a missing output loses nothing."""
     read = []
     for what, source in inputs:
         if source is None or is_stdin(source):
@@ -474,7 +370,6 @@ def check_output_file(text: str | os.PathLike[str]) -> Path:
     if given.endswith(("/", os.sep)) or Path(given).name in ("", ".", ".."):
         raise BumpdemoError(f"{given}: names a folder; give a file name such as "
                             f"{Path(given) / 'out.png'}")
-    check_path_components(given)
     real = _real_target(Path(given))
     folder = real.parent
     try:
@@ -538,11 +433,6 @@ def check_output(text: str | os.PathLike[str], *, frames: bool = False) -> Outpu
     return OutputTarget(given, real, fmt)
 
 
-def as_target(target: OutputTarget | str | os.PathLike[str], *, frames: bool = False
-              ) -> OutputTarget:
-    return target if isinstance(target, OutputTarget) else check_output(target, frames=frames)
-
-
 # ---------------------------------------------------------------------------- writing
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically (checks the target first)."""
@@ -568,7 +458,8 @@ def write_image(image: np.ndarray | Sequence[np.ndarray],
     its extension names; ``-`` is stdout (PNG). ``flip=True`` for GL-row-order arrays.
     Everything is encoded before anything is touched; the file is replaced atomically."""
     frames = not isinstance(image, np.ndarray)
-    target = as_target(target, frames=frames)
+    if not isinstance(target, OutputTarget):
+        target = check_output(target, frames=frames)
     data = encode_image(image, target.format, flip=flip, fps=fps)
     if target.path is None:
         _write_stdout(data)
