@@ -1,21 +1,8 @@
 """Median wall time per 512×512 frame for every technique, with the floors, in one run.
 
-Timed by wall clock around ``ctx.finish()`` (llvmpipe's GL_TIME_ELAPSED queries do not
-measure rasterisation — docs/techniques.md, "Measuring on llvmpipe"), median of N
-frames after a warm-up. Printed:
-
-* floor: one flat-colour pass over the torus;
-* textured, dot3 (GeForce3 one pass, GeForce 256 three passes), perpixel (the exact
-  formula on the mesh) and reference (the analytic torus ray-cast per pixel, fp64
-  where the context has it): how much the ground truth costs over the mesh;
-* emboss three-pass and multitexture, and their floor: three plain one-texture
-  passes over the same torus, reading emboss's own three textures (bump map,
-  inverted bump map, colour) with depth EQUAL and additive blending like emboss.
-
-Targets: dot3 ≤ perpixel; three-pass emboss ≤ 1.2× its floor; multitexture ≤ 0.9×.
-The ray-cast reference has no target: it may be slower; its ratios to perpixel and
-dot3 are printed.
-
+Timed around ``ctx.finish()`` (docs/techniques.md, "Measuring on llvmpipe"); the cases
+are in docs/history.md, "Benchmarks". Targets: dot3 ≤ perpixel; three-pass emboss
+≤ 1.2× its floor; multitexture ≤ 0.9×.
     python benchmarks/bench_frame.py [--frames 40] [--size 512x512]
 """
 

@@ -1,21 +1,8 @@
 """Python-side time per viewer frame, per technique. Target: <= 0.3 ms; Frame.of of an
 unchanged scene and a slot's source key without a file-system call (a few µs each).
 
-Runs the viewer's own loop body in a real glfw window — event polling, the light
-animation (a new Scene each frame), ``Renderer.draw`` (uniform updates, draw calls),
-the presentation quad and the HUD — in a 1×1 framebuffer so the rasteriser has next
-to nothing to do, with ``swap_buffers`` outside the timed part. The light animates
-and the HUD is on, as in the demo. Without a DISPLAY it starts a private Xvfb.
-
-The time spent *inside* the GL driver's calls (draws, clears, binds: on Mesa's
-llvmpipe the vertex work, state validation and the flush before the frame texture
-is sampled run in the calling thread) is measured by wrapping those moderngl
-methods, and subtracted: what remains is the Python side. Then the parts of a
-frame, timed one by one, to show where the Python time goes.
-
-Each technique runs ``--rounds`` times (a fresh window each); the round with the
-lowest median is shown, which filters out a busy machine's bad moments.
-
+Runs the viewer's loop body in a real 1×1 glfw window (a private Xvfb without DISPLAY)
+and subtracts the time inside the GL driver's calls (docs/history.md, "Benchmarks").
     python benchmarks/bench_viewer.py [--frames 400] [--rounds 3]
 """
 

@@ -1,15 +1,7 @@
-"""Does skipping the warm-up frame between two views of one configuration change the
-report's frame times? Target: the median ratio within the run's own noise (the
-control's spread).
+"""Does skipping the report's warm-up frame between views of one configuration change
+its frame times? Target: the median ratio within the run's own noise.
 
-The full report draws an untimed warm-up frame before a case only when the case
-before it was another configuration (bumpdemo.report.measure, "Frame time"). This
-script times the same cases in one process both ways, alternating round by round so
-that the machine's load falls on both alike: "A" warms up before every case, "B"
-only before the first view of each configuration, as the report does. Printed: the
-ratio B / A of each case's median frame time, over the views that B does not warm up,
-and as a control the same ratio for the first views (warmed up in both modes: the
-noise of the method).
+Times the same cases both ways in one process, alternating round by round (docs/speed.md).
 
     python benchmarks/bench_warm_up.py [--configs 12] [--rounds 12] [--frames 6]
 """

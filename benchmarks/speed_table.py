@@ -1,25 +1,9 @@
 """The speed figures (docs/speed.md), from one run of the benchmarks, with their source.
 
-Runs ``bench_frame`` (frame times, every case taking turns), ``bench_startup`` (the
-shot as a whole process against the bare import of its libraries) and ``bench_maps``
-(map building against the straightforward NumPy version) once, records the run —
-date, CPU model and core count, GL renderer, every median measured — as JSON, and
-writes the Markdown table from that record between the ``<!-- speed -->`` and
-``<!-- /speed -->`` markers of docs/speed.md (``--doc``; ``--readme`` is its old name),
-atomically (:func:`bumpdemo.files.outputs.write_files`).
-
-The table gives ratios first: against the flat-colour floor, against each
-technique's own floor, against the bare import. Milliseconds appear only beside the
-floors, so a reader on another machine can scale the ratios by their own floor
-(``bench_frame`` prints it) instead of mistaking a slower machine for a regression.
-``tests/test_speed_table.py`` re-derives docs/speed.md's block from the committed JSON.
-
+Runs ``bench_frame``, ``bench_startup`` and ``bench_maps`` once, records the run as JSON
+and writes the Markdown table between docs/speed.md's ``<!-- speed -->`` markers
+(``--doc``), ratios first; ``--from-json`` rewrites the table from a record.
     python benchmarks/speed_table.py --doc docs/speed.md --json docs/speed.json
-    python benchmarks/speed_table.py --from-json docs/speed.json --doc docs/speed.md
-    python benchmarks/speed_table.py            # measure and print the block only
-
-Keep it short on a shared machine: ``--frames``, ``--runs`` and ``--repeat`` set how
-many samples each benchmark takes (the defaults take about a minute on two cores).
 """
 
 from __future__ import annotations

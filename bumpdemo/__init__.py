@@ -1,17 +1,9 @@
 """bumpdemo: the two programs of a classic real-time bump-mapping article, reproduced.
 
-Dot3 bump mapping with (emulated) NVIDIA register combiners and three-pass emboss
-bump mapping, over one procedural torus with a per-vertex tangent space, rendered
-with moderngl in a window or headless.
-
-Scripting in five lines::
-
-    import bumpdemo
-    scene = bumpdemo.Scene(light=(2.0, 2.5, 3.0))
-    image = bumpdemo.render(scene, "textured", size=(512, 512))   # (h, w, 3) uint8
-    with bumpdemo.Renderer(backend="auto") as r:                   # many frames, one context
-        frames = [r.render(scene.replace(model_rotation=(0, a, 0)), "dot3")
-                  for a in range(0, 360, 30)]
+Dot3 bump mapping with (emulated) register combiners and three-pass emboss, on one
+procedural torus, rendered with moderngl in a window or headless. ``import bumpdemo``
+must not load moderngl: ``Renderer``, ``render`` and ``TECHNIQUES`` load on first use.
+Example: ``bumpdemo.render(bumpdemo.Scene(), "dot3", size=(512, 512))``.
 """
 
 from __future__ import annotations

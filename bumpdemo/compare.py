@@ -1,29 +1,9 @@
 """Comparing two pictures: error statistics, a tolerance to check them against, heat maps.
 
-Everything here works on NumPy arrays (no GL, no files): an image is an RGB
-``(h, w, 3)`` uint8 array, a *mask* an optional ``(h, w)`` bool array saying which
-pixels count (the torus' pixels, say; ``None``: all of them).
-
-**How the error is counted** (8-bit levels, 0..255):
-
-* The *pixel error* (:func:`pixel_error`) is, per pixel, the **largest** of the three
-  channel differences ``max(|Δr|, |Δg|, |Δb|)``. A pixel is "within t" when every
-  channel is within t levels. ``mean``, ``p99``, ``max`` and the share ``over`` a
-  threshold are statistics of this one number per counted pixel.
-* ``rmse`` is the root mean square of the **per-channel** differences over the
-  counted pixels (each pixel contributes three squares): the figure the report and the
-  comparison sheet quote.
-* ``p99`` is an actual pixel's error (NumPy's ``method="higher"``): 99 % of the counted
-  pixels are within it.
-
-So the project's golden rule, "at least 99.9 % of pixels within 2/255 per channel and
-no pixel beyond 32/255", is ``Tolerance(max=32, over=0.001, threshold=2)``, written
-``"max=32,over=0.1%,threshold=2"`` (:data:`GOLDEN_TOLERANCE`).
-
-**Heat maps** colour each pixel's error through a 256-entry lookup table indexed by
-the integer pixel error (:func:`heat_lut`): the same table uploaded as a 256×1 texture
-and read with ``texelFetch(lut, ivec2(error, 0), 0)`` gives a GPU heat map equal to
-:func:`heat_map` bit for bit. The ramp itself is data (:data:`HEAT_RAMP`).
+NumPy arrays only (no GL, no files): RGB ``(h, w, 3)`` uint8 images and an optional
+``(h, w)`` bool mask of the pixels that count. The pixel error is the largest channel
+difference in 8-bit levels (:class:`Stats`); the golden rule is
+:data:`GOLDEN_TOLERANCE`; heat maps go through one lookup table (:func:`heat_lut`).
 """
 
 from __future__ import annotations
@@ -107,7 +87,13 @@ def _largest(diff: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Stats:
-    """Error statistics of one comparison, in 8-bit levels (see the module docstring).
+    """Error statistics of one comparison, in 8-bit levels (0..255).
+
+    The *pixel error* is, per pixel, ``max(|Δr|, |Δg|, |Δb|)``: a pixel is "within t"
+    when every channel is. ``mean``, ``p99`` (an actual pixel's error, NumPy's
+    ``method="higher"``), ``max`` and ``over`` are statistics of that one number per
+    counted pixel; ``rmse`` is over the per-channel differences (three squares a pixel),
+    the figure the report and the sheet quote.
 
     ``pixels`` counted (the mask's); ``mean``, ``p99``, ``max`` of the pixel error;
     ``over``: the share (0..1) of counted pixels whose error is above ``threshold``;
@@ -262,7 +248,8 @@ def _num(x: float) -> str:
     return f"{x:.6g}" if isinstance(x, float) else str(x)
 
 
-#: The golden images' rule: ≥ 99.9 % of pixels within 2/255 per channel, none beyond 32.
+#: The golden images' rule: ≥ 99.9 % of pixels within 2/255 per channel, none beyond 32
+#: (written ``"max=32,over=0.1%,threshold=2"``).
 GOLDEN_TOLERANCE = Tolerance(max=32, over=0.001, threshold=2)
 
 _TOLERANCE_KEYS = ("mean", "p99", "max", "rmse", "over", "threshold")
@@ -324,7 +311,9 @@ def amplified_diff(expected: np.ndarray, actual: np.ndarray, gain: int = 8) -> n
 
 def heat_lut(scale: int = DEFAULT_SCALE) -> np.ndarray:
     """(256, 3) uint8: the heat-map colour of pixel error 0..255 levels. Errors from 0 to
-    ``scale`` run along :data:`HEAT_RAMP`; larger ones saturate at its last colour."""
+    ``scale`` run along :data:`HEAT_RAMP`; larger ones saturate at its last colour.
+    Uploaded as a 256×1 texture and read with ``texelFetch(lut, ivec2(error, 0), 0)`` it
+    gives a GPU heat map equal to :func:`heat_map` bit for bit."""
     if not 1 <= scale <= 255:
         raise CompareError(f"heat-map scale must be 1..255 levels, got {scale}")
     pos = np.minimum(np.arange(_LEVELS, dtype=np.float64) / scale, 1.0)

@@ -1,32 +1,8 @@
 """The procedural torus and its per-vertex tangent space (article: "Tangent Space").
 
-The torus is the parametric surface
-
-    P(u, v) = ((R + r·cos v)·cos u, (R + r·cos v)·sin u, r·sin v),   u, v ∈ [0, 2π]
-
-with u around the major circle (texture s) and v around the tube (texture t). The
-frame is analytic, as the article suggests ("a vector from the implicit description
-of the surface"): the tangent T is ∂P/∂u normalised, the binormal B is ∂P/∂v
-normalised, and N = T × B is the outward normal:
-
-    T = (−sin u, cos u, 0)
-    B = (−sin v·cos u, −sin v·sin u, cos v)
-    N = (cos v·cos u, cos v·sin u, sin v)
-
-These directions do not depend on R or r, so they stay defined and orthonormal
-everywhere, also where ∂P/∂u vanishes (the horn torus r = R at cos v = −1, and the
-circles where the spindle torus r > R pinches): there the frame is the limit of the
-neighbouring frames. T points along +s and B along +t, so a normal map's x/y
-(OpenGL convention) line up with the surface.
-
-Deliberate choice for the spindle torus: T is ∂P/∂u divided by the *signed* ring
-radius R + r·cos v. Where that radius is negative (the inner "lemon" that lies
-inside the outer surface and is never seen from outside), T and N keep their
-continuous orientation instead of flipping, so the frame has no jump at the pinch;
-there a texture's +s runs along −T.
-
-The seam vertices (u = 2π, v = 2π) are duplicated with s, t = repeat so that
-texture coordinates never wrap backwards across a triangle.
+:func:`torus` builds the mesh of ``P(u, v) = ((R + r·cos v)·cos u, (R + r·cos v)·sin u,
+r·sin v)`` with an analytic frame: T = ∂P/∂u, B = ∂P/∂v normalised, N = T × B outward,
+so T runs along texture +s and B along +t. Pure NumPy: no GL here.
 """
 
 from __future__ import annotations
@@ -110,6 +86,15 @@ def torus(
     :class:`GeometryError` (a ``BumpdemoError`` and ``ValueError``) for r ≤ 0, R < 0,
     fewer than 3 rings or sides, more than :data:`MAX_QUADS` quads, or values that are
     not finite numbers — before allocating anything.
+
+    The frame ``T = (−sin u, cos u, 0)``, ``B = (−sin v·cos u, −sin v·sin u, cos v)``,
+    ``N = (cos v·cos u, cos v·sin u, sin v)`` does not depend on R or r, so it stays
+    orthonormal everywhere, also where ∂P/∂u vanishes (the horn torus at cos v = −1, the
+    pinch circles of the spindle torus): there it is the limit of its neighbours. For the
+    spindle torus T is ∂P/∂u over the *signed* ring radius R + r·cos v, so on the hidden
+    inner "lemon" T and N keep their orientation instead of flipping (a texture's +s runs
+    along −T there). The seam vertices (u, v = 2π) are duplicated with s, t = repeat, so
+    texture coordinates never wrap backwards across a triangle.
     """
     R = _check("major_radius", major_radius)
     r = _check("minor_radius", minor_radius)

@@ -1,10 +1,9 @@
 """Rendering scenes: :class:`Renderer` (many frames, one context) and :func:`render`.
 
-The renderer owns one moderngl context (a headless one it made, or a window's that
-it was given), one :class:`~bumpdemo.gl.scene_cache.SceneResources`, and the
-techniques, each created the first time it is asked for. Headless frames are
-drawn into an offscreen RGBA8 + depth framebuffer (destination alpha is used by the
-GeForce 256 multipass dot3) and read back as an ordinary picture, row 0 at the top.
+The renderer owns one moderngl context (its own headless one, or a window's), one
+:class:`~bumpdemo.gl.scene_cache.SceneResources` and the techniques it has drawn with.
+Headless frames go into an offscreen RGBA8 + depth framebuffer (dot3's GeForce 256
+passes use destination alpha) and come back as a picture, row 0 at the top.
 """
 
 from __future__ import annotations

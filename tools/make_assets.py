@@ -1,25 +1,10 @@
 #!/usr/bin/env python3
 """Make the shipped surfaces: ``assets/<name>_height.png`` and ``assets/<name>_color.png``.
 
-The article's artist "only draws the grey-scale bitmap"; these are ours, generated so
-that the repository holds no third-party pictures and anyone can rebuild them
-bit for bit (fixed seeds, pure NumPy + Pillow)::
-
-    python tools/make_assets.py            # writes assets/
-    python tools/make_assets.py --out DIR  # somewhere else
-    python tools/make_assets.py --check    # exit 1 if assets/ differs from a fresh build
-
-Every map is 256×256 and tiles seamlessly (the torus wraps it about three times around
-its ring and once around its tube): all patterns have a period that divides 256, and
-the noise is white noise filtered in the Fourier domain, periodic by construction.
-Heights are 16-bit grey PNGs (8 bits would terrace the slopes of the domes into visible
-rings in the normal map); colours are 8-bit RGB.
-
-* ``bricks`` (the default scene): 8 courses of 4 bricks in running bond, bevelled
-  edges, recessed mortar, slightly uneven faces.
-* ``rivets``: a steel plate in four panels with grooved seams and an 8×8 grid of
-  round rivet heads (spherical caps).
-* ``stone``: rounded cobblestones (a periodic Voronoi pattern) with rough surfaces.
+Generated (fixed seeds, pure NumPy + Pillow) so that the repository holds no
+third-party pictures and anyone can rebuild them bit for bit; every map is 256² and
+tiles seamlessly (docs/history.md, "Shipped assets").
+    python tools/make_assets.py [--out DIR] [--check]
 """
 
 from __future__ import annotations

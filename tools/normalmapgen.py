@@ -1,12 +1,10 @@
 #!/usr/bin/env python3
 """normalmapgen HEIGHT OUT — the article's NVIDIA tool (``normalmapgen height.tga bump.tga``).
 
-A stand-alone front end to ``bumpdemo normalmap`` with the same arguments, for use from
-a checkout without installing bumpdemo::
+A stand-alone front end to ``bumpdemo normalmap`` with the same arguments, for a
+checkout without installing bumpdemo::
 
     python tools/normalmapgen.py assets/bricks_height.png bricks_normal.png --scale 4
-
-Errors print one line, ``normalmapgen: error: ...``, and exit with status 2.
 """
 
 from __future__ import annotations

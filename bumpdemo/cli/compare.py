@@ -1,15 +1,9 @@
 """``bumpdemo compare EXPECTED ACTUAL``: screenshot regression for CI.
 
-Prints one line of statistics (:mod:`bumpdemo.compare`: mean, p99 and max of each
-pixel's largest channel difference, the share of pixels over the threshold, the
-per-channel RMSE; 8-bit levels) and exits 0 when they are within ``--tolerance``, 1
-when not, 2 on an error (an unreadable file, sizes that differ, a bad tolerance).
-``--out`` writes the heat map with its colour bar and the statistics; ``--json``
-prints the figures as one JSON object instead of the line.
-
-The pictures are read like every other input (regular files or stdin, bounded, the
-size checked from the header, a PNG checked before decoding); ``--out`` is written
-atomically and may not be either input (any spelling, symlinks and hard links too).
+Prints one line of :mod:`bumpdemo.compare` statistics (``--json``: one object) and
+exits 0 within ``--tolerance``, 1 beyond it, 2 on an error. ``--out`` writes the heat
+map with colour bar and statistics, atomically, and may not be either input. Inputs
+are read like every other picture (bounded, header first, PNG checked).
 """
 
 from __future__ import annotations

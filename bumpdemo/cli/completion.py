@@ -1,20 +1,9 @@
 """``bumpdemo completion bash|zsh|fish``: a shell completion script, generated from the
 argparse parser itself, so that it completes exactly the commands and options there are.
 
-Written here rather than taken from ``shtab`` or ``argcomplete``: the parser is small
-and regular (one level of subcommands, ``cache`` with its actions), so walking it takes
-a page; ``argcomplete`` would run Python on every Tab press (slow on this start-up), and
-``shtab`` is a dependency for what this page does. What each script completes:
-
-* the subcommands (and ``--help``, ``--version``) after ``bumpdemo``;
-* each subcommand's options, short and long;
-* the values of options with choices (``--orbit``, ``--backend``, ``--print``), of
-  ``--technique``/``-t`` (the technique names, and ``all`` where it is allowed) and of
-  the image options (``--heightfield``, ``--texture``: the shipped assets, and files);
-* files for paths (``--out``, ``--scene``, positional files).
-
-zsh runs the bash script through its ``bashcompinit`` (the same completions, one
-generator to keep right); fish gets its own ``complete`` lines, with descriptions.
+Subcommands, options, choices, technique names, shipped assets and files. zsh runs the
+bash script through ``bashcompinit``; fish gets its own ``complete`` lines. It must not
+run Python on each Tab press.
 """
 
 from __future__ import annotations

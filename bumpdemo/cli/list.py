@@ -1,12 +1,9 @@
 """``bumpdemo list``: the techniques, the shipped assets and every scene field.
 
-The scene fields come from the one table :data:`bumpdemo.scene.FIELDS` (type, default,
-allowed range, help), the same that checks a :class:`~bumpdemo.scene.Scene` and parses
-``--set`` and ``--scene`` files; which technique reads a field comes from the
-technique registry (each technique's ``switches``). So this list is never out of
-date. It fits :data:`WIDTH` columns (long descriptions wrap); ``--wide`` prints every
-column in full, one field a line. :func:`markdown_table` is the same table for the
-docs (docs/scene.md, checked by tests/test_docs.py).
+Fields come from :data:`bumpdemo.scene.FIELDS` and who reads them from the technique
+registry, so the list cannot go out of date; it must not need GL. It fits :data:`WIDTH`
+columns (``--wide``: one field a line, in full); :func:`markdown_table` is the same
+table for docs/scene.md.
 """
 
 from __future__ import annotations

@@ -1,14 +1,9 @@
 """``bumpdemo normalmap HEIGHT OUT``: the article's ``normalmapgen height.tga bump.tga``.
 
-NVIDIA shipped a command-line tool that turns a height field into a Dot3 normal map;
-the article uses it before loading the maps into OpenGL. This subcommand (and the
-stand-alone ``tools/normalmapgen.py``, built from the same functions) does the same:
-read any image Pillow reads (or a shipped asset name), differentiate it (see
-:mod:`bumpdemo.maps.normalmap`), and write the level-0 encoding as an RGB PNG, top row
-first like any picture.
-
-Safety: the output is written atomically (never half a file), the output folder is
-checked before any work, and the command refuses to overwrite its own input.
+Reads any image Pillow reads (or a shipped asset name), differentiates it
+(:mod:`bumpdemo.maps.normalmap`) and writes the level-0 encoding as an RGB PNG, top
+row first. The output is written atomically, its folder checked before any work, and
+it must never overwrite the command's own input.
 """
 
 from __future__ import annotations

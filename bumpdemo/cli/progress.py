@@ -1,17 +1,9 @@
-"""A progress line with an estimate of the time left, for long commands (``turntable``,
-``report``).
+"""A progress line with an estimate of the time left, for ``turntable`` and ``report``.
 
-On a terminal the line is rewritten in place (``\\r``); into a file or a pipe a new line
-is written at most every :data:`LOG_INTERVAL` seconds, and always for the last step,
-so logs stay short.
-
-The estimate comes from a cost model (:class:`Pace`): each step's relative cost
-(equal by default), the seconds per unit of cost measured on the steps finished so
-far, times the cost still to go. A command whose first step also does one-time work
-(opening the GL context, compiling shaders, building textures: ``turntable``'s first
-frame, ``report``'s first configuration) says so with ``warmup``: that step's time
-never sets the pace, and until a second step has finished the line says
-"estimating" instead of a number that would be many times too large.
+On a terminal the line is rewritten in place; into a file or pipe a line is written at
+most every :data:`LOG_INTERVAL` seconds, and for the last step. The estimate is a cost
+model (:class:`Pace`); a first step that does one-time work (``warmup``) never sets
+the pace.
 """
 
 from __future__ import annotations

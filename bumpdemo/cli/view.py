@@ -1,17 +1,8 @@
 """``bumpdemo view`` (the interactive torus viewer) and what plain ``bumpdemo`` does.
 
-``bumpdemo view`` opens the article's demo in a window: the torus with the Dot3 or
-the emboss program, switched and tuned from the keyboard (the key table is in the
-epilog of ``bumpdemo view --help``, from :mod:`bumpdemo.viewer.controls`).
-
-Plain ``bumpdemo`` (:func:`default_command`) opens the viewer too; where no window
-can be opened (on Linux no ``DISPLAY``/``WAYLAND_DISPLAY``; anywhere, glfw cannot
-make a GL 3.3 window) it prints a short guide on stderr (:data:`NO_DISPLAY_GUIDE`:
-what to run instead), writes nothing and exits 2. ``bumpdemo view`` without a display
-is a one-line error (exit 2), same reason.
-
-glfw is imported only when a window is opened, never by this module. (The soak
-test that drives the real loop is test tooling: ``tests/soak.py``.)
+Both open the viewer. Without a window (no display, or no GL 3.3 window from glfw),
+plain ``bumpdemo`` prints :data:`NO_DISPLAY_GUIDE` on stderr and ``view`` a one-line
+error; both write nothing and exit 2. This module must not import glfw.
 """
 
 from __future__ import annotations

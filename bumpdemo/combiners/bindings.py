@@ -1,10 +1,8 @@
 """What feeds a setup's texture units when it is drawn: named sources.
 
-A period program bound its own textures; a pasted setup gets them by name (the
-``--bind UNIT=SOURCE`` of ``bumpdemo combiners``). Each source has a texture target
-and the coordinates it is looked up with: the scene's normal map, colour texture and
-height field at the surface coordinates, or the normalisation cube map at the
-tangent-space light (``cube:L``) or half-angle (``cube:H``) vector.
+A pasted setup gets its textures by name (``--bind UNIT=SOURCE``): the scene's normal
+map, colour texture or height field at the surface coordinates, or the normalisation
+cube map at the tangent-space light (``cube:L``) or half-angle (``cube:H``) vector.
 """
 
 from __future__ import annotations

@@ -1,20 +1,9 @@
 """The extension's calls: :class:`CombinerSetup`, a builder that reads like the C.
 
-A configuration is written the way the article sets up the GeForce::
-
-    cfg = CombinerSetup(GEFORCE256)
-    cfg.input(stage=0, portion=RGB, variable=A, reg=TEXTURE0, mapping=EXPAND_NORMAL, usage=RGB)
-    cfg.output(stage=0, portion=RGB, ab=SPARE0, ab_dot=True)
-    cfg.final_input(variable=A, reg=SPARE0, mapping=UNSIGNED_IDENTITY, usage=RGB)
-    config = cfg.build()                      # an immutable CombinerConfig
-
-mirroring ``glCombinerInputNV``, ``glCombinerOutputNV``, ``glFinalCombinerInputNV``
-and ``glCombinerParameter{fv,i}NV``. Every call is checked when it is made
-(:mod:`.validation`), as GL records the error of the call that causes it, and
-:meth:`CombinerSetup.build` validates the frozen :class:`~.config.CombinerConfig`.
-The configuration is canonical: state that nothing reads (inputs of variables that
-reach no output, per-stage constants while disabled, the clamp of an unread colour
-sum) is left at its default, so that equal arithmetic means equal configurations.
+It mirrors ``glCombinerInputNV``, ``glCombinerOutputNV``, ``glFinalCombinerInputNV`` and
+``glCombinerParameter{fv,i}NV``, checks each call when made (:mod:`.validation`), and
+builds a canonical :class:`~.config.CombinerConfig`: state that nothing reads is left at
+its default, so equal arithmetic means equal configurations.
 """
 
 from __future__ import annotations
@@ -62,7 +51,14 @@ from .validation import (
 class CombinerSetup:
     """A mutable builder with the extension's calls; :meth:`build` freezes it.
 
-    Errors are raised by the call that causes them, as GL would record them.
+    Errors are raised by the call that causes them, as GL would record them::
+
+        cfg = CombinerSetup(GEFORCE256)
+        cfg.input(stage=0, portion=RGB, variable=A, reg=TEXTURE0, mapping=EXPAND_NORMAL,
+                  usage=RGB)
+        cfg.output(stage=0, portion=RGB, ab=SPARE0, ab_dot=True)
+        cfg.final_input(variable=A, reg=SPARE0, mapping=UNSIGNED_IDENTITY, usage=RGB)
+        config = cfg.build()                      # an immutable CombinerConfig
     """
 
     def __init__(self, profile: HardwareProfile) -> None:

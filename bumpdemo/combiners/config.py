@@ -1,10 +1,9 @@
 """One complete register-combiner setup, :class:`CombinerConfig`, and :func:`validate`.
 
-A setup is a fixed number of general combiner stages (``GL_COMBINERi_NV``, each an RGB
-and an alpha :class:`~.records.PortionState`) followed by the final combiner, plus the
-two constant colours, for one hardware profile. It is built with
-:class:`~.builder.CombinerSetup` (or parsed: :mod:`.c_source`, :mod:`.rc_source`) and
-checked by :func:`validate`. The modelling choices are listed in docs/combiners.md.
+A setup is the general combiner stages, the final combiner and the two constant
+colours, for one hardware profile. It is built with :class:`~.builder.CombinerSetup`
+(or parsed from C or RC1.0 text) and never changed afterwards; docs/combiners.md lists
+the modelling choices.
 """
 
 from __future__ import annotations

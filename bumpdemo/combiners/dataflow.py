@@ -1,19 +1,9 @@
 """The compiler's data flow: constant propagation forwards, liveness backwards.
 
-Before :func:`~.glsl.compile_glsl` writes code, :func:`analyse` propagates known
-constants (ZERO and its mappings, the zero-initialised SPARE registers, and whatever
-is computed from them alone) and follows the data backwards from the final combiner:
-an output that nothing reads later, a product with a known-zero factor, a mux whose
-selector is known — none of them produce code, and a register, sampler, varying or
-uniform that no remaining code reads is not declared. So
-:func:`~.shader_inputs.used_resources` lists exactly what the linked program contains,
-and a stage that writes nothing that is read costs nothing.
-
-The arithmetic is NV_register_combiners' (the mappings of :mod:`.interpreter`, the
-output's ``clamp((x + bias)·scale, −1, 1)``, the mux on the pre-stage spare0 alpha,
-the final combiner's ``A·B + (1 − A)·C + D``), applied to the constants only; with
-``geforce`` precision a known register value is quantised as :mod:`.precision`
-describes.
+:func:`analyse` finds what :func:`~.glsl.compile_glsl` may leave out: outputs nothing
+reads, products with a known-zero factor, muxes with a known selector, and registers,
+samplers, varyings and uniforms no remaining code reads. Its arithmetic is the
+extension's (:mod:`.interpreter`), applied to constants only.
 """
 
 from __future__ import annotations

@@ -1,26 +1,9 @@
 """Compiling a register-combiner configuration to a GLSL 330 core fragment shader.
 
-What the GeForce did in fixed silicon becomes straight-line code that a reader can
-hold next to the ``glCombinerInputNV`` calls: one commented block per general stage
-and portion, then the final combiner. The semantics are those of
-:mod:`bumpdemo.combiners.interpreter` (the tests check that both agree to 1e-4).
-
-Only what matters is emitted: the data flow (:mod:`.dataflow`) drops dead writes,
-known-zero products and muxes with a known selector before any code is written, and
-only the samplers, uniforms and varyings that the remaining code reads are declared
-(:mod:`.shader_inputs`).
-
-Interface with the vertex shaders (fixed):
-
-* ``in vec4 v_texcoord<i>`` — texture unit *i*'s coordinates; a ``"2d"`` unit is
-  sampled at ``.xy``, a ``"cube"`` unit at ``.xyz`` (the fixed-function texture stage
-  ahead of the combiners);
-* ``in vec4 v_primary``, ``in vec4 v_secondary`` — PRIMARY_COLOR / SECONDARY_COLOR;
-* ``uniform sampler2D|samplerCube u_texture<i>``;
-* ``uniform vec4 u_constant0, u_constant1`` (clamped to [0, 1] in the shader, as the
-  extension clamps them when set), ``uniform vec4 u_stage<i>_constant<j>`` (per-stage
-  constants, likewise) and ``uniform vec4 u_fog`` (rgb colour, a factor);
-* ``out vec4 frag_color``.
+Straight-line code a reader can hold next to the ``glCombinerInputNV`` calls: one
+commented block per stage and portion, then the final combiner, with the semantics of
+:mod:`.interpreter`. Only what live code reads is emitted or declared (:mod:`.dataflow`);
+the interface with the vertex shaders is fixed (:func:`compile_glsl`).
 """
 
 from __future__ import annotations
@@ -284,7 +267,14 @@ def compile_glsl(
     *,
     precision: str = "float",
 ) -> str:
-    """A GLSL 330 core fragment shader computing ``config`` (see the module docstring).
+    """A GLSL 330 core fragment shader computing ``config``.
+
+    Interface with the vertex shaders (fixed): ``in vec4 v_texcoord<i>`` (unit *i*'s
+    coordinates: ``.xy`` for a ``"2d"`` unit, ``.xyz`` for ``"cube"``); ``in vec4
+    v_primary``, ``v_secondary``; ``uniform sampler2D|samplerCube u_texture<i>``;
+    ``uniform vec4 u_constant0, u_constant1`` and ``u_stage<i>_constant<j>`` (clamped to
+    [0, 1] in the shader, as the extension clamps them when set), ``uniform vec4 u_fog``;
+    ``out vec4 frag_color``.
 
     ``texture_targets`` gives each texture unit's target, ``"2d"``, ``"cube"`` or None;
     a unit the shader reads must have one. ``precision="geforce"`` adds the GeForce's

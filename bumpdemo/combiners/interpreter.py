@@ -1,26 +1,9 @@
 """Executing a register-combiner configuration in NumPy, per pixel, vectorised.
 
 The extension's arithmetic, spelled out once so that it can be read and tested
-without a GPU (docs/combiners.md gives the background):
-
-1. Registers enter with the caller's values (shape ``(..., 4)``, RGBA; a texture
-   format that lacks channels must already be filled the way GL fills it: RGB → a=1,
-   LUMINANCE → L,L,L,1, …). Constant colours are clamped to [0, 1]; SPARE0's alpha
-   starts as TEXTURE0's alpha; SPARE0 rgb and SPARE1 (undefined in GL) start as 0.
-2. Each general stage: each portion maps its inputs (usage first, then the mapping),
-   forms ``AB`` and ``CD`` (products, or in the RGB portion dot products splatted to
-   rgb) and ``SUM = AB + CD`` or ``MUX = (spare0.a ≥ ½) ? CD : AB`` (with the spare0
-   alpha from *before* the stage). Every written output is
-   ``clamp((x + bias)·scale, −1, 1)``. Both portions read the registers as they were
-   before the stage; the writes land afterwards.
-3. The final combiner: ``E_TIMES_F = E·F`` (E, F after their mappings);
-   ``SPARE0_PLUS_SECONDARY_COLOR = spare0.rgb + secondary.rgb``, clamped to [0, 1]
-   when ``color_sum_clamp``; then ``rgb = min(A·B + (1 − A)·C + D, 1)``, ``alpha = G``.
-4. With per-stage constants (NV_register_combiners2) each general stage reads its own
-   CONSTANT_COLOR0/1; the final combiner reads the global ones.
-
-The formulas are applied literally to whatever values come in, so out-of-range test
-inputs exercise the clamps exactly as the compiled GLSL does.
+without a GPU (:func:`evaluate`; docs/combiners.md, "The arithmetic"). The formulas are
+applied literally to whatever comes in, so out-of-range inputs exercise the clamps
+exactly as the compiled GLSL does. No GL here.
 """
 
 from __future__ import annotations
@@ -188,6 +171,17 @@ def evaluate(
     that is missing raises :class:`CombinerError` — any TEXTUREi of the register table,
     so a unit is never silently zero; registers it does not read may be left out.
     ``precision="geforce"`` quantises as :mod:`.precision` describes.
+
+    The steps: registers enter with the caller's values (a format that lacks channels
+    filled as GL fills it: RGB → a=1, LUMINANCE → L,L,L,1); constant colours are clamped to
+    [0, 1]; SPARE0's alpha starts as TEXTURE0's, SPARE0 rgb and SPARE1 as 0. Each general
+    stage's portions map their inputs (usage, then mapping), form ``AB`` and ``CD``
+    (products, or dot products splatted to rgb) and ``SUM`` or ``MUX`` (on spare0 alpha
+    from before the stage); every output is ``clamp((x + bias)·scale, −1, 1)``, written
+    after both portions have read. Final: ``E_TIMES_F``, ``SPARE0_PLUS_SECONDARY_COLOR``
+    (clamped when ``color_sum_clamp``), ``rgb = min(A·B + (1 − A)·C + D, 1)``,
+    ``alpha = G``. With per-stage constants each general stage reads its own
+    CONSTANT_COLOR0/1; the final combiner reads the global ones.
     """
     config = as_config(config)
     geforce = check_precision(precision) == "geforce"

@@ -1,21 +1,9 @@
 """Optional emulation of the GeForce's register-combiner precision.
 
-``precision="float"`` computes in floating point with no quantisation (the default,
-and what a modern GPU does with the compiled shader). ``precision="geforce"``
-quantises the way the GeForce 256 did:
-
-* every value *entering* the combiners — textures, primary/secondary colour, fog,
-  constant colours — is 8-bit unsigned: ``k/255``, ``k ∈ [0, 255]``;
-* every register *written* by a general stage is 9-bit signed: ``k/255``,
-  ``k ∈ [−256, 255]`` (after the output's clamp to [−1, 1]);
-* the final combiner's result is 8-bit unsigned (the colour buffer is RGBA8).
-
-Intermediate products, dot products, ``E_TIMES_F`` and ``SPARE0_PLUS_SECONDARY_COLOR``
-inside a stage are not quantised. The hardware's rounding mode is undocumented; both
-executions round to nearest, halves up: ``floor(255·x + ½ + 2⁻¹⁰)``. The tiny offset
-makes exact ties — common on the k/255 lattice, e.g. any odd k under scale ½ — round
-up in float32 (GPU) and float64 (NumPy) alike, where representation error would
-otherwise send them either way.
+``"float"`` (the default, what a modern GPU does with the compiled shader) does not
+quantise; ``"geforce"`` quantises what enters the combiners to 8-bit unsigned, what a
+general stage writes to 9-bit signed and the final result to 8-bit unsigned, with the
+same rounding in NumPy and GLSL (:data:`ROUNDING_OFFSET`).
 """
 
 from __future__ import annotations
@@ -33,7 +21,14 @@ STEP = 1.0 / 255.0
 """One quantisation step of both formats."""
 
 ROUNDING_OFFSET = 0.5 + 2.0**-10
-"""Round to nearest, ties up, robust to float error (see the module docstring)."""
+"""Round to nearest, halves up: ``floor(255·x + ½ + 2⁻¹⁰)``.
+
+Values entering the combiners are ``k/255``, ``k ∈ [0, 255]``; registers a general stage
+writes are ``k/255``, ``k ∈ [−256, 255]`` after the output's clamp; the final result is
+8-bit. Products, dot products, ``E_TIMES_F`` and ``SPARE0_PLUS_SECONDARY_COLOR`` inside a
+stage are not quantised. The hardware's rounding is undocumented; the tiny offset makes
+exact ties (common on the k/255 lattice, e.g. odd k under scale ½) round up in float32
+(GPU) and float64 (NumPy) alike."""
 
 
 def check_precision(precision: str) -> Precision:

@@ -1,16 +1,9 @@
 """What a configuration reads as written: the registers entering the combiners.
 
-A register's value enters the combiners from outside (a texture unit, the primary or
-secondary colour, fog, a constant colour) unless a general stage has written it
-first; per NV_register_combiners, SPARE0's alpha enters as TEXTURE0's alpha. Both
-portions of a stage read the registers as they were before the stage, and rgb and
-alpha are written separately, so the analysis runs per component group.
-
-This is the syntactic view: every input that feeds a non-DISCARD output counts.
-:func:`~.interpreter.evaluate` requires exactly these inputs, and
-:func:`~.c_source.gl_calls` prints the constant colours among them. The GLSL
-compiler's narrower view (dead writes and known-zero products dropped) is
-:mod:`.dataflow`.
+The syntactic view, per component group: every input that feeds a non-DISCARD output
+counts, unless a general stage wrote the register first (SPARE0's alpha enters as
+TEXTURE0's). :func:`~.interpreter.evaluate` requires exactly these inputs; the GLSL
+compiler's narrower view (dead writes dropped) is :mod:`.dataflow`.
 """
 
 from __future__ import annotations

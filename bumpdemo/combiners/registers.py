@@ -1,22 +1,9 @@
 """The vocabulary of NV_register_combiners: the ``GL_*`` names a setup is written in.
 
-The extension's calls take enumerants; here each family is an :class:`~enum.Enum`
-whose :attr:`gl_name` is the C spelling, so that a setup can be printed back as the
-original calls (:mod:`.c_source`):
-
-* :class:`Register` — the combiner registers: ZERO, the two constant colours, FOG,
-  the primary and secondary colour, TEXTURE0–7 (a profile's ``texture_units`` says how
-  many of them a card has), SPARE0/1, the final combiner's
-  E_TIMES_F and SPARE0_PLUS_SECONDARY_COLOR, and the output name DISCARD;
-* :class:`Component` — a portion (RGB, ALPHA) or a component usage (RGB, ALPHA, BLUE);
-* :class:`Variable` — the variables A–D of a general stage, A–G of the final combiner;
-* :class:`Mapping` — the eight input mappings (UNSIGNED_IDENTITY … SIGNED_NEGATE);
-* :class:`Scale` and :class:`Bias` — a general stage's output scale and bias.
-
-Module-level aliases (``TEXTURE0``, ``EXPAND_NORMAL``, ``A`` … ``G``, ``RGB``, …) let a
-setup read like the article's ``glCombinerInputNV`` calls; the register groups at the
-end (``FINAL_ONLY``, ``READ_ONLY``, …) are the extension's rules about where each may
-appear, which :mod:`.validation` enforces.
+Each family of enumerants is an :class:`~enum.Enum` whose :attr:`gl_name` is the C
+spelling, so a setup prints back as the original calls. Module-level aliases
+(``TEXTURE0``, ``EXPAND_NORMAL``, ``A``, ``RGB``, …) let a setup read like the article;
+the register groups at the end are the extension's placement rules (:mod:`.validation`).
 """
 
 from __future__ import annotations

@@ -1,11 +1,9 @@
 """The names a compiled shader declares: samplers, uniforms and varyings.
 
-The compiled fragment shader's interface with the vertex shaders is fixed (see
-:mod:`.glsl`); which parts of it one configuration declares follows from
-:func:`~.dataflow.analyse`: only the registers whose entering values live code
-reads. :func:`used_resources` lists them (so a renderer binds exactly what the linked
-program contains), and :func:`uniform_values` gives the configuration's own constant
-colours (``glCombinerParameterfvNV(GL_CONSTANT_COLORi_NV, …)``) by uniform name.
+:func:`used_resources` lists exactly what the linked program contains (the registers
+whose entering values live code reads, per :func:`~.dataflow.analyse`), so a renderer
+binds nothing more; :func:`uniform_values` gives the setup's constant colours by
+uniform name.
 """
 
 from __future__ import annotations

@@ -1,12 +1,9 @@
 """The errors of NV_register_combiners: what the extension refuses, and where.
 
-What the extension calls ``INVALID_OPERATION`` (or an enumerant a call does not take)
-raises a :class:`CombinerError` naming stage, portion and variable. :func:`check_input`,
-:func:`check_output` and :func:`check_final_input` are the errors of
-``glCombinerInputNV``, ``glCombinerOutputNV`` and ``glFinalCombinerInputNV``, raised by
-the call that causes them (:class:`~.builder.CombinerSetup`); a stage or texture unit
-that the profile lacks is an error too, not ignored. :func:`~.config.validate` runs
-them all on a whole setup.
+What GL calls ``INVALID_OPERATION`` (or an enumerant a call does not take) raises a
+:class:`CombinerError` naming stage, portion and variable, from the call that causes
+it (:func:`check_input`, :func:`check_output`, :func:`check_final_input`). A stage or
+texture unit the profile lacks is an error too, never ignored.
 """
 
 from __future__ import annotations

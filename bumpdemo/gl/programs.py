@@ -1,11 +1,9 @@
 """The one place that loads shader programs.
 
 Shader files live in ``shaders/`` (one folder per technique, shared pieces in
-``shaders/common/``), found by :func:`shader_path`. A file may say
-``#include "common/transform.glsl"``; the loader splices it in and marks every piece
-with a ``#line`` directive, so a compile error names the real file and line.
-``#version 330 core`` and ``#define`` lines for the requested switches are
-prepended; techniques compile only the variant they need.
+``shaders/common/``). ``#include`` is spliced in with ``#line`` markers so that a
+compile error names the real file and line; ``#version 330 core`` and the requested
+switches' ``#define`` lines are prepended.
 """
 
 from __future__ import annotations

@@ -1,25 +1,9 @@
 """Uploading bumpdemo's NumPy maps as OpenGL textures (thin moderngl glue).
 
-The article's custom mipmaps are "handed to OpenGL level by level with
-``glTexImage2D``" instead of letting ``gluBuild2DMipmaps`` average signed vectors as
-colours. :func:`upload_mipmapped_2d` does exactly that, and so does :func:`upload_color`
-with the box-filtered chain of :func:`bumpdemo.maps.mipmaps.color_mip_chain`: no
-texture of ours asks the driver to generate mipmaps (``glGenerateMipmap`` makes
-llvmpipe compile a blit shader per format, 150-230 ms of a process's start), except
-float grey textures, which keep the driver's filter.
-
-moderngl 5.13 cannot allocate a mip level without generating it, so the levels go
-through ``glTexImage2D`` itself, loaded from the context's own GL loader
-(:class:`_RawGL`); where a context has no such loader, the old way (``build_mipmaps``
-to allocate, then every level overwritten) is used. moderngl then does not know the
-levels exist and refuses ``Texture.read(level=k)``: :func:`read_level` reads any level.
-
-All arrays are uploaded **as they are**, in GL row order (row 0 = t = 0): no flips
-here. Textures that tile (normal maps, colour, emboss maps on the wrapping torus)
-repeat; the cube map clamps.
-
-The cube map filters seamlessly across face edges, unlike 2001 hardware
-(docs/techniques.md, "Cube-map seams" says why).
+Every mip level is handed to GL explicitly (:func:`upload_mipmapped_2d`,
+:func:`upload_color`), as the article's custom mipmaps are; only float grey textures
+keep the driver's filter. Arrays are uploaded as they are, in GL row order (no flips
+here); tiling textures repeat, the cube map clamps and filters seamlessly.
 """
 
 from __future__ import annotations
@@ -190,8 +174,10 @@ def upload_mipmapped_2d(
 
     ``levels[i]`` must have OpenGL's size for level i (``max(1, w >> i)`` ×
     ``max(1, h >> i)``); a chain may stop before 1×1 (the texture's max level is then
-    ``len(levels) − 1``). Levels past 0 go through ``glTexImage2D`` (module docstring;
-    the read-back test checks every level byte for byte).
+    ``len(levels) − 1``). Levels past 0 go through ``glTexImage2D`` itself, loaded from
+    the context's GL loader (:class:`_RawGL`: moderngl 5.13 cannot allocate a level
+    without generating it); without such a loader every level is written over
+    ``build_mipmaps``' (the read-back test checks every level byte for byte).
     """
     if len(levels) == 0:
         raise ValueError("upload_mipmapped_2d needs at least one level")
@@ -251,7 +237,7 @@ def upload_cubemap(
     """A cube map from uint8 (6, size, size, 1..4) faces in GL order +X, −X, +Y, −Y, +Z, −Z.
 
     ``seamless=True`` enables ``GL_TEXTURE_CUBE_MAP_SEAMLESS`` on ``ctx`` (context-wide;
-    see the module docstring for why it is the default).
+    docs/techniques.md, "Cube-map seams", says why it is the default).
     """
     f = np.asarray(faces)
     if f.dtype != np.uint8 or f.ndim != 4 or f.shape[0] != 6 or f.shape[1] != f.shape[2]:

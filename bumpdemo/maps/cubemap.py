@@ -1,29 +1,9 @@
 """The normalisation cube map: the article's per-pixel renormalisation of L and H.
 
-The hardware interpolates the tangent-space light vector L linearly across a
-triangle, so it reaches the pixel shortened. The article's remedy: look the vector up
-in a cube map whose every texel stores the encoded *unit* vector through its centre.
-A cube map is addressed by direction only — the largest-magnitude component picks the
-face, the other two divided by it give the position on the face — so the lookup
-returns ``normalize(L)`` whatever L's length.
-
-Conventions (OpenGL's, from the spec's major-axis table):
-
-====  ======  ======  ====  ================================
-face  sc      tc      ma    direction through (s', t') ∈ (−1, 1)
-====  ======  ======  ====  ================================
-+X    −z      −y      x     (1, −t', −s')
-−X    z       −y      x     (−1, −t', s')
-+Y    x       z       y     (s', 1, t')
-−Y    x       −z      y     (s', −1, −t')
-+Z    x       −y      z     (s', −t', 1)
-−Z    −x      −y      z     (−s', −t', −1)
-====  ======  ======  ====  ================================
-
-``s = (sc/|ma| + 1)/2``, ``t = (tc/|ma| + 1)/2`` and ``s' = 2s − 1``, ``t' = 2t − 1``.
-Arrays are (6, size, size, channels) with faces in GL order +X, −X, +Y, −Y, +Z, −Z (the
-order ``moderngl``'s ``texture_cube`` takes them) and rows in upload order: texel
-(row i, column j) has its centre at s = (j + ½)/size, t = (i + ½)/size.
+The interpolated tangent-space vector reaches the pixel shortened; a cube map whose
+every texel stores the encoded unit vector through its centre returns ``normalize(L)``
+whatever L's length. Faces follow OpenGL's major-axis table (:func:`face_directions`),
+in GL order +X, −X, +Y, −Y, +Z, −Z, rows in upload order. No GL here.
 """
 
 from __future__ import annotations
@@ -39,7 +19,26 @@ POS_X, NEG_X, POS_Y, NEG_Y, POS_Z, NEG_Z = range(6)
 
 
 def face_directions(size: int) -> np.ndarray:
-    """float32 (6, size, size, 3): the (unnormalised) direction through every texel centre."""
+    """float32 (6, size, size, 3): the (unnormalised) direction through every texel centre.
+
+    OpenGL's major-axis table, direction through (s', t') ∈ (−1, 1) with
+    ``s' = 2s − 1``, ``t' = 2t − 1``, ``s = (sc/|ma| + 1)/2``, ``t = (tc/|ma| + 1)/2``:
+
+    ====  ======  ======  ====  ================
+    face  sc      tc      ma    direction
+    ====  ======  ======  ====  ================
+    +X    −z      −y      x     (1, −t', −s')
+    −X    z       −y      x     (−1, −t', s')
+    +Y    x       z       y     (s', 1, t')
+    −Y    x       −z      y     (s', −1, −t')
+    +Z    x       −y      z     (s', −t', 1)
+    −Z    −x      −y      z     (−s', −t', −1)
+    ====  ======  ======  ====  ================
+
+    Arrays are (6, size, size, channels), faces in the order moderngl's
+    ``texture_cube`` takes; texel (row i, column j) has its centre at
+    s = (j + ½)/size, t = (i + ½)/size.
+    """
     if int(size) != size or size < 1:
         raise ValueError(f"cube map size must be a positive integer, got {size!r}")
     size = int(size)
@@ -106,7 +105,7 @@ def cube_face_coords(v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     ma = np.where(use_z, z, np.where(use_y, y, x))
     pos = ma >= 0  # −0.0 counts as positive; only the zero vector has a zero major axis
     face = np.where(use_z, POS_Z, np.where(use_y, POS_Y, POS_X)) + (~pos).astype(np.int64)
-    # sc, tc from the table in the module docstring.
+    # sc, tc from the spec's major-axis table (face_directions' docstring).
     sc = np.select(
         [face == POS_X, face == NEG_X, face == POS_Y, face == NEG_Y, face == POS_Z],
         [-z, z, x, x, x],

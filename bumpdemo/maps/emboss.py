@@ -1,32 +1,9 @@
 """The two textures of emboss bump mapping: the bump map and the inverted bump map.
 
-The article's three-pass emboss technique approximates the diffuse term by
-``F_d + m``, with the slope ``m`` taken as the difference between the height H0 at the
-pixel and the height H1 a little way toward the light. Pass 1 draws the bump texture
-(H) with the original texture coordinates, pass 2 *adds* (``glBlendFunc(GL_ONE,
-GL_ONE)``) the inverted bump texture (1 − H) with shifted coordinates, pass 3
-multiplies in the lit colour with ``GL_DST_COLOR, GL_SRC_COLOR`` (= 2·src·dst).
-
-The article's text calls the slope ``m = H1 − H0``, but its passes add H0 and 1 − H1,
-i.e. compute ``H0 − H1`` — and that is the right sign: where the surface rises toward
-the light (H1 > H0) it faces away from the light and must get darker.
-
-Written literally, passes 1 + 2 give ``1 + H0 − H1``, which the 8-bit framebuffer
-clamps at 1 — every slope facing the light is lost. NeHe's lesson 22 (the period
-reference; docs/techniques.md, "Emboss bump mapping") therefore stores both textures
-at **half intensity**: pass 1 writes H0/2, pass 2 adds (1 − H1)/2, the sum
-``½ + (H0 − H1)/2`` never clamps, and pass 3's doubling restores
-``lit colour · (1 + H0 − H1)``. That is the default here.
-
-Bytes: ``bump = round(255·H/2)`` (0..128, round half up) and ``inverted = 128 − bump``,
-so ``bump + inverted`` is exactly 128 (≈ ½) for every texel. Rounding H/2 and
-(1 − H)/2 separately would make flat areas (H0 = H1) alternate between 127 and 128
-with the height — a ±1/255 ripple, doubled by pass 3. With ``half_intensity=False``:
-``bump = round(255·H)``, ``inverted = 255 − bump``.
-
-Both are uint8 (h, w) single-channel (grey) textures in GL row order; upload them
-with :func:`bumpdemo.gl.textures.upload_mipmapped_2d` and ``swizzle="RRR1"``, which
-makes them read as (L, L, L, 1) like the period's ``GL_LUMINANCE`` textures.
+Pass 1 draws the bump texture H, pass 2 adds the inverted one (1 − H) at coordinates
+shifted toward the light, pass 3 doubles in the lit colour: ``colour·(1 + H0 − H1)``.
+Both are stored at half intensity by default (NeHe lesson 22), so the sum never
+clamps. uint8 (h, w) grey textures in GL row order. No GL here.
 """
 
 from __future__ import annotations
@@ -37,7 +14,13 @@ import numpy as np
 def emboss_maps(height: np.ndarray, half_intensity: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """(bump, inverted) uint8 (h, w) textures from a float height field in [0, 1].
 
-    See the module docstring for the half-intensity scheme and the exact bytes.
+    Half intensity: pass 1 writes H0/2, pass 2 adds (1 − H1)/2, the sum
+    ``½ + (H0 − H1)/2`` never clamps in an 8-bit framebuffer, and pass 3's doubling
+    restores ``lit colour · (1 + H0 − H1)``. Bytes: ``bump = round(255·H/2)`` (0..128,
+    round half up) and ``inverted = 128 − bump``, so the two always sum to exactly 128
+    (rounding both halves separately would ripple flat areas by ±1/255). With
+    ``half_intensity=False``: ``bump = round(255·H)``, ``inverted = 255 − bump``. Upload
+    with ``swizzle="RRR1"`` to read them as the period's ``GL_LUMINANCE`` textures.
     """
     h = np.asarray(height)
     if h.ndim != 2 or h.size == 0:

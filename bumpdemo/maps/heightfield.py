@@ -1,34 +1,9 @@
 """Loading the artist's input: the grey-scale height field and the colour texture.
 
-In the article "the artist only creates the grey-scale bitmap" — brighter is further
-out — and the programmer derives whatever a bump-mapping technique needs from it
-(normal maps for Dot3, bump and inverted bump textures for emboss). This module turns
-any such picture into the one form the rest of bumpdemo uses: a float32 (h, w) array
-in [0, 1], in **GL row order** (row 0 = t = 0 = the *bottom* of the picture).
-
-What ``source`` may be (both loaders):
-
-* a path to any image Pillow reads. 8-bit grey is divided by 255, 16-bit grey ("I;16"
-  and friends, and "I" holding 0..65535) by 65535, 32-bit float ("F") must already lie
-  in [0, 1]. Colour, palette and grey+alpha images become luminance with the
-  **Rec. 601** weights (0.299, 0.587, 0.114) — the weights of Pillow's own
-  ``convert("L")`` and of the period's tools — computed in float without the 8-bit
-  rounding; alpha is ignored.
-* the name of a shipped asset ("bricks" → ``assets/bricks_height.png``, or
-  ``assets/bricks_color.png`` for :func:`load_color_texture`); an existing file of the
-  same name wins.
-* an array: floats must be finite and in [0, 1]; uint8 is divided by 255, uint16 by
-  65535, bool gives 0/1, other integer types must hold 0..255.
-
-**Non-power-of-two sizes** are resampled (bicubic, by Pillow on float data, clipped to
-[0, 1]) up to the next power of two in each dimension, with a :class:`ResampledWarning`
-naming both sizes. Powers of two are what the article's hardware required, what the
-signed mipmaps halve cleanly and what wraps seamlessly on the torus; resampling up
-keeps every detail of the artist's picture.
-
-Every user-caused failure — missing file, not an image, truncated or damaged data,
-zero size, too many pixels (refused from the header, *before* decoding), bad array —
-is a :class:`~bumpdemo.errors.BumpdemoError` with a one-line message.
+Any picture (a path, a shipped asset name, or an array) becomes the one form the rest
+uses: float32 (h, w) in [0, 1], GL row order, power-of-two sides (others are resampled
+up, with a :class:`ResampledWarning`). Every user-caused failure is a one-line
+:class:`~bumpdemo.errors.BumpdemoError`; nothing is decoded before the header is checked.
 """
 
 from __future__ import annotations
@@ -211,8 +186,15 @@ def _check_array_size(a: np.ndarray, what: str, max_side: int | None) -> None:
 def load_heightfield(source: Source, max_side: int | None = None) -> np.ndarray:
     """float32 (h, w) heights in [0, 1], GL row order, power-of-two sides.
 
-    See the module docstring for what ``source`` may be and the policies. ``max_side``
-    (a GL context's ``GL_MAX_TEXTURE_SIZE``) refuses larger images from the header.
+    ``source``: a path to any image Pillow reads (8-bit grey / 255, 16-bit grey / 65535,
+    float "F" already in [0, 1]; colour, palette and grey+alpha become Rec. 601
+    luminance in float, alpha ignored); a shipped asset name ("bricks" →
+    ``assets/bricks_height.png``; an existing file of that name wins); or an array
+    (floats finite in [0, 1], uint8 / 255, uint16 / 65535, bool 0/1, other integers
+    0..255). Non-power-of-two sizes are resampled up (bicubic on floats, clipped), as
+    the article's hardware needed and the signed mipmaps and the torus' wrap want.
+    ``max_side`` (a GL context's ``GL_MAX_TEXTURE_SIZE``) refuses larger images from
+    the header.
     Raises :class:`BumpdemoError` (one line) for anything a user can get wrong.
     """
     if isinstance(source, np.ndarray):

@@ -1,36 +1,9 @@
 """Mipmaps for normal maps: the article's "custom mipmaps" versus ``gluBuild2DMipmaps``.
 
-The article explains that ``gluBuild2DMipmaps`` is useless for a Dot3 normal map: it
-averages the bytes as if they were colours, while they are signed vectors, and the
-average of differently tilted unit normals is *shorter* than one — a loss of
-brightness that matters for correct minification (Kilgard's ``mag`` term). Its fix,
-implemented by :func:`signed_mip_chain`, builds each level from the one above:
-
-* take the 2×2 neighbours a, b, c, d; decode each to [-1, 1]³ and weight it by its
-  ``mag/255``; sum them;
-* store ``normalize(sum)`` encoded as ``128 + 127·n`` and ``mag = min(255, 255·|sum|/4)``.
-
-Notes on the article's code:
-
-* It decodes with ``x/127 − 1``; we use the inverse of the encoding, ``(x − 128)/127``
-  (see :func:`bumpdemo.maps.normalmap.decode_normals`).
-* Its line ``neu.mag = min(255, 255*1*0.25)`` is garbled typesetting of
-  ``min(255, 255*l*0.25)`` with ``l = |sum|`` computed two lines earlier; taken
-  literally it would store 63 everywhere.
-* It says nothing about a sum of zero (opposite normals cancelling). We store the flat
-  normal (0, 0, 1) with ``mag = 0``: a defined texel (no NaN from normalising a zero
-  vector) that contributes nothing to lighting, because mag multiplies the diffuse term
-  and weights the texel in the next level down.
-
-Non-square maps go down to 1×1 like OpenGL's level sizes ``max(1, w >> i)`` ×
-``max(1, h >> i)``: once one side is 1, the other keeps halving and each texel is made
-from 2 neighbours, with ``mag = min(255, 255·|sum|/2)``. The divisor is always the
-number of texels combined, so mag is 255 × the length of the *mean* weighted vector and
-a flat region keeps mag 255 at every level.
-
-Levels are computed exactly in integers: ``(x − 128)·mag`` fits 16 bits and sums of
-four fit 32, so a sum is zero exactly when the vectors cancel, independent of
-floating-point rounding. All maps are in GL row order, RGBA = (x, y, z, mag).
+Averaging a normal map's bytes as colours shortens the vectors wrongly; the article's
+fix, :func:`signed_mip_chain`, sums weighted decoded neighbours and stores the
+normalised sum with its length as mag. Also the colour and float chains. Levels are
+exact integer arithmetic, GL row order, RGBA = (x, y, z, mag). No GL here.
 """
 
 from __future__ import annotations
@@ -133,8 +106,18 @@ def signed_mip_chain(rgba_level0: np.ndarray) -> list[np.ndarray]:
     """The article's normal-map mipmaps: every level from level 0 down to 1×1.
 
     ``rgba_level0`` is a uint8 (h, w, 4) map (x, y, z, mag) with power-of-two sides;
-    the result starts with (a copy of) it. See the module docstring for the rule, the
-    fixes to the article's code and the cancelling case.
+    the result starts with (a copy of) it.
+
+    Each level from the one above: decode the 2×2 neighbours to [-1, 1]³, weight each by
+    its ``mag/255``, sum; store ``normalize(sum)`` as ``128 + 127·n`` and
+    ``mag = min(255, 255·|sum|/4)``. Once one side is 1 the other keeps halving (GL's
+    ``max(1, w >> i)``) from 2 neighbours, ``mag = min(255, 255·|sum|/2)``: mag is always
+    255 × the length of the mean weighted vector, so a flat region keeps 255. A sum of
+    zero (opposite normals) stores (0, 0, 1) with mag 0: defined, and contributing
+    nothing. ``(x − 128)·mag`` fits 16 bits and four of them 32, so a sum is zero exactly
+    when the vectors cancel. The article's code decodes with ``x/127 − 1`` (we use
+    ``(x − 128)/127``), and its ``min(255, 255*1*0.25)`` is a misprint of
+    ``255*l*0.25`` with ``l = |sum|``.
     """
     a = _check_level0(rgba_level0, (4,), "signed_mip_chain")
     if a.dtype != np.uint8:

@@ -1,27 +1,9 @@
 """Dot3 normal maps from a height field: the article's ``normalmapgen height.tga bump.tga``.
 
-The article turns a grey-scale height field into an RGB "normal map" with NVIDIA's
-tool, which differentiates the heights and stores each unit normal as three bytes.
-This module is that tool, plus the one encode/decode pair every part of bumpdemo uses.
-
-Conventions (the whole package follows them):
-
-* Arrays are in **GL row order**: row 0 is t = 0. Tangent space: +z points out of the
-  surface, +x along +s (increasing column), +y along +t (increasing row), and a
-  brighter height is further out. A height rising toward +s therefore tilts the normal
-  toward −x.
-* ``N = normalize(−scale·∂h/∂s, −scale·∂h/∂t, 1)`` with the derivatives measured **per
-  texel** on heights in [0, 1]. So ``scale`` is the height of a full black-to-white step
-  expressed in texel widths: with ``scale = 4`` a ramp that climbs from 0 to 1 over four
-  texels leans at 45°. Because the unit is the texel, the same ``scale`` gives steeper
-  normals on a smaller (coarser) map of the same picture — exactly like NVIDIA's tool.
-* Encoding ``byte = round(128 + 127·n)`` clipped to [1, 255] (round half up), decoding
-  ``n = (byte − 128)/127``. The flat normal (0, 0, 1) is (128, 128, 255) and decodes back
-  to exactly (0, 0, 1).
-* An 8-bit normal map in memory is RGBA = (x, y, z, mag), mag = 255 at level 0 (the
-  length the signed mipmaps of :mod:`bumpdemo.maps.mipmaps` shrink). The article's
-  ``struct DOT3NORMAL { uchar nz, ny, nx, mag; }`` holds the same four bytes in BGRA
-  memory order; we upload RGBA.
+The tool, plus the one encode/decode pair every part of bumpdemo uses
+(:func:`encode_normals`, :func:`decode_normals`). Tangent space: +z out of the surface,
++x along +s, +y along +t, brighter is further out; arrays in GL row order. ``scale``
+is in texel widths per full height step (:func:`normal_map`). No GL here.
 """
 
 from __future__ import annotations
@@ -39,8 +21,8 @@ METHODS: tuple[str, ...] = ("forward", "central", "sobel")
 #: their error is first order; central differences are second order and symmetric.
 DEFAULT_METHOD: str = "central"
 
-#: A bump strength that suits the shipped 256² assets (see the module docstring for the
-#: unit: texel widths per full 0→1 height step).
+#: A bump strength that suits the shipped 256² assets (the unit: texel widths per full
+#: 0→1 height step; see normal_map).
 DEFAULT_SCALE: float = 4.0
 
 _F32 = np.float32
@@ -107,7 +89,11 @@ def decode_normals(encoded: np.ndarray) -> np.ndarray:
 
 
 def with_magnitude(encoded_rgb: np.ndarray, mag: int | np.ndarray = 255) -> np.ndarray:
-    """(h, w, 4) RGBA = (x, y, z, mag) from encoded (h, w, 3) bytes."""
+    """(h, w, 4) RGBA = (x, y, z, mag) from encoded (h, w, 3) bytes.
+
+    mag = 255 at level 0 is the length the signed mipmaps shrink. The article's
+    ``struct DOT3NORMAL { uchar nz, ny, nx, mag; }`` holds the same bytes in BGRA order.
+    """
     rgb = np.asarray(encoded_rgb, dtype=np.uint8)
     out = np.empty((*rgb.shape[:-1], 4), dtype=np.uint8)
     out[..., :3] = rgb
@@ -343,9 +329,15 @@ def normal_map(
     """The Dot3 normal map (unit vectors and their RGBA encoding, mag = 255) of ``height``.
 
     ``height`` is a float (h, w) array in [0, 1], GL row order (see
-    :func:`bumpdemo.maps.heightfield.load_heightfield`). ``scale`` is in texel widths per full
-    height step (module docstring). ``rgba`` equals ``with_magnitude(encode_normals(
-    vectors))`` bit for bit; it is produced in the same pass for speed.
+    :func:`bumpdemo.maps.heightfield.load_heightfield`). ``rgba`` equals
+    ``with_magnitude(encode_normals(vectors))`` bit for bit; it is produced in the same
+    pass for speed.
+
+    ``N = normalize(−scale·∂h/∂s, −scale·∂h/∂t, 1)``, derivatives measured **per texel**
+    on heights in [0, 1]: ``scale`` is the height of a full black-to-white step in texel
+    widths (with 4, a ramp from 0 to 1 over four texels leans at 45°), so the same scale
+    gives steeper normals on a coarser map of the same picture, like NVIDIA's tool. A
+    height rising toward +s tilts the normal toward −x.
     """
     vectors, rgba = _normals(height, scale, wrap, method, want_vectors=True)
     assert vectors is not None

@@ -1,11 +1,8 @@
 """A PNG's structure checked before Pillow decodes it.
 
-Pillow skips the CRC of the image data chunks and, when the compressed stream ends
-early but cleanly, fills the missing rows with zeros and reports success. So a file
-with a flipped bit or half its rows gone would render silently wrong. This check
-walks the chunks (every CRC), reads the header, and inflates the IDAT stream just far
-enough to know it holds exactly the filtered bytes the header promises (bounded:
-never more than that plus one byte is inflated).
+Walks the chunks (every CRC), reads the header and inflates the image data just far
+enough to know it holds exactly the rows the header promises: Pillow skips those CRCs
+and fills missing rows with zeros. It never inflates more than that plus one byte.
 """
 
 from __future__ import annotations

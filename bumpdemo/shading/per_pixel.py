@@ -1,43 +1,9 @@
 """The Dot3 lighting formula, exactly, in NumPy: the ground truth of the bump mapping.
 
-The article lights with Blinn's model, ``C = (max(0, L·N) + max(0, H·N)^n)·D_l·D_m``,
-computed per pixel in tangent space with the normal-map vector; Kilgard's robust
-variant adds the stored magnitude, a self-shadowing ramp and an ambient term
-(docs/techniques.md, "The lighting formula"). :func:`shade_dot3` is that formula,
-term by term; the ``reference`` GLSL technique mirrors it and the register-combiner
-programs of :mod:`bumpdemo.techniques.dot3.program` compute it exactly (tests compare
-all three).
-
-With, per pixel,
-
-* ``N'`` — the normal-map vector as given (unit or not; it is **not** normalised:
-  the shortening of averaged normals in mipmaps is part of the look),
-* ``mag`` — its stored magnitude in [0, 1] (normal-map alpha),
-* ``L̂ = normalize(light_t)``, ``Ĥ = normalize(half_t)`` — tangent-space light and
-  half-angle directions (``normalize(0) = 0``),
-* ``s = clamp(8·L̂_z, 0, 1)`` — the self-shadowing ramp from the *unperturbed* normal
-  (tangent-space +z): light from below the geometric surface is cut off smoothly,
-* ``sat(x) = clamp(x, 0, 1)``,
-
-the colour is, per channel::
-
-    C = D_m ⊙ D_l ⊙ min(1, a + s·mag·sat(N'·L̂) + s·sat(N'·Ĥ)^n)
-
-with ``a`` the ambient (scalar or RGB), ``n`` the shininess; the specular term is
-present only if ``specular``.
-
-Notes on the exact form:
-
-* The article multiplies the specular term by ``D_m`` too; this follows it.
-* ``sat`` rather than ``max(0, ·)`` on the dot products: the combiners' registers hold
-  [−1, 1], so the hardware clamps a dot product above 1 — which happens when an
-  8-bit-encoded ``N'`` is a little longer than unit (``|N'|`` up to ≈ 1.00002 for
-  ``128 + 127·n`` texels) — before raising it to ``n``. For ``|N'| ≤ 1`` the two agree.
-* The clamp ``min(1, ·)`` is taken *before* the modulation by ``D_m ⊙ D_l``. That is
-  what a multipass split computes: the framebuffer clamps after each pass (ambient +
-  diffuse, then + specular), and the colour is modulated last with blending
-  ``(DST_COLOR, ZERO)`` — so the GeForce 256 passes and the GeForce3 single pass are
-  *exactly* this formula, not an approximation of it.
+:func:`shade_dot3` is Blinn's model with Kilgard's magnitude, self-shadowing ramp and
+ambient (docs/techniques.md, "The lighting formula"), term by term. The ``reference``
+GLSL technique mirrors it and dot3's combiner programs compute it exactly; tests
+compare all three. No GL here.
 """
 
 from __future__ import annotations
@@ -94,7 +60,18 @@ def shade_dot3(
     shininess: float,
     specular: bool = True,
 ) -> np.ndarray:
-    """The Dot3 colour (..., 3) — the module docstring's formula; inputs broadcast.
+    """The Dot3 colour (..., 3); inputs broadcast.
+
+    Per channel ``C = D_m ⊙ D_l ⊙ min(1, a + s·mag·sat(N'·L̂) + s·sat(N'·Ĥ)^n)``, with
+    ``N'`` the normal-map vector as given (not normalised: the shortening of averaged
+    normals in mipmaps is part of the look), ``mag`` its stored magnitude, ``L̂``, ``Ĥ``
+    the normalised tangent-space light and half-angle vectors (``normalize(0) = 0``),
+    ``s = clamp(8·L̂_z, 0, 1)`` the self-shadowing ramp, ``sat(x) = clamp(x, 0, 1)``,
+    ``a`` the ambient and ``n`` the shininess; the specular term only if ``specular``.
+    ``sat``, not ``max(0, ·)``: the combiners' registers clamp a dot product above 1
+    (an 8-bit ``N'`` may be ≈ 1.00002 long) before the power. The clamp comes *before*
+    the modulation by ``D_m ⊙ D_l``, as a multipass split computes it, so dot3's passes
+    are exactly this formula.
 
     ``normal``, ``light_t``, ``half_t``: (..., 3); ``mag``: (...); ``color_m``,
     ``color_l``: (..., 3); ``ambient``: scalar or (..., 3). float32 inputs give

@@ -1,13 +1,8 @@
 """Per-vertex lighting and tangent-space vectors, in NumPy.
 
-These are the CPU twins of what the vertex shaders compute, so tests can check the
-GPU against an independent evaluation:
-
-* :func:`fixed_function_light` — the OpenGL 1.x lighting equation for one positional
-  light, white material, no specular (what ``glEnable(GL_LIGHTING)`` gives the
-  `textured` view and emboss pass 3): ``clamp(D_l·(a + max(0, N·L̂)), 0, 1)``.
-* :func:`to_tangent_space` — the article's step "dot L with each of the three basis
-  vectors".
+The CPU twins of what the vertex shaders compute, so that tests can check the GPU
+against an independent evaluation: :func:`fixed_function_light` (OpenGL 1.x lighting)
+and :func:`to_tangent_space`. No GL here.
 """
 
 from __future__ import annotations
@@ -33,7 +28,11 @@ def fixed_function_light(
     light_color: np.ndarray,
     ambient: float,
 ) -> np.ndarray:
-    """Vertex colours (n, 3) from the OpenGL 1.x equation (see module docstring)."""
+    """Vertex colours (n, 3) from the OpenGL 1.x equation.
+
+    One positional light, white material, no specular (what ``glEnable(GL_LIGHTING)``
+    gives the `textured` view and emboss pass 3): ``clamp(D_l·(a + max(0, N·L̂)), 0, 1)``.
+    """
     l_dir = safe_normalize(np.asarray(light_model, dtype=np.float64) - positions)
     diffuse = np.maximum(np.sum(normals * l_dir, axis=-1, keepdims=True), 0.0)
     return np.clip(np.asarray(light_color, dtype=np.float64) * (ambient + diffuse), 0.0, 1.0)

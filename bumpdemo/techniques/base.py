@@ -1,10 +1,9 @@
 """The small interface every technique implements, and what they share.
 
-A technique is created once per GL context (it compiles its programs then), draws a
-frame into whatever framebuffer is bound, and releases what it made. It never knows
-whether it draws into a window or a headless framebuffer. Scene-derived GL data
-(mesh, textures, maps) comes from :class:`~bumpdemo.gl.scene_cache.SceneResources`,
-which builds each piece on first use, so a technique pays only for what it reads.
+A technique is created once per GL context (it compiles its programs then), draws into
+whatever framebuffer is bound and releases what it made. It must not know whether it
+draws into a window or a headless framebuffer, and takes scene-derived GL data only
+from :class:`~bumpdemo.gl.scene_cache.SceneResources`.
 """
 
 from __future__ import annotations

@@ -1,10 +1,9 @@
 """Any register-combiner setup drawn on the torus: ``bumpdemo combiners FILE --out``.
 
-The setup's fragment shader is :func:`~bumpdemo.combiners.compile_glsl`; the vertex
-half is ``shaders/combiner_setup/setup.vert``. Each texture unit is bound to a named
-source (:mod:`bumpdemo.combiners.bindings`). The primary and secondary colours are
-per-vertex fixed-function lighting; fog reads as zero. Constant colours are the
-setup's own.
+The fragment shader is :func:`~bumpdemo.combiners.compile_glsl`'s, the vertex half
+``shaders/combiner_setup/setup.vert``; texture units are bound to named sources
+(:mod:`bumpdemo.combiners.bindings`). Primary and secondary colours are per-vertex
+fixed-function lighting, fog reads as zero, constant colours are the setup's own.
 """
 
 from __future__ import annotations

@@ -1,10 +1,9 @@
 """The single-pass views, as data: a program, the textures it samples, how it draws.
 
 :class:`SinglePass` is one program and one draw call; a subclass only names its
-shaders, its textures and its primitive. `wireframe` is the torus' quad grid as lines
-(the article's first picture); `textured` is the colour texture with per-vertex
-fixed-function lighting and no bumps (its second picture, and the floor every bump
-technique is compared with). The `perpixel` technique (:mod:`..perpixel`) is one too.
+shaders, textures and primitive. `wireframe` is the quad grid as lines (the article's
+first picture); `textured` is the colour texture with per-vertex lighting and no bumps
+(its second, and the floor every bump technique is compared with).
 """
 
 from __future__ import annotations

@@ -1,15 +1,9 @@
 """The interactive torus viewer: the article's demo program, in a glfw window.
 
-The window is a second front end over the same renderers as ``bumpdemo shot``:
-each frame is drawn by :class:`~bumpdemo.rendering.Renderer` into an offscreen
-framebuffer exactly like a headless frame, then shown in the window with the HUD on
-top. So a screenshot (the offscreen frame, without the HUD) equals a headless render
-of the same scene.
-
-Modules: :mod:`.options` (what was asked for; "no display"), :mod:`.controls` (keys
-and mouse → scene, pure Python), :mod:`.hud` (Pillow text in a texture), :mod:`.files`
-(numbered screenshots), :mod:`.app` (window and event loop; glfw is loaded only when a
-window opens, so the CLI can tell "no display" from a real error).
+A second front end over the same :class:`~bumpdemo.rendering.Renderer` as ``shot``:
+each frame is drawn offscreen exactly like a headless one and shown with the HUD on
+top, so a screenshot equals a headless render. glfw is loaded only when a window
+opens (:mod:`.app`), so the CLI can tell "no display" from a real error.
 """
 
 from __future__ import annotations

@@ -1,23 +1,9 @@
 """The viewer's window and event loop (glfw).
 
-One resizable glfw window with a GL 3.3 core, forward-compatible context, one
-moderngl context made from it, and one :class:`~bumpdemo.rendering.Renderer` on that
-context owning every technique. A frame is drawn like a headless one: the renderer
-draws into an offscreen RGBA8 + depth framebuffer (the :class:`Canvas`) of the
-window's *framebuffer* size; that texture is then drawn opaque over the window and
-the HUD is blended on top. Screenshots read the canvas, so they are the headless
-picture of the same scene, without the HUD. With D (heat map) or W (split) on, the
-technique and ``reference`` are drawn into two frames of their own and one more pass
-composes what the window shows (:mod:`.diffview`); screenshots are that picture.
-
-The loop draws only when something changed (a key, the mouse, a resize, an expose,
-the HUD text) or while the light animates; otherwise it sleeps in
-``glfw.wait_events_timeout``. With vsync, at most one frame per display refresh is
-drawn even where the driver does not block in the swap (Xvfb). A minimised window
-(framebuffer 0×0) draws nothing.
-
-A *driver* may step the loop instead of the user: the tests' soak
-(``tests/soak.py``) presses keys, drags, scrolls and resizes through it.
+One resizable window, one moderngl context made from it and one
+:class:`~bumpdemo.rendering.Renderer` owning every technique (:class:`Viewer`). Frames
+are drawn offscreen like headless ones, so screenshots equal headless pictures; with
+D or W on, :mod:`.diffview` composes what the window shows.
 """
 
 from __future__ import annotations
@@ -117,7 +103,15 @@ class Driver(Protocol):
 
 
 class Viewer:
-    """The window, its GL context and renderers, the controls' state, and the loop."""
+    """The window, its GL context and renderers, the controls' state, and the loop.
+
+    A GL 3.3 core, forward-compatible context; frames go into the offscreen
+    :class:`Canvas` of the window's framebuffer size, which is drawn opaque over the
+    window with the HUD blended on top. The loop draws only when something changed (a
+    key, the mouse, a resize, an expose, the HUD text) or the light animates, else it
+    sleeps in ``glfw.wait_events_timeout``; with vsync at most one frame per refresh; a
+    minimised window draws nothing. A :class:`Driver` may step it instead of the user.
+    """
 
     def __init__(self, options: ViewerOptions) -> None:
         check_technique(options.technique)

@@ -1,30 +1,9 @@
 """The viewer's difference view (D) and split view (W), drawn on the GPU.
 
-Both draw the current technique and ``reference`` offscreen, each into its own
-colour texture + **depth texture** (an :class:`~bumpdemo.gl.target.OffscreenTarget`
-with ``depth="texture"``: not the canvas' renderbuffer, so that a shader can read the
-coverage), then one full-screen
-pass (``shaders/diffview/compose.frag``) makes the picture the window shows:
-
-* **heat map**: each pixel's error, the largest channel difference in 8-bit levels,
-  coloured through :func:`bumpdemo.compare.heat_lut` uploaded as a 256×1 texture,
-  over the pixels either frame covered (depth < 1, as ``shot --diff`` measures);
-  outside them :data:`bumpdemo.compare.UNCOVERED`. It equals
-  :func:`bumpdemo.compare.heat_map` of the two frames bit for bit.
-* **split**: the technique left of the divider, the reference right of it.
-
-The HUD's RMSE / p99 / max are :func:`bumpdemo.compare.measure` of the two frames
-read back (the very pixels the pass read), recomputed only when the scene, the
-technique or the size changed, and then at most every :data:`STATS_INTERVAL`
-seconds (the read-back stalls the pipeline; an animated light changes the scene
-every frame). Screenshots in these modes are the composed picture, without HUD,
-colour bar or divider line, like every viewer screenshot: in the difference view
-that is the top of ``shot --diff``'s figure, exactly.
-
-The reference frame is redrawn only when the scene or the size changes (switching
-technique, or the HUD's text changing, reuses it). The frame targets exist only while
-a mode is on (released when both are off); the program and the two small textures
-are made on first use and kept.
+Both draw the technique and ``reference`` offscreen, each with a depth texture, then
+one full-screen pass composes the heat map (equal to :func:`bumpdemo.compare.heat_map`
+bit for bit, over the covered pixels) or the split picture. Screenshots are the
+composed picture, without HUD, colour bar or divider (:class:`DiffView`).
 """
 
 from __future__ import annotations
@@ -103,7 +82,14 @@ def diff_command(command: str) -> str:
 
 
 class DiffView:
-    """The two frames, the compositing pass, the colour bar and the live figures."""
+    """The two frames, the compositing pass, the colour bar and the live figures.
+
+    The reference frame is redrawn only when the scene or the size changes; the HUD's
+    figures are :func:`bumpdemo.compare.measure` of the frames read back, at most every
+    :data:`STATS_INTERVAL` seconds (a read-back stalls the pipeline). The frame targets
+    exist only while a mode is on; the program and the two small textures are made on
+    first use and kept.
+    """
 
     def __init__(self, ctx: moderngl.Context, quad: TexturedQuad) -> None:
         self.ctx = ctx

@@ -1,20 +1,9 @@
 """The viewer's heads-up display: status text rasterised by Pillow, drawn as a quad.
 
-:func:`hud_lines` says what the HUD shows for a :class:`~.controls.ViewState` (pure
-text: technique, the switches *that technique reads* with the values it draws with,
-the light, FPS, the key table).
-:func:`layout` places it: the status in the top-left corner over the frame; the key
-table in a panel to the left, with the frame drawn beside it at the window's aspect,
-so the table never hides the torus. :func:`light_marker` is where the light appears
-on screen (a ring is drawn there). :func:`rasterise`
-turns lines into an RGBA picture with Pillow's default font. :class:`Hud` keeps that
-picture in a texture and re-rasterises only when the text changes, never per frame;
-:class:`TexturedQuad` draws a texture as a screen rectangle given in pixels (the HUD,
-alpha-blended, in the top-left corner; and the offscreen frame, opaque, over the
-whole window).
-
-A line may hold one tab: the text before it is a left column (the keys of the help
-table), aligned across lines, since the default font is proportional.
+:func:`hud_lines` is pure text (technique, the switches it reads, light, FPS, keys);
+:func:`layout` keeps the key table beside the frame, never over the torus. :class:`Hud`
+re-rasterises only when the text changes, never per frame. A line may hold one tab:
+the text before it is a left column, aligned across lines (the font is proportional).
 """
 
 from __future__ import annotations

@@ -1,23 +1,8 @@
 """`emboss`: the article's second program — bump mapping "on any card".
 
-Only texturing, blending and per-vertex lighting, in three passes (article; NeHe
-lesson 22 for the half-intensity maps):
-
-1. half-intensity bump map H0/2, original texture coordinates, no lighting, no
-   blending, depth test writing depth;
-2. half-intensity inverted bump map (1 − H1)/2 at coordinates shifted toward the
-   light, ``glBlendFunc(GL_ONE, GL_ONE)``, ``glDepthFunc(GL_EQUAL)``: the frame
-   buffer now holds ½·(1 + H0 − H1), which never clamps;
-3. colour texture modulated by fixed-function vertex lighting (the `textured`
-   program), ``glBlendFunc(GL_DST_COLOR, GL_SRC_COLOR)`` = 2·src·dst:
-   result = lit colour · (1 + H0 − H1).
-
-A slope rising toward the light (H1 > H0) faces away from it and gets darker, as it
-must. (The article writes the slope as m = H1 − H0 and adds it to the diffuse
-factor; that has the opposite sign. We follow the physics and NeHe: F_d·(1 + H0 − H1).)
-
-The multitexture variant does passes 1 + 2 in one pass with two texture units.
-The emboss path builds only its two grey maps: no normal map, no cube map.
+Only texturing, blending and per-vertex lighting, in three passes (:class:`Emboss`;
+the article, and NeHe lesson 22 for the half-intensity maps), or two with
+multitexture. It builds only its two grey maps: no normal map, no cube map.
 """
 
 from __future__ import annotations
@@ -29,6 +14,14 @@ from ..base import Frame, Technique, frame_uniforms, set_uniforms
 
 
 class Emboss(Technique):
+    """The three passes: (1) H0/2 at the original coordinates, depth test writing depth;
+    (2) (1 − H1)/2 at coordinates shifted toward the light, ``glBlendFunc(GL_ONE,
+    GL_ONE)``, ``glDepthFunc(GL_EQUAL)``: ½·(1 + H0 − H1), never clamped; (3) the colour
+    texture with fixed-function vertex lighting, ``glBlendFunc(GL_DST_COLOR,
+    GL_SRC_COLOR)`` = 2·src·dst. The multitexture variant does passes 1 + 2 in one pass
+    with two units. A slope rising toward the light gets darker: F_d·(1 + H0 − H1), the
+    sign of NeHe and the physics (the article's text writes the opposite)."""
+
     name = "emboss"
     #: 8-bit height maps, as on the card (the report's error budget also draws float ones).
     quantized_heights = True

@@ -1,21 +1,8 @@
 """`reference`: the ground truth — the analytic torus ray-cast per pixel, exactly lit.
 
-No triangles: a quad over the torus' screen-space bounds is drawn, and every
-fragment intersects its view ray with the torus (R, r) itself
-(``shaders/reference/reference.frag`` explains the method and its numerics). At
-the exact hit it evaluates the article's formula in float
-(``shaders/common/exact_shading.glsl``, NumPy twin :mod:`bumpdemo.shading.per_pixel`): texture
-coordinates from the hit's exact (u, v) — the parametrisation and tangent frame of
-:mod:`bumpdemo.geometry` — L and H from the hit point, the float normal map with
-box-filtered float mips at the level given by the exact texture-coordinate
-derivatives, and depth from the hit. Back faces are culled as the mesh techniques
-cull them. ``perpixel`` is the same formula on the triangle mesh; the two differ by
-the mesh's faceting only.
-
-The CPU side (:func:`ray_uniforms`) brings everything into *torus units* (lengths
-over R + r), builds the per-pixel ray steps from the inverse model-view matrix in
-float64, and passes them as double uniforms when the context has
-``GL_ARB_gpu_shader_fp64`` (``fp64`` is then True; float otherwise).
+No triangles: every fragment of a screen quad intersects its view ray with the torus
+(:class:`Reference`). ``perpixel`` is the same formula on the mesh, so the two differ
+by the mesh's faceting only. :func:`ray_uniforms` brings the scene into torus units.
 """
 
 from __future__ import annotations
@@ -95,6 +82,14 @@ def screen_bounds(scene: Scene, aspect: float, size: tuple[int, int]
 
 
 class Reference(Technique):
+    """A quad over the torus' screen bounds; each fragment intersects its view ray with
+    the torus (R, r) itself (``shaders/reference/reference.frag`` explains the method)
+    and evaluates the exact formula (``shaders/common/exact_shading.glsl``) at the hit:
+    exact (u, v) and tangent frame, L and H from the hit point, the float normal map
+    with box-filtered float mips at the level of the exact coordinate derivatives, depth
+    from the hit. Back faces are culled like the mesh techniques'. Rays are in float64
+    and passed as double uniforms where the context has ``GL_ARB_gpu_shader_fp64``."""
+
     name = "reference"
 
     def __init__(self, ctx: moderngl.Context, resources, fp64: bool | None = None  # noqa: ANN001
