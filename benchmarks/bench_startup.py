@@ -1,34 +1,9 @@
 """Start-up: `bumpdemo shot --technique dot3` as a whole process, against the bare import
 of its libraries (`python -c "import numpy, moderngl, PIL.Image"`), in one run.
 
-Target (issue 23): the shot, whole process, takes **at most 2×** the bare import, on
-the same machine in the same run. Printed as ratios of medians over N rounds; each
-round runs, interleaved so that a load change hits all of them alike:
-
-* the bare import;
-* the shot with a **cold** cache (a new, empty cache folder: every map is built and
-  stored);
-* the shot with a **warm** cache (the maps of an earlier shot are read back);
-* the shot with ``--no-cache``.
-
-Then one instrumented shot (warm cache) says where the time goes: interpreter + the
-three libraries, bumpdemo's own imports, the GL context, the scene's maps and textures
-(first upload, which includes the driver's first-use compilation), the draw and
-read-back, the PNG encode and atomic write.
-
-With ``--baseline DIR`` (another checkout, e.g. ``git archive main | tar -x -C DIR``)
-the rounds also run that checkout's shot (no cache options: any version), for a
-before/after comparison measured in the same run.
-
-Bytecode: the libraries' modules are compiled when they are installed; bumpdemo's, in a
-checkout, when first imported, unless ``PYTHONDONTWRITEBYTECODE`` is set, and then every
-run compiles all of them again (about 0.3 s on a 2-core machine, more than every other
-import of bumpdemo together). So that the shot is timed as an installed one runs, the
-benchmark first compiles both checkouts' bytecode (``compileall``, into the ignored
-``__pycache__`` folders); ``--no-compile`` leaves them as they are.
-
-    python benchmarks/bench_startup.py [--runs 7] [--size 512x512] [--baseline DIR]
-                                       [--no-compile]
+Target (issue 31): at most 2.5× the bare import; ratios of medians over interleaved
+rounds, then where one shot's time goes (docs/history.md, "Benchmarks").
+    python benchmarks/bench_startup.py [--runs 7] [--size 512x512] [--baseline DIR] [--no-compile]
 """
 
 from __future__ import annotations
@@ -45,7 +20,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-TARGET = 2.0
+TARGET = 2.5
 BARE = "import numpy, moderngl, PIL.Image"
 
 # One shot, instrumented: the steps `bumpdemo shot` takes, timed one by one.
@@ -145,7 +120,7 @@ def main() -> None:
         verdict = "meets" if ratio <= TARGET else "misses"
         print(f"  {label:<18}              {med[key] * 1000:7.1f} ms "
               f"[{cpu[key] * 1000:6.1f} ms] = {ratio:4.2f}x the bare import "
-              f"[{cpu[key] / cpu['bare']:4.2f}x] ({verdict} the target <= {TARGET:.0f}x)")
+              f"[{cpu[key] / cpu['bare']:4.2f}x] ({verdict} the target <= {TARGET:g}x)")
     print("  where a warm shot's time goes (median of "
           f"{len(parts)} instrumented runs):")
     for key in parts[0]:

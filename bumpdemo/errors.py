@@ -8,6 +8,7 @@ so real bugs still show their traceback.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable
 
 
@@ -41,8 +42,6 @@ def did_you_mean(word: object, candidates: Iterable[str]) -> str:
     every "unknown NAME" message suggests a fix for a typo. Options compare without
     their dashes (``--out`` is not close to ``--set``)."""
     pool = {c.lower().lstrip("-"): c for c in candidates}
-    import difflib  # a typo's path only (2 ms of every start-up otherwise)
-
     close = [pool[c] for c in difflib.get_close_matches(str(word).lower().lstrip("-"),
                                                         list(pool), n=3, cutoff=0.6)]
     if not close:

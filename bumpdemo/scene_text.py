@@ -1,10 +1,8 @@
 """Scenes as text: scene files (TOML) and the ``bumpdemo shot`` command that remakes one.
 
-Both go through the one table of scene settings, :data:`bumpdemo.scene.FIELDS`: a
-scene file holds ``FIELD = value`` lines (TOML values, or the same text ``--set``
-takes), and :func:`shot_command` writes a scene back as ``--set FIELD=VALUE`` for
-every field that differs from the default, so the viewer can print the command that
-reproduces what it shows.
+Both go through :data:`bumpdemo.scene.FIELDS`: a scene file holds ``FIELD = value``
+lines, and :func:`shot_command` writes ``--set FIELD=VALUE`` for every field that
+differs from the default. No field is named here.
 """
 
 from __future__ import annotations
@@ -12,25 +10,18 @@ from __future__ import annotations
 import shlex
 import sys
 from pathlib import Path
-from types import ModuleType
 from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 from .errors import BumpdemoError
 from .files.inputs import display_name, is_stdin, read_input
 from .maps.assets import asset_names
 from .maps.images import open_image
 from .scene import FIELDS, Scene, SceneError, field
-
-
-def _toml() -> ModuleType:
-    """The TOML reader, imported when a scene file is read (a shot without one does
-    not pay for it at start-up)."""
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # pragma: no cover - Python 3.10
-        import tomli as tomllib
-    return tomllib
-
 
 #: A scene file larger than this is not a scene file.
 MAX_SCENE_FILE = 1 << 20
@@ -76,7 +67,6 @@ def read_scene_file(path: str | Path) -> dict[str, Any]:
     except UnicodeDecodeError as exc:
         raise SceneError(f"{name}: not a TOML scene file (not UTF-8 text: byte {exc.start})"
                          ) from None
-    tomllib = _toml()
     try:
         table = tomllib.loads(text.removeprefix(BOM))
     except tomllib.TOMLDecodeError as exc:

@@ -3,8 +3,8 @@
 * The NumPy layers import and work with moderngl and glfw unavailable.
 * No import cycle in the package, function-level imports counted.
 * Function-level imports only for moderngl, glfw and optional extras (and the modules
-  a documented lazy-import table lists: the subcommands in ``bumpdemo.cli``, the
-  sheet in ``bumpdemo.cli.shot``).
+  a documented lazy-import table lists: the subcommands in ``bumpdemo.cli``, dot3's
+  pass plan in ``bumpdemo.techniques.dot3.recipes``).
 * Each vocabulary (technique names, profiles, precisions, mipmap modes, emboss paths,
   backends) is spelled out once; everything else imports it.
 """
@@ -24,11 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "bumpdemo"
 
 #: Top-level modules a function may import lazily: the GL bindings, the window library,
-#: and optional extras (plot, perceptual metric, TOML on 3.10).
-LAZY_ALLOWED = {"moderngl", "glcontext", "glfw", "matplotlib", "flip_evaluator", "tomli",
-                "tomllib",
-                # standard-library modules only a rare path needs (docs/architecture.md)
-                "shutil", "ctypes", "tempfile", "difflib"}
+#: and optional extras (plot, perceptual metric), and ctypes for the report's workers.
+LAZY_ALLOWED = {"moderngl", "glcontext", "glfw", "matplotlib", "flip_evaluator", "ctypes"}
 
 
 def module_name(path: Path) -> str:
@@ -79,8 +76,7 @@ def imports(name: str) -> tuple[tuple[str, bool], ...]:
 #: literal whose values are modules of bumpdemo that it imports on demand, through
 #: importlib. Their edges count as function-level imports (for the cycle check too), and
 #: are the only function-level imports of bumpdemo's own modules allowed.
-LAZY_TABLES = {"bumpdemo.cli": "SUBCOMMANDS", "bumpdemo.cli.shot": "LAZY",
-               "bumpdemo.techniques.dot3.recipes": "LAZY"}
+LAZY_TABLES = {"bumpdemo.cli": "SUBCOMMANDS", "bumpdemo.techniques.dot3.recipes": "LAZY"}
 
 
 def lazy_table(name: str) -> list[str]:

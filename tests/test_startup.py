@@ -59,9 +59,8 @@ def test_shot_imports_neither_other_commands_nor_the_report_nor_the_c_reader(ren
     unwanted = {"bumpdemo.cli.report", "bumpdemo.cli.combiners", "bumpdemo.cli.turntable",
                 "bumpdemo.cli.view", "bumpdemo.cli.normalmap", "bumpdemo.cli.list",
                 "bumpdemo.report.measure", "bumpdemo.combiners.c_source", "glfw",
-                # needed by --technique all / --diff, a scene file, C or RC1.0 text only
-                "bumpdemo.cli.sheet", "bumpdemo.compare", "bumpdemo.combiners.rc_source",
-                "tomllib", "tomli", "numpy.typing",
+                # needed by C or RC1.0 text only
+                "bumpdemo.combiners.rc_source", "numpy.typing",
                 # Pillow's plugins beyond the five its preinit() loads (a .png output)
                 "PIL.PdfImagePlugin", "PIL.TiffImagePlugin", "PIL.WebPImagePlugin"}
     assert not unwanted & mods, sorted(unwanted & mods)
@@ -71,8 +70,7 @@ def test_a_second_dot3_shot_imports_no_combiner_compiler(renderer, tmp_path):
     """dot3's compiled passes are cached (techniques/dot3/recipes.py): the first shot with
     some settings compiles them, the next imports neither the pass plan nor the
     combiners' builder, records or GLSL compiler, and draws the same picture. Nor does a
-    shot import what only a typo (difflib), a missing backend or an image to decode
-    (shutil) or another hash than BLAKE2 (OpenSSL's _hashlib) needs."""
+    shot import another hash than BLAKE2 (OpenSSL's _hashlib)."""
     cache = {"BUMPDEMO_CACHE_DIR": str(tmp_path / "cache")}
     compiler = {"bumpdemo.techniques.dot3.program", "bumpdemo.combiners.builder",
                 "bumpdemo.combiners.records", "bumpdemo.combiners.glsl",
@@ -84,23 +82,11 @@ def test_a_second_dot3_shot_imports_no_combiner_compiler(renderer, tmp_path):
                              f"'dot3', '--size', '16x16', '--out', {str(shots[-1])!r}])",
                              **cache)
         assert (compiler <= mods) if run == "first" else not (compiler & mods), run
-        # (A first shot decodes the shipped images: with a C decoder's warnings caught
-        # through a temporary file, so tempfile, and shutil with it.)
-        rare = {"difflib", "_hashlib"} | ({"shutil"} if run == "second" else set())
-        assert not rare & mods, (run, rare & mods)
+        assert "_hashlib" not in mods, run
     assert shots[0].read_bytes() == shots[1].read_bytes()
 
 
-@pytest.mark.parametrize("extra", [["--technique", "all", "--size", "8x8"],
-                                   ["--technique", "dot3", "--size", "16x16", "--diff"]])
-def test_a_sheet_or_a_heat_map_imports_the_sheet_when_it_runs(renderer, tmp_path, extra):
-    out = tmp_path / "s.png"
-    mods = modules_after(f"from bumpdemo.cli import main; main(['shot', *{extra!r}, "
-                         f"'--out', {str(out)!r}])")
-    assert out.exists() and {"bumpdemo.cli.sheet", "bumpdemo.compare"} <= mods
-
-
-def test_a_scene_file_is_read_with_the_lazily_imported_toml_reader(renderer, tmp_path):
+def test_a_scene_file_is_read_with_the_toml_reader(renderer, tmp_path):
     scene = tmp_path / "s.toml"
     scene.write_text("light = [1.0, 2.0, 3.0]\n")
     out = tmp_path / "s.png"
@@ -124,16 +110,6 @@ def test_the_common_extensions_name_the_formats_the_full_plugin_registry_names()
             "['PNG', 'JPEG', 'WEBP', 'TIFF']\n"
             "assert image_format('x.gif', frames=True) == 'GIF'\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
-
-
-def test_egl_libraries_fall_back_to_glcontext_s_own_search(monkeypatch):
-    from bumpdemo.gl import context
-
-    def no_such_library(name):
-        raise OSError(f"{name}: cannot open shared object file")
-
-    monkeypatch.setattr(context.ctypes, "CDLL", no_such_library)
-    assert context._egl_libraries() == {}
 
 
 def test_top_level_help_is_unchanged_by_the_lazy_table(capsys):

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import importlib
-from types import ModuleType
 
 from ..errors import BumpdemoError
 from ..files.outputs import check_output, check_picture_size, emit, write_image
 from ..gl.context import BACKENDS
 from ..rendering import Renderer
 from ..techniques import REFERENCE, check_technique, technique_names
+from . import sheet
 from .common import (
     BACKEND_HELP,
     add_scene_arguments,
@@ -20,16 +19,6 @@ from .common import (
     technique_name,
     technique_or_all,
 )
-
-#: Imported on first use (a lazy-import table, docs/architecture.md): the sheet and the
-#: heat maps, with the comparison statistics and the caption fonts behind them, are
-#: needed by ``--technique all`` and ``--diff`` only, not by a plain shot.
-LAZY: dict[str, str] = {"sheet": "bumpdemo.cli.sheet"}
-
-
-def _sheet() -> ModuleType:
-    """:mod:`bumpdemo.cli.sheet` (imported now, if it was not yet)."""
-    return importlib.import_module(LAZY["sheet"])
 
 
 def run(args: argparse.Namespace) -> int:
@@ -41,7 +30,6 @@ def run(args: argparse.Namespace) -> int:
         raise BumpdemoError(f"--diff {base} would compare {base} with itself; choose "
                             f"another --technique or --diff")
     target = check_output(args.out)
-    sheet = _sheet() if args.technique == "all" or base is not None else None
     if args.technique == "all" and base is not None:
         bar = sheet.diff_sheet_bar(args.size).shape[0]
         sheet.check_sheet_size(sheet.diff_sheet_count(), args.size, bar)

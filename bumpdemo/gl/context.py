@@ -1,25 +1,17 @@
 """The one place that creates OpenGL contexts for headless frames.
 
-``create_headless_context("auto")`` tries, in order:
-
-1. ``egl`` — Mesa's llvmpipe (or a GPU) through libEGL and a surfaceless display;
-2. ``osmesa`` — Debian ``libosmesa6``: a core-profile context made with
-   ``OSMesaCreateContextAttribs`` and handed to moderngl through a loader built on
-   ``OSMesaGetProcAddress``;
-3. ``native`` — moderngl's own standalone context for the platform: GLX on X11
-   (needs an X server, e.g. Xvfb), CGL on macOS, WGL on Windows;
-4. ``glfw`` — a hidden glfw window's context (any platform glfw supports).
-
-Every renderer draws into its own framebuffer object, so no backend needs a visible
-surface. When none works, the error names each one tried, why it failed, and a fix
-that fits the platform (apt commands only on Debian-like systems). The environment
-variable ``BUMPDEMO_BACKEND`` pins the backend that "auto" means.
+``create_headless_context("auto")`` tries ``egl``, ``osmesa``, ``native`` (moderngl's
+own) and ``glfw`` (a hidden window), in that order; ``BUMPDEMO_BACKEND`` pins what
+"auto" means. When none works, the error names each one tried, why it failed, and a
+fix that fits the platform.
 """
 
 from __future__ import annotations
 
 import ctypes
+import ctypes.util
 import os
+import shutil
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -44,8 +36,6 @@ def debian_like(os_release: Path = Path("/etc/os-release")) -> bool:
     try:
         text = os_release.read_text(errors="replace").lower()
     except OSError:
-        import shutil  # here, not at the top: 5 ms of every shot's start-up
-
         return shutil.which("apt-get") is not None
     ids = [line.split("=", 1)[1].strip().strip('"') for line in text.splitlines()
            if line.startswith(("id=", "id_like="))]
@@ -98,8 +88,6 @@ class _OSMesaLoader:
     """
 
     def __init__(self) -> None:
-        import ctypes.util  # here, not at the top: 10 ms (subprocess, tempfile) of a shot
-
         found = ctypes.util.find_library("OSMesa")
         names = [found] if found else ["libOSMesa.so.8", "libOSMesa.so.6"]  # .6: older Debian
         errors = []
@@ -187,51 +175,9 @@ def _last(errors: list[str]) -> str:
     return errors[-1] if errors else "no reason given"
 
 
-#: The libraries glcontext's EGL backend opens, by their usual Linux sonames.
-_EGL_SONAMES = {"libgl": "libGL.so.1", "libegl": "libEGL.so.1"}
-
-
-def _egl_libraries() -> dict[str, str]:
-    """``libgl``/``libegl`` for glcontext when the usual sonames load, else none (then
-    glcontext finds them itself, with ``ctypes.util.find_library``, which runs
-    ``ldconfig -p`` once per library: 10-20 ms of every shot's start-up). The
-    ``GLCONTEXT_LINUX_LIBGL``/``_LIBEGL`` environment variables still win."""
-    if not sys.platform.startswith("linux"):
-        return {}
-    try:
-        for name in _EGL_SONAMES.values():
-            ctypes.CDLL(name)
-    except OSError:
-        return {}
-    return dict(_EGL_SONAMES)
-
-
-#: glcontext's EGL settings and the environment variables that override them.
-_EGL_ENVIRONMENT = {"libgl": ("GLCONTEXT_LINUX_LIBGL", str),
-                    "libegl": ("GLCONTEXT_LINUX_LIBEGL", str),
-                    "glversion": ("GLCONTEXT_GLVERSION", int),
-                    "device_index": ("GLCONTEXT_DEVICE_INDEX", int)}
-
-
 def _create_egl() -> moderngl.Context:
-    """An EGL context. Where the usual sonames load, glcontext's EGL loader is made here
-    and handed to moderngl: glcontext's own backend lookup imports ``ctypes.util`` (with
-    subprocess and tempfile: 10 ms of a shot) only to find libraries we already named.
-    Its environment variables are read as it reads them."""
-    libs = _egl_libraries()
-    try:
-        from glcontext import egl
-    except ImportError:
-        libs = {}
-    if not libs:
-        return moderngl.create_context(standalone=True, backend="egl", require=GL_REQUIRE,
-                                       **libs)
-    settings: dict[str, Any] = {"mode": "standalone", "glversion": GL_REQUIRE, **libs}
-    for key, (variable, kind) in _EGL_ENVIRONMENT.items():
-        if variable in os.environ:
-            settings[key] = kind(os.environ[variable])
-    return moderngl.create_context(standalone=True, require=GL_REQUIRE,
-                                   context=egl.create_context(**settings))
+    """An EGL context (glcontext finds the libraries; its environment variables apply)."""
+    return moderngl.create_context(standalone=True, backend="egl", require=GL_REQUIRE)
 
 
 def _create(backend: str) -> tuple[moderngl.Context, Any]:
@@ -263,6 +209,13 @@ def create_headless_context(backend: str = "auto") -> moderngl.Context:
     ``backend`` is "auto" (EGL, OSMesa, native, glfw in turn; the environment variable
     ``BUMPDEMO_BACKEND`` can pin it) or one of :data:`BACKENDS`. Raises
     :class:`BackendUnavailable` with one line naming every backend tried.
+
+    The backends: ``egl`` (Mesa's llvmpipe or a GPU through libEGL and a surfaceless
+    display); ``osmesa`` (Debian ``libosmesa6``: a core-profile context from
+    ``OSMesaCreateContextAttribs``, handed to moderngl through a loader built on
+    ``OSMesaGetProcAddress``); ``native`` (moderngl's standalone context: GLX on X11,
+    which needs an X server, CGL on macOS, WGL on Windows); ``glfw`` (a hidden window).
+    Every renderer draws into its own framebuffer, so none needs a visible surface.
     """
     given = ""
     if backend == "auto":

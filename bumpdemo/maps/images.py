@@ -1,19 +1,9 @@
 """Reading images the way every command needs: safely, from the header first.
 
-Conventions used throughout bumpdemo:
-
-* Texture arrays are in **GL row order**: row 0 is t = 0, the *bottom* of the picture.
-  Files are stored top row first, so loading (:mod:`bumpdemo.maps.heightfield`) and
-  :func:`write_png` flip.
-  Rendered frames (``render()``) are the exception: they are ordinary pictures,
-  row 0 at the top, and are written with ``flip=False``.
-* Input files are read through :mod:`bumpdemo.files.inputs` (regular files or stdin only,
-  bounded), then opened by Pillow from memory. The size is checked from the header
-  (:func:`check_image_size`), before anything is decoded.
-* A PNG is checked before it is decoded (:mod:`.pngcheck`): every chunk's CRC, and
-  that the image data holds every row (Pillow fills missing rows with zeros).
-* Output goes through :mod:`bumpdemo.files.outputs` (atomic, formats by extension); the
-  functions here that write are kept for the callers that write PNG.
+Input goes through :mod:`bumpdemo.files.inputs` (regular files or stdin, bounded);
+the size is checked from the header before decoding, and a PNG's structure before
+Pillow reads it (:mod:`.pngcheck`). Texture arrays are in GL row order (row 0 at the
+bottom); rendered frames are ordinary pictures (row 0 at the top).
 """
 
 from __future__ import annotations
@@ -23,6 +13,7 @@ import logging
 import os
 import struct
 import sys
+import tempfile
 import warnings
 import zlib
 from collections.abc import Callable, Iterator
@@ -142,8 +133,6 @@ def c_stderr() -> Iterator[_Said]:
     except OSError:
         yield said
         return
-    import tempfile  # here: tempfile (with shutil and random) is 8 ms of a shot's start
-
     with tempfile.TemporaryFile() as sink:
         os.dup2(sink.fileno(), 2)
         try:
