@@ -26,7 +26,6 @@ from bumpdemo.errors import BackendUnavailable
 from bumpdemo.gl.context import make_current
 from bumpdemo.maps.images import encode_png, write_png
 from bumpdemo.rendering import Renderer
-from tests import zygote
 from tests.helpers import golden_renderer_problem, start_xvfb, stop
 from tests.imagecompare import GOLDEN_TOLERANCE, Tolerance, compare_images, diff_image
 
@@ -74,19 +73,13 @@ for _package in ("bumpdemo", "tests"):
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    """Let Ctrl-C reach the processes the tests start; start the interpreter that forks
-    the tests' `python -m bumpdemo` processes (tests/zygote.py) now, with the
-    environment above, so that it has imported by the first test, and only where tests
-    run: an xdist controller runs none, and a zygote of its own would only take a core
-    from the workers while they start."""
+    """Let Ctrl-C reach the processes the tests start."""
     # A suite started as a background job (`pytest &` in a script: no job control)
     # inherits SIGINT ignored, and so would every process a test starts (an ignored
     # signal stays ignored across exec): the Ctrl-C tests would see a command run on.
     if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         signal.signal(signal.SIGINT, signal.default_int_handler)
-    if os.environ.get("PYTEST_XDIST_WORKER") or not getattr(config.option, "numprocesses",
-                                                           None):
-        zygote.start()
+
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
 FAILURE_DIR = Path(__file__).parent / "_failures"

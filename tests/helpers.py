@@ -64,7 +64,6 @@ from bumpdemo.combiners import (
 from bumpdemo.report.cases import all_configs
 from bumpdemo.report.measure import Measurement
 from bumpdemo.scene import Scene
-from tests import zygote
 
 
 def png_chunk(kind: bytes, data: bytes) -> bytes:
@@ -348,8 +347,17 @@ def run_bumpdemo_process(*args: object, cwd: str | os.PathLike[str] | None = Non
         kwargs["input"] = stdin.decode() if text else stdin
     elif "stdin" not in popen:
         kwargs["stdin"] = subprocess.DEVNULL
-    return zygote.run([sys.executable, "-m", "bumpdemo", *map(str, args)], cwd=cwd,
-                      env=full, text=text, timeout=timeout, **kwargs)
+    return run_process([sys.executable, "-m", "bumpdemo", *map(str, args)], cwd=cwd,
+                       env=full, text=text, timeout=timeout, **kwargs)
+
+
+def run_process(args: Sequence[str], *, closed: Sequence[int] = (),
+                **kwargs: object) -> subprocess.CompletedProcess:
+    """:func:`subprocess.run`, with the descriptors in ``closed`` (1: stdout) closed in
+    the child before it starts."""
+    if closed:
+        kwargs["preexec_fn"] = lambda: [os.close(fd) for fd in closed]
+    return subprocess.run(list(args), **kwargs)  # type: ignore[call-overload]
 
 
 def assert_one_line_error(proc: subprocess.CompletedProcess, needle: str) -> None:
@@ -491,7 +499,7 @@ class ViewerProcess:
     def __init__(self, display: str, cwd: Path, *args: str,
                  program: tuple[str, ...] = ("-m", "bumpdemo", "view")) -> None:
         self.display = display
-        self.proc = zygote.popen(
+        self.proc = subprocess.Popen(
             [sys.executable, *program, *args], cwd=cwd, env=display_env(display),
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.window = self._wait_for_window()

@@ -29,7 +29,6 @@ from bumpdemo.maps.mipmaps import normal_map_mip_chain
 from bumpdemo.maps.normalmap import normal_map_rgba
 from bumpdemo.scene import Scene
 from bumpdemo.techniques import TECHNIQUES
-from tests import zygote
 from tests.helpers import run_bumpdemo
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -270,7 +269,7 @@ def test_full_disk(tmp_path, reference_shot):
 
 
 def test_two_processes_writing_the_same_keys_at_once(tmp_path, folder, reference_shot):
-    procs = [zygote.popen(
+    procs = [subprocess.Popen(
         [sys.executable, "-m", "bumpdemo", "shot", "--technique", "dot3", "--size", "40x32",
          "--out", str(tmp_path / f"p{i}.png")], stdout=subprocess.PIPE,
         stderr=subprocess.PIPE, text=True) for i in range(3)]

@@ -1,17 +1,16 @@
-"""The command line: shot, and every error path (exit 2, one line, no file left).
+"""The command line: shot, and every error path (exit 2, one line, no file left)."""
 
-| case                         | command                                   |
-|------------------------------|-------------------------------------------|
-| unknown technique            | shot --technique phong                    |
-| bad size (text, zero, huge)  | shot --size big / 0x10 / 99999x2          |
-| bad light                    | shot --light 1,2 / 1,nan,2                |
-| missing / non-image file     | shot --heightfield missing.png / notes.txt|
-| output folder missing        | shot --out nowhere/x.png                  |
-| output is a folder           | shot --out tmp/                           |
-| output folder read-only      | shot --out ro/x.png                       |
-| unknown backend              | shot --backend vulkan                     |
-| unknown subcommand           | frobnicate                                |
-"""
+# | case                         | command                                   |
+# |------------------------------|-------------------------------------------|
+# | unknown technique            | shot --technique phong                    |
+# | bad size (text, zero, huge)  | shot --size big / 0x10 / 99999x2          |
+# | bad light                    | shot --light 1,2 / 1,nan,2                |
+# | missing / non-image file     | shot --heightfield missing.png / notes.txt|
+# | output folder missing        | shot --out nowhere/x.png                  |
+# | output is a folder           | shot --out tmp/                           |
+# | output folder read-only      | shot --out ro/x.png                       |
+# | unknown backend              | shot --backend vulkan                     |
+# | unknown subcommand           | frobnicate                                |
 
 from __future__ import annotations
 
@@ -125,7 +124,7 @@ def test_existing_output_is_replaced_only_by_a_complete_file(tmp_path, monkeypat
 
 
 def test_unknown_subcommand():
-    assert_one_line_error(run_bumpdemo_process("frobnicate"), "unknown command")
+    assert_one_line_error(run_cli("frobnicate"), "unknown command")
 
 
 def test_help_lists_subcommands():

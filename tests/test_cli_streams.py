@@ -1,21 +1,17 @@
 """Text on stdout keeps the promise, run as a new user runs bumpdemo: a real process,
-real pipes and special files (docs/cli.md, "Streams").
+real pipes and special files (docs/cli.md, "Streams")."""
 
-| case                                   | expected                                   |
-|----------------------------------------|--------------------------------------------|
-| the reader closed the pipe (``| head``) | quiet: status 141, nothing on stderr       |
-| ``| head -1`` in a shell, repeatedly    | never a traceback; status 0 or 141         |
-| stdout is /dev/full                    | one line ``stdout: cannot write``, 2       |
-| stdout closed (``>&-``)                | one line ``stdout is closed``, 2           |
-| stderr is /dev/full (progress, notes)  | the command still succeeds                 |
-
-The processes are forked from the tests' warm interpreter (tests/zygote.py), which
-tests/test_zygote.py holds to a new one; the shell pipelines start a new interpreter.
-
-Each command that writes text is one parameter: help (top level and a subcommand),
-``list``, ``combiners --print c``, ``compare`` (``--json``), ``cache info``,
-``completion bash``.
-"""
+# | case                                   | expected                                   |
+# |----------------------------------------|--------------------------------------------|
+# | the reader closed the pipe (``| head``) | quiet: status 141, nothing on stderr       |
+# | ``| head -1`` in a shell, repeatedly    | never a traceback; status 0 or 141         |
+# | stdout is /dev/full                    | one line ``stdout: cannot write``, 2       |
+# | stdout closed (``>&-``)                | one line ``stdout is closed``, 2           |
+# | stderr is /dev/full (progress, notes)  | the command still succeeds                 |
+#
+# Each command that writes text is one parameter: help (top level and a subcommand),
+# ``list``, ``combiners --print c``, ``compare`` (``--json``), ``cache info``,
+# ``completion bash``.
 
 from __future__ import annotations
 
@@ -28,7 +24,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests import zygote
+from tests.helpers import run_process
 
 ROOT = Path(__file__).resolve().parents[1]
 CLOSED_PIPE = 141  # 128 + SIGPIPE, bumpdemo.files.outputs.EXIT_CLOSED_PIPE
@@ -68,8 +64,8 @@ def env(tmp: Path) -> dict[str, str]:
 
 def bumpdemo(args: list[str], tmp: Path, **kw: object) -> subprocess.CompletedProcess[bytes]:
     kw.setdefault("stderr", subprocess.PIPE)
-    return zygote.run([sys.executable, "-m", "bumpdemo", *args], env=env(tmp), cwd=tmp,
-                      timeout=120, **kw)
+    return run_process([sys.executable, "-m", "bumpdemo", *args], env=env(tmp), cwd=tmp,
+                       timeout=120, **kw)
 
 
 def one_error_line(proc: subprocess.CompletedProcess[bytes], needle: str) -> None:

@@ -1,7 +1,7 @@
 """bumpdemo.compare (statistics, tolerance, heat maps) and the ``bumpdemo compare`` command.
 
 The statistics are checked against an independent float64 NumPy computation written
-out here; the command through subprocesses (identical → 0, different → 1 with the
+out here; the command run in-process (identical → 0, different → 1 with the
 right figures, bad input → 2 and one line). ``shot --diff`` is checked against the
 module on frames this process renders itself.
 """

@@ -45,7 +45,6 @@ from PIL import Image
 
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.maps.heightfield import load_color_texture, load_heightfield
-from tests import zygote
 from tests.helpers import (
     IS_ROOT,
     assert_one_line,
@@ -53,6 +52,7 @@ from tests.helpers import (
     fake_measurement,
     old_report,
     run_bumpdemo,
+    run_process,
 )
 from tests.helpers import bumpdemo_main as main  # in-process: (status, stdout, stderr)
 
@@ -82,8 +82,8 @@ def run(*args: str, cwd: Path | None = None, timeout: float = 30,
         **kw) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     env.pop("DISPLAY", None)
-    return zygote.run([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=env,
-                      timeout=timeout, capture_output=kw.pop("capture_output", True), **kw)
+    return run_process([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=env,
+                       timeout=timeout, capture_output=kw.pop("capture_output", True), **kw)
 
 
 def leftovers(folder: Path) -> list[str]:

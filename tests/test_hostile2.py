@@ -43,7 +43,6 @@ from PIL import Image
 
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.scene import MAX_MAGNITUDE, Scene, SceneError
-from tests import zygote
 from tests.helpers import (
     IS_ROOT,
     assert_one_line,
@@ -51,6 +50,7 @@ from tests.helpers import (
     fake_measurement,
     old_report,
     run_bumpdemo,
+    run_process,
 )
 from tests.helpers import bumpdemo_main as main  # in-process: (status, stdout, stderr)
 
@@ -65,9 +65,9 @@ def bumpdemo(*args: str, cwd: Path, timeout: float = 60, env: dict[str, str] | N
     """``python -m bumpdemo ARGS`` as a process of its own (no display)."""
     full = dict(os.environ, PYTHONPATH=str(ROOT), **(env or {}))
     full.pop("DISPLAY", None)
-    return zygote.run([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=full,
-                      input=stdin, capture_output=True, timeout=timeout,
-                      **({} if stdin is not None else {"stdin": subprocess.DEVNULL}))
+    return run_process([sys.executable, "-m", "bumpdemo", *args], cwd=cwd, env=full,
+                       input=stdin, capture_output=True, timeout=timeout,
+                       **({} if stdin is not None else {"stdin": subprocess.DEVNULL}))
 
 
 def no_alarm_hang(seconds: int = 10):  # noqa: ANN201
@@ -240,10 +240,10 @@ def test_B_variant_scene_from_a_terminal_stdin_is_one_line(tmp_path):
 
     parent, child = pty.openpty()
     try:
-        proc = zygote.run([sys.executable, "-m", "bumpdemo", "shot", "--scene", "-",
-                           "--out", "o.png"], cwd=tmp_path, stdin=child,
-                          env=dict(os.environ, PYTHONPATH=str(ROOT)),
-                          capture_output=True, timeout=60)
+        proc = run_process([sys.executable, "-m", "bumpdemo", "shot", "--scene", "-",
+                            "--out", "o.png"], cwd=tmp_path, stdin=child,
+                           env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                           capture_output=True, timeout=60)
     finally:
         os.close(parent)
         os.close(child)

@@ -65,8 +65,7 @@ from bumpdemo.report.output import (
     write_report,
 )
 from bumpdemo.techniques import TECHNIQUES
-from tests import zygote
-from tests.helpers import run_bumpdemo
+from tests.helpers import run_bumpdemo, run_process
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -74,8 +73,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
     path = os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))
     env = dict(os.environ, PYTHONPATH=path, MPLBACKEND="Agg")
-    return zygote.run([sys.executable, "-m", "bumpdemo", *args], capture_output=True,
-                      text=True, env=env, timeout=120)
+    return run_process([sys.executable, "-m", "bumpdemo", *args], capture_output=True,
+                       text=True, env=env, timeout=120)
 
 
 # ---- the quick report, end to end ------------------------------------------------------

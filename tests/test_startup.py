@@ -172,7 +172,7 @@ def test_the_quick_exit_loses_no_output_and_keeps_the_status(renderer, tmp_path)
     piped = run_bumpdemo_process("shot", *args, "--out", "-", text=False)
     assert piped.returncode == 0 and piped.stderr == b""
     (tmp_path / "f.png").write_bytes(b"")
-    assert run_bumpdemo_process("shot", *args, "--out", tmp_path / "f.png").returncode == 0
+    assert run_bumpdemo("shot", *args, "--out", tmp_path / "f.png").returncode == 0
     assert piped.stdout == (tmp_path / "f.png").read_bytes()
     long = run_bumpdemo_process("completion", "bash")
     assert long.returncode == 0 and long.stdout == run_bumpdemo("completion", "bash").stdout
