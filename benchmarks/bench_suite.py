@@ -1,7 +1,7 @@
 """The test suite of a pinned old main and of this checkout, side by side in one run.
 
 Target: this checkout's suite at most 1.25x the old one's wall time (old: 2ee21d9, the
-main before the test zygote left). Runs alternate old, new, old, new; the old tree is
+main this target was set against). Runs alternate old, new, old, new; the old tree is
 a detached git worktree. ``--whole``: the whole suites; default: the tests both collect.
 """
 
