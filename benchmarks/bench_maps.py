@@ -10,7 +10,12 @@ measured in the same process, and the ratio is printed::
     python benchmarks/bench_maps.py [--size 1024] [--cube 128] [--repeat 7]
 
 It also prints the accuracy ranking of the differencing methods that chose
-``normalmap.DEFAULT_METHOD``.
+``normalmap.DEFAULT_METHOD``. With ``--disk`` it prints instead, for every map a frame
+can need (default scene and the largest allowed maps), its build time and the time to
+load it back from the disk cache: the figures behind ``maps.cached.MIN_DISK_SECONDS``
+(docs/usage.md)::
+
+    python benchmarks/bench_maps.py --disk [--repeat 3]
 """
 
 from __future__ import annotations
@@ -77,13 +82,14 @@ def simple_cubemap(size: int) -> np.ndarray:
 # ----------------------------------------------------------------------------- timing
 
 
-def median_ms(fn: Callable[[], object], repeat: int) -> float:
+def median_ms(fn: Callable[[], object], repeat: int,
+              clock: Callable[[], float] = time.perf_counter) -> float:
     fn()  # warm up (first-touch allocations, imports)
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return float(np.median(times) * 1e3)
 
 
@@ -99,12 +105,103 @@ def method_ranking(size: int = 128) -> list[tuple[str, float, float]]:
     return sorted(rows, key=lambda r: r[1])
 
 
+def disk_table(repeat: int) -> None:
+    """Build and disk-load times of each map (files/cache.py's store and load), in CPU
+    time (steadier than wall time on a shared machine); then whole ``bumpdemo shot``
+    processes with a cold cache, a warm one and ``--no-cache``."""
+    import os
+    import subprocess
+    import tempfile
+
+    from PIL import Image
+
+    from bumpdemo.files import cache as disk
+    from bumpdemo.maps.emboss import emboss_mip_chains
+    from bumpdemo.maps.heightfield import load_color_texture, load_heightfield
+    from bumpdemo.maps.mipmaps import float_mip_chain, normal_map_mip_chain
+    from bumpdemo.maps.normalmap import normal_map_rgba
+    from bumpdemo.techniques.dot3.recipes import compile_recipes
+
+    assets = Path(__file__).resolve().parent.parent / "assets"
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ["BUMPDEMO_CACHE_DIR"] = tmp
+        os.environ.pop("BUMPDEMO_CACHE", None)
+        big = {kind: Path(tmp) / f"{kind}2048.png" for kind in ("height", "color")}
+        for kind, path in big.items():
+            with Image.open(assets / f"bricks_{kind}.png") as im:
+                im.resize((2048, 2048), Image.Resampling.BICUBIC).save(path)
+        rows: list[tuple[str, Callable[[], object]]] = []
+        for h_src, c_src in (("bricks", assets / "bricks_color.png"),
+                             (big["height"], big["color"])):
+            h = load_heightfield(h_src)
+            side = h.shape[0]
+            rows += [
+                (f"height field {side}² (PNG decode)", lambda s=h_src: load_heightfield(s)),
+                (f"colour texture {side}² (PNG decode)",
+                 lambda s=c_src: load_color_texture(s)),
+                (f"normal-map mip chain {side}²",
+                 lambda h=h: normal_map_mip_chain(normal_map_rgba(h, SCALE), "signed")),
+                (f"float normal chain {side}²",
+                 lambda h=h: float_mip_chain(normal_map(h, SCALE).vectors)),
+                (f"emboss chains {side}²", lambda h=h: emboss_mip_chains(h)),
+            ]
+        rows += [(f"cube map 6×{n}²", lambda n=n: normalization_cubemap(n))
+                 for n in (64, 128, 256, 512, 1024, 2048)]
+        cpu = time.process_time
+        print(f"maps: build, and load from the disk cache; median of {repeat} runs "
+              "(ms of CPU time)")
+        print(f"{'map':<36}{'build':>9}{'disk load':>11}{'MB':>7}")
+        for name, build in rows:
+            built = build()
+            arrays = ([built] if isinstance(built, np.ndarray) else
+                      [a for part in built for a in (part if isinstance(part, list) else
+                                                     [part])])
+            disk.store(name, arrays)
+            assert disk.load(name) is not None, name
+            mb = sum(a.nbytes for a in arrays) / 2**20
+            print(f"{name:<36}{median_ms(build, repeat, cpu):>9.1f}"
+                  f"{median_ms(lambda k=name: disk.load(k), repeat, cpu):>11.1f}{mb:>7.1f}")
+        passes = median_ms(lambda: compile_recipes("geforce3", True, True, "float", 8),
+                           repeat, cpu)
+        print(f"{'dot3 passes compiled (GLSL, in-process)':<36}{passes:>9.1f}")
+        print(f"whole `bumpdemo shot -t dot3 -s 64x64`, median of {repeat} runs "
+              "(ms wall [CPU])")
+        env = {**os.environ, "PYTHONPATH": str(assets.parent)}
+        for label, extra in (("default scene", []), ("cube_size=2048, 2048² height field",
+                             ["--set", "cube_size=2048", "--heightfield", str(big["height"]),
+                              "--texture", str(big["color"])])):
+            shot = [sys.executable, "-m", "bumpdemo", "shot", "-t", "dot3", "-s", "64x64",
+                    "-o", str(Path(tmp) / "s.png"), *extra]
+            warm = {**env, "BUMPDEMO_CACHE_DIR": str(Path(tmp) / f"warm-{len(extra)}")}
+            subprocess.run(shot, env=warm, check=True, stdout=subprocess.DEVNULL)
+            times: dict[str, list[tuple[float, float]]] = {"cold": [], "warm": [],
+                                                           "--no-cache": []}
+            for i in range(repeat):
+                for kind, cmd, e in (
+                        ("cold", shot, {**env, "BUMPDEMO_CACHE_DIR": str(Path(tmp) / f"c{i}")}),
+                        ("warm", shot, warm), ("--no-cache", [*shot, "--no-cache"], env)):
+                    before = os.times()
+                    t0 = time.perf_counter()
+                    subprocess.run(cmd, env=e, check=True, stdout=subprocess.DEVNULL)
+                    wall = time.perf_counter() - t0
+                    after = os.times()
+                    times[kind].append((wall, after.children_user + after.children_system
+                                        - before.children_user - before.children_system))
+            print(f"  {label:<36}" + "  ".join(
+                f"{kind} {np.median([w for w, _ in v]) * 1e3:6.0f} "
+                f"[{np.median([c for _, c in v]) * 1e3:5.0f}]" for kind, v in times.items()))
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--size", type=int, default=1024, help="height field side (default 1024)")
     p.add_argument("--cube", type=int, default=128, help="cube map face size (default 128)")
     p.add_argument("--repeat", type=int, default=7, help="runs per measurement (default 7)")
+    p.add_argument("--disk", action="store_true", help="the disk cache's figures instead")
     args = p.parse_args(argv)
+    if args.disk:
+        disk_table(args.repeat)
+        return 0
 
     rng = np.random.default_rng(0)
     height = rng.random((args.size, args.size), dtype=np.float32)

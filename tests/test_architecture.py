@@ -79,8 +79,7 @@ def imports(name: str) -> tuple[tuple[str, bool], ...]:
 #: literal whose values are modules of bumpdemo that it imports on demand, through
 #: importlib. Their edges count as function-level imports (for the cycle check too), and
 #: are the only function-level imports of bumpdemo's own modules allowed.
-LAZY_TABLES = {"bumpdemo.cli": "SUBCOMMANDS", "bumpdemo.cli.shot": "LAZY",
-               "bumpdemo.techniques.dot3.recipes": "LAZY"}
+LAZY_TABLES = {"bumpdemo.cli": "SUBCOMMANDS", "bumpdemo.cli.shot": "LAZY"}
 
 
 def lazy_table(name: str) -> list[str]:

@@ -1,10 +1,11 @@
-"""The on-disk cache of built maps (bumpdemo.files.cache, bumpdemo.maps.cached).
+"""The disk cache of slow maps (bumpdemo.files.cache) and the memo (bumpdemo.maps.cached).
 
 Promises: a picture from cached maps is byte-identical to one from fresh maps; a
 damaged entry is rebuilt, never trusted; a cache that cannot be used (read-only, a
 file in its place, a full disk, two writers at once) changes nothing but the time —
 same picture, no traceback, nothing on stderr; ``--no-cache`` and ``BUMPDEMO_CACHE=off``
-neither read nor write; the tests never touch the user's real cache.
+neither read nor write; only maps slower than MIN_DISK_SECONDS are written, never
+shader text; the tests never touch the user's real cache.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import json
 import os
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +36,16 @@ from tests.helpers import run_bumpdemo
 
 ROOT = Path(__file__).resolve().parents[1]
 IS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
+
+
+@pytest.fixture(autouse=True)
+def every_map_stored(monkeypatch) -> Iterator[None]:
+    """Every map is stored whatever its build time (so that the store's promises are
+    tested on small, fast maps), with an empty memo before and after each test."""
+    monkeypatch.setattr(cached, "MIN_DISK_SECONDS", 0.0)
+    cached.forget()
+    yield
+    cached.forget()
 
 
 @pytest.fixture
@@ -84,11 +96,13 @@ def test_every_cached_map_equals_the_fresh_one_cold_and_warm(folder):
     def through_cache() -> dict[str, list[np.ndarray]]:
         return {"height": [cached.heightfield_of("rivets")],
                 "color": [cached.color_texture_of(ROOT / "assets" / "rivets_color.png")],
-                "normal": cached.normal_map_chain(height, 4.0, "signed"),
+                "normal": cached.normal_map_chain("rivets", None, 4.0, "signed"),
                 "cube": [cached.cube_map_faces(32)],
-                "emboss": [*sum(cached.emboss_chains(height), [])]}
+                "emboss": [*sum(cached.emboss_chains("rivets", None), [])]}
 
-    for run in ("cold", "warm"):
+    for run in ("cold", "warm", "memo"):
+        if run != "memo":
+            cached.forget()  # a new process: "warm" reads every map back from disk
         got = through_cache()
         for name, arrays in fresh.items():
             assert len(got[name]) == len(arrays), (run, name)
@@ -99,9 +113,35 @@ def test_every_cached_map_equals_the_fresh_one_cold_and_warm(folder):
         assert len(entries(folder)) == 5, run
 
 
+def test_a_fast_map_is_not_written_and_a_slow_one_is(folder, monkeypatch):
+    monkeypatch.setattr(cached, "MIN_DISK_SECONDS", 3600.0)
+    cached.cube_map_faces(16)
+    assert entries(folder) == []
+    cached.forget()
+    monkeypatch.setattr(cached, "MIN_DISK_SECONDS", 0.0)
+    cached.cube_map_faces(16)
+    assert len(entries(folder)) == 1
+
+
+def test_the_memo_builds_each_value_once_and_keeps_it(folder, monkeypatch):
+    builds = []
+    real = cached.cubemap.normalization_cubemap
+    monkeypatch.setattr(cached.cubemap, "normalization_cubemap",
+                        lambda size: builds.append(size) or real(size))
+    monkeypatch.setenv("BUMPDEMO_CACHE", "off")
+    first = cached.cube_map_faces(8)
+    assert cached.cube_map_faces(8) is first and builds == [8]
+    cached.cube_map_faces(4)
+    assert builds == [8, 4]
+    monkeypatch.setattr(cached, "MAX_MEMORY", first.nbytes)  # room for one of them
+    cached.cube_map_faces(2)
+    assert cached.cube_map_faces(8) is not first and builds == [8, 4, 2, 8]
+
+
 def render_pictures() -> list[bytes]:
     from bumpdemo import Renderer
 
+    cached.forget()  # as in a new process: maps from the disk cache or built
     with Renderer() as r:  # a fresh context: nothing kept from an earlier render
         return [r.render(Scene(heightfield=h), t, (48, 40)).tobytes()
                 for h in ("rivets", "stone") for t in TECHNIQUES]
@@ -120,9 +160,11 @@ def test_pictures_from_cached_maps_are_bit_identical(folder, renderer, monkeypat
 
 def shot(tmp_path: Path, name: str, *extra: str, env: dict[str, str] | None = None
          ) -> subprocess.CompletedProcess:
-    """A 40×32 dot3 shot, in-process (tests.helpers.run_bumpdemo: nothing of an earlier
-    shot is kept in memory, the cache is on disk only); ``env`` for this shot."""
+    """A 40×32 dot3 shot, in-process (tests.helpers.run_bumpdemo) after emptying the memo:
+    nothing of an earlier shot is kept in memory, the cache is on disk only; ``env``
+    for this shot."""
     out = tmp_path / name
+    cached.forget()
     return run_bumpdemo("shot", "--technique", "dot3", "--size", "40x32", "--out", str(out),
                         *extra, env=env)
 
@@ -270,10 +312,12 @@ def test_full_disk(tmp_path, reference_shot):
 
 
 def test_two_processes_writing_the_same_keys_at_once(tmp_path, folder, reference_shot):
+    every_map = ("import bumpdemo.maps.cached as c; c.MIN_DISK_SECONDS = 0.0; "
+                 "from bumpdemo.cli import main; raise SystemExit(main(["
+                 "'shot', '--technique', 'dot3', '--size', '40x32', '--out', {!r}]))")
     procs = [zygote.popen(
-        [sys.executable, "-m", "bumpdemo", "shot", "--technique", "dot3", "--size", "40x32",
-         "--out", str(tmp_path / f"p{i}.png")], stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE, text=True) for i in range(3)]
+        [sys.executable, "-c", every_map.format(str(tmp_path / f"p{i}.png"))],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for i in range(3)]
     for i, p in enumerate(procs):
         _, err = p.communicate(timeout=120)
         assert p.returncode == 0 and err == "", err
@@ -314,9 +358,10 @@ def test_cache_info_and_clear(folder, capsys):
     assert len(err.strip().splitlines()) == 1 and "error" in err
 
 
-def test_resampled_image_is_not_cached_and_warns_every_time(folder, tmp_path):
+def test_resampled_image_is_not_stored_and_warns_in_every_process(folder, tmp_path):
     Image.fromarray(np.full((24, 40), 90, np.uint8)).save(tmp_path / "h.png")
     for _ in range(2):
+        cached.forget()  # a new process
         with pytest.warns(UserWarning, match="resampl"):
             h = cached.heightfield_of(tmp_path / "h.png")
         assert h.shape == (32, 64)
@@ -331,27 +376,21 @@ def test_a_changed_file_is_a_new_key(folder, tmp_path):
     assert cached.heightfield_of(path).max() == pytest.approx(200 / 255)
 
 
-def test_cached_dot3_passes_equal_the_compiled_ones_and_bad_ones_are_made_again(folder):
-    """dot3's compiled passes (techniques/dot3/recipes.py) come back from the cache equal
-    to freshly compiled ones, for every profile, with and without specular and cube
-    map; an entry that decodes (checksum right) but is not a list of well-formed passes
-    is compiled again and replaced."""
+def test_dot3_passes_are_compiled_in_process_once_and_never_stored(folder, tmp_path):
+    """dot3's pass recipes (GLSL and draw state) are compiled once per settings and
+    process, equal to freshly compiled ones, and the disk never holds them: a dot3 shot
+    whose every map is on disk writes nothing more."""
     from bumpdemo.techniques.dot3 import recipes
 
     settings = [(profile, specular, cube, precision, 8 if specular else None)
                 for profile in ("geforce3", "geforce256") for specular in (True, False)
                 for cube in (True, False) for precision in ("float", "geforce")][::3]
     for s in settings:
-        fresh = recipes.compile_recipes(*s)
-        assert recipes.pass_recipes(*s) == fresh  # cold: compiled and stored
-        assert recipes.pass_recipes(*s) == fresh  # warm: read back
-    assert len(entries(folder)) == len(settings)
-    key = f"dot3-passes {recipes.code_version()} {settings[0]!r}"
-    fresh = recipes.compile_recipes(*settings[0])
-    good = json.loads(bytes(recipes._encode(fresh)[0]))
-    for bad in ([], [{"fragment": 1}], [{**good[0], "blend": ["ONE"]}],
-                [{**good[0], "extra": 1}], [{**good[0], "vertex_defines": {"X": 1.5}}],
-                {"not": "a list"}, "text"):
-        cache.store(key, [np.frombuffer(json.dumps(bad).encode(), np.uint8).copy()])
-        assert recipes.pass_recipes(*settings[0]) == fresh, bad
-        assert recipes._decode(cache.load(key)) == fresh  # replaced by a good entry
+        first = recipes.pass_recipes(*s)
+        assert first == recipes.compile_recipes(*s)
+        assert recipes.pass_recipes(*s) is first
+    assert entries(folder) == []
+    assert shot(tmp_path, "a.png").returncode == 0
+    stored = entries(folder)
+    assert stored and shot(tmp_path, "b.png", "--set", "specular=false").returncode == 0
+    assert entries(folder) == stored  # the same maps: no recipe entry

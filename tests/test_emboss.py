@@ -114,7 +114,7 @@ def test_light_exactly_on_a_vertex_is_no_special_case(renderer):
 def test_emboss_builds_no_normal_map_or_cube_map(make_renderer):
     with make_renderer() as r:
         r.render(Scene(), "emboss", (32, 32))
-        assert set(r.resources.filled()) == {"mesh", "height", "emboss_maps", "color_texture"}
+        assert set(r.resources.filled()) == {"mesh", "emboss_maps", "color_texture"}
 
 
 def test_bump_detail_has_the_sign_of_the_reference():

@@ -5,18 +5,25 @@ uniforms written only when they change — each against the uncached computation
 missing from the key would leave a stale picture, so every field of the key, and the
 light and the size, is changed here and the values compared with the scene's own
 methods. :meth:`SceneResources.source_key` looks at the file only when the scene names
-another one (or after ``reload``); :func:`set_uniforms` skips a write of the value it
-wrote last, but still refuses a missing uniform.
+another one (or after ``reload``); after a scene's first frame no cache touches the
+disk; :func:`set_uniforms` skips a write of the value it wrote last, but still refuses
+a missing uniform.
 """
 
 from __future__ import annotations
+
+import builtins
+import os
 
 import numpy as np
 import pytest
 from PIL import Image
 
+from bumpdemo.files import cache as disk
 from bumpdemo.gl import scene_cache
+from bumpdemo.maps import cached
 from bumpdemo.scene import Scene
+from bumpdemo.techniques import TECHNIQUES
 from bumpdemo.techniques.base import VIEW_FIELDS, Frame, MissingUniform, set_uniforms
 
 CHANGES = {
@@ -76,6 +83,45 @@ def test_source_key_looks_at_the_file_only_when_the_source_changes(tmp_path, mon
     resources.reload()
     assert resources.source_key("heightfield", str(path)) == real(str(path))
     assert len(calls) == 4
+
+
+def test_after_the_first_frame_no_cache_touches_the_disk(make_renderer, monkeypatch,
+                                                         tmp_path):
+    """Every technique's second frame, and every frame of a second renderer in the same
+    process, draw without a file lookup, a disk-cache read or write."""
+    monkeypatch.setenv("BUMPDEMO_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("BUMPDEMO_CACHE", raising=False)
+    monkeypatch.setattr(disk, "_disabled", False)
+    monkeypatch.setattr(cached, "MIN_DISK_SECONDS", 0.0)  # every map on disk too
+    cached.forget()
+    scene = Scene(heightfield="stone", cube_size=16)
+    first = make_renderer()
+    for technique in TECHNIQUES:
+        first.render(scene, technique, (24, 16))
+    assert os.listdir(tmp_path / "cache")  # the maps were stored
+    calls: list[tuple] = []
+
+    def spy(module: object, name: str) -> None:
+        real = getattr(module, name)
+        monkeypatch.setattr(module, name, lambda *a, **k: calls.append((name, a))
+                            or real(*a, **k))
+
+    for module, name in ((disk, "load"), (disk, "store"), (os, "open"), (os, "stat"),
+                         (builtins, "open"), (cached, "file_digest")):
+        spy(module, name)
+    try:
+        for technique in TECHNIQUES:
+            first.render(scene, technique, (24, 16))
+        assert calls == []
+        second = make_renderer()
+        for technique in TECHNIQUES:
+            second.render(scene, technique, (24, 16))
+        assert not [c for c in calls if c[0] in ("load", "store", "file_digest")], calls
+        second.close()
+    finally:
+        first.close()
+        monkeypatch.undo()
+        cached.forget()
 
 
 def test_set_uniforms_writes_only_changes_and_still_refuses_a_missing_one(gl_ctx):

@@ -67,12 +67,12 @@ def test_shot_imports_neither_other_commands_nor_the_report_nor_the_c_reader(ren
     assert not unwanted & mods, sorted(unwanted & mods)
 
 
-def test_a_second_dot3_shot_imports_no_combiner_compiler(renderer, tmp_path):
-    """dot3's compiled passes are cached (techniques/dot3/recipes.py): the first shot with
-    some settings compiles them, the next imports neither the pass plan nor the
-    combiners' builder, records or GLSL compiler, and draws the same picture. Nor does a
-    shot import what only a typo (difflib), a missing backend or an image to decode
-    (shutil) or another hash than BLAKE2 (OpenSSL's _hashlib) needs."""
+def test_dot3_shots_compile_their_passes_in_process_and_import_no_rare_path(renderer,
+                                                                            tmp_path):
+    """dot3's passes are compiled in the process that draws them (never read from disk:
+    techniques/dot3/recipes.py), so every dot3 shot imports the combiner compiler, and
+    two shots draw the same picture. Nor does a shot import what only a typo (difflib)
+    needs."""
     cache = {"BUMPDEMO_CACHE_DIR": str(tmp_path / "cache")}
     compiler = {"bumpdemo.techniques.dot3.program", "bumpdemo.combiners.builder",
                 "bumpdemo.combiners.records", "bumpdemo.combiners.glsl",
@@ -83,11 +83,8 @@ def test_a_second_dot3_shot_imports_no_combiner_compiler(renderer, tmp_path):
         mods = modules_after("from bumpdemo.cli import main; main(['shot', '--technique', "
                              f"'dot3', '--size', '16x16', '--out', {str(shots[-1])!r}])",
                              **cache)
-        assert (compiler <= mods) if run == "first" else not (compiler & mods), run
-        # (A first shot decodes the shipped images: with a C decoder's warnings caught
-        # through a temporary file, so tempfile, and shutil with it.)
-        rare = {"difflib", "_hashlib"} | ({"shutil"} if run == "second" else set())
-        assert not rare & mods, (run, rare & mods)
+        assert compiler <= mods, (run, compiler - mods)
+        assert "difflib" not in mods, run
     assert shots[0].read_bytes() == shots[1].read_bytes()
 
 

@@ -1,7 +1,7 @@
-"""``bumpdemo cache``: where the cache of built maps is, what it holds; ``clear`` empties it.
+"""``bumpdemo cache``: where the disk cache of slow maps is, what it holds; ``clear``.
 
-The cache itself (:mod:`bumpdemo.files.cache`) is silent: a problem with it only means
-that maps are built again. ``bumpdemo cache info`` is where such a problem is shown.
+The cache itself (files/cache.py) is silent: a problem with it only means that maps
+are built again. ``bumpdemo cache info`` is where such a problem is shown.
 """
 
 from __future__ import annotations
@@ -34,9 +34,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     """Register ``cache`` with its two actions."""
     cache = subparsers.add_parser(
         "cache", help="show or clear the cache of built maps",
-        description="The cache of built maps (normal maps, mip chains, cube maps, decoded "
-                    "images) and of dot3's compiled shaders, reused by later runs; "
-                    "BUMPDEMO_CACHE=off or --no-cache turns it off.")
+        description="The disk cache of maps that take at least 100 ms to build (large "
+                    "normal-map mip chains, cube maps, emboss chains, decoded images), "
+                    "reused by later runs; BUMPDEMO_CACHE=off or --no-cache turns it off.")
     actions = cache.add_subparsers(dest="action", metavar="ACTION", required=True,
                                    parser_class=type(cache))
     info_parser = actions.add_parser("info", help="where the cache is, its size and state")

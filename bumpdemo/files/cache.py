@@ -1,48 +1,30 @@
-"""The on-disk cache of built maps: NumPy arrays stored under a key, reused by later runs.
+"""The disk store of slow maps: NumPy arrays under a key, checked on every read.
 
-A cache is an optimisation, never a source of truth, so every problem with it is
-**silent**: an entry that is missing, truncated, bit-flipped, of another format or
-failing its caller's check is rebuilt (and rewritten); a cache folder that cannot be
-made or written (read-only, a regular file in its place, a full disk) means the maps are
-built as if there were no cache. Nothing about the cache ever reaches stderr; ``bumpdemo
-cache info`` says where it is and whether it is usable.
-
-* Where: ``$BUMPDEMO_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/bumpdemo`` (on any
-  system where it is set), else the platform's folder: ``~/Library/Caches/bumpdemo``
-  (macOS), ``%LOCALAPPDATA%\\bumpdemo\\Cache`` (Windows), ``~/.cache/bumpdemo``.
-* Off: ``BUMPDEMO_CACHE=off`` (or ``0``, ``no``, ``false``), or ``--no-cache``
-  (:func:`disable_cache`).
-* An entry is one file ``<key digest>.npc``: a magic line, a JSON header (the full key,
-  each array's dtype, shape and length, a BLAKE2b checksum of the payload), the raw
-  array bytes. Nothing is unpickled; only plain numeric dtypes are accepted.
-* Written atomically (:func:`bumpdemo.files.atomic.write_files`): two processes
-  writing one key each put a complete file in place, the last one wins (the same bytes).
-* Size cap :data:`MAX_BYTES`; after a write the least recently used entries (by
-  modification time, refreshed on every hit) are removed until the rest fit.
+An optimisation, never a source of truth: any problem with an entry or the folder is
+silent (the map is built again). Entry format, folder rules and switches: docs/usage.md.
+Must not pickle, nor write except through files.atomic.
 """
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import stat
 import sys
-from collections.abc import Callable, Iterable, Sequence
+import zlib
+from collections.abc import Sequence
 from dataclasses import dataclass
+from hashlib import blake2b
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import BumpdemoError
-
-try:  # hashlib itself loads OpenSSL's _hashlib (6 ms of start-up) for hashes not used here
-    from _blake2 import blake2b
-except ImportError:  # a Python without CPython's module: the same function
-    from hashlib import blake2b
 from .atomic import folder_write_problem, write_files
 
 #: Bumped when the entry format changes (old entries are then simply not found).
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2
 MAX_BYTES = 256 * 2**20
 SUFFIX = ".npc"
 MAGIC = b"bumpdemo-cache\n"
@@ -64,7 +46,8 @@ def cache_enabled() -> bool:
 
 
 def cache_folder() -> Path | None:
-    """The cache folder (see the module docstring); None where no home folder is known."""
+    """``$BUMPDEMO_CACHE_DIR``, else ``$XDG_CACHE_HOME/bumpdemo``, else the platform's
+    cache folder; None where no home folder is known."""
     explicit = os.environ.get("BUMPDEMO_CACHE_DIR")
     if explicit:
         return Path(explicit)
@@ -82,52 +65,41 @@ def cache_folder() -> Path | None:
     return home / ".cache" / "bumpdemo"
 
 
-def source_digest(header: str, files: Iterable[Path]) -> str:
-    """The code part of a key: a digest of ``header`` (formats, library versions) and of
-    each source file's name and bytes; "" if one cannot be read (then nothing is
-    cached, rather than kept under a key that would outlive an edit)."""
-    digest = blake2b(header.encode(), digest_size=16)
-    try:
-        for file in files:
-            digest.update(file.name.encode() + b"\0" + file.read_bytes())
-    except OSError:
-        return ""
-    return digest.hexdigest()
-
-
 def key_digest(key: str) -> str:
     return blake2b(key.encode("utf-8"), digest_size=20).hexdigest()
 
 
 def encode_entry(key: str, arrays: Sequence[np.ndarray]) -> bytes:
-    """The bytes of one entry (see the module docstring)."""
+    """Magic line, header length, JSON header (key, each array's dtype, shape and
+    length, a CRC-32 of the payload: damage, not malice), the raw array bytes."""
     parts = [np.ascontiguousarray(a) for a in arrays]
     payload = b"".join(a.tobytes() for a in parts)
     header = {"format": CACHE_FORMAT, "key": key,
               "arrays": [{"dtype": a.dtype.str, "shape": list(a.shape), "nbytes": a.nbytes}
                          for a in parts],
-              "blake2b": blake2b(payload, digest_size=32).hexdigest()}
+              "crc32": zlib.crc32(payload)}
     text = json.dumps(header, separators=(",", ":")).encode("ascii")
     return MAGIC + len(text).to_bytes(4, "little") + text + payload
 
 
-def decode_entry(data: bytes, key: str) -> list[np.ndarray] | None:
+def decode_entry(data: bytes | bytearray, key: str) -> list[np.ndarray] | None:
     """The arrays of an entry written for ``key``, or None if anything about it is wrong
-    (another key or format, a bad header, a short or damaged payload)."""
+    (another key or format, a bad header, a short or damaged payload). The arrays are
+    writable, like freshly built ones: views of ``data`` if it is a bytearray."""
     try:
-        if not data.startswith(MAGIC):
+        if bytes(data[:len(MAGIC)]) != MAGIC:
             return None
         start = len(MAGIC) + 4
         length = int.from_bytes(data[len(MAGIC):start], "little")
-        header = json.loads(data[start:start + length].decode("ascii"))
+        header = json.loads(bytes(data[start:start + length]).decode("ascii"))
         if (not isinstance(header, dict) or header.get("format") != CACHE_FORMAT
                 or header.get("key") != key):
             return None
-        payload = memoryview(data)[start + length:]
-        if blake2b(payload, digest_size=32).hexdigest() != header["blake2b"]:
+        buffer = data if isinstance(data, bytearray) else bytearray(data)
+        payload = memoryview(buffer)[start + length:]
+        if zlib.crc32(payload) != header["crc32"]:
             return None
-        buffer = bytearray(payload)  # writable arrays, like freshly built ones
-        arrays, offset = [], 0
+        arrays, offset = [], start + length
         for spec in header["arrays"]:
             dtype, shape, nbytes = spec["dtype"], tuple(spec["shape"]), spec["nbytes"]
             if (dtype not in _DTYPES or not all(isinstance(n, int) and n >= 0 for n in shape)
@@ -136,7 +108,7 @@ def decode_entry(data: bytes, key: str) -> list[np.ndarray] | None:
             arrays.append(np.frombuffer(buffer, dtype=dtype, count=int(np.prod(shape)),
                                         offset=offset).reshape(shape))
             offset += nbytes
-        return arrays if offset == len(buffer) else None
+        return arrays if offset == len(buffer) else None  # nothing left over
     except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError):
         return None
 
@@ -156,7 +128,12 @@ def load(key: str) -> list[np.ndarray] | None:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode) or st.st_size > MAX_BYTES:
             return None
-        data = _read_all(fd, st.st_size)
+        data = bytearray(st.st_size + 1)  # one byte more: a file that grew fails
+        view, got, file = memoryview(data), 0, io.FileIO(fd, closefd=False)
+        while got < len(data) and (n := file.readinto(view[got:])):
+            got += n
+        del view
+        del data[got:]
     except (OSError, MemoryError):
         return None
     finally:
@@ -168,17 +145,6 @@ def load(key: str) -> list[np.ndarray] | None:
         except OSError:
             pass
     return arrays
-
-
-def _read_all(fd: int, size: int) -> bytes:
-    chunks, left = [], size + 1  # one byte more: a file that grew is read whole, and fails
-    while left > 0:
-        chunk = os.read(fd, left)
-        if not chunk:
-            break
-        chunks.append(chunk)
-        left -= len(chunk)
-    return b"".join(chunks)
 
 
 def store(key: str, arrays: Sequence[np.ndarray]) -> None:
@@ -195,23 +161,6 @@ def store(key: str, arrays: Sequence[np.ndarray]) -> None:
         evict(folder, MAX_BYTES)
     except (OSError, BumpdemoError, ValueError, MemoryError):
         pass
-
-
-def cached(key: str, build: Callable[[], Sequence[np.ndarray]],
-           check: Callable[[list[np.ndarray]], bool] = lambda arrays: True
-           ) -> list[np.ndarray]:
-    """The arrays stored under ``key`` if there are any and ``check`` accepts them; else
-    ``build()``'s, stored for next time."""
-    found = load(key)
-    if found is not None:
-        try:
-            if check(found):
-                return found
-        except (ValueError, TypeError, IndexError):
-            pass
-    built = list(build())
-    store(key, built)
-    return built
 
 
 def _entries(folder: Path) -> list[os.DirEntry]:

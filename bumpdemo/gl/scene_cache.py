@@ -1,13 +1,8 @@
-"""GL data derived from a scene, built on first use and kept while its inputs hold.
+"""The GL objects of one context that a scene needs, each uploaded once from its maps.
 
-"Nothing is built or computed that the current scene does not need": the mesh, the
-colour texture, the normal map with its mip chain, the normalisation cube map and
-the emboss textures each live in a *slot*. A slot is filled the first time a
-technique asks for it and refilled only when the scene inputs it depends on change;
-the old GL objects are released then, so toggling and editing never grows the
-number of live GL objects. The NumPy maps behind them come through the on-disk cache
-of :mod:`bumpdemo.maps.cached` (the same bytes as built fresh). The emboss technique
-never asks for a normal map, so none is made.
+One slot per kind (mesh, textures, cube map), filled when a technique first asks and
+refilled only when the scene inputs it depends on change (the old objects released).
+The NumPy maps come from the process's one memo (maps/cached.py); none is kept here.
 """
 
 from __future__ import annotations
@@ -21,19 +16,10 @@ from typing import Any, TypeVar
 import moderngl
 import numpy as np
 
-from ..files.cache import blake2b
 from ..files.inputs import is_stdin
 from ..geometry import torus
+from ..maps import cached
 from ..maps.assets import asset_names
-from ..maps.cached import (
-    color_texture_of,
-    cube_map_faces,
-    emboss_chains,
-    heightfield_of,
-    normal_map_chain,
-)
-from ..maps.mipmaps import float_mip_chain
-from ..maps.normalmap import normal_map
 from ..scene import ImageSource, Scene, color_source
 from .textures import upload_color, upload_cubemap, upload_mipmapped_2d
 
@@ -45,8 +31,7 @@ def source_key(source: ImageSource | None) -> Hashable:
     if source is None:
         return None
     if isinstance(source, np.ndarray):
-        digest = blake2b(np.ascontiguousarray(source).tobytes(), digest_size=16)
-        return ("array", source.shape, str(source.dtype), digest.hexdigest())
+        return ("array", cached.array_digest(source))
     if is_stdin(source):
         return ("stdin",)
     path = Path(source)
@@ -164,7 +149,7 @@ class SceneResources:
             key = self.source_key("texture", color_source(scene))
 
         def build() -> moderngl.Texture:
-            rgb = color_texture_of(color_source(scene), self.max_texture_size)
+            rgb = cached.color_texture_of(color_source(scene), self.max_texture_size)
             # Uploaded as opaque RGBA, not RGB: the same texel values and mip levels
             # (maps.mipmaps.color_mip_chain filters each channel alone), in the normal
             # map's format.
@@ -176,15 +161,16 @@ class SceneResources:
         return self.slot("color_texture", key, build)
 
     def height(self, scene: Scene) -> np.ndarray:
-        """The scene's height field (float, GL row order): shared by emboss and dot3."""
-        src = scene.heightfield
-        return self.slot("height", self.source_key("heightfield", src),
-                         lambda: heightfield_of(src, self.max_texture_size))
+        """The scene's height field (float, GL row order), from the memo."""
+        return cached.heightfield_of(scene.heightfield, self.max_texture_size)
+
+    def _height_key(self, scene: Scene) -> Hashable:
+        return self.source_key("heightfield", scene.heightfield)
 
     def height_texture(self, scene: Scene) -> moderngl.Texture:
         """The height field as a grey texture reading (h, h, h, 1), with mipmaps (a source
         a pasted combiner setup may bind)."""
-        return self.slot("height_texture", self.source_key("heightfield", scene.heightfield),
+        return self.slot("height_texture", self._height_key(scene),
                          lambda: upload_color(self.ctx, self.height(scene), swizzle="RRR1"))
 
     def emboss_maps(self, scene: Scene, *, quantized: bool = True
@@ -193,8 +179,8 @@ class SceneResources:
         as on the card, or float (``quantized=False``, the report's error budget)."""
 
         def build() -> tuple[moderngl.Texture, moderngl.Texture]:
-            chains = emboss_chains(self.height(scene), half_intensity=True,
-                                   quantized=quantized)
+            chains = cached.emboss_chains(scene.heightfield, self.max_texture_size,
+                                          half_intensity=True, quantized=quantized)
             # GL_LINEAR_MIPMAP_NEAREST, as NeHe's lesson 22 sets for its bump maps (the
             # period's cheap mip filter); read as (L, L, L, 1), like GL_LUMINANCE.
             return tuple(upload_mipmapped_2d(  # type: ignore[return-value]
@@ -202,33 +188,23 @@ class SceneResources:
                 swizzle="RRR1") for levels in chains)
 
         name = "emboss_maps" if quantized else "emboss_maps_float"
-        return self.slot(name, self.source_key("heightfield", scene.heightfield), build)
+        return self.slot(name, self._height_key(scene), build)
 
     def normal_map(self, scene: Scene) -> moderngl.Texture:
         """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain."""
-        key = (self.source_key("heightfield", scene.heightfield), scene.bump_scale,
-               scene.mipmaps)
-
-        def build() -> moderngl.Texture:
-            levels = normal_map_chain(self.height(scene), scene.bump_scale, scene.mipmaps)
-            return upload_mipmapped_2d(self.ctx, levels)
-
-        return self.slot("normal_map", key, build)
+        return self.slot("normal_map", (self._height_key(scene), scene.bump_scale,
+                                        scene.mipmaps),
+                         lambda: upload_mipmapped_2d(self.ctx, cached.normal_map_chain(
+                             scene.heightfield, self.max_texture_size, scene.bump_scale,
+                             scene.mipmaps)))
 
     def float_normal_map(self, scene: Scene) -> moderngl.Texture:
         """Float normal vectors with box-averaged float mip levels (the reference)."""
-        key = (self.source_key("heightfield", scene.heightfield), scene.bump_scale)
-
-        def build() -> moderngl.Texture:
-            vectors = normal_map(self.height(scene), scene.bump_scale).vectors
-            return upload_mipmapped_2d(self.ctx, float_mip_chain(vectors))
-
-        return self.slot("float_normal_map", key, build)
+        return self.slot("float_normal_map", (self._height_key(scene), scene.bump_scale),
+                         lambda: upload_mipmapped_2d(self.ctx, cached.float_normal_chain(
+                             scene.heightfield, self.max_texture_size, scene.bump_scale)))
 
     def cube_map(self, size: int) -> moderngl.TextureCube:
         """The normalisation cube map of ``size`` texels per face edge."""
-
-        def build() -> moderngl.TextureCube:
-            return upload_cubemap(self.ctx, cube_map_faces(size))
-
-        return self.slot("cube_map", size, build)
+        return self.slot("cube_map", size,
+                         lambda: upload_cubemap(self.ctx, cached.cube_map_faces(size)))

@@ -1,18 +1,9 @@
-"""The maps a frame needs, through the on-disk cache of :mod:`bumpdemo.files.cache`.
+"""The process's one in-memory cache of derived values: maps, and dot3's pass recipes.
 
-Each function returns exactly what the builder it names returns (the arrays are stored
-and read back byte for byte, so a picture from cached maps is bit-identical to one from
-fresh maps). A key holds everything the result depends on:
-
-* the **inputs**: an image file by the BLAKE2b digest of its bytes (never its name or
-  date), an array by the digest of its bytes, dtype and shape, and the parameters;
-* the **code**: the digest of the source files of the modules that build the maps (and
-  of this module and the cache's), and the NumPy and Pillow versions. Editing any of
-  them makes every old entry unreachable (the size cap removes them in time).
-
-Standard input, FIFOs and other non-regular files are never cached (reading them to
-hash them would consume them). A load that warns (a resampled, non-power-of-two image)
-is not cached either, so the warning is given on every run.
+Each value is built once per key (what defines it: the builder, its inputs, its
+parameters). A map whose build took at least MIN_DISK_SECONDS is also kept in the disk
+store (files/cache.py) under its inputs' content and the builders' source, so later
+runs load it; nothing else goes to disk. Holds no GL object (gl/scene_cache.py does).
 """
 
 from __future__ import annotations
@@ -20,31 +11,71 @@ from __future__ import annotations
 import os
 import stat
 import sys
+import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections import OrderedDict
+from collections.abc import Callable, Hashable
 from functools import cache
+from hashlib import blake2b
 from pathlib import Path
+from typing import Any, TypeVar
 
 import numpy as np
 import PIL
 
 from ..files import cache as disk
-from ..files.cache import blake2b
 from ..files.inputs import is_stdin
 from . import cubemap, emboss, heightfield, images, mipmaps, normalmap
 from .heightfield import Source, load_color_texture, load_heightfield, resolve_source
 
-#: The modules whose code decides what the cached maps hold.
+T = TypeVar("T")
+#: A map whose build takes at least this long is kept on disk (docs/usage.md: figures).
+MIN_DISK_SECONDS = 0.1
+#: The memo's size cap in bytes of arrays; the least recently used values go first.
+MAX_MEMORY = 1 << 30
+#: The modules whose code decides what the stored maps hold.
 BUILDERS = (cubemap, emboss, heightfield, images, mipmaps, normalmap)
+
+_memo: OrderedDict[Hashable, tuple[Any, int]] = OrderedDict()
+_held = 0
+
+
+def memoised(key: Hashable, build: Callable[[], T]) -> T:
+    """The value kept for ``key``, or ``build()``'s, kept from now on."""
+    global _held
+    found = _memo.get(key)
+    if found is not None:
+        _memo.move_to_end(key)
+        return found[0]
+    value = build()
+    size = sum(a.nbytes for a in value) if isinstance(value, list) else 0
+    _memo[key] = (value, size)
+    _held += size
+    while _held > MAX_MEMORY and len(_memo) > 1:
+        _held -= _memo.popitem(last=False)[1][1]
+    return value
+
+
+def forget() -> None:
+    """Empty the memo (a test's fresh "process")."""
+    global _held
+    _memo.clear()
+    _held = 0
 
 
 @cache
 def code_version() -> str:
-    """A digest of the builders' source (and of the cache's), NumPy's and Pillow's
-    versions; "" if a source file cannot be read (then nothing is cached)."""
-    return disk.source_digest(
-        f"{disk.CACHE_FORMAT} numpy {np.__version__} pillow {PIL.__version__}",
-        [Path(module.__file__ or "") for module in (*BUILDERS, disk, sys.modules[__name__])])
+    """Digest of the builders' and the store's source and of NumPy's and Pillow's
+    versions; "" if a source file cannot be read (then nothing goes to disk)."""
+    digest = blake2b(f"{disk.CACHE_FORMAT} numpy {np.__version__} pillow {PIL.__version__}"
+                     .encode(), digest_size=16)
+    try:
+        for module in (*BUILDERS, disk, sys.modules[__name__]):
+            path = Path(module.__file__ or "")
+            digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    except OSError:
+        return ""
+    return digest.hexdigest()
 
 
 def array_digest(a: np.ndarray) -> str:
@@ -54,21 +85,20 @@ def array_digest(a: np.ndarray) -> str:
     return h.hexdigest()
 
 
-def _file_state(path: Path) -> tuple[int, int, int, int] | None:
+def file_state(path: Path) -> tuple[str, int, int, int, int] | None:
+    """A regular file's identity (real path, device, inode, size, mtime); else None."""
     try:
         st = os.stat(path)
     except (OSError, ValueError):
         return None
     if not stat.S_ISREG(st.st_mode):
         return None
-    return st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns
+    return os.path.realpath(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns
 
 
 def file_digest(path: Path) -> str | None:
     """The digest of a regular file's bytes; None for anything else or on any error."""
-    if _file_state(path) is None:
-        return None
-    try:
+    try:  # non-blocking: a FIFO in a file's place must not hang us
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0)
                      | getattr(os, "O_CLOEXEC", 0))
     except (OSError, ValueError):
@@ -86,98 +116,127 @@ def file_digest(path: Path) -> str | None:
         os.close(fd)
 
 
-def _key(*parts: object) -> str | None:
-    version = code_version()
-    return None if not version else " ".join([version, *map(str, parts)])
+Build = Callable[..., list[np.ndarray]]
+Check = Callable[[list[np.ndarray]], bool]
 
 
-def _through_cache(key: str | None, build: Callable[[], Sequence[np.ndarray]],
-                   check: Callable[[list[np.ndarray]], bool]) -> list[np.ndarray]:
-    if key is None or not disk.cache_enabled():
-        return list(build())
-    return disk.cached(key, build, check)
+def _map(name: str, source: Source | None, params: tuple, build: Build, check: Check,
+         of_height: bool = False) -> list[np.ndarray]:
+    """``build()``'s arrays (``build(height)`` of ``source``'s height field at most
+    ``params[0]`` texels wide ``if of_height``) through the memo, keyed by the source's
+    file state or array digest, and through the disk store if they are slow to build."""
+    kind = "color" if name == "color" else "height"
+    if isinstance(source, np.ndarray):
+        identity: Hashable = array_digest(source)
+    elif source is None:
+        identity = "no source"
+    elif is_stdin(source):  # read once, never kept
+        identity = None
+    else:
+        identity = file_state(resolve_source(source, kind))  # the errors of a missing file
+    if identity is None:  # standard input, a FIFO: nothing is kept
+        return build(heightfield_of(source, params[0])) if of_height else build()
+
+    def loaded_or_built() -> list[np.ndarray]:
+        key = None
+        if disk.cache_enabled() and code_version():
+            content = (identity if not isinstance(identity, tuple) else memoised(
+                ("file digest", identity), lambda: file_digest(Path(identity[0]))))
+            key = f"{code_version()} {name} {content} {params!r}" if content else None
+        found = disk.load(key) if key else None
+        if found is not None and _checked(check, found):
+            return found
+        inputs = (heightfield_of(source, params[0]),) if of_height else ()  # not timed
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            start = time.perf_counter()
+            built = build(*inputs)
+            took = time.perf_counter() - start
+        for w in caught:  # given on, as if never caught (and such a map is not stored)
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        if key and took >= MIN_DISK_SECONDS and not caught and (
+                not isinstance(identity, tuple) or file_state(Path(identity[0])) == identity):
+            disk.store(key, built)  # (a file only if unchanged while it was read)
+        return built
+
+    return memoised((name, identity, *params), loaded_or_built)
 
 
-def _levels_ok(levels: list[np.ndarray], dtype: type, base: tuple[int, ...]) -> bool:
-    """A mip chain: ``dtype``, level 0 of shape ``base``, each level its half."""
-    shapes = mipmaps.mip_level_shapes(*base[:2])
-    return (len(levels) <= len(shapes) and all(
-        lv.dtype == dtype and lv.shape[:2] == s and lv.shape[2:] == base[2:]
-        for lv, s in zip(levels, shapes, strict=False)))  # a chain may stop early
+def _checked(check: Check, arrays: list[np.ndarray]) -> bool:
+    try:
+        return bool(arrays) and check(arrays)
+    except (ValueError, TypeError, IndexError):
+        return False
 
 
-def _loaded_image(source: Source, kind: str, max_side: int | None,
-                  load: Callable[[Source, int | None], np.ndarray],
-                  check: Callable[[np.ndarray], bool]) -> np.ndarray:
-    """``load(source, max_side)``, cached by the content of the file behind ``source``."""
-    if isinstance(source, np.ndarray) or is_stdin(source) or not disk.cache_enabled():
-        return load(source, max_side)
-    path = resolve_source(source, kind)  # the errors of a missing file, as before
-    before = _file_state(path)
-    digest = file_digest(path) if before is not None else None
-    key = _key(kind, digest, max_side) if digest is not None else None
-    if key is None:
-        return load(source, max_side)
-    found = disk.load(key)
-    if found is not None and len(found) == 1 and check(found[0]):
-        return found[0]
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = load(source, max_side)
-    for w in caught:  # given on, as if never caught (and such a load is not cached)
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    if not caught and _file_state(path) == before:  # unchanged while it was read
-        disk.store(key, [result])
-    return result
+def _chain_ok(levels: list[np.ndarray], tail: tuple[int, ...], dtype: Any = np.uint8,
+              whole: bool = False) -> bool:
+    """A mip chain: each level ``dtype``, (h, w, *tail), half its predecessor; down to
+    1×1 if ``whole``."""
+    shapes = mipmaps.mip_level_shapes(*levels[0].shape[:2])
+    return (len(levels) == len(shapes) if whole else len(levels) <= len(shapes)) and all(
+        lv.dtype == dtype and lv.shape == (*s, *tail)
+        for lv, s in zip(levels, shapes, strict=False))
 
 
 def heightfield_of(source: Source, max_side: int | None = None) -> np.ndarray:
-    """:func:`~bumpdemo.maps.heightfield.load_heightfield`, cached."""
-    return _loaded_image(source, "height", max_side, load_heightfield,
-                         lambda a: a.dtype == np.float32 and a.ndim == 2)
+    """:func:`~bumpdemo.maps.heightfield.load_heightfield`, kept."""
+    return _map("height", source, (max_side,),
+                lambda: [load_heightfield(source, max_side)],
+                lambda a: len(a) == 1 and a[0].dtype == np.float32 and a[0].ndim == 2)[0]
 
 
 def color_texture_of(source: Source, max_side: int | None = None) -> np.ndarray:
-    """:func:`~bumpdemo.maps.heightfield.load_color_texture`, cached."""
-    return _loaded_image(source, "color", max_side, load_color_texture,
-                         lambda a: a.dtype == np.uint8 and a.ndim == 3 and a.shape[2] == 3)
+    """:func:`~bumpdemo.maps.heightfield.load_color_texture`, kept."""
+    return _map("color", source, (max_side,),
+                lambda: [load_color_texture(source, max_side)],
+                lambda a: len(a) == 1 and a[0].dtype == np.uint8 and a[0].ndim == 3
+                and a[0].shape[2] == 3)[0]
 
 
-def normal_map_chain(height: np.ndarray, scale: float, mode: str) -> list[np.ndarray]:
-    """``normal_map_mip_chain(normal_map_rgba(height, scale), mode)``, cached."""
-    key = _key("normal-chain", array_digest(height), repr(float(scale)), mode)
-    return _through_cache(
-        key, lambda: mipmaps.normal_map_mip_chain(normalmap.normal_map_rgba(height, scale),
-                                                  mode),
-        lambda levels: _levels_ok(levels, np.uint8, (*height.shape, 4)))
+def normal_map_chain(source: Source, max_side: int | None, scale: float, mode: str
+                     ) -> list[np.ndarray]:
+    """``normal_map_mip_chain(normal_map_rgba(height, scale), mode)`` of the height
+    field ``source``, kept."""
+    return _map("normal-chain", source, (max_side, repr(float(scale)), mode),
+                lambda height: mipmaps.normal_map_mip_chain(
+                    normalmap.normal_map_rgba(height, scale), mode),
+                lambda levels: _chain_ok(levels, (4,)), of_height=True)
+
+
+def float_normal_chain(source: Source, max_side: int | None, scale: float
+                       ) -> list[np.ndarray]:
+    """``float_mip_chain(normal_map(height, scale).vectors)`` (the reference), kept."""
+    return _map("float-normal-chain", source, (max_side, repr(float(scale))),
+                lambda height: mipmaps.float_mip_chain(
+                    normalmap.normal_map(height, scale).vectors),
+                lambda levels: _chain_ok(levels, (3,), np.float32), of_height=True)
 
 
 def cube_map_faces(size: int) -> np.ndarray:
-    """:func:`~bumpdemo.maps.cubemap.normalization_cubemap`, cached."""
-    shape = (6, size, size, 3)
-    faces = _through_cache(_key("cube", int(size)),
-                           lambda: [cubemap.normalization_cubemap(size)],
-                           lambda a: len(a) == 1 and a[0].shape[1:] == shape[1:]
-                           and a[0].shape[0] == 6 and a[0].dtype == np.uint8)
-    return faces[0]
+    """:func:`~bumpdemo.maps.cubemap.normalization_cubemap`, kept."""
+    shape = (6, int(size), int(size), 3)
+    return _map("cube", None, (int(size),),
+                lambda: [cubemap.normalization_cubemap(size)],
+                lambda a: len(a) == 1 and a[0].shape == shape and a[0].dtype == np.uint8)[0]
 
 
-def emboss_chains(height: np.ndarray, half_intensity: bool = True, *, quantized: bool = True
-                  ) -> tuple[list[np.ndarray], list[np.ndarray]]:
-    """:func:`~bumpdemo.maps.emboss.emboss_mip_chains`, cached."""
-    key = _key("emboss", array_digest(height), half_intensity, quantized)
-
-    def build() -> list[np.ndarray]:
+def emboss_chains(source: Source, max_side: int | None, half_intensity: bool = True, *,
+                  quantized: bool = True) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """:func:`~bumpdemo.maps.emboss.emboss_mip_chains` of the height field ``source``,
+    kept."""
+    def build(height: np.ndarray) -> list[np.ndarray]:
         bumps, inverted = emboss.emboss_mip_chains(height, half_intensity,
                                                    quantized=quantized)
         return [*bumps, *inverted]
 
     def check(levels: list[np.ndarray]) -> bool:
         n = len(levels) // 2
-        return (len(levels) % 2 == 0 and len(levels[:n]) == len(mipmaps.mip_level_shapes(
-            *height.shape)) and _levels_ok(levels[:n], levels[0].dtype, height.shape)
-            and _levels_ok(levels[n:], levels[0].dtype, height.shape))
+        return len(levels) == 2 * n and all(_chain_ok(chain, (), levels[0].dtype, True)
+                                            for chain in (levels[:n], levels[n:]))
 
-    levels = _through_cache(key, build, check)
+    levels = _map("emboss", source, (max_side, half_intensity, quantized),
+                  build, check, of_height=True)
     n = len(levels) // 2
     return levels[:n], levels[n:]
+
