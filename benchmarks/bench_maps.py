@@ -110,6 +110,7 @@ def disk_table(repeat: int) -> None:
     time (steadier than wall time on a shared machine); then whole ``bumpdemo shot``
     processes with a cold cache, a warm one and ``--no-cache``."""
     import os
+    import resource
     import subprocess
     import tempfile
 
@@ -180,13 +181,13 @@ def disk_table(repeat: int) -> None:
                 for kind, cmd, e in (
                         ("cold", shot, {**env, "BUMPDEMO_CACHE_DIR": str(Path(tmp) / f"c{i}")}),
                         ("warm", shot, warm), ("--no-cache", [*shot, "--no-cache"], env)):
-                    before = os.times()
+                    before = resource.getrusage(resource.RUSAGE_CHILDREN)
                     t0 = time.perf_counter()
                     subprocess.run(cmd, env=e, check=True, stdout=subprocess.DEVNULL)
                     wall = time.perf_counter() - t0
-                    after = os.times()
-                    times[kind].append((wall, after.children_user + after.children_system
-                                        - before.children_user - before.children_system))
+                    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                    times[kind].append((wall, after.ru_utime + after.ru_stime
+                                        - before.ru_utime - before.ru_stime))
             print(f"  {label:<36}" + "  ".join(
                 f"{kind} {np.median([w for w, _ in v]) * 1e3:6.0f} "
                 f"[{np.median([c for _, c in v]) * 1e3:5.0f}]" for kind, v in times.items()))

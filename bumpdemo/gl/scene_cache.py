@@ -7,7 +7,6 @@ The NumPy maps come from the process's one memo (maps/cached.py); none is kept h
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,18 +27,11 @@ T = TypeVar("T")
 
 def source_key(source: ImageSource | None) -> Hashable:
     """A key that changes when the image behind ``source`` changes."""
-    if source is None:
-        return None
-    if isinstance(source, np.ndarray):
-        return ("array", cached.array_digest(source))
+    if source is None or isinstance(source, np.ndarray):
+        return None if source is None else ("array", cached.array_digest(source))
     if is_stdin(source):
         return ("stdin",)
-    path = Path(source)
-    try:
-        stat = path.stat()
-    except (OSError, ValueError):
-        return ("name", str(source))
-    return ("file", os.path.realpath(path), stat.st_mtime_ns, stat.st_size, stat.st_ino)
+    return ("file", str(source), cached.file_state(Path(source)))
 
 
 def release_all(value: Any) -> None:

@@ -1,9 +1,8 @@
 """The dot3 program's specular exponent: what a profile's stages reach by repeated
 squaring, and the power of two a scene's shininess becomes.
 
-Apart from the program (:mod:`.program`) because the renderer needs the exponent on
-every frame to pick its compiled pass plan, while the program, and the combiner
-compiler behind it, are needed only when a plan is not cached yet.
+Apart from the program (:mod:`.program`): the registry's ``effective`` values and the
+report need the exponent without importing the combiner compiler.
 """
 
 from __future__ import annotations

@@ -1,33 +1,9 @@
-"""The article's Dot3 program as register-combiner setups, per card, with its pass plan.
+"""The article's Dot3 program as register-combiner setups per card, with its pass plan.
 
-The article lights every pixel with the tangent-space normal-map vector; Kilgard's
-robust version adds the stored magnitude, the self-shadowing ramp and an ambient term
-(docs/techniques.md, "Dot3 bump mapping"). Both run on NVIDIA's register combiners.
-This module writes that program as :class:`~bumpdemo.combiners.CombinerConfig`
-objects for two cards, and says how each pass is drawn, so the renderer only binds
-and draws:
-
-``GEFORCE3`` (4 texture units, 8 general stages) — one pass:
-    unit 0 normal map (rgb = encoded N', a = mag), unit 1 normalisation cube map at
-    tangent-space L, unit 2 the same at tangent-space H, unit 3 the colour texture.
-    Stage 0 forms N'·L, N'·H and ``s``; the following stages square N'·H (a power of
-    two per stage, in the alpha portion once it is a scalar), weight diffuse by mag
-    and s and add the ambient; the last stage adds ``s·spec``; the final combiner
-    modulates by ``E×F = D_m ⊙ D_l``. Specular exponent 64.
-
-``GEFORCE256`` (2 units, 2 stages) — three passes joined by framebuffer blending,
-    as Kilgard did:
-    1. normal map + L cube map: ``rgb = a + s·mag·sat(N'·L)``, ``alpha = s``;
-    2. normal map + H cube map: ``rgb = sat(N'·H)^8`` (one squaring in stage 1, two in
-       the final combiner via E×F and A·B), blended ``(DST_ALPHA, ONE)`` → adds
-       ``s·spec``; colour mask keeps the destination alpha;
-    3. colour texture: ``rgb = D_m ⊙ D_l``, blended ``(DST_COLOR, ZERO)``.
-    The framebuffer clamps after each pass, so the result is the formula exactly.
-
-Both compute :func:`bumpdemo.shading.per_pixel.shade_dot3` (with ``n`` =
-:func:`specular_exponent`) on the vectors the combiners see; docs/techniques.md,
-"The dot3 pass plans", lists what the renderer must honour (register assignments,
-encodings, the interpolated variant).
+GeForce3: one pass on four units; GeForce 256: three passes joined by framebuffer
+blending, as Kilgard did (docs/techniques.md, "The dot3 pass plans", says what each
+pass computes and what the renderer must honour). NumPy and the combiner model only:
+must not touch GL.
 """
 
 from __future__ import annotations

@@ -1,19 +1,8 @@
-"""`dot3`: the article's first program — Dot3 bump mapping with register combiners.
+"""`dot3`: Dot3 bump mapping with register combiners, drawn from its pass recipes.
 
-The per-pixel half is a register-combiner setup (:mod:`bumpdemo.techniques.dot3.program`, built
-with the ``glCombinerInputNV``/``glCombinerOutputNV``-style API of
-:mod:`bumpdemo.combiners`) compiled to a fragment shader; the per-vertex half is
-``shaders/dot3/dot3.vert``. What the compiler makes of each pass is cached on disk
-(:mod:`bumpdemo.techniques.dot3.recipes`), so a frame whose settings were drawn
-before needs neither the setup nor the compiler. Texture units, as on the card: the normal map with
-signed mipmaps (RGB = N', A = mag), the normalisation cube map looked up with L and
-with H, and the colour texture. On the GeForce3 profile this is one pass; on the
-GeForce 256 profile (2 units, 2 stages) it is three passes joined by framebuffer
-blending, as Kilgard did.
-
-Only what the scene needs is made: the programs of the current pass plan (keyed by
-profile, specular, cube map and precision), the cube map only if a pass samples it,
-the H vector only if specular is on.
+Each pass's fragment shader is its register combiners compiled to GLSL (:mod:`.recipes`,
+once per settings and process); the vertex half is ``shaders/dot3/dot3.vert``. Links
+only the programs of the current plan and binds only the textures a pass samples.
 """
 
 from __future__ import annotations
@@ -52,7 +41,7 @@ class Dot3(Technique):
 
     def passes(self, scene: Scene) -> list[CompiledPass]:
         """The pass plan for the scene's settings, its programs linked on first use from
-        the passes' recipes (:mod:`.recipes`: cached on disk, else compiled now)."""
+        the passes' recipes (:mod:`.recipes`, compiled once per process)."""
         key = (scene.profile, scene.specular, scene.cube_map, scene.precision,
                specular_power(scene) if scene.specular else None)
         plan = self._plans.pop(key, None)
