@@ -109,7 +109,7 @@ def test_every_cached_map_equals_the_fresh_one_cold_and_warm(folder):
             for a, b in zip(got[name], arrays, strict=True):
                 assert a.dtype == b.dtype and a.shape == b.shape, (run, name)
                 assert a.tobytes() == b.tobytes(), (run, name)
-                assert a.flags.writeable, (run, name)
+                assert not a.flags.writeable, (run, name)  # shared: read-only
         assert len(entries(folder)) == 5, run
 
 

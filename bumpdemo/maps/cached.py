@@ -41,14 +41,20 @@ _held = 0
 
 
 def memoised(key: Hashable, build: Callable[[], T]) -> T:
-    """The value kept for ``key``, or ``build()``'s, kept from now on."""
+    """The value kept for ``key``, or ``build()``'s, kept from now on (arrays in a
+    list read-only)."""
     global _held
     found = _memo.get(key)
     if found is not None:
         _memo.move_to_end(key)
         return found[0]
     value = build()
-    size = sum(a.nbytes for a in value) if isinstance(value, list) else 0
+    size = 0
+    if isinstance(value, list):  # shared by every caller from now on: read-only views
+        value = [a.view() for a in value]  # type: ignore[assignment]
+        for a in value:
+            a.flags.writeable = False
+            size += a.nbytes
     _memo[key] = (value, size)
     _held += size
     while _held > MAX_MEMORY and len(_memo) > 1:
