@@ -65,7 +65,7 @@ def test_a_registered_technique_appears_everywhere(throwaway, renderer):
     from bumpdemo.cli.list import lines
     from bumpdemo.cli.sheet import sheet_tiles
     from bumpdemo.report.cases import sweep
-    from bumpdemo.report.output import plot_colors
+    from bumpdemo.report.plots import plot_colors
     from bumpdemo.viewer import controls as c
     from tests.extremes.harness import all_techniques
     from tests.helpers import golden_cases

@@ -23,8 +23,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from bumpdemo.report.analysis import (
+    FINDINGS,
+    budget,
+    findings,
+    pareto_front,
+    summarise,
+    tessellation,
+)
 from bumpdemo.report.cases import (
     BUDGET,
+    FAR,
     SWEEP_GROUP,
     VIEWS,
     Config,
@@ -50,20 +59,8 @@ from bumpdemo.report.measure import (
     settled,
     texture_bytes,
 )
-from bumpdemo.report.output import (
-    CSV_COLUMNS,
-    budget,
-    budget_png,
-    csv_text,
-    findings,
-    markdown_text,
-    pareto_front,
-    plot_png,
-    summarise,
-    sweep_png,
-    tessellation,
-    write_report,
-)
+from bumpdemo.report.plots import budget_png, plot_png, sweep_png
+from bumpdemo.report.text import CSV_COLUMNS, csv_text, markdown_text, write_report
 from bumpdemo.techniques import TECHNIQUES
 from tests import zygote
 from tests.helpers import run_bumpdemo
@@ -108,7 +105,7 @@ def test_quick_report_writes_every_output(quick):
     assert "### dot3" in md and "### emboss" in md and "**" in md  # grouped, front in bold
     assert "## Error budget" in md and "## Tessellation sweep" in md
     assert "llvmpipe" in md or "GL:" in md  # the machine is stated
-    assert len((out / "findings.md").read_text().strip().split("\n\n")) == 6
+    assert len((out / "findings.md").read_text().strip().split("\n\n")) == len(FINDINGS) + 1
     for name in ("heatmap_dot3.png", "heatmap_emboss.png", "heatmap_perpixel.png"):
         assert (out / name).is_file() and f"]({name})" in md  # where the error is
     assert "## Where the error is" in md
@@ -131,7 +128,7 @@ def test_quick_report_plots_have_no_clashing_labels(quick):
     """The three plots, rebuilt from the quick run's CSV: labels apart and inside
     (tests/test_report_plots.py does the same on the committed full run)."""
     pytest.importorskip("matplotlib")
-    from bumpdemo.report.output import _pyplot, budget_figure, error_time_figure, sweep_figure
+    from bumpdemo.report.plots import _pyplot, budget_figure, error_time_figure, sweep_figure
     from tests.helpers import check_layout, check_plain_ticks, summaries_from_csv
 
     out, _, _ = quick
@@ -452,10 +449,10 @@ def test_config_scenes():
 
 
 # ---- outputs from a synthetic report (no GL) ----------------------------------------------
-def _synthetic_report() -> Report:
-    """Every quick configuration on two views with made-up but ordered numbers."""
-    configs = all_configs(quick=True)
-    two = (View("front", "f"), View("far", "far away"))
+def _synthetic_report(quick: bool = True) -> Report:
+    """Every configuration of a plan on two views with made-up but ordered numbers."""
+    configs = all_configs(quick=quick)
+    two = (View("front", "f"), FAR)
     results = []
     for i, c in enumerate(configs):
         for j, v in enumerate(two):
@@ -483,11 +480,62 @@ def test_summaries_csv_and_markdown_agree():
     assert "1. One." in md and "fake GL" in md
 
 
-def test_findings_are_five_sentences_with_numbers():
-    report = _synthetic_report()
-    sentences = findings(report, summarise(report.results))
-    assert len(sentences) == 5
+@pytest.mark.parametrize("quick", [True, False], ids=["quick", "full"])
+def test_every_row_a_finding_names_is_in_the_plan(quick):
+    """The findings, the budget and the heat maps name their rows by the constants of
+    report/cases.py (technique and settings), never by label: each must be a row the
+    plan measures, or the finding would have nothing to say. A missing one fails here,
+    named."""
+    from bumpdemo.report.cases import plan as make_plan
+    from bumpdemo.report.heatmaps import TECHNIQUES as HEATMAPS
+
+    configs = make_plan(quick=quick).configs
+    keys = {c.key for c in configs}
+    assert len({c.name for c in configs}) == len(keys) == len(configs)  # one row each
+    named = [*(s.config for chain in BUDGET for s in chain.steps), *HEATMAPS]
+    missing = [c.name for c in named if c.key not in keys]
+    assert not missing, f"rows named in report/cases.py but not in the plan: {missing}"
+    report = _synthetic_report(quick)
+    sentences = findings(report, summarise(report.results))  # MissingRow names the row
+    assert len(sentences) == len(FINDINGS)
     assert all(s.endswith(".") and any(ch.isdigit() for ch in s) for s in sentences)
+
+
+def test_every_function_of_rows_is_a_finding():
+    """A study's sentence is a function of the measured rows in report/analysis.py; one
+    not marked @finding would never be said. Each such function is in FINDINGS."""
+    import inspect
+
+    from bumpdemo.report import analysis
+
+    words = [f for f in vars(analysis).values() if inspect.isfunction(f)
+             and f.__module__ == analysis.__name__
+             and [p.annotation for p in inspect.signature(f).parameters.values()] == ["Rows"]]
+    missing = [f.__name__ for f in words if f not in analysis.FINDINGS]
+    assert not missing, ("functions of the rows in bumpdemo/report/analysis.py not marked "
+                         f"@finding (so never in findings.md): {missing}")
+    assert len(words) == len(analysis.FINDINGS) >= 5
+
+
+def test_a_finding_without_its_row_names_the_row():
+    from bumpdemo.report.analysis import MissingRow
+    from bumpdemo.report.cases import DOT3_NO_CUBE
+
+    report = _synthetic_report()
+    rest = [s for s in summarise(report.results) if s.config.key != DOT3_NO_CUBE.key]
+    with pytest.raises(MissingRow, match=r"'dot3 cube=off'.*bumpdemo/report/cases.py"):
+        findings(report, rest)
+
+
+def test_findings_find_their_rows_by_settings_not_by_label():
+    """A renamed label changes no finding: the rows are found by what defines them."""
+    import dataclasses
+
+    report = _synthetic_report()
+    summaries = summarise(report.results)
+    renamed = [dataclasses.replace(s, config=dataclasses.replace(
+        s.config, label=f"renamed {k}")) for k, s in enumerate(summaries)]
+    assert findings(report, renamed) == findings(report, summaries)
 
 
 def test_without_matplotlib_the_rest_is_still_written(tmp_path, monkeypatch):

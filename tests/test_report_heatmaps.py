@@ -157,8 +157,8 @@ def test_measure_where_writes_a_grid_of_heat_maps(renderer):
     plan = dataclasses.replace(plan, views=plan.views[:2])
     where = hm.measure_where(plan)
     assert set(where.images) == set(hm.HEATMAP_FILES)
-    assert [s.technique for s in where.splits] == [t for t, _ in hm.TECHNIQUES]
-    config = hm.find_config(plan, "dot3", "cube=64")
+    assert [s.technique for s in where.splits] == [c.technique for c in hm.TECHNIQUES]
+    config = hm.find_config(plan, hm.TECHNIQUES[0])
     view = plan.views[1]
     scene = config.candidate_scene(view)
     hm.install(renderer)

@@ -1,23 +1,8 @@
 """``bumpdemo report``: measure every technique's error, frame time and GL memory.
 
-Renders the fixed views, the settings sweep, the error budget's steps and the
-tessellation sweep of :mod:`bumpdemo.report.cases`, every error measured against
-the exact, ray-cast ``reference``, and writes ``report.csv``, ``report.md``,
-``findings.md`` and (with matplotlib) ``error_vs_time.png``, ``error_budget.png``
-and ``tessellation.png`` into ``--out``. Progress goes to stderr: one line per timing
-round, then one line per configuration as its numbers are complete (each case is
-timed until its median is stable, in rounds over the cases still settling, see
-:mod:`bumpdemo.report.measure`). The paths written and the findings go to stdout at
-the end. ``--quick`` (fewer views, settings and meshes, 128×128, 3 frames, one
-round) takes a few seconds and is what the tests run; the full run takes a few
-minutes on two cores. ``--jobs`` measures the errors in that many processes (one GL
-context each); the times are always taken in one process alone.
-
-Every target (the folder, each report file, ``--readme``) is checked before anything
-is measured. Nothing is written until every measurement is done; then every file is
-written aside and they are swapped in together (:func:`bumpdemo.files.outputs.write_files`),
-so an interrupted or failed run leaves the previous report intact and creates no
-empty folder.
+Checks every target first, measures, then writes every file aside and swaps them in
+together, so a failed or interrupted run leaves the previous report. The plots are
+drawn in a thread while the heat maps render. Details: docs/report/method.md.
 """
 
 from __future__ import annotations
@@ -28,6 +13,7 @@ import stat
 import sys
 import time
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ..errors import BumpdemoError
@@ -46,8 +32,8 @@ from ..report.cases import Plan
 from ..report.cases import plan as make_plan
 from ..report.heatmaps import HEATMAP_FILES, measure_where, with_where
 from ..report.measure import Measurement, default_jobs, run_report
-from ..report.output import PLOT_HINT, REPORT_FILES, plot_jobs, prepare_plots, report_files
-from ..report.plot_workers import PlotWorkers
+from ..report.plots import PLOT_HINT, draw_plots, plot_jobs
+from ..report.text import REPORT_FILES, report_files
 from .common import BACKEND_HELP, frame_count, parse_size
 from .progress import RoundPace, describe_left
 
@@ -209,10 +195,6 @@ def run(args: argparse.Namespace) -> int:
     plan = make_plan(quick=args.quick, size=args.size, frames=args.frames)
     width = max(len(c.name) for c in plan.configs)
     jobs = args.jobs or default_jobs()
-    # Forked now, before any GL context; it imports matplotlib at idle priority while
-    # frames are timed, then sleeps until the plots are its to draw, all at once (a
-    # helper left behind by an interruption ends when its pipe closes).
-    workers = PlotWorkers(1, prepare=prepare_plots)
     print(f"bumpdemo report: {len(plan.configs)} configurations x {len(plan.views)} views "
           f"at {plan.size[0]}x{plan.size[1]}, {frames_text(plan)}; errors in {jobs} "
           f"process{'es' if jobs > 1 else ''}", file=sys.stderr, flush=True)
@@ -234,17 +216,18 @@ def run(args: argparse.Namespace) -> int:
               f"{cases_left} cases still settling, at most {describe_left(left)})",
               file=sys.stderr, flush=True)
 
-    with workers, Renderer(backend=args.backend) as renderer:  # one context for all
+    # One context for all; the plots are drawn in a thread while the heat maps render.
+    with ThreadPoolExecutor(1) as pool, Renderer(backend=args.backend) as renderer:
         report = run_report(plan, backend=args.backend, on_config=progress,
                             on_round=timing_round, jobs=jobs, renderer=renderer)
-        workers.send(plot_jobs(report))  # drawn while the heat maps are measured
+        drawn = pool.submit(draw_plots, plot_jobs(report))
         print("bumpdemo report: heat maps and the error split by region", file=sys.stderr,
               flush=True)
         where = measure_where(plan, backend=args.backend, renderer=renderer)
         # The estimates covered the measuring; the plots take a second or so more.
         print(f"bumpdemo report: measured in {pace.elapsed():.1f} s; writing the tables "
               "and plots", file=sys.stderr, flush=True)
-        plots = workers.results()
+        plots = drawn.result()
     # Everything is written aside, then swapped in together: all or nothing.
     files, findings, plot_missing = report_files(report, command_line(args), plots)
     files, findings = with_where(files, findings, where)

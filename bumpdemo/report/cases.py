@@ -1,49 +1,8 @@
-"""The report's fixed, documented inputs: the views and the settings sweep.
+"""The report's fixed, documented inputs: the views, the settings sweep, the error
+budget's chains and the tessellation sweep, all plain data.
 
-Everything here is data, so the numbers of two runs can be compared line by line,
-and a reader of the report can see exactly what was rendered.
-
-Views (:data:`VIEWS`), all of the shipped ``bricks`` surface with shininess 32:
-
-* ``front`` — the demo's default picture: torus tilted towards the camera, light
-  up and to the right; a broad highlight.
-* ``side`` — the torus turned away, light from the left and low: long shading
-  gradients over the tube, part of it self-shadowed.
-* ``grazing`` — the torus faces the camera and the light sits just above its front
-  face, so it strikes most of the visible surface at a grazing angle: where emboss
-  is known to be poor and where the self-shadowing ramp and precision matter.
-* ``close`` — a point light just in front of the lower tube: the direction to the
-  light turns quickly across each triangle, which is what the normalisation cube
-  map and a fine tessellation are for.
-* ``far`` — the default pose seen from 14 units: the torus covers a small part of
-  the frame, the textures are heavily *minified* and their mipmaps decide the
-  result (naive vs signed mipmaps, the ``mag`` term).
-
-Why shininess 32: the reference evaluates ``pow(N·H, 32)``. The GeForce3 profile
-reaches 32 by repeated squaring (up to 64 with its 8 stages); the GeForce 256's two
-stages stop at 8 (:func:`bumpdemo.techniques.dot3.program.specular_power`). So "2-stage vs
-8-stage specular exponent" is measured against one and the same target look.
-
-Configurations (:class:`Config`): a technique plus scene ``settings``. Settings are
-applied to the candidate *and* to its reference render; the reference is the exact
-``reference`` — the analytic torus, ray-cast — which does not read the mesh's
-tessellation, so every error includes the mesh's faceting (texture coordinates,
-position and frame interpolated across flat triangles, and the polygonal
-silhouette). Only settings that change the target look (specular off for the
-diffuse-target rows) change the reference. ``candidate_only`` settings go to the
-candidate alone: they ask the technique for a cheaper look than the target (a
-GeForce3 restricted to the GeForce 256's exponent 8 while the target stays at 32;
-the budget's steps, see :data:`BUDGET`).
-
-The **error budget** (:data:`BUDGET`): chains of configurations from the exact
-picture to a technique, each step switching one more approximation on, in a fixed
-order; each step is measured, and its share is the RMSE after it minus the RMSE
-before it. The **tessellation sweep** (:data:`SWEEP_MESHES`): ``perpixel``, dot3 and
-emboss on tori from 8×4 to 512×256 quads.
-
-Baselines, from which each sweep changes one thing: dot3 = GeForce3 single pass,
-cube map 64, signed mipmaps, float arithmetic, a 64×32 torus; emboss = three passes,
-strength 0.01.
+Rows are named by the constants here (``Config.key``: technique and settings); what
+each view and axis is for is in docs/report/method.md. Nothing here renders.
 """
 
 from __future__ import annotations
@@ -56,7 +15,7 @@ from typing import Any
 from ..scene import Scene
 from ..techniques import technique_names
 
-#: The scene every view starts from (see the module docstring for the shininess).
+#: The scene every view starts from (docs/report/method.md says why shininess 32).
 BASE = Scene(heightfield="bricks", shininess=32.0)
 
 
@@ -74,7 +33,7 @@ class View:
 
 @dataclass(frozen=True)
 class Config:
-    """One row of the sweep: a technique with some scene settings (see module docstring).
+    """One row of the sweep: a technique with some scene settings (docs/report/method.md).
 
     ``label`` is short and unique within the technique; ``group`` names the sweep
     axis the row belongs to (rows of one group differ only in that axis).
@@ -89,6 +48,13 @@ class Config:
     @property
     def name(self) -> str:
         return f"{self.technique} {self.label}"
+
+    @property
+    def key(self) -> tuple[str, tuple[tuple[str, Any], ...], tuple[tuple[str, Any], ...]]:
+        """What defines the row: its technique and settings, never its label (findings
+        and the budget look rows up by it, so a renamed label loses nothing)."""
+        return (self.technique, tuple(sorted(self.settings.items())),
+                tuple(sorted(self.candidate_only.items())))
 
     def reference_scene(self, view: View) -> Scene:
         """The exact target for this configuration on ``view``."""
@@ -111,6 +77,8 @@ def _text(value: Any) -> str:
     return str(value)
 
 
+#: The minified view, where mipmaps decide the result (a finding reads it).
+FAR = View("far", "default pose from 14 units: minified textures", {"camera_distance": 14.0})
 VIEWS: tuple[View, ...] = (
     View("front", "default pose, light up right"),
     View("side", "torus turned away, low light from the left",
@@ -119,8 +87,7 @@ VIEWS: tuple[View, ...] = (
          {"model_rotation": (0.0, 0.0, 0.0), "light": (0.0, 4.5, 0.6)}),
     View("close", "point light just in front of the lower tube",
          {"model_rotation": (-20.0, 0.0, 0.0), "light": (0.0, -1.1, 1.0)}),
-    View("far", "default pose from 14 units: minified textures",
-         {"camera_distance": 14.0}),
+    FAR,
 )
 
 CUBE_SIZES = (8, 16, 32, 64, 128, 256, 512)
@@ -134,6 +101,8 @@ QUICK_SWEEP_MESHES = ((8, 4), (32, 16), (128, 64))
 SWEEP_TECHNIQUES = ("perpixel", "dot3", "emboss")
 #: The groups of rows that belong to the budget and the sweep, not the main table.
 BUDGET_GROUP, SWEEP_GROUP = "error budget", "tessellation sweep"
+#: The main table's cube-map axis, and the rows measured against a diffuse-only target.
+CUBE_GROUP, DIFFUSE_GROUP = "cube map size", "diffuse target"
 #: The main-table group of a report technique no row below names: its default settings.
 DEFAULT_GROUP = "default settings"
 
@@ -156,6 +125,26 @@ def _mesh(rings: int, sides: int) -> str:
     return f"mesh={rings}x{sides}"
 
 
+# The rows that findings, the budget and the heat maps name: each is also a row of the
+# sweep below, and they are looked up by their key (technique and settings).
+REFERENCE = Config("reference", "self", "ground truth")
+TEXTURED = Config("textured", "no bumps", "floor")
+PERPIXEL = Config("perpixel", _mesh(64, 32), "faceting", {"rings": 64, "sides": 32})
+DOT3 = _dot3("cube=64", CUBE_GROUP, cube_size=64)  # the dot3 baseline
+DOT3_NO_CUBE = _dot3("cube=off", "normalisation", cube_map=False)
+DOT3_NO_CUBE_COARSE = _dot3("cube=off mesh=16x8", "normalisation", cube_map=False,
+                            rings=16, sides=8)
+DOT3_COARSE = _dot3(_mesh(16, 8), "normalisation", rings=16, sides=8)
+DOT3_NAIVE_MIPS = _dot3("mip=naive", "mipmaps", mipmaps="naive")
+DOT3_NO_MIPS = _dot3("mip=none", "mipmaps", mipmaps="none")
+DOT3_GEFORCE256 = _dot3("geforce256", "profile", profile="geforce256")
+DOT3_GEFORCE256_9BIT = _dot3("geforce256 precision=geforce", "profile",
+                             profile="geforce256", precision="geforce")
+DOT3_EXPONENT_8 = _dot3("geforce3 n=8", "specular exponent",
+                        candidate_only={"shininess": 8.0})
+EMBOSS = _emboss("k=0.01", "strength", emboss_strength=0.01)  # the emboss baseline
+
+
 def sweep(*, quick: bool) -> tuple[Config, ...]:
     """The main table's configurations, in report order (quick: fewer values per axis).
 
@@ -166,30 +155,23 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
     cubes = QUICK_CUBE_SIZES if quick else CUBE_SIZES
     strengths = QUICK_EMBOSS_STRENGTHS if quick else EMBOSS_STRENGTHS
     configs: list[Config] = [
-        Config("reference", "self", "ground truth"),
+        REFERENCE,
         Config("wireframe", "lines", "no shading"),
-        Config("textured", "no bumps", "floor"),
-        Config("textured", "diffuse", "diffuse target", {"specular": False}),
-        Config("perpixel", "mesh=64x32", "faceting"),
+        TEXTURED,
+        Config("textured", "diffuse", DIFFUSE_GROUP, {"specular": False}),
+        PERPIXEL,
     ]
-    configs += [_dot3(f"cube={n}", "cube map size", cube_size=n) for n in cubes]
+    configs += [_dot3(f"cube={n}", CUBE_GROUP, cube_size=n) for n in cubes]
     configs += [
-        _dot3("cube=off", "normalisation", cube_map=False),
-        _dot3("cube=off mesh=16x8", "normalisation", cube_map=False, rings=16, sides=8),
-        _dot3("mesh=16x8", "normalisation", rings=16, sides=8),
-        _dot3("mip=naive", "mipmaps", mipmaps="naive"),
-        _dot3("mip=none", "mipmaps", mipmaps="none"),
+        DOT3_NO_CUBE, DOT3_NO_CUBE_COARSE, DOT3_COARSE, DOT3_NAIVE_MIPS, DOT3_NO_MIPS,
         _dot3("precision=geforce", "precision", precision="geforce"),
-        _dot3("geforce256", "profile", profile="geforce256"),
-        _dot3("geforce256 precision=geforce", "profile", profile="geforce256",
-              precision="geforce"),
-        _dot3("geforce3 n=8", "specular exponent", candidate_only={"shininess": 8.0}),
-        _dot3("diffuse", "diffuse target", specular=False),
+        DOT3_GEFORCE256, DOT3_GEFORCE256_9BIT, DOT3_EXPONENT_8,
+        _dot3("diffuse", DIFFUSE_GROUP, specular=False),
     ]
     configs += [_emboss(f"k={k:g}", "strength", emboss_strength=k) for k in strengths]
     configs += [
         _emboss("multitexture", "path", emboss_path="multitexture"),
-        _emboss("diffuse", "diffuse target", specular=False),
+        _emboss("diffuse", DIFFUSE_GROUP, specular=False),
     ]
     wanted = technique_names(where="in_report")
     configs = [c for c in configs if c.technique in wanted]
@@ -218,31 +200,28 @@ def _step(technique: str, label: str, **candidate: Any) -> Config:
     return Config(technique, label, BUDGET_GROUP, dict(DOT3_BASE), candidate)
 
 
-FACETING = Step("mesh faceting", Config("perpixel", "mesh=64x32", "faceting"))
+FACETING = Step("mesh faceting", PERPIXEL)
 PER_VERTEX = Step("per-vertex L/H", _step("step:per-vertex", "float map"))
 EIGHT_BIT = Step("8-bit normal map", _step("step:8-bit", "signed mips"))
 CUBE = Step("cube map 64², 8-bit", _step("step:cube", "signed mips"))
 
 
 def _budget() -> tuple[Chain, ...]:
-    """The budget chains (see the module docstring); the last step is the technique."""
-    dot3 = _dot3("cube=64", "cube map size", cube_size=64)
+    """The budget chains (docs/report/method.md); the last step is the technique."""
     gf3 = (FACETING, PER_VERTEX, EIGHT_BIT, CUBE,
            Step("power-of-two exponent", _step("step:exponent", "geforce3")),
-           Step("register combiners", dot3))
+           Step("register combiners", DOT3))
     naive = (FACETING, PER_VERTEX, EIGHT_BIT,
              Step("naive mipmaps", _step("step:8-bit", "naive mips", mipmaps="naive")),
              Step("cube map 64², 8-bit", _step("step:cube", "naive mips", mipmaps="naive")),
              Step("power-of-two exponent", _step("step:exponent", "naive mips",
                                                   mipmaps="naive")),
-             Step("register combiners", _dot3("mip=naive", "mipmaps", mipmaps="naive")))
+             Step("register combiners", DOT3_NAIVE_MIPS))
     gf256 = (FACETING, PER_VERTEX, EIGHT_BIT, CUBE,
              Step("power-of-two exponent", _step("step:exponent", "geforce256",
                                                   profile="geforce256")),
-             Step("three passes (GeForce 256)", _dot3("geforce256", "profile",
-                                                      profile="geforce256")),
-             Step("9-bit registers", _dot3("geforce256 precision=geforce", "profile",
-                                           profile="geforce256", precision="geforce")))
+             Step("three passes (GeForce 256)", DOT3_GEFORCE256),
+             Step("9-bit registers", DOT3_GEFORCE256_9BIT))
     no_spec = {"specular": False}
     emboss = (FACETING,
               Step("no specular", Config("perpixel", "no specular", BUDGET_GROUP, {},
@@ -251,12 +230,14 @@ def _budget() -> tuple[Chain, ...]:
                                                  BUDGET_GROUP, {}, no_spec)),
               Step("first-order slope, shift", Config("step:emboss-float", "float heights",
                                                       BUDGET_GROUP, dict(EMBOSS_BASE))),
-              Step("8-bit heights", _emboss("k=0.01", "strength", emboss_strength=0.01)))
+              Step("8-bit heights", EMBOSS))
     return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
             Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss))
 
 
 BUDGET: tuple[Chain, ...] = _budget()
+#: The chains a finding names: dot3 on the GeForce3, and emboss.
+DOT3_CHAIN, EMBOSS_CHAIN = BUDGET[0], BUDGET[3]
 
 
 def tessellation_sweep(*, quick: bool) -> tuple[Config, ...]:
@@ -268,11 +249,12 @@ def tessellation_sweep(*, quick: bool) -> tuple[Config, ...]:
 
 
 def all_configs(*, quick: bool) -> tuple[Config, ...]:
-    """Every configuration a run measures, each once (the budget reuses main rows)."""
-    seen: dict[str, Config] = {}
+    """Every configuration a run measures, each once by its key (the budget and the
+    tessellation sweep reuse main rows)."""
+    seen: dict[tuple[Any, ...], Config] = {}
     for c in (*sweep(quick=quick), *(s.config for ch in BUDGET for s in ch.steps),
               *tessellation_sweep(quick=quick)):
-        seen.setdefault(c.name, c)
+        seen.setdefault(c.key, c)
     return tuple(seen.values())
 
 

@@ -1,30 +1,8 @@
-"""Where the error is: the report's heat maps and its split of the squared error.
+"""Where the error is: the report's heat maps and its split of each baseline's squared
+error into silhouette, mip transitions, texture edges and interior.
 
-For each technique of :data:`TECHNIQUES` (its baseline configuration of the sweep)
-this renders the report's views against ``reference``, writes one heat-map image
-per technique (a grid over the views, :func:`bumpdemo.compare.heat_map` with its
-colour bar) and splits the technique's **squared error** (the sum of squared
-per-channel differences over the covered pixels, the quantity RMSE is the root of)
-into four regions of the covered pixels, a partition taken in this order:
-
-1. **silhouette** — within :data:`BAND_PX` pixels (square neighbourhood) of the
-   coverage edge of either frame (where one frame drew the torus and a neighbour, or
-   the other frame, did not: the mesh's polygonal outline against the exact one), or
-   of an occlusion contour of the reference (neighbouring pixels whose eye distances
-   differ by more than :data:`CONTOUR_JUMP` × the tube's radius: the near tube in
-   front of the far inner wall);
-2. **mip transitions** — pixels where the mip level trilinear filtering starts from
-   for the normal map, floor(λ), differs from a 4-neighbour's; λ = log2 of the
-   screen-space size of a texel, from the texture coordinates' derivatives on the
-   technique's own mesh (a helper pass, ``shaders/report/mip_level.frag``);
-3. **texture edges** — pixels where the reference itself changes fast: a channel
-   differs from a 4-neighbour's by more than :data:`EDGE_LEVELS` levels (the mortar's
-   edges, where a small shift of (u, v) — the mesh's faceting — is a large error);
-4. **interior** — everything else.
-
-Each region's share is ``measure(e, a, region).sum_squares / measure(e, a,
-covered).sum_squares``, pooled over the views (sums of squares added before
-dividing), next to the share of pixels the region holds.
+The regions are defined in docs/report/method.md. It renders with the renderer that
+measured; it writes no file (the command does).
 """
 
 from __future__ import annotations
@@ -45,12 +23,12 @@ from ..maps.images import encode_png
 from ..rendering import Renderer
 from ..scene import Scene
 from ..techniques.base import Frame, Technique, set_uniforms, texcoord_defines
-from .cases import Config, Plan
+from .analysis import MissingRow
+from .cases import DOT3, EMBOSS, PERPIXEL, Config, Plan
 from .measure import using
 
 #: The techniques given a heat map, each by the sweep row that is its baseline.
-TECHNIQUES: tuple[tuple[str, str], ...] = (("dot3", "cube=64"), ("emboss", "k=0.01"),
-                                           ("perpixel", "mesh=64x32"))
+TECHNIQUES: tuple[Config, ...] = (DOT3, EMBOSS, PERPIXEL)
 REGIONS = ("silhouette", "mip transitions", "texture edges", "interior")
 BAND_PX = 2
 CONTOUR_JUMP = 0.5  # × minor_radius: a jump in eye distance that is an occlusion contour
@@ -66,7 +44,7 @@ def heatmap_name(technique: str) -> str:
     return f"heatmap_{technique}.png"
 
 
-HEATMAP_FILES = tuple(heatmap_name(t) for t, _ in TECHNIQUES)
+HEATMAP_FILES = tuple(heatmap_name(c.technique) for c in TECHNIQUES)
 
 
 # ---- the helper pass: the normal map's mip level per pixel ------------------------------
@@ -290,23 +268,26 @@ class WhereResult:
     splits: tuple[Split, ...]
 
 
-def find_config(plan: Plan, technique: str, label: str) -> Config | None:
-    return next((c for c in plan.configs if c.technique == technique and c.label == label),
-                None)
+def find_config(plan: Plan, baseline: Config) -> Config:
+    """The plan's row with ``baseline``'s key; MissingRow, naming it, if it has none."""
+    found = next((c for c in plan.configs if c.key == baseline.key), None)
+    if found is None:
+        raise MissingRow(f"the heat maps need the row {baseline.name!r} and the plan has "
+                         "none: add it to the sweep in bumpdemo/report/cases.py")
+    return found
 
 
 def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None = None
                   ) -> WhereResult:
     """Render every technique of :data:`TECHNIQUES` on the plan's views: heat maps and
-    the error split (techniques whose baseline is not in the plan are left out); in
-    ``renderer`` if given (the one that measured: :func:`~.measure.using`)."""
+    the error split; in ``renderer`` if given (the one that measured:
+    :func:`~.measure.using`)."""
     images, splits = {}, []
     with using(renderer, backend) as renderer:
         install(renderer)
-        for technique, label in TECHNIQUES:
-            config = find_config(plan, technique, label)
-            if config is None:
-                continue
+        for baseline in TECHNIQUES:
+            config = find_config(plan, baseline)
+            technique, label = config.technique, config.label
             measured, tiles = [], []
             for view in plan.views:
                 scene = config.candidate_scene(view)

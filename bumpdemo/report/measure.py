@@ -1,73 +1,8 @@
-"""Measuring one (view, configuration): error, frame time and GL memory.
+"""Measuring one (view, configuration): error against ``reference``, frame time and GL
+memory, for every case of a plan (``run_report``), in one or more processes.
 
-**Error** is measured against the exact ``reference`` technique (the analytic torus,
-ray-cast) rendered from the configuration's reference scene (see :mod:`.cases`), in
-8-bit units (0..255):
-
-* ``rmse`` — root mean square of the per-channel differences over the *covered*
-  pixels;
-* ``p99`` — the 99th percentile, over covered pixels, of each pixel's largest
-  channel difference (an actual pixel's value: 99 % of covered pixels are within
-  it);
-* ``flip`` — mean FLIP (NVIDIA's perceptual difference, 0..1) over covered pixels,
-  only when the optional ``flip_evaluator`` package is importable (not a
-  dependency; the column stays empty otherwise).
-
-*Covered* pixels are those where the reference or the candidate drew geometry
-(so a coarse mesh's polygonal silhouette counts where it differs from the torus'),
-read from the **depth buffer** (depth < 1). Not from "differs from the background
-colour", as first proposed: a self-shadowed pixel lit only by the ambient term can
-be exactly the background colour (18, 20, 26) on this dark surface, and would then
-drop out of the error of the very views (grazing light) where the error is
-largest. Depth is exact. Pixels that neither picture covers are background in
-both and add nothing. Averaging over covered pixels (not the frame) keeps the far,
-small torus comparable with the near ones.
-
-**Frame time** is the median wall time of a case's frames, each timed from the
-draw call to ``ctx.finish()`` into the renderer's offscreen framebuffer. It
-includes the small Python-side work per frame (matrices, uniforms).
-``GL_TIME_ELAPSED`` queries are not used: on llvmpipe they miss the rasterisation
-(docs/techniques.md, "Measuring on llvmpipe"). How many frames: each case is timed
-until its median is stable (:func:`settled`) — the distribution-free
-``plan.confidence`` (95 %) interval of the median, from order statistics (the
-ranks a binomial(n, ½) count puts around the middle; no assumption on the
-distribution of frame times), lies within ±``plan.tolerance`` (5 %) of the median
-— or until it has ``plan.frames`` frames, or ``plan.case_seconds`` of timed frames
-(after the first ``plan.min_frames``). A cheap steady case stops after 8 frames;
-the ray-cast reference and the 512×256 meshes stop at the time limit instead of
-taking as many frames as the cheap ones. The frames are collected in up to
-``plan.rounds`` passes over the cases not yet stable (a shared machine's busy
-phases then hit every configuration alike). The first frame of a case is the one
-its error is measured on (it builds the textures and compiles the shaders); in a
-later pass, a case that follows another configuration starts with one untimed
-warm-up frame (the driver's state, shader variants and caches switch over), so
-texture building and shader compilation never count. A case that follows the same
-configuration on another view does not: the views differ only in camera, pose and
-light (uniforms), so it draws with the programs, textures and mesh the frame before
-it used (``tests/test_report.py`` checks that the views of every configuration read
-the same maps). That keeps a full run's untimed frames to about one per
-configuration and pass instead of one per case (measured on one full run: 1187 of
-them, 6.3 s, became 438, 2.6 s). Every texture, mesh and cube map a run builds is
-kept until the run ends (:func:`keeping_every_slot`): a configuration that comes
-back in a later pass finds its maps built. The quick report times a fixed 3
-frames, one pass.
-
-**More cores** (``--jobs``, default 1): with ``jobs`` > 1 the errors (rendering,
-read-back and the NumPy statistics — deterministic, the same bytes in any process)
-are measured in ``jobs`` processes at once, each with its own GL context and
-:class:`~bumpdemo.rendering.Renderer` on a contiguous share of the
-configurations; the frame times are then taken in this process alone, so no
-timed frame shares the machine with the report's own work.
-
-**GL memory** is what the technique *reads* for this scene: every GL texture and
-buffer handed out by the renderer's :class:`~bumpdemo.gl.scene_cache.SceneResources`
-during one draw (recorded by :func:`recording_slots`), sized from the objects
-themselves: width × height × components × bytes per component, times the full mip
-chain (≈ 4/3) when the texture filters with mipmaps, times 6 for a cube map; buffer
-``.size``. Logical sizes: drivers may pad RGB to RGBA. The framebuffer (the same for
-every technique) and shader programs are not counted. The mesh slot holds the
-vertex buffer and both index buffers (triangles and the wireframe's edges); all
-three are counted for every technique that draws the mesh.
+How each number is taken (covered pixels, the median's stopping rule, what memory
+counts) is in docs/report/method.md. Nothing here words or writes the results.
 """
 
 from __future__ import annotations
@@ -110,7 +45,7 @@ _MIPMAP_FILTERS = frozenset({moderngl.NEAREST_MIPMAP_NEAREST, moderngl.LINEAR_MI
 @dataclass(frozen=True)
 class Measurement:
     """The one result record: a configuration measured on one view, or — with ``view``
-    ``"all"`` — the aggregate over the views (:func:`bumpdemo.report.output.summarise`:
+    ``"all"`` — the aggregate over the views (:func:`bumpdemo.report.analysis.summarise`:
     mean errors and times, total pixels, largest memory, ``pareto`` marked)."""
 
     view: str
@@ -311,7 +246,7 @@ def frame_times_ms(renderer: Renderer, scene: Scene, technique: str, size: tuple
     """Wall times (ms) of ``frames`` frames, each draw to ``ctx.finish()``, after an
     untimed warm-up frame (``warm_up=False`` when the frame before drew with the same
     programs and maps: this very scene's capture, or the same configuration on another
-    view; module docstring)."""
+    view; docs/report/method.md)."""
     fbo = renderer.framebuffer(size)
     ctx = renderer.ctx
     if warm_up:
@@ -477,7 +412,7 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
 
     Errors are measured first (with ``jobs`` > 1, in that many processes); frame times
     are then collected in up to ``plan.rounds`` passes over the cases not yet stable
-    (module docstring). ``on_round(r, rounds, cases left)`` is called after each pass
+    (docs/report/method.md). ``on_round(r, rounds, cases left)`` is called after each pass
     that leaves cases to time; ``on_config(k, count, config, its results)`` as the
     k-th configuration's numbers are complete (all its views stable). ``renderer``: draw
     in this one (:func:`using`) instead of a new one on ``backend``.

@@ -1,24 +1,8 @@
-"""The error budget's step techniques: one approximation switched on at a time.
+"""The error budget's step techniques, report-only: one approximation switched on at a
+time where no shipped technique offers it (``step:*``, :data:`STEP_TECHNIQUES`),
+registered on a renderer by :func:`install`, never in the technique registry.
 
-(The report says "step" for these; "stage" is a register-combiner stage only. The
-module keeps its file name until the layout work renames it.)
-
-The budget (:mod:`.budget`) walks from the exact ``reference`` to ``dot3`` and to
-``emboss`` through techniques that differ by one approximation each. Most steps
-are existing techniques or scene settings (``perpixel`` = the mesh's faceting,
-``mipmaps="naive"``, ``profile``, ``precision``, ``specular``); the ones no
-technique offers live here, report-only, registered on a renderer by
-:func:`install` under the names in :data:`STEP_TECHNIQUES`:
-
-* ``step:per-vertex`` — dot3's vertex stage (L and H per vertex in tangent space,
-  interpolated), then the exact per-pixel formula with the float normal map and L, H
-  normalised exactly (``shaders/perpixel/stage.frag``);
-* ``step:8-bit`` — the same with the 8-bit normal map and the scene's mip chain;
-* ``step:cube`` — the same with L and H normalised by the 8-bit cube map;
-* ``step:exponent`` — the same at the profile's power-of-two exponent;
-* ``step:emboss-float`` — the emboss program with float height maps (no 8-bit
-  heights), so the first-order slope and its shift are measured apart from the
-  8-bit quantisation.
+What each step switches on is in docs/report/method.md.
 """
 
 from __future__ import annotations
