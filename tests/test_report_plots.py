@@ -136,30 +136,11 @@ def test_labels_crowding_the_legend_corner_move_the_legend_out():
         plt.close(fig)
 
 
-# ---- the plots are drawn beside the heat maps, in the report's one plot thread ---------
 def _small_figure(plt, title: str):  # noqa: ANN001, ANN202
     fig, ax = plt.subplots(figsize=(2, 1.5), dpi=50)
     ax.plot([1, 2, 3], [3, 1, 2], marker="o")
     ax.set_title(title)
     return fig
-
-
-def test_plots_drawn_in_the_report_s_thread_are_the_pngs_drawn_here(plt, real):
-    """``bumpdemo report`` draws its plots in a thread while the heat maps render: the
-    bytes are those drawing them here gives (the committed run's scatter, and a small
-    figure through the report's own figure-to-PNG path)."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    from bumpdemo.report.plots import _figure_png, draw_plots, plot_png
-
-    jobs = [("plot", plot_png, (real, "bumpdemo: error vs frame time")),
-            ("small", _figure_png, (_small_figure, "drawn twice"))]
-    with ThreadPoolExecutor(1) as pool:
-        sent = pool.submit(draw_plots, jobs).result()
-    assert list(sent) == ["plot", "small"]
-    for name, draw, args in jobs:
-        assert sent[name] is not None and sent[name].startswith(b"\x89PNG")
-        assert sent[name] == draw(*args), name
 
 
 def test_the_png_path_skips_only_a_draw_that_changes_no_pixel(plt):

@@ -1,8 +1,8 @@
 """``bumpdemo report``: measure every technique's error, frame time and GL memory.
 
 Checks every target first, measures, then writes every file aside and swaps them in
-together, so a failed or interrupted run leaves the previous report. The plots are
-drawn in a thread while the heat maps render. Details: docs/report/method.md.
+together, so a failed or interrupted run leaves the previous report. Details:
+docs/report/method.md.
 """
 
 from __future__ import annotations
@@ -13,7 +13,6 @@ import stat
 import sys
 import time
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ..errors import BumpdemoError
@@ -216,18 +215,16 @@ def run(args: argparse.Namespace) -> int:
               f"{cases_left} cases still settling, at most {describe_left(left)})",
               file=sys.stderr, flush=True)
 
-    # One context for all; the plots are drawn in a thread while the heat maps render.
-    with ThreadPoolExecutor(1) as pool, Renderer(backend=args.backend) as renderer:
+    with Renderer(backend=args.backend) as renderer:  # one context for all
         report = run_report(plan, backend=args.backend, on_config=progress,
                             on_round=timing_round, jobs=jobs, renderer=renderer)
-        drawn = pool.submit(draw_plots, plot_jobs(report))
         print("bumpdemo report: heat maps and the error split by region", file=sys.stderr,
               flush=True)
         where = measure_where(plan, backend=args.backend, renderer=renderer)
         # The estimates covered the measuring; the plots take a second or so more.
         print(f"bumpdemo report: measured in {pace.elapsed():.1f} s; writing the tables "
               "and plots", file=sys.stderr, flush=True)
-        plots = drawn.result()
+    plots = draw_plots(plot_jobs(report))
     # Everything is written aside, then swapped in together: all or nothing.
     files, findings, plot_missing = report_files(report, command_line(args), plots)
     files, findings = with_where(files, findings, where)
