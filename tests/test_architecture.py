@@ -92,7 +92,8 @@ def lazy_table(name: str) -> list[str]:
                   if isinstance(node, ast.AnnAssign) else None)
         if isinstance(target, ast.Name) and target.id == LAZY_TABLES[name]:
             assert isinstance(node.value, ast.Dict), f"{name}.{target.id} is no dict literal"
-            return [v.value for v in node.value.values if isinstance(v, ast.Constant)]
+            return [v.value.partition(":")[0] for v in node.value.values  # "module:function"
+                    if isinstance(v, ast.Constant)]
     raise AssertionError(f"{name} has no {LAZY_TABLES[name]} table")
 
 

@@ -18,9 +18,9 @@ import argparse
 import importlib
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import ModuleType
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .. import __version__
 from ..errors import did_you_mean
@@ -29,27 +29,66 @@ from ..files.outputs import EXIT_CLOSED_PIPE, protect_std_fds
 from ..gl.context import CONTEXT_LISTENERS, describe_context
 from .common import PROG, OneLineParser, cwd_exists, guarded, tell
 
-#: Subcommand name → the module that defines it (``add_parser(subparsers)``, which
-#: registers it, and its handler), in the order ``--help`` lists them. A new subcommand
-#: is one line here and a module with ``add_parser``; nothing is imported for it until
-#: it is run (or the whole parser is built).
+#: Subcommand name → ``"module:handler"``, in the order ``--help`` lists them: the
+#: module's ``add_parser(subparsers)`` registers the command's options, and
+#: ``handler(args)`` runs it. A new subcommand is one line here and a module with both;
+#: nothing is imported for it until it is run (or the whole parser is built).
 SUBCOMMANDS: dict[str, str] = {
-    "shot": "bumpdemo.cli.shot",
-    "turntable": "bumpdemo.cli.turntable",
-    "view": "bumpdemo.cli.view",
-    "list": "bumpdemo.cli.list",
-    "normalmap": "bumpdemo.cli.normalmap",
-    "report": "bumpdemo.cli.report",
-    "combiners": "bumpdemo.cli.combiners",
-    "compare": "bumpdemo.cli.compare",
-    "cache": "bumpdemo.cli.cache",
-    "completion": "bumpdemo.cli.completion",
+    "shot": "bumpdemo.cli.shot:run",
+    "turntable": "bumpdemo.cli.turntable:run",
+    "view": "bumpdemo.cli.view:run_view",
+    "list": "bumpdemo.cli.list:run",
+    "normalmap": "bumpdemo.cli.normalmap:run",
+    "report": "bumpdemo.cli.report:run",
+    "combiners": "bumpdemo.cli.combiners:run",
+    "compare": "bumpdemo.cli.compare:run",
+    "cache": "bumpdemo.cli.cache:run",
+    "completion": "bumpdemo.cli.completion:run",
 }
+#: What plain ``bumpdemo`` (no command) runs: the viewer, or a guide without a display.
+NO_COMMAND = "bumpdemo.cli.view:default_command"
+
+
+class CommandTableError(RuntimeError):
+    """A line of :data:`SUBCOMMANDS` names a module or function that is not there (a
+    bug of bumpdemo, not of its user: it is raised, never turned into one line)."""
+
+
+def _check_table() -> None:
+    for name, spec in {**SUBCOMMANDS, "(no command)": NO_COMMAND}.items():
+        module, _, function = spec.partition(":")
+        if not module.startswith("bumpdemo.cli.") or not function.isidentifier():
+            raise CommandTableError(f"bumpdemo.cli.SUBCOMMANDS[{name!r}] = {spec!r}: it "
+                                    "must be 'bumpdemo.cli.<module>:<handler>'")
+
+
+_check_table()
+
+
+def _named(name: str, spec: str, what: str) -> Callable[..., Any]:
+    """The function ``spec`` names (its module imported now), or CommandTableError."""
+    module_name, _, attr = spec.partition(":")
+    module = importlib.import_module(module_name)
+    function = getattr(module, attr if what == "handler" else "add_parser", None)
+    if not callable(function):
+        wanted = (f"def {attr}(args) -> int" if what == "handler"
+                  else "def add_parser(subparsers)")
+        raise CommandTableError(f"bumpdemo.cli.SUBCOMMANDS[{name!r}] = {spec!r}, but "
+                                f"{module_name} has no {wanted}: define it there")
+    return function
 
 
 def subcommand_module(name: str) -> ModuleType:
     """The module of subcommand ``name`` (imported now, if it was not yet)."""
-    return importlib.import_module(SUBCOMMANDS[name])
+    return importlib.import_module(SUBCOMMANDS[name].partition(":")[0])
+
+
+def handler(name: str | None) -> Callable[[argparse.Namespace], int | None]:
+    """The function that runs subcommand ``name`` (None: plain ``bumpdemo``)."""
+    if name is None:
+        function = _named("(no command)", NO_COMMAND, "handler")
+        return lambda _args: function()
+    return _named(name, SUBCOMMANDS[name], "handler")
 
 
 def named_command(argv: Sequence[str]) -> str | None:
@@ -67,7 +106,8 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     only = named_command(argv) if argv is not None else None
     for name in SUBCOMMANDS if only is None else (only,):
-        subcommand_module(name).add_parser(sub)
+        _named(name, SUBCOMMANDS[name], "add_parser")(sub)
+        handler(name)  # a table line without its handler fails here, not when run
     return parser
 
 
@@ -109,18 +149,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         if getattr(args, "no_cache", False):
             disable_cache()
         args.build_parser = build_parser  # the whole parser, for `completion`
-        # Plain `bumpdemo`: the viewer; without a display, a guide of what to run instead.
-        handler = getattr(args, "handler", None) or (
-            lambda _args: subcommand_module("view").default_command())
+        run_command = handler(args.command)
         if not getattr(args, "verbose", False):
-            return handler(args)
+            return run_command(args)
 
         def report(ctx: object) -> None:  # -v: which backend and renderer were picked
             tell(f"{PROG}: {describe_context(ctx)}")
 
         CONTEXT_LISTENERS.append(report)
         try:
-            return handler(args)
+            return run_command(args)
         finally:
             CONTEXT_LISTENERS.remove(report)
 

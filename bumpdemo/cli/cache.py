@@ -39,7 +39,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "BUMPDEMO_CACHE=off or --no-cache turns it off.")
     actions = cache.add_subparsers(dest="action", metavar="ACTION", required=True,
                                    parser_class=type(cache))
-    info_parser = actions.add_parser("info", help="where the cache is, its size and state")
-    info_parser.set_defaults(handler=run_info)
-    clear_parser = actions.add_parser("clear", help="remove every cache entry")
-    clear_parser.set_defaults(handler=run_clear)
+    actions.add_parser("info", help="where the cache is, its size and state")
+    actions.add_parser("clear", help="remove every cache entry")
+
+
+def run(args: argparse.Namespace) -> int:
+    """``bumpdemo cache ACTION``: the action's function."""
+    return {"info": run_info, "clear": run_clear}[args.action](args)

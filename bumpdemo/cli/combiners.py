@@ -153,7 +153,6 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--out", metavar="PATH", help="render the setup on the torus to a picture "
                    "(format by extension; - writes PNG to stdout)")
     _add_setup_options(p)
-    p.set_defaults(handler=run)
     return p
 
 

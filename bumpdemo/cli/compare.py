@@ -146,4 +146,3 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "statistics (format by extension; - writes PNG to stdout)")
     p.add_argument("--json", action="store_true",
                    help="print the figures as one JSON object instead of the line")
-    p.set_defaults(handler=run)

@@ -211,4 +211,3 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "~/.zshrc after compinit; fish: bumpdemo completion fish > "
                     "~/.config/fish/completions/bumpdemo.fish")
     p.add_argument("shell", choices=SHELLS, metavar="SHELL", help="bash, zsh or fish")
-    p.set_defaults(handler=run)

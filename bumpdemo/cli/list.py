@@ -154,4 +154,3 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                       help="every column in full (type, full ranges), one field a line")
     form.add_argument("--markdown", action="store_true",
                       help="the scene-field table in Markdown (as docs/scene.md holds it)")
-    p.set_defaults(handler=run)

@@ -65,7 +65,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p = subparsers.add_parser("normalmap", help="make a Dot3 normal map image from a height field",
                               description=DESCRIPTION)
     add_arguments(p)
-    p.set_defaults(handler=run, prog_name="bumpdemo")
+    p.set_defaults(prog_name="bumpdemo")
     return p
 
 

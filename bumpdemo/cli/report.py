@@ -90,7 +90,6 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--readme", metavar="PATH", default=None,
                    help="also rewrite the findings between the <!-- report:findings --> "
                         "markers of this Markdown file (the project's README.md)")
-    p.set_defaults(handler=run)
     return p
 
 

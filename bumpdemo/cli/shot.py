@@ -95,4 +95,3 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     shot.add_argument("--backend", choices=("auto", *BACKENDS), default="auto",
                       help=BACKEND_HELP)
     add_scene_arguments(shot)
-    shot.set_defaults(handler=run)

@@ -188,4 +188,3 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "write .png and convert it with ffmpeg (the error for .mp4 says how)")
     p.add_argument("--backend", choices=("auto", *BACKENDS), default="auto", help=BACKEND_HELP)
     add_scene_arguments(p)
-    p.set_defaults(handler=run)

@@ -68,7 +68,6 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                       help="start with the light animation paused (P resumes): the frame "
                            "then stays exactly the default scene's")
     add_scene_arguments(view)
-    view.set_defaults(handler=run_view)
 
 
 def _options(args: argparse.Namespace | None = None) -> ViewerOptions:
