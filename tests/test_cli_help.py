@@ -160,3 +160,18 @@ def test_help_is_as_wide_as_argparse_would_make_it(monkeypatch, columns):
     assert terminal_columns() == shutil.get_terminal_size().columns
     wrapped = build_parser(["shot", "--help"]).format_help().splitlines()
     assert max(map(len, wrapped)) <= terminal_columns()
+
+
+@pytest.mark.parametrize(("error", "line"), [
+    (PermissionError(13, "Permission denied", "/x/y.png"), "/x/y.png: Permission denied"),
+    (OSError(5, "Input/output error"), "cannot go on (Input/output error)"),
+    (MemoryError(), "out of memory; use a smaller --size or smaller images"),
+])
+def test_the_one_error_boundary_makes_any_error_one_line(capsys, error, line):
+    from bumpdemo.cli.common import guarded
+
+    def command() -> int:
+        raise error
+
+    assert guarded(command) == 2
+    assert capsys.readouterr().err == f"bumpdemo: error: {line}\n"

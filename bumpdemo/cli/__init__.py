@@ -27,7 +27,7 @@ from ..errors import did_you_mean
 from ..files.cache import disable_cache
 from ..files.outputs import EXIT_CLOSED_PIPE, protect_std_fds
 from ..gl.context import CONTEXT_LISTENERS, describe_context
-from .common import PROG, OneLineParser, cwd_exists, guarded, tell
+from .common import PROG, OneLineParser, guarded, tell
 
 #: Subcommand name → ``"module:handler"``, in the order ``--help`` lists them: the
 #: module's ``add_parser(subparsers)`` registers the command's options, and
@@ -135,8 +135,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     """The command line, in-process: the exit status of the command ``argv`` (default
     ``sys.argv[1:]``) names. :func:`run` is the process around it."""
     protect_std_fds()  # no file of ours may become fd 1 when stdout was closed
-    if not cwd_exists():
-        return 2
     # (not list(...): importing the submodule bumpdemo.cli.list binds `list` here)
     words = [*(sys.argv[1:] if argv is None else argv)]
 

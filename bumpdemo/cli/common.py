@@ -1,15 +1,18 @@
 """What every subcommand shares: the one-line parser, argument types, the scene built
-from arguments, and :func:`guarded`, which turns a :class:`BumpdemoError` into one line
-and exit status 2."""
+from arguments, and :func:`guarded`, the one error boundary: it alone turns an error
+(BumpdemoError, OSError, no memory, a closed pipe, a signal) into one line and an exit
+status. Nothing else here catches an error to report it."""
 
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import os
 import re
 import signal
 import sys
+import threading
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -17,7 +20,7 @@ from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from pathlib import Path
 from types import FrameType
-from typing import Any
+from typing import Any, TypeVar
 
 from ..errors import BumpdemoError, clip, did_you_mean
 from ..files.outputs import (
@@ -47,6 +50,7 @@ from ..scene_text import read_scene_file
 from ..techniques import check_technique
 
 PROG = "bumpdemo"
+T = TypeVar("T")
 
 
 #: The short form of an option, wherever a command has the long one (added by
@@ -58,10 +62,8 @@ def terminal_columns() -> int:
     """The terminal's width, as :func:`shutil.get_terminal_size` gives it (``COLUMNS``
     if it is a positive number, else stdout's terminal, else 80), which argparse uses
     for help text; without importing shutil (``tests/test_cli_help.py`` compares)."""
-    try:
-        columns = int(os.environ["COLUMNS"])
-    except (KeyError, ValueError):
-        columns = 0
+    text = os.environ.get("COLUMNS", "")
+    columns = int(text) if text.isascii() and text.isdigit() else 0
     if columns <= 0:
         try:
             columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
@@ -194,10 +196,11 @@ def _one_line_warnings(prog: str) -> Iterator[None]:
 def tell(line: str) -> None:
     """One line on stderr; a stderr that cannot take it (full, broken) is not our error to
     report — the exit status still says what happened."""
-    try:
-        print(line, file=sys.stderr, flush=True)
-    except (OSError, ValueError):
-        pass
+    stream = sys.stderr
+    if stream is not None:
+        tolerant = stream if isinstance(stream, _TolerantStderr) else _TolerantStderr(stream)
+        tolerant.write(f"{line}\n")
+        tolerant.flush()
 
 
 def tolerate_any_encoding() -> None:
@@ -208,10 +211,7 @@ def tolerate_any_encoding() -> None:
     for stream in (sys.stdout, sys.stderr):
         reconfigure = getattr(stream, "reconfigure", None)
         if reconfigure is not None and getattr(stream, "errors", None) == "strict":
-            try:
-                reconfigure(errors="backslashreplace")
-            except (ValueError, OSError, TypeError):  # closed, or not reconfigurable
-                pass
+            quietly(reconfigure, errors="backslashreplace")  # closed: as it is
 
 
 def cwd_exists(prog: str = PROG) -> bool:
@@ -238,18 +238,26 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
     if not cwd_exists(prog):
         return 2
     previous = {}
-    try:
+    if threading.current_thread() is threading.main_thread():  # else: signals stay as they are
         for name in ("SIGTERM", "SIGHUP"):
             if hasattr(signal, name):
                 number = getattr(signal, name)
                 previous[number] = signal.signal(number, _terminate)
-    except ValueError:  # not the main thread: leave signals alone
-        pass
     try:
         return _guarded(run, prog)
     finally:  # a signal after the command is done must not raise outside it
         for number, handler in previous.items():
             signal.signal(number, handler)
+
+
+def quietly(call: Callable[..., T], *args: Any, **kwargs: Any) -> T | None:
+    """``call(*args, **kwargs)``, or None where a stream cannot take it (full, broken,
+    closed, not reconfigurable): output that is not the command's own (progress,
+    warnings, error lines) is dropped then; the exit status still says what happened."""
+    try:
+        return call(*args, **kwargs)
+    except (OSError, ValueError, TypeError):
+        return None
 
 
 class _TolerantStderr:
@@ -261,16 +269,11 @@ class _TolerantStderr:
         self._stream = stream
 
     def write(self, text: str) -> int:
-        try:
-            return self._stream.write(text)
-        except (OSError, ValueError):
-            return len(text)
+        written = quietly(self._stream.write, text)
+        return len(text) if written is None else written
 
     def flush(self) -> None:
-        try:
-            self._stream.flush()
-        except (OSError, ValueError):
-            pass
+        quietly(self._stream.flush)
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._stream, name)
@@ -288,26 +291,21 @@ def _tolerant_stderr() -> Iterator[None]:
 
 
 def _guarded(run: Callable[[], int | None], prog: str) -> int:
+    flushing = False  # the command is done; what fails now is stdout
     try:
         with _tolerant_stderr(), _one_line_warnings(prog):
             code = int(run() or 0)
-        try:
-            if sys.stdout is not None:  # None: stdout was closed when we started
-                sys.stdout.flush()
-        except BrokenPipeError:
-            raise ReaderGone() from None
-        except OSError as exc:
-            silence_stdout()
-            raise BumpdemoError(f"stdout: cannot write ({exc.strerror or exc})") from None
+        flushing = True
+        if sys.stdout is not None:  # None: stdout was closed when we started
+            sys.stdout.flush()
         return code
     except (ReaderGone, BrokenPipeError):  # the reader went away (| head): a quiet exit
         silence_stdout()
         return EXIT_CLOSED_PIPE
-    except BumpdemoError as exc:
-        tell(f"{prog}: error: {one_line(str(exc))}")
-        return 2
-    except MemoryError:
-        tell(f"{prog}: error: out of memory; use a smaller --size or smaller images")
+    except (BumpdemoError, OSError, MemoryError) as exc:
+        if flushing:
+            silence_stdout()
+        tell(f"{prog}: error: {one_line(error_text(exc, flushing))}")
         return 2
     except KeyboardInterrupt as exc:
         if isinstance(exc, Terminated):
@@ -315,6 +313,35 @@ def _guarded(run: Callable[[], int | None], prog: str) -> int:
             return 128 + exc.signum
         tell(f"{prog}: interrupted")
         return 130
+
+
+def error_text(exc: BaseException, stdout: bool = False) -> str:
+    """What the error line says about ``exc`` (``stdout``: it came from writing stdout)."""
+    if isinstance(exc, MemoryError):
+        return "out of memory; use a smaller --size or smaller images"
+    if isinstance(exc, OSError) and (stdout or exc.filename is None):
+        where = "stdout: cannot write" if stdout else "cannot go on"
+        return f"{where} ({exc.strerror or exc})"
+    if isinstance(exc, OSError):
+        return f"{exc.filename}: {exc.strerror or exc}"
+    return str(exc)
+
+
+def argument_type(parse: Callable[[str], T], message: str | None = None
+                  ) -> Callable[[str], T]:
+    """``parse`` as an argparse ``type=``: its BumpdemoError or ValueError becomes
+    argparse's one-line usage error, with its own text or ``message`` (``{shown}``: the
+    value), never argparse's "invalid <function> value"."""
+
+    @functools.wraps(parse)
+    def checked(text: str) -> T:
+        try:
+            return parse(text)
+        except (BumpdemoError, ValueError) as exc:
+            text_ = str(exc) if message is None else message.format(shown=show(text))
+            raise argparse.ArgumentTypeError(text_) from None
+
+    return checked
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -335,12 +362,11 @@ def parse_size(text: str) -> tuple[int, int]:
 def frame_count(maximum: int, option: str = "frames") -> Callable[[str], int]:
     """argparse type: a whole number of frames, 1..``maximum``."""
 
+    whole_number = argument_type(parse_int, f"expected a whole number of {option}, got "
+                                            "{shown}")
+
     def parse(text: str) -> int:
-        try:
-            value = parse_int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a whole number of {option}, got "
-                                             f"{show(text)}") from None
+        value = whole_number(text)
         if not 1 <= value <= maximum:
             raise argparse.ArgumentTypeError(f"{option} must be 1..{maximum}, got {value}")
         return value
@@ -351,23 +377,21 @@ def frame_count(maximum: int, option: str = "frames") -> Callable[[str], int]:
 def parse_vec3(text: str) -> tuple[float, float, float]:
     """``"1,2,3"`` → (1.0, 2.0, 3.0), finite numbers only (the grammar of
     :data:`bumpdemo.scene.NUMBER_PATTERN`, as ``--set``)."""
-    try:
-        vec = tuple(parse_float(p) for p in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected three numbers X,Y,Z, got {show(text)}"
-                                         ) from None
+    vec = _numbers(text)
     if len(vec) != 3 or not all(math.isfinite(x) for x in vec):
         raise argparse.ArgumentTypeError(f"expected three finite numbers X,Y,Z, got "
                                          f"{show(text)}")
     return vec  # type: ignore[return-value]
 
 
+_numbers = argument_type(lambda text: tuple(parse_float(p) for p in text.split(",")),
+                         "expected three numbers X,Y,Z, got {shown}")
+
+
+@argument_type
 def existing_image(text: str) -> str:
     """An image path that exists and Pillow can identify (header only, nothing decoded)."""
-    try:
-        open_image(text).close()
-    except BumpdemoError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
+    open_image(text).close()
     return text
 
 
@@ -376,32 +400,26 @@ def heightfield_argument(text: str) -> str:
     missing file that looks like a mistyped name names the shipped ones."""
     if text in asset_names():
         return text
-    try:
-        return existing_image(text)
-    except argparse.ArgumentTypeError:
-        if os.path.lexists(text) or os.sep in text or Path(text).suffix:
-            raise
+    if not (os.path.lexists(text) or os.sep in text or Path(text).suffix):
         raise argparse.ArgumentTypeError(
             f"{show(text)}: no such file, nor a shipped asset"
             f"{did_you_mean(text, asset_names())}; the shipped ones: "
-            f"{', '.join(asset_names())}"
-            ) from None
+            f"{', '.join(asset_names())}")
+    return existing_image(text)
 
 
+@argument_type
 def scene_assignment(text: str) -> tuple[str, object]:
     """argparse type of ``--set FIELD=VALUE``: the field and its value, parsed by the
     field's type and checked (image fields: a shipped name or an existing image)."""
     name, sep, value = text.partition("=")
-    try:
-        if not sep:
-            raise SceneError(f"--set needs FIELD=VALUE, got {show(text)} (fields: "
-                             f"{', '.join(FIELDS_BY_NAME)})")
-        f = field(name.strip())
-        if f.kind == "image" and not (f.optional and value == "default"):
-            value = heightfield_argument(value)
-        return f.name, f.parse(value)
-    except BumpdemoError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
+    if not sep:
+        raise SceneError(f"--set needs FIELD=VALUE, got {show(text)} (fields: "
+                         f"{', '.join(FIELDS_BY_NAME)})")
+    f = field(name.strip())
+    if f.kind == "image" and not (f.optional and value == "default"):
+        value = heightfield_argument(value)
+    return f.name, f.parse(value)
 
 
 @dataclass(frozen=True)
@@ -412,13 +430,11 @@ class SceneFile:
     values: dict[str, Any] = dataclass_field(default_factory=dict)
 
 
+@argument_type
 def scene_file(text: str) -> SceneFile:
     """argparse type of ``--scene FILE.toml`` (``-``: stdin): the fields the file sets,
     checked, and where they came from (an input no output may replace)."""
-    try:
-        return SceneFile(text, read_scene_file(text))
-    except BumpdemoError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
+    return SceneFile(text, read_scene_file(text))
 
 
 def _default(name: str) -> str:
@@ -456,20 +472,16 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                              "cache of built maps (also: BUMPDEMO_CACHE=off)")
 
 
+@argument_type
 def technique_name(text: str) -> str:
     """argparse type: one of the technique names (any case)."""
-    try:
-        return check_technique(text)
-    except BumpdemoError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
+    return check_technique(text)
 
 
+@argument_type
 def technique_or_all(text: str) -> str:
     """argparse type: one of the technique names (any case), or "all"."""
-    try:
-        return check_technique(text, allow_all=True)
-    except BumpdemoError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
+    return check_technique(text, allow_all=True)
 
 
 SCENE_ARGUMENTS = ("light", "heightfield", "texture")
