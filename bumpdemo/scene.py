@@ -9,6 +9,7 @@ position (``glGetFloatv(GL_MODELVIEW_MATRIX)`` inverted), not by a shortcut.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import os
@@ -112,6 +113,10 @@ class Field:
     construction, parses ``--set FIELD=VALUE`` and scene files, and is what
     ``bumpdemo list`` prints and the viewer writes back as a ``shot`` command.
     ``kind`` is one of "number", "integer", "switch", "choice", "vector", "image".
+    ``shared``: part of what every technique draws (torus, camera, light, surface);
+    otherwise a technique switch, read only by the techniques whose ``switches`` list
+    it (``tests/test_switches.py`` traces who reads what). ``viewer_range``: the
+    range the viewer's keys and mouse keep it in.
     """
 
     name: str
@@ -126,6 +131,8 @@ class Field:
     choices: tuple[str, ...] = ()
     nonzero: bool = False  # vectors: no component may be 0
     optional: bool = False  # images: None (= "default") allowed
+    shared: bool = False
+    viewer_range: tuple[float, float] | None = None
 
     # ---- describing ---------------------------------------------------------------
     @property
@@ -306,41 +313,46 @@ def value_key(value: Any) -> Any:
 
 _ANY = dict(low=-MAX_MAGNITUDE, high=MAX_MAGNITUDE)
 
-#: Every scene setting, in the order of :class:`Scene`'s fields.
+#: Every scene setting, in the order of :class:`Scene`'s attributes (checked below).
 FIELDS: tuple[Field, ...] = (
     # torus
     Field("major_radius", "number", 1.0, "torus: radius of the centre circle", low=0.0,
-          high=MAX_MAGNITUDE),
+          high=MAX_MAGNITUDE, shared=True),
     Field("minor_radius", "number", 0.4, "torus: radius of the tube", low=MIN_LENGTH,
-          high=MAX_MAGNITUDE),
+          high=MAX_MAGNITUDE, shared=True),
     Field("rings", "integer", 64, "rings of quads; rings × sides <= 4 Mi", low=3,
-          high=MAX_QUADS // 3),
-    Field("sides", "integer", 32, "quads per ring (around the tube)", low=3, high=MAX_QUADS // 3),
+          high=MAX_QUADS // 3, shared=True),
+    Field("sides", "integer", 32, "quads per ring (around the tube)", low=3,
+          high=MAX_QUADS // 3, shared=True),
     Field("texture_repeat", "vector", (3.0, 1.0), "texture repeats around the torus, tube",
-          size=2, nonzero=True, **_ANY),
+          size=2, nonzero=True, **_ANY, shared=True),
     # model and camera
     Field("model_rotation", "vector", (-62.0, 0.0, 18.0),
-          "torus rotation: x, then y, z (degrees)", size=3, **_ANY),
+          "torus rotation: x, then y, z (degrees)", size=3, **_ANY, shared=True),
     Field("camera_distance", "number", 3.8, "camera distance from the torus' centre",
-          low=MIN_LENGTH, high=MAX_MAGNITUDE),
-    Field("camera_azimuth", "number", 0.0, "camera angle about +y (degrees)", **_ANY),
+          low=MIN_LENGTH, high=MAX_MAGNITUDE, shared=True, viewer_range=(1.6, 15.0)),
+    Field("camera_azimuth", "number", 0.0, "camera angle about +y (degrees)", **_ANY,
+          shared=True),
     Field("camera_elevation", "number", 0.0, "camera angle above xz plane (degrees)",
-          **_ANY),
+          **_ANY, shared=True, viewer_range=(-89.0, 89.0)),
     Field("fov", "number", 45.0, "vertical field of view (degrees)", low=0.0, high=180.0,
-          low_open=True, high_open=True),
+          low_open=True, high_open=True, shared=True),
     # light
     Field("light", "vector", (1.2, 2.2, 3.4), "point light position in world space", size=3,
-          **_ANY),
+          **_ANY, shared=True),
     Field("light_color", "vector", (1.0, 1.0, 1.0), "light colour (RGB, 1 = white)", size=3,
-          low=0.0, high=MAX_MAGNITUDE),
+          low=0.0, high=MAX_MAGNITUDE, shared=True),
     # surface
-    Field("heightfield", "image", "bricks", "height field: shipped name or grey image"),
+    Field("heightfield", "image", "bricks", "height field: shipped name or grey image",
+          shared=True),
     Field("texture", "image", None, "colour texture (default: the asset's)",
-          optional=True),
-    Field("bump_scale", "number", 4.0, "slope of the bumps (normal-map scale)", **_ANY),
+          optional=True, shared=True),
+    Field("bump_scale", "number", 4.0, "slope of the bumps (normal-map scale)", **_ANY,
+          viewer_range=(0.25, 32.0)),
     Field("shininess", "number", 32.0, "specular exponent (dot3: a power of 2)",
           low=0.0, high=MAX_MAGNITUDE),
-    Field("ambient", "number", 0.12, "ambient light", low=0.0, high=MAX_MAGNITUDE),
+    Field("ambient", "number", 0.12, "ambient light", low=0.0, high=MAX_MAGNITUDE,
+          shared=True),
     # technique switches
     Field("specular", "switch", True, "specular highlight"),
     Field("cube_map", "switch", True, "normalisation cube map for L and H"),
@@ -351,7 +363,7 @@ FIELDS: tuple[Field, ...] = (
     Field("profile", "choice", "geforce3", "hardware profile (geforce256: 3 passes)",
           choices=PROFILE_NAMES),
     Field("emboss_strength", "number", 0.01, "texture-coordinate shift of the bumps",
-          **_ANY),
+          **_ANY, viewer_range=(0.0005, 0.05)),
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
 )
@@ -558,6 +570,28 @@ class Scene:
     def eye_model_space(self) -> np.ndarray:
         """The camera position in model space (for the half-angle vector H)."""
         return (self._matrices()[2] @ np.array([0.0, 0.0, 0.0, 1.0]))[:3]
+
+
+def _check_attributes() -> None:
+    """:class:`Scene`'s attributes are :data:`FIELDS`, in order, with their defaults: a
+    field declared in one and not the other fails at import, naming it."""
+    attributes = {f.name: f.default for f in dataclasses.fields(Scene)}
+    for f in FIELDS:
+        if f.name not in attributes:
+            raise TypeError(f"bumpdemo/scene.py: FIELDS declares {f.name!r}, but Scene has "
+                            f"no attribute for it: add `{f.name}: <type> = _D[{f.name!r}]`")
+        if attributes[f.name] is not f.default and attributes[f.name] != f.default:
+            raise TypeError(f"bumpdemo/scene.py: Scene.{f.name}'s default is not FIELDS' "
+                            f"({f.default!r}): write it `= _D[{f.name!r}]`")
+    extra = [name for name in attributes if name not in FIELDS_BY_NAME]
+    if extra:
+        raise TypeError(f"bumpdemo/scene.py: Scene.{extra[0]} has no entry in FIELDS: add "
+                        "its Field(...) there (type, default, range, help)")
+    if list(attributes) != list(FIELDS_BY_NAME):
+        raise TypeError("bumpdemo/scene.py: Scene's attributes are not in FIELDS' order")
+
+
+_check_attributes()
 
 
 def _same(a: Any, b: Any) -> bool:

@@ -171,3 +171,39 @@ def test_an_image_array_compares_by_content_and_the_scene_keeps_its_own_copy():
     with pytest.raises(ValueError):
         a.heightfield[0, 0] = 1.0
     assert Scene(texture=np.zeros((4, 4, 3))) != Scene(texture=np.ones((4, 4, 3)))
+
+
+def test_scene_attributes_are_the_fields_with_their_types_and_defaults():
+    """``Scene`` keeps its attributes written out (for readers, ``help`` and editors'
+    type checking); ``scene.FIELDS`` decides names, order and defaults, and each
+    attribute's type hint is the one its field's kind holds."""
+    import dataclasses
+
+    from bumpdemo.scene import FIELDS
+
+    hints = {"number": "float", "integer": "int", "switch": "bool", "choice": "str",
+             "vector": "tuple[float, float] | Vec3", "image": "ImageSource"}
+    attributes = dataclasses.fields(Scene)
+    assert [a.name for a in attributes] == [f.name for f in FIELDS]
+    for a, f in zip(attributes, FIELDS, strict=True):
+        assert a.default is f.default or a.default == f.default, f.name
+        expected = hints[f.kind] + (" | None" if f.optional else "")
+        if f.kind == "vector":
+            expected = "tuple[float, float]" if f.size == 2 else "Vec3"
+        assert a.type == expected, (f"Scene.{f.name} is annotated {a.type!r}; its kind "
+                                    f"{f.kind!r} holds {expected!r}")
+
+
+def test_a_field_in_fields_without_a_scene_attribute_fails_at_import(monkeypatch):
+    from bumpdemo import scene as module
+
+    shipped = module.FIELDS
+    extra = module.Field("exposure", "number", 1.0, "a throwaway field")
+    monkeypatch.setattr(module, "FIELDS", (*shipped, extra))
+    with pytest.raises(TypeError, match="FIELDS declares 'exposure', but Scene has no "
+                                        "attribute for it: add `exposure: <type> = "):
+        module._check_attributes()
+    monkeypatch.setattr(module, "FIELDS", shipped[:-1])
+    monkeypatch.setattr(module, "FIELDS_BY_NAME", {f.name: f for f in module.FIELDS})
+    with pytest.raises(TypeError, match="Scene.emboss_path has no entry in FIELDS"):
+        module._check_attributes()

@@ -144,15 +144,26 @@ def test_bump_strength_is_multiplicative_per_technique():
        st.sampled_from(["dot3", "emboss"]))
 def test_bump_strength_stays_in_range(keys, technique):
     s = press(state(technique), *keys)
-    assert c.BUMP_SCALE_RANGE[0] <= s.scene.bump_scale <= c.BUMP_SCALE_RANGE[1]
-    assert c.EMBOSS_RANGE[0] <= s.scene.emboss_strength <= c.EMBOSS_RANGE[1]
+    for name in ("bump_scale", "emboss_strength"):
+        low, high = c.viewer_range(name)
+        assert low <= getattr(s.scene, name) <= high, name
+
+
+def test_the_strength_keys_change_the_first_switch_with_a_viewer_range():
+    from bumpdemo.techniques import registry
+
+    assert c.strength_field("emboss") == "emboss_strength"
+    assert c.strength_field("textured") == "bump_scale"  # none of its own: the slope
+    for name, info in registry().items():
+        if "bump_scale" in info.switches and "emboss_strength" not in info.switches:
+            assert c.strength_field(name) == "bump_scale", name
 
 
 def test_bump_strength_clamps_at_the_ends():
     s = press(state("dot3"), *[c.KEY_EQUAL] * 40)
-    assert s.scene.bump_scale == c.BUMP_SCALE_RANGE[1]
+    assert s.scene.bump_scale == c.viewer_range("bump_scale")[1]
     s = press(state("emboss"), *[c.KEY_MINUS] * 40)
-    assert s.scene.emboss_strength == c.EMBOSS_RANGE[0]
+    assert s.scene.emboss_strength == c.viewer_range("emboss_strength")[0]
 
 
 # ---- one-shot keys, HUD, modifiers -------------------------------------------------------
@@ -215,7 +226,7 @@ def test_drag_left_orbits_the_camera_and_clamps_elevation():
     assert moved.scene.light == s.scene.light and moved.scene.model_rotation == \
         s.scene.model_rotation
     high = c.drag(s, c.MOUSE_BUTTON_LEFT, 0, 10_000)
-    assert high.scene.camera_elevation == c.ELEVATION_LIMIT
+    assert high.scene.camera_elevation == c.viewer_range("camera_elevation")[1]
     assert c.drag(s, c.MOUSE_BUTTON_LEFT, 0, 0) is s
     spun = c.drag(s, c.MOUSE_BUTTON_LEFT, 10_000, 0)
     assert -180 <= spun.scene.camera_azimuth < 180
@@ -238,8 +249,8 @@ def test_drag_right_or_shift_moves_the_light_at_its_distance(button, mods):
 def test_scroll_zooms_within_limits():
     s = state()
     assert c.scroll(s, 1).scene.camera_distance < s.scene.camera_distance
-    assert c.scroll(s, 100).scene.camera_distance == c.DISTANCE_RANGE[0]
-    assert c.scroll(s, -100).scene.camera_distance == c.DISTANCE_RANGE[1]
+    assert c.scroll(s, 100).scene.camera_distance == c.viewer_range("camera_distance")[0]
+    assert c.scroll(s, -100).scene.camera_distance == c.viewer_range("camera_distance")[1]
     assert c.scroll(s, 0) is s
 
 

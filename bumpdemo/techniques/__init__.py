@@ -85,6 +85,10 @@ def register_technique(info: TechniqueInfo) -> TechniqueInfo:
     unknown = [s for s in info.switches if s not in FIELDS_BY_NAME]
     if unknown:
         raise BumpdemoError(f"technique {name!r}: unknown scene field(s) {', '.join(unknown)}")
+    shared = [s for s in info.switches if FIELDS_BY_NAME[s].shared]
+    if shared:
+        raise BumpdemoError(f"technique {name!r}: {', '.join(shared)} is drawn by every "
+                            "technique (shared=True in scene.FIELDS), not a switch")
     for switch, needed in info.needs.items():
         if switch not in info.switches or needed not in info.switches \
                 or FIELDS_BY_NAME[needed].kind != "switch":

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from ..combiners.precision import PRECISIONS
 from ..combiners.profiles import PROFILES_BY_NAME
 from ..maps.mipmaps import MIPMAP_MODES
-from ..scene import MAX_MAGNITUDE, Scene
+from ..scene import FIELDS_BY_NAME, MAX_MAGNITUDE, Scene
 from ..techniques import DIGITS, Setting, effective_settings, readers, registry
 from ..transforms import rotate_about
 
@@ -70,14 +70,10 @@ HUD_MODES = ("status", "help", "off")
 COMPARE_MODES = ("off", "diff", "split")
 
 BUMP_FACTOR = 1.25  # one + or − press multiplies or divides the strength by this
-BUMP_SCALE_RANGE = (0.25, 32.0)  # Scene.bump_scale (normal-map slope, dot3 / reference)
-EMBOSS_RANGE = (0.0005, 0.05)  # Scene.emboss_strength (texture-coordinate shift)
 ORBIT_DEG_PER_PIXEL = 0.4
 LIGHT_DEG_PER_PIXEL = 0.4
-ELEVATION_LIMIT = 89.0  # camera elevation, degrees
 LIGHT_ELEVATION_LIMIT = 85.0
 ZOOM_PER_STEP = 0.9  # one scroll step multiplies camera_distance by this
-DISTANCE_RANGE = (1.6, 15.0)
 LIGHT_SPEED = 40.0  # light animation, degrees per second about the camera's view axis
 
 
@@ -198,15 +194,26 @@ def _clamp(x: float, lo_hi: tuple[float, float]) -> float:
     return min(max(x, lo_hi[0]), lo_hi[1])
 
 
+def viewer_range(name: str) -> tuple[float, float]:
+    """The range the viewer keeps scene field ``name`` in (``scene.FIELDS``)."""
+    lo_hi = FIELDS_BY_NAME[name].viewer_range
+    assert lo_hi is not None, f"scene.FIELDS gives {name} no viewer_range"
+    return lo_hi
+
+
+def strength_field(technique: str) -> str:
+    """What + and − change for ``technique``: the first of its switches with a
+    ``viewer_range`` (emboss: ``emboss_strength``), else ``bump_scale``."""
+    info = registry().get(technique)
+    switches = info.switches if info is not None else ()
+    return next((s for s in switches if FIELDS_BY_NAME[s].viewer_range), "bump_scale")
+
+
 def change_bump(state: ViewState, steps: int) -> ViewState:
-    """Bump strength × ``BUMP_FACTOR**steps``: emboss's shift for emboss, else the slope."""
-    factor = BUMP_FACTOR ** steps
-    scene = state.scene
-    if state.technique == "emboss":
-        value = _clamp(scene.emboss_strength * factor, EMBOSS_RANGE)
-        return set_switch(state, "emboss_strength", value)
-    value = _clamp(scene.bump_scale * factor, BUMP_SCALE_RANGE)
-    return set_switch(state, "bump_scale", value)
+    """Bump strength × ``BUMP_FACTOR**steps``: the technique's :func:`strength_field`."""
+    name = strength_field(state.technique)
+    value = getattr(state.scene, name) * BUMP_FACTOR ** steps
+    return set_switch(state, name, _clamp(value, viewer_range(name)))
 
 
 def _bump_up(state: ViewState, key: int) -> ViewState:
@@ -440,7 +447,7 @@ def drag(state: ViewState, button: int, dx: float, dy: float, mods: int = 0) -> 
         scene = state.scene
         azimuth = (scene.camera_azimuth - dx * ORBIT_DEG_PER_PIXEL + 180.0) % 360.0 - 180.0
         elevation = _clamp(scene.camera_elevation + dy * ORBIT_DEG_PER_PIXEL,
-                           (-ELEVATION_LIMIT, ELEVATION_LIMIT))
+                           viewer_range("camera_elevation"))
         return state.with_scene(camera_azimuth=azimuth, camera_elevation=elevation)
     return state
 
@@ -449,7 +456,8 @@ def scroll(state: ViewState, steps: float) -> ViewState:
     """Wheel ``steps`` (positive: away from you, zooms in) → camera distance, clamped."""
     if steps == 0:
         return state
-    distance = _clamp(state.scene.camera_distance * ZOOM_PER_STEP ** steps, DISTANCE_RANGE)
+    distance = _clamp(state.scene.camera_distance * ZOOM_PER_STEP ** steps,
+                      viewer_range("camera_distance"))
     return state.with_scene(camera_distance=distance)
 
 
