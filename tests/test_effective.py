@@ -27,10 +27,11 @@ import pytest
 from bumpdemo.combiners.profiles import PROFILES_BY_NAME
 from bumpdemo.maps.mipmaps import float_mip_chain, normal_map_mip_chain
 from bumpdemo.maps.normalmap import normal_map, normal_map_rgba
-from bumpdemo.scene import Scene
-from bumpdemo.techniques import effective_settings, registry, technique_class
-from bumpdemo.techniques.base import SCENE_UNIFORMS, active_uniforms
+from bumpdemo.scene import FIELDS_BY_NAME, Scene
+from bumpdemo.techniques import effective_settings, registry, technique_class, technique_names
+from bumpdemo.techniques.base import active_uniforms
 from bumpdemo.techniques.dot3.program import build_passes, evaluate_passes, max_specular_exponent
+from tests.test_switches import uniform_fields
 
 SIZE = (40, 32)
 
@@ -165,7 +166,8 @@ def dot3_plans() -> tuple[tuple[tuple[str, ...], tuple[Any, ...], str], ...]:
     return tuple(out)
 
 
-def check_dot3(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]) -> None:  # noqa: ANN001
+def measure_dot3(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                 ) -> dict[str, Any]:
     compiled = tech.passes(scene)  # the plan just drawn (cached: nothing is recompiled)
     drawn = tuple(record.fragment[id(c.program)] for c in compiled)
     matches = [(plan, precision) for fragments, plan, precision in dot3_plans()
@@ -180,7 +182,6 @@ def check_dot3(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]
                         if profile == plan[0].config.profile),
         "specular": reads_h,
         "cube_map": "cube:L" in roles,
-        "bump_scale": None, "mipmaps": None,  # checked on the uploaded normal map below
         "precision": precision,
     }
     if reads_h:
@@ -196,56 +197,77 @@ def check_dot3(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]
     assert len(levels) == len(expected)
     assert all(np.array_equal(a, b) for a, b in zip(levels, expected, strict=True))
     received["bump_scale"], received["mipmaps"] = shown["bump_scale"], shown["mipmaps"]
-    assert received == shown
+    return received
 
 
-def check_exact(r, scene: Scene, record: Record, shown: dict[str, Any]) -> None:  # noqa: ANN001
-    (specular,) = set(record.values("u_specular"))
-    received: dict[str, Any] = {"specular": bool(specular)}
-    if specular:  # the shader reads u_shininess only inside `if (u_specular)`
-        (shininess,) = set(record.values("u_shininess"))
-        received["shininess"] = shininess
+def measure_exact(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                  ) -> dict[str, Any]:
     (levels,) = record.uploads
     expected = float_mip_chain(normal_map(r.resources.height(scene), shown["bump_scale"]).vectors)
     assert all(np.array_equal(a, np.asarray(b, np.float32))
                for a, b in zip(levels, expected, strict=True))
-    received["bump_scale"] = shown["bump_scale"]
-    for name in shown.keys() - received.keys():  # a plain scene uniform (SCENE_UNIFORMS)
-        if f"u_{name}" in SCENE_UNIFORMS:  # shown, so its uniform must really be read
-            values = record.values(f"u_{name}")
-            assert values and all(np.array_equal(v, values[0]) for v in values), name
-            received[name] = values[0]
-    assert received.keys() == shown.keys()
-    for name, value in received.items():
-        assert value == pytest.approx(shown[name], rel=1e-7), name  # float32 uniforms
+    return {"bump_scale": shown["bump_scale"]}  # specular, shininess: their uniforms
 
 
-def check_emboss(record: Record, tech: Any, shown: dict[str, Any]) -> None:
+def measure_emboss(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                   ) -> dict[str, Any]:
     programs = {id(p) for p, _ in record.uniforms}
     multi = tech._multi_prog is not None and id(tech._multi_prog) in programs
     strengths = [held["u_strength"] for p, held in record.uniforms
                  if "u_strength" in held and held["u_strength"] != 0.0]
-    received = {"emboss_path": "multitexture" if multi else "three-pass",
-                "emboss_strength": pytest.approx(strengths[0], rel=1e-7)}
-    assert len(set(strengths)) == 1 and received == shown
+    assert len(set(strengths)) == 1
+    return {"emboss_path": "multitexture" if multi else "three-pass",
+            "emboss_strength": strengths[0]}
+
+
+#: How a technique's frame shows the switches no SCENE_UNIFORMS uniform carries (those
+#: are measured for every technique by :func:`measure_uniforms`): technique → function
+#: returning {field: the value the frame was drawn with}.
+MEASURES = {"dot3": measure_dot3, "perpixel": measure_exact, "reference": measure_exact,
+            "emboss": measure_emboss}
+
+
+def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:
+    """The technique switches carried by a SCENE_UNIFORMS uniform a program was drawn
+    with (which uniform carries which field: traced, tests/test_switches.py), except
+    those its ``needs`` leave without effect now."""
+    info = registry()[technique]
+    received = {}
+    for uniform, fields in uniform_fields().items():
+        values = record.values(uniform)
+        for field in fields - {f for f in fields if FIELDS_BY_NAME[f].shared}:
+            if not values or (field in info.switches and field not in shown):
+                continue
+            assert all(np.array_equal(v, values[0]) for v in values), uniform
+            received[field] = values[0]
+    return received
 
 
 @pytest.mark.parametrize("scene_name", SCENES)
-@pytest.mark.parametrize("technique", ["dot3", "perpixel", "reference", "emboss", "textured"])
+@pytest.mark.parametrize("technique", technique_names())
 def test_shown_values_are_what_the_shaders_receive(probe, monkeypatch, technique, scene_name):
     scene = SCENES[scene_name]
     settings = effective_settings(scene, technique)
     shown = {s.field: s.value for s in settings}
     assert list(shown) == [f for f in registry()[technique].switches if f in shown]
     record, tech = draw(probe, scene, technique, monkeypatch)
-    if technique == "dot3":
-        check_dot3(probe, scene, record, tech, shown)
-    elif technique in ("perpixel", "reference"):
-        check_exact(probe, scene, record, shown)
-    elif technique == "emboss":
-        check_emboss(record, tech, shown)
-    else:
-        assert shown == {}
+    received = measure_uniforms(technique, record, shown)
+    if technique in MEASURES:
+        received.update(MEASURES[technique](probe, scene, record, tech, shown))
+    for field in shown:
+        assert field in received, (
+            f"{technique} shows {field} (effective_settings), but tests/test_effective.py "
+            f"cannot tell from the frame what {field} it drew with: add it to what "
+            f"MEASURES[{technique!r}] returns (a SCENE_UNIFORMS uniform is measured alone)")
+    for field in received:
+        assert field in shown, (
+            f"{technique} draws with {field} ({scene_name}), but effective_settings does not "
+            f"show it: add {field!r} to its switches in bumpdemo/techniques/__init__.py")
+        expected = shown[field]
+        if isinstance(expected, float):  # float32 uniforms
+            expected = pytest.approx(expected, rel=1e-7)
+        assert received[field] == expected, (
+            f"{technique} shows {field} {shown[field]!r} but drew with {received[field]!r}")
     for s in settings:  # a note exactly where the value drawn is not the scene's
         assert bool(s.note) == (s.value != getattr(scene, s.field)), s
 

@@ -1,0 +1,175 @@
+"""A technique's ``switches`` are exactly the technique switches it reads.
+
+Each technique draws a scene whose every field read is recorded (the scene's own
+hashing and comparing aside); a field read only to fill a uniform of
+``SCENE_UNIFORMS`` counts only where a program drawn really declares that uniform.
+The fields read that ``scene.FIELDS`` does not mark ``shared`` must be the
+technique's registered switches, and the uniforms its shader files declare may read
+no other. A forgotten switch fails here naming the technique, the field and where.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from bumpdemo.scene import FIELDS, FIELDS_BY_NAME, Scene
+from bumpdemo.techniques import registry, technique_class, technique_names
+from bumpdemo.techniques.base import SCENE_UNIFORMS, active_uniforms
+
+ROOT = Path(__file__).resolve().parent.parent
+SHADERS = ROOT / "shaders"
+SIZE = (24, 20)
+#: Every on/off switch on, so that no switch is left unread for want of another.
+ALL_ON = Scene(**{f.name: True for f in FIELDS if f.kind == "switch" and not f.shared})
+#: Where the registry is, for the messages.
+REGISTRY = "bumpdemo/techniques/__init__.py"
+
+
+class Reads:
+    """Field name → where it was first read (file:line, or the uniform it filled)."""
+
+    def __init__(self) -> None:
+        self.current: dict[str, str] = {}
+
+
+def traced(scene: Scene, reads: Reads) -> Scene:
+    """``scene``, recording in ``reads`` each field read, except by Scene's own hashing
+    and comparing."""
+    own = {Scene.__eq__.__code__, Scene.__hash__.__code__, Scene._key.__code__}
+
+    class Traced(Scene):
+        def __getattribute__(self, name: str) -> Any:
+            if name in FIELDS_BY_NAME:
+                caller = sys._getframe(1)
+                if caller.f_code not in own:
+                    path = Path(caller.f_code.co_filename)
+                    shown = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+                    where = f"{shown}:{caller.f_lineno}"
+                    reads.current.setdefault(name, where)
+            return object.__getattribute__(self, name)
+
+    copy = object.__new__(Traced)
+    copy.__dict__.update(scene.__dict__)
+    return copy
+
+
+def uniform_fields() -> dict[str, set[str]]:
+    """The scene fields each ``SCENE_UNIFORMS`` entry reads."""
+    out = {}
+    for name, get in SCENE_UNIFORMS.items():
+        reads = Reads()
+        get(traced(Scene(), reads))
+        out[name] = set(reads.current)
+    return out
+
+
+def switch_reads(r, technique: str, monkeypatch: pytest.MonkeyPatch) -> dict[str, str]:  # noqa: ANN001
+    """The technique switches (fields not ``shared``) ``technique`` reads drawing ALL_ON
+    with empty caches, and where each was read."""
+    from bumpdemo.techniques import base
+
+    reads, by_uniform, drawn = Reads(), {}, set()
+    cls = technique_class(technique)  # its modules imported before any is patched
+    real_set = base.set_uniforms
+
+    def set_uniforms(program: Any, **values: Any) -> None:
+        drawn.update(n for n in active_uniforms(program) if n in values)
+        real_set(program, **values)
+
+    for module in list(sys.modules.values()):
+        if getattr(module, "set_uniforms", None) is real_set and module is not base:
+            monkeypatch.setattr(module, "set_uniforms", set_uniforms)
+
+    def recorded(name: str, get: Callable[[Scene], Any]) -> Callable[[Scene], Any]:
+        def read_apart(scene: Scene) -> Any:  # counted only if a program declares `name`
+            outer, reads.current = reads.current, {}
+            try:
+                return get(scene)
+            finally:
+                for field in reads.current:
+                    by_uniform.setdefault(field, set()).add(name)
+                reads.current = outer
+
+        return read_apart
+
+    for name, get in SCENE_UNIFORMS.items():
+        monkeypatch.setitem(SCENE_UNIFORMS, name, recorded(name, get))
+    r.resources.release()
+    if r.has_technique(technique):
+        r.technique(technique).release()
+    r.add_technique(cls(r.ctx, r.resources), technique)
+    r.render(traced(ALL_ON, reads), technique, SIZE)
+    monkeypatch.undo()
+    found = dict(reads.current)
+    for field, names in by_uniform.items():
+        for name in sorted(names & drawn):
+            found.setdefault(field, f"uniform {name} (SCENE_UNIFORMS)")
+    return {f: where for f, where in found.items() if not FIELDS_BY_NAME[f].shared}
+
+
+@pytest.fixture(scope="module")
+def probe(make_renderer):  # noqa: ANN001, ANN201
+    r = make_renderer()
+    yield r
+    r.close()
+
+
+def check_switches(technique: str, read: dict[str, str], declared: tuple[str, ...]) -> None:
+    """The fields read are the switches declared, or an AssertionError naming the place."""
+    for field, where in read.items():
+        assert field in declared, (
+            f"{technique} reads scene.{field} while it draws ({where}), but its switches "
+            f"do not list it: add {field!r} to {technique}'s switches=(...) in {REGISTRY}")
+    for field in declared:
+        assert field in read, (
+            f"{technique}'s switches in {REGISTRY} list {field!r}, but drawing it never "
+            f"reads scene.{field}: remove it there, or read it")
+
+
+@pytest.mark.parametrize("technique", technique_names())
+def test_switches_are_what_the_technique_reads_while_it_draws(probe, monkeypatch, technique):
+    check_switches(technique, switch_reads(probe, technique, monkeypatch),
+                   registry()[technique].switches)
+
+
+def shader_uniforms(technique: str) -> dict[str, str]:
+    """Uniform → the file declaring it, of ``shaders/<technique>/`` and its includes."""
+    found: dict[str, str] = {}
+    pending = sorted((SHADERS / technique).glob("*.*"))
+    seen: set[Path] = set()
+    while pending:
+        path = pending.pop()
+        if path in seen:
+            continue
+        seen.add(path)
+        text = path.read_text(encoding="utf-8")
+        pending += [SHADERS / name for name in re.findall(r'#include\s+"([^"]+)"', text)]
+        for name in re.findall(r"^\s*uniform\s+\w+\s+(\w+)", text, re.M):
+            found.setdefault(name, str(path.relative_to(SHADERS.parent)))
+    return found
+
+
+@pytest.mark.parametrize("technique", technique_names())
+def test_the_uniforms_a_technique_s_shaders_declare_read_only_its_switches(technique):
+    fields = uniform_fields()
+    declared = registry()[technique].switches
+    for uniform, where in shader_uniforms(technique).items():
+        for field in sorted(fields.get(uniform, ())):
+            assert FIELDS_BY_NAME[field].shared or field in declared, (
+                f"{where} declares {uniform}, which carries scene.{field}, but {technique}'s "
+                f"switches do not list {field!r}: add it to switches=(...) in {REGISTRY}")
+
+
+def test_a_forgotten_switch_is_named(probe, monkeypatch):
+    """perpixel's switches without bump_scale fail the trace, naming it and the place."""
+    read = switch_reads(probe, "perpixel", monkeypatch)
+    says = "perpixel reads scene.bump_scale while it draws (bumpdemo/gl/scene_cache.py:"
+    with pytest.raises(AssertionError, match=re.escape(says)) as caught:
+        check_switches("perpixel", read, ("specular", "shininess"))
+    assert f"add 'bump_scale' to perpixel's switches=(...) in {REGISTRY}" in str(caught.value)
