@@ -196,17 +196,29 @@ def measure_dot3(r, scene: Scene, record: Record, tech: Any, shown: dict[str, An
                                                     shown["bump_scale"]), shown["mipmaps"])
     assert len(levels) == len(expected)
     assert all(np.array_equal(a, b) for a, b in zip(levels, expected, strict=True))
-    received["bump_scale"], received["mipmaps"] = shown["bump_scale"], shown["mipmaps"]
+    received["mipmaps"] = shown["mipmaps"]
     return received
 
 
-def measure_exact(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
-                  ) -> dict[str, Any]:
-    (levels,) = record.uploads
-    expected = float_mip_chain(normal_map(r.resources.height(scene), shown["bump_scale"]).vectors)
-    assert all(np.array_equal(a, np.asarray(b, np.float32))
-               for a, b in zip(levels, expected, strict=True))
-    return {"bump_scale": shown["bump_scale"]}  # specular, shininess: their uniforms
+def measure_normal_map(r, scene: Scene, record: Record) -> dict[str, Any]:  # noqa: ANN001
+    """The bump scale of the normal map a frame uploaded: the float one (vectors, box
+    filtered mips) or the 8-bit one's full-size level (its mips are the ``mipmaps``
+    switch's, dot3's); which bump scale made it is found by rebuilding it at the scene's
+    and the shown value."""
+    height = r.resources.height(scene)
+    for levels in record.uploads:
+        if levels[0].dtype == np.float32 and levels[0].shape[-1] == 3:
+            def make(scale: float, levels: list = levels) -> bool:  # noqa: ANN001
+                chain = float_mip_chain(normal_map(height, scale).vectors)
+                return all(np.array_equal(a, np.asarray(b, np.float32))
+                           for a, b in zip(levels, chain, strict=True))
+        elif levels[0].dtype == np.uint8 and levels[0].shape[-1] == 4:
+            def make(scale: float, levels: list = levels) -> bool:  # noqa: ANN001
+                return np.array_equal(levels[0], normal_map_rgba(height, scale))
+        else:
+            continue
+        return {"bump_scale": scene.bump_scale if make(scene.bump_scale) else None}
+    return {}
 
 
 def measure_emboss(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
@@ -220,11 +232,11 @@ def measure_emboss(r, scene: Scene, record: Record, tech: Any, shown: dict[str, 
             "emboss_strength": strengths[0]}
 
 
-#: How a technique's frame shows the switches no SCENE_UNIFORMS uniform carries (those
-#: are measured for every technique by :func:`measure_uniforms`): technique → function
+#: How a technique's frame shows the switches that neither a SCENE_UNIFORMS uniform
+#: carries nor the normal map (those are measured for every technique, by
+#: :func:`measure_uniforms` and :func:`measure_normal_map`): technique → function
 #: returning {field: the value the frame was drawn with}.
-MEASURES = {"dot3": measure_dot3, "perpixel": measure_exact, "reference": measure_exact,
-            "emboss": measure_emboss}
+MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss}
 
 
 def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:
@@ -251,7 +263,8 @@ def test_shown_values_are_what_the_shaders_receive(probe, monkeypatch, technique
     shown = {s.field: s.value for s in settings}
     assert list(shown) == [f for f in registry()[technique].switches if f in shown]
     record, tech = draw(probe, scene, technique, monkeypatch)
-    received = measure_uniforms(technique, record, shown)
+    received = {**measure_uniforms(technique, record, shown),
+                **measure_normal_map(probe, scene, record)}
     if technique in MEASURES:
         received.update(MEASURES[technique](probe, scene, record, tech, shown))
     for field in shown:
