@@ -205,5 +205,5 @@ def test_a_field_in_fields_without_a_scene_attribute_fails_at_import(monkeypatch
         module._check_attributes()
     monkeypatch.setattr(module, "FIELDS", shipped[:-1])
     monkeypatch.setattr(module, "FIELDS_BY_NAME", {f.name: f for f in module.FIELDS})
-    with pytest.raises(TypeError, match="Scene.emboss_path has no entry in FIELDS"):
+    with pytest.raises(TypeError, match=f"Scene.{shipped[-1].name} has no entry in FIELDS"):
         module._check_attributes()
