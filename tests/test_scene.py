@@ -198,10 +198,10 @@ def test_a_field_in_fields_without_a_scene_attribute_fails_at_import(monkeypatch
     from bumpdemo import scene as module
 
     shipped = module.FIELDS
-    extra = module.Field("exposure", "number", 1.0, "a throwaway field")
+    extra = module.Field("throwaway", "number", 1.0, "a throwaway field")
     monkeypatch.setattr(module, "FIELDS", (*shipped, extra))
-    with pytest.raises(TypeError, match="FIELDS declares 'exposure', but Scene has no "
-                                        "attribute for it: add `exposure: <type> = "):
+    with pytest.raises(TypeError, match="FIELDS declares .throwaway., but Scene has no "
+                                        "attribute for it: add `throwaway: <type> = "):
         module._check_attributes()
     monkeypatch.setattr(module, "FIELDS", shipped[:-1])
     monkeypatch.setattr(module, "FIELDS_BY_NAME", {f.name: f for f in module.FIELDS})
