@@ -368,7 +368,18 @@ FIELDS: tuple[Field, ...] = (
           choices=EMBOSS_PATHS),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
-_D = {f.name: f.default for f in FIELDS}
+
+
+class _Defaults(dict):
+    """FIELDS' defaults by name, for Scene's attribute lines: one without its Field
+    fails at import, saying where to declare it."""
+
+    def __missing__(self, name: str) -> Any:
+        raise TypeError(f"bumpdemo/scene.py: Scene.{name} has no entry in FIELDS: add its "
+                        "Field(...) there (type, default, range, help)")
+
+
+_D = _Defaults({f.name: f.default for f in FIELDS})
 
 
 def field(name: str) -> Field:

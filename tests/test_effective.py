@@ -267,7 +267,11 @@ def test_shown_values_are_what_the_shaders_receive(probe, monkeypatch, technique
                 **measure_normal_map(probe, scene, record)}
     if technique in MEASURES:
         received.update(MEASURES[technique](probe, scene, record, tech, shown))
+    carriers = {f: u for u, fields in uniform_fields().items() for f in fields}
     for field in shown:
+        assert field not in carriers or field in received, (
+            f"{technique} shows {field}, but its uniform {carriers.get(field)} "
+            "(SCENE_UNIFORMS) reached none of its programs: read it in the shader")
         assert field in received, (
             f"{technique} shows {field} (effective_settings), but tests/test_effective.py "
             f"cannot tell from the frame what {field} it drew with: add it to what "

@@ -126,10 +126,14 @@ def check_switches(technique: str, read: dict[str, str], declared: tuple[str, ..
         assert field in declared, (
             f"{technique} reads scene.{field} while it draws ({where}), but its switches "
             f"do not list it: add {field!r} to {technique}'s switches=(...) in {REGISTRY}")
+    carriers = {f: u for u, fields in uniform_fields().items() for f in fields}
     for field in declared:
+        unread = (f"its uniform {carriers[field]} (SCENE_UNIFORMS) is active in none of "
+                  "its programs: read it in the shader" if field in carriers
+                  else "read it")
         assert field in read, (
             f"{technique}'s switches in {REGISTRY} list {field!r}, but drawing it never "
-            f"reads scene.{field}: remove it there, or read it")
+            f"reads scene.{field}: {unread}, or remove it there")
 
 
 @pytest.mark.parametrize("technique", technique_names())
