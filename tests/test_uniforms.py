@@ -225,7 +225,9 @@ def test_scene_uniforms_cover_every_scene_value_the_shared_shaders_declare():
         for line in programs._read(name).splitlines():
             words = line.split()
             if words[:1] == ["uniform"]:
-                assert words[2].rstrip(";") in shared, (name, line)
+                assert words[2].rstrip(";") in shared, (
+                    f"shaders/{name} declares {words[2].rstrip(';')}, which no entry of "
+                    "SCENE_UNIFORMS (techniques/base.py) gives: add one")
 
 
 def test_scene_uniforms_are_scene_fields():
@@ -243,8 +245,17 @@ def test_the_numpy_twin_takes_every_shared_scene_uniform():
     from bumpdemo.shading.per_pixel import shade_dot3
     from tests.helpers import TWIN_ARGUMENTS, twin_arguments
 
-    assert set(TWIN_ARGUMENTS) == set(SCENE_UNIFORMS)
-    assert set(TWIN_ARGUMENTS.values()) <= set(inspect.signature(shade_dot3).parameters)
+    for uniform in SCENE_UNIFORMS:
+        assert uniform in TWIN_ARGUMENTS, (
+            f"SCENE_UNIFORMS has {uniform}, but tests/helpers.py TWIN_ARGUMENTS does not say "
+            "which argument of shading/per_pixel.py shade_dot3 takes it: add it there")
+    extra = set(TWIN_ARGUMENTS) - set(SCENE_UNIFORMS)
+    assert not extra, f"tests/helpers.py TWIN_ARGUMENTS has {extra}, not in SCENE_UNIFORMS"
+    parameters = inspect.signature(shade_dot3).parameters
+    for uniform, argument in TWIN_ARGUMENTS.items():
+        assert argument in parameters, (
+            f"TWIN_ARGUMENTS gives {uniform} to shade_dot3's {argument!r}, which "
+            "bumpdemo/shading/per_pixel.py shade_dot3 does not take: add that argument")
     scene = Scene(ambient=0.25, shininess=12.0, specular=False, light_color=(0.5, 1.0, 0.75))
     args = twin_arguments(scene)
     assert (args["ambient"], args["shininess"], args["specular"]) == (0.25, 12.0, False)
