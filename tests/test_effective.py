@@ -269,13 +269,14 @@ def test_shown_values_are_what_the_shaders_receive(probe, monkeypatch, technique
         received.update(MEASURES[technique](probe, scene, record, tech, shown))
     carriers = {f: u for u, fields in uniform_fields().items() for f in fields}
     for field in shown:
-        assert field not in carriers or field in received, (
-            f"{technique} shows {field}, but its uniform {carriers.get(field)} "
-            "(SCENE_UNIFORMS) reached none of its programs: read it in the shader")
+        unmeasured = (f"its uniform {carriers[field]} (SCENE_UNIFORMS) reached none of its "
+                      "programs: read it in the shader, or add" if field in carriers
+                      else "add")
         assert field in received, (
             f"{technique} shows {field} (effective_settings), but tests/test_effective.py "
-            f"cannot tell from the frame what {field} it drew with: add it to what "
-            f"MEASURES[{technique!r}] returns (a SCENE_UNIFORMS uniform is measured alone)")
+            f"cannot tell from the frame what {field} it drew with: {unmeasured} its "
+            f"measurement to what MEASURES[{technique!r}] returns (a SCENE_UNIFORMS "
+            "uniform is measured alone)")
     for field in received:
         assert field in shown, (
             f"{technique} draws with {field} ({scene_name}), but effective_settings does not "
