@@ -53,3 +53,15 @@ def test_every_hardware_profile_has_a_name() -> None:
                 f"combiners/profiles.py defines {attr} ({value.name}), but PROFILES_BY_NAME "
                 "has no name for it: add one (it is then a --profile and profile= name)")
             assert value in profiles.PROFILES, f"combiners/profiles.py: add {attr} to PROFILES"
+
+
+def test_every_technique_names_its_goldens() -> None:
+    for name, info in registry().items():
+        assert info.goldens, (
+            f"{name} has no golden images: give its entry in bumpdemo/techniques/__init__.py "
+            f"goldens={{'{name}': {{}}}}, then run pytest tests/test_goldens.py -k {name} "
+            "--update-goldens and look at the pictures")
+        for golden in info.goldens:
+            assert (ROOT / "tests/golden" / f"{golden}.png").is_file(), (
+                f"{name}'s golden {golden!r} has no tests/golden/{golden}.png: run pytest "
+                f"tests/test_goldens.py -k {golden} --update-goldens and look at it")
