@@ -1,11 +1,9 @@
-"""Everything one frame depends on, in one value: :class:`Scene`.
+"""Everything one frame depends on, in one value: :class:`Scene`, and its fields.
 
-The renderers read a scene and nothing else, so the same scene gives the same
-picture in the window, headless, in a test and in the report. The scene also
-exposes the matrices it implies, and brings the light into model space the way the
-article does: with the *inverse model-view matrix* applied to the light's eye-space
-position (``glGetFloatv(GL_MODELVIEW_MATRIX)`` inverted), not by a shortcut.
-"""
+:data:`FIELDS` declares each setting (type, default, range, who reads it) once;
+:class:`Scene` checks every value against it. The scene also gives the matrices, and
+brings the light into model space as the article does (the inverse model-view
+matrix). NumPy only: nothing here may import moderngl, glfw or a technique."""
 
 from __future__ import annotations
 

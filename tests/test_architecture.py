@@ -1,13 +1,8 @@
 """The layering rules of docs/architecture.md, checked on the source.
 
-* The NumPy layers import and work with moderngl and glfw unavailable.
-* No import cycle in the package, function-level imports counted.
-* Function-level imports only for moderngl, glfw and optional extras (and the modules
-  a documented lazy-import table lists: the subcommands in ``bumpdemo.cli``, the
-  sheet in ``bumpdemo.cli.shot``).
-* Each vocabulary (technique names, profiles, precisions, mipmap modes, emboss paths,
-  backends) is spelled out once; everything else imports it.
-"""
+The layer table is read from that file; the NumPy layers import with moderngl and glfw
+unavailable; no import cycle; function-level imports only for moderngl, glfw, extras
+and the documented lazy-import tables; each vocabulary spelled out once."""
 
 from __future__ import annotations
 

@@ -1,19 +1,9 @@
 """What the HUD, the sheet and the viewer's command say is in effect is what is drawn.
 
-:func:`bumpdemo.techniques.effective_settings` is the one source of the switches and
-values shown (viewer HUD, sheet captions, the comment under the viewer's printed
-command). Here each technique renders a scene through a :class:`~bumpdemo.Renderer`
-while the test records what reaches the GPU — the uniforms as GL holds them right
-after they are set, the texture levels uploaded, the GLSL compiled — and every shown
-value is checked against that record; a switch left out (a cube-map size with the
-cube map off, an exponent with the specular term off) must have had no effect.
-
-dot3's exponent is not a uniform: it is the number of squarings in its register
-combiner plan. It is *measured* on the compiled plan with the NumPy combiner
-interpreter (the same configuration the GLSL is generated from): with N' = +z, the
-light at L_z = 1/8 (self-shadow factor s = 1, diffuse 1/8) and no ambient, a pixel
-gives 1/8 + (N'·H)^n, so n = log(out − 1/8) / log(N'·H).
-"""
+Each technique renders through a Renderer while the uniforms, uploaded textures and
+compiled GLSL are recorded; every value :func:`effective_settings` shows must be
+measured there: by its SCENE_UNIFORMS uniform, by the normal map, or by the
+technique's entry in :data:`MEASURES` (dot3's exponent: on its compiled plan)."""
 
 from __future__ import annotations
 

@@ -1,11 +1,8 @@
 """The techniques registry is the one place a technique is named.
 
-A throwaway technique registered at test time — through :func:`register_technique`,
-the call a contributor writes — shows up in ``bumpdemo list``, the viewer's number
-keys and help, the soak's keys, the comparison sheet, the report's rows and plot
-colours, the extremes suite and the goldens' cases, with no other file edited. The
-registration is removed after the test.
-"""
+A throwaway technique registered at test time with :func:`register_technique` shows
+up in ``bumpdemo list``, the viewer's keys and help, the soak, the sheet, the report,
+the extremes suite and the goldens' cases, with no other file edited."""
 
 from __future__ import annotations
 

@@ -68,3 +68,19 @@ def test_help_lists_exactly_the_registered_commands() -> None:
         assert name in shown, (f"`bumpdemo --help` does not list {name!r}: its add_parser "
                                "needs subparsers.add_parser(..., help='one line')")
     assert shown == list(cli.SUBCOMMANDS), shown
+
+
+def test_list_needs_no_gl() -> None:
+    """``bumpdemo list`` (who reads which field: the registry's switches) runs where no
+    GL context can be made and glfw is unavailable."""
+    import subprocess
+    import sys
+
+    code = ("import sys, moderngl; sys.modules['glfw'] = None\n"
+            "def no_gl(*args, **kwargs): raise RuntimeError('no GL here')\n"
+            "moderngl.create_context = moderngl.create_standalone_context = no_gl\n"
+            "from bumpdemo.cli import main; sys.exit(main(['list', '--markdown']))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert "| `bump_scale` |" in proc.stdout and "dot3, perpixel, reference" in proc.stdout

@@ -1,12 +1,8 @@
 """A technique's ``switches`` are exactly the technique switches it reads.
 
-Each technique draws a scene whose every field read is recorded (the scene's own
-hashing and comparing aside); a field read only to fill a uniform of
-``SCENE_UNIFORMS`` counts only where a program drawn really declares that uniform.
-The fields read that ``scene.FIELDS`` does not mark ``shared`` must be the
-technique's registered switches, and the uniforms its shader files declare may read
-no other. A forgotten switch fails here naming the technique, the field and where.
-"""
+Each technique draws a scene that records every field read (a field read to fill a
+SCENE_UNIFORMS uniform counts where a drawn program declares it); the fields not
+``shared`` must be its switches, and its shader files' uniforms may carry no other."""
 
 from __future__ import annotations
 

@@ -1,12 +1,8 @@
 """Per-frame uniforms: one shared list, and a loud error for a uniform nobody gave.
 
-moderngl leaves a declared uniform that is never set at zero — a sampler then reads
-unit 0, a light colour is black — and no test that only looks at "is something drawn"
-notices. :func:`bumpdemo.techniques.base.set_uniforms` refuses that; these tests show
-it does for every program every technique draws, and that a scene field added to the
-exact formula reaches all of them (the report's budget steps included) from the one
-place it is added.
-"""
+moderngl leaves an unset uniform at zero; :func:`bumpdemo.techniques.base.set_uniforms`
+refuses that. These tests show it does for every program of every technique, and that
+a scene field added to the exact formula reaches all of them from the one place."""
 
 from __future__ import annotations
 

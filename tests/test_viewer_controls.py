@@ -1,20 +1,8 @@
 """The viewer without a window: the key table, mouse and light controls, the HUD.
 
-| what                                   | test                                       |
-|----------------------------------------|--------------------------------------------|
-| key codes are glfw's                   | test_key_codes_match_glfw                  |
-| Space/Tab dot3 <-> emboss, 1..5, keypad | test_toggle_*, test_digits_*               |
-| S, C, M, P, H                          | test_switches, test_mipmaps_cycle, ...     |
-| +/- multiplicative, clamped            | test_bump_strength_*                       |
-| screenshot / quit / HUD keys           | test_one_shot_requests, test_hud_key_cycles|
-| modifiers, auto-repeat                 | test_shortcuts_and_repeat_are_ignored      |
-| mouse: orbit, light, zoom; animation   | test_drag_*, test_scroll_*, test_advance_* |
-| help texts list every binding          | test_help_lists_every_key                  |
-| HUD text, raster, re-raster on change  | test_hud_*                                 |
-| the window presentation is exact       | test_textured_quad_presents_exactly        |
-| numbered files never overwrite         | test_write_new_png_*                       |
-| glfw stays out of plain imports        | test_glfw_is_not_imported_*                |
-"""
+Keys against glfw's codes, every binding's action and help row, the ranges the keys
+keep fields in (``scene.FIELDS``' ``viewer_range``), the HUD's text and raster, the
+window's exact presentation, numbered screenshots, and glfw kept out of imports."""
 
 from __future__ import annotations
 

@@ -1,16 +1,9 @@
-"""The ``bumpdemo`` command line: :func:`main` and the parser of all subcommands.
+"""The ``bumpdemo`` command line: :func:`main`, :func:`run` and the subcommand table.
 
-Every error a person can cause prints one line, ``bumpdemo: error: ...``, and exits
-with status 2; no traceback, no partial output file (:func:`.common.guarded`). This is
-the only module that imports the subcommands; each lives in a module of its own.
-
-Start-up time: the subcommand modules are imported *lazily*, through the table
-:data:`SUBCOMMANDS` (the one lazy import of bumpdemo's own modules that
-``tests/test_architecture.py`` allows). ``bumpdemo shot ...`` imports the module of
-``shot`` and what it needs, not the viewer, the report or the combiner tools; only a
-command line whose command is not known before parsing (``--help`` at the top, no
-command, a misspelt one) imports them all, so ``--help`` and the errors read as before.
-"""
+:data:`SUBCOMMANDS` names each command's module and handler; only the module of the
+command being run is imported (all of them for the top-level ``--help``). This is the
+only module that imports the subcommands. Errors a person can cause end as one line
+and exit status 2, through :func:`.common.guarded`; none may end in a traceback."""
 
 from __future__ import annotations
 

@@ -1,13 +1,9 @@
-"""The techniques, by name: one :class:`TechniqueInfo` each, as data.
+"""The techniques, by name: one :class:`TechniqueInfo` each, as data (the registry).
 
-Everything that lists techniques — ``bumpdemo list``, the viewer's number keys and
-its help, the comparison sheet, the report's rows and plot colours, the extremes
-suite and the goldens — reads this registry when it runs, so a technique added with
-:func:`register_technique` shows up everywhere without another file edited. The
-registry imports neither moderngl nor a technique's module: the class named by
-``implementation`` is imported on first use, so naming a technique costs nothing
-until it draws.
-"""
+Everything that lists techniques (``bumpdemo list``, the viewer's keys, the sheet,
+the report, the extremes suite, the goldens) reads this registry when it runs. It
+must import neither moderngl nor a technique's module: the class ``implementation``
+names is imported when the technique first draws."""
 
 from __future__ import annotations
 

@@ -1,16 +1,9 @@
 """The viewer's controls: keys and mouse → a new :class:`ViewState`, as pure functions.
 
-The article's demo is driven from the keyboard: switch between its two programs
-(Dot3 with register combiners, three-pass emboss), turn the specular term, the
-normalisation cube map and the custom (signed) mipmaps on and off, and change the
-bump strength. Here that is a table, :func:`key_table`, that :func:`apply_key`
-dispatches on and that the HUD help and ``bumpdemo view --help`` print, so the
-three can never disagree. Nothing here opens a window or touches GL: a test drives
-every control with plain values.
-
-Key codes are GLFW's (``glfw.KEY_*``, US-layout key positions); they are spelled out
-below so that this module never imports glfw. A test checks them against glfw.
-"""
+One key table, :func:`key_table`, drives :func:`apply_key`, the HUD help and ``bumpdemo
+view --help``, so they cannot disagree. Ranges come from ``scene.FIELDS``. Nothing
+here may open a window, touch GL or import glfw: the key codes are spelled out as
+GLFW's values (a test checks them against glfw)."""
 
 from __future__ import annotations
 
