@@ -21,7 +21,7 @@ from bumpdemo.scene import FIELDS_BY_NAME, Scene
 from bumpdemo.techniques import effective_settings, registry, technique_class, technique_names
 from bumpdemo.techniques.base import active_uniforms
 from bumpdemo.techniques.dot3.program import build_passes, evaluate_passes, max_specular_exponent
-from tests.test_switches import uniform_fields
+from tests.scene_reads import uniform_fields
 
 SIZE = (40, 32)
 
