@@ -225,31 +225,6 @@ def cwd_exists(prog: str = PROG) -> bool:
     return True
 
 
-def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
-    """Run a command; a :class:`BumpdemoError` becomes one line and exit status 2.
-
-    So does running out of memory and a stdout that cannot take the output; a pipe
-    whose reader went away (``| head -1``) is a quiet exit with status
-    :data:`~bumpdemo.files.outputs.EXIT_CLOSED_PIPE` (141, as for a tool SIGPIPE stopped); SIGTERM
-    and SIGHUP are handled like SIGINT (the command stops, cleans up, says so in one
-    line).
-    """
-    tolerate_any_encoding()
-    if not cwd_exists(prog):
-        return 2
-    previous = {}
-    if threading.current_thread() is threading.main_thread():  # else: signals stay as they are
-        for name in ("SIGTERM", "SIGHUP"):
-            if hasattr(signal, name):
-                number = getattr(signal, name)
-                previous[number] = signal.signal(number, _terminate)
-    try:
-        return _guarded(run, prog)
-    finally:  # a signal after the command is done must not raise outside it
-        for number, handler in previous.items():
-            signal.signal(number, handler)
-
-
 def quietly(call: Callable[..., T], *args: Any, **kwargs: Any) -> T | None:
     """``call(*args, **kwargs)``, or None where a stream cannot take it (full, broken,
     closed, not reconfigurable): output that is not the command's own (progress,
@@ -261,9 +236,8 @@ def quietly(call: Callable[..., T], *args: Any, **kwargs: Any) -> T | None:
 
 
 class _TolerantStderr:
-    """sys.stderr during a command: progress lines, notes and warnings that a full or
-    broken stderr cannot take are dropped (as :func:`tell` drops them), never a
-    traceback; the exit status still says what happened."""
+    """sys.stderr during a command: what a full or broken stderr cannot take is dropped
+    (:func:`quietly`), never a traceback."""
 
     def __init__(self, stream: Any) -> None:
         self._stream = stream
@@ -279,21 +253,30 @@ class _TolerantStderr:
         return getattr(self._stream, name)
 
 
-@contextmanager
-def _tolerant_stderr() -> Iterator[None]:
-    original = sys.stderr
-    if original is not None and not isinstance(original, _TolerantStderr):
-        sys.stderr = _TolerantStderr(original)  # type: ignore[assignment]
-    try:
-        yield
-    finally:
-        sys.stderr = original
+def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
+    """Run a command: the one error boundary, which alone reports errors.
 
-
-def _guarded(run: Callable[[], int | None], prog: str) -> int:
-    flushing = False  # the command is done; what fails now is stdout
+    A :class:`BumpdemoError`, an OSError (a stdout that cannot take the output too) and
+    running out of memory become one line and exit status 2; a pipe whose reader went
+    away (``| head -1``) is a quiet exit with status
+    :data:`~bumpdemo.files.outputs.EXIT_CLOSED_PIPE` (141, as for a tool SIGPIPE
+    stopped); SIGTERM and SIGHUP are handled like SIGINT (the command stops, cleans up,
+    says so in one line, 128 + the signal).
+    """
+    tolerate_any_encoding()
+    if not cwd_exists(prog):
+        return 2
+    previous = {}
+    if threading.current_thread() is threading.main_thread():  # else: signals stay as they are
+        for name in ("SIGTERM", "SIGHUP"):
+            if hasattr(signal, name):
+                number = getattr(signal, name)
+                previous[number] = signal.signal(number, _terminate)
+    stderr, flushing = sys.stderr, False  # flushing: the command is done, stdout is not
+    if stderr is not None and not isinstance(stderr, _TolerantStderr):
+        sys.stderr = _TolerantStderr(stderr)  # type: ignore[assignment]
     try:
-        with _tolerant_stderr(), _one_line_warnings(prog):
+        with _one_line_warnings(prog):
             code = int(run() or 0)
         flushing = True
         if sys.stdout is not None:  # None: stdout was closed when we started
@@ -313,6 +296,10 @@ def _guarded(run: Callable[[], int | None], prog: str) -> int:
             return 128 + exc.signum
         tell(f"{prog}: interrupted")
         return 130
+    finally:  # a signal after the command is done must not raise outside it
+        sys.stderr = stderr
+        for number, handler in previous.items():
+            signal.signal(number, handler)
 
 
 def error_text(exc: BaseException, stdout: bool = False) -> str:
