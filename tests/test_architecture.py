@@ -1,13 +1,8 @@
 """The layering rules of docs/architecture.md, checked on the source.
 
-* The NumPy layers import and work with moderngl and glfw unavailable.
-* No import cycle in the package, function-level imports counted.
-* Function-level imports only for moderngl, glfw and optional extras (and the modules
-  a documented lazy-import table lists: the subcommands in ``bumpdemo.cli``, dot3's
-  pass plan in ``bumpdemo.techniques.dot3.recipes``).
-* Each vocabulary (technique names, profiles, precisions, mipmap modes, emboss paths,
-  backends) is spelled out once; everything else imports it.
-"""
+The layer table is read from that file; the NumPy layers import with moderngl and glfw
+unavailable; no import cycle; function-level imports only for moderngl, glfw, extras
+and the documented lazy-import tables; each vocabulary spelled out once."""
 
 from __future__ import annotations
 
@@ -88,7 +83,8 @@ def lazy_table(name: str) -> list[str]:
                   if isinstance(node, ast.AnnAssign) else None)
         if isinstance(target, ast.Name) and target.id == LAZY_TABLES[name]:
             assert isinstance(node.value, ast.Dict), f"{name}.{target.id} is no dict literal"
-            return [v.value for v in node.value.values if isinstance(v, ast.Constant)]
+            return [v.value.partition(":")[0] for v in node.value.values  # "module:function"
+                    if isinstance(v, ast.Constant)]
     raise AssertionError(f"{name} has no {LAZY_TABLES[name]} table")
 
 

@@ -1,16 +1,9 @@
-"""The ``bumpdemo`` command line: :func:`main` and the parser of all subcommands.
+"""The ``bumpdemo`` command line: :func:`main`, :func:`run` and the subcommand table.
 
-Every error a person can cause prints one line, ``bumpdemo: error: ...``, and exits
-with status 2; no traceback, no partial output file (:func:`.common.guarded`). This is
-the only module that imports the subcommands; each lives in a module of its own.
-
-Start-up time: the subcommand modules are imported *lazily*, through the table
-:data:`SUBCOMMANDS` (the one lazy import of bumpdemo's own modules that
-``tests/test_architecture.py`` allows). ``bumpdemo shot ...`` imports the module of
-``shot`` and what it needs, not the viewer, the report or the combiner tools; only a
-command line whose command is not known before parsing (``--help`` at the top, no
-command, a misspelt one) imports them all, so ``--help`` and the errors read as before.
-"""
+:data:`SUBCOMMANDS` names each command's module and handler; only the module of the
+command being run is imported (all of them for the top-level ``--help``). This is the
+only module that imports the subcommands. Errors a person can cause end as one line
+and exit status 2, through :func:`.common.guarded`; none may end in a traceback."""
 
 from __future__ import annotations
 
@@ -18,38 +11,77 @@ import argparse
 import importlib
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import ModuleType
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .. import __version__
 from ..errors import did_you_mean
 from ..files.cache import disable_cache
 from ..files.outputs import EXIT_CLOSED_PIPE, protect_std_fds
 from ..gl.context import CONTEXT_LISTENERS, describe_context
-from .common import PROG, OneLineParser, cwd_exists, guarded, tell
+from .common import PROG, OneLineParser, guarded, tell
 
-#: Subcommand name → the module that defines it (``add_parser(subparsers)``, which
-#: registers it, and its handler), in the order ``--help`` lists them. A new subcommand
-#: is one line here and a module with ``add_parser``; nothing is imported for it until
-#: it is run (or the whole parser is built).
+#: Subcommand name → ``"module:handler"``, in the order ``--help`` lists them: the
+#: module's ``add_parser(subparsers)`` registers the command's options, and
+#: ``handler(args)`` runs it. A new subcommand is one line here and a module with both;
+#: nothing is imported for it until it is run (or the whole parser is built).
 SUBCOMMANDS: dict[str, str] = {
-    "shot": "bumpdemo.cli.shot",
-    "turntable": "bumpdemo.cli.turntable",
-    "view": "bumpdemo.cli.view",
-    "list": "bumpdemo.cli.list",
-    "normalmap": "bumpdemo.cli.normalmap",
-    "report": "bumpdemo.cli.report",
-    "combiners": "bumpdemo.cli.combiners",
-    "compare": "bumpdemo.cli.compare",
-    "cache": "bumpdemo.cli.cache",
-    "completion": "bumpdemo.cli.completion",
+    "shot": "bumpdemo.cli.shot:run",
+    "turntable": "bumpdemo.cli.turntable:run",
+    "view": "bumpdemo.cli.view:run_view",
+    "list": "bumpdemo.cli.list:run",
+    "normalmap": "bumpdemo.cli.normalmap:run",
+    "report": "bumpdemo.cli.report:run",
+    "combiners": "bumpdemo.cli.combiners:run",
+    "compare": "bumpdemo.cli.compare:run",
+    "cache": "bumpdemo.cli.cache:run",
+    "completion": "bumpdemo.cli.completion:run",
 }
+#: What plain ``bumpdemo`` (no command) runs: the viewer, or a guide without a display.
+NO_COMMAND = "bumpdemo.cli.view:default_command"
+
+
+class CommandTableError(RuntimeError):
+    """A line of :data:`SUBCOMMANDS` names a module or function that is not there (a
+    bug of bumpdemo, not of its user: it is raised, never turned into one line)."""
+
+
+def _check_table() -> None:
+    for name, spec in {**SUBCOMMANDS, "(no command)": NO_COMMAND}.items():
+        module, _, function = spec.partition(":")
+        if not module.startswith("bumpdemo.cli.") or not function.isidentifier():
+            raise CommandTableError(f"bumpdemo.cli.SUBCOMMANDS[{name!r}] = {spec!r}: it "
+                                    "must be 'bumpdemo.cli.<module>:<handler>'")
+
+
+_check_table()
+
+
+def _named(name: str, spec: str, what: str) -> Callable[..., Any]:
+    """The function ``spec`` names (its module imported now), or CommandTableError."""
+    module_name, _, attr = spec.partition(":")
+    module = importlib.import_module(module_name)
+    function = getattr(module, attr if what == "handler" else "add_parser", None)
+    if not callable(function):
+        wanted = (f"def {attr}(args) -> int" if what == "handler"
+                  else "def add_parser(subparsers)")
+        raise CommandTableError(f"bumpdemo.cli.SUBCOMMANDS[{name!r}] = {spec!r}, but "
+                                f"{module_name} has no {wanted}: define it there")
+    return function
 
 
 def subcommand_module(name: str) -> ModuleType:
     """The module of subcommand ``name`` (imported now, if it was not yet)."""
-    return importlib.import_module(SUBCOMMANDS[name])
+    return importlib.import_module(SUBCOMMANDS[name].partition(":")[0])
+
+
+def handler(name: str | None) -> Callable[[argparse.Namespace], int | None]:
+    """The function that runs subcommand ``name`` (None: plain ``bumpdemo``)."""
+    if name is None:
+        function = _named("(no command)", NO_COMMAND, "handler")
+        return lambda _args: function()
+    return _named(name, SUBCOMMANDS[name], "handler")
 
 
 def named_command(argv: Sequence[str]) -> str | None:
@@ -67,7 +99,8 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     only = named_command(argv) if argv is not None else None
     for name in SUBCOMMANDS if only is None else (only,):
-        subcommand_module(name).add_parser(sub)
+        _named(name, SUBCOMMANDS[name], "add_parser")(sub)
+        handler(name)  # a table line without its handler fails here, not when run
     return parser
 
 
@@ -95,8 +128,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     """The command line, in-process: the exit status of the command ``argv`` (default
     ``sys.argv[1:]``) names. :func:`run` is the process around it."""
     protect_std_fds()  # no file of ours may become fd 1 when stdout was closed
-    if not cwd_exists():
-        return 2
     # (not list(...): importing the submodule bumpdemo.cli.list binds `list` here)
     words = [*(sys.argv[1:] if argv is None else argv)]
 
@@ -109,18 +140,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         if getattr(args, "no_cache", False):
             disable_cache()
         args.build_parser = build_parser  # the whole parser, for `completion`
-        # Plain `bumpdemo`: the viewer; without a display, a guide of what to run instead.
-        handler = getattr(args, "handler", None) or (
-            lambda _args: subcommand_module("view").default_command())
+        run_command = handler(args.command)
         if not getattr(args, "verbose", False):
-            return handler(args)
+            return run_command(args)
 
         def report(ctx: object) -> None:  # -v: which backend and renderer were picked
             tell(f"{PROG}: {describe_context(ctx)}")
 
         CONTEXT_LISTENERS.append(report)
         try:
-            return handler(args)
+            return run_command(args)
         finally:
             CONTEXT_LISTENERS.remove(report)
 
