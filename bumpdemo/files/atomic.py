@@ -13,6 +13,7 @@ import itertools
 import os
 import signal
 import stat
+import threading
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager, suppress
 from pathlib import Path
@@ -27,15 +28,21 @@ _HELD = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM"
 @contextmanager
 def signals_held() -> Iterator[None]:
     """Hold SIGINT/SIGTERM/SIGHUP back while a set of files is renamed (delivered after),
-    so that a signal cannot leave some files of the set new and others old."""
-    if not hasattr(signal, "pthread_sigmask"):
+    so that a signal cannot leave some files of the set new and others old. Python-level
+    handlers, not a thread's signal mask: the kernel may hand a process-directed signal
+    to any thread (a driver's), and Python runs its handler in the main thread anyway."""
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    caught: list[int] = []
+    old = {s: signal.signal(s, lambda signum, frame: caught.append(signum)) for s in _HELD}
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for s, handler in old.items():
+            signal.signal(s, handler)
+        if caught:
+            signal.raise_signal(caught[0])
 
 
 def write_all(fd: int, data: bytes) -> None:
