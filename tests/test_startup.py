@@ -60,7 +60,6 @@ def test_shot_imports_neither_other_commands_nor_the_report_nor_the_c_reader(ren
                 "bumpdemo.cli.view", "bumpdemo.cli.normalmap", "bumpdemo.cli.list",
                 "bumpdemo.report.measure", "bumpdemo.readers", "glfw",
                 # needed by C or RC1.0 text only
-                "bumpdemo.combiners.c_printer", "bumpdemo.combiners.rc_printer",
                 "numpy.typing",
                 # Pillow's plugins beyond the five its preinit() loads (a .png output)
                 "PIL.PdfImagePlugin", "PIL.TiffImagePlugin", "PIL.WebPImagePlugin"}
@@ -119,21 +118,13 @@ def test_top_level_help_is_unchanged_by_the_lazy_table(capsys):
         assert f"    {name}" in text
 
 
-def test_lazily_imported_combiner_names_are_the_functions_themselves():
+def test_the_combiner_package_binds_its_functions_and_imports_no_reader():
     code = ("import sys, bumpdemo.combiners as c\n"
-            "assert 'bumpdemo.combiners.c_printer' not in sys.modules\n"
-            "assert 'bumpdemo.combiners.rc_printer' not in sys.modules\n"
-            "from bumpdemo.combiners import gl_calls, c_source\n"
-            "cs = sys.modules['bumpdemo.combiners.c_printer']\n"
-            "assert gl_calls is cs.gl_calls and c_source is cs.c_source\n"
-            "assert c.c_source is cs.c_source  # the function\n"
-            "assert 'bumpdemo.combiners.rc_printer' not in sys.modules\n"
-            "from bumpdemo.combiners import rc_source\n"
-            "rs = sys.modules['bumpdemo.combiners.rc_printer']\n"
-            "assert rc_source is rs.rc_source and c.rc_source is rs.rc_source  # the function\n"
-            "assert callable(rc_source) and callable(c.rc_source) and callable(c.gl_calls)\n"
+            "from bumpdemo.combiners.c_printer import c_source\n"
+            "from bumpdemo.combiners.rc_printer import rc_source\n"
+            "assert c.c_source is c_source and c.rc_source is rc_source  # the functions\n"
             "from bumpdemo.combiners import *\n"
-            "assert callable(c_source) and 'bumpdemo.readers' not in sys.modules\n")
+            "assert 'bumpdemo.readers' not in sys.modules\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 
 

@@ -6,10 +6,13 @@ interpreter, a GLSL compiler, and printers of C and RC1.0. Reading C and RC1.0 i
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
-
+from .builder import CombinerSetup
+from .c_printer import c_source, gl_calls
+from .config import CombinerConfig, validate
 from .error import CombinerError
+from .glsl import compile_glsl
+from .interpreter import evaluate
+from .mappings import MAPPINGS, InputMapping
 from .precision import PRECISIONS, Precision
 from .profiles import (
     GEFORCE3,
@@ -18,6 +21,15 @@ from .profiles import (
     PROFILES,
     PROFILES_BY_NAME,
     HardwareProfile,
+)
+from .rc_printer import rc_source
+from .reads import initial_reads
+from .records import (
+    CombinerInput,
+    CombinerOutput,
+    FinalCombiner,
+    GeneralStage,
+    PortionState,
 )
 from .registers import (
     ALPHA,
@@ -68,52 +80,7 @@ from .registers import (
     Scale,
     Variable,
 )
-
-if TYPE_CHECKING:
-    from .builder import CombinerSetup
-    from .c_printer import c_source, gl_calls
-    from .config import CombinerConfig, validate
-    from .glsl import compile_glsl
-    from .interpreter import evaluate
-    from .mappings import MAPPINGS, InputMapping
-    from .rc_printer import rc_source
-    from .reads import initial_reads
-    from .records import (
-        CombinerInput,
-        CombinerOutput,
-        FinalCombiner,
-        GeneralStage,
-        PortionState,
-    )
-    from .shader_inputs import ShaderResources, uniform_values, used_resources
-
-#: Imported on first use: the vocabulary above (registers, profiles, precisions, the
-#: error) is what a scene needs; the builder, the compiler and the interpreter are
-#: needed by a frame that compiles a setup (a dot3 frame whose shaders are cached does
-#: not), and the printers of period code (C calls, nvparse RC1.0) by no frame at all.
-_LAZY = {
-    ".builder": ("CombinerSetup",),
-    ".config": ("CombinerConfig", "validate"),
-    ".glsl": ("compile_glsl",),
-    ".interpreter": ("evaluate",),
-    ".mappings": ("MAPPINGS", "InputMapping"),
-    ".reads": ("initial_reads",),
-    ".records": ("CombinerInput", "CombinerOutput", "FinalCombiner", "GeneralStage",
-                 "PortionState"),
-    ".shader_inputs": ("ShaderResources", "uniform_values", "used_resources"),
-    ".c_printer": ("c_source", "gl_calls"),
-    ".rc_printer": ("rc_source",),
-}
-
-
-def __getattr__(name: str) -> Any:
-    for submodule, names in _LAZY.items():
-        if name in names:
-            module = import_module(submodule, __name__)
-            globals().update({n: getattr(module, n) for n in names})
-            return globals()[name]
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
+from .shader_inputs import ShaderResources, uniform_values, used_resources
 
 __all__ = [
     "A", "ALPHA", "B", "BIAS_BY_NEGATIVE_ONE_HALF", "BLUE", "C", "CONSTANT_COLOR0",
