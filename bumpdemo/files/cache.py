@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import os
 import stat
 import sys
@@ -84,16 +85,16 @@ def encode_entry(key: str, arrays: Sequence[np.ndarray]) -> bytes:
 
 def decode_entry(data: bytes | bytearray, key: str) -> list[np.ndarray] | None:
     """The arrays of an entry written for ``key``, or None if anything about it is wrong
-    (another key or format, a bad header, a short or damaged payload). The arrays are
-    writable, like freshly built ones: views of ``data`` if it is a bytearray."""
+    (another key or format, a header not as encode_entry writes it, a short or damaged
+    payload). The arrays are writable, like freshly built ones: views of ``data`` if it
+    is a bytearray. What they hold is the caller's to check (maps/expected.py)."""
     try:
         if bytes(data[:len(MAGIC)]) != MAGIC:
             return None
         start = len(MAGIC) + 4
         length = int.from_bytes(data[len(MAGIC):start], "little")
-        header = json.loads(bytes(data[start:start + length]).decode("ascii"))
-        if (not isinstance(header, dict) or header.get("format") != CACHE_FORMAT
-                or header.get("key") != key):
+        header = _header(bytes(data[start:start + length])) if length <= MAX_HEADER else None
+        if header is None or header["format"] != CACHE_FORMAT or header["key"] != key:
             return None
         buffer = data if isinstance(data, bytearray) else bytearray(data)
         payload = memoryview(buffer)[start + length:]
@@ -101,16 +102,60 @@ def decode_entry(data: bytes | bytearray, key: str) -> list[np.ndarray] | None:
             return None
         arrays, offset = [], start + length
         for spec in header["arrays"]:
-            dtype, shape, nbytes = spec["dtype"], tuple(spec["shape"]), spec["nbytes"]
-            if (dtype not in _DTYPES or not all(isinstance(n, int) and n >= 0 for n in shape)
-                    or int(np.prod(shape, dtype=np.int64)) * np.dtype(dtype).itemsize != nbytes):
+            dtype, shape, nbytes = np.dtype(spec["dtype"]), tuple(spec["shape"]), spec["nbytes"]
+            count = math.prod(shape)
+            if count * dtype.itemsize != nbytes or offset + nbytes > len(buffer):
                 return None
-            arrays.append(np.frombuffer(buffer, dtype=dtype, count=int(np.prod(shape)),
+            arrays.append(np.frombuffer(buffer, dtype=dtype, count=count,
                                         offset=offset).reshape(shape))
             offset += nbytes
         return arrays if offset == len(buffer) else None  # nothing left over
     except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError):
         return None
+
+
+#: The longest header read: a real one (a key, a few dozen array specs) is under 4 KiB.
+MAX_HEADER = 1 << 16
+#: How deep encode_entry's header nests: {"arrays": [{"shape": [ ]}]}.
+_MAX_DEPTH = 4
+_NESTING = np.zeros(256, np.int8)
+_NESTING[[ord("["), ord("{")]] = 1
+_NESTING[[ord("]"), ord("}")]] = -1
+_QUOTE, _BACKSLASH = ord('"'), ord("\\")
+_HEADER_KEYS = {"format", "key", "arrays", "crc32"}
+_SPEC_KEYS = {"dtype", "shape", "nbytes"}
+
+
+def _header(text: bytes) -> dict | None:
+    """The header if it is the flat object encode_entry writes, else None. Its nesting
+    is measured outside strings before json (which recurses) parses it; then each field
+    must have its type, each shape at most 4 sides."""
+    b = np.frombuffer(text, np.uint8)
+    at = np.arange(b.size)
+    # a quote ends or starts a string unless an odd run of backslashes comes before it
+    plain = np.maximum.accumulate(np.where(b != _BACKSLASH, at, -1))
+    run = at - 1 - np.concatenate(([-1], plain[:-1]))
+    quote = (b == _QUOTE) & (run % 2 == 0)
+    outside = (np.cumsum(quote) % 2 == 0) & ~quote
+    if np.cumsum(_NESTING[b] * outside).max(initial=0) > _MAX_DEPTH:
+        return None
+    header = json.loads(text.decode("ascii"))
+    if (not isinstance(header, dict) or header.keys() != _HEADER_KEYS
+            or not isinstance(header["key"], str) or not isinstance(header["arrays"], list)
+            or not _is_int(header["format"]) or not _is_int(header["crc32"])):
+        return None
+    for spec in header["arrays"]:
+        if (not isinstance(spec, dict) or spec.keys() != _SPEC_KEYS
+                or not isinstance(spec["dtype"], str) or spec["dtype"] not in _DTYPES
+                or not isinstance(spec["shape"], list) or len(spec["shape"]) > 4
+                or not all(_is_int(n) and n >= 0 for n in spec["shape"])
+                or not _is_int(spec["nbytes"])):
+            return None
+    return header
+
+
+def _is_int(x: object) -> bool:
+    return isinstance(x, int) and not isinstance(x, bool)
 
 
 def load(key: str) -> list[np.ndarray] | None:

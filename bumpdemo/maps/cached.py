@@ -2,8 +2,8 @@
 
 Each value is built once per key (what defines it: the builder, its inputs, its
 parameters). A map whose build took at least MIN_DISK_SECONDS is also kept in the disk
-store (files/cache.py) under its inputs' content and the builders' source, so later
-runs load it; nothing else goes to disk. Holds no GL object (gl/scene_cache.py does).
+store (files/cache.py), keyed by its inputs' content and the builders' source; a later
+run uses an entry only if it is what the builder makes (maps/expected.py). No GL here.
 """
 
 from __future__ import annotations
@@ -23,9 +23,10 @@ from typing import Any, TypeVar
 import numpy as np
 import PIL
 
+from ..errors import BumpdemoError
 from ..files import cache as disk
 from ..files.inputs import is_stdin
-from . import cubemap, emboss, heightfield, images, mipmaps, normalmap
+from . import cubemap, emboss, expected, heightfield, images, mipmaps, normalmap
 from .heightfield import Source, load_color_texture, load_heightfield, resolve_source
 
 T = TypeVar("T")
@@ -34,7 +35,7 @@ MIN_DISK_SECONDS = 0.1
 #: The memo's size cap in bytes of arrays; the least recently used values go first.
 MAX_MEMORY = 1 << 30
 #: The modules whose code decides what the stored maps hold.
-BUILDERS = (cubemap, emboss, heightfield, images, mipmaps, normalmap)
+BUILDERS = (cubemap, emboss, expected, heightfield, images, mipmaps, normalmap)
 
 _memo: OrderedDict[Hashable, tuple[Any, int]] = OrderedDict()
 _held = 0
@@ -123,14 +124,17 @@ def file_digest(path: Path) -> str | None:
 
 
 Build = Callable[..., list[np.ndarray]]
-Check = Callable[[list[np.ndarray]], bool]
+#: What the arrays must be (maps/expected.py), given the source's (rows, columns).
+Expect = Callable[[list[np.ndarray], "tuple[int, int] | None"], bool]
 
 
-def _map(name: str, source: Source | None, params: tuple, build: Build, check: Check,
+def _map(name: str, source: Source | None, params: tuple, build: Build, expect: Expect,
          of_height: bool = False) -> list[np.ndarray]:
     """``build()``'s arrays (``build(height)`` of ``source``'s height field at most
     ``params[0]`` texels wide ``if of_height``) through the memo, keyed by the source's
-    file state or array digest, and through the disk store if they are slow to build."""
+    file state or array digest, and through the disk store if they are slow to build.
+    An entry is used only if ``expect`` says it is what ``build`` makes; any other is
+    rebuilt and replaced, silently."""
     kind = "color" if name == "color" else "height"
     if isinstance(source, np.ndarray):
         identity: Hashable = array_digest(source)
@@ -150,7 +154,8 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, check: C
                 ("file digest", identity), lambda: file_digest(Path(identity[0]))))
             key = f"{code_version()} {name} {content} {params!r}" if content else None
         found = disk.load(key) if key else None
-        if found is not None and _checked(check, found):
+        if found is not None and _as_expected(
+                expect, found, lambda: _source_size(source, identity, params[0])):
             return found
         inputs = (heightfield_of(source, params[0]),) if of_height else ()  # not timed
         with warnings.catch_warnings(record=True) as caught:
@@ -160,7 +165,7 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, check: C
             took = time.perf_counter() - start
         for w in caught:  # given on, as if never caught (and such a map is not stored)
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-        if key and took >= MIN_DISK_SECONDS and not caught and (
+        if key and (took >= MIN_DISK_SECONDS or found is not None) and not caught and (
                 not isinstance(identity, tuple) or file_state(Path(identity[0])) == identity):
             disk.store(key, built)  # (a file only if unchanged while it was read)
         return built
@@ -168,36 +173,49 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, check: C
     return memoised((name, identity, *params), loaded_or_built)
 
 
-def _checked(check: Check, arrays: list[np.ndarray]) -> bool:
+def _as_expected(expect: Expect, arrays: list[np.ndarray],
+                 size: Callable[[], expected.Size | None]) -> bool:
     try:
-        return bool(arrays) and check(arrays)
-    except (ValueError, TypeError, IndexError):
+        return expect(arrays, size())
+    except (ValueError, TypeError, IndexError, MemoryError):
         return False
 
 
-def _chain_ok(levels: list[np.ndarray], tail: tuple[int, ...], dtype: Any = np.uint8,
-              whole: bool = False) -> bool:
-    """A mip chain: each level ``dtype``, (h, w, *tail), half its predecessor; down to
-    1×1 if ``whole``."""
-    shapes = mipmaps.mip_level_shapes(*levels[0].shape[:2])
-    return (len(levels) == len(shapes) if whole else len(levels) <= len(shapes)) and all(
-        lv.dtype == dtype and lv.shape == (*s, *tail)
-        for lv, s in zip(levels, shapes, strict=False))
+def _source_size(source: Source | None, identity: Hashable, max_side: int | None
+                 ) -> expected.Size | None:
+    """(rows, columns) of the map the loaders make of ``source`` (its array's shape or
+    its image's header, each side up to a power of two); None if unknown (no source, a
+    file that no longer reads): then no entry passes."""
+    if source is None:
+        return None
+    try:
+        if isinstance(source, np.ndarray):
+            h, w = source.shape[:2]
+        else:
+            w, h = memoised(("image size", identity), lambda: _header_size(Path(identity[0])))
+        nw, nh = images.check_image_size("map", w, h, power_of_two=True, max_side=max_side)
+    except (BumpdemoError, ValueError, TypeError):
+        return None
+    return nh, nw
+
+
+def _header_size(path: Path) -> tuple[int, int]:
+    with images.open_image(path) as img:
+        return img.size
 
 
 def heightfield_of(source: Source, max_side: int | None = None) -> np.ndarray:
     """:func:`~bumpdemo.maps.heightfield.load_heightfield`, kept."""
     return _map("height", source, (max_side,),
                 lambda: [load_heightfield(source, max_side)],
-                lambda a: len(a) == 1 and a[0].dtype == np.float32 and a[0].ndim == 2)[0]
+                lambda a, size: size is not None and expected.height_field(a, size))[0]
 
 
 def color_texture_of(source: Source, max_side: int | None = None) -> np.ndarray:
     """:func:`~bumpdemo.maps.heightfield.load_color_texture`, kept."""
     return _map("color", source, (max_side,),
                 lambda: [load_color_texture(source, max_side)],
-                lambda a: len(a) == 1 and a[0].dtype == np.uint8 and a[0].ndim == 3
-                and a[0].shape[2] == 3)[0]
+                lambda a, size: size is not None and expected.color_texture(a, size))[0]
 
 
 def normal_map_chain(source: Source, max_side: int | None, scale: float, mode: str
@@ -207,7 +225,8 @@ def normal_map_chain(source: Source, max_side: int | None, scale: float, mode: s
     return _map("normal-chain", source, (max_side, repr(float(scale)), mode),
                 lambda height: mipmaps.normal_map_mip_chain(
                     normalmap.normal_map_rgba(height, scale), mode),
-                lambda levels: _chain_ok(levels, (4,)), of_height=True)
+                lambda levels, size: size is not None
+                and expected.normal_chain(levels, size, mode), of_height=True)
 
 
 def float_normal_chain(source: Source, max_side: int | None, scale: float
@@ -216,33 +235,29 @@ def float_normal_chain(source: Source, max_side: int | None, scale: float
     return _map("float-normal-chain", source, (max_side, repr(float(scale))),
                 lambda height: mipmaps.float_mip_chain(
                     normalmap.normal_map(height, scale).vectors),
-                lambda levels: _chain_ok(levels, (3,), np.float32), of_height=True)
+                lambda levels, size: size is not None
+                and expected.float_normal_chain(levels, size), of_height=True)
 
 
 def cube_map_faces(size: int) -> np.ndarray:
     """:func:`~bumpdemo.maps.cubemap.normalization_cubemap`, kept."""
-    shape = (6, int(size), int(size), 3)
-    return _map("cube", None, (int(size),),
+    side = int(size)
+    return _map("cube", None, (side,),
                 lambda: [cubemap.normalization_cubemap(size)],
-                lambda a: len(a) == 1 and a[0].shape == shape and a[0].dtype == np.uint8)[0]
+                lambda a, _: expected.cube_map(a, side))[0]
 
 
 def emboss_chains(source: Source, max_side: int | None, half_intensity: bool = True, *,
                   quantized: bool = True) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """:func:`~bumpdemo.maps.emboss.emboss_mip_chains` of the height field ``source``,
-    kept."""
+    kept (bump levels, then inverted ones)."""
     def build(height: np.ndarray) -> list[np.ndarray]:
         bumps, inverted = emboss.emboss_mip_chains(height, half_intensity,
                                                    quantized=quantized)
         return [*bumps, *inverted]
 
-    def check(levels: list[np.ndarray]) -> bool:
-        n = len(levels) // 2
-        return len(levels) == 2 * n and all(_chain_ok(chain, (), levels[0].dtype, True)
-                                            for chain in (levels[:n], levels[n:]))
-
-    levels = _map("emboss", source, (max_side, half_intensity, quantized),
-                  build, check, of_height=True)
+    levels = _map("emboss", source, (max_side, half_intensity, quantized), build,
+                  lambda a, size: size is not None and expected.emboss_chains(
+                      a, size, half_intensity, quantized), of_height=True)
     n = len(levels) // 2
     return levels[:n], levels[n:]
-
