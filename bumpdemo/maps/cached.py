@@ -22,6 +22,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 import PIL
+import PIL.Image
 
 from ..errors import BumpdemoError
 from ..files import cache as disk
@@ -194,14 +195,24 @@ def _source_size(source: Source | None, identity: Hashable, max_side: int | None
         else:
             w, h = memoised(("image size", identity), lambda: _header_size(Path(identity[0])))
         nw, nh = images.check_image_size("map", w, h, power_of_two=True, max_side=max_side)
-    except (BumpdemoError, ValueError, TypeError):
+    except (BumpdemoError, ValueError, TypeError, OSError):
         return None
     return nh, nw
 
 
 def _header_size(path: Path) -> tuple[int, int]:
-    with images.open_image(path) as img:
-        return img.size
+    """(width, height) from an image file's header alone (nothing decoded)."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    with os.fdopen(fd, "rb") as file:
+        if not stat.S_ISREG(os.fstat(file.fileno()).st_mode):
+            raise ValueError(f"{path} is not a regular file")
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                with PIL.Image.open(file) as img:
+                    return img.size
+        except (*images.DECODE_ERRORS, PIL.Image.DecompressionBombError) as exc:
+            raise ValueError(str(exc)) from None
 
 
 def heightfield_of(source: Source, max_side: int | None = None) -> np.ndarray:

@@ -51,9 +51,11 @@ def normal_chain(levels: Sequence[np.ndarray], size: Size, mode: str) -> bool:
     (level 0 alone for "none"); encoded vectors never hold byte 0 (encode_normals clips
     to [1, 255]), level 0's mag is 255."""
     shapes = chain_shapes(size, (4,))
-    return (_are(levels, np.uint8, shapes[:1] if mode == "none" else shapes)
-            and all(int(lv[..., :3].min()) >= 1 for lv in levels)
-            and int(levels[0][..., 3].min()) == 255)
+    if not _are(levels, np.uint8, shapes[:1] if mode == "none" else shapes):
+        return False
+    texels = levels[0].view(np.dtype("<u4"))  # (…, 1): mag is the top byte
+    return (int(levels[0].min()) >= 1 and int(texels.min()) >= 0xFF000000
+            and all(int(lv[..., :3].min()) >= 1 for lv in levels[1:]))
 
 
 def float_normal_chain(levels: Sequence[np.ndarray], size: Size) -> bool:
