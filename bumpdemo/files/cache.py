@@ -21,13 +21,16 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import BumpdemoError
-from .atomic import folder_write_problem, write_files
+from .atomic import write_files
+from .places import folder_problem
 
 #: Bumped when the entry format changes (old entries are then simply not found).
 CACHE_FORMAT = 2
 MAX_BYTES = 256 * 2**20
 SUFFIX = ".npc"
 MAGIC = b"bumpdemo-cache\n"
+#: Below this much free space, ``cache info`` says that nothing can be stored.
+MIN_FREE = 2**20
 _OFF = {"off", "0", "no", "false"}
 #: dtypes an entry may hold (nothing that would need pickling).
 _DTYPES = {"|u1", "<f4", "<f8", "<u2", "<i4", "|b1"}
@@ -45,9 +48,17 @@ def cache_enabled() -> bool:
     return not _disabled and os.environ.get("BUMPDEMO_CACHE", "").strip().lower() not in _OFF
 
 
+def _home() -> Path | None:
+    try:
+        return Path.home()
+    except (RuntimeError, KeyError, OSError):
+        return None
+
+
 def cache_folder() -> Path | None:
     """``$BUMPDEMO_CACHE_DIR``, else ``$XDG_CACHE_HOME/bumpdemo``, else the platform's
-    cache folder; None where no home folder is known."""
+    cache folder; None where no home folder is known (a missing one is never created:
+    :func:`make_folder`)."""
     explicit = os.environ.get("BUMPDEMO_CACHE_DIR")
     if explicit:
         return Path(explicit)
@@ -56,13 +67,29 @@ def cache_folder() -> Path | None:
         return Path(xdg) / "bumpdemo"
     if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):
         return Path(os.environ["LOCALAPPDATA"]) / "bumpdemo" / "Cache"
-    try:
-        home = Path.home()
-    except (RuntimeError, KeyError, OSError):
+    home = _home()
+    if home is None:
         return None
     if sys.platform == "darwin":
         return home / "Library" / "Caches" / "bumpdemo"
     return home / ".cache" / "bumpdemo"
+
+
+def storage_problem(folder: Path) -> str | None:
+    """Why no entry can be stored in ``folder`` (not a folder, not writable, a name too
+    long, a full disk, inside a missing home); None if entries can be stored."""
+    return folder_problem(folder, min_free=MIN_FREE, keep_out=_home())
+
+
+def make_folder(folder: Path) -> None:
+    """Create ``folder`` and its missing parents, but never a home folder (OSError)."""
+    home = _home()
+    if home is not None and not os.path.isdir(home):
+        whole = Path(os.path.abspath(folder))
+        kept = Path(os.path.abspath(home))
+        if whole == kept or kept in whole.parents or whole in kept.parents:
+            raise FileNotFoundError(f"the home folder {home} does not exist")
+    folder.mkdir(parents=True, exist_ok=True)
 
 
 def key_digest(key: str) -> str:
@@ -156,7 +183,7 @@ def store(key: str, arrays: Sequence[np.ndarray]) -> None:
         data = encode_entry(key, arrays)
         if len(data) > MAX_BYTES:
             return
-        folder.mkdir(parents=True, exist_ok=True)
+        make_folder(folder)
         write_files({folder / (key_digest(key) + SUFFIX): data})
         evict(folder, MAX_BYTES)
     except (OSError, BumpdemoError, ValueError, MemoryError):
@@ -215,7 +242,7 @@ class CacheInfo:
     entries: int
     size: int
     limit: int
-    state: str  # "on", "off (…)", "not usable (…)"
+    state: str  # "on", "on, but nothing can be stored (…)…", "off (…)", "not usable (…)…"
 
 
 def info() -> CacheInfo:
@@ -233,17 +260,9 @@ def info() -> CacheInfo:
     elif not cache_enabled():
         state = "off (BUMPDEMO_CACHE=" + os.environ.get("BUMPDEMO_CACHE", "") + ")"
     elif folder is None:
-        state = "not usable (no home folder)"
+        state = "not usable (no home folder is known); maps are built every time"
     else:
-        problem = _folder_problem(folder)
-        state = f"not usable ({problem}); maps are built every time" if problem else "on"
+        problem = storage_problem(folder)
+        state = (f"on, but nothing can be stored ({problem}); maps are built every time"
+                 if problem else "on")
     return CacheInfo(folder, len(entries), size, MAX_BYTES, state)
-
-
-def _folder_problem(folder: Path) -> str | None:
-    existing = next((p for p in (folder, *folder.parents) if os.path.lexists(p)), None)
-    if existing is None:
-        return None
-    if not existing.is_dir():
-        return f"{existing} is not a folder"
-    return folder_write_problem(existing, as_folder=existing != folder)

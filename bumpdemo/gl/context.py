@@ -20,6 +20,7 @@ from typing import Any
 import moderngl
 
 from ..errors import BackendUnavailable, did_you_mean
+from .mesa_cache import use_usable_shader_cache
 
 #: The backends, in the order "auto" tries them.
 BACKENDS: tuple[str, ...] = ("egl", "osmesa", "native", "glfw")
@@ -216,6 +217,8 @@ def create_headless_context(backend: str = "auto") -> moderngl.Context:
     ``OSMesaGetProcAddress``); ``native`` (moderngl's standalone context: GLX on X11,
     which needs an X server, CGL on macOS, WGL on Windows); ``glfw`` (a hidden window).
     Every renderer draws into its own framebuffer, so none needs a visible surface.
+    Where Mesa's shader cache has no usable place, it is turned off first
+    (:func:`bumpdemo.gl.mesa_cache.use_usable_shader_cache`).
     """
     given = ""
     if backend == "auto":
@@ -227,6 +230,7 @@ def create_headless_context(backend: str = "auto") -> moderngl.Context:
             f"unknown GL backend {backend!r}{given}{did_you_mean(backend, BACKENDS)}; "
             f"{fix} one of auto, {', '.join(BACKENDS)}")
     tried = BACKENDS if backend == "auto" else (backend,)
+    use_usable_shader_cache()  # before Mesa reads its settings: no SIGBUS, no noise
     failures: list[str] = []
     fixes_shown: set[str] = set()
     for name in tried:

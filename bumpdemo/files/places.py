@@ -1,0 +1,104 @@
+"""Whether a folder can hold new files: found or creatable, a folder, writable, with room.
+
+One check for every folder a cache writes to (this project's, Mesa's shader cache), so
+that a problem is found before writing rather than as a failed write or a SIGBUS.
+Must not create anything that stays (the write probe is removed at once).
+"""
+
+from __future__ import annotations
+
+import errno
+import os
+from pathlib import Path
+
+from .atomic import folder_write_problem
+from .inputs import os_reason
+
+
+def free_bytes(folder: Path) -> int | None:
+    """Bytes an unprivileged writer may still use on ``folder``'s file system (None:
+    unknown)."""
+    try:
+        st = os.statvfs(folder)
+    except (OSError, ValueError):
+        return None
+    return st.f_bavail * st.f_frsize
+
+
+def _no_inodes(folder: Path) -> bool:
+    try:
+        st = os.statvfs(folder)
+    except (OSError, ValueError):
+        return False
+    return st.f_files > 0 and st.f_favail == 0  # btrfs and others report 0 files: unknown
+
+
+def _nearest_existing(folder: Path) -> tuple[Path | None, list[Path], str | None]:
+    """(the deepest existing path of ``folder``'s chain, the missing ones below it, top
+    first, a problem found on the way)."""
+    missing: list[Path] = []
+    for path in (folder, *folder.parents):
+        try:
+            os.stat(path)  # follows symlinks, as every writer does
+        except (FileNotFoundError, NotADirectoryError):
+            missing.insert(0, path)
+            continue
+        except OSError as exc:
+            if exc.errno == errno.ENAMETOOLONG:  # said below, more precisely
+                missing.insert(0, path)
+                continue
+            return None, missing, f"{path}: {os_reason(exc)}"
+        return path, missing, None
+    return None, missing, None
+
+
+def _name_problem(existing: Path, missing: list[Path]) -> str | None:
+    try:
+        name_max = os.pathconf(existing, "PC_NAME_MAX")
+        path_max = os.pathconf(existing, "PC_PATH_MAX")
+    except (OSError, ValueError):
+        name_max, path_max = 255, 4096
+    for path in missing:
+        size = len(os.fsencode(path.name))
+        if size > name_max:
+            return (f"the folder name {path.name[:20]}… is {size} bytes long, and this "
+                    f"file system allows at most {name_max}")
+    if missing:
+        size = len(os.fsencode(os.path.abspath(missing[-1])))
+        if size >= path_max:
+            return f"the path is {size} bytes long, and at most {path_max - 1} are allowed"
+    return None
+
+
+def folder_problem(folder: Path, *, min_free: int, max_missing: int | None = None,
+                   keep_out: Path | None = None) -> str | None:
+    """Why files cannot be stored in ``folder`` (None: they can). ``folder`` may be
+    missing where at most ``max_missing`` levels of it are (None: any number), none of
+    them ``keep_out`` or above it; its file system must have ``min_free`` bytes free."""
+    existing, missing, problem = _nearest_existing(folder)
+    if problem:
+        return problem
+    if existing is None:
+        return f"{folder}: no part of the path exists"
+    if not os.path.isdir(existing):
+        return f"{existing} is not a folder"
+    if max_missing is not None and len(missing) > max_missing:
+        return f"{missing[0]} does not exist"
+    if keep_out is not None:
+        kept = Path(os.path.abspath(keep_out))
+        for path in missing:
+            whole = Path(os.path.abspath(path))
+            if whole == kept or whole in kept.parents:
+                return f"the home folder {keep_out} does not exist"
+    problem = _name_problem(existing, missing)
+    if problem:
+        return problem
+    problem = folder_write_problem(existing, as_folder=bool(missing))
+    if problem:
+        return f"{existing}: {problem}"
+    free = free_bytes(existing)
+    if free is not None and free < min_free:
+        return f"its file system has only {free // 1024} KB free"
+    if _no_inodes(existing):
+        return f"its file system has no free inodes ({os.strerror(errno.ENOSPC).lower()})"
+    return None
