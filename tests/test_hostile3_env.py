@@ -9,6 +9,7 @@ full disks are 64 KiB tmpfs mounts (skipped where mounting is not allowed).
 | kind | what is tried                                            | promise               |
 |------|----------------------------------------------------------|-----------------------|
 | A    | a full tmpfs as XDG_CACHE_HOME / MESA_SHADER_CACHE_DIR   | a picture, no SIGBUS  |
+|      | (Mesa then uses a private temporary folder, or none)     |                       |
 | E    | XDG_CACHE_HOME a file, /proc, a FIFO                     | nothing on stderr     |
 | E    | cache folder: 300-byte name, full disk, path > PATH_MAX  | info says why not     |
 | E    | HOME missing (also under XDG_CACHE_HOME)                 | nothing created       |
@@ -17,8 +18,10 @@ full disks are 64 KiB tmpfs mounts (skipped where mounting is not allowed).
 from __future__ import annotations
 
 import os
+import stat
 import subprocess
 import sys
+import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -103,9 +106,23 @@ def test_a_variant_full_mesa_shader_cache_dir_with_osmesa(full_disk, tmp_path):
     _assert_clean_picture(proc, out)
 
 
-def test_a_full_disk_found_by_its_free_space(tmp_path, monkeypatch):
-    """Without a mount: a place whose file system reports no free block is not used;
-    where it reports room, Mesa's cache is left as it is."""
+@pytest.fixture
+def mesa_lookup(tmp_path, monkeypatch) -> Path:
+    """Mesa's variables cleared for an in-process check (set, then removed, so that
+    monkeypatch restores what the check sets), a temporary folder of the test's own."""
+    for name in ("MESA_SHADER_CACHE_DIR", "MESA_GLSL_CACHE_DIR",
+                 "MESA_SHADER_CACHE_DISABLE", "MESA_GLSL_CACHE_DISABLE"):
+        monkeypatch.setenv(name, "")
+        monkeypatch.delenv(name)
+    temp = tmp_path / "tmp"
+    temp.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temp))
+    return temp
+
+
+def test_a_full_disk_found_by_its_free_space(tmp_path, monkeypatch, mesa_lookup):
+    """Without a mount: a place whose file system reports no free block is not used (nor
+    is a full temporary folder: Mesa's cache is off); with room, it is left as it is."""
     from bumpdemo.gl import mesa_cache
 
     real = os.statvfs
@@ -118,17 +135,39 @@ def test_a_full_disk_found_by_its_free_space(tmp_path, monkeypatch):
                                   st.f_flag, st.f_namemax))
 
     monkeypatch.setattr(os, "statvfs", statvfs)
-    for name in ("MESA_SHADER_CACHE_DIR", "MESA_GLSL_CACHE_DIR",
-                 "MESA_SHADER_CACHE_DISABLE", "MESA_GLSL_CACHE_DISABLE"):
-        monkeypatch.delenv(name, raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     assert "free" in mesa_cache.use_usable_shader_cache()
     assert os.environ["MESA_SHADER_CACHE_DISABLE"] == "true"
-    assert list(tmp_path.iterdir()) == []  # nothing created
+    assert "MESA_SHADER_CACHE_DIR" not in os.environ
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tmp"]  # nothing created
+    assert list(mesa_lookup.iterdir()) == []
     monkeypatch.delenv("MESA_SHADER_CACHE_DISABLE")
-    free["blocks"] = 2**40 // os.statvfs(tmp_path).f_frsize
+    free["blocks"] = 2**40 // real(tmp_path).f_frsize
     assert mesa_cache.use_usable_shader_cache() is None
     assert "MESA_SHADER_CACHE_DISABLE" not in os.environ
+    assert "MESA_SHADER_CACHE_DIR" not in os.environ
+
+
+def test_a_unusable_place_moves_mesa_to_a_private_temporary_folder(tmp_path, monkeypatch,
+                                                                   mesa_lookup):
+    """Where the place cannot work, Mesa keeps a cache (off, `shot -t all` takes 1.2 s
+    more) in a folder made here, 0700; one that is a link is not used."""
+    from bumpdemo.gl import mesa_cache
+
+    (tmp_path / "afile").write_text("x")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "afile"))
+    assert "not a folder" in mesa_cache.use_usable_shader_cache()
+    private = Path(os.environ["MESA_SHADER_CACHE_DIR"])
+    assert private.parent == mesa_lookup and private.is_dir() and not private.is_symlink()
+    assert stat.S_IMODE(private.stat().st_mode) == 0o700
+    assert "MESA_SHADER_CACHE_DISABLE" not in os.environ
+    private.rmdir()
+    (tmp_path / "theirs").mkdir()
+    private.symlink_to(tmp_path / "theirs")
+    monkeypatch.delenv("MESA_SHADER_CACHE_DIR")
+    assert mesa_cache.use_usable_shader_cache()
+    assert os.environ["MESA_SHADER_CACHE_DISABLE"] == "true"
+    assert "MESA_SHADER_CACHE_DIR" not in os.environ
 
 
 # E: Mesa's messages on stderr ------------------------------------------------------

@@ -25,6 +25,13 @@ def free_bytes(folder: Path) -> int | None:
     return st.f_bavail * st.f_frsize
 
 
+def _read_only(folder: Path) -> bool:
+    try:
+        return bool(os.statvfs(folder).f_flag & os.ST_RDONLY)
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
 def _no_inodes(folder: Path) -> bool:
     try:
         st = os.statvfs(folder)
@@ -93,6 +100,8 @@ def folder_problem(folder: Path, *, min_free: int, max_missing: int | None = Non
     problem = _name_problem(existing, missing)
     if problem:
         return problem
+    if _read_only(existing):
+        return f"{existing} is on a read-only file system"
     problem = folder_write_problem(existing, as_folder=bool(missing))
     if problem:
         return f"{existing}: {problem}"

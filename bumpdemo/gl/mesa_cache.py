@@ -1,13 +1,15 @@
 """Mesa's shader cache, checked before a GL context starts: used where its place works.
 
 Mesa maps an index file there (a full disk then gives SIGBUS) and prints to stderr when
-the place is no folder; where it cannot work, this turns Mesa's cache off for the
-process (MESA_SHADER_CACHE_DISABLE). Must not create folders nor move a usable cache.
+the place is no folder; where it cannot work, Mesa is pointed at a private folder in the
+temporary folder, else its cache is turned off. Must not move a usable cache.
 """
 
 from __future__ import annotations
 
 import os
+import stat
+import tempfile
 from pathlib import Path
 
 from ..files.places import folder_problem
@@ -74,10 +76,40 @@ def shader_cache_problem() -> str | None:
     return folder_problem(Path(place), min_free=MIN_FREE, max_missing=2)
 
 
+def private_temp_folder() -> Path | None:
+    """``bumpdemo-mesa-UID`` in the temporary folder, made here: a folder of this user's,
+    mode 0700, not a link (someone else's could feed Mesa compiled code); None if the
+    temporary folder cannot hold Mesa's cache or the name is taken otherwise."""
+    if not hasattr(os, "getuid"):
+        return None
+    folder = Path(tempfile.gettempdir()) / f"bumpdemo-mesa-{os.getuid()}"
+    if folder_problem(folder / _LEAF, min_free=MIN_FREE, max_missing=2):
+        return None
+    try:
+        os.mkdir(folder, 0o700)
+    except FileExistsError:
+        pass
+    except OSError:
+        return None
+    try:
+        st = os.lstat(folder)
+    except OSError:
+        return None
+    if (not stat.S_ISDIR(st.st_mode) or st.st_uid != os.getuid()
+            or stat.S_IMODE(st.st_mode) & 0o077):
+        return None
+    return folder
+
+
 def use_usable_shader_cache() -> str | None:
-    """Turn Mesa's shader cache off for this process where its place is unusable (a full
-    disk, no folder, read-only), before Mesa reads its settings; the reason, or None."""
+    """Where Mesa's shader cache cannot work (a full disk, no folder, read-only), point
+    it at :func:`private_temp_folder` (``MESA_SHADER_CACHE_DIR``), else turn it off
+    (``MESA_SHADER_CACHE_DISABLE``), before Mesa reads its settings; why, or None."""
     problem = shader_cache_problem()
     if problem:
-        os.environ["MESA_SHADER_CACHE_DISABLE"] = "true"
+        elsewhere = private_temp_folder()
+        if elsewhere is None:
+            os.environ["MESA_SHADER_CACHE_DISABLE"] = "true"
+        else:
+            os.environ["MESA_SHADER_CACHE_DIR"] = str(elsewhere)
     return problem
