@@ -38,7 +38,13 @@ from ..combiners.bindings import (
 from ..combiners.registers import TEXTURES
 from ..errors import BumpdemoError, clip
 from ..files.inputs import read_input
-from ..files.outputs import check_output, emit, write_image, write_text
+from ..files.outputs import (
+    check_output,
+    emit,
+    refuse_overwriting_inputs,
+    write_image,
+    write_text,
+)
 from ..gl.context import BACKENDS
 from ..maps.assets import asset_path
 from ..readers import embedded_scripts, is_rc, parse_rc, read_c
@@ -53,8 +59,8 @@ from .common import (
     add_scene_arguments,
     one_line,
     parse_size,
-    refuse_to_overwrite_an_input,
     scene_from_args,
+    scene_inputs,
     tell,
 )
 
@@ -293,8 +299,8 @@ def run(args: argparse.Namespace) -> int:
     path = resolve(args.file)
     name = label(path)
     out = None if args.out is None else check_output(args.out)  # format by extension
-    if out is not None and out.path is not None and str(path) != "-":
-        refuse_to_overwrite_an_input(out.path, None, inputs=[("combiner setup", path)])
+    written = [None if out is None else out.path]  # --out's file; stdout is always checked
+    refuse_overwriting_inputs(written, [("combiner setup", path)])
     try:
         text = read_text(path)
         options = file_options(text, name)
@@ -306,8 +312,7 @@ def run(args: argparse.Namespace) -> int:
         raise BumpdemoError(f"{name}: out of memory reading the setup; give a smaller "
                             "file") from None
     scene = scene_from_args(args)
-    if out is not None and out.path is not None:
-        refuse_to_overwrite_an_input(out.path, scene, args)
+    refuse_overwriting_inputs(written, scene_inputs(scene, args))
     for note in notes:
         tell(f"bumpdemo: note: {note}")
     try:

@@ -148,11 +148,25 @@ def video_hint(path: str | os.PathLike[str]) -> str:
             f"and convert it: ffmpeg -f apng -i {stem} -pix_fmt yuv420p {path}")
 
 
+#: Extensions Pillow writes as something other than what they name, so the file would
+#: not hold the frame as the name says: refused, with the reason (tests/test_hostile3_io.py
+#: writes every other extension at 600x600 and reads it back at that size and mode).
+MISLEADING_EXTENSIONS = {
+    ".pfm": "Pillow writes it as an 8-bit PPM (P6), not as PFM's 32-bit floats",
+    ".pbm": "Pillow writes it as a colour PPM (P6), not as PBM's 1-bit bitmap",
+    ".pgm": "Pillow writes it as a colour PPM (P6), not as PGM's grey",
+    ".bw": "Pillow writes it as a colour SGI image, not as the grey one .bw names",
+    ".rgba": "Pillow writes it as an SGI image without the alpha .rgba names",
+    ".icns": "an Apple icon holds fixed square sizes only; Pillow would rescale the frame",
+}
+
+
 def _writable_formats(frames: bool) -> dict[str, str]:
     """extension → Pillow format, for the formats Pillow can write (several frames)."""
     Image.init()
     able = Image.SAVE_ALL if frames else Image.SAVE
-    return {ext: fmt for ext, fmt in Image.registered_extensions().items() if fmt in able}
+    return {ext: fmt for ext, fmt in Image.registered_extensions().items()
+            if fmt in able and ext not in MISLEADING_EXTENSIONS}
 
 
 def writable_extensions(frames: bool = False) -> list[str]:
@@ -191,6 +205,10 @@ def image_format(path: str | os.PathLike[str], frames: bool = False) -> str:
     if str(path) == STDOUT:
         return "PNG"
     ext = Path(path).suffix.lower()
+    if ext in MISLEADING_EXTENSIONS:
+        raise BumpdemoError(f"{path}: {ext} cannot hold the frame as written "
+                            f"({MISLEADING_EXTENSIONS[ext]}); choose another extension, "
+                            "such as .png")
     _load_plugin(ext)
     fmt = Image.EXTENSION.get(ext)
     if fmt is None or fmt not in (Image.SAVE_ALL if frames else Image.SAVE):
@@ -232,8 +250,10 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
     options: dict[str, object] = {}
     if fmt == "PNG":
         options["compress_level"] = 6 if animation else 1  # a frame in a few ms
-    elif fmt == "JPEG":
+    elif fmt in ("JPEG", "PDF", "AVIF"):  # lossy: as the JPEG (PDF holds one), not q75
         options["quality"] = 95
+    elif fmt == "ICO":  # one icon of the frame's own size (Pillow's default: smaller ones)
+        options["sizes"] = [images[0].size]
     elif fmt == "WEBP":  # an animation lossy (a tenth of the size), a picture lossless
         options.update({"lossless": False, "quality": 90, "method": 4} if animation
                        else {"lossless": True})
@@ -256,11 +276,15 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
         if fmt == "GIF":  # browsers slow shorter GIF delays to 100 ms
             delay = max(GIF_MIN_DELAY_MS, delay)
         options.update(save_all=True, append_images=images[1:], loop=0, duration=delay)
+    w, h = images[0].size
+    side = MAX_SIDE.get(fmt)
+    if side is not None and (w > side or h > side):  # Pillow would shrink it, silently
+        raise BumpdemoError(f"cannot write a {w}x{h} picture as {fmt}: it holds at most "
+                            f"{side}x{side} pixels; choose another extension, such as .png")
     try:
         _save(images[0], buf, fmt, options)
     except (OSError, ValueError, KeyError, TypeError) as exc:
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        w, h = images[0].size
         raise BumpdemoError(f"cannot write a {w}x{h} {images[0].mode} picture as {fmt} "
                             f"({reason}); choose another extension, such as .png") from None
     return buf.getvalue()
@@ -312,20 +336,25 @@ def refuse_overwriting_inputs(
         option: str = "--out") -> None:
     """Refuse, before any work, a command whose output would replace one of its inputs.
 
-    ``outputs``: the targets or paths it writes (stdout and None skipped); ``inputs``:
-    ``(what, path)`` for each file it reads, ``what`` naming it for the message (stdin
-    and None skipped). Paths clash when they resolve to one existing file (device and
-    inode: any spelling, symlink or hard link); a missing output loses nothing."""
+    ``outputs``: the targets or paths it writes (None skipped); ``inputs``: ``(what,
+    path)`` for each file it reads, ``what`` naming it for the message (None skipped; a
+    stdin input is stdin's file). Paths clash when they resolve to one existing file
+    (device and inode: any spelling, symlink or hard link); a missing output loses
+    nothing. Standard output is always checked too, whatever ``outputs`` holds: a picture
+    or a line written there would land in the input (``-o - >> h.png``)."""
     read = []
     for what, source in inputs:
-        if source is None or is_stdin(source):
+        if source is None:
             continue
         try:
-            read.append((what, source, os.stat(source)))
+            in_st = os.fstat(0) if is_stdin(source) else os.stat(source)
         except (OSError, ValueError):
             continue  # a missing input is reported by whoever reads it
+        if not is_stdin(source) or stat.S_ISREG(in_st.st_mode):
+            read.append((what, source, in_st))
     if not read:
         return
+    _refuse_stdout_onto(read)
     for output in outputs:
         if output is None or (isinstance(output, OutputTarget) and output.stdout):
             continue
@@ -342,10 +371,27 @@ def refuse_overwriting_inputs(
                                     f"overwrite it, choose another {option}")
 
 
+def _refuse_stdout_onto(read: list[tuple[str, object, os.stat_result]]) -> None:
+    """Refuse when standard output is a regular file that is one of the inputs read."""
+    if 1 in _CLOSED_AT_START:
+        return
+    try:
+        out_st = os.fstat(1)
+    except OSError:
+        return
+    if not stat.S_ISREG(out_st.st_mode):
+        return
+    for what, source, in_st in read:
+        if os.path.samestat(out_st, in_st):
+            shown = "stdin" if is_stdin(source) else os.fspath(source)  # type: ignore[arg-type]
+            raise BumpdemoError(f"stdout is the input {what} ({shown}); refusing to write "
+                                "onto it, redirect stdout to another file")
+
+
 #: The largest width and height each format can hold, as far as Pillow writes it
 #: (checked before rendering by :func:`check_picture_size`; others: no known limit).
 MAX_SIDE = {"WEBP": 16383, "GIF": 65535, "JPEG": 65500, "MPO": 65500, "PDF": 65500,
-            "PCX": 65535, "SGI": 65535, "TGA": 65535}
+            "PCX": 65535, "SGI": 65535, "TGA": 65535, "ICO": 256}
 
 
 def check_picture_size(target: OutputTarget, width: int, height: int, *,
@@ -460,6 +506,10 @@ def write_image(image: np.ndarray | Sequence[np.ndarray],
     frames = not isinstance(image, np.ndarray)
     if not isinstance(target, OutputTarget):
         target = check_output(target, frames=frames)
+    first = image if isinstance(image, np.ndarray) else next(iter(image), None)
+    if first is not None and np.ndim(first) >= 2:  # the limit named with the path
+        h, w = np.shape(first)[:2]
+        check_picture_size(target, w, h, hint="choose another extension")
     data = encode_image(image, target.format, flip=flip, fps=fps)
     if target.path is None:
         _write_stdout(data)
