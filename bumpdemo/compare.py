@@ -1,8 +1,8 @@
 """Comparing two pictures: error statistics, a tolerance to check them against, heat maps.
 
-NumPy arrays only (no GL, no files): RGB ``(h, w, 3)`` uint8 images and an optional
-``(h, w)`` bool mask of the pixels that count. The pixel error is the largest channel
-difference in 8-bit levels (:class:`Stats`); the golden rule is
+NumPy arrays only (no GL, no files): RGB ``(h, w, 3)`` (or RGBA ``(h, w, 4)``) uint8
+images and an optional ``(h, w)`` bool mask of the pixels that count. The pixel error
+is the largest channel difference in 8-bit levels (:class:`Stats`); the golden rule is
 :data:`GOLDEN_TOLERANCE`; heat maps go through one lookup table (:func:`heat_lut`).
 """
 
@@ -54,9 +54,9 @@ def _check(expected: np.ndarray, actual: np.ndarray, mask: np.ndarray | None
            ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     expected, actual = np.asarray(expected), np.asarray(actual)
     for what, img in (("expected", expected), ("actual", actual)):
-        if img.dtype != np.uint8 or img.ndim != 3 or img.shape[2] != 3:
-            raise CompareError(f"the {what} picture must be RGB uint8 (h, w, 3), got "
-                               f"{img.dtype} {img.shape}")
+        if img.dtype != np.uint8 or img.ndim != 3 or img.shape[2] not in (3, 4):
+            raise CompareError(f"the {what} picture must be RGB uint8 (h, w, 3) or RGBA "
+                               f"(h, w, 4), got {img.dtype} {img.shape}")
     if expected.shape != actual.shape:
         raise CompareError(f"sizes differ: expected is {_size(expected.shape)}, actual is "
                            f"{_size(actual.shape)}; compare pictures of one size")
@@ -81,19 +81,20 @@ def _abs_diff(expected: np.ndarray, actual: np.ndarray) -> np.ndarray:
 
 
 def _largest(diff: np.ndarray) -> np.ndarray:
-    """The largest of the last axis' three channels (faster than ``max(axis=-1)``)."""
-    return np.maximum(np.maximum(diff[..., 0], diff[..., 1]), diff[..., 2])
+    """The largest of the last axis' channels (faster than ``max(axis=-1)``)."""
+    out = np.maximum(np.maximum(diff[..., 0], diff[..., 1]), diff[..., 2])
+    return np.maximum(out, diff[..., 3]) if diff.shape[-1] == 4 else out
 
 
 @dataclass(frozen=True)
 class Stats:
     """Error statistics of one comparison, in 8-bit levels (0..255).
 
-    The *pixel error* is, per pixel, ``max(|Δr|, |Δg|, |Δb|)``: a pixel is "within t"
-    when every channel is. ``mean``, ``p99`` (an actual pixel's error, NumPy's
-    ``method="higher"``), ``max`` and ``over`` are statistics of that one number per
-    counted pixel; ``rmse`` is over the per-channel differences (three squares a pixel),
-    the figure the report and the sheet quote.
+    The *pixel error* is, per pixel, ``max(|Δr|, |Δg|, |Δb|)`` (and ``|Δa|`` for RGBA
+    pictures): a pixel is "within t" when every channel is. ``mean``, ``p99`` (an
+    actual pixel's error, NumPy's ``method="higher"``), ``max`` and ``over`` are
+    statistics of that one number per counted pixel; ``rmse`` is over the per-channel
+    differences (a square a channel), the figure the report and the sheet quote.
 
     ``pixels`` counted (the mask's); ``mean``, ``p99``, ``max`` of the pixel error;
     ``over``: the share (0..1) of counted pixels whose error is above ``threshold``;
@@ -174,12 +175,13 @@ def stats_of_errors(errors: np.ndarray, sum_squares: int, mask: np.ndarray | Non
 
 def measure(expected: np.ndarray, actual: np.ndarray, mask: np.ndarray | None = None,
             threshold: int = DEFAULT_THRESHOLD) -> Stats:
-    """Compare two RGB uint8 pictures over ``mask`` (None: every pixel).
+    """Compare two RGB (or two RGBA) uint8 pictures over ``mask`` (None: every pixel).
 
     Raises :class:`CompareError` (one line, both sizes) when the sizes differ."""
     expected, actual, mask = _check(expected, actual, mask)
     diff = _abs_diff(expected, actual)
-    return stats_of_errors(_largest(diff), _sum_squares(diff, mask), mask, threshold)
+    return stats_of_errors(_largest(diff), _sum_squares(diff, mask), mask, threshold,
+                           channels=diff.shape[-1])
 
 
 def _sum_squares(diff: np.ndarray, mask: np.ndarray | None) -> int:
@@ -187,8 +189,10 @@ def _sum_squares(diff: np.ndarray, mask: np.ndarray | None) -> int:
     if mask is None:
         flat = diff.ravel().astype(np.float64)
         return int(flat @ flat)  # exact: integers below 2**53
-    d = diff.astype(np.float32)  # squares and their sum of three exact in float32
+    d = diff.astype(np.float32)  # squares and their sum of four exact in float32
     per_pixel = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2]
+    if d.shape[-1] == 4:
+        per_pixel += d[..., 3] * d[..., 3]
     return int(per_pixel[mask].sum(dtype=np.float64))
 
 

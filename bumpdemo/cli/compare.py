@@ -26,7 +26,9 @@ DESCRIPTION = (
     "Compare two pictures (a screenshot and its expected version) and exit 0 when they "
     "are within the tolerance, 1 when not, 2 on an error. Errors are 8-bit levels: per "
     "pixel the largest channel difference (mean, p99, max, share over the threshold) and "
-    "the per-channel RMSE.")
+    "the per-channel RMSE. Where either picture has alpha that is not opaque everywhere, "
+    "alpha is compared as a fourth channel. Pictures with more than 8 bits per channel "
+    "(16-bit PNG) are refused.")
 
 #: Pillow band types of 8-bit (and 1-bit) modes: the pictures compare compares.
 _EIGHT_BIT = ("|u1", "|b1")
@@ -41,21 +43,49 @@ def tolerance_argument(text: str) -> Tolerance:
 
 
 def read_picture(source: str, mode: str = "RGB") -> np.ndarray:
-    """An 8-bit picture as a uint8 array in ``mode`` (``RGB``: (h, w, 3), alpha ignored;
-    ``L``: (h, w)), read through the bounded, checked readers; one-line errors."""
+    """An 8-bit picture as a uint8 array in ``mode`` (``RGB``: (h, w, 3); ``RGBA``:
+    (h, w, 4); ``L``: (h, w); ``auto``: RGBA where the picture has alpha, else RGB),
+    read through the bounded, checked readers; one-line errors. Pictures stored with
+    more than 8 bits a channel are refused, never read with their low bits dropped."""
     data = images.image_bytes(source)
     img = images.open_image(source, data)
     band = ImageMode.getmode(img.mode).typestr
-    if band not in _EIGHT_BIT:
+    bits = images.stored_bits(img)
+    if band not in _EIGHT_BIT or bits > 8:
+        depth = f"{bits}-bit {img.mode}" if bits > 8 else img.mode
         img.close()
-        raise BumpdemoError(f"{display_name(source)}: is a {img.mode} picture (more than 8 "
+        raise BumpdemoError(f"{display_name(source)}: is a {depth} picture (more than 8 "
                             "bits per channel); compare reads 8-bit pictures, convert it "
                             "first")
+    if mode == "auto":
+        mode = "RGBA" if has_alpha(img) else "RGB"
+    final = mode
 
     def convert(im: Image.Image) -> np.ndarray:
-        return np.array(im.convert(mode), np.uint8)
+        return np.array(im.convert(final), np.uint8)
 
     return images.decode(source, img, data, convert)
+
+
+def has_alpha(img: Image.Image) -> bool:
+    """Whether ``img`` has an alpha channel or a transparent colour."""
+    return "A" in img.getbands() or "a" in img.getbands() or "transparency" in img.info
+
+
+def with_alpha(expected: np.ndarray, actual: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Both RGB, or both RGBA where either has alpha that is not opaque everywhere (a
+    picture without alpha is opaque): alpha is compared as a fourth channel."""
+    if expected.shape[-1] == actual.shape[-1] == 3:
+        return expected, actual
+    pair = []
+    for image in (expected, actual):
+        if image.shape[-1] == 3:
+            image = np.concatenate([image, np.full(image.shape[:2] + (1,), 255, np.uint8)],
+                                   axis=-1)
+        pair.append(image)
+    if all((image[..., 3] == 255).all() for image in pair):
+        return expected[..., :3], actual[..., :3]
+    return pair[0], pair[1]
 
 
 def _size(image: np.ndarray) -> str:
@@ -75,10 +105,10 @@ def run(args: argparse.Namespace) -> int:
         target = check_output(args.out)
         if target.stdout and args.json:
             raise BumpdemoError("--out - and --json both want stdout; give --out a file")
-        refuse_overwriting_inputs([target], inputs)  # skips stdout and stdin
-    expected = read_picture(args.expected)
-    actual = read_picture(args.actual)
-    if expected.shape != actual.shape:
+    refuse_overwriting_inputs([target], inputs)  # --out, and stdout (the line, the map)
+    expected = read_picture(args.expected, "auto")
+    actual = read_picture(args.actual, "auto")
+    if expected.shape[:2] != actual.shape[:2]:
         raise BumpdemoError(f"sizes differ: {display_name(args.expected)} is "
                             f"{_size(expected)}, {display_name(args.actual)} is "
                             f"{_size(actual)}; compare pictures of one size")
@@ -90,6 +120,11 @@ def run(args: argparse.Namespace) -> int:
                                 f"{_size(grey)}, the pictures are {_size(expected)}; give a "
                                 "mask of their size")
         mask = grey >= 128
+        if not mask.any():
+            raise BumpdemoError(f"{display_name(args.mask)}: the mask has no light pixel "
+                                "(grey >= 128), so nothing would be compared; give a mask "
+                                "that is light where the pictures count")
+    expected, actual = with_alpha(expected, actual)
     stats, failures = check_images(expected, actual, tolerance, mask)
     line = verdict_line(stats, tolerance, failures)
     if target is not None:
@@ -134,7 +169,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "project's golden rule)")
     p.add_argument("--mask", metavar="PATH",
                    help="compare only where this picture (same size) is light (grey >= 128), "
-                        "e.g. the object's pixels")
+                        "e.g. the object's pixels; a mask with no light pixel is an error")
     p.add_argument("--out", metavar="DIFF.png",
                    help="write the heat map of the pixel error with a colour bar and the "
                         "statistics (format by extension; - writes PNG to stdout)")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import io
 import logging
 import os
+import re
 import struct
 import sys
 import tempfile
@@ -111,6 +112,28 @@ def open_image(source: str | os.PathLike[str], data: bytes | None = None) -> Ima
         img.close()
         raise
     return img
+
+
+#: Pillow raw modes that unpack more than 8 bits a channel (``RGB;16B``: a 48-bit PNG)
+#: into an 8-bit mode; ``RGB;16`` without a byte order is 5-6-5 packed, 8 bits or less.
+_DEEP_RAWMODE = re.compile(r"[A-Za-z]+;(16|32)[BLN]|L;(16|32)")
+
+
+def stored_bits(img: Image.Image) -> int:
+    """Bits a channel the file stores: 16 (or 32) where Pillow would open it as an 8-bit
+    mode and drop the low bits (16-bit colour PNG or TIFF, PPM above 255), else 8. From
+    the header alone (call it before decoding)."""
+    for tile in getattr(img, "tile", None) or ():
+        args = tile[3] if len(tile) > 3 else None
+        raw = args if isinstance(args, str) else (
+            args[0] if isinstance(args, tuple) and args and isinstance(args[0], str) else "")
+        if (tile[0] == "ppm" and isinstance(args, tuple) and len(args) > 1
+                and isinstance(args[1], int) and args[1] > 255):
+            return 16
+        deep = _DEEP_RAWMODE.fullmatch(raw)
+        if deep:
+            return int(deep.group(1) or deep.group(2))
+    return 8
 
 
 class _Said:
