@@ -329,3 +329,23 @@ def test_C_every_writable_extension_holds_a_600x600_frame(tmp_path):
                 assert (pixels == frame).all(), ext
         checked += 1
     assert checked >= 20
+
+
+@pytest.mark.parametrize(("option", "technique"), [("--heightfield", "dot3"),
+                                                   ("--texture", "textured")])
+def test_C_variant_16_bit_colour_inputs_of_a_shot_are_refused(tmp_path, option, technique):
+    """Wherever images are read: a 16-bit colour height field or texture is refused in
+    one line, never read at 8 bits; 16-bit grey stays a 16-bit height field."""
+    path = tmp_path / "deep.png"
+    path.write_bytes(png16(np.full((8, 8, 3), 0x80FF, np.uint16)))
+    proc = run_bumpdemo("shot", "-t", technique, "-s", "16x16", option, path,
+                        "-o", tmp_path / "o.png")
+    assert_one_line_error(proc, "16-bit colour")
+    assert not (tmp_path / "o.png").exists()
+
+
+def test_C_variant_16_bit_grey_height_field_is_read_at_16_bits(tmp_path):
+    path = tmp_path / "grey16.png"
+    Image.fromarray(np.full((8, 8), 0x80FF, np.uint16)).save(path)
+    from bumpdemo.maps.heightfield import load_heightfield
+    assert abs(float(load_heightfield(path)[0, 0]) - 0x80FF / 65535) < 1e-6

@@ -73,6 +73,11 @@ def _load(path: Path, convert: Callable[[Image.Image], np.ndarray],
     try:
         images.check_image_size(display_name(path), *img.size, power_of_two=True,
                           max_side=max_side)
+        if img.mode in _RGB_MODES and images.stored_bits(img) > 8:
+            raise BumpdemoError(
+                f"{display_name(path)}: is a {images.stored_bits(img)}-bit colour picture, "
+                "which would be read with its low bits dropped; save it as 8-bit RGB "
+                "(or a height field as 16-bit grey)")
     except BaseException:
         img.close()
         raise
