@@ -8,6 +8,7 @@ D or W on, :mod:`.diffview` composes what the window shows.
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from typing import Any, Protocol
@@ -32,6 +33,7 @@ from .controls import (
 )
 from .diffview import (
     GRAB_PIXELS,
+    REFERENCE,
     DiffView,
     diff_command,
     divider_at,
@@ -50,12 +52,25 @@ from .hud import (
     light_marker,
 )
 from .options import NoDisplay, ViewerOptions, display_problem
+from .xerrors import XGuard
 
 TITLE = "bumpdemo"
 MESSAGE_SECONDS = 3.0  # a HUD message (screenshot saved, …) shows this long
 FPS_INTERVAL = 0.5  # the FPS figure is updated this often (so is the HUD text)
 IDLE_WAIT = 0.5  # longest sleep in wait_events_timeout when nothing animates
 MAX_STEP = 0.1  # the light never jumps further than this many seconds of motion
+WINDOW_CHECK = 0.25  # while drawing, the window's existence is asked at most this often
+#: The one line (stderr, exit 0) when another client destroys the window.
+WINDOW_DESTROYED = "bumpdemo: the window was closed from outside; the viewer ends"
+#: The most pixels a frame has (a full-HD screen's), and one that ray-casts the reference
+#: (the reference technique, the heat map, the split view: 10 times dearer) 1024 x 768: a
+#: larger window shows it stretched, so that a key acts within a second even with Mesa's
+#: software GL on two busy cores.
+FRAME_PIXELS = 1920 * 1080
+REFERENCE_FRAME_PIXELS = 1024 * 768
+#: The most pixels the window's framebuffer has (a 4K screen's): a larger window is
+#: shrunk back to it, aspect kept (full screen excepted).
+WINDOW_PIXELS = 3840 * 2160
 
 
 def _glfw() -> Any:
@@ -81,15 +96,25 @@ def gl_size_limit(ctx: moderngl.Context) -> int:
     return min(limits)
 
 
-def canvas_size(window: tuple[int, int], limit: int) -> tuple[int, int]:
+def canvas_size(window: tuple[int, int], limit: int,
+                pixels: int | None = None) -> tuple[int, int]:
     """The offscreen frame for a window framebuffer of ``window``: the same, or scaled
-    down (aspect kept) so that no side exceeds ``limit``; the window shows it stretched."""
+    down (aspect kept) so that no side exceeds ``limit`` and, given ``pixels``, the
+    frame has at most that many pixels; the window shows it stretched."""
     w, h = window
-    longest = max(w, h)
-    if longest <= limit:
+    by_side = limit / max(w, h, 1)
+    by_pixels = math.sqrt(pixels / (w * h)) if pixels is not None and w * h else math.inf
+    k = min(by_side, by_pixels)
+    if k >= 1.0:
         return w, h
-    k = limit / longest
-    return max(1, min(limit, round(w * k))), max(1, min(limit, round(h * k)))
+    fit = math.floor if by_pixels < by_side else round  # floor: never over the budget
+    return max(1, min(limit, fit(w * k))), max(1, min(limit, fit(h * k)))
+
+
+def frame_pixels(state: ViewState) -> int:
+    """The most pixels a frame of ``state`` has (fewer where it ray-casts the reference)."""
+    dear = state.compare in COMPARE_MODES[1:] or state.technique == REFERENCE
+    return REFERENCE_FRAME_PIXELS if dear else FRAME_PIXELS
 
 
 # ---- the viewer ----------------------------------------------------------------------
@@ -126,10 +151,13 @@ class Viewer:
         if not glfw.init():
             raise NoDisplay(f"no display: glfw cannot initialise ({self._last_glfw_error()})"
                             + self._display_hint())
+        self.x11 = XGuard(glfw)  # Xlib's own handlers would print a report and exit(1)
         try:
             self.window = self._open_window(options)
+            self.x11.watch(glfw, self.window)
         except BaseException:
             glfw.terminate()
+            self.x11.release()
             raise
         try:
             glfw.make_context_current(self.window)
@@ -144,12 +172,13 @@ class Viewer:
         except BaseException:
             glfw.destroy_window(self.window)
             glfw.terminate()
+            self.x11.release()
             raise
         self.state = ViewState(scene=options.scene, technique=options.technique,
                                techniques=technique_names(), heightfields=tuple(asset_names()),
                                animate=not options.paused, vsync=options.vsync,
                                home=options.scene)
-        self._fb_size: tuple[int, int] = tuple(glfw.get_framebuffer_size(self.window))
+        self._fb_size = self._fit_window(glfw.get_framebuffer_size(self.window))
         self._hud_scale = self._content_scale()
         self._dirty = True
         self._buttons: set[int] = set()
@@ -172,9 +201,13 @@ class Viewer:
     def _on_glfw_error(self, code: int, description: bytes) -> None:
         text = description.decode(errors="replace") if isinstance(description, bytes) \
             else str(description)
+        said = text in self._glfw_errors
         self._glfw_errors.append(text)
-        if getattr(self, "window", None) is not None:  # after start-up: report, go on
-            print(f"bumpdemo: glfw: {text}", file=sys.stderr)
+        x11 = getattr(self, "x11", None)
+        if x11 is not None and (x11.window_gone or x11.failure):
+            return  # the window or the connection is gone: the viewer's own line says so
+        if getattr(self, "window", None) is not None and not said:  # report once, go on
+            print(f"bumpdemo: glfw: {' '.join(text.split())}", file=sys.stderr)
 
     def _last_glfw_error(self) -> str:
         text = self._glfw_errors[-1] if self._glfw_errors else "no reason given"
@@ -193,7 +226,7 @@ class Viewer:
         glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
         glfw.window_hint(glfw.RESIZABLE, True)
         glfw.window_hint(glfw.DOUBLEBUFFER, True)
-        width, height = options.size
+        width, height = canvas_size(options.size, max(options.size), WINDOW_PIXELS)
         monitor = None
         if options.fullscreen:
             monitor = glfw.get_primary_monitor()
@@ -310,12 +343,26 @@ class Viewer:
         self.set_state(scroll(self.state, dy))
 
     def _on_framebuffer_size(self, window: Any, width: int, height: int) -> None:
-        self._fb_size = (width, height)
+        self._fb_size = self._fit_window((width, height))
         self._dirty = True
+
+    def _fit_window(self, size: tuple[int, int]) -> tuple[int, int]:
+        """The framebuffer size ``size``, or, above :data:`WINDOW_PIXELS` (and not full
+        screen), the size the window is shrunk back to (aspect kept): what the window
+        manager, if any, then allows."""
+        w, h = size
+        glfw, window = self.glfw, self.window
+        if w * h <= WINDOW_PIXELS or glfw.get_window_monitor(window):
+            return w, h
+        fw, fh = canvas_size((w, h), max(w, h), WINDOW_PIXELS)
+        sw, sh = glfw.get_window_size(window)  # screen units (HiDPI: fewer than pixels)
+        glfw.set_window_size(window, max(1, fw * sw // w), max(1, fh * sh // h))
+        w, h = glfw.get_framebuffer_size(window)
+        return w, h
 
     def _on_refresh(self, window: Any) -> None:
         # Expose, or a live resize on platforms whose event loop blocks meanwhile.
-        self._fb_size = tuple(self.glfw.get_framebuffer_size(window))
+        self._fb_size = self._fit_window(self.glfw.get_framebuffer_size(window))
         if self.draw():
             self.glfw.swap_buffers(window)
 
@@ -338,7 +385,7 @@ class Viewer:
         self.hud.update(lines, self._hud_scale)
         view, hud_rect = layout(size, self.hud.size, state.hud, self._hud_scale)
         view_size = (view[2], view[3])
-        frame = canvas_size(view_size, self.size_limit)  # a huge window: a stretched frame
+        frame = canvas_size(view_size, self.size_limit, frame_pixels(state))  # stretched
         self._view, self._frame_size = view, frame
         remeasured = False
         if comparing:
@@ -382,7 +429,7 @@ class Viewer:
             self._message_time = time.perf_counter()
             return
         state = self.state
-        w, h = canvas_size((w, h), self.size_limit)
+        w, h = canvas_size((w, h), self.size_limit, frame_pixels(state))
         if state.compare in COMPARE_MODES[1:]:
             self.diff.render(self.renderer, state.scene, state.technique, state.compare,
                              state.divider, (w, h))
@@ -469,7 +516,7 @@ class Viewer:
         """The loop, until the window is closed (or the driver is done): 0, or the
         driver's ``result``."""
         glfw = self.glfw
-        last = time.perf_counter()
+        last = checked = time.perf_counter()
         while not glfw.window_should_close(self.window):
             if driver is not None:
                 if driver.step(self):
@@ -478,12 +525,29 @@ class Viewer:
                 self._dirty = True
             else:
                 self.wait()
+            if self._window_destroyed():
+                return 0
             now = time.perf_counter()
             self.tick(now, now - last)
             last = now
-            if self._dirty and self.draw():
+            drew = self._dirty and self.draw()
+            if drew:
                 glfw.swap_buffers(self.window)
+            if not drew or now - checked >= WINDOW_CHECK:
+                self.x11.check_window()  # idle, no failing swap tells that it is gone
+                checked = now
         return driver.result if driver is not None else 0
+
+    def _window_destroyed(self) -> bool:
+        """True, said in one line, if another client destroyed the window; another X
+        error ends the viewer with its one line (BumpdemoError)."""
+        x11 = self.x11
+        if x11.window_gone:
+            print(WINDOW_DESTROYED, file=sys.stderr)
+            return True
+        if x11.failure:
+            raise BumpdemoError(x11.failure)
+        return False
 
     def close(self) -> None:
         """Release every GL object, the window and glfw."""
@@ -497,7 +561,7 @@ class Viewer:
         self.renderer.close()
         self.glfw.destroy_window(self.window)
         self.glfw.terminate()
-
+        self.x11.release()
 
 
 def run(options: ViewerOptions) -> int:
