@@ -87,6 +87,35 @@ def test_a_variant_the_x_server_ending_is_one_line_exit_2(tmp_path):
     assert code == 2 and _one_line(err).startswith(CONNECTION_LOST), (code, err)
 
 
+def test_a_the_x_error_handler_tells_a_gone_window_from_other_errors():
+    """What the handler decides, without a server: an error on the viewer's window means
+    it is gone (and then every error is its echo); any other is one line, exit 2."""
+    import ctypes
+
+    from bumpdemo.viewer.xerrors import BAD_DRAWABLE, XErrorEvent, XGuard
+
+    class NoX11:  # glfw on another platform: the guard does nothing
+        PLATFORM_X11 = 1
+
+        @staticmethod
+        def get_platform() -> int:
+            return 2
+
+    guard = XGuard(NoX11())
+    assert not guard.active
+    guard.window_id = 0x400007
+    other = XErrorEvent(error_code=11, request_code=53, resourceid=0x77)  # BadAlloc
+    guard._on_error(None, ctypes.pointer(other))
+    assert guard.failure == ("the X server refused a request (BadAlloc, request 53.0); "
+                             "the viewer ends") and not guard.window_gone
+    guard.failure = None
+    gone = XErrorEvent(error_code=BAD_DRAWABLE, request_code=130, minor_code=3,
+                       resourceid=0x400007)
+    guard._on_error(None, ctypes.pointer(gone))
+    guard._on_error(None, ctypes.pointer(other))
+    assert guard.window_gone and guard.failure is None
+
+
 # ---- D: responsive at the largest accepted size ---------------------------------------
 def _key_latency(viewer: ViewerProcess, digit: int, timeout: float = 40.0) -> float:
     """Seconds from pressing number key ``digit`` to the title naming its technique."""

@@ -36,7 +36,9 @@ def _epilog() -> str:
     return ("keys and mouse in the window:\n" + help_text() + "\n\n"
             "Screenshots (without the HUD) are numbered PNGs in the current folder and\n"
             "match `bumpdemo shot` of the same scene. The light circles in front of the\n"
-            "torus unless paused. Without a display, use `bumpdemo shot`.")
+            "torus unless paused. A frame has at most 1920x1080 pixels (1024x768 where the\n"
+            "reference is ray-cast: it, D and W): a larger window shows it stretched, and\n"
+            "screenshots are the frame's size. Without a display, use `bumpdemo shot`.")
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -50,7 +52,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                       help=f"technique to start with: {', '.join(technique_names())} "
                            f"(default: {default_technique()})")
     view.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
-                      help="window size in screen units (default: {}x{})".format(*DEFAULT_SIZE))
+                      help="window size in screen units (default: {}x{}); at most a 4K "
+                           "screen's pixels, a larger one is shrunk (aspect kept)"
+                           .format(*DEFAULT_SIZE))
     view.add_argument("--fullscreen", action="store_true",
                       help="open full screen on the primary monitor")
     view.add_argument("--no-vsync", dest="vsync", action="store_false",

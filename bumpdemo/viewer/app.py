@@ -131,11 +131,13 @@ class Viewer:
     """The window, its GL context and renderers, the controls' state, and the loop.
 
     A GL 3.3 core, forward-compatible context; frames go into the offscreen
-    :class:`Canvas` of the window's framebuffer size, which is drawn opaque over the
-    window with the HUD blended on top. The loop draws only when something changed (a
-    key, the mouse, a resize, an expose, the HUD text) or the light animates, else it
-    sleeps in ``glfw.wait_events_timeout``; with vsync at most one frame per refresh; a
-    minimised window draws nothing. A :class:`Driver` may step it instead of the user.
+    :class:`Canvas` of the window's framebuffer size (at most :func:`frame_pixels`),
+    which is drawn opaque over the window with the HUD blended on top. The loop draws
+    only when something changed (a key, the mouse, a resize, an expose, the HUD text)
+    or the light animates, else it sleeps in ``glfw.wait_events_timeout``; with vsync
+    at most one frame per refresh; a minimised window draws nothing. A :class:`Driver`
+    may step it instead of the user. The window destroyed by another client, an X error
+    or a lost X connection end it in one line (:mod:`.xerrors`).
     """
 
     def __init__(self, options: ViewerOptions) -> None:
