@@ -2,7 +2,8 @@
 
 A window destroyed by another client (``xdotool windowclose``) ends the viewer with one
 line and exit 0, also an unmapped, idle one that draws nothing; a lost X connection
-(``xdotool windowkill``, or the X server ending) with one line and exit 2. At the
+(``xdotool windowkill``, or the X server ending) with one line and exit 2; the window
+manager's close request (WM_DELETE_WINDOW), as before, silently with exit 0. At the
 largest size it accepts (``--size 8192x8192``, or a window made 16000 px square from
 outside) with the heat map or the split view on, a key acts within
 :data:`KEY_BOUND` s (``tools/viewer_latency.py`` checks 1 s over many keys).
@@ -44,6 +45,48 @@ def test_a_window_closed_from_outside_ends_the_viewer_in_one_line(display, tmp_p
     finally:
         viewer.kill()
     assert code == 0 and _one_line(err) == WINDOW_CLOSED, (code, err)
+
+
+def _ask_to_close(display: str, window: str) -> None:
+    """What a window manager's close button sends: WM_DELETE_WINDOW (xdotool has no
+    command for it), through libX11."""
+    import ctypes
+
+    x11 = ctypes.CDLL("libX11.so.6")
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XInternAtom.restype = ctypes.c_ulong
+    x11.XInternAtom.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int]
+    x11.XSendEvent.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_int, ctypes.c_long,
+                               ctypes.c_void_p]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+
+    class ClientMessage(ctypes.Structure):
+        _fields_ = [("type", ctypes.c_int), ("serial", ctypes.c_ulong),
+                    ("send_event", ctypes.c_int), ("display", ctypes.c_void_p),
+                    ("window", ctypes.c_ulong), ("message_type", ctypes.c_ulong),
+                    ("format", ctypes.c_int), ("data", ctypes.c_long * 5),
+                    ("pad", ctypes.c_long * 24)]  # XEvent is 24 longs
+
+    dpy = x11.XOpenDisplay(display.encode())
+    assert dpy
+    try:
+        event = ClientMessage(type=33, window=int(window), format=32,  # ClientMessage
+                              message_type=x11.XInternAtom(dpy, b"WM_PROTOCOLS", 0))
+        event.data[0] = x11.XInternAtom(dpy, b"WM_DELETE_WINDOW", 0)
+        assert x11.XSendEvent(dpy, int(window), 0, 0, ctypes.byref(event))
+    finally:
+        x11.XCloseDisplay(dpy)  # flushes
+
+
+def test_a_a_close_request_of_the_window_manager_ends_it_silently(display, tmp_path):
+    viewer = _viewer(display, tmp_path, "--size", "160x120")
+    try:
+        _ask_to_close(display, viewer.window)
+        code, out, err = viewer.finish()
+    finally:
+        viewer.kill()
+    assert code == 0 and err == "", (code, err)
 
 
 def test_a_variant_an_unmapped_idle_window_destroyed_is_noticed(display, tmp_path):
