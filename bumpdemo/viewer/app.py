@@ -16,6 +16,7 @@ from typing import Any, Protocol
 import moderngl
 
 from ..errors import BumpdemoError
+from ..gl.mesa_cache import use_usable_shader_cache
 from ..maps.assets import asset_names
 from ..rendering import BACKGROUND, MAX_SIZE, Renderer
 from ..scene_text import shot_command
@@ -150,6 +151,7 @@ class Viewer:
         self.folder = options.folder
         self._glfw_errors: list[str] = []
         glfw.set_error_callback(self._on_glfw_error)
+        use_usable_shader_cache()  # the window's context is Mesa's too
         if not glfw.init():
             raise NoDisplay(f"no display: glfw cannot initialise ({self._last_glfw_error()})"
                             + self._display_hint())
