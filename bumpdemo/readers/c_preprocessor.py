@@ -6,15 +6,13 @@ Knows GL only through the table of names it is given.
 
 from __future__ import annotations
 
-import re
-from bisect import bisect_right
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
 from ..combiners.error import CSourceError
 from ..errors import clip
 from .c_expressions import EvalError, Unknown, evaluate_tokens
-from .c_tokens import DIRECTIVE, LEX, MACRO, Token
+from .c_tokens import DIRECTIVE, LEX, MACRO, RunFinder, Token
 
 MAX_EXPANSION = 100_000
 """Tokens ``#define`` expansion may produce in one text, plus four per character of it."""
@@ -34,39 +32,71 @@ class Preprocessor:
     """Tokens of C text, comments dropped, object-like macros expanded, #if… followed."""
 
     def __init__(self, text: str, variables: Mapping[str, float],
-                 names: Mapping[str, float]) -> None:
+                 names: Mapping[str, float], stop_words: Collection[str] | None = None,
+                 stop_endings: tuple[str, ...] = ()) -> None:
+        """``stop_words``/``stop_endings``: the names (whole, and endings of names) the
+        reader handles itself; given, runs of plain statements become ``run`` tokens."""
         self.text, self.variables, self.names = text, variables, names
         self.macros: dict[str, list[Token] | None] = {}  # None: function-like
         self.unsure: dict[str, str] = {}  # macros defined under an undecidable #if
         self.conds: list[_Cond] = []
+        self.regions: list[str] = []  # the region inside each #if… of self.conds
         self.region = "on"
         self.expanded = 0
         self.budget = MAX_EXPANSION + 4 * len(text)
+        self.runs: dict[int, int] = {}  # a run token's start: its statements with a token
+        self._runs = None if stop_words is None else \
+            RunFinder(frozenset(stop_words), tuple(stop_endings))
 
     def fail(self, line: int, column: int, message: str) -> None:
         raise CSourceError(f"line {line}, column {column}: {message}")
 
     def tokens(self) -> list[Token]:
         out: list[Token] = []
-        text = self.text
-        newlines = [m.start() for m in re.finditer("\n", text)]
-        self.newlines = newlines
+        text, n = self.text, len(self.text)
         pp, ws, bc, string = (LEX.groupindex[g] for g in ("pp", "ws", "bc", "str"))
         macros = self.macros
         state = self.region
         new = tuple.__new__
-        for match in LEX.finditer(text):
+        lex = LEX.match
+        runs = self._runs is not None
+        boundary = runs  # at a statement's start: a run may follow
+        pos, line, line_start, counted = 0, 1, 0, 0
+        while pos < n:
+            if boundary:
+                boundary = False
+                span = self._plain_run(pos) if state != "off" else None
+                if span is not None:
+                    start, pos = span
+                    newlines = text.count("\n", counted, start)
+                    if newlines:
+                        line += newlines
+                        line_start = text.rindex("\n", counted, start) + 1
+                    counted = start
+                    first = lex(text, start)
+                    out.append(new(Token, ("run", first.group(first.lastindex), line,
+                                           start - line_start + 1, start, pos,
+                                           None if state == "on" else state)))
+                    boundary = True
+                    continue
+            match = lex(text, pos)
             index = match.lastindex
+            pos = match.end()
             if index == ws:
                 continue
             start = match.start(index)
-            line = bisect_right(newlines, start)
-            column = start - (newlines[line - 1] + 1 if line else 0) + 1
-            line += 1
+            newlines = text.count("\n", counted, start)
+            if newlines:
+                line += newlines
+                line_start = text.rindex("\n", counted, start) + 1
+            counted = start
+            column = start - line_start + 1
             value = match.group(index)
             if index == pp:
                 self._directive(value, line, out)
                 state = self.region
+                boundary = runs and (not out or out[-1].kind == "run" or (
+                    out[-1].kind == "op" and out[-1].text == ";"))
                 continue
             if index == bc:
                 if not value.endswith("*/") or len(value) < 4:
@@ -77,25 +107,38 @@ class Preprocessor:
             if index == string and (len(value) < 2 or not value.endswith('"')):
                 self.fail(line, column, "a string without its closing quote")
             kind = match.lastgroup
-            token = new(Token, (kind, value, line, column, start, match.end(),
+            token = new(Token, (kind, value, line, column, start, pos,
                                 None if state == "on" else state))
             if kind == "id" and value in macros:
                 self._expand(token, out)
+                boundary = runs and bool(out) and out[-1].kind == "op" and out[-1].text == ";"
             else:
                 out.append(token)
+                boundary = runs and value == ";" and kind == "op"
         return out
+
+    def _plain_run(self, pos: int) -> tuple[int, int] | None:
+        """(start, end) of the plain statements at ``pos``, their count in :attr:`runs`."""
+        found = self._runs.find(self.text, pos, self.macros)  # type: ignore[union-attr]
+        if found is None:
+            return None
+        start, end, self.runs[start] = found
+        return start, end
 
     # -- the preprocessor
 
     def _region(self) -> str:
-        """Whether the text here is compiled: "on", "off" or the undecidable #if's name."""
-        state = "on"
-        for cond in self.conds:
-            if cond.mode == "off":
-                return "off"
-            if cond.mode == "unknown":
-                state = cond.what
-        return state
+        """Whether the text here is compiled: "on", "off" or the undecidable #if's name,
+        from the innermost #if… and the region around it (constant time at any depth)."""
+        conds, regions = self.conds, self.regions
+        del regions[len(conds):]  # after an #endif
+        if conds and len(regions) == len(conds):
+            regions.pop()  # the innermost #if… changed
+        if conds:
+            parent, cond = (regions[-1] if regions else "on"), conds[-1]
+            regions.append("off" if parent == "off" or cond.mode == "off" else
+                           cond.what if cond.mode == "unknown" else parent)
+        return regions[-1] if regions else "on"
 
     def _directive(self, text: str, line: int, out: list[Token]) -> None:
         body = text.replace("\\\n", " ")
@@ -106,6 +149,7 @@ class Preprocessor:
         if name in ("if", "ifdef", "ifndef"):
             if self.region == "off":
                 self.conds.append(_Cond("off", True, False, what))
+                self.regions.append("off")
                 self.region = "off"
                 return
             value = self._condition(name, rest, line)

@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 from itertools import islice
 from numbers import Real
 
@@ -17,7 +16,16 @@ from ..combiners.error import CArgumentError, CSourceError
 from ..errors import clip
 from .c_expressions import MAX_INT, TYPE_WORDS, EvalError, Unknown, evaluate_tokens, where
 from .c_preprocessor import Preprocessor
-from .c_tokens import Token, closing, matching, split_callee, split_commas
+from .c_tokens import (
+    Statement,
+    StatementLog,
+    Token,
+    closing,
+    matching,
+    run_tokens,
+    split_callee,
+    split_commas,
+)
 
 MAX_WRAPPERS = 8
 """Wrapper calls (``GLCALL(glCall, …)``, ``CHECK(glCall(…))``) unwrapped around one call."""
@@ -25,12 +33,6 @@ MAX_WRAPPERS = 8
 
 class CArgumentTypeError(CSourceError, TypeError):
     """An argument of a C reader of the wrong type."""
-
-
-@dataclass(frozen=True)
-class Statement:
-    text: str  # as written, whitespace collapsed and cut to 80 characters
-    line: int  # where it starts (1-based)
 
 
 _LOOPS = {"for": "a for loop", "while": "a while loop", "do": "a do loop",
@@ -53,11 +55,15 @@ class Replay:
                  variables: Mapping[str, float], aliases: Mapping[str, str]) -> None:
         self.constants, self.variables, self.aliases = constants, variables, aliases
         self.text = text
-        self.tokens = Preprocessor(text, variables, self.names).tokens()
-        self.match = matching(self.tokens)
         self.alias_names = {re.split(r"->|\.|::", name)[-1] for name in aliases}
+        pre = Preprocessor(text, variables, self.names, _STOP_WORDS | self.alias_names,
+                           self.call_names)
+        self.tokens = pre.tokens()
+        self.runs = pre.runs
+        self.match = matching(self.tokens)
         self.arrays: dict[str, tuple[float, ...] | None] = {}
-        self.ignored: list[Statement] = []
+        self.ignored = StatementLog(text)
+        self._any_call: bool | None = None
         self.calls = 0
         self.last_line = 1
 
@@ -70,7 +76,10 @@ class Replay:
         while pos < n:
             tok = toks[pos]
             text = tok.text
-            if tok.kind == "op" and text == "{":
+            if tok.kind == "run":  # plain statements: they set nothing
+                self.ignored.add_run(tok, self.runs[tok.start])
+                pos += 1
+            elif tok.kind == "op" and text == "{":
                 stack.append(_BLOCK)
                 pos += 1
             elif tok.kind == "op" and text == "}":
@@ -109,7 +118,7 @@ class Replay:
                 end = self._skip(pos) if text not in ("goto", "break", "continue") else \
                     self._simple_end(pos)[0] + 1
                 if text in ("case", "default") or self._has_call(pos, end) or (
-                        text == "goto" and self._has_call(0, n)):
+                        text == "goto" and self._calls_anywhere()):
                     raise CSourceError(
                         f"line {tok.line}: {_LOOPS[text]}: this reader replays straight-line "
                         "code and follows if/else on known variables only; write the calls "
@@ -209,6 +218,11 @@ class Replay:
                 return True
         return False
 
+    def _calls_anywhere(self) -> bool:
+        if self._any_call is None:
+            self._any_call = self._has_call(0, len(self.tokens))
+        return self._any_call
+
     def changes_state(self, k: int) -> bool:
         """Whether the call named by token ``k`` may change the state replayed."""
         return True
@@ -225,7 +239,7 @@ class Replay:
             raise CSourceError(f"line {tok.line}, column {tok.column}: an if without its "
                                "( condition )")
         close = self.match[pos + 1]
-        cond = self.tokens[pos + 2:close]
+        cond = self._plain(self.tokens[pos + 2:close])
         shown = clip(self._source(pos, close + 1), 60)
         try:
             value = evaluate_tokens(cond, self.lookup)
@@ -251,8 +265,12 @@ class Replay:
 
     # -- one statement
 
+    def _plain(self, toks: list[Token]) -> list[Token]:
+        """``toks`` with their runs lexed (runs after a ';' inside brackets)."""
+        return run_tokens(self.text, toks) if any(t.kind == "run" for t in toks) else toks
+
     def _statement(self, first: int, end: int) -> None:
-        toks = self.tokens[first:end]
+        toks = self._plain(self.tokens[first:end])
         call = self._call(toks)
         if call is not None:
             name, args = call
@@ -349,6 +367,8 @@ class _Syntax(Exception):
 
 
 _THEN, _BLOCK, _IF_BLOCK = 0, 1, 2
+_STOP_WORDS = frozenset({"if", "else", *_LOOPS})
+"""The words :meth:`Replay.run` handles itself: no run of plain statements holds one."""
 
 
 class Call:

@@ -290,7 +290,7 @@ class ParsedC:
     """What :func:`read_c` found: the configuration, the statements it skipped, the state."""
 
     config: CombinerConfig
-    ignored: tuple[Statement, ...]
+    ignored: Sequence[Statement]  # in order (a StatementLog: long runs written out lazily)
     calls: int  # combiner calls replayed
     state: GLState  # the whole GL state the calls left (for parse_c(…, state=…))
 
@@ -343,7 +343,7 @@ def read_c(text: str, constants: Mapping[str, Sequence[float]] | None = None, *,
         config = config_of(end)
     except CombinerError as exc:
         raise CSourceError(f"after the last call (line {reader.last_line}): {exc}") from None
-    return ParsedC(config, tuple(reader.ignored), reader.calls, end)
+    return ParsedC(config, reader.ignored, reader.calls, end)
 
 
 def parse_c(text: str, constants: Mapping[str, Sequence[float]] | None = None, *,
