@@ -30,7 +30,8 @@ CALL = ("glCombinerInputNV(GL_COMBINER0_NV, GL_RGB, GL_VARIABLE_A_NV, GL_TEXTURE
         "GL_UNSIGNED_IDENTITY_NV, GL_RGB);\n")
 SETUP = (CALL + "glFinalCombinerInputNV(GL_VARIABLE_D_NV, GL_SPARE0_NV, "
          "GL_UNSIGNED_IDENTITY_NV, GL_RGB);\n")
-RC_STAGE = "{ rgb { spare0 = tex0; } }\n"
+RC_TAIL = ("\nconst0 = (0.5, 0, 0, 1);\n{ rgb { spare0 = tex0 * const0; } }\n"
+           "out.rgb = spare0;\nout.a = spare0;\n")
 
 
 def _fill(unit: str, size: int, head: str = "", tail: str = "") -> str:
@@ -84,13 +85,18 @@ CASES: dict[str, Callable[[int], str]] = {
     "nested ifdef": lambda s: _fill("#ifdef GL_ARB_multitexture\n", s),
     "if 0 region": lambda s: _fill("x=1;", s, head="#if 0\n", tail="\n#endif\nx;"),
     "unknown ifs": lambda s: _fill("if (u) x = 1;\n", s),
-    "rc comments": lambda s: _fill("// comment\n", s, head="!!RC1.0\n", tail=RC_STAGE),
-    "rc block comments": lambda s: _fill("/* c */", s, head="!!RC1.0\n", tail=RC_STAGE),
-    "rc long number": lambda s: _fill("1", s, head="!!RC1.0\nconst0 = (0.", tail=", 0, 0, 1);"
-                                      + RC_STAGE),
+    "rc comments": lambda s: _fill("// comment\n", s, head="!!RC1.0\n", tail=RC_TAIL),
+    "rc block comments": lambda s: _fill("/* c */", s, head="!!RC1.0\n", tail=RC_TAIL),
+    "rc long number": lambda s: _fill("1", s, head="!!RC1.0\nconst1 = (0.",
+                                      tail=", 0, 0, 1);" + RC_TAIL),
+    "rc constants": lambda s: _fill("const1 = (0.5, 0, 0, 1);\n", s, head="!!RC1.0\n",
+                                    tail=RC_TAIL),
+    "rc stage lines": lambda s: _fill("discard = tex0;\n", s, head="!!RC1.0\n{ rgb {\n",
+                                      tail="spare0 = tex0; } }\nout.rgb = spare0;\n"),
     "rc braces": lambda s: _fill("{", s, head="!!RC1.0\n"),
-    "rc stages": lambda s: _fill(RC_STAGE, s, head="!!RC1.0\n"),
-    "rc headers": lambda s: _fill("!!RC1.0\n", s, tail=RC_STAGE),
+    "rc headers": lambda s: _fill("!!RC1.0\n", s, tail=RC_TAIL),
+    "rc in C strings": lambda s: _fill('"// c\\n"\n', s, head='nvparse("!!RC1.0\\n"\n',
+                                       tail='"out.rgb = tex0;\\n");\n'),
 }
 
 

@@ -12,10 +12,13 @@ from dataclasses import dataclass
 from ..combiners.error import CSourceError
 from ..errors import clip
 from .c_expressions import EvalError, Unknown, evaluate_tokens
-from .c_tokens import DIRECTIVE, LEX, MACRO, RunFinder, Token
+from .c_tokens import DIRECTIVE, LEX, MACRO, OFF, RunFinder, Token
 
 MAX_EXPANSION = 100_000
 """Tokens ``#define`` expansion may produce in one text, plus four per character of it."""
+MAX_TOKENS = 2_000_000
+"""Tokens one text may hold outside runs of plain statements (a setup has thousands;
+each costs about 250 bytes while the text is read)."""
 
 
 @dataclass
@@ -63,6 +66,11 @@ class Preprocessor:
         boundary = runs  # at a statement's start: a run may follow
         pos, line, line_start, counted = 0, 1, 0, 0
         while pos < n:
+            if state == "off":  # up to the next directive (or an unfinished comment)
+                skip = OFF.match(text, pos)
+                if skip is not None:
+                    pos = skip.end()
+                    continue
             if boundary:
                 boundary = False
                 span = self._plain_run(pos) if state != "off" else None
@@ -109,6 +117,8 @@ class Preprocessor:
             kind = match.lastgroup
             token = new(Token, (kind, value, line, column, start, pos,
                                 None if state == "on" else state))
+            if len(out) >= MAX_TOKENS:
+                self._too_many(token)
             if kind == "id" and value in macros:
                 self._expand(token, out)
                 boundary = runs and bool(out) and out[-1].kind == "op" and out[-1].text == ";"
@@ -116,6 +126,11 @@ class Preprocessor:
                 out.append(token)
                 boundary = runs and value == ";" and kind == "op"
         return out
+
+    def _too_many(self, token: Token) -> None:
+        self.fail(token.line, token.column, f"more than {MAX_TOKENS} tokens outside plain "
+                  "statements; this reader reads combiner setups: give it the file or "
+                  "function that sets them up")
 
     def _plain_run(self, pos: int) -> tuple[int, int] | None:
         """(start, end) of the plain statements at ``pos``, their count in :attr:`runs`."""
@@ -281,4 +296,6 @@ class Preprocessor:
                 names.append(item.text)
                 active.add(item.text)
                 continue
+            if len(out) >= MAX_TOKENS:
+                self._too_many(token)
             out.append(item)

@@ -73,6 +73,12 @@ _ATOM = (r'"(?:[^"\\\n]++|\\.)*+"|' r"'(?:[^'\\\n]++|\\.)*+'?|"
 _PLAIN = r"(?:[^(){}\[\]"r'"'r"'/\\\#;]++|/(?![*/]))*+;"
 _FULL = f"(?:{_BLANK}|{_ATOM})*+;"
 _EMPTY = re.compile(r";\s*+(?=;)")
+OFF = re.compile(
+    r"""(?!^[ \t]*\#)(?:[^\n/"'\\]++|\n(?![ \t]*\#)|//[^\n]*+|/\*(?:[^*]++|\*(?!/))*+\*/"""
+    r"""|/(?![*/])|"""
+    r""""(?:[^"\\\n]++|\\.)*+"?|'(?:[^'\\\n]++|\\.)*+'?|\\\n(?![ \t]*\#)|\\(?!\n))++"""
+    if _P else "(?!)", re.M)
+"""Text inside an ``#if 0`` up to the next directive or unfinished comment, in one match."""
 
 
 class _Patterns(NamedTuple):
@@ -133,8 +139,8 @@ class RunFinder:
                 return None
             start, end = match.start("body"), match.end()
         if runs is p.plain:
-            count = text.count(";", start, end) - len(_EMPTY.findall(text, start, end)) - (
-                text[start] == ";")
+            empty = _EMPTY.subn("", text[start:end])[1] + (text[start] == ";")
+            count = text.count(";", start, end) - empty
         else:
             firsts = p.first.findall(text, start, end)
             count = len(firsts) - firsts.count("")
