@@ -145,8 +145,8 @@ def test_tokens_outside_plain_statements_are_bounded(monkeypatch):
     from bumpdemo.readers import c_preprocessor
 
     monkeypatch.setattr(c_preprocessor, "MAX_TOKENS", 1000)
-    for text in ("{" * 1001, "x = (1);\n" * 300,
-                 "#define A x x x x\n#define B A A A A\n#define C B B B B\n#define D C C C C\nD;"):
+    doubling = "#define A x x x x\n#define B A A A A\n#define C B B B B\n#define D C C C C\n"
+    for text in ("{" * 1001, "x = (1);\n" * 300, doubling + "D D D D D;"):
         with pytest.raises(CSourceError, match="more than 1000 tokens outside plain "
                                                "statements") as info:
             read_c(text)
