@@ -206,8 +206,16 @@ class Preprocessor:
         if match.group(2):  # NAME( : a function-like macro, not expanded
             self.macros[name] = None
             return
-        value = Preprocessor(rest[match.end():], self.variables, self.names).tokens()
-        self.macros[name] = [t._replace(line=line) for t in value]
+        body = rest[match.end():]
+        single = LEX.match(body)  # one name or number: what the lexer below would give
+        if single is not None and single.lastgroup in ("id", "num") and (
+                single.end() == len(body) or body[single.end():].isspace()):
+            start = single.start(single.lastindex)
+            self.macros[name] = [Token(single.lastgroup, single.group(single.lastindex), line,
+                                       start + 1, start, single.end(), None)]
+        else:
+            value = Preprocessor(body, self.variables, self.names).tokens()
+            self.macros[name] = [t._replace(line=line) for t in value]
         region = self.region
         if region != "on":
             self.unsure[name] = region

@@ -72,7 +72,7 @@ _ATOM = (r'"(?:[^"\\\n]++|\\.)*+"|' r"'(?:[^'\\\n]++|\\.)*+'?|"
 # Without comments, strings and backslashes: one character class, fast.
 _PLAIN = r"(?:[^(){}\[\]"r'"'r"'/\\\#;]++|/(?![*/]))*+;"
 _FULL = f"(?:{_BLANK}|{_ATOM})*+;"
-_EMPTY = re.compile(r";\s*+(?=;)")
+_EMPTY = re.compile(r";\s*(?=;)")
 OFF = re.compile(
     r"""(?!^[ \t]*\#)(?:[^\n/"'\\]++|\n(?![ \t]*\#)|//[^\n]*+|/\*(?:[^*]++|\*(?!/))*+\*/"""
     r"""|/(?![*/])|"""
