@@ -129,11 +129,11 @@ def test_a_seeded_mix_of_runs_and_real_statements_reads_the_same_as_one_by_one()
 
 def test_text_inside_if_0_is_passed_over_in_bulk():
     """16 MiB inside an #if 0 took 18 s: each token was lexed to be dropped."""
-    text = _fill("x=1; f(y); /* c */ s = \"#endif\";\n", MiB, head="#if 0\n",
+    text = _fill("x=1; f(y); /* c */ s = \"#endif\";\n", 2 * MiB, head="#if 0\n",
                  tail="\n#endif\n" + SETUP)
     started = time.process_time()
     parsed = read_c(text)
-    assert time.process_time() - started < 0.5
+    assert time.process_time() - started < 0.25  # was 1 s
     assert parsed.calls == 2 and len(parsed.ignored) == 0
     with pytest.raises(CSourceError, match="line 3, column 1: a /\\* comment that never ends"):
         read_c("#if 0\nx;\n/* open\n#endif\n")
