@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import re
 import sys
+from bisect import bisect_right
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from itertools import islice
+from itertools import accumulate, islice
 from typing import NamedTuple
 
 from ..errors import clip
@@ -201,6 +202,7 @@ class StatementLog(Sequence[Statement]):
         self._text = text
         self._items: list[Statement | tuple[Token, int]] = []
         self._len = 0
+        self._starts: list[int] = []
 
     def append(self, statement: Statement) -> None:
         self._items.append(statement)
@@ -233,13 +235,15 @@ class StatementLog(Sequence[Statement]):
         i = index + self._len if index < 0 else index
         if not 0 <= i < self._len:
             raise IndexError("statement index out of range")
-        for item in self._items:
-            size = 1 if isinstance(item, Statement) else item[1]
-            if i < size:
-                return item if isinstance(item, Statement) else \
-                    next(islice(_statements(self._text, item[0]), i, None))
-            i -= size
-        raise AssertionError
+        if len(self._starts) != len(self._items):  # each item's first index, for bisect
+            self._starts = list(accumulate(
+                (1 if isinstance(item, Statement) else item[1] for item in self._items[:-1]),
+                initial=0))
+        k = bisect_right(self._starts, i) - 1
+        item = self._items[k]
+        if isinstance(item, Statement):
+            return item
+        return next(islice(_statements(self._text, item[0]), i - self._starts[k], None))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Sequence) or isinstance(other, str):
