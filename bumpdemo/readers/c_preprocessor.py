@@ -64,6 +64,7 @@ class Preprocessor:
         lex = LEX.match
         runs = self._runs is not None
         boundary = runs  # at a statement's start: a run may follow
+        limit = MAX_TOKENS
         pos, line, line_start, counted = 0, 1, 0, 0
         while pos < n:
             if state == "off":  # up to the next directive (or an unfinished comment)
@@ -117,14 +118,15 @@ class Preprocessor:
             kind = match.lastgroup
             token = new(Token, (kind, value, line, column, start, pos,
                                 None if state == "on" else state))
-            if len(out) >= MAX_TOKENS:
+            if len(out) >= limit:
                 self._too_many(token)
             if kind == "id" and value in macros:
                 self._expand(token, out)
                 boundary = runs and bool(out) and out[-1].kind == "op" and out[-1].text == ";"
             else:
                 out.append(token)
-                boundary = runs and value == ";" and kind == "op"
+                if value == ";":  # (boundary is False here: reset at the loop's top)
+                    boundary = runs and kind == "op"
         return out
 
     def _too_many(self, token: Token) -> None:
