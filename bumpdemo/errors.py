@@ -47,3 +47,17 @@ def did_you_mean(word: object, candidates: Iterable[str]) -> str:
     if not close:
         return ""
     return f" (did you mean {' or '.join(repr(c) for c in close)}?)"
+
+
+def interruption(exc: BaseException) -> KeyboardInterrupt | None:
+    """The KeyboardInterrupt (a Ctrl-C, or the CLI's SIGTERM / SIGHUP) ``exc`` is, or was
+    raised from or while handling, or None: a C extension's import interrupted comes
+    out as an ImportError made of it, and that is the signal, not a missing package."""
+    seen: set[int] = set()
+    current: BaseException | None = exc
+    while current is not None and id(current) not in seen:
+        if isinstance(current, KeyboardInterrupt):
+            return current
+        seen.add(id(current))
+        current = current.__cause__ or current.__context__
+    return None

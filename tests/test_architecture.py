@@ -72,6 +72,10 @@ def imports(name: str) -> tuple[tuple[str, bool], ...]:
 #: importlib. Their edges count as function-level imports (for the cycle check too), and
 #: are the only function-level imports of bumpdemo's own modules allowed.
 LAZY_TABLES = {"bumpdemo.cli": "SUBCOMMANDS"}
+#: The entry modules, which import in their functions (issue 32): ``bumpdemo`` loads
+#: each name on first use, and ``bumpdemo.cli`` holds the signals (``run``) before it
+#: imports anything of the command line.
+ENTRY_MODULES = {"bumpdemo", "bumpdemo.cli"}
 
 
 def lazy_table(name: str) -> list[str]:
@@ -137,7 +141,7 @@ def test_no_import_cycles():
 def test_function_level_imports_only_for_gl_window_and_extras():
     lazy = [(name, target) for name in MODULES for target, nested in imports(name)
             if nested and target.split(".")[0] not in LAZY_ALLOWED
-            and target not in lazy_table(name)]
+            and target not in lazy_table(name) and name not in ENTRY_MODULES]
     assert not lazy, f"function-level imports of other modules: {lazy}"
 
 

@@ -7,20 +7,23 @@ and exit status 2, through :func:`.common.guarded`; none may end in a traceback.
 
 from __future__ import annotations
 
-import argparse
-import importlib
+import _signal  # built in and loaded with the interpreter: signal without its imports
 import os
 import sys
-from collections.abc import Callable, Sequence
-from types import ModuleType
-from typing import Any, NoReturn
 
-from .. import __version__
-from ..errors import did_you_mean
-from ..files.cache import disable_cache
-from ..files.outputs import EXIT_CLOSED_PIPE, protect_std_fds
-from ..gl.context import CONTEXT_LISTENERS, describe_context
-from .common import PROG, OneLineParser, guarded, tell
+TYPE_CHECKING = False  # typing.TYPE_CHECKING, without importing typing
+if TYPE_CHECKING:
+    import argparse
+    from collections.abc import Callable, Sequence
+    from types import ModuleType
+    from typing import Any, NoReturn
+
+#: The signals a command ends on with one line (:func:`.common.guarded`): from the
+#: first line of :func:`run` on, they wait (blocked) until the command is imported and
+#: guarded takes them; a Ctrl-C in the imports comes out as "interrupted", not as a
+#: traceback from inside them (or as an ImportError a C extension made of it).
+HELD_SIGNALS = frozenset(getattr(_signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP")
+                         if hasattr(_signal, name))
 
 #: Subcommand name → ``"module:handler"``, in the order ``--help`` lists them: the
 #: module's ``add_parser(subparsers)`` registers the command's options, and
@@ -60,6 +63,8 @@ _check_table()
 
 def _named(name: str, spec: str, what: str) -> Callable[..., Any]:
     """The function ``spec`` names (its module imported now), or CommandTableError."""
+    import importlib
+
     module_name, _, attr = spec.partition(":")
     module = importlib.import_module(module_name)
     function = getattr(module, attr if what == "handler" else "add_parser", None)
@@ -73,6 +78,8 @@ def _named(name: str, spec: str, what: str) -> Callable[..., Any]:
 
 def subcommand_module(name: str) -> ModuleType:
     """The module of subcommand ``name`` (imported now, if it was not yet)."""
+    import importlib
+
     return importlib.import_module(SUBCOMMANDS[name].partition(":")[0])
 
 
@@ -94,6 +101,9 @@ def named_command(argv: Sequence[str]) -> str | None:
 def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     """The parser; with ``argv`` naming its command (see :func:`named_command`), one
     that registers only that command (what it parses is the same)."""
+    from .. import __version__
+    from .common import PROG, OneLineParser
+
     parser = OneLineParser(prog=PROG, description="Dot3 and emboss bump mapping on a live torus.")
     parser.add_argument("--version", action="version", version=f"bumpdemo {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
@@ -108,25 +118,56 @@ def run() -> NoReturn:
     """The ``bumpdemo`` console script and ``python -m bumpdemo``: :func:`main`, then a
     quick exit.
 
+    Its first line holds :data:`HELD_SIGNALS` (blocks them: the kernel keeps one that
+    comes pending); the modules the command needs are imported then, and
+    :func:`.common.guarded` lets the signals in once it can end the command with one
+    line. After main they are held again, so nothing can interrupt the exit.
+
     When main returns, every file it wrote is closed and renamed into place and stdout
     is flushed; what is left is Python's teardown of ~250 modules and the GL driver's
     (llvmpipe joins its rasteriser threads and frees its JIT): 35-70 ms, a tenth of a
     shot. So the streams are flushed once more and the process ends with ``os._exit``.
     An exception main lets out (a bug) still ends the normal way, with its traceback.
     """
+    hold = getattr(_signal, "pthread_sigmask", None)  # not on Windows
+    if hold is not None:
+        hold(_signal.SIG_BLOCK, HELD_SIGNALS)
+    _import_command(sys.argv[1:])
     code = main()
     for stream in (sys.stdout, sys.stderr):
         try:
             if stream is not None:
                 stream.flush()
         except (OSError, ValueError):
+            from ..files.outputs import EXIT_CLOSED_PIPE
+
             code = code or EXIT_CLOSED_PIPE
     os._exit(code)
+
+
+def _import_command(argv: Sequence[str]) -> None:
+    """Import what :func:`main` runs for ``argv`` (the boundary and, when the first word
+    names it, the command's module) while the signals are held. An import that fails
+    is left for main to meet again inside the boundary (or as the bug it is)."""
+    from . import common  # noqa: F401 - the boundary, and what every command shares
+
+    name = named_command(argv)
+    if name is not None:
+        try:
+            subcommand_module(name)
+        except Exception:  # noqa: BLE001, S110 - main imports it again, and reports it
+            pass
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """The command line, in-process: the exit status of the command ``argv`` (default
     ``sys.argv[1:]``) names. :func:`run` is the process around it."""
+    from ..errors import did_you_mean
+    from ..files.cache import disable_cache
+    from ..files.outputs import protect_std_fds
+    from ..gl.context import CONTEXT_LISTENERS, describe_context
+    from .common import PROG, OneLineParser, guarded, tell
+
     protect_std_fds()  # no file of ours may become fd 1 when stdout was closed
     # (not list(...): importing the submodule bumpdemo.cli.list binds `list` here)
     words = [*(sys.argv[1:] if argv is None else argv)]

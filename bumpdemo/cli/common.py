@@ -5,6 +5,7 @@ status. Nothing else here catches an error to report it."""
 
 from __future__ import annotations
 
+import _thread
 import argparse
 import functools
 import math
@@ -22,7 +23,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any, TypeVar
 
-from ..errors import BumpdemoError, clip, did_you_mean
+from ..errors import BumpdemoError, clip, did_you_mean, interruption
 from ..files.outputs import (
     EXIT_CLOSED_PIPE,
     OutputTarget,
@@ -173,8 +174,56 @@ class Terminated(KeyboardInterrupt):
         self.signum = signum
 
 
-def _terminate(signum: int, frame: FrameType | None) -> None:
+#: Modules whose C code calls back into Python and does not check for an exception:
+#: moderngl's ``Context.program`` calls ``_moderngl.make_uniform`` and stores what it
+#: returns unchecked, so a KeyboardInterrupt raised in there is a NULL and a SIGSEGV
+#: (seen: 2 of 150 Ctrl-Cs of ``shot -t all``). A signal waits until they return.
+CALLS_BACK = frozenset({"moderngl", "_moderngl", "glcontext", "glfw"})
+#: importlib's frames that run a C extension's initialisation (which may import Python
+#: modules, and make an ImportError, or worse, of a KeyboardInterrupt raised there).
+_EXTENSION_INIT = frozenset({"ExtensionFileLoader.create_module",
+                             "ExtensionFileLoader.exec_module"})
+
+
+#: How soon a signal that came inside such a call is handled again (Python runs the
+#: handler at the first line of Python after that; a C call still running delays it).
+SIGNAL_RETRY_S = 0.002
+
+
+def _in_c_callback(frame: FrameType | None) -> bool:
+    """Whether ``frame`` (the main thread's, as a handler sees it) runs inside a call
+    an exception must not be raised in: a GL library's (:data:`CALLS_BACK`) or a C
+    extension's initialisation."""
+    while frame is not None:
+        code = frame.f_code
+        if (str(frame.f_globals.get("__name__", "")).partition(".")[0] in CALLS_BACK
+                or getattr(code, "co_qualname", "") in _EXTENSION_INIT):
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _interrupt(signum: int, frame: FrameType | None) -> None:
+    """The handler :func:`taking_signals` installs. Inside a call that cannot take an
+    exception (:func:`_in_c_callback`) it has the signal come again in a moment (from a
+    helper thread: done here, Python would run this handler again inside itself);
+    else it holds further signals (the clean-up the exception starts runs to its end, a
+    second Ctrl-C waits) and raises."""
+    if _in_c_callback(frame):
+        again = threading.Timer(SIGNAL_RETRY_S, _thread.interrupt_main, (signum,))
+        again.daemon = True
+        again.start()
+        return
+    _hold()
+    if signum == signal.SIGINT:
+        raise KeyboardInterrupt
     raise Terminated(signum)
+
+
+def _hold() -> None:
+    mask = getattr(signal, "pthread_sigmask", None)
+    if mask is not None:
+        mask(signal.SIG_BLOCK, SIGNALS)
 
 
 @contextmanager
@@ -261,23 +310,19 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
     away (``| head -1``) is a quiet exit with status
     :data:`~bumpdemo.files.outputs.EXIT_CLOSED_PIPE` (141, as for a tool SIGPIPE
     stopped); SIGTERM and SIGHUP are handled like SIGINT (the command stops, cleans up,
-    says so in one line, 128 + the signal).
+    says so in one line, 128 + the signal), and so is any error a signal caused (a C
+    extension's ImportError made of a KeyboardInterrupt). :func:`taking_signals`
+    says when signals come in.
     """
     tolerate_any_encoding()
     if not cwd_exists(prog):
         return 2
-    previous = {}
-    if threading.current_thread() is threading.main_thread():  # else: signals stay as they are
-        for name in ("SIGTERM", "SIGHUP"):
-            if hasattr(signal, name):
-                number = getattr(signal, name)
-                previous[number] = signal.signal(number, _terminate)
     stderr, flushing = sys.stderr, False  # flushing: the command is done, stdout is not
     if stderr is not None and not isinstance(stderr, _TolerantStderr):
         sys.stderr = _TolerantStderr(stderr)  # type: ignore[assignment]
     try:
         with _one_line_warnings(prog):
-            code = int(run() or 0)
+            code = int(taking_signals(run) or 0)
         flushing = True
         if sys.stdout is not None:  # None: stdout was closed when we started
             sys.stdout.flush()
@@ -285,19 +330,54 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
     except (ReaderGone, BrokenPipeError):  # the reader went away (| head): a quiet exit
         silence_stdout()
         return EXIT_CLOSED_PIPE
-    except (BumpdemoError, OSError, MemoryError) as exc:
+    except BaseException as exc:
+        interrupt = interruption(exc)
+        if interrupt is not None:
+            if isinstance(interrupt, Terminated):
+                tell(f"{prog}: terminated (signal {interrupt.signum})")
+                return 128 + interrupt.signum
+            tell(f"{prog}: interrupted")
+            return 130
+        if not isinstance(exc, (BumpdemoError, OSError, MemoryError)):
+            raise
         if flushing:
             silence_stdout()
         tell(f"{prog}: error: {one_line(error_text(exc, flushing))}")
         return 2
-    except KeyboardInterrupt as exc:
-        if isinstance(exc, Terminated):
-            tell(f"{prog}: terminated (signal {exc.signum})")
-            return 128 + exc.signum
-        tell(f"{prog}: interrupted")
-        return 130
-    finally:  # a signal after the command is done must not raise outside it
+    finally:
         sys.stderr = stderr
+
+
+#: The signals :func:`taking_signals` turns into an exception (where they exist).
+SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP")
+                if hasattr(signal, name))
+
+
+def taking_signals(run: Callable[[], T]) -> T:
+    """``run()`` with SIGINT raising KeyboardInterrupt and SIGTERM and SIGHUP raising
+    :class:`Terminated`, each only where Python's own handling was in place (``nohup``
+    ignores SIGHUP, a shell's ``&`` SIGINT: they stay so; a program's own handler stays).
+    Signals the command line held since its first line (:func:`bumpdemo.cli.run`) are
+    let in here, so one that came during the imports raises now. From the first signal
+    on, and as ``run`` ends, they are held again: clean-up, the error line and the exit
+    run to their end. The handlers only hold and raise: nothing (no GL object) is
+    released in them. Outside the main thread nothing changes."""
+    if threading.current_thread() is not threading.main_thread():
+        return run()
+    previous = {}
+    for number in SIGNALS:
+        handler = signal.getsignal(number)
+        if handler in (signal.SIG_DFL, signal.default_int_handler):
+            previous[number] = signal.signal(number, _interrupt)
+    mask = getattr(signal, "pthread_sigmask", None)
+    try:
+        held = mask(signal.SIG_UNBLOCK, SIGNALS) if mask is not None else None
+        try:
+            return run()
+        finally:
+            if held is not None:
+                mask(signal.SIG_SETMASK, held)  # as they were: held, for the command line
+    finally:
         for number, handler in previous.items():
             signal.signal(number, handler)
 

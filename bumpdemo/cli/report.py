@@ -26,13 +26,13 @@ from ..files.outputs import (
 )
 from ..gl.context import BACKENDS
 from ..rendering import Renderer
-from ..report.cases import Plan
+from ..report.cases import MIN_SIDE, Plan, check_size
 from ..report.cases import plan as make_plan
 from ..report.heatmaps import HEATMAP_FILES, measure_where, with_where
 from ..report.measure import Measurement, default_jobs, run_report
 from ..report.plots import PLOT_HINT, draw_plots, plot_jobs
 from ..report.text import REPORT_FILES, report_files
-from .common import BACKEND_HELP, frame_count, parse_size
+from .common import BACKEND_HELP, argument_type, frame_count, parse_size
 from .progress import RoundPace, describe_left
 
 DESCRIPTION = (
@@ -49,6 +49,12 @@ MAX_FRAMES = 1000
 MAX_JOBS = 16
 
 
+@argument_type
+def report_size(text: str) -> tuple[int, int]:
+    """argparse type of ``report --size``: a size (:func:`parse_size`) a report can
+    measure at (:func:`bumpdemo.report.cases.check_size`)."""
+    return check_size(parse_size(text))
+
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``report`` subcommand on ``bumpdemo``'s subparsers."""
@@ -56,8 +62,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                               "every technique", description=DESCRIPTION)
     p.add_argument("--out", default="report", metavar="DIR",
                    help="output folder, created if missing (default: ./report)")
-    p.add_argument("--size", type=parse_size, default=None, metavar="WxH",
-                   help="frame size (default: 384x384; with --quick 128x128)")
+    p.add_argument("--size", type=report_size, default=None, metavar="WxH",
+                   help=f"frame size, at least {MIN_SIDE}x{MIN_SIDE} (default: 384x384; "
+                        "with --quick 128x128)")
     p.add_argument("--frames", type=frame_count(MAX_FRAMES), default=None, metavar="N",
                    help="most timed frames per view and configuration, median taken; each "
                         "is timed until the 95%% interval of its median is within +-5%% "

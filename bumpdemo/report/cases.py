@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..errors import BumpdemoError
 from ..scene import Scene
 from ..techniques import technique_names
 
@@ -314,6 +315,18 @@ class Plan:
 FULL_SIZE, FULL_FRAMES, FULL_ROUNDS = (384, 384), 60, 10
 FULL_MIN_FRAMES, FULL_CASE_SECONDS, TOLERANCE, CONFIDENCE = 8, 0.2, 0.05, 0.95
 QUICK_SIZE, QUICK_FRAMES = (128, 128), 3
+#: The smallest frame side a report measures: below it the torus covers no pixel in
+#: some view (1x1, 400x1: every error 0, nothing to plot on a log axis), and the error
+#: figures of a few pixels say nothing.
+MIN_SIDE = 16
+
+
+def check_size(size: tuple[int, int]) -> tuple[int, int]:
+    """``size`` if a report can measure at it, else BumpdemoError naming the minimum."""
+    if min(size) < MIN_SIDE:
+        raise BumpdemoError(f"a report needs frames of at least {MIN_SIDE}x{MIN_SIDE}, "
+                            f"got {size[0]}x{size[1]}; give a larger --size")
+    return size
 
 
 def plan(*, quick: bool, size: tuple[int, int] | None = None,
@@ -324,7 +337,7 @@ def plan(*, quick: bool, size: tuple[int, int] | None = None,
     Quick runs time a fixed ``frames`` in one round (speed matters more than steady
     times there).
     """
-    size = size or (QUICK_SIZE if quick else FULL_SIZE)
+    size = check_size(size or (QUICK_SIZE if quick else FULL_SIZE))
     chosen = views(quick=quick), all_configs(quick=quick)
     if quick:
         return Plan(*chosen, size, frames or QUICK_FRAMES)

@@ -24,7 +24,7 @@ import moderngl
 import numpy as np
 
 from ..compare import rmse
-from ..errors import BumpdemoError
+from ..errors import BumpdemoError, interruption
 from ..gl.scene_cache import SceneResources, release_all
 from ..maps.mipmaps import mip_level_shapes
 from ..rendering import Renderer
@@ -99,7 +99,9 @@ def _flip_module() -> Any:
     """The ``flip_evaluator`` module, or None (looked up once: a failed import is not cached)."""
     try:
         import flip_evaluator
-    except ImportError:
+    except ImportError as exc:
+        if interruption(exc) is not None:  # a Ctrl-C in its import: not a missing package
+            raise
         return None
     return flip_evaluator
 

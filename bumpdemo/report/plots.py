@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import interruption
 from ..techniques import registry
 from .analysis import (
     MESH_LIMITED,
@@ -52,7 +53,9 @@ def _pyplot() -> Any:
 
         matplotlib.use("Agg")
         from matplotlib import pyplot as plt
-    except ImportError:
+    except ImportError as exc:
+        if interruption(exc) is not None:  # a Ctrl-C in its import: not a missing package
+            raise
         return None
     return plt
 
