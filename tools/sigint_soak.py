@@ -1,25 +1,10 @@
 #!/usr/bin/env python3
-"""Ctrl-C at random moments: SIGINTs at seeded moments of ``shot`` or ``report --quick``.
+"""SIGINTs at seeded random moments of ``shot -t all`` or ``report --quick`` (issue 32).
 
-    python tools/sigint_soak.py --command shot --count 100 --seed 1
-    python tools/sigint_soak.py --command report --count 40 --seed 2 --max-delay 3
+    python tools/sigint_soak.py --command shot --count 100 --seed 1 [--twice 0.05]
 
-Each run starts ``python -m bumpdemo ...`` in a session of its own, waits a moment drawn
-uniformly from [0, --max-delay) seconds (seeded) and sends SIGINT to the whole process
-group, as a terminal's Ctrl-C does. The promise checked: every run ends
-
-* with exit status 130 and exactly one line on stderr, ``bumpdemo: interrupted`` (the
-  report's progress lines, which it printed before the signal, aside), or
-* silently within the interpreter's own start-up (killed by the signal, nothing on
-  stderr: Python had not yet installed its handler), or with the traceback Python
-  itself prints for a KeyboardInterrupt in its start-up (``site``, ``runpy``, finding
-  the package), no frame of bumpdemo's in it (counted apart), or
-* having finished before the signal came (exit 0),
-
-and leaves no process of its group behind (no helper, no worker). Prints how many runs
-ended each way, with the moment and the stderr of every run that broke the promise,
-and the load average; exits 1 if any did. ``tests/test_hostile3_signals.py`` runs a few
-of the same.
+Counts how each run ended (:data:`KINDS`: 130 with one line, silent or Python's own
+words in start-up, finished first, or broken), lists the broken ones; exit 1 if any.
 """
 
 from __future__ import annotations
@@ -42,6 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 COMMANDS = {
     "shot": ["shot", "-t", "all", "-o", "{out}/shot.png"],
     "report": ["report", "--quick", "--out", "{out}/report"],
+    "report-jobs2": ["report", "--quick", "--jobs", "2", "--out", "{out}/report"],
 }
 #: Lines the report prints on stderr as it goes, before any signal: not the answer.
 PROGRESS = re.compile(r"^(bumpdemo report: |\[ *\d+/\d+\] |timing round |bumpdemo: note: )")
@@ -89,14 +75,26 @@ def classify(returncode: int, stderr: str, left_behind: bool) -> str:
 
 
 def group_alive(pgid: int) -> bool:
-    """Whether any process of process group ``pgid`` is still there."""
+    """Whether a process of process group ``pgid`` still runs. A zombie does not count:
+    one whose parent has gone waits for PID 1 to reap it, which a container's init may
+    never do (multiprocessing's resource tracker, which ends just after the report)."""
     try:
         os.killpg(pgid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
         return True
-    return True
+    proc = Path("/proc")
+    if not proc.is_dir():
+        return True
+    for stat in proc.glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            return True
+    return False
 
 
 def one_run(command: str, delay: float, python: str, timeout: float = 120.0,
@@ -162,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
                              f"{TAIL} lines)")
     args = parser.parse_args(argv)
     max_delay = args.max_delay if args.max_delay is not None else \
-        {"shot": 1.5, "report": 3.0}[args.command]
+        {"shot": 1.5, "report": 3.0, "report-jobs2": 3.0}[args.command]
     counts = dict.fromkeys(KINDS, 0)
     bad: list[Outcome] = []
     started = time.monotonic()

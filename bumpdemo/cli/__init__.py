@@ -147,14 +147,18 @@ def run() -> NoReturn:
 
 def _import_command(argv: Sequence[str]) -> None:
     """Import what :func:`main` runs for ``argv`` (the boundary and, when the first word
-    names it, the command's module) while the signals are held. An import that fails
-    is left for main to meet again inside the boundary (or as the bug it is)."""
+    names it, the command's module; with no words, plain ``bumpdemo``'s) while the
+    signals are held. An import that fails is left for main to meet again inside the
+    boundary (or as the bug it is)."""
+    import importlib
+
     from . import common  # noqa: F401 - the boundary, and what every command shares
 
     name = named_command(argv)
-    if name is not None:
+    spec = SUBCOMMANDS[name] if name is not None else None if argv else NO_COMMAND
+    if spec is not None:
         try:
-            subcommand_module(name)
+            importlib.import_module(spec.partition(":")[0])
         except Exception:  # noqa: BLE001, S110 - main imports it again, and reports it
             pass
 

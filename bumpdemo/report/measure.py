@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import gc
 import math
 import multiprocessing
 import os
 import platform
+import signal
 import time
 from collections.abc import Callable, Hashable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -429,14 +431,20 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
         machine = machine_info(renderer)
         references: dict[tuple, Capture] = {}
         if len(shares) > 1:
-            with ProcessPoolExecutor(len(shares) - 1,
-                                     mp_context=multiprocessing.get_context("spawn")) as pool:
-                futures = [pool.submit(accuracy_part, plan, backend, share)
-                           for share in shares[1:]]
+            pool = ProcessPoolExecutor(len(shares) - 1, initializer=_worker_signals,
+                                       mp_context=multiprocessing.get_context("spawn"))
+            try:
+                with _signals_blocked():  # the workers start with them blocked
+                    futures = [pool.submit(accuracy_part, plan, backend, share)
+                               for share in shares[1:]]
                 for case in shares[0]:
                     acc[case] = _case_accuracy(renderer, plan, references, case)
                 for future, share in zip(futures, shares[1:], strict=True):
                     acc.update(_worker_result(future, share, renderer, plan, references))
+            except BaseException:  # a Ctrl-C, an error: the workers' shares are not wanted
+                _end_workers(pool)
+                raise
+            pool.shutdown()
         pending = cases
         finished = 0
         drawn_here: set[Case] = set()  # drawn in this process (errors may come from workers)
@@ -473,6 +481,61 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
             if on_round is not None:
                 on_round(round_index + 1, plan.rounds, len(pending))
     return Report(plan, tuple(results[case] for case in cases), machine)
+
+
+#: The signals a terminal or a session sends the whole process group.
+_GROUP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP")
+                       if hasattr(signal, name))
+
+
+@contextmanager
+def _signals_blocked() -> Iterator[None]:
+    """The group's signals blocked in this thread while the block runs (a process
+    started then inherits them blocked, and a signal that comes waits until after)."""
+    mask = getattr(signal, "pthread_sigmask", None)
+    if mask is None:
+        yield
+        return
+    old = mask(signal.SIG_BLOCK, _GROUP_SIGNALS)
+    try:
+        yield
+    finally:
+        mask(signal.SIG_SETMASK, old)
+
+
+def _worker_signals() -> None:
+    """A worker's first call, after its imports (made with the signals blocked): Ctrl-C
+    and hang-ups are the report's to act on (it ends the workers), SIGTERM ends it."""
+    for number in _GROUP_SIGNALS:
+        if number != signal.SIGTERM:
+            signal.signal(number, signal.SIG_IGN)
+    mask = getattr(signal, "pthread_sigmask", None)
+    if mask is not None:
+        mask(signal.SIG_UNBLOCK, _GROUP_SIGNALS)
+
+
+def _end_workers(pool: ProcessPoolExecutor) -> None:
+    """Stop ``pool``'s workers now, without waiting for their shares: nothing of theirs
+    is kept (they write no file)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # no public handle
+    queues = [getattr(pool, name, None) for name in ("_call_queue", "_result_queue")]
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.kill()
+    for process in processes:
+        process.join()
+    pool.shutdown(wait=True)  # its thread sees them gone and ends
+    # The queues' semaphores are named ones that multiprocessing's resource tracker (a
+    # process) follows, released only as the queues are freed; else the tracker warns
+    # on stderr of "leaked semaphore objects" once the report has gone.
+    for queue in queues:
+        if queue is not None:
+            queue.close()
+            join = getattr(queue, "join_thread", None)
+            if join is not None:
+                join()
+    del queues
+    gc.collect()
 
 
 def _worker_result(future: Any, share: Sequence[Case], renderer: Renderer, plan: Plan,
