@@ -210,7 +210,12 @@ def _interrupt(signum: int, frame: FrameType | None) -> None:
     else it holds further signals (the clean-up the exception starts runs to its end, a
     second Ctrl-C waits) and raises."""
     if _in_c_callback(frame):
-        again = threading.Timer(SIGNAL_RETRY_S, _thread.interrupt_main, (signum,))
+        # Sent to the main thread, a real signal: held (and dropped by the exit) if the
+        # command is over by then, where a simulated one would raise outside it.
+        kill = getattr(signal, "pthread_kill", None)  # not on Windows: simulated there
+        again = threading.Timer(SIGNAL_RETRY_S, *(
+            (kill, (threading.main_thread().ident, signum)) if kill is not None
+            else (_thread.interrupt_main, (signum,))))
         again.daemon = True
         again.start()
         return
