@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import gc
 import math
 import multiprocessing
 import os
@@ -20,6 +19,7 @@ from collections.abc import Callable, Hashable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass
+from multiprocessing import resource_tracker
 from typing import Any
 
 import moderngl
@@ -431,6 +431,7 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
         machine = machine_info(renderer)
         references: dict[tuple, Capture] = {}
         if len(shares) > 1:
+            _quiet_resource_tracker()
             pool = ProcessPoolExecutor(len(shares) - 1, initializer=_worker_signals,
                                        mp_context=multiprocessing.get_context("spawn"))
             try:
@@ -518,24 +519,35 @@ def _end_workers(pool: ProcessPoolExecutor) -> None:
     """Stop ``pool``'s workers now, without waiting for their shares: nothing of theirs
     is kept (they write no file)."""
     processes = list((getattr(pool, "_processes", None) or {}).values())  # no public handle
-    queues = [getattr(pool, name, None) for name in ("_call_queue", "_result_queue")]
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         process.kill()
     for process in processes:
         process.join()
     pool.shutdown(wait=True)  # its thread sees them gone and ends
-    # The queues' semaphores are named ones that multiprocessing's resource tracker (a
-    # process) follows, released only as the queues are freed; else the tracker warns
-    # on stderr of "leaked semaphore objects" once the report has gone.
-    for queue in queues:
-        if queue is not None:
-            queue.close()
-            join = getattr(queue, "join_thread", None)
-            if join is not None:
-                join()
-    del queues
-    gc.collect()
+
+
+def _quiet_resource_tracker() -> None:
+    """Start multiprocessing's resource tracker (a process that unlinks the named
+    semaphores of the pool's queues if this process leaves them) with the null device
+    as its stderr: the command line ends with ``os._exit``, so after an interrupted
+    report it would find them, unlink them, and warn of "leaked semaphore objects".
+    (It inherits descriptor 2 as it is, so that is the null device for the moment.)"""
+    if os.name != "posix":
+        return
+    try:
+        saved = os.dup(2)
+    except OSError:  # no descriptor 2: nothing to warn on
+        resource_tracker.ensure_running()
+        return
+    null = os.open(os.devnull, os.O_WRONLY | os.O_CLOEXEC)
+    try:
+        os.dup2(null, 2)
+        resource_tracker.ensure_running()
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
 
 
 def _worker_result(future: Any, share: Sequence[Case], renderer: Renderer, plan: Plan,
