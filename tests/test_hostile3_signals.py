@@ -26,8 +26,8 @@ _spec.loader.exec_module(soak)  # type: ignore[union-attr]
 KEPT = set(soak.KINDS) - {soak.BROKEN}
 
 
-def _check(command: str, seed: int, count: int, low: float, high: float) -> None:
-    for delay, _ in soak.delays(count, seed, high, low):
+def _check(command: str, moments: list[tuple[float, float | None]]) -> None:
+    for delay, _ in moments:
         outcome = soak.one_run(command, delay, sys.executable, timeout=60)
         assert outcome.kind in KEPT, (f"SIGINT {delay * 1e3:.0f} ms into {command}: exit "
                                       f"{outcome.returncode}\n{outcome.stderr[-3000:]}")
@@ -38,18 +38,14 @@ def test_ctrl_c_in_the_first_half_second_of_shot_all_is_one_line():
     traceback from inside NumPy's, Pillow's or moderngl's imports (or exit 1 with an
     ImportError NumPy made of it). Now the signals wait from the entry point's first
     line until the command can take them."""
-    _check("shot", seed=32, count=3, low=0.08, high=0.5)
+    _check("shot", soak.delays(3, 32, 0.5, 0.08))
 
 
 def test_ctrl_c_of_report_quick_in_its_imports_and_as_measuring_starts():
     """The report: once in its imports, once about 1.1 s in (the SIGSEGV of the issue:
     the GL programs compile then; see the next test). No process of its group is left
     (``soak.one_run`` checks)."""
-    soak_moments = [*soak.delays(1, 33, 0.25, 0.06), (1.1, None)]
-    for delay, _ in soak_moments:
-        outcome = soak.one_run("report", delay, sys.executable, timeout=60)
-        assert outcome.kind in KEPT, (f"SIGINT {delay * 1e3:.0f} ms into report: exit "
-                                      f"{outcome.returncode}\n{outcome.stderr[-3000:]}")
+    _check("report", [*soak.delays(1, 33, 0.25, 0.06), (1.1, None)])
 
 
 def test_a_signal_while_moderngl_calls_back_into_python_waits_for_it_to_return(tmp_path):
