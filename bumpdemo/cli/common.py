@@ -174,11 +174,13 @@ class Terminated(KeyboardInterrupt):
         self.signum = signum
 
 
-#: Modules whose C code calls back into Python and does not check for an exception:
+#: Libraries whose C code calls back into Python and does not pass an exception on:
 #: moderngl's ``Context.program`` calls ``_moderngl.make_uniform`` and stores what it
 #: returns unchecked, so a KeyboardInterrupt raised in there is a NULL and a SIGSEGV
-#: (seen: 2 of 150 Ctrl-Cs of ``shot -t all``). A signal waits until they return.
-CALLS_BACK = frozenset({"moderngl", "_moderngl", "glcontext", "glfw"})
+#: (the report's, seen 2 of 150 Ctrl-Cs of ``shot -t all``); matplotlib's Agg drawing
+#: turns one into "ValueError: Invalid bounding box" (1 of 60 of ``report --quick``).
+#: A signal that comes while one of them is on the stack waits until it returns.
+CALLS_BACK = frozenset({"moderngl", "_moderngl", "glcontext", "glfw", "matplotlib"})
 #: importlib's frames that run a C extension's initialisation (which may import Python
 #: modules, and make an ImportError, or worse, of a KeyboardInterrupt raised there).
 _EXTENSION_INIT = frozenset({"ExtensionFileLoader.create_module",
