@@ -15,7 +15,7 @@ from pathlib import Path
 # Run from a checkout: the repository root holds the bumpdemo package.
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from bumpdemo.cli import OneLineParser, guarded  # noqa: E402
+from bumpdemo.cli.common import OneLineParser, guarded  # noqa: E402
 from bumpdemo.cli.normalmap import DESCRIPTION, add_arguments, run  # noqa: E402
 
 PROG = "normalmapgen"
