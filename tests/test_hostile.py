@@ -801,11 +801,11 @@ def _live_in_group(pgid: int) -> bool:
     return False
 
 
-def test_ctrl_c_or_a_kill_of_the_report_leaves_no_plot_helper(tmp_path):
-    """The report forks two plot helpers before its first line. Ctrl-C (SIGINT to the whole
-    process group, as a terminal sends it) is one line, status 130, no helper traceback;
-    after a SIGKILL of the report alone the helpers see their pipes close and exit. In
-    both cases no process of the group is left."""
+def test_ctrl_c_or_a_kill_of_the_report_leaves_no_process(tmp_path):
+    """Ctrl-C after the report's first line (SIGINT to the whole process group, as a
+    terminal sends it) is one line, status 130, no traceback; after it or a SIGKILL of
+    the report alone no process of the group is left (the plots are drawn in-process
+    since issue 31, so there is no plot helper to outlive it)."""
 
     for sig, whole_group in ((signal.SIGINT, True), (signal.SIGKILL, False)):
         proc = subprocess.Popen([sys.executable, "-m", "bumpdemo", "report", "--quick",
@@ -813,14 +813,13 @@ def test_ctrl_c_or_a_kill_of_the_report_leaves_no_plot_helper(tmp_path):
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 start_new_session=True, cwd=ROOT)
         try:
-            # The helpers are forked before the first line.
             while not proc.stderr.readline().startswith("bumpdemo report: "):
                 assert proc.poll() is None, proc.stderr.read()
             (os.killpg if whole_group else os.kill)(proc.pid, sig)
             _, err = proc.communicate(timeout=30)
             deadline = time.monotonic() + 10
-            while _live_in_group(proc.pid):  # the helpers (same group) are gone too
-                assert time.monotonic() < deadline, "a plot helper outlived the report"
+            while _live_in_group(proc.pid):  # any child (same group) is gone too
+                assert time.monotonic() < deadline, "a process outlived the report"
                 time.sleep(0.02)
         finally:
             if proc.poll() is None:
