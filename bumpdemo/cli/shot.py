@@ -19,6 +19,7 @@ from .common import (
     technique_name,
     technique_or_all,
 )
+from .left_out import add_quiet_argument, note_left_out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,6 +46,7 @@ def run(args: argparse.Namespace) -> int:
         check_picture_size(target, *args.size)
     scene = scene_from_args(args)
     refuse_to_overwrite_an_input(target, scene, args)
+    note_left_out(args, scene, drawn_techniques(args.technique, base))
     with Renderer(backend=args.backend) as renderer:
         if args.technique == "all" and base is not None:
             image = sheet.render_diff_sheet(renderer, scene, base, args.size)
@@ -58,6 +60,12 @@ def run(args: argparse.Namespace) -> int:
     if not target.stdout:
         emit(str(target))
     return 0
+
+
+def drawn_techniques(technique: str, base: str | None) -> tuple[str, ...]:
+    """The techniques a shot draws: ``technique`` (all: the sheet's) and the ``--diff`` base."""
+    names = technique_names(where="in_sheet") if technique == "all" else (technique,)
+    return (*names, *(() if base is None or base in names else (base,)))
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -82,4 +90,5 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                            "the sheet of heat maps")
     shot.add_argument("--backend", choices=("auto", *BACKENDS), default="auto",
                       help=BACKEND_HELP)
+    add_quiet_argument(shot)
     add_scene_arguments(shot)

@@ -32,14 +32,13 @@ from ..transforms import rotate_about
 from ..viewer.controls import fit_light
 from .common import (
     BACKEND_HELP,
-    PROG,
     add_scene_arguments,
     frame_count,
     parse_size,
     refuse_to_overwrite_an_input,
     scene_from_args,
-    tell,
 )
+from .left_out import add_quiet_argument, note, note_left_out
 from .progress import Progress
 
 ORBITS = ("model", "light", "camera", "camera-light")
@@ -141,13 +140,14 @@ def run(args: argparse.Namespace) -> int:
     fps = args.fps
     if target.format == "GIF" and fps > gif_fps_limit():
         fps = gif_fps_limit()
-        tell(f"{PROG}: note: --fps {args.fps:g} lowered to {fps:g} for GIF (frames of at "
-             f"least {GIF_MIN_DELAY_MS} ms; browsers play shorter ones at 100 ms); .png or "
-             ".webp keep it")
+        note(args, f"--fps {args.fps:g} lowered to {fps:g} for GIF (frames of at least "
+                   f"{GIF_MIN_DELAY_MS} ms; browsers play shorter ones at 100 ms); .png or "
+                   ".webp keep it")
     scene = scene_from_args(args)
     refuse_to_overwrite_an_input(target, scene, args)
     names: tuple[str, ...] = args.technique
     check_loop_size(target, len(names), args.size, args.frames)
+    note_left_out(args, scene, names)
     frames = []
     progress = Progress(args.frames, "turntable", warmup=True)  # frame 1 compiles, builds
     with Renderer(backend=args.backend) as renderer:
@@ -187,4 +187,5 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="output file: .gif, .png (animated PNG) or .webp; for a video, "
                         "write .png and convert it with ffmpeg (the error for .mp4 says how)")
     p.add_argument("--backend", choices=("auto", *BACKENDS), default="auto", help=BACKEND_HELP)
+    add_quiet_argument(p)
     add_scene_arguments(p)

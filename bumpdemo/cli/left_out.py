@@ -1,0 +1,43 @@
+"""The notes ``shot`` and ``turntable`` print about fields the user set that the chosen
+techniques leave out (:func:`bumpdemo.techniques.unused.unused_settings` decides), and
+their ``--quiet``. Reads the parsed arguments; renders nothing."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+
+from ..scene import Scene
+from ..techniques.unused import unused_settings
+from .common import PROG, SCENE_ARGUMENTS, tell
+
+
+def add_quiet_argument(parser: argparse.ArgumentParser) -> None:
+    """``-q/--quiet``: no ``bumpdemo: note:`` lines (warnings and errors still come)."""
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="print no notes (such as a field set that the chosen "
+                             "techniques do not read, or draw otherwise)")
+
+
+def fields_set(args: argparse.Namespace) -> tuple[str, ...]:
+    """The scene fields the user set: by the ``--scene`` file, the scene options
+    (``--light``, ``--heightfield``, ``--texture``) or ``--set``."""
+    source = getattr(args, "scene", None)
+    names = list(source.values) if source is not None else []
+    names += [name for name in SCENE_ARGUMENTS if getattr(args, name, None) is not None]
+    names += [name for name, _ in getattr(args, "assignments", None) or []]
+    return tuple(dict.fromkeys(names))
+
+
+def note(args: argparse.Namespace, line: str) -> None:
+    """``bumpdemo: note: line`` on stderr, unless ``--quiet``."""
+    if not getattr(args, "quiet", False):
+        tell(f"{PROG}: note: {line}")
+
+
+def note_left_out(args: argparse.Namespace, scene: Scene, techniques: Sequence[str]) -> None:
+    """A note per field the user set that ``techniques`` leave out or draw otherwise."""
+    if getattr(args, "quiet", False):
+        return
+    for line in unused_settings(scene, fields_set(args), techniques):
+        note(args, line)
