@@ -62,6 +62,14 @@ def test_defaults_and_fields_not_set_print_nothing():
     assert unused_settings(Scene(bump_scale=20), [], ["emboss"]) == []
 
 
+def test_a_default_set_explicitly_and_drawn_otherwise_is_still_said():
+    """shininess=32 asked for on a GeForce 256 is drawn as 8: not what was asked."""
+    scene = Scene(shininess=32, profile="geforce256")
+    assert unused_settings(scene, ["shininess", "profile"], ["dot3"]) == [
+        "dot3 draws shininess 8 (set 32, geforce256 max 8)"]
+    assert unused_settings(scene, ["profile"], ["dot3"]) == []  # the exponent not asked for
+
+
 @pytest.mark.parametrize("f", [f for f in FIELDS if f.shared], ids=lambda f: f.name)
 def test_a_field_every_technique_reads_prints_nothing(f):
     assert readers(f.name) == ()
