@@ -24,6 +24,7 @@ from types import FrameType
 from typing import Any, TypeVar
 
 from ..errors import BumpdemoError, clip, did_you_mean, interruption
+from ..files.atomic import SIGNALS
 from ..files.outputs import (
     EXIT_CLOSED_PIPE,
     OutputTarget,
@@ -60,9 +61,7 @@ SHORT_OPTIONS = {"--out": "-o", "--technique": "-t", "--size": "-s", "--verbose"
 
 
 def terminal_columns() -> int:
-    """The terminal's width, as :func:`shutil.get_terminal_size` gives it (``COLUMNS``
-    if it is a positive number, else stdout's terminal, else 80), which argparse uses
-    for help text; without importing shutil (``tests/test_cli_help.py`` compares)."""
+    """The terminal's width by :func:`shutil.get_terminal_size`'s rule, without shutil."""
     text = os.environ.get("COLUMNS", "")
     columns = int(text) if text.isascii() and text.isdigit() else 0
     if columns <= 0:
@@ -74,12 +73,8 @@ def terminal_columns() -> int:
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line, ``bumpdemo: error: ... (see bumpdemo CMD
-    --help)`` (exit status 2); values such as ``--light -3,0,1`` are taken as numbers, not
-    as unknown options; the short options of :data:`SHORT_OPTIONS` exist wherever their
-    long option does; and help text goes through the one text writer
-    (:func:`bumpdemo.files.outputs.write_text`: a closed pipe is a quiet exit, a full
-    stdout one line)."""
+    """argparse with one-line usage errors (exit 2), ``-3,0,1`` taken as a value, the
+    :data:`SHORT_OPTIONS` everywhere, and help text written by ``write_text``."""
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
@@ -87,9 +82,7 @@ class OneLineParser(argparse.ArgumentParser):
         self._negative_number_matcher = re.compile(r"^-(\.?\d|inf|nan)", re.IGNORECASE)
 
     def _get_formatter(self) -> argparse.HelpFormatter:
-        # argparse makes a formatter for every add_argument (to check its metavar), and
-        # a formatter without a width imports shutil (5 ms with its compression
-        # modules) to ask the terminal: the width is given here instead, by the same rule.
+        # Given a width, argparse's formatter does not import shutil to ask for one.
         return self.formatter_class(prog=self.prog, width=terminal_columns() - 2)
 
     def add_argument(self, *names: str, **kwargs: Any) -> argparse.Action:  # type: ignore[override]
@@ -109,8 +102,7 @@ class OneLineParser(argparse.ArgumentParser):
 
     def parse_args(self, args: Sequence[str] | None = None,  # type: ignore[override]
                    namespace: argparse.Namespace | None = None) -> argparse.Namespace:
-        """As argparse, but an unknown option is reported by the subcommand it was given
-        to (its own ``--help``), with the close options suggested."""
+        """An unknown option is reported by the subcommand it was given to."""
         parsed, extras = self.parse_known_args(args, namespace)
         if extras:
             target: OneLineParser = self
@@ -174,28 +166,20 @@ class Terminated(KeyboardInterrupt):
         self.signum = signum
 
 
-#: Libraries whose C code calls back into Python and does not pass an exception on:
-#: moderngl's ``Context.program`` calls ``_moderngl.make_uniform`` and stores what it
-#: returns unchecked, so a KeyboardInterrupt raised in there is a NULL and a SIGSEGV
-#: (the report's, seen 2 of 150 Ctrl-Cs of ``shot -t all``); matplotlib's Agg drawing
-#: turns one into "ValueError: Invalid bounding box" (1 of 60 of ``report --quick``).
-#: A signal that comes while one of them is on the stack waits until it returns.
+#: Libraries whose C code calls back into Python and does not pass an exception on
+#: (docs/history.md): a signal while one is on the stack waits until it returns.
 CALLS_BACK = frozenset({"moderngl", "_moderngl", "glcontext", "glfw", "matplotlib"})
-#: importlib's frames that run a C extension's initialisation (which may import Python
-#: modules, and make an ImportError, or worse, of a KeyboardInterrupt raised there).
+#: importlib's frames that run a C extension's initialisation.
 _EXTENSION_INIT = frozenset({"ExtensionFileLoader.create_module",
                              "ExtensionFileLoader.exec_module"})
 
 
-#: How soon a signal that came inside such a call is handled again (Python runs the
-#: handler at the first line of Python after that; a C call still running delays it).
+#: How soon a signal that came inside such a call is handled again.
 SIGNAL_RETRY_S = 0.002
 
 
 def _in_c_callback(frame: FrameType | None) -> bool:
-    """Whether ``frame`` (the main thread's, as a handler sees it) runs inside a call
-    an exception must not be raised in: a GL library's (:data:`CALLS_BACK`) or a C
-    extension's initialisation."""
+    """Whether ``frame`` runs inside a call an exception must not be raised in."""
     while frame is not None:
         code = frame.f_code
         if (str(frame.f_globals.get("__name__", "")).partition(".")[0] in CALLS_BACK
@@ -206,14 +190,9 @@ def _in_c_callback(frame: FrameType | None) -> bool:
 
 
 def _interrupt(signum: int, frame: FrameType | None) -> None:
-    """The handler :func:`taking_signals` installs. Inside a call that cannot take an
-    exception (:func:`_in_c_callback`) it has the signal come again in a moment (from a
-    helper thread: done here, Python would run this handler again inside itself);
-    else it holds further signals (the clean-up the exception starts runs to its end, a
-    second Ctrl-C waits) and raises."""
+    """The handler :func:`taking_signals` installs: inside a C callback the signal is
+    sent again in a moment (from a thread); else further signals are held, and it raises."""
     if _in_c_callback(frame):
-        # Sent to the main thread, a real signal: held (and dropped by the exit) if the
-        # command is over by then, where a simulated one would raise outside it.
         kill = getattr(signal, "pthread_kill", None)  # not on Windows: simulated there
         again = threading.Timer(SIGNAL_RETRY_S, *(
             (kill, (threading.main_thread().ident, signum)) if kill is not None
@@ -221,23 +200,17 @@ def _interrupt(signum: int, frame: FrameType | None) -> None:
         again.daemon = True
         again.start()
         return
-    _hold()
+    mask = getattr(signal, "pthread_sigmask", None)
+    if mask is not None:
+        mask(signal.SIG_BLOCK, SIGNALS)
     if signum == signal.SIGINT:
         raise KeyboardInterrupt
     raise Terminated(signum)
 
 
-def _hold() -> None:
-    mask = getattr(signal, "pthread_sigmask", None)
-    if mask is not None:
-        mask(signal.SIG_BLOCK, SIGNALS)
-
-
 @contextmanager
 def _one_line_warnings(prog: str) -> Iterator[None]:
-    """Every warning shown during a command as one ``prog: warning: ...`` line: our own
-    (a resampled image) as they are, any other (a NumPy RuntimeWarning that slipped
-    through) with its category, never the two-line source excerpt Python prints."""
+    """Every warning as one ``prog: warning: ...`` line (others' with their category)."""
     with warnings.catch_warnings():
 
         def show_one_line(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001, ANN202
@@ -250,20 +223,15 @@ def _one_line_warnings(prog: str) -> Iterator[None]:
 
 
 def tell(line: str) -> None:
-    """One line on stderr; a stderr that cannot take it (full, broken) is not our error to
-    report — the exit status still says what happened."""
-    stream = sys.stderr
-    if stream is not None:
-        tolerant = stream if isinstance(stream, _TolerantStderr) else _TolerantStderr(stream)
-        tolerant.write(f"{line}\n")
-        tolerant.flush()
+    """One line on stderr, dropped where stderr cannot take it (:func:`quietly`)."""
+    if sys.stderr is not None:
+        quietly(sys.stderr.write, f"{line}\n")
+        quietly(sys.stderr.flush)
 
 
 def tolerate_any_encoding() -> None:
-    """Let stdout and stderr take any text, whatever their encoding (``PYTHONIOENCODING=
-    ascii``, a C locale): a character they cannot hold (…, ×, ±) is written as a
-    backslash escape instead of ending the command with UnicodeEncodeError. File names
-    printed by :func:`bumpdemo.files.outputs.emit` keep their bytes."""
+    """Let stdout and stderr take any text: what their encoding cannot hold is written
+    as a backslash escape, not a UnicodeEncodeError."""
     for stream in (sys.stdout, sys.stderr):
         reconfigure = getattr(stream, "reconfigure", None)
         if reconfigure is not None and getattr(stream, "errors", None) == "strict":
@@ -283,8 +251,7 @@ def cwd_exists(prog: str = PROG) -> bool:
 
 def quietly(call: Callable[..., T], *args: Any, **kwargs: Any) -> T | None:
     """``call(*args, **kwargs)``, or None where a stream cannot take it (full, broken,
-    closed, not reconfigurable): output that is not the command's own (progress,
-    warnings, error lines) is dropped then; the exit status still says what happened."""
+    closed): output that is not the command's own is dropped then."""
     try:
         return call(*args, **kwargs)
     except (OSError, ValueError, TypeError):
@@ -310,17 +277,9 @@ class _TolerantStderr:
 
 
 def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
-    """Run a command: the one error boundary, which alone reports errors.
-
-    A :class:`BumpdemoError`, an OSError (a stdout that cannot take the output too) and
-    running out of memory become one line and exit status 2; a pipe whose reader went
-    away (``| head -1``) is a quiet exit with status
-    :data:`~bumpdemo.files.outputs.EXIT_CLOSED_PIPE` (141, as for a tool SIGPIPE
-    stopped); SIGTERM and SIGHUP are handled like SIGINT (the command stops, cleans up,
-    says so in one line, 128 + the signal), and so is any error a signal caused (a C
-    extension's ImportError made of a KeyboardInterrupt). :func:`taking_signals`
-    says when signals come in.
-    """
+    """Run a command: the one error boundary. A BumpdemoError, OSError or MemoryError
+    is one line and exit 2; a reader gone is a quiet exit 141; a signal (or an error it
+    caused) is one line and 128 + the signal (130 for SIGINT)."""
     tolerate_any_encoding()
     if not cwd_exists(prog):
         return 2
@@ -355,20 +314,10 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
         sys.stderr = stderr
 
 
-#: The signals :func:`taking_signals` turns into an exception (where they exist).
-SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP")
-                if hasattr(signal, name))
-
-
 def taking_signals(run: Callable[[], T]) -> T:
-    """``run()`` with SIGINT raising KeyboardInterrupt and SIGTERM and SIGHUP raising
-    :class:`Terminated`, each only where Python's own handling was in place (``nohup``
-    ignores SIGHUP, a shell's ``&`` SIGINT: they stay so; a program's own handler stays).
-    Signals the command line held since its first line (:func:`bumpdemo.cli.run`) are
-    let in here, so one that came during the imports raises now. From the first signal
-    on, and as ``run`` ends, they are held again: clean-up, the error line and the exit
-    run to their end. The handlers only hold and raise: nothing (no GL object) is
-    released in them. Outside the main thread nothing changes."""
+    """``run()`` with SIGINT raising KeyboardInterrupt and SIGTERM and SIGHUP
+    :class:`Terminated`, where Python's default handling was in place. The signals the
+    command line held are let in for ``run`` and held again from the first one on."""
     if threading.current_thread() is not threading.main_thread():
         return run()
     previous = {}

@@ -21,21 +21,19 @@ from pathlib import Path
 from ..errors import BumpdemoError
 from .inputs import describe_mode, os_reason
 
-_HELD = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP"))
-              if s is not None)
+SIGNALS = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP"))
+                if s is not None)
 
 
 @contextmanager
 def signals_held() -> Iterator[None]:
-    """Hold SIGINT/SIGTERM/SIGHUP back while a set of files is renamed (delivered after),
-    so that a signal cannot leave some files of the set new and others old. Python-level
-    handlers, not a thread's signal mask: the kernel may hand a process-directed signal
-    to any thread (a driver's), and Python runs its handler in the main thread anyway."""
+    """Hold :data:`SIGNALS` back (delivered after) while a set of files is renamed, by
+    Python-level handlers: the kernel may hand a signal to any thread's mask."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     caught: list[int] = []
-    old = {s: signal.signal(s, lambda signum, frame: caught.append(signum)) for s in _HELD}
+    old = {s: signal.signal(s, lambda signum, frame: caught.append(signum)) for s in SIGNALS}
     try:
         yield
     finally:

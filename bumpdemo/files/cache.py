@@ -76,12 +76,6 @@ def cache_folder() -> Path | None:
     return home / ".cache" / "bumpdemo"
 
 
-def storage_problem(folder: Path) -> str | None:
-    """Why no entry can be stored in ``folder`` (not a folder, not writable, a name too
-    long, a full disk, inside a missing home); None if entries can be stored."""
-    return folder_problem(folder, min_free=MIN_FREE, keep_out=_home())
-
-
 def make_folder(folder: Path) -> None:
     """Create ``folder`` and its missing parents, but never a home folder (OSError)."""
     home = _home()
@@ -137,35 +131,20 @@ def decode_entry(data: bytes | bytearray, key: str) -> list[np.ndarray] | None:
                                         offset=offset).reshape(shape))
             offset += nbytes
         return arrays if offset == len(buffer) else None  # nothing left over
-    except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError):
+    except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError,
+            RecursionError):  # json nested deeper than the stack
         return None
 
 
 #: The longest header read: a real one (a key, a few dozen array specs) is under 4 KiB.
 MAX_HEADER = 1 << 16
-#: How deep encode_entry's header nests: {"arrays": [{"shape": [ ]}]}.
-_MAX_DEPTH = 4
-_NESTING = np.zeros(256, np.int8)
-_NESTING[[ord("["), ord("{")]] = 1
-_NESTING[[ord("]"), ord("}")]] = -1
-_QUOTE, _BACKSLASH = ord('"'), ord("\\")
 _HEADER_KEYS = {"format", "key", "arrays", "crc32"}
 _SPEC_KEYS = {"dtype", "shape", "nbytes"}
 
 
 def _header(text: bytes) -> dict | None:
-    """The header if it is the flat object encode_entry writes, else None. Its nesting
-    is measured outside strings before json (which recurses) parses it; then each field
-    must have its type, each shape at most 4 sides."""
-    b = np.frombuffer(text, np.uint8)
-    at = np.arange(b.size)
-    # a quote ends or starts a string unless an odd run of backslashes comes before it
-    plain = np.maximum.accumulate(np.where(b != _BACKSLASH, at, -1))
-    run = at - 1 - np.concatenate(([-1], plain[:-1]))
-    quote = (b == _QUOTE) & (run % 2 == 0)
-    outside = (np.cumsum(quote) % 2 == 0) & ~quote
-    if np.cumsum(_NESTING[b] * outside).max(initial=0) > _MAX_DEPTH:
-        return None
+    """The header if it is the flat object encode_entry writes (each field of its type,
+    each shape at most 4 sides), else None."""
     header = json.loads(text.decode("ascii"))
     if (not isinstance(header, dict) or header.keys() != _HEADER_KEYS
             or not isinstance(header["key"], str) or not isinstance(header["arrays"], list)
@@ -307,7 +286,7 @@ def info() -> CacheInfo:
     elif folder is None:
         state = "not usable (no home folder is known); maps are built every time"
     else:
-        problem = storage_problem(folder)
+        problem = folder_problem(folder, min_free=MIN_FREE, keep_out=_home())
         state = (f"on, but nothing can be stored ({problem}); maps are built every time"
                  if problem else "on")
     return CacheInfo(folder, len(entries), size, MAX_BYTES, state)

@@ -15,31 +15,6 @@ from .atomic import folder_write_problem
 from .inputs import os_reason
 
 
-def free_bytes(folder: Path) -> int | None:
-    """Bytes an unprivileged writer may still use on ``folder``'s file system (None:
-    unknown)."""
-    try:
-        st = os.statvfs(folder)
-    except (OSError, ValueError):
-        return None
-    return st.f_bavail * st.f_frsize
-
-
-def _read_only(folder: Path) -> bool:
-    try:
-        return bool(os.statvfs(folder).f_flag & os.ST_RDONLY)
-    except (OSError, ValueError, AttributeError):
-        return False
-
-
-def _no_inodes(folder: Path) -> bool:
-    try:
-        st = os.statvfs(folder)
-    except (OSError, ValueError):
-        return False
-    return st.f_files > 0 and st.f_favail == 0  # btrfs and others report 0 files: unknown
-
-
 def _nearest_existing(folder: Path) -> tuple[Path | None, list[Path], str | None]:
     """(the deepest existing path of ``folder``'s chain, the missing ones below it, top
     first, a problem found on the way)."""
@@ -100,14 +75,17 @@ def folder_problem(folder: Path, *, min_free: int, max_missing: int | None = Non
     problem = _name_problem(existing, missing)
     if problem:
         return problem
-    if _read_only(existing):
+    try:
+        fs = os.statvfs(existing)
+    except (OSError, ValueError, AttributeError):
+        fs = None
+    if fs is not None and fs.f_flag & getattr(os, "ST_RDONLY", 0):
         return f"{existing} is on a read-only file system"
     problem = folder_write_problem(existing, as_folder=bool(missing))
     if problem:
         return f"{existing}: {problem}"
-    free = free_bytes(existing)
-    if free is not None and free < min_free:
-        return f"its file system has only {free // 1024} KB free"
-    if _no_inodes(existing):
+    if fs is not None and fs.f_bavail * fs.f_frsize < min_free:
+        return f"its file system has only {fs.f_bavail * fs.f_frsize // 1024} KB free"
+    if fs is not None and fs.f_files > 0 and fs.f_favail == 0:  # 0 files: unknown (btrfs)
         return f"its file system has no free inodes ({os.strerror(errno.ENOSPC).lower()})"
     return None
