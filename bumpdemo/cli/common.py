@@ -229,26 +229,6 @@ def tell(line: str) -> None:
         quietly(sys.stderr.flush)
 
 
-def tolerate_any_encoding() -> None:
-    """Let stdout and stderr take any text: what their encoding cannot hold is written
-    as a backslash escape, not a UnicodeEncodeError."""
-    for stream in (sys.stdout, sys.stderr):
-        reconfigure = getattr(stream, "reconfigure", None)
-        if reconfigure is not None and getattr(stream, "errors", None) == "strict":
-            quietly(reconfigure, errors="backslashreplace")  # closed: as it is
-
-
-def cwd_exists(prog: str = PROG) -> bool:
-    """Whether the current folder exists; if not, says so in one line."""
-    try:
-        os.getcwd()
-    except OSError:
-        tell(f"{prog}: error: the current folder no longer exists (deleted?); cd to an "
-             "existing folder")
-        return False
-    return True
-
-
 def quietly(call: Callable[..., T], *args: Any, **kwargs: Any) -> T | None:
     """``call(*args, **kwargs)``, or None where a stream cannot take it (full, broken,
     closed): output that is not the command's own is dropped then."""
@@ -280,8 +260,15 @@ def guarded(run: Callable[[], int | None], prog: str = PROG) -> int:
     """Run a command: the one error boundary. A BumpdemoError, OSError or MemoryError
     is one line and exit 2; a reader gone is a quiet exit 141; a signal (or an error it
     caused) is one line and 128 + the signal (130 for SIGINT)."""
-    tolerate_any_encoding()
-    if not cwd_exists(prog):
+    for stream in (sys.stdout, sys.stderr):  # any text: what cannot be encoded escaped
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None and getattr(stream, "errors", None) == "strict":
+            quietly(reconfigure, errors="backslashreplace")  # closed: as it is
+    try:
+        os.getcwd()
+    except OSError:
+        tell(f"{prog}: error: the current folder no longer exists (deleted?); cd to an "
+             "existing folder")
         return 2
     stderr, flushing = sys.stderr, False  # flushing: the command is done, stdout is not
     if stderr is not None and not isinstance(stderr, _TolerantStderr):

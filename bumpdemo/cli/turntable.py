@@ -15,12 +15,12 @@ from PIL import Image, ImageDraw
 
 from ..errors import BumpdemoError
 from ..files.outputs import (
+    GIF_MAX_FPS,
     GIF_MIN_DELAY_MS,
     OutputTarget,
     check_output,
     check_picture_size,
     emit,
-    gif_fps_limit,
     write_image,
 )
 from ..gl.context import BACKENDS
@@ -139,8 +139,8 @@ def run(args: argparse.Namespace) -> int:
     """Render the loop, encode it, write it atomically; print its path."""
     target = check_output(args.out, frames=True)  # the format follows the extension
     fps = args.fps
-    if target.format == "GIF" and fps > gif_fps_limit():
-        fps = gif_fps_limit()
+    if target.format == "GIF" and fps > GIF_MAX_FPS:
+        fps = GIF_MAX_FPS
         tell(f"{PROG}: note: --fps {args.fps:g} lowered to {fps:g} for GIF (frames of at "
              f"least {GIF_MIN_DELAY_MS} ms; browsers play shorter ones at 100 ms); .png or "
              ".webp keep it")

@@ -119,18 +119,6 @@ def folder_write_problem(folder: Path, *, as_folder: bool = False) -> str | None
     return None
 
 
-def _make_folders(folders: Sequence[Path], made: list[Path]) -> None:
-    """Create each folder and its missing parents, recording each one made in ``made``."""
-    for folder in folders:
-        for p in reversed([p for p in (folder, *folder.parents) if not p.exists()]):
-            try:
-                p.mkdir()
-            except OSError as exc:
-                raise BumpdemoError(f"{p}: cannot create the folder ({os_reason(exc)}); "
-                                    "choose another output path") from None
-            made.append(p)
-
-
 def _check_regular(target: Path) -> None:
     """The target is still a regular file or absent (it may have been swapped since it
     was checked); a one-line error otherwise."""
@@ -155,7 +143,14 @@ def write_files(files: Mapping[Path, bytes], make_folders: Sequence[Path] = (), 
     made: list[Path] = []
     temps: dict[Path, Path] = {}
     try:
-        _make_folders(make_folders, made)
+        for folder in make_folders:  # each with its missing parents, each one made kept
+            for p in reversed([p for p in (folder, *folder.parents) if not p.exists()]):
+                try:
+                    p.mkdir()
+                except OSError as exc:
+                    raise BumpdemoError(f"{p}: cannot create the folder ({os_reason(exc)}); "
+                                        "choose another output path") from None
+                made.append(p)
         for target, data in files.items():
             try:
                 temps[target] = _write_aside(target.parent, data, _stat(target), durable)

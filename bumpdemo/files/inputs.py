@@ -143,9 +143,7 @@ def input_state(source: str | os.PathLike[str]) -> tuple[str, os.stat_result | N
         return "stdin", None
     try:
         return "file", os.stat(source)
-    except FileNotFoundError:
-        return "missing", None
-    except NotADirectoryError:
+    except (FileNotFoundError, NotADirectoryError):
         return "missing", None
     except OSError as exc:
         raise BumpdemoError(f"{source}: cannot be opened ({os_reason(exc)})") from None

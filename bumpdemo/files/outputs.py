@@ -27,7 +27,7 @@ from .inputs import describe_mode, is_stdin, os_reason
 __all__ = ["MAX_SIDE", "STDOUT", "OutputTarget", "check_output", "check_output_file",
            "EXIT_CLOSED_PIPE", "GIF_MIN_DELAY_MS", "ReaderGone", "VIDEO_EXTENSIONS",
            "check_picture_size", "emit", "encode_image",
-           "folder_write_problem", "gif_fps_limit", "image_format", "protect_std_fds",
+           "folder_write_problem", "GIF_MAX_FPS", "image_format", "protect_std_fds",
            "refuse_overwriting_inputs", "silence_stdout", "writable_extensions",
            "stdout_closed", "video_hint", "write_bytes", "write_files", "write_image", "write_new",
            "write_text"]
@@ -136,9 +136,8 @@ VIDEO_EXTENSIONS = (".mp4", ".m4v", ".mov", ".mkv", ".webm", ".avi")
 GIF_MIN_DELAY_MS = 20
 
 
-def gif_fps_limit() -> float:
-    """The highest frame rate a GIF plays at as written (50 fps: 20 ms a frame)."""
-    return 1000 / GIF_MIN_DELAY_MS
+#: The highest frame rate a GIF plays at as written (50 fps).
+GIF_MAX_FPS = 1000 / GIF_MIN_DELAY_MS
 
 
 def video_hint(path: str | os.PathLike[str]) -> str:
@@ -276,15 +275,11 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
         if fmt == "GIF":  # browsers slow shorter GIF delays to 100 ms
             delay = max(GIF_MIN_DELAY_MS, delay)
         options.update(save_all=True, append_images=images[1:], loop=0, duration=delay)
-    w, h = images[0].size
-    side = MAX_SIDE.get(fmt)
-    if side is not None and (w > side or h > side):  # Pillow would shrink it, silently
-        raise BumpdemoError(f"cannot write a {w}x{h} picture as {fmt}: it holds at most "
-                            f"{side}x{side} pixels; choose another extension, such as .png")
     try:
         _save(images[0], buf, fmt, options)
     except (OSError, ValueError, KeyError, TypeError) as exc:
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        w, h = images[0].size
         raise BumpdemoError(f"cannot write a {w}x{h} {images[0].mode} picture as {fmt} "
                             f"({reason}); choose another extension, such as .png") from None
     return buf.getvalue()
@@ -313,16 +308,11 @@ def _real_target(path: Path) -> Path:
     followed (even to a target that does not exist yet), hop by hop."""
     for _ in range(40):
         try:
-            st = os.lstat(path)
+            if not stat.S_ISLNK(os.lstat(path).st_mode):
+                return path
+            path = path.parent / os.readlink(path)
         except FileNotFoundError:
             return path
-        except OSError as exc:
-            raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
-                                ) from None
-        if not stat.S_ISLNK(st.st_mode):
-            return path
-        try:
-            path = path.parent / os.readlink(path)
         except OSError as exc:
             raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
                                 ) from None

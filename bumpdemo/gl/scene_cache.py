@@ -85,13 +85,7 @@ class SceneResources:
 
     def source_key(self, field: str, source: ImageSource | None) -> Hashable:
         """:func:`source_key` of the scene field ``field``'s image ``source``, looked up
-        on disk only when that field's value changes (or after :meth:`reload`).
-
-        Every slot asks for its key on every draw; the module function resolves the
-        path and stats the file (~150 µs a frame in the viewer). A file name stays one
-        key until the scene names another image or :meth:`reload` is called; arrays
-        are keyed by content, as before.
-        """
+        on disk only when that field's value changes (or after :meth:`reload`)."""
         if not isinstance(source, (str, Path)):
             return source_key(source)
         held = self._source_keys.get(field)
@@ -121,8 +115,7 @@ class SceneResources:
 
         def build() -> GpuMesh:
             m = torus(*key)
-            # The arrays themselves, not .tobytes() copies (C-contiguous: moderngl reads
-            # their buffers; 0.2 s and 120 MB less at 2048x1024).
+            # The arrays themselves, not .tobytes() copies: moderngl reads their buffers.
             return GpuMesh(
                 vbo=self.ctx.buffer(m.interleaved()),
                 ibo=self.ctx.buffer(np.ascontiguousarray(m.indices)),
@@ -134,17 +127,14 @@ class SceneResources:
     def color_texture(self, scene: Scene) -> moderngl.Texture:
         if (scene.texture is None and isinstance(scene.heightfield, str)
                 and scene.heightfield in asset_names()):
-            # A shipped asset's own colour texture, keyed by name: the viewer asks every
-            # frame, and a path + stat key costs ~45 µs there; shipped files do not change.
+            # A shipped asset's own colour texture, keyed by name: shipped files do not change.
             key: Hashable = ("asset color", scene.heightfield)
         else:
             key = self.source_key("texture", color_source(scene))
 
         def build() -> moderngl.Texture:
             rgb = cached.color_texture_of(color_source(scene), self.max_texture_size)
-            # Uploaded as opaque RGBA, not RGB: the same texel values and mip levels
-            # (maps.mipmaps.color_mip_chain filters each channel alone), in the normal
-            # map's format.
+            # Uploaded as opaque RGBA, the normal map's format (same texels and mip levels).
             opaque = np.empty((*rgb.shape[:2], 4), np.uint8)
             opaque[..., :3] = rgb
             opaque[..., 3] = 255

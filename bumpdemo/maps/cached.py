@@ -26,7 +26,7 @@ import PIL.Image
 
 from ..errors import BumpdemoError
 from ..files import cache as disk
-from ..files.inputs import is_stdin
+from ..files.inputs import is_stdin, open_regular
 from . import cubemap, emboss, expected, heightfield, images, mipmaps, normalmap
 from .heightfield import Source, load_color_texture, load_heightfield, resolve_source
 
@@ -106,14 +106,11 @@ def file_state(path: Path) -> tuple[str, int, int, int, int] | None:
 
 def file_digest(path: Path) -> str | None:
     """The digest of a regular file's bytes; None for anything else or on any error."""
-    try:  # non-blocking: a FIFO in a file's place must not hang us
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0)
-                     | getattr(os, "O_CLOEXEC", 0))
-    except (OSError, ValueError):
+    try:
+        fd = open_regular(path)
+    except (BumpdemoError, ValueError):
         return None
     try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            return None
         h = blake2b(digest_size=20)
         while chunk := os.read(fd, 1 << 20):
             h.update(chunk)
@@ -155,9 +152,11 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
                 ("file digest", identity), lambda: file_digest(Path(identity[0]))))
             key = f"{code_version()} {name} {content} {params!r}" if content else None
         found = disk.load(key) if key else None
-        if found is not None and _as_expected(
-                expect, found, lambda: _source_size(source, identity, params[0])):
-            return found
+        try:
+            if found is not None and expect(found, _source_size(source, identity, params[0])):
+                return found
+        except (ValueError, TypeError, IndexError, MemoryError):
+            pass
         inputs = (heightfield_of(source, params[0]),) if of_height else ()  # not timed
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
@@ -172,14 +171,6 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
         return built
 
     return memoised((name, identity, *params), loaded_or_built)
-
-
-def _as_expected(expect: Expect, arrays: list[np.ndarray],
-                 size: Callable[[], expected.Size | None]) -> bool:
-    try:
-        return expect(arrays, size())
-    except (ValueError, TypeError, IndexError, MemoryError):
-        return False
 
 
 def _source_size(source: Source | None, identity: Hashable, max_side: int | None
@@ -202,10 +193,7 @@ def _source_size(source: Source | None, identity: Hashable, max_side: int | None
 
 def _header_size(path: Path) -> tuple[int, int]:
     """(width, height) from an image file's header alone (nothing decoded)."""
-    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
-    with os.fdopen(fd, "rb") as file:
-        if not stat.S_ISREG(os.fstat(file.fileno()).st_mode):
-            raise ValueError(f"{path} is not a regular file")
+    with os.fdopen(open_regular(path), "rb") as file:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
