@@ -119,27 +119,10 @@ def folder_write_problem(folder: Path, *, as_folder: bool = False) -> str | None
     return None
 
 
-def _check_regular(target: Path) -> None:
-    """The target is still a regular file or absent (it may have been swapped since it
-    was checked); a one-line error otherwise."""
-    try:
-        st = os.lstat(target)
-    except FileNotFoundError:
-        return
-    except OSError as exc:
-        raise BumpdemoError(f"{target}: cannot be replaced ({os_reason(exc)}); nothing "
-                            "was written") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise BumpdemoError(f"{target}: cannot be replaced (it became "
-                            f"{describe_mode(st.st_mode)}); nothing was written")
-
-
 def write_files(files: Mapping[Path, bytes], make_folders: Sequence[Path] = (), *,
                 durable: bool = True) -> list[Path]:
-    """Write every file, all or nothing: ``files`` maps checked regular-file paths to
-    their bytes; all are written aside, then renamed into place with signals held.
-    ``make_folders`` are created first and removed again on failure. ``durable=False``
-    skips the fsync, for files rebuilt when lost (a cache)."""
+    """Write every file (checked path → bytes), all or nothing, renamed into place with
+    signals held; ``make_folders`` first (removed on failure); ``durable``: fsync."""
     made: list[Path] = []
     temps: dict[Path, Path] = {}
     try:
@@ -158,8 +141,17 @@ def write_files(files: Mapping[Path, bytes], make_folders: Sequence[Path] = (), 
                 raise BumpdemoError(f"{target}: writing failed ({os_reason(exc)}); nothing "
                                     "was written, choose another output path") from None
         with signals_held():
-            for target in temps:
-                _check_regular(target)
+            for target in temps:  # still a regular file or absent (not swapped since)
+                try:
+                    st = os.lstat(target)
+                except FileNotFoundError:
+                    continue
+                except OSError as exc:
+                    raise BumpdemoError(f"{target}: cannot be replaced ({os_reason(exc)}); "
+                                        "nothing was written") from None
+                if not stat.S_ISREG(st.st_mode):
+                    raise BumpdemoError(f"{target}: cannot be replaced (it became "
+                                        f"{describe_mode(st.st_mode)}); nothing was written")
             for target, temp in list(temps.items()):
                 try:
                     os.replace(temp, target)
@@ -197,9 +189,8 @@ def _create_exclusive(path: Path, data: bytes) -> bool:
 
 
 def write_new(data: bytes, candidates: Iterable[Path]) -> Path:
-    """Write ``data`` under the first of ``candidates`` (one folder) that does not exist,
-    never replacing anything, also against a racing process: the complete temporary is
-    hard-linked to the name, which fails if the name is taken. Nothing is left behind."""
+    """Write ``data`` under the first free name of ``candidates`` (one folder), never
+    replacing anything: the complete temporary is hard-linked to the name."""
     names = iter(candidates)
     first = next(names)
     problem = folder_write_problem(first.parent)

@@ -58,8 +58,7 @@ def _home() -> Path | None:
 
 def cache_folder() -> Path | None:
     """``$BUMPDEMO_CACHE_DIR``, else ``$XDG_CACHE_HOME/bumpdemo``, else the platform's
-    cache folder; None where no home folder is known (a missing one is never created:
-    :func:`make_folder`)."""
+    cache folder; None where no home folder is known."""
     explicit = os.environ.get("BUMPDEMO_CACHE_DIR")
     if explicit:
         return Path(explicit)
@@ -105,10 +104,8 @@ def encode_entry(key: str, arrays: Sequence[np.ndarray]) -> bytes:
 
 
 def decode_entry(data: bytes | bytearray, key: str) -> list[np.ndarray] | None:
-    """The arrays of an entry written for ``key``, or None if anything about it is wrong
-    (another key or format, a header not as encode_entry writes it, a short or damaged
-    payload). The arrays are writable, like freshly built ones: views of ``data`` if it
-    is a bytearray. What they hold is the caller's to check (maps/expected.py)."""
+    """The (writable) arrays of an entry written for ``key``, or None if anything about
+    its form is wrong; what they hold is the caller's to check (maps/expected.py)."""
     try:
         if bytes(data[:len(MAGIC)]) != MAGIC:
             return None

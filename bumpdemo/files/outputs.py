@@ -62,9 +62,7 @@ def silence_stdout() -> None:
         pass
 
 
-#: The exit status of a command whose reader went away (``bumpdemo list | head -1``):
-#: 128 + SIGPIPE, what a shell reports for a Unix tool that SIGPIPE stopped, so that
-#: ``set -o pipefail`` scripts see bumpdemo as they see ``cat``. Nothing is printed.
+#: The exit status when the reader went away (``| head -1``): 128 + SIGPIPE, as ``cat``.
 EXIT_CLOSED_PIPE = 128 + 13
 
 
@@ -81,10 +79,8 @@ def stdout_closed() -> bool:
 def write_text(text: str, *, end: str = "\n", after: str = "", required: bool = True,
                names: bool = False) -> None:
     """The one writer of text on stdout, flushed at once. A closed pipe raises
-    :class:`ReaderGone` (a quiet exit); a full stdout, or one closed at start, is a
-    one-line :class:`BumpdemoError` with ``after`` added (no error with
-    ``required=False``). ``names=True``: text stdout cannot encode is written as the
-    file system's bytes."""
+    :class:`ReaderGone`; a full stdout, or one closed at start (unless not ``required``),
+    a BumpdemoError ending in ``after``. ``names``: unencodable text as fs bytes."""
     if stdout_closed():
         if not required:
             return
@@ -118,8 +114,7 @@ def emit(line: str) -> None:
 
 
 # ---------------------------------------------------------------------------- formats
-#: The common formats, in the order messages name them: Pillow format → (its usual
-#: extension, its plugin module ``PIL.<name>ImagePlugin``, its other extensions).
+#: Pillow format → (usual extension, plugin ``PIL.<name>ImagePlugin``, other extensions).
 COMMON_FORMATS: dict[str, tuple[str, str, tuple[str, ...]]] = {
     "PNG": (".png", "Png", (".apng",)), "JPEG": (".jpg", "Jpeg", (".jpeg",)),
     "WEBP": (".webp", "WebP", ()), "BMP": (".bmp", "Bmp", ()), "TGA": (".tga", "Tga", ()),
@@ -128,11 +123,9 @@ COMMON_FORMATS: dict[str, tuple[str, str, tuple[str, ...]]] = {
 _COMMON = tuple(ext for ext, _, _ in COMMON_FORMATS.values())
 #: Extension → plugin, for the common formats' extensions.
 _PLUGINS = {e: plugin for ext, plugin, more in COMMON_FORMATS.values() for e in (ext, *more)}
-#: Video containers Pillow does not write: an animation asked for in one of them is
-#: refused with the way to get it (an animated PNG, lossless, converted by ffmpeg).
+#: Video containers Pillow does not write: refused with the way to get one (ffmpeg).
 VIDEO_EXTENSIONS = (".mp4", ".m4v", ".mov", ".mkv", ".webm", ".avi")
-#: The shortest GIF frame delay browsers play as written; shorter ones (10 ms, ``--fps
-#: 100``) they slow to 100 ms. GIF delays are whole hundredths of a second.
+#: The shortest GIF frame delay browsers play as written (shorter ones: 100 ms).
 GIF_MIN_DELAY_MS = 20
 
 
@@ -147,9 +140,7 @@ def video_hint(path: str | os.PathLike[str]) -> str:
             f"and convert it: ffmpeg -f apng -i {stem} -pix_fmt yuv420p {path}")
 
 
-#: Extensions Pillow writes as something other than what they name, so the file would
-#: not hold the frame as the name says: refused, with the reason (tests/test_hostile3_io.py
-#: writes every other extension at 600x600 and reads it back at that size and mode).
+#: Extensions Pillow writes as something other than what they name: refused, with why.
 MISLEADING_EXTENSIONS = {
     ".pfm": "Pillow writes it as an 8-bit PPM (P6), not as PFM's 32-bit floats",
     ".pbm": "Pillow writes it as a colour PPM (P6), not as PBM's 1-bit bitmap",
@@ -173,8 +164,7 @@ def writable_extensions(frames: bool = False) -> list[str]:
 
 
 def _load_plugin(ext: str) -> None:
-    """Register the Pillow plugin for ``ext``: that one alone for a common format, else
-    preinit()'s five; never init()'s forty (tests/test_startup.py checks the mapping)."""
+    """Register the Pillow plugin for ``ext`` alone for a common format, else preinit()'s."""
     name = _PLUGINS.get(ext)
     if name is not None:
         try:
@@ -186,9 +176,8 @@ def _load_plugin(ext: str) -> None:
 
 
 def _save(image: Image.Image, buf: io.BytesIO, fmt: str, options: dict[str, object]) -> None:
-    """``image.save(buf, format=fmt)``, without the five plugins Pillow's save() imports
-    whenever it is given a format: for a common format the buffer is given a file name
-    of that format's extension instead, and Pillow imports that one plugin."""
+    """``image.save(buf, format=fmt)``, a common format named by the buffer's file name
+    (then Pillow imports that plugin alone, not the five a format argument imports)."""
     ext = COMMON_FORMATS[fmt][0] if fmt in COMMON_FORMATS else None
     if ext is not None:
         _load_plugin(ext)
@@ -324,14 +313,9 @@ def refuse_overwriting_inputs(
         outputs: Iterable[OutputTarget | str | os.PathLike[str] | None],
         inputs: Iterable[tuple[str, str | os.PathLike[str] | None]], *,
         option: str = "--out") -> None:
-    """Refuse, before any work, a command whose output would replace one of its inputs.
-
-    ``outputs``: the targets or paths it writes (None skipped); ``inputs``: ``(what,
-    path)`` for each file it reads, ``what`` naming it for the message (None skipped; a
-    stdin input is stdin's file). Paths clash when they resolve to one existing file
-    (device and inode: any spelling, symlink or hard link); a missing output loses
-    nothing. Standard output is always checked too, whatever ``outputs`` holds: a picture
-    or a line written there would land in the input (``-o - >> h.png``)."""
+    """Refuse, before any work, an output (None skipped) that is one of the ``(what,
+    path)`` inputs (device and inode: any spelling, symlink or hard link; a stdin input
+    is stdin's file). A regular-file stdout is checked too (``-o - >> h.png``)."""
     read = []
     for what, source in inputs:
         if source is None:
@@ -344,7 +328,16 @@ def refuse_overwriting_inputs(
             read.append((what, source, in_st))
     if not read:
         return
-    _refuse_stdout_onto(read)
+    try:  # a regular-file stdout must not be one of them either
+        out_st = None if 1 in _CLOSED_AT_START else os.fstat(1)
+    except OSError:
+        out_st = None
+    for what, source, in_st in read:
+        if out_st is not None and stat.S_ISREG(out_st.st_mode) \
+                and os.path.samestat(out_st, in_st):
+            shown = "stdin" if is_stdin(source) else os.fspath(source)  # type: ignore[arg-type]
+            raise BumpdemoError(f"stdout is the input {what} ({shown}); refusing to write "
+                                "onto it, redirect stdout to another file")
     for output in outputs:
         if output is None or (isinstance(output, OutputTarget) and output.stdout):
             continue
@@ -359,23 +352,6 @@ def refuse_overwriting_inputs(
                 same = "" if os.fspath(source) == given else f" ({source})"
                 raise BumpdemoError(f"{given}: is the input {what}{same}; refusing to "
                                     f"overwrite it, choose another {option}")
-
-
-def _refuse_stdout_onto(read: list[tuple[str, object, os.stat_result]]) -> None:
-    """Refuse when standard output is a regular file that is one of the inputs read."""
-    if 1 in _CLOSED_AT_START:
-        return
-    try:
-        out_st = os.fstat(1)
-    except OSError:
-        return
-    if not stat.S_ISREG(out_st.st_mode):
-        return
-    for what, source, in_st in read:
-        if os.path.samestat(out_st, in_st):
-            shown = "stdin" if is_stdin(source) else os.fspath(source)  # type: ignore[arg-type]
-            raise BumpdemoError(f"stdout is the input {what} ({shown}); refusing to write "
-                                "onto it, redirect stdout to another file")
 
 
 #: The largest width and height each format can hold, as far as Pillow writes it
@@ -396,8 +372,7 @@ def check_picture_size(target: OutputTarget, width: int, height: int, *,
 
 
 def check_output_file(text: str | os.PathLike[str]) -> Path:
-    """The regular file a write to ``text`` replaces (or creates), checked now, before any
-    work: see the module docstring. Raises a one-line :class:`BumpdemoError`."""
+    """The regular file a write to ``text`` replaces (or creates), checked before any work."""
     given = os.fspath(text)
     if not given:
         raise BumpdemoError("output path is empty; give a file name")
@@ -490,9 +465,8 @@ def _write_stdout(data: bytes) -> None:
 def write_image(image: np.ndarray | Sequence[np.ndarray],
                 target: OutputTarget | str | os.PathLike[str], *, flip: bool = False,
                 fps: float = 25.0) -> OutputTarget:
-    """Write a uint8 picture, or frames (a list: an animation), to ``target`` in the format
-    its extension names; ``-`` is stdout (PNG). ``flip=True`` for GL-row-order arrays.
-    Everything is encoded before anything is touched; the file is replaced atomically."""
+    """Write a uint8 picture, or frames (an animation), to ``target`` (``-``: stdout) in
+    its extension's format, encoded before anything is touched, replaced atomically."""
     frames = not isinstance(image, np.ndarray)
     if not isinstance(target, OutputTarget):
         target = check_output(target, frames=frames)

@@ -35,14 +35,11 @@ def source_key(source: ImageSource | None) -> Hashable:
 
 
 def release_all(value: Any) -> None:
-    """Release a GL object, or every GL object in a tuple/list/dict/dataclass."""
+    """Release a GL object (or a :class:`GpuMesh`), or every one in a tuple or list."""
     if value is None:
         return
     if isinstance(value, (list, tuple)):
         for item in value:
-            release_all(item)
-    elif isinstance(value, dict):
-        for item in value.values():
             release_all(item)
     elif hasattr(value, "release"):
         value.release()

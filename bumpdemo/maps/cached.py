@@ -128,11 +128,8 @@ Expect = Callable[[list[np.ndarray], "tuple[int, int] | None"], bool]
 
 def _map(name: str, source: Source | None, params: tuple, build: Build, expect: Expect,
          of_height: bool = False) -> list[np.ndarray]:
-    """``build()``'s arrays (``build(height)`` of ``source``'s height field at most
-    ``params[0]`` texels wide ``if of_height``) through the memo, keyed by the source's
-    file state or array digest, and through the disk store if they are slow to build.
-    An entry is used only if ``expect`` says it is what ``build`` makes; any other is
-    rebuilt and replaced, silently."""
+    """``build()``'s arrays (``build(height)`` ``if of_height``) through the memo, and
+    the disk store if slow to build; an entry is used only if ``expect`` passes it."""
     kind = "color" if name == "color" else "height"
     if isinstance(source, np.ndarray):
         identity: Hashable = array_digest(source)
@@ -175,9 +172,7 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
 
 def _source_size(source: Source | None, identity: Hashable, max_side: int | None
                  ) -> expected.Size | None:
-    """(rows, columns) of the map the loaders make of ``source`` (its array's shape or
-    its image's header, each side up to a power of two); None if unknown (no source, a
-    file that no longer reads): then no entry passes."""
+    """(rows, columns) of the map the loaders make of ``source``; None if unknown."""
     if source is None:
         return None
     try:
