@@ -1,8 +1,6 @@
 """``bumpdemo cache``: where the disk cache of slow maps is, what it holds; ``clear``.
 
-The cache itself (files/cache.py) is silent: a problem with it only means that maps
-are built again. ``bumpdemo cache info`` is where such a problem is shown.
-"""
+The cache itself is silent; ``bumpdemo cache info`` is where a problem with it shows."""
 
 from __future__ import annotations
 

@@ -55,8 +55,7 @@ PROG = "bumpdemo"
 T = TypeVar("T")
 
 
-#: The short form of an option, wherever a command has the long one (added by
-#: :meth:`OneLineParser.add_argument`, so that every command spells them alike).
+#: The short form of an option, added wherever a command has the long one.
 SHORT_OPTIONS = {"--out": "-o", "--technique": "-t", "--size": "-s", "--verbose": "-v"}
 
 
@@ -136,8 +135,7 @@ class OneLineParser(argparse.ArgumentParser):
         self.error(f"unrecognized arguments: {' '.join(extras)}")
 
 
-#: A run of this many characters without a space in a message is a value someone passed
-#: (a path, a number): it is cut (:func:`bumpdemo.errors.clip`) so the line stays short.
+#: A run of this many characters without a space in a message (a value passed) is cut.
 LONG_WORD = 200
 #: And no message line is longer than this, whatever it holds.
 MAX_LINE = 2000
@@ -339,9 +337,8 @@ def error_text(exc: BaseException, stdout: bool = False) -> str:
 
 def argument_type(parse: Callable[[str], T], message: str | None = None
                   ) -> Callable[[str], T]:
-    """``parse`` as an argparse ``type=``: its BumpdemoError or ValueError becomes
-    argparse's one-line usage error, with its own text or ``message`` (``{shown}``: the
-    value), never argparse's "invalid <function> value"."""
+    """``parse`` as an argparse ``type=``: its BumpdemoError or ValueError is a usage
+    error with its own text or ``message`` (``{shown}``: the value)."""
 
     @functools.wraps(parse)
     def checked(text: str) -> T:
@@ -385,8 +382,7 @@ def frame_count(maximum: int, option: str = "frames") -> Callable[[str], int]:
 
 
 def parse_vec3(text: str) -> tuple[float, float, float]:
-    """``"1,2,3"`` → (1.0, 2.0, 3.0), finite numbers only (the grammar of
-    :data:`bumpdemo.scene.NUMBER_PATTERN`, as ``--set``)."""
+    """``"1,2,3"`` → (1.0, 2.0, 3.0), finite numbers only (as ``--set`` reads them)."""
     vec = _numbers(text)
     if len(vec) != 3 or not all(math.isfinite(x) for x in vec):
         raise argparse.ArgumentTypeError(f"expected three finite numbers X,Y,Z, got "
@@ -456,10 +452,8 @@ BACKEND_HELP = (f"headless GL backend (default: auto = {', then '.join(BACKENDS)
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
-    """The scene options every rendering subcommand takes: --scene, --set and the three
-    most used fields as options of their own (applied in that order: file, options, --set);
-    and --no-cache (applied by :func:`bumpdemo.cli.main`).
-    """
+    """The scene options every rendering subcommand takes: --scene, --set, the three
+    most used fields (:data:`SCENE_ARGUMENTS`) and --no-cache."""
     group = parser.add_argument_group(
         "scene", "every scene field can be set; `bumpdemo list` shows them with their "
         "types, defaults and ranges")
@@ -511,9 +505,8 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
 
 def scene_inputs(scene: Scene, args: argparse.Namespace | None = None
                  ) -> list[tuple[str, str | Path]]:
-    """Every file a rendering command reads, as :func:`refuse_overwriting_inputs` takes
-    them: the ``--scene`` file, and the height field and colour texture the frame reads
-    (a shipped asset's name stands for its file)."""
+    """Every file a rendering command reads (the ``--scene`` file, the height field and
+    the colour texture), as :func:`refuse_overwriting_inputs` takes them."""
     inputs: list[tuple[str, str | Path]] = []
     source = getattr(args, "scene", None)
     if source is not None:
@@ -529,7 +522,6 @@ def refuse_to_overwrite_an_input(out: OutputTarget | Path, scene: Scene | None,
                                  args: argparse.Namespace | None = None,
                                  inputs: Sequence[tuple[str, str | Path]] = ()) -> None:
     """``--out`` must not be any file the command reads (:func:`scene_inputs`, and any
-    other ``inputs``, e.g. the combiners script), under any spelling, symlink or hard
-    link."""
+    other ``inputs``)."""
     found = [] if scene is None else scene_inputs(scene, args)
     refuse_overwriting_inputs([out], [*found, *inputs])

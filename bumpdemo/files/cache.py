@@ -15,6 +15,7 @@ import stat
 import sys
 import zlib
 from collections.abc import Sequence
+from contextlib import suppress
 from dataclasses import dataclass
 from hashlib import blake2b
 from pathlib import Path
@@ -188,10 +189,8 @@ def load(key: str) -> list[np.ndarray] | None:
         os.close(fd)
     arrays = decode_entry(data, key)
     if arrays is not None:
-        try:
+        with suppress(OSError):
             os.utime(path)  # recently used
-        except OSError:
-            pass
     return arrays
 
 
@@ -272,10 +271,8 @@ def info() -> CacheInfo:
     entries = _entries(folder) if folder is not None else []
     size = 0
     for entry in entries:
-        try:
+        with suppress(OSError):
             size += entry.stat(follow_symlinks=False).st_size
-        except OSError:
-            pass
     if _disabled:
         state = "off (--no-cache)"
     elif not cache_enabled():

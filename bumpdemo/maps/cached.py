@@ -149,8 +149,9 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
                 ("file digest", identity), lambda: file_digest(Path(identity[0]))))
             key = f"{code_version()} {name} {content} {params!r}" if content else None
         found = disk.load(key) if key else None
-        try:
-            if found is not None and expect(found, _source_size(source, identity, params[0])):
+        try:  # no entry of a source whose size is unknown passes
+            size = None if found is None else _source_size(source, identity, params[0])
+            if found is not None and (size or source is None) and expect(found, size):
                 return found
         except (ValueError, TypeError, IndexError, MemoryError):
             pass
@@ -202,14 +203,14 @@ def heightfield_of(source: Source, max_side: int | None = None) -> np.ndarray:
     """:func:`~bumpdemo.maps.heightfield.load_heightfield`, kept."""
     return _map("height", source, (max_side,),
                 lambda: [load_heightfield(source, max_side)],
-                lambda a, size: size is not None and expected.height_field(a, size))[0]
+                expected.height_field)[0]
 
 
 def color_texture_of(source: Source, max_side: int | None = None) -> np.ndarray:
     """:func:`~bumpdemo.maps.heightfield.load_color_texture`, kept."""
     return _map("color", source, (max_side,),
                 lambda: [load_color_texture(source, max_side)],
-                lambda a, size: size is not None and expected.color_texture(a, size))[0]
+                expected.color_texture)[0]
 
 
 def normal_map_chain(source: Source, max_side: int | None, scale: float, mode: str
@@ -219,8 +220,7 @@ def normal_map_chain(source: Source, max_side: int | None, scale: float, mode: s
     return _map("normal-chain", source, (max_side, repr(float(scale)), mode),
                 lambda height: mipmaps.normal_map_mip_chain(
                     normalmap.normal_map_rgba(height, scale), mode),
-                lambda levels, size: size is not None
-                and expected.normal_chain(levels, size, mode), of_height=True)
+                lambda levels, size: expected.normal_chain(levels, size, mode), of_height=True)
 
 
 def float_normal_chain(source: Source, max_side: int | None, scale: float
@@ -229,8 +229,7 @@ def float_normal_chain(source: Source, max_side: int | None, scale: float
     return _map("float-normal-chain", source, (max_side, repr(float(scale))),
                 lambda height: mipmaps.float_mip_chain(
                     normalmap.normal_map(height, scale).vectors),
-                lambda levels, size: size is not None
-                and expected.float_normal_chain(levels, size), of_height=True)
+                expected.float_normal_chain, of_height=True)
 
 
 def cube_map_faces(size: int) -> np.ndarray:
@@ -251,7 +250,7 @@ def emboss_chains(source: Source, max_side: int | None, half_intensity: bool = T
         return [*bumps, *inverted]
 
     levels = _map("emboss", source, (max_side, half_intensity, quantized), build,
-                  lambda a, size: size is not None and expected.emboss_chains(
-                      a, size, half_intensity, quantized), of_height=True)
+                  lambda a, size: expected.emboss_chains(a, size, half_intensity, quantized),
+                  of_height=True)
     n = len(levels) // 2
     return levels[:n], levels[n:]

@@ -1,9 +1,7 @@
 """dot3's passes as the renderer draws them: each pass's GLSL and draw state.
 
-Plain data compiled from the pass plan (.program) by the combiner compiler, once per
-settings and process, kept in the one memo of derived values (maps/cached.py); never
-stored on disk. Must not touch GL.
-"""
+Plain data compiled from the pass plan (.program) once per settings and process, kept
+in the memo of maps/cached.py; never stored on disk. Must not touch GL."""
 
 from __future__ import annotations
 
