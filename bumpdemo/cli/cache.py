@@ -1,6 +1,7 @@
 """``bumpdemo cache``: where the disk cache of slow maps is, what it holds; ``clear``.
 
-The cache itself is silent; ``bumpdemo cache info`` is where a problem with it shows."""
+The cache itself is silent; ``bumpdemo cache info`` is where a problem with it shows.
+"""
 
 from __future__ import annotations
 

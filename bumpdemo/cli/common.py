@@ -105,15 +105,14 @@ class OneLineParser(argparse.ArgumentParser):
         parsed, extras = self.parse_known_args(args, namespace)
         if extras:
             target: OneLineParser = self
-            descended = True
-            while descended:  # down to the (sub-)subcommand that was given: `cache info`
-                descended = False
-                for action in target._actions:
-                    chosen = getattr(parsed, action.dest, None) \
-                        if isinstance(action, argparse._SubParsersAction) else None
-                    if isinstance(chosen, str) and chosen in action.choices:
-                        target, descended = action.choices[chosen], True
-                        break
+            while True:  # down to the (sub-)subcommand that was given: `cache info`
+                given = [a.choices[name] for a in target._actions
+                         if isinstance(a, argparse._SubParsersAction)
+                         and isinstance(name := getattr(parsed, a.dest, None), str)
+                         and name in a.choices]
+                if not given:
+                    break
+                target = given[0]
             target.unknown_option_error(extras)
         return parsed
 

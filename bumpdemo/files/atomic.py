@@ -2,8 +2,7 @@
 
 Each file is written to a temporary ``.bumpdemo-XXXXXXXX.tmp`` in its folder, fsynced,
 then renamed onto its name (``os.replace``); a set is renamed only once all are written.
-Targets come checked and resolved (:func:`bumpdemo.files.outputs.check_output_file`):
-this module follows no symlinks and must not decide where a file goes.
+Targets come checked and resolved: this module must not decide where a file goes.
 """
 
 from __future__ import annotations

@@ -92,11 +92,8 @@ def _fd_open(fd: int) -> bool:
 
 
 def open_regular(path: str | os.PathLike[str]) -> int:
-    """An open read-only descriptor of ``path``, which must be a regular file.
-
-    Opened with ``O_NONBLOCK`` so a FIFO cannot block, then checked on the descriptor
-    itself (``fstat``): race-free. The caller closes it.
-    """
+    """An open read-only descriptor of ``path``, which must be a regular file (checked
+    on the descriptor, opened ``O_NONBLOCK``: a FIFO cannot block). The caller closes it."""
     flags = os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0)
     try:
         fd = os.open(path, flags)
@@ -111,8 +108,7 @@ def open_regular(path: str | os.PathLike[str]) -> int:
         if not stat.S_ISREG(st.st_mode):
             raise BumpdemoError(f"{path}: is {describe_mode(st.st_mode)}, not a regular file; "
                                 "give a file (or - for stdin)")
-        # Left non-blocking: ordinary files ignore it, and a "file" that would block a
-        # read (/proc/kmsg) then fails at once instead of hanging.
+        # Left non-blocking: a "file" whose read would block (/proc/kmsg) fails at once.
     except BaseException:
         os.close(fd)
         raise

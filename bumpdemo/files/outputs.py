@@ -13,6 +13,7 @@ import os
 import stat
 import sys
 from collections.abc import Iterable, Sequence
+from contextlib import suppress
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,7 +30,7 @@ __all__ = ["MAX_SIDE", "STDOUT", "OutputTarget", "check_output", "check_output_f
            "check_picture_size", "emit", "encode_image",
            "folder_write_problem", "GIF_MAX_FPS", "image_format", "protect_std_fds",
            "refuse_overwriting_inputs", "silence_stdout", "writable_extensions",
-           "stdout_closed", "video_hint", "write_bytes", "write_files", "write_image", "write_new",
+           "video_hint", "write_bytes", "write_files", "write_image", "write_new",
            "write_text"]
 
 STDOUT = "-"
@@ -54,12 +55,10 @@ def protect_std_fds() -> None:
 
 def silence_stdout() -> None:
     """After stdout failed: point it at /dev/null so that the exit flush cannot fail again."""
-    try:
+    with suppress(OSError):
         null = os.open(os.devnull, os.O_WRONLY)
         os.dup2(null, 1)
         os.close(null)
-    except OSError:
-        pass
 
 
 #: The exit status when the reader went away (``| head -1``): 128 + SIGPIPE, as ``cat``.
@@ -71,17 +70,12 @@ class ReaderGone(Exception):  # noqa: N818 (not an error of the user: a quiet ex
     :data:`EXIT_CLOSED_PIPE` (:func:`bumpdemo.cli.common.guarded` does)."""
 
 
-def stdout_closed() -> bool:
-    """Whether stdout was closed when the command started (``>&-``)."""
-    return 1 in _CLOSED_AT_START or sys.stdout is None
-
-
 def write_text(text: str, *, end: str = "\n", after: str = "", required: bool = True,
                names: bool = False) -> None:
     """The one writer of text on stdout, flushed at once. A closed pipe raises
     :class:`ReaderGone`; a full stdout, or one closed at start (unless not ``required``),
     a BumpdemoError ending in ``after``. ``names``: unencodable text as fs bytes."""
-    if stdout_closed():
+    if 1 in _CLOSED_AT_START or sys.stdout is None:  # closed at start (``>&-``)
         if not required:
             return
         raise BumpdemoError(f"stdout is closed; nothing can be written to it{after}")
@@ -120,7 +114,6 @@ COMMON_FORMATS: dict[str, tuple[str, str, tuple[str, ...]]] = {
     "WEBP": (".webp", "WebP", ()), "BMP": (".bmp", "Bmp", ()), "TGA": (".tga", "Tga", ()),
     "TIFF": (".tif", "Tiff", (".tiff",)), "GIF": (".gif", "Gif", ()), "PPM": (".ppm", "Ppm", ()),
 }
-_COMMON = tuple(ext for ext, _, _ in COMMON_FORMATS.values())
 #: Extension → plugin, for the common formats' extensions.
 _PLUGINS = {e: plugin for ext, plugin, more in COMMON_FORMATS.values() for e in (ext, *more)}
 #: Video containers Pillow does not write: refused with the way to get one (ffmpeg).
@@ -205,7 +198,7 @@ def image_format(path: str | os.PathLike[str], frames: bool = False) -> str:
         kind = "an animation" if frames else "a picture"
         what = f"extension {ext}" if ext else "no extension"
         known = writable_extensions(frames)
-        common = [e for e in _COMMON if e in known]
+        common = [ext for ext, _, _ in COMMON_FORMATS.values() if ext in known]
         more = len(known) - len(common)
         others = ", ".join(e for e in known if e not in common)
         video = f"; {video_hint(path)}" if frames and ext in VIDEO_EXTENSIONS else ""
@@ -452,16 +445,6 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     return Path(os.fspath(path))
 
 
-def _write_stdout(data: bytes) -> None:
-    try:
-        if sys.stdout is not None:
-            sys.stdout.flush()
-        atomic.write_all(1, data)
-    except OSError as exc:
-        silence_stdout()
-        raise BumpdemoError(f"stdout: cannot write the picture ({os_reason(exc)})") from None
-
-
 def write_image(image: np.ndarray | Sequence[np.ndarray],
                 target: OutputTarget | str | os.PathLike[str], *, flip: bool = False,
                 fps: float = 25.0) -> OutputTarget:
@@ -476,7 +459,14 @@ def write_image(image: np.ndarray | Sequence[np.ndarray],
         check_picture_size(target, w, h, hint="choose another extension")
     data = encode_image(image, target.format, flip=flip, fps=fps)
     if target.path is None:
-        _write_stdout(data)
+        try:
+            if sys.stdout is not None:
+                sys.stdout.flush()
+            atomic.write_all(1, data)
+        except OSError as exc:
+            silence_stdout()
+            raise BumpdemoError(f"stdout: cannot write the picture ({os_reason(exc)})"
+                                ) from None
     else:
         write_files({target.path: data})
     return target

@@ -1,7 +1,6 @@
 """Whether a folder can hold new files: found or creatable, a folder, writable, with room.
 
-One check for every folder a cache writes to (this project's, Mesa's shader cache), so
-that a problem is found before writing rather than as a failed write or a SIGBUS.
+One check for every folder a cache writes to (this project's, Mesa's shader cache).
 Must not create anything that stays (the write probe is removed at once).
 """
 

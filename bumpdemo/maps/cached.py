@@ -1,9 +1,8 @@
 """The process's one in-memory cache of derived values: maps, and dot3's pass recipes.
 
-Each value is built once per key (what defines it: the builder, its inputs, its
-parameters). A map whose build took at least MIN_DISK_SECONDS is also kept in the disk
-store (files/cache.py), keyed by its inputs' content and the builders' source; a later
-run uses an entry only if it is what the builder makes (maps/expected.py). No GL here.
+Each value is built once per key (what defines it). A map slow to build is also kept
+in the disk store (files/cache.py), used only if it is what the builder makes
+(maps/expected.py). No GL here.
 """
 
 from __future__ import annotations

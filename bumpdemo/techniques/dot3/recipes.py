@@ -1,7 +1,8 @@
 """dot3's passes as the renderer draws them: each pass's GLSL and draw state.
 
 Plain data compiled from the pass plan (.program) once per settings and process, kept
-in the memo of maps/cached.py; never stored on disk. Must not touch GL."""
+in the memo of maps/cached.py; never stored on disk. Must not touch GL.
+"""
 
 from __future__ import annotations
 
