@@ -239,7 +239,9 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
         options.update({"lossless": False, "quality": 90, "method": 4} if animation
                        else {"lossless": True})
     if animation:
+        delay = max(1, round(1000 / fps))
         if fmt == "GIF":
+            delay = max(GIF_MIN_DELAY_MS, delay)  # browsers slow shorter ones to 100 ms
             # One adaptive palette for the whole loop (no flicker between frames), made
             # from up to 16 of its frames side by side so that every frame's colours count.
             step = max(1, len(images) // 16)
@@ -253,15 +255,16 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
             palette = strip.quantize(colors=255, method=Image.Quantize.MEDIANCUT)
             images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
             options.update(optimize=False, disposal=1)
-        delay = max(1, round(1000 / fps))
-        if fmt == "GIF":  # browsers slow shorter GIF delays to 100 ms
-            delay = max(GIF_MIN_DELAY_MS, delay)
         options.update(save_all=True, append_images=images[1:], loop=0, duration=delay)
+    w, h = images[0].size
+    side = MAX_SIDE.get(fmt)
+    if side is not None and (w > side or h > side):  # Pillow would shrink it, silently
+        raise BumpdemoError(f"cannot write a {w}x{h} picture as {fmt}: it holds at most "
+                            f"{side}x{side} pixels; choose another extension, such as .png")
     try:
         _save(images[0], buf, fmt, options)
     except (OSError, ValueError, KeyError, TypeError) as exc:
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        w, h = images[0].size
         raise BumpdemoError(f"cannot write a {w}x{h} {images[0].mode} picture as {fmt} "
                             f"({reason}); choose another extension, such as .png") from None
     return buf.getvalue()
