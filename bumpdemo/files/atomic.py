@@ -2,8 +2,7 @@
 
 Each file is written to a temporary ``.bumpdemo-XXXXXXXX.tmp`` in its folder, fsynced,
 then renamed onto its name (``os.replace``); a set is renamed only once all are written.
-Targets come checked and resolved (:func:`bumpdemo.files.outputs.check_output_file`):
-this module follows no symlinks and must not decide where a file goes.
+Targets come checked and resolved: this module must not decide where a file goes.
 """
 
 from __future__ import annotations
@@ -21,21 +20,19 @@ from pathlib import Path
 from ..errors import BumpdemoError
 from .inputs import describe_mode, os_reason
 
-_HELD = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP"))
-              if s is not None)
+SIGNALS = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP"))
+                if s is not None)
 
 
 @contextmanager
 def signals_held() -> Iterator[None]:
-    """Hold SIGINT/SIGTERM/SIGHUP back while a set of files is renamed (delivered after),
-    so that a signal cannot leave some files of the set new and others old. Python-level
-    handlers, not a thread's signal mask: the kernel may hand a process-directed signal
-    to any thread (a driver's), and Python runs its handler in the main thread anyway."""
+    """Hold :data:`SIGNALS` back (delivered after) while a set of files is renamed, by
+    Python-level handlers: the kernel may hand a signal to any thread's mask."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     caught: list[int] = []
-    old = {s: signal.signal(s, lambda signum, frame: caught.append(signum)) for s in _HELD}
+    old = {s: signal.signal(s, lambda signum, frame: caught.append(signum)) for s in SIGNALS}
     try:
         yield
     finally:
@@ -121,43 +118,21 @@ def folder_write_problem(folder: Path, *, as_folder: bool = False) -> str | None
     return None
 
 
-def _make_folders(folders: Sequence[Path], made: list[Path]) -> None:
-    """Create each folder and its missing parents, recording each one made in ``made``."""
-    for folder in folders:
-        for p in reversed([p for p in (folder, *folder.parents) if not p.exists()]):
-            try:
-                p.mkdir()
-            except OSError as exc:
-                raise BumpdemoError(f"{p}: cannot create the folder ({os_reason(exc)}); "
-                                    "choose another output path") from None
-            made.append(p)
-
-
-def _check_regular(target: Path) -> None:
-    """The target is still a regular file or absent (it may have been swapped since it
-    was checked); a one-line error otherwise."""
-    try:
-        st = os.lstat(target)
-    except FileNotFoundError:
-        return
-    except OSError as exc:
-        raise BumpdemoError(f"{target}: cannot be replaced ({os_reason(exc)}); nothing "
-                            "was written") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise BumpdemoError(f"{target}: cannot be replaced (it became "
-                            f"{describe_mode(st.st_mode)}); nothing was written")
-
-
 def write_files(files: Mapping[Path, bytes], make_folders: Sequence[Path] = (), *,
                 durable: bool = True) -> list[Path]:
-    """Write every file, all or nothing: ``files`` maps checked regular-file paths to
-    their bytes; all are written aside, then renamed into place with signals held.
-    ``make_folders`` are created first and removed again on failure. ``durable=False``
-    skips the fsync, for files rebuilt when lost (a cache)."""
+    """Write every file (checked path → bytes), all or nothing, renamed into place with
+    signals held; ``make_folders`` first (removed on failure); ``durable``: fsync."""
     made: list[Path] = []
     temps: dict[Path, Path] = {}
     try:
-        _make_folders(make_folders, made)
+        for folder in make_folders:  # each with its missing parents, each one made kept
+            for p in reversed([p for p in (folder, *folder.parents) if not p.exists()]):
+                try:
+                    p.mkdir()
+                except OSError as exc:
+                    raise BumpdemoError(f"{p}: cannot create the folder ({os_reason(exc)}); "
+                                        "choose another output path") from None
+                made.append(p)
         for target, data in files.items():
             try:
                 temps[target] = _write_aside(target.parent, data, _stat(target), durable)
@@ -165,8 +140,17 @@ def write_files(files: Mapping[Path, bytes], make_folders: Sequence[Path] = (), 
                 raise BumpdemoError(f"{target}: writing failed ({os_reason(exc)}); nothing "
                                     "was written, choose another output path") from None
         with signals_held():
-            for target in temps:
-                _check_regular(target)
+            for target in temps:  # still a regular file or absent (not swapped since)
+                try:
+                    st = os.lstat(target)
+                except FileNotFoundError:
+                    continue
+                except OSError as exc:
+                    raise BumpdemoError(f"{target}: cannot be replaced ({os_reason(exc)}); "
+                                        "nothing was written") from None
+                if not stat.S_ISREG(st.st_mode):
+                    raise BumpdemoError(f"{target}: cannot be replaced (it became "
+                                        f"{describe_mode(st.st_mode)}); nothing was written")
             for target, temp in list(temps.items()):
                 try:
                     os.replace(temp, target)
@@ -204,9 +188,8 @@ def _create_exclusive(path: Path, data: bytes) -> bool:
 
 
 def write_new(data: bytes, candidates: Iterable[Path]) -> Path:
-    """Write ``data`` under the first of ``candidates`` (one folder) that does not exist,
-    never replacing anything, also against a racing process: the complete temporary is
-    hard-linked to the name, which fails if the name is taken. Nothing is left behind."""
+    """Write ``data`` under the first free name of ``candidates`` (one folder), never
+    replacing anything: the complete temporary is hard-linked to the name."""
     names = iter(candidates)
     first = next(names)
     problem = folder_write_problem(first.parent)

@@ -15,6 +15,7 @@ import stat
 import sys
 import zlib
 from collections.abc import Sequence
+from contextlib import suppress
 from dataclasses import dataclass
 from hashlib import blake2b
 from pathlib import Path
@@ -58,8 +59,7 @@ def _home() -> Path | None:
 
 def cache_folder() -> Path | None:
     """``$BUMPDEMO_CACHE_DIR``, else ``$XDG_CACHE_HOME/bumpdemo``, else the platform's
-    cache folder; None where no home folder is known (a missing one is never created:
-    :func:`make_folder`)."""
+    cache folder; None where no home folder is known."""
     explicit = os.environ.get("BUMPDEMO_CACHE_DIR")
     if explicit:
         return Path(explicit)
@@ -74,12 +74,6 @@ def cache_folder() -> Path | None:
     if sys.platform == "darwin":
         return home / "Library" / "Caches" / "bumpdemo"
     return home / ".cache" / "bumpdemo"
-
-
-def storage_problem(folder: Path) -> str | None:
-    """Why no entry can be stored in ``folder`` (not a folder, not writable, a name too
-    long, a full disk, inside a missing home); None if entries can be stored."""
-    return folder_problem(folder, min_free=MIN_FREE, keep_out=_home())
 
 
 def make_folder(folder: Path) -> None:
@@ -111,10 +105,8 @@ def encode_entry(key: str, arrays: Sequence[np.ndarray]) -> bytes:
 
 
 def decode_entry(data: bytes | bytearray, key: str) -> list[np.ndarray] | None:
-    """The arrays of an entry written for ``key``, or None if anything about it is wrong
-    (another key or format, a header not as encode_entry writes it, a short or damaged
-    payload). The arrays are writable, like freshly built ones: views of ``data`` if it
-    is a bytearray. What they hold is the caller's to check (maps/expected.py)."""
+    """The (writable) arrays of an entry written for ``key``, or None if anything about
+    its form is wrong; what they hold is the caller's to check (maps/expected.py)."""
     try:
         if bytes(data[:len(MAGIC)]) != MAGIC:
             return None
@@ -137,35 +129,20 @@ def decode_entry(data: bytes | bytearray, key: str) -> list[np.ndarray] | None:
                                         offset=offset).reshape(shape))
             offset += nbytes
         return arrays if offset == len(buffer) else None  # nothing left over
-    except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError):
+    except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError,
+            RecursionError):  # json nested deeper than the stack
         return None
 
 
 #: The longest header read: a real one (a key, a few dozen array specs) is under 4 KiB.
 MAX_HEADER = 1 << 16
-#: How deep encode_entry's header nests: {"arrays": [{"shape": [ ]}]}.
-_MAX_DEPTH = 4
-_NESTING = np.zeros(256, np.int8)
-_NESTING[[ord("["), ord("{")]] = 1
-_NESTING[[ord("]"), ord("}")]] = -1
-_QUOTE, _BACKSLASH = ord('"'), ord("\\")
 _HEADER_KEYS = {"format", "key", "arrays", "crc32"}
 _SPEC_KEYS = {"dtype", "shape", "nbytes"}
 
 
 def _header(text: bytes) -> dict | None:
-    """The header if it is the flat object encode_entry writes, else None. Its nesting
-    is measured outside strings before json (which recurses) parses it; then each field
-    must have its type, each shape at most 4 sides."""
-    b = np.frombuffer(text, np.uint8)
-    at = np.arange(b.size)
-    # a quote ends or starts a string unless an odd run of backslashes comes before it
-    plain = np.maximum.accumulate(np.where(b != _BACKSLASH, at, -1))
-    run = at - 1 - np.concatenate(([-1], plain[:-1]))
-    quote = (b == _QUOTE) & (run % 2 == 0)
-    outside = (np.cumsum(quote) % 2 == 0) & ~quote
-    if np.cumsum(_NESTING[b] * outside).max(initial=0) > _MAX_DEPTH:
-        return None
+    """The header if it is the flat object encode_entry writes (each field of its type,
+    each shape at most 4 sides), else None."""
     header = json.loads(text.decode("ascii"))
     if (not isinstance(header, dict) or header.keys() != _HEADER_KEYS
             or not isinstance(header["key"], str) or not isinstance(header["arrays"], list)
@@ -212,10 +189,8 @@ def load(key: str) -> list[np.ndarray] | None:
         os.close(fd)
     arrays = decode_entry(data, key)
     if arrays is not None:
-        try:
+        with suppress(OSError):
             os.utime(path)  # recently used
-        except OSError:
-            pass
     return arrays
 
 
@@ -296,10 +271,8 @@ def info() -> CacheInfo:
     entries = _entries(folder) if folder is not None else []
     size = 0
     for entry in entries:
-        try:
+        with suppress(OSError):
             size += entry.stat(follow_symlinks=False).st_size
-        except OSError:
-            pass
     if _disabled:
         state = "off (--no-cache)"
     elif not cache_enabled():
@@ -307,7 +280,7 @@ def info() -> CacheInfo:
     elif folder is None:
         state = "not usable (no home folder is known); maps are built every time"
     else:
-        problem = storage_problem(folder)
+        problem = folder_problem(folder, min_free=MIN_FREE, keep_out=_home())
         state = (f"on, but nothing can be stored ({problem}); maps are built every time"
                  if problem else "on")
     return CacheInfo(folder, len(entries), size, MAX_BYTES, state)

@@ -13,6 +13,7 @@ import os
 import stat
 import sys
 from collections.abc import Iterable, Sequence
+from contextlib import suppress
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,9 +28,9 @@ from .inputs import describe_mode, is_stdin, os_reason
 __all__ = ["MAX_SIDE", "STDOUT", "OutputTarget", "check_output", "check_output_file",
            "EXIT_CLOSED_PIPE", "GIF_MIN_DELAY_MS", "ReaderGone", "VIDEO_EXTENSIONS",
            "check_picture_size", "emit", "encode_image",
-           "folder_write_problem", "gif_fps_limit", "image_format", "protect_std_fds",
+           "folder_write_problem", "GIF_MAX_FPS", "image_format", "protect_std_fds",
            "refuse_overwriting_inputs", "silence_stdout", "writable_extensions",
-           "stdout_closed", "video_hint", "write_bytes", "write_files", "write_image", "write_new",
+           "video_hint", "write_bytes", "write_files", "write_image", "write_new",
            "write_text"]
 
 STDOUT = "-"
@@ -54,17 +55,13 @@ def protect_std_fds() -> None:
 
 def silence_stdout() -> None:
     """After stdout failed: point it at /dev/null so that the exit flush cannot fail again."""
-    try:
+    with suppress(OSError):
         null = os.open(os.devnull, os.O_WRONLY)
         os.dup2(null, 1)
         os.close(null)
-    except OSError:
-        pass
 
 
-#: The exit status of a command whose reader went away (``bumpdemo list | head -1``):
-#: 128 + SIGPIPE, what a shell reports for a Unix tool that SIGPIPE stopped, so that
-#: ``set -o pipefail`` scripts see bumpdemo as they see ``cat``. Nothing is printed.
+#: The exit status when the reader went away (``| head -1``): 128 + SIGPIPE, as ``cat``.
 EXIT_CLOSED_PIPE = 128 + 13
 
 
@@ -73,19 +70,12 @@ class ReaderGone(Exception):  # noqa: N818 (not an error of the user: a quiet ex
     :data:`EXIT_CLOSED_PIPE` (:func:`bumpdemo.cli.common.guarded` does)."""
 
 
-def stdout_closed() -> bool:
-    """Whether stdout was closed when the command started (``>&-``)."""
-    return 1 in _CLOSED_AT_START or sys.stdout is None
-
-
 def write_text(text: str, *, end: str = "\n", after: str = "", required: bool = True,
                names: bool = False) -> None:
     """The one writer of text on stdout, flushed at once. A closed pipe raises
-    :class:`ReaderGone` (a quiet exit); a full stdout, or one closed at start, is a
-    one-line :class:`BumpdemoError` with ``after`` added (no error with
-    ``required=False``). ``names=True``: text stdout cannot encode is written as the
-    file system's bytes."""
-    if stdout_closed():
+    :class:`ReaderGone`; a full stdout, or one closed at start (unless not ``required``),
+    a BumpdemoError ending in ``after``. ``names``: unencodable text as fs bytes."""
+    if 1 in _CLOSED_AT_START or sys.stdout is None:  # closed at start (``>&-``)
         if not required:
             return
         raise BumpdemoError(f"stdout is closed; nothing can be written to it{after}")
@@ -118,27 +108,22 @@ def emit(line: str) -> None:
 
 
 # ---------------------------------------------------------------------------- formats
-#: The common formats, in the order messages name them: Pillow format → (its usual
-#: extension, its plugin module ``PIL.<name>ImagePlugin``, its other extensions).
+#: Pillow format → (usual extension, plugin ``PIL.<name>ImagePlugin``, other extensions).
 COMMON_FORMATS: dict[str, tuple[str, str, tuple[str, ...]]] = {
     "PNG": (".png", "Png", (".apng",)), "JPEG": (".jpg", "Jpeg", (".jpeg",)),
     "WEBP": (".webp", "WebP", ()), "BMP": (".bmp", "Bmp", ()), "TGA": (".tga", "Tga", ()),
     "TIFF": (".tif", "Tiff", (".tiff",)), "GIF": (".gif", "Gif", ()), "PPM": (".ppm", "Ppm", ()),
 }
-_COMMON = tuple(ext for ext, _, _ in COMMON_FORMATS.values())
 #: Extension → plugin, for the common formats' extensions.
 _PLUGINS = {e: plugin for ext, plugin, more in COMMON_FORMATS.values() for e in (ext, *more)}
-#: Video containers Pillow does not write: an animation asked for in one of them is
-#: refused with the way to get it (an animated PNG, lossless, converted by ffmpeg).
+#: Video containers Pillow does not write: refused with the way to get one (ffmpeg).
 VIDEO_EXTENSIONS = (".mp4", ".m4v", ".mov", ".mkv", ".webm", ".avi")
-#: The shortest GIF frame delay browsers play as written; shorter ones (10 ms, ``--fps
-#: 100``) they slow to 100 ms. GIF delays are whole hundredths of a second.
+#: The shortest GIF frame delay browsers play as written (shorter ones: 100 ms).
 GIF_MIN_DELAY_MS = 20
 
 
-def gif_fps_limit() -> float:
-    """The highest frame rate a GIF plays at as written (50 fps: 20 ms a frame)."""
-    return 1000 / GIF_MIN_DELAY_MS
+#: The highest frame rate a GIF plays at as written (50 fps).
+GIF_MAX_FPS = 1000 / GIF_MIN_DELAY_MS
 
 
 def video_hint(path: str | os.PathLike[str]) -> str:
@@ -148,9 +133,7 @@ def video_hint(path: str | os.PathLike[str]) -> str:
             f"and convert it: ffmpeg -f apng -i {stem} -pix_fmt yuv420p {path}")
 
 
-#: Extensions Pillow writes as something other than what they name, so the file would
-#: not hold the frame as the name says: refused, with the reason (tests/test_hostile3_io.py
-#: writes every other extension at 600x600 and reads it back at that size and mode).
+#: Extensions Pillow writes as something other than what they name: refused, with why.
 MISLEADING_EXTENSIONS = {
     ".pfm": "Pillow writes it as an 8-bit PPM (P6), not as PFM's 32-bit floats",
     ".pbm": "Pillow writes it as a colour PPM (P6), not as PBM's 1-bit bitmap",
@@ -174,8 +157,7 @@ def writable_extensions(frames: bool = False) -> list[str]:
 
 
 def _load_plugin(ext: str) -> None:
-    """Register the Pillow plugin for ``ext``: that one alone for a common format, else
-    preinit()'s five; never init()'s forty (tests/test_startup.py checks the mapping)."""
+    """Register the Pillow plugin for ``ext`` alone for a common format, else preinit()'s."""
     name = _PLUGINS.get(ext)
     if name is not None:
         try:
@@ -187,9 +169,8 @@ def _load_plugin(ext: str) -> None:
 
 
 def _save(image: Image.Image, buf: io.BytesIO, fmt: str, options: dict[str, object]) -> None:
-    """``image.save(buf, format=fmt)``, without the five plugins Pillow's save() imports
-    whenever it is given a format: for a common format the buffer is given a file name
-    of that format's extension instead, and Pillow imports that one plugin."""
+    """``image.save(buf, format=fmt)``, a common format named by the buffer's file name
+    (then Pillow imports that plugin alone, not the five a format argument imports)."""
     ext = COMMON_FORMATS[fmt][0] if fmt in COMMON_FORMATS else None
     if ext is not None:
         _load_plugin(ext)
@@ -217,7 +198,7 @@ def image_format(path: str | os.PathLike[str], frames: bool = False) -> str:
         kind = "an animation" if frames else "a picture"
         what = f"extension {ext}" if ext else "no extension"
         known = writable_extensions(frames)
-        common = [e for e in _COMMON if e in known]
+        common = [ext for ext, _, _ in COMMON_FORMATS.values() if ext in known]
         more = len(known) - len(common)
         others = ", ".join(e for e in known if e not in common)
         video = f"; {video_hint(path)}" if frames and ext in VIDEO_EXTENSIONS else ""
@@ -258,7 +239,9 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
         options.update({"lossless": False, "quality": 90, "method": 4} if animation
                        else {"lossless": True})
     if animation:
+        delay = max(1, round(1000 / fps))
         if fmt == "GIF":
+            delay = max(GIF_MIN_DELAY_MS, delay)  # browsers slow shorter ones to 100 ms
             # One adaptive palette for the whole loop (no flicker between frames), made
             # from up to 16 of its frames side by side so that every frame's colours count.
             step = max(1, len(images) // 16)
@@ -272,9 +255,6 @@ def encode_image(image: np.ndarray | Sequence[np.ndarray], fmt: str = "PNG", *,
             palette = strip.quantize(colors=255, method=Image.Quantize.MEDIANCUT)
             images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
             options.update(optimize=False, disposal=1)
-        delay = max(1, round(1000 / fps))
-        if fmt == "GIF":  # browsers slow shorter GIF delays to 100 ms
-            delay = max(GIF_MIN_DELAY_MS, delay)
         options.update(save_all=True, append_images=images[1:], loop=0, duration=delay)
     w, h = images[0].size
     side = MAX_SIDE.get(fmt)
@@ -313,16 +293,11 @@ def _real_target(path: Path) -> Path:
     followed (even to a target that does not exist yet), hop by hop."""
     for _ in range(40):
         try:
-            st = os.lstat(path)
+            if not stat.S_ISLNK(os.lstat(path).st_mode):
+                return path
+            path = path.parent / os.readlink(path)
         except FileNotFoundError:
             return path
-        except OSError as exc:
-            raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
-                                ) from None
-        if not stat.S_ISLNK(st.st_mode):
-            return path
-        try:
-            path = path.parent / os.readlink(path)
         except OSError as exc:
             raise BumpdemoError(f"{path}: cannot be used as output ({os_reason(exc)})"
                                 ) from None
@@ -334,14 +309,9 @@ def refuse_overwriting_inputs(
         outputs: Iterable[OutputTarget | str | os.PathLike[str] | None],
         inputs: Iterable[tuple[str, str | os.PathLike[str] | None]], *,
         option: str = "--out") -> None:
-    """Refuse, before any work, a command whose output would replace one of its inputs.
-
-    ``outputs``: the targets or paths it writes (None skipped); ``inputs``: ``(what,
-    path)`` for each file it reads, ``what`` naming it for the message (None skipped; a
-    stdin input is stdin's file). Paths clash when they resolve to one existing file
-    (device and inode: any spelling, symlink or hard link); a missing output loses
-    nothing. Standard output is always checked too, whatever ``outputs`` holds: a picture
-    or a line written there would land in the input (``-o - >> h.png``)."""
+    """Refuse, before any work, an output (None skipped) that is one of the ``(what,
+    path)`` inputs (device and inode: any spelling, symlink or hard link; a stdin input
+    is stdin's file). A regular-file stdout is checked too (``-o - >> h.png``)."""
     read = []
     for what, source in inputs:
         if source is None:
@@ -354,7 +324,16 @@ def refuse_overwriting_inputs(
             read.append((what, source, in_st))
     if not read:
         return
-    _refuse_stdout_onto(read)
+    try:  # a regular-file stdout must not be one of them either
+        out_st = None if 1 in _CLOSED_AT_START else os.fstat(1)
+    except OSError:
+        out_st = None
+    for what, source, in_st in read:
+        if out_st is not None and stat.S_ISREG(out_st.st_mode) \
+                and os.path.samestat(out_st, in_st):
+            shown = "stdin" if is_stdin(source) else os.fspath(source)  # type: ignore[arg-type]
+            raise BumpdemoError(f"stdout is the input {what} ({shown}); refusing to write "
+                                "onto it, redirect stdout to another file")
     for output in outputs:
         if output is None or (isinstance(output, OutputTarget) and output.stdout):
             continue
@@ -369,23 +348,6 @@ def refuse_overwriting_inputs(
                 same = "" if os.fspath(source) == given else f" ({source})"
                 raise BumpdemoError(f"{given}: is the input {what}{same}; refusing to "
                                     f"overwrite it, choose another {option}")
-
-
-def _refuse_stdout_onto(read: list[tuple[str, object, os.stat_result]]) -> None:
-    """Refuse when standard output is a regular file that is one of the inputs read."""
-    if 1 in _CLOSED_AT_START:
-        return
-    try:
-        out_st = os.fstat(1)
-    except OSError:
-        return
-    if not stat.S_ISREG(out_st.st_mode):
-        return
-    for what, source, in_st in read:
-        if os.path.samestat(out_st, in_st):
-            shown = "stdin" if is_stdin(source) else os.fspath(source)  # type: ignore[arg-type]
-            raise BumpdemoError(f"stdout is the input {what} ({shown}); refusing to write "
-                                "onto it, redirect stdout to another file")
 
 
 #: The largest width and height each format can hold, as far as Pillow writes it
@@ -406,8 +368,7 @@ def check_picture_size(target: OutputTarget, width: int, height: int, *,
 
 
 def check_output_file(text: str | os.PathLike[str]) -> Path:
-    """The regular file a write to ``text`` replaces (or creates), checked now, before any
-    work: see the module docstring. Raises a one-line :class:`BumpdemoError`."""
+    """The regular file a write to ``text`` replaces (or creates), checked before any work."""
     given = os.fspath(text)
     if not given:
         raise BumpdemoError("output path is empty; give a file name")
@@ -487,22 +448,11 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     return Path(os.fspath(path))
 
 
-def _write_stdout(data: bytes) -> None:
-    try:
-        if sys.stdout is not None:
-            sys.stdout.flush()
-        atomic.write_all(1, data)
-    except OSError as exc:
-        silence_stdout()
-        raise BumpdemoError(f"stdout: cannot write the picture ({os_reason(exc)})") from None
-
-
 def write_image(image: np.ndarray | Sequence[np.ndarray],
                 target: OutputTarget | str | os.PathLike[str], *, flip: bool = False,
                 fps: float = 25.0) -> OutputTarget:
-    """Write a uint8 picture, or frames (a list: an animation), to ``target`` in the format
-    its extension names; ``-`` is stdout (PNG). ``flip=True`` for GL-row-order arrays.
-    Everything is encoded before anything is touched; the file is replaced atomically."""
+    """Write a uint8 picture, or frames (an animation), to ``target`` (``-``: stdout) in
+    its extension's format, encoded before anything is touched, replaced atomically."""
     frames = not isinstance(image, np.ndarray)
     if not isinstance(target, OutputTarget):
         target = check_output(target, frames=frames)
@@ -512,7 +462,14 @@ def write_image(image: np.ndarray | Sequence[np.ndarray],
         check_picture_size(target, w, h, hint="choose another extension")
     data = encode_image(image, target.format, flip=flip, fps=fps)
     if target.path is None:
-        _write_stdout(data)
+        try:
+            if sys.stdout is not None:
+                sys.stdout.flush()
+            atomic.write_all(1, data)
+        except OSError as exc:
+            silence_stdout()
+            raise BumpdemoError(f"stdout: cannot write the picture ({os_reason(exc)})"
+                                ) from None
     else:
         write_files({target.path: data})
     return target

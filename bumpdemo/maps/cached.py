@@ -1,9 +1,8 @@
 """The process's one in-memory cache of derived values: maps, and dot3's pass recipes.
 
-Each value is built once per key (what defines it: the builder, its inputs, its
-parameters). A map whose build took at least MIN_DISK_SECONDS is also kept in the disk
-store (files/cache.py), keyed by its inputs' content and the builders' source; a later
-run uses an entry only if it is what the builder makes (maps/expected.py). No GL here.
+Each value is built once per key (what defines it). A map slow to build is also kept
+in the disk store (files/cache.py), used only if it is what the builder makes
+(maps/expected.py). No GL here.
 """
 
 from __future__ import annotations
@@ -26,7 +25,7 @@ import PIL.Image
 
 from ..errors import BumpdemoError
 from ..files import cache as disk
-from ..files.inputs import is_stdin
+from ..files.inputs import is_stdin, open_regular
 from . import cubemap, emboss, expected, heightfield, images, mipmaps, normalmap
 from .heightfield import Source, load_color_texture, load_heightfield, resolve_source
 
@@ -106,14 +105,11 @@ def file_state(path: Path) -> tuple[str, int, int, int, int] | None:
 
 def file_digest(path: Path) -> str | None:
     """The digest of a regular file's bytes; None for anything else or on any error."""
-    try:  # non-blocking: a FIFO in a file's place must not hang us
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0)
-                     | getattr(os, "O_CLOEXEC", 0))
-    except (OSError, ValueError):
+    try:
+        fd = open_regular(path)
+    except (BumpdemoError, ValueError):
         return None
     try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            return None
         h = blake2b(digest_size=20)
         while chunk := os.read(fd, 1 << 20):
             h.update(chunk)
@@ -131,11 +127,8 @@ Expect = Callable[[list[np.ndarray], "tuple[int, int] | None"], bool]
 
 def _map(name: str, source: Source | None, params: tuple, build: Build, expect: Expect,
          of_height: bool = False) -> list[np.ndarray]:
-    """``build()``'s arrays (``build(height)`` of ``source``'s height field at most
-    ``params[0]`` texels wide ``if of_height``) through the memo, keyed by the source's
-    file state or array digest, and through the disk store if they are slow to build.
-    An entry is used only if ``expect`` says it is what ``build`` makes; any other is
-    rebuilt and replaced, silently."""
+    """``build()``'s arrays (``build(height)`` ``if of_height``) through the memo, and
+    the disk store if slow to build; an entry is used only if ``expect`` passes it."""
     kind = "color" if name == "color" else "height"
     if isinstance(source, np.ndarray):
         identity: Hashable = array_digest(source)
@@ -155,9 +148,12 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
                 ("file digest", identity), lambda: file_digest(Path(identity[0]))))
             key = f"{code_version()} {name} {content} {params!r}" if content else None
         found = disk.load(key) if key else None
-        if found is not None and _as_expected(
-                expect, found, lambda: _source_size(source, identity, params[0])):
-            return found
+        try:  # no entry of a source whose size is unknown passes
+            size = None if found is None else _source_size(source, identity, params[0])
+            if found is not None and (size or source is None) and expect(found, size):
+                return found
+        except (ValueError, TypeError, IndexError, MemoryError):
+            pass
         inputs = (heightfield_of(source, params[0]),) if of_height else ()  # not timed
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
@@ -174,19 +170,9 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
     return memoised((name, identity, *params), loaded_or_built)
 
 
-def _as_expected(expect: Expect, arrays: list[np.ndarray],
-                 size: Callable[[], expected.Size | None]) -> bool:
-    try:
-        return expect(arrays, size())
-    except (ValueError, TypeError, IndexError, MemoryError):
-        return False
-
-
 def _source_size(source: Source | None, identity: Hashable, max_side: int | None
                  ) -> expected.Size | None:
-    """(rows, columns) of the map the loaders make of ``source`` (its array's shape or
-    its image's header, each side up to a power of two); None if unknown (no source, a
-    file that no longer reads): then no entry passes."""
+    """(rows, columns) of the map the loaders make of ``source``; None if unknown."""
     if source is None:
         return None
     try:
@@ -202,10 +188,7 @@ def _source_size(source: Source | None, identity: Hashable, max_side: int | None
 
 def _header_size(path: Path) -> tuple[int, int]:
     """(width, height) from an image file's header alone (nothing decoded)."""
-    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
-    with os.fdopen(fd, "rb") as file:
-        if not stat.S_ISREG(os.fstat(file.fileno()).st_mode):
-            raise ValueError(f"{path} is not a regular file")
+    with os.fdopen(open_regular(path), "rb") as file:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
@@ -219,14 +202,14 @@ def heightfield_of(source: Source, max_side: int | None = None) -> np.ndarray:
     """:func:`~bumpdemo.maps.heightfield.load_heightfield`, kept."""
     return _map("height", source, (max_side,),
                 lambda: [load_heightfield(source, max_side)],
-                lambda a, size: size is not None and expected.height_field(a, size))[0]
+                expected.height_field)[0]
 
 
 def color_texture_of(source: Source, max_side: int | None = None) -> np.ndarray:
     """:func:`~bumpdemo.maps.heightfield.load_color_texture`, kept."""
     return _map("color", source, (max_side,),
                 lambda: [load_color_texture(source, max_side)],
-                lambda a, size: size is not None and expected.color_texture(a, size))[0]
+                expected.color_texture)[0]
 
 
 def normal_map_chain(source: Source, max_side: int | None, scale: float, mode: str
@@ -236,8 +219,7 @@ def normal_map_chain(source: Source, max_side: int | None, scale: float, mode: s
     return _map("normal-chain", source, (max_side, repr(float(scale)), mode),
                 lambda height: mipmaps.normal_map_mip_chain(
                     normalmap.normal_map_rgba(height, scale), mode),
-                lambda levels, size: size is not None
-                and expected.normal_chain(levels, size, mode), of_height=True)
+                lambda levels, size: expected.normal_chain(levels, size, mode), of_height=True)
 
 
 def float_normal_chain(source: Source, max_side: int | None, scale: float
@@ -246,8 +228,7 @@ def float_normal_chain(source: Source, max_side: int | None, scale: float
     return _map("float-normal-chain", source, (max_side, repr(float(scale))),
                 lambda height: mipmaps.float_mip_chain(
                     normalmap.normal_map(height, scale).vectors),
-                lambda levels, size: size is not None
-                and expected.float_normal_chain(levels, size), of_height=True)
+                expected.float_normal_chain, of_height=True)
 
 
 def cube_map_faces(size: int) -> np.ndarray:
@@ -268,7 +249,7 @@ def emboss_chains(source: Source, max_side: int | None, half_intensity: bool = T
         return [*bumps, *inverted]
 
     levels = _map("emboss", source, (max_side, half_intensity, quantized), build,
-                  lambda a, size: size is not None and expected.emboss_chains(
-                      a, size, half_intensity, quantized), of_height=True)
+                  lambda a, size: expected.emboss_chains(a, size, half_intensity, quantized),
+                  of_height=True)
     n = len(levels) // 2
     return levels[:n], levels[n:]
