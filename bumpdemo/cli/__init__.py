@@ -98,14 +98,28 @@ def named_command(argv: Sequence[str]) -> str | None:
     return argv[0] if argv and argv[0] in SUBCOMMANDS else None
 
 
+def help_words(argv: Sequence[str]) -> list[str]:
+    """``argv`` with ``help [COMMAND]`` first read as ``[COMMAND] --help``; any other
+    ``argv`` as it is. ``help`` is a word of the top level, not a command of the table."""
+    if not argv or argv[0] != "help":
+        return [*argv]
+    if len(argv) > 2:
+        from .common import PROG, OneLineParser
+
+        OneLineParser(prog=PROG).error(f"`{PROG} help` takes at most one command, not "
+                                       f"{' '.join(argv[1:])!r}; e.g. `{PROG} help shot`")
+    return [*argv[1:], "--help"]
+
+
 def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     """The parser; with ``argv`` naming its command (see :func:`named_command`), one
     that registers only that command (what it parses is the same)."""
     from .. import __version__
     from .common import PROG, OneLineParser
 
-    parser = OneLineParser(prog=PROG, description="Dot3 and emboss bump mapping on a live torus.")
-    parser.add_argument("--version", action="version", version=f"bumpdemo {__version__}")
+    parser = OneLineParser(prog=PROG, description="Dot3 and emboss bump mapping on a live torus.",
+                           epilog=f"`{PROG} help COMMAND` is `{PROG} COMMAND --help`.")
+    parser.add_argument("-V", "--version", action="version", version=f"bumpdemo {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     only = named_command(argv) if argv is not None else None
     for name in SUBCOMMANDS if only is None else (only,):
@@ -154,7 +168,7 @@ def _import_command(argv: Sequence[str]) -> None:
 
     from . import common  # noqa: F401 - the boundary, and what every command shares
 
-    name = named_command(argv)
+    name = named_command(argv[1:2] if argv[:1] == ["help"] else argv)
     spec = SUBCOMMANDS[name] if name is not None else None if argv else NO_COMMAND
     if spec is not None:
         try:
@@ -177,6 +191,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     words = [*(sys.argv[1:] if argv is None else argv)]
 
     def command() -> int | None:  # parsing too: it may read stdin, and be interrupted
+        nonlocal words
+        words = help_words(words)
         if words and not words[0].startswith("-") and words[0] not in SUBCOMMANDS:
             OneLineParser(prog=PROG).error(
                 f"unknown command {words[0]!r}{did_you_mean(words[0], SUBCOMMANDS)}; the "
