@@ -11,6 +11,7 @@ import argparse
 from pathlib import Path
 
 from ..errors import BumpdemoError
+from ..gl.context import BACKENDS
 from ..scene import Scene
 from ..techniques import technique_names
 from ..viewer import NoDisplay, ViewerOptions, run
@@ -62,7 +63,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     view.add_argument("--paused", action="store_true",
                       help="start with the light animation paused (P resumes): the frame "
                            "then stays exactly the default scene's")
+    view.add_argument("--backend", choices=("auto", *BACKENDS), default="auto",
+                      metavar="auto|glfw",
+                      help="the viewer draws in its glfw window, so auto and glfw are the "
+                           "same and a headless backend is refused (for `shot`)")
     add_scene_arguments(view)
+
+
+#: The --backend values the viewer can draw with: its window is glfw's.
+WINDOW_BACKENDS = ("auto", "glfw")
 
 
 def _options(args: argparse.Namespace | None = None) -> ViewerOptions:
@@ -76,6 +85,11 @@ def _options(args: argparse.Namespace | None = None) -> ViewerOptions:
 
 def run_view(args: argparse.Namespace) -> int:
     """``bumpdemo view``: run the viewer; no display is a one-line error (exit 2)."""
+    backend = getattr(args, "backend", "auto")
+    if backend not in WINDOW_BACKENDS:
+        raise BumpdemoError(f"--backend {backend} draws headless, and the viewer draws in a "
+                            "glfw window: use --backend auto or glfw here, or "
+                            f"`bumpdemo shot --backend {backend}`")
     try:
         return run(_options(args))
     except NoDisplay as exc:

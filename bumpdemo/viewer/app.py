@@ -16,6 +16,7 @@ from typing import Any, Protocol
 import moderngl
 
 from ..errors import BumpdemoError
+from ..gl.context import CONTEXT_LISTENERS
 from ..gl.mesa_cache import use_usable_shader_cache
 from ..maps.assets import asset_names
 from ..rendering import BACKGROUND, MAX_SIZE, Renderer
@@ -167,6 +168,8 @@ class Viewer:
             glfw.make_context_current(self.window)
             glfw.swap_interval(1 if options.vsync else 0)
             self.ctx = moderngl.create_context(require=330)
+            for listener in CONTEXT_LISTENERS:  # -v: which context the window got
+                listener(self.ctx)
             self.renderer = Renderer(ctx=self.ctx)
             self.canvas = self.renderer.target
             self.size_limit = gl_size_limit(self.ctx)
