@@ -10,7 +10,7 @@ from __future__ import annotations
 import shlex
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -22,6 +22,9 @@ from .files.inputs import display_name, is_stdin, read_input
 from .maps.assets import asset_names
 from .maps.images import open_image
 from .scene import FIELDS, Scene, SceneError, field
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
 
 #: A scene file larger than this is not a scene file.
 MAX_SCENE_FILE = 1 << 20
@@ -120,4 +123,21 @@ def shot_command(scene: Scene, technique: str, size: tuple[int, int],
     return line
 
 
-__all__ = ["MAX_SCENE_FILE", "assignments", "read_scene_file", "shot_command"]
+def shortest_decimals(values: tuple[float, ...],
+                      same: Callable[[tuple[float, ...]], bool]) -> tuple[float, ...]:
+    """``values`` with each number, in turn, cut to the fewest significant digits for
+    which ``same`` still holds of the whole tuple (17 digits: the number itself). With
+    ``same`` comparing what the renderer receives, the text of the result remakes the
+    frame byte for byte: float32 uniforms need about 8 digits where repr writes 17."""
+    chosen = [float(v) for v in values]
+    for i, value in enumerate(chosen):
+        for digits in range(1, 18):
+            candidate = float(f"{value:.{digits}g}")
+            if candidate == value or same((*chosen[:i], candidate, *chosen[i + 1:])):
+                chosen[i] = candidate
+                break
+    return tuple(chosen)
+
+
+__all__ = ["MAX_SCENE_FILE", "assignments", "read_scene_file", "shortest_decimals",
+           "shot_command"]

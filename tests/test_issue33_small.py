@@ -4,11 +4,17 @@ shortest light values, README's exponent, the viewer's keys in ``list`` order an
 
 from __future__ import annotations
 
+import shlex
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bumpdemo import __version__, cli
+from bumpdemo.scene import Scene, field
+from bumpdemo.scene_text import shortest_decimals, shot_command
+from bumpdemo.techniques.reference.technique import FP64_EXTENSION
+from bumpdemo.viewer.app import shortest_light
 from tests.helpers import ViewerProcess, assert_one_line_error
 from tests.helpers import run_bumpdemo as run_cli
 
@@ -66,3 +72,37 @@ def test_view_verbose_names_the_window_context(display: str, tmp_path: Path) -> 
     assert code == 0, err
     said = [line for line in err.splitlines() if line.startswith("bumpdemo: backend ")]
     assert len(said) == 1 and "renderer" in said[0] and "OpenGL" in said[0], err
+
+
+# ---- Enter's light: the shortest decimals that remake the frame byte for byte ----
+def _printed_light(scene: Scene, technique: str) -> tuple[float, ...]:
+    """The light that Enter's command sets, read back as `shot` reads it."""
+    words = shlex.split(shot_command(scene, technique, (64, 48)))
+    (item,) = [w for w in words if w.startswith("light=")]
+    assert all(len(x.lstrip("-").replace(".", "").lstrip("0")) <= 10
+               for x in item.removeprefix("light=").split(",")) or technique == "reference", item
+    return field("light").parse(item.removeprefix("light="))
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_enters_short_light_remakes_the_frame_byte_for_byte(renderer, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    direction = rng.normal(size=3)
+    light = tuple(float(x) for x in direction / np.linalg.norm(direction) * rng.uniform(1.5, 6))
+    scene = Scene(light=light, model_rotation=tuple(float(x) for x in rng.uniform(-40, 40, 3)))
+    fp64 = np.float64 if FP64_EXTENSION in renderer.ctx.extensions else np.float32
+    for technique in ("dot3", "emboss", "perpixel", "textured", "reference"):
+        short = shortest_light(scene, fp64 if technique == "reference" else None)
+        printed = scene.replace(light=_printed_light(short, technique))
+        original = renderer.render(scene, technique, (64, 48))
+        assert np.array_equal(renderer.render(printed, technique, (64, 48)), original), technique
+    short = shortest_light(scene)
+    assert len(",".join(map(repr, short.light))) < len(",".join(map(repr, scene.light)))
+
+
+def test_shortest_decimals_cuts_each_number_while_the_test_holds() -> None:
+    assert shortest_decimals((0.9773899927994198, 2.0), lambda v: True) == (1.0, 2.0)
+    assert shortest_decimals((0.9773899927994198,), lambda v: False) == (0.9773899927994198,)
+    same32 = np.float32(0.9773899927994198)
+    assert shortest_decimals((0.9773899927994198,), lambda v: np.float32(v[0]) == same32
+                             ) == (0.97739,)

@@ -14,14 +14,17 @@ import time
 from typing import Any, Protocol
 
 import moderngl
+import numpy as np
 
 from ..errors import BumpdemoError
 from ..gl.context import CONTEXT_LISTENERS
 from ..gl.mesa_cache import use_usable_shader_cache
 from ..maps.assets import asset_names
 from ..rendering import BACKGROUND, MAX_SIZE, Renderer
-from ..scene_text import shot_command
+from ..scene import Scene
+from ..scene_text import shortest_decimals, shot_command
 from ..techniques import check_technique, technique_names
+from ..techniques.reference.technique import FP64_EXTENSION, light_torus_units
 from .controls import (
     COMPARE_MODES,
     MOD_SHIFT,
@@ -117,6 +120,28 @@ def frame_pixels(state: ViewState) -> int:
     """The most pixels a frame of ``state`` has (fewer where it ray-casts the reference)."""
     dear = state.compare in COMPARE_MODES[1:] or state.technique == REFERENCE
     return REFERENCE_FRAME_PIXELS if dear else FRAME_PIXELS
+
+
+# ---- Enter's light, as short as the frame allows ---------------------------------------
+def light_as_drawn(scene: Scene, reference: type[np.floating] | None = None) -> bytes:
+    """What the shaders receive of ``scene.light``: every technique's float32
+    ``u_light_model`` and, with ``reference``, the ray-cast reference's ``u_light`` in
+    that precision (float64 where it casts in double). Lights with the same bytes draw
+    the same frame; nothing else is computed from the light."""
+    drawn = np.asarray(scene.light_model_space(), np.float32).tobytes()
+    if reference is not None:
+        drawn += np.asarray(light_torus_units(scene), reference).tobytes()
+    return drawn
+
+
+def shortest_light(scene: Scene, reference: type[np.floating] | None = None) -> Scene:
+    """``scene`` with its light in the fewest decimals that :func:`light_as_drawn` keeps
+    (Enter prints ``light=1.0236479,2.4001138,3.1929364``, not 17 digits a number)."""
+    drawn = light_as_drawn(scene, reference)
+    light = shortest_decimals(
+        scene.light, lambda trial: light_as_drawn(scene.replace(light=trial), reference)
+        == drawn)
+    return scene if light == tuple(scene.light) else scene.replace(light=light)
 
 
 # ---- the viewer ----------------------------------------------------------------------
@@ -468,8 +493,12 @@ class Viewer:
         shell comment, the switches in effect (:func:`~.hud.in_effect_comment`)."""
         w, h = self._fb_size
         size = (max(w, 1), max(h, 1))
-        command = shot_command(self.state.scene, self.state.technique, size)
-        if self.state.compare == "diff" and self.state.technique != "reference":
+        diff = self.state.compare == "diff" and self.state.technique != REFERENCE
+        ray_cast = diff or self.state.technique == REFERENCE
+        precision = np.float64 if FP64_EXTENSION in self.ctx.extensions else np.float32
+        scene = shortest_light(self.state.scene, precision if ray_cast else None)
+        command = shot_command(scene, self.state.technique, size)
+        if diff:
             command = diff_command(command)
         comment = in_effect_comment(self.state)
         print(command + (f"\n{comment}" if comment else ""), flush=True)

@@ -60,8 +60,13 @@ def ray_uniforms(scene: Scene, size: tuple[int, int]) -> RayUniforms:
         R=scene.major_radius / unit, r=scene.minor_radius / unit,
         eye=scene.eye_model_space() / unit, forward=-back_axis, right=right, up=up,
         center=(w / 2, h / 2), clip=(near / unit, far / unit), depth=depth,
-        light=scene.light_model_space() / unit, bounds=screen_bounds(scene, aspect, size),
+        light=light_torus_units(scene), bounds=screen_bounds(scene, aspect, size),
     )
+
+
+def light_torus_units(scene: Scene) -> np.ndarray:
+    """The light in model space and torus units: the shader's ``u_light``."""
+    return scene.light_model_space() / (scene.major_radius + scene.minor_radius)
 
 
 def screen_bounds(scene: Scene, aspect: float, size: tuple[int, int]
