@@ -4,6 +4,7 @@ shortest light values, README's exponent, the viewer's keys in ``list`` order an
 
 from __future__ import annotations
 
+import re
 import shlex
 from pathlib import Path
 
@@ -15,6 +16,8 @@ from bumpdemo.scene import Scene, field
 from bumpdemo.scene_text import shortest_decimals, shot_command
 from bumpdemo.techniques.reference.technique import FP64_EXTENSION
 from bumpdemo.viewer.app import shortest_light
+
+ROOT = Path(__file__).resolve().parents[1]
 from tests.helpers import ViewerProcess, assert_one_line_error
 from tests.helpers import run_bumpdemo as run_cli
 
@@ -106,3 +109,17 @@ def test_shortest_decimals_cuts_each_number_while_the_test_holds() -> None:
     same32 = np.float32(0.9773899927994198)
     assert shortest_decimals((0.9773899927994198,), lambda v: np.float32(v[0]) == same32
                              ) == (0.97739,)
+
+
+# ---- README's exponent: the one the default scene draws ----
+@pytest.mark.parametrize("doc", ["README.md", "docs/techniques.md"])
+def test_the_profiles_specular_exponents_are_the_default_scenes(doc: str) -> None:
+    """README and docs/techniques.md name each profile's specular `(N'·H)^k` with k
+    the power the default shininess is drawn with (GeForce3 32, not its maximum 64)."""
+    from bumpdemo.techniques.dot3.exponent import specular_power
+
+    text = " ".join((ROOT / doc).read_text(encoding="utf-8").split())
+    for profile, label in (("geforce3", "GeForce3"), ("geforce256", "GeForce 256")):
+        found = re.search(rf"\*\*{label}\*\* \([^)]*?specular `\(N'·H\)\^(\d+)`", text)
+        assert found, (doc, label)
+        assert int(found.group(1)) == specular_power(Scene(profile=profile)), (doc, label)
