@@ -16,10 +16,10 @@ from bumpdemo.scene import Scene, field
 from bumpdemo.scene_text import shortest_decimals, shot_command
 from bumpdemo.techniques.reference.technique import FP64_EXTENSION
 from bumpdemo.viewer.app import shortest_light
-
-ROOT = Path(__file__).resolve().parents[1]
 from tests.helpers import ViewerProcess, assert_one_line_error
 from tests.helpers import run_bumpdemo as run_cli
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_help_is_the_top_level_help() -> None:
