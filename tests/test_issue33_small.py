@@ -123,3 +123,13 @@ def test_the_profiles_specular_exponents_are_the_default_scenes(doc: str) -> Non
         found = re.search(rf"\*\*{label}\*\* \([^)]*?specular `\(N'·H\)\^(\d+)`", text)
         assert found, (doc, label)
         assert int(found.group(1)) == specular_power(Scene(profile=profile)), (doc, label)
+
+
+# ---- the viewer's number keys in `bumpdemo list` order ----
+def test_the_number_keys_follow_bumpdemo_lists_order() -> None:
+    from bumpdemo.viewer.controls import digit_techniques, help_text
+
+    listing = run_cli("list").stdout.split("\n\n")[0].splitlines()[1:]
+    listed = [line.split()[0] for line in listing]
+    assert listed == list(digit_techniques()[:len(listed)])
+    assert f"1 .. {len(listed)}" in help_text()

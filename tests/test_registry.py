@@ -166,8 +166,8 @@ SHIPPED = ("wireframe", "textured", "dot3", "emboss", "perpixel", "reference")
 def test_shipped_entries():
     assert technique_names()[:len(SHIPPED)] == SHIPPED  # the sheet's order
     keys = {name: technique_info(name).key for name in SHIPPED}
-    assert keys == {"wireframe": 1, "textured": 2, "dot3": 3, "emboss": 4, "reference": 5,
-                    "perpixel": 6}  # 1 .. 5 as in the article's demo
+    assert keys == {"wireframe": 1, "textured": 2, "dot3": 3, "emboss": 4, "perpixel": 5,
+                    "reference": 6}  # `bumpdemo list`'s order
     for name in technique_names():
         assert technique_class(name).name == name  # the class and its entry agree
 

@@ -64,8 +64,9 @@ def test_toggle_without_dot3_falls_back_to_emboss():
 
 
 def test_digits_select_by_name_whatever_the_registry_order():
-    registry = ("wireframe", "textured", "emboss", "reference", "dot3")  # sheet order
-    for key, name in zip(range(c.KEY_1, c.KEY_5 + 1), ALL, strict=True):
+    registry = ("reference", "wireframe", "textured", "emboss", "perpixel", "dot3")
+    listed = ("wireframe", "textured", "dot3", "emboss", "perpixel", "reference")
+    for key, name in zip(range(c.KEY_1, c.KEY_6 + 1), listed, strict=True):
         assert press(state("emboss", registry), key).technique == name
         assert press(state("emboss", registry), key - c.KEY_1 + c.KEY_KP_1).technique == name
 
@@ -75,7 +76,7 @@ def test_digits_for_missing_and_extra_techniques():
     assert s.technique == "emboss" and s.message == "dot3 is not available in this build"
     extra = (*ALL, "parallax")  # not registered: the first free key, after the registry's
     keys = c.digit_techniques(extra)
-    assert keys[5] == "perpixel" and keys[-1] == "parallax" and "" not in keys
+    assert keys[4:6] == ("perpixel", "reference") and keys[-1] == "parallax" and "" not in keys
     assert press(state("emboss", extra), c.KEY_1 + len(keys) - 1).technique == "parallax"
     assert press(state("emboss"), c.KEY_9).technique == "emboss"  # nothing on 9
 

@@ -242,12 +242,12 @@ register_technique(TechniqueInfo(
 register_technique(TechniqueInfo(
     "perpixel", "the exact formula per pixel on the triangle mesh: what one writes today",
     "bumpdemo.techniques.perpixel.technique:PerPixel", switches=_EXACT,
-    needs=_SHININESS_NEEDS, key=6,
+    needs=_SHININESS_NEEDS, key=5,
     plot_color="#CC79A7", goldens={"perpixel": {}, "perpixel_rivets": {"heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
     "bumpdemo.techniques.reference.technique:Reference", switches=_EXACT,
-    needs=_SHININESS_NEEDS, key=5,
+    needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))
 
