@@ -4,8 +4,11 @@ shortest light values, README's exponent, the viewer's keys in ``list`` order an
 
 from __future__ import annotations
 
+import os
 import re
 import shlex
+import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -133,3 +136,68 @@ def test_the_number_keys_follow_bumpdemo_lists_order() -> None:
     listed = [line.split()[0] for line in listing]
     assert listed == list(digit_techniques()[:len(listed)])
     assert f"1 .. {len(listed)}" in help_text()
+
+
+# ---- tools/bootstrap.sh --no-system, and never a prompt ----
+FAKE_TOOL = """#!/bin/bash
+printf '%s %s|%s\\n' "$(basename "$0")" "$*" "${DEBIAN_FRONTEND:-}" >> "$FAKE_LOG"
+case "$(basename "$0") $*" in
+  "id -u") echo 1000 ;;
+  "dpkg-query "*) exit 1 ;;
+  "sudo -n "*) shift; exec "$@" ;;
+  "sudo "*) echo "sudo would ask a password" >&2; exit 1 ;;
+  *" -m venv .venv") mkdir -p .venv/bin && cp "$0" .venv/bin/python ;;
+  *" --version") echo "Python 3.fake" ;;
+esac
+"""
+
+
+def _bootstrap(tmp_path: Path, *args: str) -> tuple[subprocess.CompletedProcess, list[str]]:
+    """tools/bootstrap.sh run in a copy of the project folder, with apt-get, dpkg-query,
+    sudo, id and Python faked (each call logged): nothing is installed."""
+    (tmp_path / "tools").mkdir(parents=True)
+    shutil.copy(ROOT / "tools" / "bootstrap.sh", tmp_path / "tools")
+    fakes = tmp_path / "fakes"
+    fakes.mkdir()
+    for tool in ("apt-get", "dpkg-query", "sudo", "id", "python-fake"):
+        (fakes / tool).write_text(FAKE_TOOL)
+        (fakes / tool).chmod(0o755)
+    log = tmp_path / "calls.log"
+    log.touch()
+    env = {**os.environ, "PATH": f"{fakes}:{os.environ['PATH']}", "FAKE_LOG": str(log),
+           "PYTHON": str(fakes / "python-fake")}
+    env.pop("DEBIAN_FRONTEND", None)
+    proc = subprocess.run(["bash", str(tmp_path / "tools" / "bootstrap.sh"), *args],
+                          env=env, capture_output=True, text=True, timeout=60,
+                          stdin=subprocess.DEVNULL)
+    return proc, log.read_text().splitlines()
+
+
+def test_bootstrap_no_system_calls_no_apt_get(tmp_path: Path) -> None:
+    proc, calls = _bootstrap(tmp_path, "--no-system")
+    assert proc.returncode == 0, proc.stderr
+    tools = {call.split()[0] for call in calls}
+    assert not tools & {"apt-get", "dpkg-query", "sudo"}, calls
+    assert any(c.startswith("python -m pip install") for c in calls), calls
+    assert "--no-system: system packages skipped" in proc.stderr
+
+
+def test_bootstrap_never_prompts_for_sudo_or_apt(tmp_path: Path) -> None:
+    """Not root: apt-get runs through ``sudo -n`` (no password prompt), with -y and
+    DEBIAN_FRONTEND=noninteractive reaching apt-get itself (sudo drops the variable
+    otherwise)."""
+    proc, calls = _bootstrap(tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    sudo = [c for c in calls if c.startswith("sudo ")]
+    apt = [c for c in calls if c.startswith("apt-get ")]
+    assert sudo and all(c.startswith("sudo -n ") for c in sudo), calls
+    assert len(apt) == 2 and all(c.endswith("|noninteractive") for c in apt), calls
+    assert " -y " in apt[1], apt
+
+
+def test_bootstrap_options(tmp_path: Path) -> None:
+    shown, calls = _bootstrap(tmp_path / "a", "--help")
+    assert shown.returncode == 0 and "--no-system" in shown.stdout and not calls
+    wrong, calls = _bootstrap(tmp_path / "b", "--bogus")
+    assert wrong.returncode == 2 and len(wrong.stderr.splitlines()) == 1, wrong.stderr
+    assert "--no-system" in wrong.stderr and not calls
