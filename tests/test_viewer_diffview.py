@@ -42,7 +42,7 @@ def drive(folder: str) -> None:
     """Run in a viewer process: print one JSON line of findings, save frames."""
     from bumpdemo.compare import heat_map, measure
     from bumpdemo.viewer.app import Viewer
-    from bumpdemo.viewer.controls import KEY_3, KEY_4, KEY_6, KEY_D, KEY_W, apply_key
+    from bumpdemo.viewer.controls import KEY_3, KEY_4, KEY_5, KEY_D, KEY_W, apply_key
     from bumpdemo.viewer.diffview import divider_column, figures_line
     from bumpdemo.viewer.options import ViewerOptions
     from tests.soak import viewer_gl_objects
@@ -68,7 +68,7 @@ def drive(folder: str) -> None:
         # compare.heat_map of them.
         checks = {}
         frames = {}
-        for key, name in ((KEY_3, "dot3"), (KEY_4, "emboss"), (KEY_6, "perpixel")):
+        for key, name in ((KEY_3, "dot3"), (KEY_4, "emboss"), (KEY_5, "perpixel")):
             press(key)
             if viewer.state.compare != "diff":
                 press(KEY_D)
@@ -182,7 +182,7 @@ def test_diff_screenshots_equal_shot_diff_and_the_divider_follows_the_mouse(
     w, h = SIZE
     viewer = ViewerProcess(display, tmp_path, "--size", f"{w}x{h}", "--no-vsync", "--paused")
     try:
-        viewer.keys("3", "d", "x", "Return", "4", "x", "6", "x", "d", "x")
+        viewer.keys("3", "d", "x", "Return", "4", "x", "5", "x", "d", "x")
         wait_for_files([tmp_path / f"bumpdemo-000{k}.png" for k in range(1, 5)], viewer)
         # Split (W); grab the divider in the middle and drag it to x = 60.
         viewer.keys("3", "w")
