@@ -9,6 +9,7 @@ so real bugs still show their traceback.
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable
 
 
@@ -61,3 +62,21 @@ def interruption(exc: BaseException) -> KeyboardInterrupt | None:
         seen.add(id(current))
         current = current.__cause__ or current.__context__
     return None
+
+
+_INVALID_CHOICE = re.compile(
+    r"argument (?P<arg>.+?): invalid choice: (?P<value>.*?) \(choose from (?P<choices>.*)\)",
+    re.S)
+
+
+def friendly_choice(message: str) -> str:
+    """argparse's "invalid choice: 'x' (choose from 'a', 'b')" as the project says it
+    elsewhere: the close choices suggested, the choices listed plainly."""
+    match = _INVALID_CHOICE.fullmatch(message)
+    if not match:
+        return message
+    value = match["value"].strip("'\"")
+    choices = [c.strip().strip("'\"") for c in match["choices"].split(",")]
+    listed = ", ".join(choices[:-1]) + " or " + choices[-1] if len(choices) > 1 else choices[0]
+    return (f"argument {match['arg']}: invalid choice {value!r}"
+            f"{did_you_mean(value, choices)}; choose {listed}")

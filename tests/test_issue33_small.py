@@ -201,3 +201,22 @@ def test_bootstrap_options(tmp_path: Path) -> None:
     wrong, calls = _bootstrap(tmp_path / "b", "--bogus")
     assert wrong.returncode == 2 and len(wrong.stderr.splitlines()) == 1, wrong.stderr
     assert "--no-system" in wrong.stderr and not calls
+
+
+@pytest.mark.parametrize(("argv", "expected"), [
+    (["cache", "purge"], "invalid choice 'purge'; choose info or clear"),
+    (["cache", "infoo"], "invalid choice 'infoo' (did you mean 'info'?); choose info or clear"),
+    (["shot", "--backend", "osmes", "-o", "x.png"],
+     "invalid choice 'osmes' (did you mean 'osmesa'?); choose auto, egl, osmesa, native"),
+])
+def test_a_wrong_choice_is_said_plainly_with_the_close_ones(argv, expected):
+    proc = run_cli(*argv)
+    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1, proc.stderr
+    assert expected in proc.stderr and "(choose from" not in proc.stderr, proc.stderr
+
+
+def test_an_unknown_extension_names_the_common_formats_only(tmp_path):
+    proc = run_cli("shot", "-o", tmp_path / "x.mp4")
+    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1, proc.stderr
+    assert ".png, .jpg" in proc.stderr and ".grib" not in proc.stderr, proc.stderr
+    assert len(proc.stderr) < 250, proc.stderr

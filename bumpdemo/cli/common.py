@@ -23,7 +23,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any, TypeVar
 
-from ..errors import BumpdemoError, clip, did_you_mean, interruption
+from ..errors import BumpdemoError, clip, did_you_mean, friendly_choice, interruption
 from ..files.atomic import SIGNALS
 from ..files.outputs import (
     EXIT_CLOSED_PIPE,
@@ -97,7 +97,8 @@ class OneLineParser(argparse.ArgumentParser):
         return action
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{PROG}: error: {one_line(message)} (see {self.prog} --help)\n")
+        self.exit(2, f"{PROG}: error: {one_line(friendly_choice(message))} "
+                     f"(see {self.prog} --help)\n")
 
     def parse_args(self, args: Sequence[str] | None = None,  # type: ignore[override]
                    namespace: argparse.Namespace | None = None) -> argparse.Namespace:

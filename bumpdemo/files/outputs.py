@@ -200,11 +200,10 @@ def image_format(path: str | os.PathLike[str], frames: bool = False) -> str:
         known = writable_extensions(frames)
         common = [ext for ext, _, _ in COMMON_FORMATS.values() if ext in known]
         more = len(known) - len(common)
-        others = ", ".join(e for e in known if e not in common)
         video = f"; {video_hint(path)}" if frames and ext in VIDEO_EXTENSIONS else ""
         raise BumpdemoError(f"{path}: {what}; {kind} can be written as "
-                            f"{', '.join(common)}" + (f" or {more} more Pillow formats "
-                                                      f"({others})" if more > 0 else "")
+                            f"{', '.join(common)}" + (f" or {more} rarer formats Pillow "
+                                                      "writes" if more > 0 else "")
                             + video)
     return fmt
 
