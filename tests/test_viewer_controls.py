@@ -271,6 +271,7 @@ def test_hud_lines():
     assert lines[0].startswith("emboss") and "bricks" in lines[0]
     scene = Scene()
     assert f"emboss strength {scene.emboss_strength:g}" in lines[1] and "60 fps" in lines[2]
+    assert "16.8 ms a frame" in lines[2]  # 1000 / 59.6: what a frame costs, beside the rate
     dot3 = "\n".join(hud_lines(state("dot3")))
     assert f"bump scale {scene.bump_scale:g}" in dot3
     assert "paused" in hud_lines(state(animate=False))[-1]

@@ -82,7 +82,8 @@ def hud_lines(state: ViewState, fps: float | None = None) -> tuple[str, ...]:
         return ()
     scene = state.scene
     if state.animate:
-        light = "light animating" + (f"   {fps:.0f} fps" if fps is not None else "")
+        light = "light animating" + (f"   {fps:.0f} fps, {1000 / fps:.1f} ms a frame"
+                                     if fps else "")
     else:
         light = "light paused (P), drawing on demand"
     if state.hud != "help":
