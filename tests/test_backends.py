@@ -141,3 +141,18 @@ def test_fix_is_apt_only_on_debian_like_systems(tmp_path, monkeypatch):
     with pytest.raises(BackendUnavailable) as info:
         context.create_headless_context("auto")
     assert "apt-get" not in str(info.value) and "package manager" in str(info.value)
+
+
+def test_a_named_backend_that_fails_gives_its_own_fix_only(monkeypatch):
+    """`--backend glfw` without a display: start an X server, or use auto; not the
+    apt-get line of the other backends (installed or not, they were not asked for)."""
+    import bumpdemo.gl.context as context
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.setattr(context, "_create",
+                        lambda name: (_ for _ in ()).throw(OSError("no display")))
+    with pytest.raises(BackendUnavailable) as info:
+        context.create_headless_context("glfw")
+    msg = str(info.value)
+    assert "apt-get" not in msg and "glfw: no display" in msg, msg
+    assert "Xvfb" in msg and "--backend auto" in msg, msg

@@ -247,6 +247,9 @@ def create_headless_context(backend: str = "auto") -> moderngl.Context:
         for listener in CONTEXT_LISTENERS:
             listener(ctx)
         return ctx
+    if backend != "auto":  # its own fix says what it needs; the others may work
+        raise BackendUnavailable(f"the {backend} GL backend does not work — {failures[0]}; "
+                                 "or let bumpdemo pick one: --backend auto")
     raise BackendUnavailable(f"no headless OpenGL 3.3 backend works — {'; '.join(failures)}"
                              f" — {platform_fix()}")
 
