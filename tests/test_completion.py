@@ -66,3 +66,10 @@ def test_zsh_and_fish_scripts_cover_every_command():
         proc = subprocess.run(["fish", "--no-execute", "-c", fish], capture_output=True,
                               text=True, timeout=30)
         assert proc.returncode == 0, proc.stderr
+
+
+def test_bash_completes_field_names_after_set_and_examples_after_combiners(script):
+    """--set completes FIELD= (not file names), combiners its shipped examples too."""
+    assert complete(script, "bumpdemo", "shot", "--set", "shin") == ["shininess="]
+    assert complete(script, "bumpdemo", "turntable", "--set", "cube_s") == ["cube_size="]
+    assert "dot3.rc" in complete(script, "bumpdemo", "combiners", "dot3.")

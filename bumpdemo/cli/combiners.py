@@ -149,8 +149,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "own options in a comment line such as `// bumpdemo: --bind 1=height` (or `# "
         "bumpdemo: ...`): --profile, --bind, --size, --backend and the scene options; "
         "those given on the command line win.")
-    p.add_argument("file", metavar="FILE",
-                   help="a C or RC1.0 file (- reads standard input), or a shipped example name")
+    source = p.add_argument("file", metavar="FILE", help="a C or RC1.0 file (- reads "
+                            "standard input), or a shipped example name")
+    source.completions = shipped_examples()  # type: ignore[attr-defined]  # for Tab
     p.add_argument("--print", dest="form", choices=("c", "rc", "glsl"),
                    help="print the setup as C calls, an RC1.0 script or the compiled GLSL")
     p.add_argument("--out", metavar="PATH", help="render the setup on the torus to a picture "

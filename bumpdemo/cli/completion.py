@@ -15,8 +15,15 @@ from dataclasses import dataclass, field
 
 from ..files.outputs import write_text
 from ..maps.assets import asset_names
+from ..scene import FIELDS_BY_NAME
 from ..techniques import technique_names
-from .common import PROG, heightfield_argument, technique_name, technique_or_all
+from .common import (
+    PROG,
+    heightfield_argument,
+    scene_assignment,
+    technique_name,
+    technique_or_all,
+)
 
 SHELLS = ("bash", "zsh", "fish")
 
@@ -49,7 +56,12 @@ def _value_words(action: argparse.Action) -> tuple[list[str], bool]:
     """(the words a value of ``action`` can be, whether it is a file)."""
     if action.choices is not None and not isinstance(action, argparse._SubParsersAction):
         return [str(c) for c in action.choices], False
+    named = getattr(action, "completions", None)  # names a command offers besides files
+    if named is not None:
+        return list(named), True
     kind: Callable[..., object] | None = action.type  # type: ignore[assignment]
+    if kind is scene_assignment:
+        return [f"{name}=" for name in FIELDS_BY_NAME], False
     if kind is technique_name:
         return list(technique_names()), False
     if kind is technique_or_all or action.dest == "technique":
