@@ -49,3 +49,8 @@ def uniform_fields() -> dict[str, set[str]]:
         get(traced(Scene(), reads))
         out[name] = set(reads.current)
     return out
+
+
+def uniform_carriers() -> dict[str, str]:
+    """Scene field → the ``SCENE_UNIFORMS`` uniform that carries it (for messages)."""
+    return {f: u for u, fields in uniform_fields().items() for f in fields}

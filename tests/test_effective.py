@@ -21,7 +21,7 @@ from bumpdemo.scene import FIELDS_BY_NAME, Scene
 from bumpdemo.techniques import effective_settings, registry, technique_class, technique_names
 from bumpdemo.techniques.base import active_uniforms
 from bumpdemo.techniques.dot3.program import build_passes, evaluate_passes, max_specular_exponent
-from tests.scene_reads import uniform_fields
+from tests.scene_reads import uniform_carriers, uniform_fields
 
 SIZE = (40, 32)
 
@@ -257,7 +257,7 @@ def test_shown_values_are_what_the_shaders_receive(probe, monkeypatch, technique
                 **measure_normal_map(probe, scene, record)}
     if technique in MEASURES:
         received.update(MEASURES[technique](probe, scene, record, tech, shown))
-    carriers = {f: u for u, fields in uniform_fields().items() for f in fields}
+    carriers = uniform_carriers()
     for field in shown:
         unmeasured = (f"its uniform {carriers[field]} (SCENE_UNIFORMS) reached none of its "
                       "programs: read it in the shader, or add" if field in carriers

@@ -17,7 +17,7 @@ import pytest
 from bumpdemo.scene import FIELDS, FIELDS_BY_NAME, Scene
 from bumpdemo.techniques import registry, technique_class, technique_names
 from bumpdemo.techniques.base import SCENE_UNIFORMS, active_uniforms
-from tests.scene_reads import Reads, traced, uniform_fields
+from tests.scene_reads import Reads, traced, uniform_carriers, uniform_fields
 
 ROOT = Path(__file__).resolve().parent.parent
 SHADERS = ROOT / "shaders"
@@ -85,7 +85,7 @@ def check_switches(technique: str, read: dict[str, str], declared: tuple[str, ..
         assert field in declared, (
             f"{technique} reads scene.{field} while it draws ({where}), but its switches "
             f"do not list it: add {field!r} to {technique}'s switches=(...) in {REGISTRY}")
-    carriers = {f: u for u, fields in uniform_fields().items() for f in fields}
+    carriers = uniform_carriers()
     for field in declared:
         unread = (f"its uniform {carriers[field]} (SCENE_UNIFORMS) is active in none of "
                   "its programs: read it in the shader" if field in carriers
