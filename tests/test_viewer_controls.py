@@ -138,7 +138,7 @@ def test_bump_strength_stays_in_range(keys, technique):
         assert low <= getattr(s.scene, name) <= high, name
 
 
-def test_the_strength_keys_change_the_first_switch_with_a_viewer_range():
+def test_the_strength_keys_change_the_bumps_strength_not_other_ranges():
     from bumpdemo.techniques import registry
 
     assert c.strength_field("emboss") == "emboss_strength"
@@ -153,6 +153,110 @@ def test_bump_strength_clamps_at_the_ends():
     assert s.scene.bump_scale == c.viewer_range("bump_scale")[1]
     s = press(state("emboss"), *[c.KEY_MINUS] * 40)
     assert s.scene.emboss_strength == c.viewer_range("emboss_strength")[0]
+
+
+def _drawn_shininess(s: ViewState) -> float | None:
+    from bumpdemo.techniques import effective_settings
+
+    return next((x.value for x in effective_settings(s.scene, s.technique)
+                 if x.field == "shininess"), None)
+
+
+@pytest.mark.parametrize(("profile", "drawn"), [("geforce3", [1, 2, 4, 8, 16, 32, 64]),
+                                                ("geforce256", [1, 2, 4, 8])])
+def test_shininess_keys_step_through_the_powers_of_two_dot3_draws(profile, drawn):
+    """] and [ step dot3's exponent through the powers of two its profile reaches (its
+    max: repeated squaring in the stages): every press changes the picture, and a press
+    past the ends changes nothing and says why."""
+    from bumpdemo.combiners.profiles import PROFILES_BY_NAME
+    from bumpdemo.techniques.dot3.exponent import max_specular_exponent
+
+    assert drawn[-1] == max_specular_exponent(PROFILES_BY_NAME[profile])
+    s = state("dot3").replace(scene=Scene(profile=profile))
+    for _ in range(8):
+        s = press(s, c.KEY_LEFT_BRACKET)
+    assert _drawn_shininess(s) == 1 and s.scene.shininess == 1.0
+    assert s.message == "shininess 1 is the lowest the keys set"
+    seen = [1]
+    for _ in range(len(drawn) - 1):
+        s = press(s, c.KEY_RIGHT_BRACKET)
+        seen.append(_drawn_shininess(s))
+        assert s.scene.shininess == seen[-1]  # the scene holds what is drawn
+    assert seen == drawn
+    top = press(s, c.KEY_RIGHT_BRACKET)
+    assert top.scene == s.scene
+    assert top.message == f"shininess {drawn[-1]} is the highest dot3 draws"
+
+
+def test_shininess_keys_step_the_exact_techniques_through_every_power_of_two():
+    s = state("reference")
+    assert press(s, c.KEY_RIGHT_BRACKET).scene.shininess == 64.0
+    assert press(s, c.KEY_LEFT_BRACKET).scene.shininess == 16.0
+    odd = s.replace(scene=Scene(shininess=20.0))  # from --set: to its neighbours
+    assert press(odd, c.KEY_RIGHT_BRACKET).scene.shininess == 32.0
+    assert press(odd, c.KEY_LEFT_BRACKET).scene.shininess == 16.0
+    low, high = c.viewer_range("shininess")
+    assert c.powers_of_two("shininess") == tuple(2 ** k for k in range(9)) == (1, 2, 4, 8, 16,
+                                                                               32, 64, 128, 256)
+    up = press(s, *[c.KEY_RIGHT_BRACKET] * 20)
+    assert up.scene.shininess == high and "256 is the highest the keys set" in up.message
+    assert press(s, *[c.KEY_LEFT_BRACKET] * 20).scene.shininess == low
+    assert apply_key(s, c.KEY_RIGHT_BRACKET, repeat=True).scene.shininess == 64.0  # held
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.sampled_from([c.KEY_LEFT_BRACKET, c.KEY_RIGHT_BRACKET]), max_size=30),
+       st.sampled_from(["dot3", "perpixel", "reference"]),
+       st.sampled_from(PROFILE_NAMES), st.floats(1.0, 1e4))
+def test_every_shininess_press_changes_the_picture_or_says_why(keys, technique, profile,
+                                                               shininess):
+    s = state(technique).replace(scene=Scene(profile=profile, shininess=shininess))
+    for key in keys:
+        after = press(s, key)
+        if after.scene.shininess == s.scene.shininess:
+            assert "is the" in after.message
+        else:
+            assert _drawn_shininess(after) != _drawn_shininess(s)
+            low, high = c.viewer_range("shininess")
+            assert low <= after.scene.shininess <= high
+        s = after
+
+
+def test_shininess_keys_elsewhere_say_who_draws_it():
+    s = press(state("emboss"), c.KEY_RIGHT_BRACKET)
+    assert s.scene.shininess == 64.0
+    assert s.message == "shininess -> 64 (used by dot3, perpixel, reference)"
+    off = press(state("dot3").replace(scene=Scene(specular=False)), c.KEY_LEFT_BRACKET)
+    assert off.scene.shininess == 16.0
+    assert off.message == "shininess 16 (no effect while specular is off)"
+
+
+def test_cube_size_key_cycles_the_powers_of_two():
+    from bumpdemo.viewer.hud import hud_lines
+
+    s, seen = state("dot3"), []
+    for _ in range(6):
+        s = press(s, c.KEY_K)
+        seen.append(s.scene.cube_size)
+        assert f"cube size {seen[-1]} " in " ".join(hud_lines(s)) + " " and s.message == ""
+    assert seen == [128, 256, 8, 16, 32, 64]
+    assert press(state().replace(scene=Scene(cube_size=100)), c.KEY_K).scene.cube_size == 128
+    off = press(state().replace(scene=Scene(cube_map=False)), c.KEY_K)
+    assert off.scene.cube_size == 128
+    assert off.message == "cube size 128 (no effect while cube map is off)"
+    assert press(state("emboss"), c.KEY_K).message == "cube size -> 128 (used by dot3)"
+
+
+def test_emboss_path_key_cycles_the_paths():
+    from bumpdemo.scene import EMBOSS_PATHS
+    from bumpdemo.viewer.hud import hud_lines
+
+    s = press(state("emboss"), c.KEY_T)
+    assert s.scene.emboss_path == EMBOSS_PATHS[1] == "multitexture" and s.message == ""
+    assert "emboss path multitexture" in " ".join(hud_lines(s))
+    assert press(s, c.KEY_T).scene.emboss_path == EMBOSS_PATHS[0]
+    assert press(state("dot3"), c.KEY_T).message == (
+        "emboss path -> multitexture (used by emboss)")
 
 
 # ---- one-shot keys, HUD, modifiers -------------------------------------------------------
@@ -185,11 +289,13 @@ def test_shortcuts_and_repeat_are_ignored():
 def test_help_lists_every_key():
     text = c.help_text()
     digits = f"1 .. {len(c.digit_techniques())}"  # 1 .. 6 with the shipped techniques
-    for label in ("Space / Tab", digits, "S", "C", "M", "+ / -", "H", "P", "F12 / X",
-                  "F1 / ?", "Esc", "left drag", "right / shift drag", "wheel"):
+    for label in ("Space / Tab", digits, "S, C", "K", "[ / ]", "M", "+ / -", "T", "H", "P",
+                  "R, V", "F12 / X", "F1 / ?, Esc", "left drag, wheel", "right / shift drag"):
         assert label in text
     documented = {b.action for b in c.key_table() if b.label}
-    assert {b.action for b in c.key_table()} - documented == {c._bump_down}  # shares "+ / -"
+    # the second key of a pair shares its row: "+ / -", "[ / ]"
+    assert {b.action for b in c.key_table()} - documented == {c._bump_down, c._shininess_up}
+    assert all(b.label for b in c.key_table() if b.joined)  # a joined row names its key
 
 
 def test_view_help_epilog_has_the_key_table():
@@ -400,6 +506,19 @@ def test_hud_does_not_hide_the_torus_at_640x480(renderer):
             assert torus.sum() > 0.15 * view[2] * view[3]
             x, y, w, h = hud
             assert not torus[y:y + h + MARGIN, x:x + w + MARGIN].any(), (mode, technique)
+
+
+def test_hud_key_panel_fits_a_640x480_window_with_a_message():
+    """The help panel, with the longest status (dot3's) and a key's message, fits the
+    window's height at 640×480: no key row falls off the bottom."""
+    from bumpdemo.viewer.hud import MARGIN, hud_lines, rasterise
+
+    message = c.set_switch(state("dot3"), "emboss_path", "multitexture").message
+    assert message
+    for technique in registry():
+        lines = hud_lines(state(technique, techniques=tuple(registry()), hud="help",
+                                message=message), fps=60.0)
+        assert rasterise(lines).shape[0] + 2 * MARGIN <= 480, technique
 
 
 def test_hud_raster_is_text_on_a_translucent_box():

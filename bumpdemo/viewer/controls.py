@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from ..combiners.precision import PRECISIONS
 from ..combiners.profiles import PROFILES_BY_NAME
 from ..maps.mipmaps import MIPMAP_MODES
-from ..scene import FIELDS_BY_NAME, MAX_MAGNITUDE, Scene
+from ..scene import EMBOSS_PATHS, FIELDS_BY_NAME, MAX_MAGNITUDE, Scene
 from ..techniques import DIGITS, Setting, effective_settings, readers, registry
 from ..transforms import rotate_about
 
@@ -31,13 +31,17 @@ KEY_D = 68
 KEY_E = 69
 KEY_G = 71
 KEY_H = 72
+KEY_K = 75
 KEY_M = 77
 KEY_P = 80
 KEY_R = 82
 KEY_S = 83
+KEY_T = 84
 KEY_V = 86
 KEY_W = 87
 KEY_X = 88
+KEY_LEFT_BRACKET = 91
+KEY_RIGHT_BRACKET = 93
 KEY_ESCAPE = 256
 KEY_ENTER = 257
 KEY_TAB = 258
@@ -194,12 +198,16 @@ def viewer_range(name: str) -> tuple[float, float]:
     return lo_hi
 
 
+#: The fields + and − can change, the bumps' strength as each technique reads it.
+STRENGTH_FIELDS = ("emboss_strength", "bump_scale")
+
+
 def strength_field(technique: str) -> str:
-    """What + and − change for ``technique``: the first of its switches with a
-    ``viewer_range`` (emboss: ``emboss_strength``), else ``bump_scale``."""
+    """What + and − change for ``technique``: the first of its switches that is one of
+    :data:`STRENGTH_FIELDS` (emboss: ``emboss_strength``), else ``bump_scale``."""
     info = registry().get(technique)
     switches = info.switches if info is not None else ()
-    return next((s for s in switches if FIELDS_BY_NAME[s].viewer_range), "bump_scale")
+    return next((s for s in switches if s in STRENGTH_FIELDS), "bump_scale")
 
 
 def change_bump(state: ViewState, steps: int) -> ViewState:
@@ -215,6 +223,63 @@ def _bump_up(state: ViewState, key: int) -> ViewState:
 
 def _bump_down(state: ViewState, key: int) -> ViewState:
     return change_bump(state, -1)
+
+
+def powers_of_two(name: str) -> tuple[int, ...]:
+    """The powers of two in field ``name``'s viewer range, ascending: the values the
+    shininess and cube-size keys step through."""
+    low, high = viewer_range(name)
+    first, last = math.ceil(math.log2(low)), math.floor(math.log2(high))
+    return tuple(2 ** k for k in range(first, last + 1))
+
+
+def _drawn(scene: Scene, technique: str, name: str) -> object:
+    """The value of switch ``name`` that ``technique`` draws ``scene`` with (None: it
+    does not read it, or not now)."""
+    if technique not in registry():
+        return None
+    return next((s.value for s in effective_settings(scene, technique) if s.field == name),
+                None)
+
+
+def step_power_of_two(state: ViewState, name: str, steps: int) -> ViewState:
+    """Field ``name`` to the next power of two up (``steps`` > 0) or down in its viewer
+    range that the technique draws differently: dot3 draws only powers of two up to its
+    profile's maximum (``effective_settings``), so no press leaves its picture as it
+    was. Where no value ahead changes the picture, the HUD says so and nothing changes."""
+    current = getattr(state.scene, name)
+    values = powers_of_two(name)
+    ahead = [v for v in values if v > current] if steps > 0 else \
+        [v for v in reversed(values) if v < current]
+    drawn = _drawn(state.scene, state.technique, name)
+    for value in ahead:
+        if drawn is None or _drawn(state.scene.replace(**{name: value}), state.technique,
+                                   name) != drawn:
+            return set_switch(state, name, type(current)(value))
+    where = "highest" if steps > 0 else "lowest"
+    who = f"{state.technique} draws" if ahead else "the keys set"
+    return state.replace(message=f"{Setting(name, drawn).text()} is the {where} {who}"
+                         if drawn is not None else
+                         f"{Setting(name, current).text()} is the {where} the keys set")
+
+
+def _shininess_up(state: ViewState, key: int) -> ViewState:
+    return step_power_of_two(state, "shininess", +1)
+
+
+def _shininess_down(state: ViewState, key: int) -> ViewState:
+    return step_power_of_two(state, "shininess", -1)
+
+
+def _cube_size(state: ViewState, key: int) -> ViewState:
+    """The next cube-map size of :func:`powers_of_two`, round."""
+    sizes = powers_of_two("cube_size")
+    bigger = [s for s in sizes if s > state.scene.cube_size]
+    return set_switch(state, "cube_size", bigger[0] if bigger else sizes[0])
+
+
+def _emboss_path(state: ViewState, key: int) -> ViewState:
+    return set_switch(state, "emboss_path", cycle(EMBOSS_PATHS, state.scene.emboss_path))
 
 
 def _next_heightfield(state: ViewState, key: int) -> ViewState:
@@ -297,6 +362,7 @@ class Binding:
     help: str
     action: Action
     repeat: bool = False  # also act on auto-repeat while the key is held
+    joined: bool = False  # shown on the row before, after ", " (keeps the panel short)
 
 
 #: The number keys the help row shows as a range ("wireframe .. reference"): the
@@ -319,11 +385,17 @@ _TOGGLE = Binding((KEY_SPACE, KEY_TAB), "Space / Tab", "toggle dot3 <-> emboss",
                   _toggle_programs)
 #: Every row after the number keys'.
 _FIXED_KEYS: tuple[Binding, ...] = (
-    Binding((KEY_S,), "S", "specular on / off", _specular),
-    Binding((KEY_C,), "C", "cube map on / off", _cube_map),
+    Binding((KEY_S,), "S", "specular", _specular),
+    Binding((KEY_C,), "C", "cube map on / off", _cube_map, joined=True),
+    Binding((KEY_K,), "K", f"cube size {' / '.join(map(str, powers_of_two('cube_size')))}",
+            _cube_size),
+    Binding((KEY_LEFT_BRACKET,), "[ / ]", "shininess down / up (powers of 2)",
+            _shininess_down, repeat=True),
+    Binding((KEY_RIGHT_BRACKET,), "", "", _shininess_up, repeat=True),
     Binding((KEY_M,), "M", f"mipmaps {' / '.join(MIPMAP_MODES)}", _mipmaps),
     Binding((KEY_EQUAL, KEY_KP_ADD), "+ / -", "bump strength up / down", _bump_up, repeat=True),
     Binding((KEY_MINUS, KEY_KP_SUBTRACT), "", "", _bump_down, repeat=True),
+    Binding((KEY_T,), "T", f"emboss path {' / '.join(EMBOSS_PATHS)}", _emboss_path),
     Binding((KEY_G,), "G", f"profile {' / '.join(PROFILES_BY_NAME)}", _profile),
     Binding((KEY_E,), "E", f"precision {' / '.join(PRECISIONS)}", _precision),
     Binding((KEY_H,), "H", "next height field", _next_heightfield),
@@ -331,11 +403,11 @@ _FIXED_KEYS: tuple[Binding, ...] = (
     Binding((KEY_W,), "W", "split technique | reference; drag line", _split),
     Binding((KEY_P,), "P", "pause / resume the light", _pause),
     Binding((KEY_R,), "R", "reset the camera", _reset_view),
-    Binding((KEY_V,), "V", "vsync on / off", _vsync),
+    Binding((KEY_V,), "V", "vsync on / off", _vsync, joined=True),
     Binding((KEY_ENTER, KEY_KP_ENTER), "Enter", "print the shot command", _print_command),
     Binding((KEY_F12, KEY_X), "F12 / X", "screenshot bumpdemo-NNNN.png", _screenshot),
     Binding((KEY_F1, KEY_SLASH), "F1 / ?", "HUD: status / keys / off", _hud),
-    Binding((KEY_ESCAPE,), "Esc", "quit", _quit),
+    Binding((KEY_ESCAPE,), "Esc", "quit", _quit, joined=True),
 )
 
 
@@ -346,9 +418,8 @@ def key_table() -> tuple[Binding, ...]:
 
 #: The mouse, for the help texts (the functions below implement it).
 MOUSE_TABLE: tuple[tuple[str, str], ...] = (
-    ("left drag", "orbit the camera"),
+    ("left drag, wheel", "orbit the camera, zoom"),
     ("right / shift drag", "move the light"),
-    ("wheel", "zoom"),
 )
 
 #: Key → binding, for the actions only (the number keys' action reads the registry when
@@ -362,13 +433,20 @@ HELP_WIDTH = 40
 
 
 def help_rows() -> list[tuple[str, str]]:
-    """(keys, what they do) for every documented key and mouse control; a long
-    description continues on rows with no keys."""
-    rows = []
+    """(keys, what they do) for every documented key and mouse control; a ``joined``
+    binding shares the row before ("S, C"), a long description continues on rows with
+    no keys."""
+    entries: list[tuple[str, str]] = []
     for b in key_table():
-        if b.label:
-            lines = textwrap.wrap(b.help, HELP_WIDTH) or [""]
-            rows += [(b.label, lines[0]), *(("", more) for more in lines[1:])]
+        if b.label and b.joined and entries:
+            keys, what = entries[-1]
+            entries[-1] = (f"{keys}, {b.label}", f"{what}, {b.help}")
+        elif b.label:
+            entries.append((b.label, b.help))
+    rows = []
+    for keys, what in entries:
+        lines = textwrap.wrap(what, HELP_WIDTH) or [""]
+        rows += [(keys, lines[0]), *(("", more) for more in lines[1:])]
     return rows + list(MOUSE_TABLE)
 
 
