@@ -336,7 +336,7 @@ FIELDS: tuple[Field, ...] = (
     Field("fov", "number", 45.0, "vertical field of view (degrees)", low=0.0, high=180.0,
           low_open=True, high_open=True, shared=True),
     # light
-    Field("light", "vector", (1.2, 2.2, 3.4), "point light position in world space", size=3,
+    Field("light", "vector", (-3.2, 2.7, 0.6), "point light position in world space", size=3,
           **_ANY, shared=True),
     Field("light_color", "vector", (1.0, 1.0, 1.0), "light colour (RGB, 1 = white)", size=3,
           low=0.0, high=MAX_MAGNITUDE, shared=True),

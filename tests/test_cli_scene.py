@@ -74,10 +74,10 @@ def test_list_and_help_show_the_real_defaults():
             if line.startswith("  ") and line.split()[0] in {f.name for f in FIELDS}}
     assert len(rows) == len(FIELDS)
     assert "1..4096" in rows["cube_size"] and "geforce3 | geforce256" in rows["profile"]
-    assert "1.2,2.2,3.4" in rows["light"] and "(0, 180)" in rows["fov"]
+    assert "-3.2,2.7,0.6" in rows["light"] and "(0, 180)" in rows["fov"]
     shot_help = run_cli("shot", "--help").stdout
     assert all(name in shot_help for name in TECHNIQUES)
-    assert "(default: 1.2,2.2,3.4)" in " ".join(shot_help.split())
+    assert "(default: -3.2,2.7,0.6)" in " ".join(shot_help.split())
     sub = next(a for a in build_parser()._actions if a.__class__.__name__ == "_SubParsersAction")
     for command in ("view", "turntable"):
         text = " ".join(sub.choices[command].format_help().split())

@@ -1,6 +1,6 @@
 """Issue 33's smaller things: ``help`` and ``-V``, ``view --backend``/``-v``, Enter's
-shortest light values, README's exponent, the viewer's keys in ``list`` order and
-``tools/bootstrap.sh --no-system``."""
+shortest light values, the default scene's highlight, README's exponent, the viewer's
+keys in ``list`` order and ``tools/bootstrap.sh --no-system``."""
 
 from __future__ import annotations
 
@@ -112,6 +112,30 @@ def test_shortest_decimals_cuts_each_number_while_the_test_holds() -> None:
     same32 = np.float32(0.9773899927994198)
     assert shortest_decimals((0.9773899927994198,), lambda v: np.float32(v[0]) == same32
                              ) == (0.97739,)
+
+
+# ---- the default scene's specular highlight reads ----
+#: At 256×256, specular on minus off, in the brightest channel, on the torus' pixels: more
+#: than HIGHLIGHT_LEVELS on at least HIGHLIGHT_SHARE of them, and a peak of HIGHLIGHT_PEAK.
+#: The light of before (1.2, 2.2, 3.4), near the camera, lit the highlight's bricks fully
+#: already: 0% above 32 levels, peak 24 (dot3) to 26 (perpixel). Now: dot3 4.2%, peak 73;
+#: perpixel 4.8%, 72; reference 4.8%, 72.
+HIGHLIGHT_LEVELS, HIGHLIGHT_SHARE, HIGHLIGHT_PEAK = 32, 0.035, 64
+
+
+@pytest.mark.parametrize("technique", ["dot3", "perpixel", "reference"])
+def test_the_default_scenes_specular_highlight_reads(renderer, technique: str) -> None:
+    """The highlight adds to the picture (never takes away) and clearly: the light sits
+    beside and above the torus, so the bricks facing the half-angle vector are lit
+    only part way and the specular term has room below the clamp at 1."""
+    scene = Scene()
+    on = renderer.render(scene, technique, (256, 256)).astype(int)
+    covered = renderer.target.read_coverage()
+    off = renderer.render(scene.replace(specular=False), technique, (256, 256)).astype(int)
+    added = (on - off).max(axis=-1)[covered]
+    assert covered.mean() > 0.3 and (on - off)[covered].min() >= 0
+    share = float((added > HIGHLIGHT_LEVELS).mean())
+    assert share >= HIGHLIGHT_SHARE and added.max() >= HIGHLIGHT_PEAK, (share, added.max())
 
 
 # ---- README's exponent: the one the default scene draws ----

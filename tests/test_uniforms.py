@@ -207,7 +207,8 @@ def test_a_scene_field_added_to_the_exact_formula_reaches_every_program_that_rea
         monkeypatch.setitem(SCENE_UNIFORMS, "u_test_gain", lambda s: 0.5)
         for name in readers:  # and the value is really read, by every reader
             dimmer = fresh.render(scene, name, SIZE).astype(int)
-            assert dimmer.sum() < 0.7 * before[name].astype(int).sum(), name
+            torus = (before[name] != before[name][0, 0]).any(axis=-1)  # not the background
+            assert dimmer[torus].sum() < 0.7 * before[name][torus].astype(int).sum(), name
     finally:
         fresh.close()
 
