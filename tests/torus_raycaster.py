@@ -49,15 +49,21 @@ class Hits:
     unit: float           # R + r: scene units per torus unit
 
 
-def pixel_rays(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0, 0.0)
-               ) -> tuple[np.ndarray, np.ndarray, float]:
-    """Eye (torus units) and unit directions (h, w, 3) of the pixel centres (+ offset px)."""
+#: A block of a frame's pixels: (x0, y0, w, h), rows counted from the top.
+Window = tuple[int, int, int, int]
+
+
+def pixel_rays(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0, 0.0),
+               window: Window | None = None) -> tuple[np.ndarray, np.ndarray, float]:
+    """Eye (torus units) and unit directions (h, w, 3) of the pixel centres (+ offset px),
+    of the whole frame or of ``window``'s pixels only (sampling a large frame)."""
     w, h = size
+    x0, y0, ww, wh = (0, 0, w, h) if window is None else window
     unit = scene.major_radius + scene.minor_radius
     mvp = scene.projection_matrix(w / h) @ scene.modelview_matrix()
     inv = np.linalg.inv(mvp)
-    x = (np.arange(w) + 0.5 + offset[0]) / w * 2 - 1
-    y = ((h - np.arange(h) - 0.5 - offset[1]) / h * 2 - 1)  # row 0 on top
+    x = (np.arange(x0, x0 + ww) + 0.5 + offset[0]) / w * 2 - 1
+    y = ((h - np.arange(y0, y0 + wh) - 0.5 - offset[1]) / h * 2 - 1)  # row 0 on top
     ndc = np.stack(np.broadcast_arrays(x[None, :], y[:, None], 0.0, 1.0), axis=-1)
     world = ndc @ inv.T
     points = world[..., :3] / world[..., 3:4]
@@ -80,10 +86,10 @@ def _sheet_grad(p: np.ndarray, R: float, sheet: np.ndarray) -> np.ndarray:
     return np.concatenate([2 * q[..., None] * radial, 2 * p[..., 2:3]], axis=-1)
 
 
-def cast(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0, 0.0)
-         ) -> Hits:
+def cast(scene: Scene, size: tuple[int, int], offset: tuple[float, float] = (0.0, 0.0),
+         window: Window | None = None) -> Hits:
     """The first visible hit of every pixel's ray (see the module docstring)."""
-    eye, d, unit = pixel_rays(scene, size, offset)
+    eye, d, unit = pixel_rays(scene, size, offset, window)
     R, r = scene.major_radius / unit, scene.minor_radius / unit
     near, far = (x / unit for x in scene.clip_planes())
     forward = -np.linalg.inv(scene.modelview_matrix())[:3, 2]
@@ -194,8 +200,8 @@ class Picture:
 
 
 def texture_lod(scene: Scene, size: tuple[int, int], hits: Hits, N: np.ndarray,
-                T: np.ndarray, B: np.ndarray, cos_v: np.ndarray, texels: tuple[int, int]
-                ) -> np.ndarray:
+                T: np.ndarray, B: np.ndarray, cos_v: np.ndarray, texels: tuple[int, int],
+                window: Window | None = None) -> np.ndarray:
     """OpenGL's λ = log2 ρ at covered pixels, from neighbouring rays met in the tangent plane."""
     R = scene.major_radius / hits.unit
     r = scene.minor_radius / hits.unit
@@ -204,7 +210,7 @@ def texture_lod(scene: Scene, size: tuple[int, int], hits: Hits, N: np.ndarray,
     p, n = hits.point[sel], N[sel]
     rho_axes = []
     for offset in ((1.0, 0.0), (0.0, 1.0)):
-        _, d2, _ = pixel_rays(scene, size, offset)
+        _, d2, _ = pixel_rays(scene, size, offset, window)
         d2 = d2[sel]
         t2 = np.sum(n * (p - hits.origin), -1) / np.sum(n * d2, -1)
         dp = hits.origin + t2[:, None] * d2 - p
@@ -214,17 +220,18 @@ def texture_lod(scene: Scene, size: tuple[int, int], hits: Hits, N: np.ndarray,
     return np.log2(np.maximum(np.maximum(*rho_axes), 1e-30))
 
 
-def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | None = None
-          ) -> Picture:
+def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | None = None,
+          window: Window | None = None) -> Picture:
     """The picture `reference` should draw, rounded to 8 bits (background uncovered).
 
     ``color_levels``: the colour texture's mip levels (uint8) as the GPU holds them.
     They are bumpdemo's ``color_mip_chain`` (each halving rounded half up, llvmpipe's
     own rounding), whose levels come out 0.1–0.5 of a level brighter per level than a
     box filter rounded to nearest — so tests pass the levels read back from GL (texels,
-    not shading); without them a box filter (:func:`box_chain`) stands in.
+    not shading); without them a box filter (:func:`box_chain`) stands in. ``window``:
+    only that block of the frame's pixels (the picture is the block).
     """
-    hits = cast(scene, size)
+    hits = cast(scene, size, window=window)
     R = scene.major_radius / hits.unit
     u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
     rep = np.asarray(scene.texture_repeat, dtype=np.float64)
@@ -233,8 +240,8 @@ def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | 
     normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
     colors = (box_chain(load_color_texture(color_source(scene))) if color_levels is None
               else [level.astype(np.float64) / 255.0 for level in color_levels])
-    lod_n = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1])
-    lod_c = texture_lod(scene, size, hits, N, T, B, np.cos(v), colors[0].shape[1::-1])
+    lod_n = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1], window)
+    lod_c = texture_lod(scene, size, hits, N, T, B, np.cos(v), colors[0].shape[1::-1], window)
     filtered = trilinear(normals, st, lod_n)
     material = trilinear(colors, st, lod_c)
     sel = hits.covered
@@ -249,7 +256,7 @@ def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | 
                       [0.0, 0.0, 1.0])
     color = shade_dot3(normal, mag, light_t, l_hat + v_hat, material,
                        **twin_arguments(scene))
-    w, h = size
+    h, w = hits.covered.shape
     image = np.zeros((h, w, 3), np.uint8)
     image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
     image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)

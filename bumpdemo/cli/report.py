@@ -34,6 +34,7 @@ from ..report.plots import PLOT_HINT, draw_plots, plot_jobs
 from ..report.text import REPORT_FILES, report_files
 from .common import BACKEND_HELP, argument_type, frame_count, parse_size
 from .progress import RoundPace, describe_left
+from .report_stiff import run_stiff
 
 DESCRIPTION = (
     "Render a fixed set of views with every technique and a sweep of settings (cube map "
@@ -76,6 +77,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         "frame times are always taken in one")
     p.add_argument("--quick", action="store_true",
                    help="fewer views, settings and meshes, small frames: about ten seconds")
+    p.add_argument("--stiff", action="store_true",
+                   help="only the stiff and extreme cases (degenerate tori, grazing and far "
+                        "views, huge bump scales, ...): stiff.md and stiff.png")
     p.add_argument("--backend", choices=("auto", *BACKENDS), default="auto",
                    help=BACKEND_HELP)
     p.add_argument("--readme", metavar="PATH", default=None,
@@ -190,6 +194,8 @@ def command_line(args: argparse.Namespace) -> str:
 def run(args: argparse.Namespace) -> int:
     """Measure, then write the outputs. Returns 0; raises BumpdemoError on bad input."""
     out = check_out_dir(args.out)  # every target checked before measuring
+    if args.stiff:  # the stiff cases alone: bumpdemo/cli/report_stiff.py
+        return run_stiff(args, out)
     readme = check_readme(args.readme)
     # The README is read and rewritten on purpose; it must not be one of the report's
     # own files (then one write would undo the other).

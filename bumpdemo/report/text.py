@@ -146,6 +146,7 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
         "- Memory: logical bytes of the textures (× full mip chain where mipmapped, × 6 "
         "for cube maps) and buffers the technique reads; framebuffer not counted.",
         "- `report.csv` has every number; rows with `view = all` are these means.",
+        "- The stiff and extreme cases: [stiff.md](stiff.md), by `bumpdemo report --stiff`.",
         "",
     ]
     return "\n".join(lines)

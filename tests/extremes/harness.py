@@ -204,14 +204,6 @@ def nudge_light(scene: Scene, amount: float = 1e-3) -> Scene:
     return scene.replace(light=tuple(np.asarray(scene.light) + step))
 
 
-def scaled(scene: Scene, k: float) -> Scene:
-    """The same picture at k times the size: radii, camera and light scaled together."""
-    return scene.replace(major_radius=scene.major_radius * k,
-                         minor_radius=scene.minor_radius * k,
-                         camera_distance=scene.camera_distance * k,
-                         light=tuple(np.asarray(scene.light) * k))
-
-
 def numpy_side(scene: Scene, mesh=None) -> dict[str, np.ndarray]:  # noqa: ANN001
     """Every NumPy result a frame of ``scene`` depends on, each checked to be finite.
 

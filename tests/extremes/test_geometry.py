@@ -31,6 +31,7 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.geometry import torus
+from bumpdemo.report.stiff_cases import scaled
 from tests.extremes import harness as H
 from tests.imagecompare import compare_images
 
@@ -113,8 +114,8 @@ SCENES = {
     # A tube 1e-4 of the ring thick, seen from 5e-4 away through a 1° field of view.
     "r/R = 1e-4": Scene(minor_radius=1e-4, model_rotation=(90, 0, 0), camera_distance=1.0005,
                         fov=1.0, light=(0.3, 0.5, 2.0)),
-    "scale 1e-5": H.scaled(BASE, 1e-5),
-    "scale 1e5": H.scaled(BASE, 1e5),
+    "scale 1e-5": scaled(BASE, 1e-5),
+    "scale 1e5": scaled(BASE, 1e5),
 }
 
 
@@ -128,7 +129,7 @@ def test_renders_agree_with_the_reference_and_are_stable(renderer, name):
 def test_scaled_scene_gives_the_unit_scene_picture(renderer, k):
     for technique in H.all_techniques():
         unit = renderer.render(BASE, technique, H.SIZE)
-        big_or_small = renderer.render(H.scaled(BASE, k), technique, H.SIZE)
+        big_or_small = renderer.render(scaled(BASE, k), technique, H.SIZE)
         result = compare_images(big_or_small, unit)
         assert result.ok, f"{technique}: {result.summary}"
 

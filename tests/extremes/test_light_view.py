@@ -1,6 +1,7 @@
 """Extreme lights and views: L = 0, light on the surface, inside the tube, at 1e30,
 behind the surface, opposite the viewer (H = 0), camera in the tube and in the hole,
-grazing angles.
+grazing angles. The scenes that are also stiff cases of the report come from its one
+list (bumpdemo/report/stiff_cases.py).
 
 Every case: all NumPy results finite (:func:`tests.extremes.harness.numpy_side`),
 every technique within its bound of its comparable reference and stable under a
@@ -32,6 +33,7 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.geometry import torus
+from bumpdemo.report.stiff_cases import CASES_BY_NAME
 from tests.extremes import harness as H
 from tests.imagecompare import compare_images
 
@@ -39,38 +41,25 @@ BASE = Scene()
 FLAT = Scene(model_rotation=(0.0, 0.0, 0.0))  # torus in the xy plane, camera on +z
 
 
-def surface_point(u: float, v: float, R: float = 1.0, r: float = 0.4) -> tuple[float, ...]:
-    ring = R + r * np.cos(v)
-    return (ring * np.cos(u), ring * np.sin(u), r * np.sin(v))
-
-
-def light_on_a_vertex() -> Scene:
-    vertex = torus().position[100].astype(np.float64)  # the scene's default tessellation
-    return BASE.replace(light=tuple(BASE.model_matrix()[:3, :3] @ vertex))
-
-
-def light_opposite_the_viewer() -> Scene:
-    """The light straight behind the top vertex (u = 0, v = π/2) as seen from the eye."""
-    p = np.array(surface_point(0.0, np.pi / 2))
-    eye = FLAT.eye_position()
-    return FLAT.replace(light=tuple(p - (eye - p)))
-
+STIFF = {c.name: c.scene for c in CASES_BY_NAME.values()}  # the one list of stiff cases
 
 CASES = {
-    "L = 0 at a vertex": light_on_a_vertex(),
+    "L = 0 at a vertex": STIFF["light on a vertex (L = 0)"],
     # Between vertices: half a quad along u and along v from the top of the tube.
-    "light on the surface": FLAT.replace(light=surface_point(np.pi / 64, np.pi / 2 + np.pi / 32)),
-    "light inside the tube": FLAT.replace(light=(1.0, 0.0, 0.0)),
-    "light at 1e30": BASE.replace(light=(0.3e30, 0.55e30, 0.85e30)),
-    "light behind the surface": FLAT.replace(light=(0.0, 0.0, -100.0)),
-    "light opposite the viewer": light_opposite_the_viewer(),
+    "light on the surface": STIFF["light on the surface"],
+    "light inside the tube": STIFF["light inside the tube"],
+    "light at 1e30": STIFF["light at 1e30"],
+    "light behind the surface": STIFF["light behind the surface"],
+    "light opposite the viewer": STIFF["light opposite the viewer (H = 0)"],
     "camera inside the tube": BASE.replace(model_rotation=(90, 0, 0), camera_distance=1.0,
                                            fov=90.0),
-    "camera in the hole": BASE.replace(model_rotation=(90, 0, 0), camera_distance=1e-6,
-                                       fov=90.0),
-    "grazing view": FLAT.replace(camera_elevation=0.5),
-    "view from the pole": FLAT.replace(camera_elevation=90.0),
-    "grazing light": FLAT.replace(camera_elevation=60.0, light=(100.0, 0.0, 0.5)),
+    "camera in the hole": STIFF["camera in the hole"],
+    # The torus' plane 0.5° from the line of sight (until issue 33 this entry was the
+    # face-on view below, named "grazing view").
+    "grazing view": STIFF["grazing view, 0.5° off edge-on"],
+    "face-on view, 0.5° elevation": FLAT.replace(camera_elevation=0.5),
+    "edge-on, from the orbit's pole": FLAT.replace(camera_elevation=90.0),
+    "grazing light": STIFF["grazing light"],
 }
 
 

@@ -42,21 +42,12 @@ from bumpdemo.maps.emboss import emboss_mip_chains
 from bumpdemo.maps.heightfield import load_heightfield
 from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
 from bumpdemo.maps.normalmap import METHODS, decode_normals, normal_map
+from bumpdemo.report.stiff_cases import checkerboard, stripes_that_cancel
 from tests.extremes import harness as H
 from tests.helpers import shade_row
 
 BASE = Scene()
 STEP = np.sqrt(3) * 0.5 / 127  # largest length error of an 8-bit encoded unit vector
-
-
-def checkerboard(n: int, square: int) -> np.ndarray:
-    return ((np.indices((n, n)) // square).sum(0) % 2 * 255).astype(np.uint8)
-
-
-def stripes_that_cancel() -> np.ndarray:
-    """Heights 0 0 1 1 along s: central slopes −½ +½ +½ −½, so with a huge bump scale the
-    normals are (±1, 0, ≈0) in pairs and each pair sums to zero in mip level 1."""
-    return np.tile(np.array([0, 0, 1, 1], np.float32), (8, 2))
 
 
 MAPS = {

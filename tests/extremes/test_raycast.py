@@ -31,6 +31,7 @@ import numpy as np
 import pytest
 
 from bumpdemo import Scene
+from bumpdemo.report.stiff_cases import scaled
 from tests.extremes import harness as H
 from tests.helpers import gl_color_levels, render_with_depth
 from tests.imagecompare import compare_images
@@ -54,8 +55,8 @@ CASES = {
                                        model_rotation=(0.0, -90.0, 0.0), camera_distance=1.2),
     "r/R = 1e-4": Scene(minor_radius=1e-4, model_rotation=(0.0, -90.0, 20.0),
                         camera_distance=1.01, fov=2.0),
-    "scale 1e-5": H.scaled(CLOSE, 1e-5),
-    "scale 1e5": H.scaled(CLOSE, 1e5),
+    "scale 1e-5": scaled(CLOSE, 1e-5),
+    "scale 1e5": scaled(CLOSE, 1e5),
 }
 
 
@@ -76,7 +77,7 @@ def test_reference_matches_the_caster(renderer, name):
 @pytest.mark.parametrize("k", [1e-5, 1e5])
 def test_scaled_scene_gives_the_same_picture(renderer, k):
     unit = renderer.render(CLOSE, "reference", SIZE)
-    result = compare_images(renderer.render(H.scaled(CLOSE, k), "reference", SIZE), unit)
+    result = compare_images(renderer.render(scaled(CLOSE, k), "reference", SIZE), unit)
     assert result.ok, result.summary
 
 
