@@ -16,6 +16,7 @@ and NaN counters on made-up frames, the files, and the command.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import io
 
 import moderngl
@@ -56,8 +57,8 @@ def test_case_holds(renderer, case: StiffCase):
     H.numpy_side(case.scene)
     result = measure_case(renderer, case)
     assert [o.technique for o in result.outcomes] == list(stiff_techniques())
-    exact = result.outcomes[-1]
-    assert exact.technique == "reference" and exact.covered >= 0.01 * np.prod(case.size)
+    exact = next(o for o in result.outcomes if o.technique == "reference")
+    assert exact.covered >= 0.01 * np.prod(case.size)
     failures = [f"{o.technique}: {', '.join(o.failures())}" for o in result.outcomes
                 if not o.passed]
     assert not failures, "; ".join(failures)
@@ -95,6 +96,17 @@ def test_exact_answer_matches_the_float64_caster(renderer, case: StiffCase):
             allowed = CASTER_P99.get(case.name, 3.0) * max(1.0, *scene.light_color)
             assert mean <= 1.0 and p99 <= allowed, (window, mean, p99)
     assert covered_somewhere > 0.02  # the caster sees the torus: not a frame of background
+
+
+def test_a_bound_that_does_not_hold_fails(renderer):
+    """The predicate can fail: dot3 is not the exact answer, so an RMSE bound of 0 fails,
+    and a speckle that is allowed is not counted against it."""
+    case = StiffCase("strict", "test", Scene(), "a test", bounds={"dot3": 0.0})
+    outcome = {o.technique: o for o in measure_case(renderer, case, ("dot3",)).outcomes}
+    assert outcome["dot3"].rmse > 0.5
+    assert [f.split(" ")[0] for f in outcome["dot3"].failures()] == ["RMSE"]
+    assert dataclasses.replace(outcome["dot3"], rmse_bound=None, speckles=3,
+                               speckle_bound=3).passed
 
 
 def test_the_case_list_is_well_formed():
