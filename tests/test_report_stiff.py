@@ -6,11 +6,11 @@ the exact answer itself — ``reference`` drawn by GL — agrees with the tests'
 caster (tests/torus_raycaster.py) on the whole frame, or on sampled blocks of a large
 one, with the bounds of tests/extremes/test_raycast.py: no stray pixel (hole or speckle)
 outside 2 px of the caster's silhouette, at most 0.5 % of that neighbourhood differing
-in coverage, interior mean ≤ 1 and p99 ≤ 3 levels (× the light colour where it is
-above 1: it scales every difference; :data:`CASTER_P99` for maximal slopes). A case
-with a ``known_defect`` is
-expected to fail (strictly: a fix makes the test say so). Then the pieces: the speckle
-and NaN counters on made-up frames, the files, and the command.
+in coverage, interior mean ≤ 1 and p99 ≤ 3 levels (× the light colour where it is above
+1: it scales every difference; :data:`CASTER_P99` for maximal slopes; beyond the
+caster's range, :data:`BEYOND_THE_CASTER`). A case with a ``known_defect`` is expected
+to fail (strictly: a fix makes the test say so). Then the pieces: the speckle and NaN
+counters on made-up frames, the files, and the command.
 """
 
 from __future__ import annotations
@@ -34,12 +34,17 @@ from bumpdemo.scene import Scene
 from bumpdemo.techniques.base import Frame, Technique
 from tests.extremes import harness as H
 from tests.helpers import bumpdemo_main, gl_color_levels, render_with_depth
+from tests.imagecompare import compare_images
 from tests.torus_raycaster import compare, shade
 
 #: The caster's p99 bound where the map makes 3 levels too tight: normals flipping by 63°
 #: every 2 texels turn the small difference between the caster's level of detail (finite
 #: differences) and the shader's (analytic) into more levels (measured 5).
 CASTER_P99 = {"checkerboard of 2-texel squares": 6.0}
+#: Beyond 1e5 the caster's unprojection gives out (docs/limits.md, "The ray-cast
+#: reference"): there the exact answer must draw the named nearer case's picture (golden
+#: tolerance), as tests/extremes/test_raycast.py checks.
+BEYOND_THE_CASTER = {"camera 1e8 away": "camera 1e5 away"}
 #: Frames larger than this are checked against the caster on blocks of it only.
 WHOLE = 96 * 96
 BLOCK = 48
@@ -75,11 +80,16 @@ def blocks(size: tuple[int, int]) -> list[tuple[int, int, int, int] | None]:
             (w // 4, h // 3, b, b)]
 
 
-@pytest.mark.parametrize("case", case_params("the reference's known defect"))
+@pytest.mark.parametrize("case", case_params("known defect of the exact answer"))
 def test_exact_answer_matches_the_float64_caster(renderer, case: StiffCase):
     scene = case.scene
     image, depth = render_with_depth(renderer, scene, size=case.size)
     assert np.isfinite(depth).all() and depth.min() >= 0.0
+    if case.name in BEYOND_THE_CASTER:
+        nearer = CASES_BY_NAME[BEYOND_THE_CASTER[case.name]]
+        result = compare_images(image, renderer.render(nearer.scene, "reference", case.size))
+        assert result.ok and (depth < 1.0).mean() > 0.1, result.summary
+        return
     levels = gl_color_levels(renderer, scene)
     covered_somewhere = 0.0
     for window in blocks(case.size):

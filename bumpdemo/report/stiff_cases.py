@@ -136,6 +136,16 @@ CASES: tuple[StiffCase, ...] = (
               Scene(minor_radius=1e-4, model_rotation=(90, 0, 0), camera_distance=1.0005,
                     fov=1.0, light=(0.3, 0.5, 2.0)),
               "a tube 1e-4 of the ring thick, seen from 5e-4 away through a 1° view"),
+    StiffCase("thinnest tube allowed, r = 1e-9 R", "torus",
+              Scene(minor_radius=1e-9, model_rotation=(90, 0, 0), camera_distance=1.0002,
+                    fov=float(np.degrees(2 * np.arctan(1e-5))), light=(0.3, 0.5, 2.0)),
+              "the least tube radius a scene accepts, seen from 2e-4 away",
+              known_defect="below r ≈ 1e-8 of R + r the reference's double quartic cannot "
+              "resolve the tube (Q ≈ 8R²r·δ against the rounding of its O(1) terms): its "
+              "coverage and shading differ from the mesh's. The mesh is inexact there too "
+              "(float32 vertices move radially in steps of 6e-8 at radius 1) and the tests' "
+              "caster gives out below 1e-6, so nothing here is the exact answer; reference "
+              "and mesh agree down to r = 1e-7 R, seen the same way."),
     StiffCase("3 × 3 mesh", "torus", BASE.replace(rings=3, sides=3),
               "triangles spanning 120° of the tube", bounds={
                   "textured": 80.0, "dot3": 80.0, "emboss": 80.0, "perpixel": 80.0},
@@ -151,6 +161,10 @@ CASES: tuple[StiffCase, ...] = (
               "the eye in the torus' plane: rays parallel to it"),
     StiffCase("camera 1e5 away", "view", Scene(camera_distance=1e5, fov=0.0018),
               "a 0.0018° telephoto view: far/near of 1e5"),
+    StiffCase("camera 1e8 away", "view",
+              Scene(camera_distance=1e8, fov=float(np.degrees(2 * np.arctan(
+                  np.tan(np.radians(0.0018) / 2) * 1e-3)))),
+              "far/near of 1e8, the view narrowed to keep the torus' size"),
     StiffCase("camera 1e-3 from the surface", "view",
               Scene(model_rotation=SIDE, camera_distance=1.4 + 1e-3),
               "the near plane 5e-4 from the surface"),
