@@ -6,6 +6,15 @@ rules and a NumPy twin that samples textures itself. It imports only
 
 from __future__ import annotations
 
+from .consistency import (
+    OPERATION_TARGETS,
+    PREVIOUS_INPUT_OPS,
+    UNIT_RESTRICTIONS,
+    StageReport,
+    check,
+    gl_errors,
+    restriction_error,
+)
 from .formats import (
     EXTERNAL_FORMATS,
     FORMATS_BY_ENUM,
@@ -15,6 +24,8 @@ from .formats import (
     InternalFormat,
 )
 from .pipeline import Binding, Pipeline
+from .results import ResultKind, ResultType, ShaderResult
+from .sampling import cube_face, sample
 from .state import (
     DOT_PRODUCT_MAPPINGS,
     NUM_UNITS,
@@ -32,8 +43,12 @@ from .state import (
     stages,
 )
 from .texture import CUBE_FACES, Filter, Target, Texture, Wrap, texture_problem
+from .twin import TwinResult, run, run_pipeline
 
 __all__ = [
+    "OPERATION_TARGETS", "PREVIOUS_INPUT_OPS", "UNIT_RESTRICTIONS", "ResultKind",
+    "ResultType", "ShaderResult", "StageReport", "TwinResult", "check", "cube_face",
+    "gl_errors", "restriction_error", "run", "run_pipeline", "sample",
     "CUBE_FACES", "DOT_PRODUCT_MAPPINGS", "EXTERNAL_FORMATS", "FORMATS_BY_ENUM",
     "FORMATS_BY_GL_NAME", "NUM_UNITS", "OPERATIONS", "OPERATIONS_BY_ENUM",
     "OPERATIONS_BY_GL_NAME", "PARAMETERS", "PARAMETER_ALIASES", "PREVIOUS_INPUTS",
