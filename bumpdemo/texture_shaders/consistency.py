@@ -132,6 +132,9 @@ class _Checker:
         if k >= i:
             return (f"the previous texture input TEXTURE{k}_ARB is not an earlier unit (GL "
                     "refuses it: INVALID_OPERATION when i >= the active unit)")
+        if op in REFLECT_OPS and k in (i - 1, i - 2):
+            return (f"the previous texture input TEXTURE{k}_ARB refers to unit i-2 or i-1 "
+                    "(the normal's own dot products)")
         prev = self.reports[k]
         if not prev.consistent:
             return f"the previous texture input's stage (unit {k}) is not consistent"
@@ -185,10 +188,6 @@ class _Checker:
         if op in (Op.DOT_PRODUCT_TEXTURE_3D, Op.DOT_PRODUCT_TEXTURE_CUBE_MAP):
             rules += [(i - 1, dot, "i-1"), (i - 2, dot, "i-2")]
         if op in REFLECT_OPS:
-            k = self.state.stages[i].previous_texture_input
-            if k in (i - 1, i - 2):
-                return (f"the previous texture input TEXTURE{k}_ARB refers to unit i-2 or i-1 "
-                        "(the normal's own dot products)")
             rules += [(i - 2, dot, "i-2"),
                       (i - 1, (Op.DOT_PRODUCT, Op.DOT_PRODUCT_DIFFUSE_CUBE_MAP), "i-1")]
         if op is Op.DOT_PRODUCT_DIFFUSE_CUBE_MAP:
