@@ -113,3 +113,14 @@ def test_border_values_follow_the_format():
     np.testing.assert_allclose(border(F.ALPHA8, (0.1, 0.2, 0.3, 0.4)), [0.4])
     np.testing.assert_allclose(border(F.SIGNED_LUMINANCE8_ALPHA8, (-3, 0, 0, 0.5)),
                                [-1.0, 0.5])
+
+
+def test_quantize_to_the_stored_precision():
+    from bumpdemo.texture_shaders import quantize
+
+    # unsigned 8 bits: c/255; signed 8 bits: max(c/127, -1); 16-bit HILO: c/32767
+    np.testing.assert_allclose(quantize(F.RGBA8, [0.5, 0.2, -1.0, 2.0]),
+                               [128 / 255, 51 / 255, 0.0, 1.0])
+    np.testing.assert_allclose(quantize(F.SIGNED_RGB8, [-1.2, 0.5, 1.0]), [-1.0, 64 / 127, 1.0])
+    np.testing.assert_allclose(quantize(F.SIGNED_HILO16, [0.3, -0.3]),
+                               [9830 / 32767, -9830 / 32767])

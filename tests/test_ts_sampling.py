@@ -106,3 +106,15 @@ def test_cube_map_sampling_reads_the_selected_face():
 def test_non_finite_coordinates_read_coordinate_zero():
     got = sample(line(Wrap.REPEAT, Filter.NEAREST), [[np.inf], [np.nan], [1e300]])
     assert np.isfinite(got).all()
+
+
+def test_edge_distances():
+    from bumpdemo.texture_shaders import cube_edge_distance, texel_edge_distance
+
+    near = Texture(Target.TEXTURE_2D, InternalFormat.LUMINANCE8, (np.zeros((4, 4, 1)),),
+                   mag_filter=Filter.NEAREST)
+    # u = 4s: 1.5 and 2.25 → 0.5 and 0.25 texels from the nearest boundary
+    np.testing.assert_allclose(texel_edge_distance(near, [[0.375, 0.5625]]), [0.25])
+    lin = Texture(Target.TEXTURE_2D, InternalFormat.LUMINANCE8, (np.zeros((4, 4, 1)),))
+    np.testing.assert_allclose(texel_edge_distance(lin, [[0.375, 0.5]]), [0.0])  # a centre
+    np.testing.assert_allclose(cube_edge_distance([[0.0, 0.0, 1.0], [1.0, 0.5, 1.0]]), [1, 0])

@@ -22,10 +22,11 @@ from .formats import (
     BaseFormat,
     FormatType,
     InternalFormat,
+    quantize,
 )
 from .pipeline import Binding, Pipeline
 from .results import ResultKind, ResultType, ShaderResult
-from .sampling import cube_face, sample
+from .sampling import cube_edge_distance, cube_face, sample, texel_edge_distance
 from .state import (
     DOT_PRODUCT_MAPPINGS,
     NUM_UNITS,
@@ -49,6 +50,7 @@ __all__ = [
     "OPERATION_TARGETS", "PREVIOUS_INPUT_OPS", "UNIT_RESTRICTIONS", "ResultKind",
     "ResultType", "ShaderResult", "StageReport", "TwinResult", "check", "cube_face",
     "gl_errors", "restriction_error", "run", "run_pipeline", "sample",
+    "cube_edge_distance", "quantize", "texel_edge_distance",
     "CUBE_FACES", "DOT_PRODUCT_MAPPINGS", "EXTERNAL_FORMATS", "FORMATS_BY_ENUM",
     "FORMATS_BY_GL_NAME", "NUM_UNITS", "OPERATIONS", "OPERATIONS_BY_ENUM",
     "OPERATIONS_BY_GL_NAME", "PARAMETERS", "PARAMETER_ALIASES", "PREVIOUS_INPUTS",

@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
+import numpy as np
+
 
 class FormatType(Enum):
     """Table 3.15's "Format Type" column."""
@@ -183,3 +185,17 @@ EXTERNAL_FORMATS: dict[str, tuple[int, tuple[InternalFormat, ...]]] = {
     "GL_DSDT_MAG_VIB_NV": (0x86F7, (InternalFormat.DSDT_MAG_INTENSITY,
                                     InternalFormat.DSDT8_MAG8_INTENSITY8)),
 }
+
+
+def quantize(fmt: InternalFormat, values: object) -> np.ndarray:
+    """``values`` (..., components) rounded to what ``fmt`` stores with today's GL
+    conversions: unsigned n bits c/(2^n - 1), signed n bits max(c/(2^(n-1) - 1), -1)
+    (SNORM, what a GL 4.5 upload keeps; NVIDIA's GeForce3 stored signed 8 bits as c/128,
+    the spec's table, docs/texture-shaders.md "Formats"). Values are clamped first."""
+    a = np.asarray(values, dtype=np.float64)
+    low, high = fmt.clamp_range()
+    a = np.clip(a, low, high)
+    signed = np.asarray(fmt.signed)
+    bits = np.asarray(fmt.bits)
+    steps = np.where(signed, 2.0 ** (bits - 1) - 1.0, 2.0 ** bits - 1.0)
+    return np.maximum(np.round(a * steps) / steps, np.asarray(low))

@@ -174,3 +174,25 @@ def sample(texture: Texture, coords: Array, lod: float | Array | None = None) ->
         # NV_texture_rectangle: coordinates are in texels, [0,w]x[0,h].
         coords = coords / np.asarray(texture.size, dtype=np.float64)
     return _levels(texture, coords, lam, face)
+
+
+def texel_edge_distance(texture: Texture, coords: Array) -> Array:
+    """(N,) how far (in texels of level 0, the smallest over the axes) each lookup lies
+    from where its filter jumps: a texel boundary for NEAREST, a texel centre for LINEAR
+    (where the pair of texels changes). For comparing against a GPU away from edges; for
+    a cube map the coordinates are directions and the face's (s, t) is measured."""
+    coords = _finite(np.asarray(coords, dtype=np.float64))
+    if texture.target is Target.TEXTURE_CUBE_MAP:
+        _, coords = cube_face(coords)
+    elif texture.target is Target.TEXTURE_RECTANGLE:
+        coords = coords / np.asarray(texture.size, dtype=np.float64)
+    u = coords * np.asarray(texture.size[:coords.shape[1]], dtype=np.float64)
+    if texture.mag_filter is Filter.LINEAR:
+        u = u - 0.5
+    return np.min(np.abs(u - np.round(u)), axis=1)
+
+
+def cube_edge_distance(direction: Array) -> Array:
+    """(N,) 1 - max(|sc|, |tc|)/|ma|: 0 on a cube-face edge, 1 at a face's centre."""
+    _, st = cube_face(np.asarray(direction, dtype=np.float64))
+    return 1.0 - np.max(np.abs(2.0 * st - 1.0), axis=1)

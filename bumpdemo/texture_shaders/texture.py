@@ -122,7 +122,8 @@ class Texture:
     (float64, in ``internal_format.components`` order, clamped to each component's range
     on construction as TexImage does): shape (w, c) for 1D, (h, w, c) for 2D and
     rectangle, (d, h, w, c) for 3D, (6, s, s, c) for a cube map (faces in
-    :data:`CUBE_FACES` order, rows top to bottom as t grows). Wrap modes left ``None``
+    :data:`CUBE_FACES` order); index [..., j, i, :] is texel (i, j), row j the t index
+    (GL's upload order, row 0 at t = 0). Wrap modes left ``None``
     take GL's initial value for the target (REPEAT; CLAMP_TO_EDGE for a rectangle)."""
 
     target: Target
