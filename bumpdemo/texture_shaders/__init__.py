@@ -28,6 +28,7 @@ from .pipeline import Binding, Pipeline
 from .results import ResultKind, ResultType, ShaderResult
 from .sampling import cube_edge_distance, cube_face, sample, texel_edge_distance
 from .state import (
+    CULL_MODES_BY_GL_NAME,
     DOT_PRODUCT_MAPPINGS,
     NUM_UNITS,
     OPERATIONS,
@@ -50,7 +51,7 @@ __all__ = [
     "OPERATION_TARGETS", "PREVIOUS_INPUT_OPS", "UNIT_RESTRICTIONS", "ResultKind",
     "ResultType", "ShaderResult", "StageReport", "TwinResult", "check", "cube_face",
     "gl_errors", "restriction_error", "run", "run_pipeline", "sample",
-    "cube_edge_distance", "quantize", "texel_edge_distance",
+    "cube_edge_distance", "quantize", "texel_edge_distance", "CULL_MODES_BY_GL_NAME",
     "CUBE_FACES", "DOT_PRODUCT_MAPPINGS", "EXTERNAL_FORMATS", "FORMATS_BY_ENUM",
     "FORMATS_BY_GL_NAME", "NUM_UNITS", "OPERATIONS", "OPERATIONS_BY_ENUM",
     "OPERATIONS_BY_GL_NAME", "PARAMETERS", "PARAMETER_ALIASES", "PREVIOUS_INPUTS",

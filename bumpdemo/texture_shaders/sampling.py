@@ -74,18 +74,24 @@ def filter_level(texture: Texture, level: Array, coords: Array, linear: bool,
     taps = [_axis(coords[:, a], sizes[a], wraps[a], linear)  # type: ignore[arg-type]
             for a in range(len(sizes))]
     border = texture.border
+    flat_level = level.reshape(-1, level.shape[-1])
+    strides = np.cumprod((1, *level.shape[-2:0:-1]))  # texels per step along s, t, r, face
+    base = np.zeros(coords.shape[0], dtype=np.int64)
+    if face is not None:
+        base = face.astype(np.int64) * int(strides[len(sizes)])
     out = np.zeros((coords.shape[0], level.shape[-1]))
     for combo in itertools.product(*taps):
         weight = np.ones(coords.shape[0])
         inside = np.ones(coords.shape[0], dtype=bool)
-        index: list[Array] = []
-        for i, w, ok in combo:
+        flat = base.copy()
+        for axis, (i, w, ok) in enumerate(combo):
             weight = weight * w
             inside &= ok
-            index.append(i)
-        key = tuple(reversed(index))  # the array is [..., r, t, s, component]
-        texels = level[(face, *key)] if face is not None else level[key]
-        out += weight[:, None] * np.where(inside[:, None], texels, border)
+            flat += i * int(strides[axis])
+        texels = np.take(flat_level, flat, axis=0)
+        if not inside.all():
+            texels = np.where(inside[:, None], texels, border)
+        out += weight[:, None] * texels
     return out
 
 
@@ -111,7 +117,10 @@ def _levels(texture: Texture, coords: Array, lod: Array,
     mn = texture.min_filter
 
     def put(mask: Array, level: int, linear: bool, weight: Array | float = 1.0) -> None:
-        if mask.any():
+        if mask.all():  # the common case (one λ for all): no copies
+            w = weight[:, None] if isinstance(weight, np.ndarray) else weight
+            out[...] += w * filter_level(texture, texture.levels[level], coords, linear, face)
+        elif mask.any():
             f = None if face is None else face[mask]
             w = weight[mask][:, None] if isinstance(weight, np.ndarray) else weight
             out[mask] += w * filter_level(texture, texture.levels[level], coords[mask],
