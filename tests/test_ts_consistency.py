@@ -173,3 +173,11 @@ def test_disabled_texture_shaders_sample_conventionally():
     r = run(state, texcoords, [None, t2d(F.LUMINANCE8), None, None])
     assert not r.enabled and r.reports[1].operation is Op.TEXTURE_2D
     np.testing.assert_allclose(r.rgba[0, 1], [0.5, 0.5, 0.5, 1.0])
+
+
+def test_a_previous_input_beyond_the_units_is_reported_not_raised():
+    state = stages(Op.TEXTURE_2D, Op.DEPENDENT_AR_TEXTURE_2D, Op.NONE).with_stage(
+        1, previous_texture_input=6).with_stage(2, previous_texture_input=7)
+    r = run(state, np.full((1, 4, 4), 0.5), [t2d(), t2d(), None, None])
+    assert "TEXTURE6_ARB is not an earlier unit" in r.reports[1].reason
+    assert r.reports[2].consistent  # NONE reads no previous input

@@ -22,7 +22,7 @@ from .consistency import (
     check,
 )
 from .pipeline import Pipeline
-from .results import INVALID, UNSIGNED_RGBA, ShaderResult, texel_result, texel_rgba
+from .results import INVALID, UNSIGNED_RGBA, ShaderResult, fetched_kind, texel_result, texel_rgba
 from .sampling import sample
 from .state import NUM_UNITS, Operation, TextureShaderState
 from .texture import Target, Texture, texture_problem
@@ -84,8 +84,7 @@ def _conventional_reports(textures: Sequence[Texture | None]) -> tuple[StageRepo
     for u, tex in enumerate(textures):
         op = _FETCH_BY_TARGET[tex.target] if tex is not None else Op.NONE
         problem = texture_problem(tex, tex.target) if tex is not None else None
-        kind = INVALID if tex is None or problem else texel_result(
-            tex.internal_format, np.zeros((0, len(tex.internal_format.components)))).kind
+        kind = INVALID if tex is None or problem else fetched_kind(tex.internal_format)
         reason = (f"texture shaders are disabled; conventional texturing: {problem}"
                   if problem else None)
         reports.append(StageReport(u, op, problem is None, reason, kind))
@@ -147,7 +146,8 @@ def run(state: TextureShaderState, texcoords: Array, textures: Sequence[Texture 
         op = report.effective
         stage = stages[i]
         x = tc[:, i]
-        prev = results[stage.previous_texture_input]
+        k = stage.previous_texture_input  # an earlier unit wherever a consistent stage reads it
+        prev = results[k] if k < NUM_UNITS else invalid
         if op is Op.NONE:
             continue
         if op in CONVENTIONAL:
