@@ -118,3 +118,20 @@ def test_edge_distances():
     lin = Texture(Target.TEXTURE_2D, InternalFormat.LUMINANCE8, (np.zeros((4, 4, 1)),))
     np.testing.assert_allclose(texel_edge_distance(lin, [[0.375, 0.5]]), [0.0])  # a centre
     np.testing.assert_allclose(cube_edge_distance([[0.0, 0.0, 1.0], [1.0, 0.5, 1.0]]), [1, 0])
+
+
+def test_lod_reaches_conventional_operations_only():
+    """Dependent reads use the base level whatever ``lod`` says (docs: the spec leaves
+    their λ to the implementation); TEXTURE_2D takes it."""
+    from bumpdemo.texture_shaders import Operation, run, stages
+
+    pyr = pyramid(Filter.NEAREST_MIPMAP_NEAREST)  # levels 0, 0.5, 1
+    prev = Texture(Target.TEXTURE_2D, InternalFormat.RGBA8,
+                   (np.full((1, 1, 4), 0.3),))
+    texcoords = np.full((1, 4, 4), 0.3)
+    state = stages(Operation.TEXTURE_2D, Operation.TEXTURE_2D, Operation.DEPENDENT_AR_TEXTURE_2D)
+    r = run(state, texcoords, [prev, pyr, pyr, None], lod=[None, 1.0, 2.0, None])
+    np.testing.assert_allclose(r.rgba[0, 1, :3], 0.5)  # level 1
+    np.testing.assert_allclose(r.rgba[0, 2, :3], 0.0)  # the base level
+    r = run(state, texcoords, [prev, pyr, pyr, None], lod=2.0)
+    np.testing.assert_allclose(r.rgba[0, 1, :3], 1.0)
