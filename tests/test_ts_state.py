@@ -87,3 +87,15 @@ def test_stage_records_check_their_fields():
     assert s.enabled and s.operations[:2] == (Operation.TEXTURE_2D, Operation.DOT_PRODUCT)
     assert s.operations[2:] == (Operation.NONE,) * 2
     assert s.with_stage(3, previous_texture_input=2).stages[3].previous_texture_input == 2
+
+
+def test_records_normalise_lists_and_compare_by_value():
+    a = StageState(cull_modes=[CullMode.LESS] * 4, offset_texture_matrix=[[1, 0], [0, 2]],
+                   const_eye=[0, 1, 0], offset_texture_scale=2)
+    b = StageState(cull_modes=(CullMode.LESS,) * 4,
+                   offset_texture_matrix=((1.0, 0.0), (0.0, 2.0)), const_eye=(0.0, 1.0, 0.0),
+                   offset_texture_scale=2.0)
+    assert a == b and hash(a) == hash(b)
+    assert TextureShaderState(True, [a] * 4) == TextureShaderState(True, (b,) * 4)
+    with pytest.raises(ValueError, match="three floats"):
+        StageState(const_eye=(0.0, 1.0))

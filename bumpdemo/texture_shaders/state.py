@@ -126,6 +126,17 @@ class StageState:
     const_eye: Vec3 = (0.0, 0.0, -1.0)
 
     def __post_init__(self) -> None:
+        # Lists from a reader become tuples of floats: the record stays hashable and equal
+        # states compare equal.
+        set_ = object.__setattr__
+        set_(self, "cull_modes", tuple(self.cull_modes))
+        (a1, a2), (a3, a4) = self.offset_texture_matrix
+        set_(self, "offset_texture_matrix", ((float(a1), float(a2)), (float(a3), float(a4))))
+        set_(self, "offset_texture_scale", float(self.offset_texture_scale))
+        set_(self, "offset_texture_bias", float(self.offset_texture_bias))
+        if len(self.const_eye) != 3:
+            raise ValueError(f"const_eye is three floats, not {self.const_eye!r}")
+        set_(self, "const_eye", tuple(float(v) for v in self.const_eye))
         if not isinstance(self.operation, Operation):
             raise TypeError(f"operation must be an Operation, not {self.operation!r}")
         if len(self.cull_modes) != 4 or not all(isinstance(m, CullMode)
@@ -155,6 +166,7 @@ class TextureShaderState:
     stages: tuple[StageState, ...] = field(default_factory=lambda: (INITIAL_STAGE,) * NUM_UNITS)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "stages", tuple(self.stages))
         if len(self.stages) != NUM_UNITS:
             raise ValueError(f"a texture shader state has {NUM_UNITS} stages, "
                              f"not {len(self.stages)}")
