@@ -299,3 +299,14 @@ def test_every_operation_is_covered_here():
     source = open(__file__, encoding="utf-8").read()
     missing = [op.name for op in Operation if f"Op.{op.name}" not in source]
     assert not missing, missing
+
+
+def test_non_finite_coordinates_run_quietly():
+    import warnings
+
+    state, cube = reflect_case(Op.DOT_PRODUCT_REFLECT_CUBE_MAP, diffuse=True)
+    texcoords = np.array([[[np.inf, -np.inf, np.nan, 0.0]] * 4, [[0.0, 0.0, np.inf, 0.0]] * 4])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = run(state, texcoords, [normal_z(), None, cube, cube], depth=np.zeros(2))
+    assert r.rgba.shape == (2, 4, 4) and np.isfinite(r.rgba).all()

@@ -91,6 +91,7 @@ def _conventional_reports(textures: Sequence[Texture | None]) -> tuple[StageRepo
     return tuple(reports)
 
 
+@np.errstate(invalid="ignore", over="ignore", divide="ignore")  # non-finite input is data
 def run(state: TextureShaderState, texcoords: Array, textures: Sequence[Texture | None], *,
         depth: Array | None = None, lod: Lod | Sequence[Lod] = None,
         depth_range: tuple[float, float] = (0.0, 1.0)) -> TwinResult:
