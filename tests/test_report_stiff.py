@@ -221,7 +221,7 @@ def test_section_files(two_results):
 def test_scene_changes_name_only_what_differs():
     assert scene_changes(Scene()) == "the default scene"
     text = scene_changes(CASES_BY_NAME["checkerboard of 2-texel squares"].scene)
-    assert text == "heightfield=a 64×64 array"
+    assert text == "light=1.2,2.2,3.4, heightfield=a 64×64 array"  # BASE pins the light
     assert scene_changes(Scene(light=(1.0, 2.0, 3.0), shininess=8.0)) == (
         "light=1,2,3, shininess=8")
 

@@ -62,7 +62,9 @@ class StiffCase:
         return self.speckles.get(technique, 0)
 
 
-BASE = Scene()
+#: The cases' own light, fixed so that a new default look does not move their bounds
+#: (they were measured under it).
+BASE = Scene(light=(1.2, 2.2, 3.4))
 FLAT = Scene(model_rotation=(0.0, 0.0, 0.0))  # torus in the xy plane, camera on +z
 SIDE = (0.0, -90.0, 10.0)  # model +x faces the camera: the eye on the outer equator
 
@@ -127,11 +129,7 @@ CASES: tuple[StiffCase, ...] = (
               "the mesh"),
     StiffCase("ring radius 0 (a sphere)", "torus",
               BASE.replace(major_radius=0.0, minor_radius=1.0, camera_distance=6.0),
-              "R = 0: the whole ring collapses onto the axis",
-              known_defect="reference: at R = 0 the quartic Q = F_outer·F_lemon is a "
-              "square, its root a double root, so Q only touches 0 and rounding decides "
-              "hit or miss: holes (R = 1e-9 is fine). The mesh techniques' errors are "
-              "against those holes."),
+              "R = 0: the whole ring collapses onto the axis (the ray cast uses R = 1e-9)"),
     StiffCase("hair-thin tube, r = 1e-4 R", "torus",
               Scene(minor_radius=1e-4, model_rotation=(90, 0, 0), camera_distance=1.0005,
                     fov=1.0, light=(0.3, 0.5, 2.0)),

@@ -37,6 +37,10 @@ class RayUniforms:
     bounds: tuple[float, float, float, float]
 
 
+#: The least ring radius the ray cast uses, in torus units (see ray_uniforms).
+MIN_RING = 1e-9
+
+
 def ray_uniforms(scene: Scene, size: tuple[int, int]) -> RayUniforms:
     """The rays of every pixel of a ``size`` frame of ``scene``, in torus units.
 
@@ -57,7 +61,9 @@ def ray_uniforms(scene: Scene, size: tuple[int, int]) -> RayUniforms:
     near, far = scene.clip_planes()
     depth = ((far + near) / (far - near), 2.0 * far * near / ((far - near) * unit))
     return RayUniforms(
-        R=scene.major_radius / unit, r=scene.minor_radius / unit,
+        # R = 0 (a sphere) makes the torus quartic a square whose root is double, so
+        # rounding decides hit or miss; 1e-9 of the size is a simple root and invisible.
+        R=max(scene.major_radius / unit, MIN_RING), r=scene.minor_radius / unit,
         eye=scene.eye_model_space() / unit, forward=-back_axis, right=right, up=up,
         center=(w / 2, h / 2), clip=(near / unit, far / unit), depth=depth,
         light=light_torus_units(scene), bounds=screen_bounds(scene, aspect, size),
