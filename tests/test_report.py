@@ -25,7 +25,6 @@ import pytest
 
 from bumpdemo.report.analysis import (
     FINDINGS,
-    budget,
     findings,
     pareto_front,
     summarise,
@@ -59,7 +58,7 @@ from bumpdemo.report.measure import (
     settled,
     texture_bytes,
 )
-from bumpdemo.report.plots import budget_png, plot_png, sweep_png
+from bumpdemo.report.plots import plot_png, sweep_png
 from bumpdemo.report.text import CSV_COLUMNS, csv_text, markdown_text, write_report
 from bumpdemo.techniques import TECHNIQUES
 from tests.helpers import run_bumpdemo, run_process
@@ -104,7 +103,8 @@ def test_quick_report_writes_every_output(quick):
     assert "### dot3" in md and "### emboss" in md and "**" in md  # grouped, front in bold
     assert "## Error budget" in md and "## Tessellation sweep" in md
     assert "llvmpipe" in md or "GL:" in md  # the machine is stated
-    assert len((out / "findings.md").read_text().strip().split("\n\n")) == len(FINDINGS) + 1
+    # The rows' findings, then the budget's and the heat maps' (they need renders).
+    assert len((out / "findings.md").read_text().strip().split("\n\n")) == len(FINDINGS) + 2
     for name in ("heatmap_dot3.png", "heatmap_emboss.png", "heatmap_perpixel.png"):
         assert (out / name).is_file() and f"]({name})" in md  # where the error is
     assert "## Where the error is" in md
@@ -124,16 +124,16 @@ def test_quick_report_writes_every_output(quick):
 
 
 def test_quick_report_plots_have_no_clashing_labels(quick):
-    """The three plots, rebuilt from the quick run's CSV: labels apart and inside
+    """The plots drawn from the rows, rebuilt from the quick run's CSV: labels apart and inside
     (tests/test_report_plots.py does the same on the committed full run)."""
     pytest.importorskip("matplotlib")
-    from bumpdemo.report.plots import _pyplot, budget_figure, error_time_figure, sweep_figure
+    from bumpdemo.report.plots import _pyplot, error_time_figure, sweep_figure
     from tests.helpers import check_layout, check_plain_ticks, summaries_from_csv
 
     out, _, _ = quick
     summaries = summaries_from_csv(out / "report.csv")
     plt = _pyplot()
-    for make in (error_time_figure, budget_figure, sweep_figure):
+    for make in (error_time_figure, sweep_figure):  # the budget's: test_report_plots.py
         fig = make(plt, summaries, "bumpdemo: quick (128×128, llvmpipe (LLVM 15.0.6))")
         try:
             check_layout(fig)
@@ -513,7 +513,8 @@ def test_every_function_of_rows_is_a_finding():
     missing = [f.__name__ for f in words if f not in analysis.FINDINGS]
     assert not missing, ("functions of the rows in bumpdemo/report/analysis.py not marked "
                          f"@finding (so never in findings.md): {missing}")
-    assert len(words) == len(analysis.FINDINGS) >= 5
+    # >= 4: the budget's finding needs its renders (report/budget.py, test_report_shares.py)
+    assert len(words) == len(analysis.FINDINGS) >= 4
 
 
 def test_a_finding_without_its_row_names_the_row():
@@ -548,22 +549,9 @@ def test_without_matplotlib_the_rest_is_still_written(tmp_path, monkeypatch):
 def test_plots_are_pngs():
     pytest.importorskip("matplotlib")
     summaries = summarise(_synthetic_report().results)
-    for make in (plot_png, budget_png, sweep_png):
+    for make in (plot_png, sweep_png):
         png = make(summaries, "test")
         assert png is not None and png[:8] == b"\x89PNG\r\n\x1a\n", make.__name__
-
-
-def test_budget_shares_add_up_to_each_chains_error():
-    summaries = summarise(_synthetic_report().results)
-    chains = budget(summaries)
-    assert [c.name for c, _ in chains] == [c.name for c in BUDGET]
-    by_name = {s.config.name: s for s in summaries}
-    for chain, steps in chains:
-        assert steps[0].source == "mesh faceting"
-        assert sum(st.share for st in steps) == pytest.approx(
-            by_name[chain.steps[-1].config.name].rmse)
-    dot3 = next(steps for c, steps in chains if c.name == "dot3 GeForce3")
-    assert dot3[-1].measured.config.name == "dot3 cube=64"  # the main table's row
 
 
 def test_tessellation_knee_is_the_coarsest_mesh_near_the_finest():

@@ -7,6 +7,7 @@ renderer (``get_window_extent``), as drawn into the PNG."""
 
 from __future__ import annotations
 
+import itertools
 import re
 from pathlib import Path
 
@@ -35,13 +36,57 @@ def real():
     return summaries_from_csv()
 
 
-@pytest.mark.parametrize("make", [error_time_figure, budget_figure, sweep_figure])
+@pytest.mark.parametrize("make", [error_time_figure, sweep_figure])
 def test_plots_of_the_committed_run_have_no_clashing_labels(plt, real, make):
     fig = make(plt, real, "bumpdemo: a title as long as the report's (384×384, llvmpipe "
                           "(LLVM 15.0.6, 256 bits))")
     try:
         check_layout(fig)
         check_plain_ticks(fig)
+    finally:
+        plt.close(fig)
+
+
+#: Shares of the MSE as a full run at 384×384 gave them (GeForce 256: some negative).
+FULL_SHARES = {"dot3 GeForce3": [8.738, 0.013, 0.694, 0.080, 0.0, 0.178],
+               "dot3 naive mipmaps": [8.692, 0.013, 0.790, 0.322, 0.076, 0.0, 0.187],
+               "dot3 GeForce 256": [8.290, -0.738, -0.592, 1.246, 89.075, 0.475, 0.937],
+               "emboss": [7.385, 15.564, 0.111, 90.520, 0.161]}
+
+
+def _budgets():
+    from bumpdemo.report.cases import BUDGET
+    from bumpdemo.report.shares import ChainShares, StepShare
+
+    out = []
+    for chain in BUDGET:
+        shares = FULL_SHARES[chain.name]
+        mses = list(itertools.accumulate(shares))
+        out.append(ChainShares(chain, tuple(
+            StepShare(step.source, step.config, m ** 0.5, m, m, share)
+            for step, m, share in zip(chain.steps, mses, shares, strict=True))))
+    return tuple(out)
+
+
+def test_budget_bars_add_up_to_100_percent_and_their_labels_fit(plt):
+    budgets = _budgets()
+    fig = budget_figure(plt, budgets, "bumpdemo: error budget (384×384, llvmpipe (LLVM "
+                                      "15.0.6, 256 bits))")
+    try:
+        check_layout(fig)
+        ax = fig.axes[0]
+        bars = [p for p in ax.patches if p.get_width() > 0]
+        # Every share is a bar; per row, positive minus negative widths make 100 %.
+        assert len(bars) == sum(1 for b in budgets for st in b.steps if st.share != 0)
+        rows = {}
+        for p in bars:
+            sign = -1 if p.get_hatch() else 1
+            row = round(p.get_y() + p.get_height() / 2)
+            rows[row] = rows.get(row, 0.0) + sign * p.get_width()
+        assert sorted(rows.values()) == pytest.approx([100.0] * len(budgets))
+        texts = [t.get_text() for t in ax.texts]
+        assert any(f"MSE {budgets[0].mse:.2f}" in t for t in texts)
+        assert ax.get_xlim()[0] < 0  # room for the negative shares
     finally:
         plt.close(fig)
 

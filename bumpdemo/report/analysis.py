@@ -1,5 +1,5 @@
-"""The report's analysis: aggregates, Pareto front, error budget, tessellation knees
-and the findings' sentences, all computed from the measured rows.
+"""The report's analysis: aggregates, Pareto front, tessellation knees and the
+findings' sentences, computed from the measured rows (the budget's from its shares).
 
 Rows are looked up by the constants of :mod:`.cases` that define them (``Config.key``),
 never by label text; a finding whose row is missing raises :class:`MissingRow`.
@@ -17,12 +17,10 @@ import numpy as np
 
 from ..scene import Scene
 from .cases import (
-    BUDGET,
     BUDGET_GROUP,
     CUBE_GROUP,
     DIFFUSE_GROUP,
     DOT3,
-    DOT3_CHAIN,
     DOT3_COARSE,
     DOT3_EXPONENT_8,
     DOT3_GEFORCE256,
@@ -31,14 +29,12 @@ from .cases import (
     DOT3_NO_CUBE_COARSE,
     DOT3_NO_MIPS,
     EMBOSS,
-    EMBOSS_CHAIN,
     FAR,
     PERPIXEL,
     REFERENCE,
     SWEEP_GROUP,
     SWEEP_TECHNIQUES,
     TEXTURED,
-    Chain,
     Config,
     tessellation_sweep,
 )
@@ -109,33 +105,7 @@ def pareto_front(points: Sequence[tuple[float, float]]) -> list[int]:
     return [int(i) for i in np.flatnonzero(~dominated)]
 
 
-# ---- error budget and tessellation sweep -------------------------------------------------
-@dataclass(frozen=True)
-class BudgetStep:
-    """One measured step of a budget chain: the aggregate after it, and its share."""
-
-    source: str
-    measured: Measurement
-    share: float  # RMSE after this step − RMSE before it
-
-
-def budget(summaries: Sequence[Measurement], chains: Sequence[Chain] = BUDGET
-           ) -> list[tuple[Chain, list[BudgetStep]]]:
-    """Every chain whose steps were all measured, with each step's share."""
-    by_key = {s.config.key: s for s in summaries}
-    out = []
-    for chain in chains:
-        if not all(step.config.key in by_key for step in chain.steps):
-            continue
-        steps, before = [], 0.0
-        for step in chain.steps:
-            m = by_key[step.config.key]
-            steps.append(BudgetStep(step.source, m, m.rmse - before))
-            before = m.rmse
-        out.append((chain, steps))
-    return out
-
-
+# ---- tessellation sweep -------------------------------------------------------------------
 @dataclass(frozen=True)
 class SweepLine:
     """One technique over the tessellation sweep, coarse to fine, and where it stops
@@ -212,6 +182,12 @@ class Rows:
                 "or drop the finding that names it in bumpdemo/report/analysis.py")
         return found
 
+    def mse(self, config: Config) -> float:
+        """``config``'s mean squared error: the mean over the views of each view's
+        (RMSE²), the figure the error budget splits; MissingRow where a view lacks it."""
+        views = [v.name for v in self.report.plan.views]
+        return float(np.mean([self(config, view).rmse ** 2 for view in views]))
+
     def group(self, group: str) -> list[Measurement]:
         """The aggregate rows of the main table's axis ``group`` (at least two)."""
         found = [s for s in self.summaries if s.config.group == group]
@@ -252,8 +228,8 @@ def techniques_finding(rows: Rows) -> str:
         f"views, GeForce3 Dot3 has {_times(dot3.rmse, emboss.rmse)} error than three-pass "
         f"emboss (RMSE {dot3.rmse:.1f} vs {emboss.rmse:.1f} 8-bit levels; textured without "
         f"bumps {textured.rmse:.1f}), but the exact formula per pixel on the same 64×32 "
-        f"mesh (`perpixel`) already scores {perpixel.rmse:.2f}: the mesh's faceting is "
-        f"{perpixel.rmse / dot3.rmse:.0%} of Dot3's error. Frame times: Dot3 "
+        f"mesh (`perpixel`) already scores {perpixel.rmse:.2f}: its mean squared error is "
+        f"{rows.mse(PERPIXEL) / rows.mse(DOT3):.0%} of Dot3's. Frame times: Dot3 "
         f"{dot3.frame_ms:.1f}, emboss {emboss.frame_ms:.1f}, perpixel "
         f"{perpixel.frame_ms:.1f} ms, the ray-cast reference {ref.frame_ms:.1f} ms on "
         f"{report.machine.get('gl_renderer', 'this GL')}."
@@ -295,20 +271,6 @@ def mipmap_finding(rows: Rows) -> str:
             f"and {none.rmse:.1f} without mipmaps; the GeForce 256 profile scores RMSE "
             f"{gf256.rmse:.1f} against {dot3.rmse:.1f} for the GeForce3's single pass, and "
             f"its specular exponent 8 (instead of 32) explains {cause}.")
-
-
-@finding
-def budget_finding(rows: Rows) -> str:
-    """The error budgets of dot3 on the GeForce3 and of emboss."""
-    parts = []
-    for chain in (DOT3_CHAIN, EMBOSS_CHAIN):
-        for step in chain.steps:
-            rows(step.config)  # raises MissingRow, naming it
-        (_, steps), = budget(rows.summaries, (chain,))
-        shares = ", ".join(f"{st.source} {st.share:+.2f}" for st in steps)
-        parts.append(f"{chain.name} (RMSE {steps[-1].measured.rmse:.2f}): {shares}")
-    return ("Error budget, each approximation switched on in turn and measured: "
-            + "; ".join(parts) + ".")
 
 
 @finding

@@ -1,5 +1,6 @@
 """Where the error is: the report's heat maps and its split of each baseline's squared
-error into silhouette, mip transitions, texture edges and interior.
+error into silhouette, mip transitions, texture edges and interior; with them the error
+budget's renders (:func:`.stages.measure_budget`), the other pictures taken after timing.
 
 The regions are defined in docs/report/method.md. It renders with the renderer that
 measured; it writes no file (the command does).
@@ -24,8 +25,12 @@ from ..rendering import Renderer
 from ..scene import Scene
 from ..techniques.base import Frame, Technique, set_uniforms, texcoord_defines
 from .analysis import MissingRow
+from .budget import with_budget
 from .cases import DOT3, EMBOSS, PERPIXEL, Config, Plan
 from .measure import using
+from .plots import budget_title
+from .shares import ChainShares
+from .stages import measure_budget
 
 #: The techniques given a heat map, each by the sweep row that is its baseline.
 TECHNIQUES: tuple[Config, ...] = (DOT3, EMBOSS, PERPIXEL)
@@ -262,10 +267,13 @@ def _wrapped(draw: ImageDraw.ImageDraw, text: str, font: object, width: int,
 
 @dataclass(frozen=True)
 class WhereResult:
-    """The heat-map grids (PNG-ready arrays, by file name) and the error splits."""
+    """The heat-map grids (PNG-ready arrays, by file name), the error splits, and the
+    error budget's shares with its plot's title."""
 
     images: dict[str, np.ndarray]
     splits: tuple[Split, ...]
+    budgets: tuple[ChainShares, ...] = ()
+    budget_title: str = ""
 
 
 def find_config(plan: Plan, baseline: Config) -> Config:
@@ -280,8 +288,8 @@ def find_config(plan: Plan, baseline: Config) -> Config:
 def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None = None
                   ) -> WhereResult:
     """Render every technique of :data:`TECHNIQUES` on the plan's views: heat maps and
-    the error split; in ``renderer`` if given (the one that measured:
-    :func:`~.measure.using`)."""
+    the error split, and the error budget's steps; in ``renderer`` if given (the one
+    that measured: :func:`~.measure.using`)."""
     images, splits = {}, []
     with using(renderer, backend) as renderer:
         install(renderer)
@@ -304,7 +312,9 @@ def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None =
                        + split_text(split) + "\nper pixel the largest channel difference, "
                        "8-bit levels; black: neither frame drew the torus")
             images[heatmap_name(technique)] = grid_image(technique, tiles, caption)
-    return WhereResult(images, tuple(splits))
+        budgets = measure_budget(plan, renderer)
+        title = budget_title(plan.size, str(renderer.ctx.info.get("GL_RENDERER", "?")))
+    return WhereResult(images, tuple(splits), budgets, title)
 
 
 # ---- text ------------------------------------------------------------------------------
@@ -369,23 +379,28 @@ def markdown_section(splits: Sequence[Split]) -> str:
 def with_where(files: dict[str, bytes], findings: Sequence[str], where: WhereResult
                ) -> tuple[dict[str, bytes], tuple[str, ...]]:
     """The report's files and findings with the heat maps, the split's section in
-    ``report.md`` (before "All configurations") and its sentence added to the findings
-    (and to ``findings.md``)."""
-    out = dict(files)
+    ``report.md`` (before "All configurations"), the error budget
+    (:func:`.budget.with_budget`), and their sentences added to the findings (to
+    report.md's numbered list and to ``findings.md``)."""
+    out, sentences = with_budget(files, findings, where.budgets, where.budget_title)
     for name, image in where.images.items():
         out[name] = encode_png(image, flip=False)
     sentence = finding(where.splits)
-    sentences = (*findings, sentence) if sentence else tuple(findings)
+    if sentence:
+        sentences = (*sentences, sentence)
     section = markdown_section(where.splits)
-    if section and "report.md" in out:
+    if "report.md" in out:
         text = out["report.md"].decode()
-        if sentence:  # the findings list is numbered: the new sentence goes last
+        added = sentences[len(findings):]
+        if added:  # the findings list is numbered: the new sentences go last
             anchor = f"{len(findings)}. {findings[-1]}\n" if findings else "## Findings\n\n"
-            text = text.replace(anchor, f"{anchor}{len(sentences)}. {sentence}\n"
-                                if findings else f"{anchor}1. {sentence}\n", 1)
+            numbered = "".join(f"{k}. {s}\n" for k, s in
+                               enumerate(added, start=len(findings) + 1))
+            text = text.replace(anchor, anchor + numbered, 1)
         marker = "## All configurations"
-        text = text.replace(marker, section + "\n" + marker, 1) if marker in text \
-            else text + "\n" + section
+        if section:
+            text = text.replace(marker, section + "\n" + marker, 1) if marker in text \
+                else text + "\n" + section
         out["report.md"] = text.encode()
     if "findings.md" in out:
         out["findings.md"] = ("\n\n".join(sentences) + "\n").encode()

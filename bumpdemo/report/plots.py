@@ -21,7 +21,6 @@ from ..techniques import registry
 from .analysis import (
     MESH_LIMITED,
     NOT_PLOTTED,
-    budget,
     in_main_table,
     mesh_of,
     summarise,
@@ -29,6 +28,7 @@ from .analysis import (
 )
 from .cases import DIFFUSE_GROUP
 from .measure import Measurement, Report
+from .shares import ChainShares
 
 #: A plot: its file name, the function drawing it (PNG bytes or None) and its arguments.
 PlotJob = tuple[str, Callable[..., "bytes | None"], tuple[Any, ...]]
@@ -96,9 +96,9 @@ def plot_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
     return _figure_png(error_time_figure, summaries, title)
 
 
-def budget_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
+def budget_png(budgets: Sequence[ChainShares], title: str) -> bytes | None:
     """The error budget as PNG bytes (:func:`budget_figure`)."""
-    return _figure_png(budget_figure, summaries, title)
+    return _figure_png(budget_figure, budgets, title)
 
 
 def sweep_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
@@ -279,39 +279,49 @@ def error_time_figure(plt: Any, summaries: Sequence[Measurement], title: str) ->
     return fig
 
 
-def budget_figure(plt: Any, summaries: Sequence[Measurement], title: str) -> Any:
-    """The error budget as horizontal stacked bars (None without a complete chain).
-    Negative shares are left out of the bars (docs/report/method.md); each bar ends at its
-    technique's RMSE, written beside it, inside the axes (the axis is widened to fit)."""
-    chains = budget(summaries)
-    if not chains:
+def budget_figure(plt: Any, budgets: Sequence[ChainShares], title: str) -> Any:
+    """The error budget as horizontal stacked bars, one per chain, each step's share of
+    the chain's mean squared error in percent (None without a chain): positive shares
+    stack to the right of 0, negative ones to its left, so a bar's parts add up to
+    100 %. Each bar's MSE and RMSE are written beside it, inside the axes (the axis is
+    widened to fit)."""
+    if not budgets:
         return None
-    sources = list(dict.fromkeys(st.source for _, steps in chains for st in steps))
+    sources = list(dict.fromkeys(st.source for b in budgets for st in b.steps))
     palette = plt.get_cmap("tab20").colors  # 20 distinct colours, one per source
     colors = {src: palette[k % len(palette)] for k, src in enumerate(sources)}
     rows = -(-len(sources) // 3)  # legend rows below the axes
-    fig, ax = plt.subplots(figsize=(9.5, 1.5 + 0.6 * len(chains) + 0.2 * rows), dpi=110)
+    fig, ax = plt.subplots(figsize=(9.5, 1.5 + 0.6 * len(budgets) + 0.2 * rows), dpi=110)
     totals = []
-    for row, (_, steps) in enumerate(reversed(chains)):
-        left = 0.0
-        for st in steps:
-            if st.share > 0:
-                ax.barh(row, st.share, left=left, color=colors[st.source],
+    for row, found in enumerate(reversed(budgets)):
+        right = left = 0.0
+        for st in found.steps:
+            width = 100.0 * found.fraction(st)
+            if width > 0:
+                ax.barh(row, width, left=right, color=colors[st.source],
                         edgecolor="white", linewidth=0.6)
-                left += st.share
-        totals.append(ax.text(left, row, f" {steps[-1].measured.rmse:.2f}", va="center",
-                              fontsize=8))
-    ax.set_yticks(range(len(chains)), [c.name for c, _ in reversed(chains)], fontsize=8)
+                right += width
+            elif width < 0:
+                left += width
+                ax.barh(row, -width, left=left, color=colors[st.source],
+                        edgecolor="white", linewidth=0.6, hatch="///")
+        totals.append(ax.text(right, row, f" MSE {found.mse:.2f} (RMSE "
+                              f"{found.steps[-1].rmse:.2f})", va="center", fontsize=8))
+    ax.set_yticks(range(len(budgets)), [b.chain.name for b in reversed(budgets)],
+                  fontsize=8)
     from matplotlib.patches import Patch
 
     handles = [Patch(color=colors[src], label=src) for src in sources]
-    ax.set_xlabel("RMSE against the exact reference, 8-bit levels (mean over views); "
-                  "segment = the step's share")
+    ax.set_xlabel("share of the mean squared error against the exact reference, % "
+                  "(Shapley value over the steps; hatched, left of 0: negative shares)")
     ax.set_title(title, fontsize=10)
     legend = fig.legend(handles=handles, fontsize=7, ncol=3, loc="lower center",
                         bbox_to_anchor=(0.5, 0.01), frameon=False)
     ax.grid(True, axis="x", color="#e4e4e4", linewidth=0.5)
-    ax.set_xlim(0, None)
+    ax.axvline(0.0, color="#555555", linewidth=0.6)
+    lowest = min(0.0, *(100.0 * sum(min(b.fraction(st), 0.0) for st in b.steps)
+                        for b in budgets))
+    ax.set_xlim(lowest - 2.0 if lowest < 0 else 0.0, None)
     below = legend.get_window_extent(fig.canvas.get_renderer()).y1 / fig.bbox.height
     fig.tight_layout(rect=(0, below + 0.01, 1, 1))
     _fit_texts_right(fig, ax, totals)
@@ -381,14 +391,22 @@ def sweep_figure(plt: Any, summaries: Sequence[Measurement], title: str) -> Any:
     return fig
 
 
+def plot_place(size: tuple[int, int], gl_renderer: str) -> str:
+    """What every plot's title says in brackets: the frame size and the GL renderer."""
+    return f"{size[0]}×{size[1]}, {gl_renderer}"
+
+
+def budget_title(size: tuple[int, int], gl_renderer: str) -> str:
+    return f"bumpdemo: error budget ({plot_place(size, gl_renderer)})"
+
+
 def plot_jobs(report: Report) -> list[PlotJob]:
-    """The report's plots as (file name, drawing function, arguments): the error-vs-time
-    scatter first, then the budget and the sweep (:func:`draw_plots` draws them)."""
+    """The report's plots drawn from its rows as (file name, drawing function, arguments):
+    the error-vs-time scatter first, then the sweep (:func:`draw_plots` draws them; the
+    budget's plot needs its renders, :func:`.budget.with_budget`)."""
     summaries = summarise(report.results)
-    w, h = report.plan.size
-    where = f"{w}×{h}, {report.machine.get('gl_renderer', '')}"
+    where = plot_place(report.plan.size, report.machine.get("gl_renderer", ""))
     return [(PLOT_NAME, plot_png, (summaries, f"bumpdemo: error vs frame time ({where})")),
-            (BUDGET_PLOT, budget_png, (summaries, f"bumpdemo: error budget ({where})")),
             (SWEEP_PLOT, sweep_png, (summaries, f"bumpdemo: tessellation sweep ({where})"))]
 
 

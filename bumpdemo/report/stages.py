@@ -1,22 +1,27 @@
-"""The error budget's step techniques, report-only: one approximation switched on at a
-time where no shipped technique offers it (``step:*``, :data:`STEP_TECHNIQUES`),
-registered on a renderer by :func:`install`, never in the technique registry.
+"""The error budget: its step techniques, report-only, one approximation switched on at
+a time where no shipped technique offers it (``step:*``, registered on a renderer by
+:func:`install`, never in the technique registry), and :func:`measure_budget`, which
+renders every chain's steps and splits each technique's squared error over them.
 
 What each step switches on is in docs/report/method.md.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import moderngl
+import numpy as np
 
 from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
 from ..rendering import Renderer
+from ..scene import Scene
 from ..techniques.base import Frame, Technique, frame_uniforms, set_uniforms, texcoord_defines
 from ..techniques.dot3.exponent import specular_power
 from ..techniques.emboss.technique import Emboss
+from .cases import BUDGET, Chain, Plan
+from .shares import ChainShares, chain_shares
 
 #: dot3.vert's variant that hands L and H on as texture coordinates 1 and 2.
 _DOT3_VERTEX = {**texcoord_defines(("uv", "light_t", "half_t")),
@@ -78,3 +83,35 @@ def install(renderer: Renderer) -> None:
     for name, make in STEP_TECHNIQUES.items():
         if not renderer.has_technique(name):
             renderer.add_technique(make)  # compiled on the renderer's own context
+
+
+def measure_budget(plan: Plan, renderer: Renderer, chains: Sequence[Chain] = BUDGET
+                   ) -> tuple[ChainShares, ...]:
+    """Every chain's steps rendered on the plan's views and their shares of the chain's
+    mean squared error (:mod:`.shares`). Each step and each reference picture is drawn
+    once per view (the chains share their first steps): 17 configurations, about 2 s at
+    the full report's size on llvmpipe."""
+    install(renderer)
+    drawn: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {}
+
+    def draw(scene: Scene, technique: str) -> tuple[np.ndarray, np.ndarray]:
+        key = (technique, repr(scene))
+        if key not in drawn:
+            rgb = renderer.render(scene, technique, plan.size)
+            drawn[key] = (rgb, renderer.target.read_coverage())  # uint8: 8× less memory
+        return drawn[key]
+
+    out = []
+    for chain in chains:
+        per_view = []
+        for view in plan.views:
+            reference, covered = draw(chain.steps[-1].config.reference_scene(view),
+                                      "reference")
+            frames = [draw(step.config.candidate_scene(view), step.config.technique)
+                      for step in chain.steps]
+            for _, drew in frames:
+                covered = covered | drew  # one set of counted pixels for the whole chain
+            exact = reference[covered].astype(np.float64)
+            per_view.append([rgb[covered] - exact for rgb, _ in frames])
+        out.append(chain_shares(chain, per_view))
+    return tuple(out)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..files.outputs import write_files
-from .analysis import MESH_LIMITED, budget, findings, in_main_table, mesh, summarise, tessellation
+from .analysis import MESH_LIMITED, findings, in_main_table, mesh, summarise, tessellation
 from .cases import Plan
 from .measure import Measurement, Report
 from .plots import BUDGET_PLOT, PLOT_NAME, SWEEP_PLOT, draw_plots, plot_jobs
@@ -114,7 +114,6 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
                 cells = [f"**{c}**" for c in cells]
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
-    lines += budget_markdown(summaries, plot=plot)
     lines += sweep_markdown(summaries, plot=plot)
     view_names = [v.name for v in plan.views]
     per_view = {(r.config.name, r.view): r for r in report.results}
@@ -162,29 +161,6 @@ def timing_text(plan: Plan) -> str:
             f"statistics) is within ±{100 * plan.tolerance:g} % of it, or {plan.frames} "
             f"frames, or {plan.case_seconds:g} s of timed frames after the first "
             f"{plan.first_frames}")
-
-
-def budget_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
-    """The error budget section: one table per chain."""
-    chains = budget(summaries)
-    if not chains:
-        return []
-    lines = ["## Error budget", "",
-             "Each chain starts at the exact picture (error 0) and switches on one more "
-             "approximation per step, in this fixed order; every step is rendered and "
-             "measured (RMSE, mean over the views, against `reference`). Share: the RMSE "
-             "after the step minus the RMSE before it. `step:*` rows are the report's "
-             "intermediate techniques (`bumpdemo/report/stages.py`).", ""]
-    if plot:
-        lines += [f"![error budget]({BUDGET_PLOT})", ""]
-    for chain, steps in chains:
-        lines += [f"### {chain.name}", "", "| step | approximation switched on | measured as "
-                  "| RMSE after | share |", "|---:|---|---|---:|---:|"]
-        for k, st in enumerate(steps, start=1):
-            lines.append(f"| {k} | {st.source} | `{st.measured.config.name}` | "
-                         f"{st.measured.rmse:.2f} | {st.share:+.2f} |")
-        lines.append("")
-    return lines
 
 
 def sweep_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
