@@ -18,9 +18,10 @@ from PIL import Image, ImageDraw, ImageFont
 from .errors import BumpdemoError
 
 __all__ = ["DEFAULT_SCALE", "DEFAULT_THRESHOLD", "GOLDEN_TOLERANCE", "HEAT_RAMP",
-           "UNCOVERED", "CompareError", "Stats", "Tolerance", "amplified_diff",
-           "check_images", "color_bar", "heat_lut", "heat_map", "heat_map_figure",
-           "measure", "parse_tolerance", "pixel_error", "rmse", "stats_of_errors"]
+           "SILHOUETTE_BAND", "UNCOVERED", "CompareError", "EdgeSplit", "Stats",
+           "Tolerance", "amplified_diff", "check_images", "color_bar", "dilate",
+           "heat_lut", "heat_map", "heat_map_figure", "measure", "measure_edges",
+           "parse_tolerance", "pixel_error", "rmse", "silhouette_band", "stats_of_errors"]
 
 #: Levels a pixel error may reach and still count as "the same" (the share ``over``).
 DEFAULT_THRESHOLD = 2
@@ -206,6 +207,68 @@ def rmse(expected: np.ndarray, actual: np.ndarray, mask: np.ndarray | None = Non
         return 0.0
     squares = _sum_squares(_abs_diff(expected, actual), mask)
     return math.sqrt(squares / (pixels * expected.shape[2]))
+
+
+# ---------------------------------------------------------------------------- silhouette
+#: Pixels within this many of a silhouette (square neighbourhood) are the silhouette's:
+#: a polygonal or shifted outline puts the largest errors there, on a few pixels.
+SILHOUETTE_BAND = 2
+
+
+def dilate(mask: np.ndarray, radius: int) -> np.ndarray:
+    """``mask`` grown by ``radius`` pixels in the square (Chebyshev) neighbourhood."""
+    out = mask.copy()
+    for axis in (0, 1):
+        grown = out.copy()
+        for k in range(1, radius + 1):
+            grown[(slice(k, None),) if axis == 0 else (slice(None), slice(k, None))] |= \
+                out[(slice(None, -k),) if axis == 0 else (slice(None), slice(None, -k))]
+            grown[(slice(None, -k),) if axis == 0 else (slice(None), slice(None, -k))] |= \
+                out[(slice(k, None),) if axis == 0 else (slice(None), slice(k, None))]
+        out = grown
+    return out
+
+
+def silhouette_band(covered_a: np.ndarray, covered_b: np.ndarray,
+                    band: int = SILHOUETTE_BAND, contour: np.ndarray | None = None
+                    ) -> np.ndarray:
+    """(h, w) bool: the pixels either frame covers that lie within ``band`` pixels of
+    one that not both cover (both silhouettes and what lies between them) or of
+    ``contour`` (an occlusion contour inside the outline, where the caller knows one)."""
+    edge = ~(covered_a & covered_b)
+    if contour is not None:
+        edge = edge | contour
+    return (covered_a | covered_b) & dilate(edge, band)
+
+
+@dataclass(frozen=True)
+class EdgeSplit:
+    """One comparison's :class:`Stats` over every counted pixel, over the silhouette
+    band (:func:`silhouette_band`) and over the rest, *inside* the outline."""
+
+    all: Stats
+    silhouette: Stats
+    inside: Stats
+
+    def summary(self) -> str:
+        """One line: the inside's figures, then the silhouette's."""
+        return (f"inside the silhouette RMSE {self.inside.rmse:.2f}, p99 {self.inside.p99}, "
+                f"max {self.inside.max} ({self.inside.pixels} pixels); on it (within "
+                f"{SILHOUETTE_BAND} px) RMSE {self.silhouette.rmse:.2f}, max "
+                f"{self.silhouette.max} ({self.silhouette.pixels} pixels)")
+
+
+def measure_edges(expected: np.ndarray, actual: np.ndarray, covered_expected: np.ndarray,
+                  covered_actual: np.ndarray, band: int = SILHOUETTE_BAND,
+                  contour: np.ndarray | None = None,
+                  threshold: int = DEFAULT_THRESHOLD) -> EdgeSplit:
+    """:func:`measure` over the pixels either frame covers, over its silhouette band,
+    and inside it."""
+    covered = covered_expected | covered_actual
+    edge = silhouette_band(covered_expected, covered_actual, band, contour)
+    return EdgeSplit(measure(expected, actual, covered, threshold),
+                     measure(expected, actual, edge, threshold),
+                     measure(expected, actual, covered & ~edge, threshold))
 
 
 # ---------------------------------------------------------------------------- tolerance

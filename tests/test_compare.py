@@ -32,9 +32,11 @@ from bumpdemo.compare import (
     heat_map,
     heat_map_figure,
     measure,
+    measure_edges,
     parse_tolerance,
     pixel_error,
     rmse,
+    silhouette_band,
     stats_of_errors,
 )
 from tests.helpers import png_header_only, run_bumpdemo
@@ -503,3 +505,56 @@ def test_the_tests_wrapper_keeps_the_old_rule_for_any_channels(shape):
         result = compare_images(b, a)
         assert result.ok == old and result.max_diff == per_pixel.max()
         assert result.within == pytest.approx(np.mean(per_pixel <= 2))
+
+
+# ---------------------------------------------------------------------------- silhouette
+def _band_oracle(a: np.ndarray, b: np.ndarray, band: int,
+                 contour: np.ndarray | None = None) -> np.ndarray:
+    """Pixels either mask covers whose square neighbourhood of radius ``band`` holds a
+    pixel that not both cover (or of ``contour``), by brute force over every pixel."""
+    both = a & b if contour is None else a & b & ~contour
+    out = np.zeros_like(a)
+    for y, x in zip(*np.nonzero(a | b), strict=True):
+        window = both[max(0, y - band):y + band + 1, max(0, x - band):x + band + 1]
+        out[y, x] = not window.all()
+    return out
+
+
+def _discs(size: int = 40) -> tuple[np.ndarray, np.ndarray]:
+    y, x = np.mgrid[:size, :size]
+    a = (x - 20) ** 2 + (y - 20) ** 2 <= 12 ** 2
+    b = (x - 21) ** 2 + (y - 19) ** 2 <= 12 ** 2  # the same outline, shifted
+    return a, b
+
+
+@pytest.mark.parametrize("band", [0, 1, 2, 3])
+def test_silhouette_band_is_the_pixels_near_where_not_both_cover(band):
+    a, b = _discs()
+    assert np.array_equal(silhouette_band(a, b, band), _band_oracle(a, b, band))
+    contour = np.zeros_like(a)
+    contour[20, 14:26] = True  # an occlusion contour across the middle
+    got = silhouette_band(a, b, band, contour)
+    assert np.array_equal(got, _band_oracle(a, b, band, contour))
+
+
+def test_edge_split_separates_a_silhouette_error_from_the_inside():
+    """The outline's pixels are 90 levels off, the inside's 6 in one channel: the
+    figures of each region are its own (float64 oracle), the max of all pixels is the
+    silhouette's, the inside's is 6."""
+    a, b = _discs()
+    expected = np.full((*a.shape, 3), 40, np.uint8)
+    actual = expected.copy()
+    edge = _band_oracle(a, b, 2)
+    inside = (a | b) & ~edge
+    actual[inside, 1] += 6
+    rim = edge & ~(a & b)  # one frame only: where the outlines disagree
+    actual[rim] += 90
+    split = measure_edges(expected, actual, a, b)
+    for stats, mask in ((split.all, a | b), (split.silhouette, edge), (split.inside, inside)):
+        want = oracle(expected, actual, mask)
+        assert stats.pixels == want["pixels"] and stats.max == want["max"]
+        assert stats.rmse == pytest.approx(want["rmse"], rel=1e-12)
+    assert split.all.max == split.silhouette.max == 90 and split.inside.max == 6
+    assert split.inside.rmse == pytest.approx(6 / np.sqrt(3))
+    assert split.inside.pixels + split.silhouette.pixels == split.all.pixels
+    assert "inside the silhouette RMSE 3.46" in split.summary()

@@ -104,6 +104,29 @@ def test_split_error_against_float64_squares():
     assert split.largest() == max(hm.REGIONS, key=split.share)
 
 
+def test_each_region_has_its_own_rmse_and_max():
+    """The silhouette's error apart from the interior's: a 120-level error on the
+    candidate's rim and 4 levels elsewhere give each region its own RMSE and max
+    (float64), and the silhouette's max is not the interior's."""
+    frames, scene = _synthetic()
+    regions = hm.regions(frames, scene)
+    candidate = frames.reference.copy()
+    candidate[frames.covered] = np.clip(candidate[frames.covered].astype(int) + 4, 0, 255)
+    rim = frames.covered_ref & ~frames.covered_cand
+    candidate[rim] = 250
+    frames = dataclasses.replace(frames, candidate=candidate)
+    split = hm.split_error("dot3", "x", [(frames, scene)])
+    d = np.abs(frames.reference.astype(np.float64) - candidate.astype(np.float64))
+    for name, mask in regions.items():
+        assert split.rmse(name) == pytest.approx(np.sqrt(np.mean(d[mask] ** 2)), rel=1e-12)
+        assert split.worst[name] == d[mask].max()
+    assert split.worst["interior"] == 4 and split.worst["silhouette"] > 100
+    section = hm.markdown_section([split])
+    assert (f"| dot3 (x) | RMSE {split.rmse('silhouette'):.2f}, max "
+            f"{split.worst['silhouette']} |") in section
+    assert f"RMSE {split.rmse('interior'):.2f}, max 4 |" in section
+
+
 def test_finding_and_markdown_name_the_largest_region_first():
     split = hm.Split("dot3", "cube=64", {"silhouette": 39, "mip transitions": 6,
                                          "texture edges": 48, "interior": 7},

@@ -14,7 +14,16 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw
 
-from ..compare import Stats, color_bar, heat_map, heat_map_figure, measure, rmse, wrap_text
+from ..compare import (
+    SILHOUETTE_BAND,
+    EdgeSplit,
+    color_bar,
+    heat_map,
+    heat_map_figure,
+    measure_edges,
+    rmse,
+    wrap_text,
+)
 from ..errors import BumpdemoError
 from ..maps.fonts import load_font
 from ..maps.images import MAX_PIXELS
@@ -41,7 +50,7 @@ class Tile:
     image: np.ndarray  # (h, w, 3) uint8
     settings: str
     rmse: float | None  # None: this is the reference
-    score: str | None = None  # the score line instead of "RMSE …" (a heat map's figures)
+    score: str | None = None  # the score lines instead of "RMSE …" (a heat map's figures)
 
 
 def settings_text(scene: Scene, technique: str) -> str:
@@ -135,24 +144,28 @@ def compose_sheet(tiles: list[Tile], legend_text: str = LEGEND,
     title_font, text_font = load_font(first.title_px), load_font(first.text_px)
     gap, columns = first.gap, first.columns
     wrapped = [wrap_text(probe, t.settings, text_font, w - 2 * gap, SEPARATORS) for t in tiles]
+    scores = [[piece for part in score_text(t).split("\n")
+               for piece in wrap_text(probe, part, text_font, w - 2 * gap, ("; ", " · ", " "))]
+              for t in tiles]
     legend_lines = wrap_text(probe, legend_text, text_font, columns * (w + gap) - 2 * gap,
                              SEPARATORS)
-    box = layout(len(tiles), (w, h), max(map(len, wrapped)), len(legend_lines))
+    box = layout(len(tiles), (w, h), max(len(a) + len(b) - 1 for a, b in
+                                          zip(wrapped, scores, strict=True)),
+                 len(legend_lines))
     title_px, line, caption = box.title_px, box.line, box.caption
     extra = 0 if footer is None else footer.shape[0] + gap
     legend, width, height = box.legend + extra, box.width, box.height + extra
     sheet = Image.new("RGB", (width, height), SHEET_FILL)
     draw = ImageDraw.Draw(sheet)
-    for k, (tile, lines) in enumerate(zip(tiles, wrapped, strict=True)):
+    for k, (tile, lines, score) in enumerate(zip(tiles, wrapped, scores, strict=True)):
         x = gap + (k % columns) * (w + gap)
         y = gap + (k // columns) * (h + caption + gap)
         sheet.paste(Image.fromarray(tile.image), (x, y))
         ty = y + h + gap // 2
         draw.text((x + gap, ty), tile.name, fill=TITLE_COLOR, font=title_font)
         ty += round(title_px * 1.4)
-        score = tile.score or ("the reference" if tile.rmse is None
-                               else f"RMSE {tile.rmse:.2f}")
-        for text, color in ((score, TEXT_COLOR), *((t, DIM_COLOR) for t in lines)):
+        for text, color in (*((t, TEXT_COLOR) for t in score),
+                            *((t, DIM_COLOR) for t in lines)):
             draw.text((x + gap, ty), text, fill=color, font=text_font)
             ty += line
     ly = height - legend + gap
@@ -163,6 +176,11 @@ def compose_sheet(tiles: list[Tile], legend_text: str = LEGEND,
         draw.text((gap * 2, ly), text, fill=DIM_COLOR, font=text_font)
         ly += line
     return np.asarray(sheet)
+
+
+def score_text(tile: Tile) -> str:
+    """What a tile's caption says under its name, lines apart by "\\n"."""
+    return tile.score or ("the reference" if tile.rmse is None else f"RMSE {tile.rmse:.2f}")
 
 
 def render_sheet(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> np.ndarray:
@@ -179,9 +197,19 @@ def frame_and_coverage(renderer: Renderer, scene: Scene, name: str, size: tuple[
     return image, renderer.target.read_coverage()
 
 
-def diff_line(name: str, base: str, stats: Stats) -> str:
-    """The caption of a heat map: what is compared, and the figures."""
-    return f"{name} against {base}, over the torus' pixels: {stats.summary()}"
+def diff_line(name: str, base: str, split: EdgeSplit) -> str:
+    """The caption of a heat map: what is compared, and the figures over the torus'
+    pixels, inside the silhouette and on it."""
+    return (f"{name} against {base}, over the torus' pixels: {split.all.summary()}; "
+            f"{split.summary()}")
+
+
+def diff_score(split: EdgeSplit) -> str:
+    """A heat-map tile's two score lines: every pixel's figures, then the inside's and
+    the silhouette's (so that a max from the outline is seen to be the outline's)."""
+    return (f"RMSE {split.all.rmse:.2f} · p99 {split.all.p99} · max {split.all.max}\n"
+            f"inside RMSE {split.inside.rmse:.2f}, max {split.inside.max}; "
+            f"silhouette RMSE {split.silhouette.rmse:.2f}, max {split.silhouette.max}")
 
 
 def render_diff(renderer: Renderer, scene: Scene, name: str, base: str,
@@ -190,32 +218,38 @@ def render_diff(renderer: Renderer, scene: Scene, name: str, base: str,
     frame drew geometry), with its colour bar and the statistics under it."""
     expected, covered = frame_and_coverage(renderer, scene, base, size)
     actual, drawn = frame_and_coverage(renderer, scene, name, size)
-    mask = covered | drawn
-    caption = diff_line(name, base, measure(expected, actual, mask))
-    return heat_map_figure(expected, actual, mask, caption=caption)
+    caption = diff_line(name, base, measure_edges(expected, actual, covered, drawn))
+    return heat_map_figure(expected, actual, covered | drawn, caption=caption)
 
 
 def diff_legend(base: str) -> str:
     return (f"Heat maps against {base}: per pixel the largest channel difference, in 8-bit "
             "levels (colour bar above), over the torus' pixels (black: neither frame drew "
-            "the torus); RMSE per channel, p99 and max per pixel")
+            "the torus); RMSE per channel, p99 and max per pixel; silhouette: the torus' "
+            f"pixels within {SILHOUETTE_BAND} px of its outline in either frame; inside: "
+            "the rest")
 
 
-def render_diff_sheet(renderer: Renderer, scene: Scene, base: str,
-                      size: tuple[int, int]) -> np.ndarray:
-    """The sheet of heat maps of every other technique against ``base``."""
+def diff_tiles(renderer: Renderer, scene: Scene, base: str, size: tuple[int, int]
+               ) -> list[Tile]:
+    """The heat map of every other technique against ``base``, with its figures."""
     expected, covered = frame_and_coverage(renderer, scene, base, size)
     tiles = []
     for name in technique_names(where="in_sheet"):
         if name == base:
             continue
         actual, drawn = frame_and_coverage(renderer, scene, name, size)
-        mask = covered | drawn
-        stats = measure(expected, actual, mask)
-        score = f"RMSE {stats.rmse:.2f} · p99 {stats.p99} · max {stats.max}"
-        tiles.append(Tile(name, heat_map(expected, actual, mask),
-                          settings_text(scene, name), stats.rmse, score))
-    return compose_sheet(tiles, diff_legend(base), diff_sheet_bar(size))
+        split = measure_edges(expected, actual, covered, drawn)
+        tiles.append(Tile(name, heat_map(expected, actual, covered | drawn),
+                          settings_text(scene, name), split.all.rmse, diff_score(split)))
+    return tiles
+
+
+def render_diff_sheet(renderer: Renderer, scene: Scene, base: str,
+                      size: tuple[int, int]) -> np.ndarray:
+    """The sheet of heat maps of every other technique against ``base``."""
+    return compose_sheet(diff_tiles(renderer, scene, base, size), diff_legend(base),
+                         diff_sheet_bar(size))
 
 
 def diff_sheet_bar(size: tuple[int, int]) -> np.ndarray:

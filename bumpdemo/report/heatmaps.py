@@ -8,6 +8,7 @@ measured; it writes no file (the command does).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -16,7 +17,16 @@ import moderngl
 import numpy as np
 from PIL import Image, ImageDraw
 
-from ..compare import color_bar, heat_map, measure, wrap_text
+from ..compare import (
+    SILHOUETTE_BAND,
+    Stats,
+    color_bar,
+    dilate,
+    heat_map,
+    measure,
+    silhouette_band,
+    wrap_text,
+)
 from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
 from ..maps.fonts import load_font
@@ -35,7 +45,7 @@ from .stages import measure_budget
 #: The techniques given a heat map, each by the sweep row that is its baseline.
 TECHNIQUES: tuple[Config, ...] = (DOT3, EMBOSS, PERPIXEL)
 REGIONS = ("silhouette", "mip transitions", "texture edges", "interior")
-BAND_PX = 2
+BAND_PX = SILHOUETTE_BAND
 CONTOUR_JUMP = 0.5  # × minor_radius: a jump in eye distance that is an occlusion contour
 EDGE_LEVELS = 16
 MIP_PASS = "report:mip-level"
@@ -81,20 +91,6 @@ def install(renderer: Renderer) -> None:
 
 
 # ---- regions (NumPy) ------------------------------------------------------------------
-def dilate(mask: np.ndarray, radius: int) -> np.ndarray:
-    """``mask`` grown by ``radius`` pixels in the square (Chebyshev) neighbourhood."""
-    out = mask.copy()
-    for axis in (0, 1):
-        grown = out.copy()
-        for k in range(1, radius + 1):
-            grown[(slice(k, None),) if axis == 0 else (slice(None), slice(k, None))] |= \
-                out[(slice(None, -k),) if axis == 0 else (slice(None), slice(None, -k))]
-            grown[(slice(None, -k),) if axis == 0 else (slice(None), slice(None, -k))] |= \
-                out[(slice(k, None),) if axis == 0 else (slice(None), slice(k, None))]
-        out = grown
-    return out
-
-
 def neighbour_differs(values: np.ndarray, differs: object) -> np.ndarray:
     """(h, w) bool: pixels for which ``differs(a, b)`` holds against their right or lower
     neighbour, marked on both sides of the pair."""
@@ -132,12 +128,11 @@ class Frames:
 def regions(frames: Frames, scene: Scene) -> dict[str, np.ndarray]:
     """The four regions of :data:`REGIONS` (a partition of the covered pixels)."""
     covered = frames.covered
-    edge = ~(frames.covered_ref & frames.covered_cand)  # outside, or one frame only
     distance = eye_distance(frames.depth_ref, scene)
     jump = CONTOUR_JUMP * scene.minor_radius
     on_torus = np.where(frames.covered_ref, distance, np.nan)  # NaN: never a contour
     contour = neighbour_differs(on_torus, lambda a, b: np.abs(a - b) > jump)
-    silhouette = covered & dilate(edge | contour, BAND_PX)
+    silhouette = silhouette_band(frames.covered_ref, frames.covered_cand, BAND_PX, contour)
     level = frames.mip_level.astype(np.int16)
     mip = covered & frames.covered_cand & neighbour_differs(
         np.where(frames.covered_cand, level, -1), lambda a, b: (a != b) & (a >= 0) & (b >= 0))
@@ -155,7 +150,8 @@ def regions(frames: Frames, scene: Scene) -> dict[str, np.ndarray]:
 
 @dataclass(frozen=True)
 class Split:
-    """One technique's squared error by region, pooled over the views."""
+    """One technique's squared error by region, pooled over the views, and each
+    region's largest pixel error (8-bit levels) over them."""
 
     technique: str
     label: str
@@ -163,6 +159,7 @@ class Split:
     pixels: dict[str, int]
     total_squares: int
     total_pixels: int
+    worst: dict[str, int] = dataclasses.field(default_factory=dict)  # max, by region
 
     def share(self, region: str) -> float:
         """The region's part (0..1) of the technique's squared error."""
@@ -171,8 +168,19 @@ class Split:
     def pixel_share(self, region: str) -> float:
         return self.pixels[region] / self.total_pixels if self.total_pixels else 0.0
 
+    def rmse(self, region: str) -> float:
+        """The RMSE over the region's pixels (their three channels), pooled over views."""
+        n = 3 * self.pixels[region]
+        return math.sqrt(self.sum_squares[region] / n) if n else 0.0
+
     def largest(self) -> str:
         return max(REGIONS, key=self.share)
+
+
+def region_stats(frames: Frames, scene: Scene) -> dict[str, Stats]:
+    """:func:`~bumpdemo.compare.measure` over each region of one view."""
+    return {name: measure(frames.reference, frames.candidate, mask)
+            for name, mask in regions(frames, scene).items()}
 
 
 def split_error(technique: str, label: str,
@@ -180,17 +188,17 @@ def split_error(technique: str, label: str,
     """Pool the squared error of ``technique`` over its views by region."""
     squares = dict.fromkeys(REGIONS, 0)
     pixels = dict.fromkeys(REGIONS, 0)
+    worst = dict.fromkeys(REGIONS, 0)
     total_sq = total_px = 0
     for frames, scene in measured:
-        e, a = frames.reference, frames.candidate
-        total = measure(e, a, frames.covered)
+        total = measure(frames.reference, frames.candidate, frames.covered)
         total_sq += total.sum_squares
         total_px += total.pixels
-        for name, mask in regions(frames, scene).items():
-            part = measure(e, a, mask)
+        for name, part in region_stats(frames, scene).items():
             squares[name] += part.sum_squares
             pixels[name] += part.pixels
-    return Split(technique, label, squares, pixels, total_sq, total_px)
+            worst[name] = max(worst[name], part.max)
+    return Split(technique, label, squares, pixels, total_sq, total_px, worst)
 
 
 # ---- rendering -----------------------------------------------------------------------
@@ -303,8 +311,10 @@ def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None =
                                        plan.size)
                 measured.append((frames, scene))
                 stats = measure(frames.reference, frames.candidate, frames.covered)
+                parts = region_stats(frames, scene)
                 tiles.append((f"{view.name}: RMSE {stats.rmse:.2f} · p99 {stats.p99} · "
-                              f"max {stats.max}",
+                              f"max {stats.max} · {_rmse_max('silhouette', parts)} · "
+                              f"{_rmse_max('interior', parts)}",
                               heat_map(frames.reference, frames.candidate, frames.covered)))
             split = split_error(technique, label, measured)
             splits.append(split)
@@ -315,6 +325,10 @@ def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None =
         budgets = measure_budget(plan, renderer)
         title = budget_title(plan.size, str(renderer.ctx.info.get("GL_RENDERER", "?")))
     return WhereResult(images, tuple(splits), budgets, title)
+
+
+def _rmse_max(region: str, parts: dict[str, Stats]) -> str:
+    return f"{region}: RMSE {parts[region].rmse:.2f}, max {parts[region].max}"
 
 
 # ---- text ------------------------------------------------------------------------------
@@ -369,6 +383,15 @@ def markdown_section(splits: Sequence[Split]) -> str:
     for s in splits:
         lines.append(f"| {s.technique} ({s.label}) | " + " | ".join(
             f"{s.share(r):.0%} ({s.pixel_share(r):.1%})" for r in REGIONS) + " |")
+    lines += ["", "Each region's own figures, 8-bit levels: RMSE over its pixels' channels, "
+              "pooled over the views, and the largest pixel error (max) in it on any view: "
+              "a technique's max is usually the silhouette's, where a polygonal outline "
+              "puts the largest errors on few pixels.", "",
+              "| technique | " + " | ".join(REGIONS) + " |",
+              "|---|" + "---:|" * len(REGIONS)]
+    for s in splits:
+        lines.append(f"| {s.technique} ({s.label}) | " + " | ".join(
+            f"RMSE {s.rmse(r):.2f}, max {s.worst.get(r, 0)}" for r in REGIONS) + " |")
     lines.append("")
     for s in splits:
         lines += [f"![{s.technique}: heat maps over the views]({heatmap_name(s.technique)})",
