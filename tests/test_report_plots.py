@@ -215,3 +215,109 @@ def test_the_png_path_skips_only_a_draw_that_changes_no_pixel(plt):
     finally:
         plt.close(ours)
         plt.close(theirs)
+
+
+# ---- the error-vs-time plot's labels ------------------------------------------------------
+def _leaders(fig, ax):  # noqa: ANN001, ANN202
+    """(label text, its box, its drawn leader segment or None) of every annotation, in
+    display pixels, from matplotlib's renderer after a full draw."""
+    from matplotlib.text import Annotation, Text
+
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    out = []
+    for t in ax.texts:
+        if not isinstance(t, Annotation):
+            continue
+        box = Text.get_window_extent(t, renderer)
+        seg = None
+        if t.arrow_patch is not None:
+            v = t.arrow_patch.get_path().vertices  # display pixels once drawn
+            seg = (*v[0], *v[-1])
+        out.append((t.get_text(), box, seg))
+    return out
+
+
+def _check_leaders(fig, ax) -> None:  # noqa: ANN001
+    """No leader line runs through another label's text or crosses another leader."""
+    from bumpdemo.report.plots import segment_hits_box, segments_cross
+
+    found = _leaders(fig, ax)
+    for i, (text, _box, seg) in enumerate(found):
+        if seg is None:
+            continue
+        for j, (other, box_j, seg_j) in enumerate(found):
+            if i == j:
+                continue
+            shrunk = (box_j.x0 + 1, box_j.y0 + 1, box_j.x1 - 1, box_j.y1 - 1)
+            assert not segment_hits_box(seg, shrunk), f"{text!r}'s leader crosses {other!r}"
+            if seg_j is not None:
+                assert not segments_cross(seg, seg_j), f"leaders of {text!r}, {other!r} cross"
+
+
+def test_committed_run_labels_say_the_field_and_leaders_cross_nothing(plt, real):
+    fig = error_time_figure(plt, real, "t")
+    try:
+        ax = fig.axes[0]
+        check_layout(fig)
+        _check_leaders(fig, ax)
+        texts = " ".join(t.get_text() for t in ax.texts)
+        assert "emboss_strength=0.01" in texts and "shininess=8" in texts
+        assert not re.search(r"(^|[ ,])[kn]=", texts), texts
+    finally:
+        plt.close(fig)
+
+
+def test_crowded_points_get_labels_apart_and_leaders_that_cross_nothing(plt):
+    """Twelve points in a corner of the axes, some on top of one another (as the cube
+    sizes near RMSE 3): coincident ones share a label, and no label overlaps another
+    or a marker, none leaves the axes, no leader crosses a label or another leader."""
+    from bumpdemo.report.plots import PlotLabel, merge_close, place_labels
+
+    xs = [5.0, 5.2, 5.6, 5.6, 5.62, 5.9, 6.0, 6.9, 4.4, 4.0, 5.2, 4.8]
+    ys = [3.0, 3.01, 3.02, 3.01, 3.01, 3.05, 3.0, 3.0, 3.1, 3.08, 2.83, 2.81]
+    labels = [PlotLabel(x, y, f"case={k}", k % 5 == 0) for k, (x, y)
+              in enumerate(zip(xs, ys, strict=True))]
+    fig, ax = plt.subplots(figsize=(6, 4), dpi=110)
+    try:
+        ax.scatter(xs, ys, s=38)
+        ax.scatter([2, 15], [20, 2], s=38)
+        ax.set_yscale("log")
+        ax.legend(["points"], loc="upper right", fontsize=8)
+        fig.tight_layout()
+        texts = place_labels(fig, ax, labels, merge_px=7.0)
+        shown = [t.get_text() for t in texts]
+        assert sorted(p for t in shown for p in t.split(", ")) == sorted(
+            lab.text for lab in labels)  # every label said once
+        check_layout(fig)
+        _check_leaders(fig, ax)
+        renderer = fig.canvas.get_renderer()
+        from matplotlib.text import Text
+        points = ax.transData.transform(list(zip(xs, ys, strict=True)))
+        for t in texts:
+            box = Text.get_window_extent(t, renderer)
+            mine = [k for k, lab in enumerate(labels) if lab.text in t.get_text().split(", ")]
+            for k, (x, y) in enumerate(points):
+                if k not in mine:
+                    assert not box.overlaps(type(box).from_extents(x - 3, y - 3, x + 3, y + 3)), \
+                        f"{t.get_text()!r} covers the point of {labels[k].text!r}"
+    finally:
+        plt.close(fig)
+    # The merge: points within 7 px, and only of equal weight (case=2 and 3 and 4 are
+    # on one spot; case=5 is bold, so it stays apart from a light one beside it).
+    grouped = merge_close(labels, [(x * 100, y * 100) for x, y in zip(xs, ys, strict=True)],
+                          7.0)
+    assert [lab.text for lab, _ in grouped].count("case=2, case=3, case=4") == 1
+
+
+def test_point_labels_spell_the_scene_fields():
+    from dataclasses import fields
+
+    from bumpdemo.report.plots import LABEL_FIELDS, point_label
+    from bumpdemo.scene import Scene
+
+    names = {f.name for f in fields(Scene)}
+    assert set(LABEL_FIELDS.values()) <= names
+    assert point_label("k=0.01") == "emboss_strength=0.01"
+    assert point_label("geforce3 n=8") == "geforce3 shininess=8"
+    assert point_label("cube=off mesh=16x8") == "cube=off mesh=16x8"
