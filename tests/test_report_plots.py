@@ -3,7 +3,8 @@
 legend overlaps another or leaves the axes, no text leaves the figure, log axes are
 labelled in plain numbers, and the tessellation ring marks only a mesh where the
 technique really stops being mesh-limited. Label boxes come from matplotlib's own
-renderer (``get_window_extent``), as drawn into the PNG."""
+renderer (``get_window_extent``), leader lines from its drawn arrow paths, as drawn into
+the PNG; the budget's bars add up to 100 % of each chain's MSE."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import itertools
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bumpdemo.report.analysis import MESH_LIMITED, Rows, mesh_of, sweep_finding, tessellation
@@ -157,7 +159,8 @@ def test_labels_crowding_the_legend_corner_move_the_legend_out():
     """Measured times can pile points into the legend's corner, where no offset keeps a
     label clear of it (the quick report did, now and then): the legend then moves out
     of the axes and every label is placed again, clear of everything."""
-    from bumpdemo.report.plots import PlotLabel, _pyplot, place_labels
+    from bumpdemo.report.labels import PlotLabel, place_labels
+    from bumpdemo.report.plots import _pyplot
 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(4, 3), dpi=100)
@@ -195,7 +198,8 @@ def test_the_png_path_skips_only_a_draw_that_changes_no_pixel(plt):
     a corner, annotations placed by measuring their text)."""
     import io
 
-    from bumpdemo.report.plots import PlotLabel, _png, place_labels
+    from bumpdemo.report.labels import PlotLabel, place_labels
+    from bumpdemo.report.plots import _png
 
     def figure():  # noqa: ANN202
         fig = _small_figure(plt, "laid out")
@@ -238,10 +242,27 @@ def _leaders(fig, ax):  # noqa: ANN001, ANN202
     return out
 
 
+def _through_box(seg, box) -> bool:  # noqa: ANN001
+    """Whether the segment has a point inside the box: 400 samples along it."""
+    t = np.linspace(0.0, 1.0, 400)
+    x = seg[0] + t * (seg[2] - seg[0])
+    y = seg[1] + t * (seg[3] - seg[1])
+    return bool(((x > box[0]) & (x < box[2]) & (y > box[1]) & (y < box[3])).any())
+
+
+def _cross(a, b) -> bool:  # noqa: ANN001
+    """Whether two segments meet strictly inside both: solve a0 + s·da = b0 + t·db."""
+    da = np.subtract(a[2:], a[:2])
+    db = np.subtract(b[2:], b[:2])
+    m = np.array([da, -db]).T
+    if abs(np.linalg.det(m)) < 1e-9:
+        return False
+    s, t = np.linalg.solve(m, np.subtract(b[:2], a[:2]))
+    return bool(0 < s < 1 and 0 < t < 1)
+
+
 def _check_leaders(fig, ax) -> None:  # noqa: ANN001
     """No leader line runs through another label's text or crosses another leader."""
-    from bumpdemo.report.plots import segment_hits_box, segments_cross
-
     found = _leaders(fig, ax)
     for i, (text, _box, seg) in enumerate(found):
         if seg is None:
@@ -250,9 +271,9 @@ def _check_leaders(fig, ax) -> None:  # noqa: ANN001
             if i == j:
                 continue
             shrunk = (box_j.x0 + 1, box_j.y0 + 1, box_j.x1 - 1, box_j.y1 - 1)
-            assert not segment_hits_box(seg, shrunk), f"{text!r}'s leader crosses {other!r}"
+            assert not _through_box(seg, shrunk), f"{text!r}'s leader crosses {other!r}"
             if seg_j is not None:
-                assert not segments_cross(seg, seg_j), f"leaders of {text!r}, {other!r} cross"
+                assert not _cross(seg, seg_j), f"leaders of {text!r} and {other!r} cross"
 
 
 def test_committed_run_labels_say_the_field_and_leaders_cross_nothing(plt, real):
@@ -272,7 +293,7 @@ def test_crowded_points_get_labels_apart_and_leaders_that_cross_nothing(plt):
     """Twelve points in a corner of the axes, some on top of one another (as the cube
     sizes near RMSE 3): coincident ones share a label, and no label overlaps another
     or a marker, none leaves the axes, no leader crosses a label or another leader."""
-    from bumpdemo.report.plots import PlotLabel, merge_close, place_labels
+    from bumpdemo.report.labels import PlotLabel, merge_close, place_labels
 
     xs = [5.0, 5.2, 5.6, 5.6, 5.62, 5.9, 6.0, 6.9, 4.4, 4.0, 5.2, 4.8]
     ys = [3.0, 3.01, 3.02, 3.01, 3.01, 3.05, 3.0, 3.0, 3.1, 3.08, 2.83, 2.81]
@@ -313,7 +334,7 @@ def test_crowded_points_get_labels_apart_and_leaders_that_cross_nothing(plt):
 def test_point_labels_spell_the_scene_fields():
     from dataclasses import fields
 
-    from bumpdemo.report.plots import LABEL_FIELDS, point_label
+    from bumpdemo.report.labels import LABEL_FIELDS, point_label
     from bumpdemo.scene import Scene
 
     names = {f.name for f in fields(Scene)}
