@@ -3,13 +3,16 @@
 legend overlaps another or leaves the axes, no text leaves the figure, log axes are
 labelled in plain numbers, and the tessellation ring marks only a mesh where the
 technique really stops being mesh-limited. Label boxes come from matplotlib's own
-renderer (``get_window_extent``), as drawn into the PNG."""
+renderer (``get_window_extent``), leader lines from its drawn arrow paths, as drawn into
+the PNG; the budget's bars add up to 100 % of each chain's MSE."""
 
 from __future__ import annotations
 
+import itertools
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bumpdemo.report.analysis import MESH_LIMITED, Rows, mesh_of, sweep_finding, tessellation
@@ -35,13 +38,57 @@ def real():
     return summaries_from_csv()
 
 
-@pytest.mark.parametrize("make", [error_time_figure, budget_figure, sweep_figure])
+@pytest.mark.parametrize("make", [error_time_figure, sweep_figure])
 def test_plots_of_the_committed_run_have_no_clashing_labels(plt, real, make):
     fig = make(plt, real, "bumpdemo: a title as long as the report's (384×384, llvmpipe "
                           "(LLVM 15.0.6, 256 bits))")
     try:
         check_layout(fig)
         check_plain_ticks(fig)
+    finally:
+        plt.close(fig)
+
+
+#: Shares of the MSE as a full run at 384×384 gave them (GeForce 256: some negative).
+FULL_SHARES = {"dot3 GeForce3": [8.738, 0.013, 0.694, 0.080, 0.0, 0.178],
+               "dot3 naive mipmaps": [8.692, 0.013, 0.790, 0.322, 0.076, 0.0, 0.187],
+               "dot3 GeForce 256": [8.290, -0.738, -0.592, 1.246, 89.075, 0.475, 0.937],
+               "emboss": [7.385, 15.564, 0.111, 90.520, 0.161]}
+
+
+def _budgets():
+    from bumpdemo.report.cases import BUDGET
+    from bumpdemo.report.shares import ChainShares, StepShare
+
+    out = []
+    for chain in BUDGET:
+        shares = FULL_SHARES[chain.name]
+        mses = list(itertools.accumulate(shares))
+        out.append(ChainShares(chain, tuple(
+            StepShare(step.source, step.config, m ** 0.5, m, m, share)
+            for step, m, share in zip(chain.steps, mses, shares, strict=True))))
+    return tuple(out)
+
+
+def test_budget_bars_add_up_to_100_percent_and_their_labels_fit(plt):
+    budgets = _budgets()
+    fig = budget_figure(plt, budgets, "bumpdemo: error budget (384×384, llvmpipe (LLVM "
+                                      "15.0.6, 256 bits))")
+    try:
+        check_layout(fig)
+        ax = fig.axes[0]
+        bars = [p for p in ax.patches if p.get_width() > 0]
+        # Every share is a bar; per row, positive minus negative widths make 100 %.
+        assert len(bars) == sum(1 for b in budgets for st in b.steps if st.share != 0)
+        rows = {}
+        for p in bars:
+            sign = -1 if p.get_hatch() else 1
+            row = round(p.get_y() + p.get_height() / 2)
+            rows[row] = rows.get(row, 0.0) + sign * p.get_width()
+        assert sorted(rows.values()) == pytest.approx([100.0] * len(budgets))
+        texts = [t.get_text() for t in ax.texts]
+        assert any(f"MSE {budgets[0].mse:.2f}" in t for t in texts)
+        assert ax.get_xlim()[0] < 0  # room for the negative shares
     finally:
         plt.close(fig)
 
@@ -112,7 +159,8 @@ def test_labels_crowding_the_legend_corner_move_the_legend_out():
     """Measured times can pile points into the legend's corner, where no offset keeps a
     label clear of it (the quick report did, now and then): the legend then moves out
     of the axes and every label is placed again, clear of everything."""
-    from bumpdemo.report.plots import PlotLabel, _pyplot, place_labels
+    from bumpdemo.report.labels import PlotLabel, place_labels
+    from bumpdemo.report.plots import _pyplot
 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(4, 3), dpi=100)
@@ -150,7 +198,8 @@ def test_the_png_path_skips_only_a_draw_that_changes_no_pixel(plt):
     a corner, annotations placed by measuring their text)."""
     import io
 
-    from bumpdemo.report.plots import PlotLabel, _png, place_labels
+    from bumpdemo.report.labels import PlotLabel, place_labels
+    from bumpdemo.report.plots import _png
 
     def figure():  # noqa: ANN202
         fig = _small_figure(plt, "laid out")
@@ -170,3 +219,126 @@ def test_the_png_path_skips_only_a_draw_that_changes_no_pixel(plt):
     finally:
         plt.close(ours)
         plt.close(theirs)
+
+
+# ---- the error-vs-time plot's labels ------------------------------------------------------
+def _leaders(fig, ax):  # noqa: ANN001, ANN202
+    """(label text, its box, its drawn leader segment or None) of every annotation, in
+    display pixels, from matplotlib's renderer after a full draw."""
+    from matplotlib.text import Annotation, Text
+
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    out = []
+    for t in ax.texts:
+        if not isinstance(t, Annotation):
+            continue
+        box = Text.get_window_extent(t, renderer)
+        seg = None
+        if t.arrow_patch is not None:
+            v = t.arrow_patch.get_path().vertices  # display pixels once drawn
+            seg = (*v[0], *v[-1])
+        out.append((t.get_text(), box, seg))
+    return out
+
+
+def _through_box(seg, box) -> bool:  # noqa: ANN001
+    """Whether the segment has a point inside the box: 400 samples along it."""
+    t = np.linspace(0.0, 1.0, 400)
+    x = seg[0] + t * (seg[2] - seg[0])
+    y = seg[1] + t * (seg[3] - seg[1])
+    return bool(((x > box[0]) & (x < box[2]) & (y > box[1]) & (y < box[3])).any())
+
+
+def _cross(a, b) -> bool:  # noqa: ANN001
+    """Whether two segments meet strictly inside both: solve a0 + s·da = b0 + t·db."""
+    da = np.subtract(a[2:], a[:2])
+    db = np.subtract(b[2:], b[:2])
+    m = np.array([da, -db]).T
+    if abs(np.linalg.det(m)) < 1e-9:
+        return False
+    s, t = np.linalg.solve(m, np.subtract(b[:2], a[:2]))
+    return bool(0 < s < 1 and 0 < t < 1)
+
+
+def _check_leaders(fig, ax) -> None:  # noqa: ANN001
+    """No leader line runs through another label's text or crosses another leader."""
+    found = _leaders(fig, ax)
+    for i, (text, _box, seg) in enumerate(found):
+        if seg is None:
+            continue
+        for j, (other, box_j, seg_j) in enumerate(found):
+            if i == j:
+                continue
+            shrunk = (box_j.x0 + 1, box_j.y0 + 1, box_j.x1 - 1, box_j.y1 - 1)
+            assert not _through_box(seg, shrunk), f"{text!r}'s leader crosses {other!r}"
+            if seg_j is not None:
+                assert not _cross(seg, seg_j), f"leaders of {text!r} and {other!r} cross"
+
+
+def test_committed_run_labels_say_the_field_and_leaders_cross_nothing(plt, real):
+    fig = error_time_figure(plt, real, "t")
+    try:
+        ax = fig.axes[0]
+        check_layout(fig)
+        _check_leaders(fig, ax)
+        texts = " ".join(t.get_text() for t in ax.texts)
+        assert "emboss_strength=0.01" in texts and "shininess=8" in texts
+        assert not re.search(r"(^|[ ,])[kn]=", texts), texts
+    finally:
+        plt.close(fig)
+
+
+def test_crowded_points_get_labels_apart_and_leaders_that_cross_nothing(plt):
+    """Twelve points in a corner of the axes, some on top of one another (as the cube
+    sizes near RMSE 3): coincident ones share a label, and no label overlaps another
+    or a marker, none leaves the axes, no leader crosses a label or another leader."""
+    from bumpdemo.report.labels import PlotLabel, merge_close, place_labels
+
+    xs = [5.0, 5.2, 5.6, 5.6, 5.62, 5.9, 6.0, 6.9, 4.4, 4.0, 5.2, 4.8]
+    ys = [3.0, 3.01, 3.02, 3.01, 3.01, 3.05, 3.0, 3.0, 3.1, 3.08, 2.83, 2.81]
+    labels = [PlotLabel(x, y, f"case={k}", k % 5 == 0) for k, (x, y)
+              in enumerate(zip(xs, ys, strict=True))]
+    fig, ax = plt.subplots(figsize=(6, 4), dpi=110)
+    try:
+        ax.scatter(xs, ys, s=38)
+        ax.scatter([2, 15], [20, 2], s=38)
+        ax.set_yscale("log")
+        ax.legend(["points"], loc="upper right", fontsize=8)
+        fig.tight_layout()
+        texts = place_labels(fig, ax, labels, merge_px=7.0)
+        shown = [t.get_text() for t in texts]
+        assert sorted(p for t in shown for p in t.split(", ")) == sorted(
+            lab.text for lab in labels)  # every label said once
+        check_layout(fig)
+        _check_leaders(fig, ax)
+        renderer = fig.canvas.get_renderer()
+        from matplotlib.text import Text
+        points = ax.transData.transform(list(zip(xs, ys, strict=True)))
+        for t in texts:
+            box = Text.get_window_extent(t, renderer)
+            mine = [k for k, lab in enumerate(labels) if lab.text in t.get_text().split(", ")]
+            for k, (x, y) in enumerate(points):
+                if k not in mine:
+                    assert not box.overlaps(type(box).from_extents(x - 3, y - 3, x + 3, y + 3)), \
+                        f"{t.get_text()!r} covers the point of {labels[k].text!r}"
+    finally:
+        plt.close(fig)
+    # The merge: points within 7 px, and only of equal weight (case=2 and 3 and 4 are
+    # on one spot; case=5 is bold, so it stays apart from a light one beside it).
+    grouped = merge_close(labels, [(x * 100, y * 100) for x, y in zip(xs, ys, strict=True)],
+                          7.0)
+    assert [lab.text for lab, _ in grouped].count("case=2, case=3, case=4") == 1
+
+
+def test_point_labels_spell_the_scene_fields():
+    from dataclasses import fields
+
+    from bumpdemo.report.labels import LABEL_FIELDS, point_label
+    from bumpdemo.scene import Scene
+
+    names = {f.name for f in fields(Scene)}
+    assert set(LABEL_FIELDS.values()) <= names
+    assert point_label("k=0.01") == "emboss_strength=0.01"
+    assert point_label("geforce3 n=8") == "geforce3 shininess=8"
+    assert point_label("cube=off mesh=16x8") == "cube=off mesh=16x8"

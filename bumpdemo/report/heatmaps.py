@@ -1,5 +1,6 @@
 """Where the error is: the report's heat maps and its split of each baseline's squared
-error into silhouette, mip transitions, texture edges and interior.
+error into silhouette, mip transitions, texture edges and interior; with them the error
+budget's renders (:func:`.stages.measure_budget`), the other pictures taken after timing.
 
 The regions are defined in docs/report/method.md. It renders with the renderer that
 measured; it writes no file (the command does).
@@ -7,6 +8,7 @@ measured; it writes no file (the command does).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -15,7 +17,16 @@ import moderngl
 import numpy as np
 from PIL import Image, ImageDraw
 
-from ..compare import color_bar, heat_map, measure, wrap_text
+from ..compare import (
+    SILHOUETTE_BAND,
+    Stats,
+    color_bar,
+    dilate,
+    heat_map,
+    measure,
+    silhouette_band,
+    wrap_text,
+)
 from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
 from ..maps.fonts import load_font
@@ -24,13 +35,17 @@ from ..rendering import Renderer
 from ..scene import Scene
 from ..techniques.base import Frame, Technique, set_uniforms, texcoord_defines
 from .analysis import MissingRow
+from .budget import with_budget
 from .cases import DOT3, EMBOSS, PERPIXEL, Config, Plan
 from .measure import using
+from .plots import budget_title
+from .shares import ChainShares
+from .stages import measure_budget
 
 #: The techniques given a heat map, each by the sweep row that is its baseline.
 TECHNIQUES: tuple[Config, ...] = (DOT3, EMBOSS, PERPIXEL)
 REGIONS = ("silhouette", "mip transitions", "texture edges", "interior")
-BAND_PX = 2
+BAND_PX = SILHOUETTE_BAND
 CONTOUR_JUMP = 0.5  # × minor_radius: a jump in eye distance that is an occlusion contour
 EDGE_LEVELS = 16
 MIP_PASS = "report:mip-level"
@@ -76,20 +91,6 @@ def install(renderer: Renderer) -> None:
 
 
 # ---- regions (NumPy) ------------------------------------------------------------------
-def dilate(mask: np.ndarray, radius: int) -> np.ndarray:
-    """``mask`` grown by ``radius`` pixels in the square (Chebyshev) neighbourhood."""
-    out = mask.copy()
-    for axis in (0, 1):
-        grown = out.copy()
-        for k in range(1, radius + 1):
-            grown[(slice(k, None),) if axis == 0 else (slice(None), slice(k, None))] |= \
-                out[(slice(None, -k),) if axis == 0 else (slice(None), slice(None, -k))]
-            grown[(slice(None, -k),) if axis == 0 else (slice(None), slice(None, -k))] |= \
-                out[(slice(k, None),) if axis == 0 else (slice(None), slice(k, None))]
-        out = grown
-    return out
-
-
 def neighbour_differs(values: np.ndarray, differs: object) -> np.ndarray:
     """(h, w) bool: pixels for which ``differs(a, b)`` holds against their right or lower
     neighbour, marked on both sides of the pair."""
@@ -127,12 +128,11 @@ class Frames:
 def regions(frames: Frames, scene: Scene) -> dict[str, np.ndarray]:
     """The four regions of :data:`REGIONS` (a partition of the covered pixels)."""
     covered = frames.covered
-    edge = ~(frames.covered_ref & frames.covered_cand)  # outside, or one frame only
     distance = eye_distance(frames.depth_ref, scene)
     jump = CONTOUR_JUMP * scene.minor_radius
     on_torus = np.where(frames.covered_ref, distance, np.nan)  # NaN: never a contour
     contour = neighbour_differs(on_torus, lambda a, b: np.abs(a - b) > jump)
-    silhouette = covered & dilate(edge | contour, BAND_PX)
+    silhouette = silhouette_band(frames.covered_ref, frames.covered_cand, BAND_PX, contour)
     level = frames.mip_level.astype(np.int16)
     mip = covered & frames.covered_cand & neighbour_differs(
         np.where(frames.covered_cand, level, -1), lambda a, b: (a != b) & (a >= 0) & (b >= 0))
@@ -150,7 +150,8 @@ def regions(frames: Frames, scene: Scene) -> dict[str, np.ndarray]:
 
 @dataclass(frozen=True)
 class Split:
-    """One technique's squared error by region, pooled over the views."""
+    """One technique's squared error by region, pooled over the views, and each
+    region's largest pixel error (8-bit levels) over them."""
 
     technique: str
     label: str
@@ -158,6 +159,7 @@ class Split:
     pixels: dict[str, int]
     total_squares: int
     total_pixels: int
+    worst: dict[str, int] = dataclasses.field(default_factory=dict)  # max, by region
 
     def share(self, region: str) -> float:
         """The region's part (0..1) of the technique's squared error."""
@@ -166,8 +168,19 @@ class Split:
     def pixel_share(self, region: str) -> float:
         return self.pixels[region] / self.total_pixels if self.total_pixels else 0.0
 
+    def rmse(self, region: str) -> float:
+        """The RMSE over the region's pixels (their three channels), pooled over views."""
+        n = 3 * self.pixels[region]
+        return math.sqrt(self.sum_squares[region] / n) if n else 0.0
+
     def largest(self) -> str:
         return max(REGIONS, key=self.share)
+
+
+def region_stats(frames: Frames, scene: Scene) -> dict[str, Stats]:
+    """:func:`~bumpdemo.compare.measure` over each region of one view."""
+    return {name: measure(frames.reference, frames.candidate, mask)
+            for name, mask in regions(frames, scene).items()}
 
 
 def split_error(technique: str, label: str,
@@ -175,17 +188,17 @@ def split_error(technique: str, label: str,
     """Pool the squared error of ``technique`` over its views by region."""
     squares = dict.fromkeys(REGIONS, 0)
     pixels = dict.fromkeys(REGIONS, 0)
+    worst = dict.fromkeys(REGIONS, 0)
     total_sq = total_px = 0
     for frames, scene in measured:
-        e, a = frames.reference, frames.candidate
-        total = measure(e, a, frames.covered)
+        total = measure(frames.reference, frames.candidate, frames.covered)
         total_sq += total.sum_squares
         total_px += total.pixels
-        for name, mask in regions(frames, scene).items():
-            part = measure(e, a, mask)
+        for name, part in region_stats(frames, scene).items():
             squares[name] += part.sum_squares
             pixels[name] += part.pixels
-    return Split(technique, label, squares, pixels, total_sq, total_px)
+            worst[name] = max(worst[name], part.max)
+    return Split(technique, label, squares, pixels, total_sq, total_px, worst)
 
 
 # ---- rendering -----------------------------------------------------------------------
@@ -262,10 +275,13 @@ def _wrapped(draw: ImageDraw.ImageDraw, text: str, font: object, width: int,
 
 @dataclass(frozen=True)
 class WhereResult:
-    """The heat-map grids (PNG-ready arrays, by file name) and the error splits."""
+    """The heat-map grids (PNG-ready arrays, by file name), the error splits, and the
+    error budget's shares with its plot's title."""
 
     images: dict[str, np.ndarray]
     splits: tuple[Split, ...]
+    budgets: tuple[ChainShares, ...] = ()
+    budget_title: str = ""
 
 
 def find_config(plan: Plan, baseline: Config) -> Config:
@@ -280,8 +296,8 @@ def find_config(plan: Plan, baseline: Config) -> Config:
 def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None = None
                   ) -> WhereResult:
     """Render every technique of :data:`TECHNIQUES` on the plan's views: heat maps and
-    the error split; in ``renderer`` if given (the one that measured:
-    :func:`~.measure.using`)."""
+    the error split, and the error budget's steps; in ``renderer`` if given (the one
+    that measured: :func:`~.measure.using`)."""
     images, splits = {}, []
     with using(renderer, backend) as renderer:
         install(renderer)
@@ -295,8 +311,10 @@ def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None =
                                        plan.size)
                 measured.append((frames, scene))
                 stats = measure(frames.reference, frames.candidate, frames.covered)
+                parts = region_stats(frames, scene)
                 tiles.append((f"{view.name}: RMSE {stats.rmse:.2f} · p99 {stats.p99} · "
-                              f"max {stats.max}",
+                              f"max {stats.max} · {_rmse_max('silhouette', parts)} · "
+                              f"{_rmse_max('interior', parts)}",
                               heat_map(frames.reference, frames.candidate, frames.covered)))
             split = split_error(technique, label, measured)
             splits.append(split)
@@ -304,7 +322,13 @@ def measure_where(plan: Plan, backend: str = "auto", renderer: Renderer | None =
                        + split_text(split) + "\nper pixel the largest channel difference, "
                        "8-bit levels; black: neither frame drew the torus")
             images[heatmap_name(technique)] = grid_image(technique, tiles, caption)
-    return WhereResult(images, tuple(splits))
+        budgets = measure_budget(plan, renderer)
+        title = budget_title(plan.size, str(renderer.ctx.info.get("GL_RENDERER", "?")))
+    return WhereResult(images, tuple(splits), budgets, title)
+
+
+def _rmse_max(region: str, parts: dict[str, Stats]) -> str:
+    return f"{region}: RMSE {parts[region].rmse:.2f}, max {parts[region].max}"
 
 
 # ---- text ------------------------------------------------------------------------------
@@ -359,6 +383,15 @@ def markdown_section(splits: Sequence[Split]) -> str:
     for s in splits:
         lines.append(f"| {s.technique} ({s.label}) | " + " | ".join(
             f"{s.share(r):.0%} ({s.pixel_share(r):.1%})" for r in REGIONS) + " |")
+    lines += ["", "Each region's own figures, 8-bit levels: RMSE over its pixels' channels, "
+              "pooled over the views, and the largest pixel error (max) in it on any view: "
+              "a technique's max is usually the silhouette's, where a polygonal outline "
+              "puts the largest errors on few pixels.", "",
+              "| technique | " + " | ".join(REGIONS) + " |",
+              "|---|" + "---:|" * len(REGIONS)]
+    for s in splits:
+        lines.append(f"| {s.technique} ({s.label}) | " + " | ".join(
+            f"RMSE {s.rmse(r):.2f}, max {s.worst.get(r, 0)}" for r in REGIONS) + " |")
     lines.append("")
     for s in splits:
         lines += [f"![{s.technique}: heat maps over the views]({heatmap_name(s.technique)})",
@@ -369,23 +402,28 @@ def markdown_section(splits: Sequence[Split]) -> str:
 def with_where(files: dict[str, bytes], findings: Sequence[str], where: WhereResult
                ) -> tuple[dict[str, bytes], tuple[str, ...]]:
     """The report's files and findings with the heat maps, the split's section in
-    ``report.md`` (before "All configurations") and its sentence added to the findings
-    (and to ``findings.md``)."""
-    out = dict(files)
+    ``report.md`` (before "All configurations"), the error budget
+    (:func:`.budget.with_budget`), and their sentences added to the findings (to
+    report.md's numbered list and to ``findings.md``)."""
+    out, sentences = with_budget(files, findings, where.budgets, where.budget_title)
     for name, image in where.images.items():
         out[name] = encode_png(image, flip=False)
     sentence = finding(where.splits)
-    sentences = (*findings, sentence) if sentence else tuple(findings)
+    if sentence:
+        sentences = (*sentences, sentence)
     section = markdown_section(where.splits)
-    if section and "report.md" in out:
+    if "report.md" in out:
         text = out["report.md"].decode()
-        if sentence:  # the findings list is numbered: the new sentence goes last
+        added = sentences[len(findings):]
+        if added:  # the findings list is numbered: the new sentences go last
             anchor = f"{len(findings)}. {findings[-1]}\n" if findings else "## Findings\n\n"
-            text = text.replace(anchor, f"{anchor}{len(sentences)}. {sentence}\n"
-                                if findings else f"{anchor}1. {sentence}\n", 1)
+            numbered = "".join(f"{k}. {s}\n" for k, s in
+                               enumerate(added, start=len(findings) + 1))
+            text = text.replace(anchor, anchor + numbered, 1)
         marker = "## All configurations"
-        text = text.replace(marker, section + "\n" + marker, 1) if marker in text \
-            else text + "\n" + section
+        if section:
+            text = text.replace(marker, section + "\n" + marker, 1) if marker in text \
+                else text + "\n" + section
         out["report.md"] = text.encode()
     if "findings.md" in out:
         out["findings.md"] = ("\n\n".join(sentences) + "\n").encode()

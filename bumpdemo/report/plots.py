@@ -11,7 +11,6 @@ import io
 import itertools
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -21,14 +20,15 @@ from ..techniques import registry
 from .analysis import (
     MESH_LIMITED,
     NOT_PLOTTED,
-    budget,
     in_main_table,
     mesh_of,
     summarise,
     tessellation,
 )
 from .cases import DIFFUSE_GROUP
+from .labels import MERGE_PX, PlotLabel, place_labels, point_label
 from .measure import Measurement, Report
+from .shares import ChainShares
 
 #: A plot: its file name, the function drawing it (PNG bytes or None) and its arguments.
 PlotJob = tuple[str, Callable[..., "bytes | None"], tuple[Any, ...]]
@@ -96,9 +96,9 @@ def plot_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
     return _figure_png(error_time_figure, summaries, title)
 
 
-def budget_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
+def budget_png(budgets: Sequence[ChainShares], title: str) -> bytes | None:
     """The error budget as PNG bytes (:func:`budget_figure`)."""
-    return _figure_png(budget_figure, summaries, title)
+    return _figure_png(budget_figure, budgets, title)
 
 
 def sweep_png(summaries: Sequence[Measurement], title: str) -> bytes | None:
@@ -133,102 +133,6 @@ def plain_log_ticks(axis: Any) -> None:
     mantissas = (2.0, 3.0, 5.0) if decades < 1.3 else (2.0, 5.0)
     axis.set_major_formatter(FuncFormatter(plain))
     axis.set_minor_formatter(FuncFormatter(some) if decades < 3 else NullFormatter())
-
-
-@dataclass(frozen=True)
-class PlotLabel:
-    """A text to place beside a data point (``bold``: a Pareto row)."""
-
-    x: float
-    y: float
-    text: str
-    bold: bool = False
-
-
-#: Label offsets (points) tried in turn: beside the point, then further out with a
-#: leader line, in growing rings.
-_LABEL_OFFSETS = [(5, 6), (5, -6), (-5, 6), (-5, -6)] + [
-    (dx, dy) for dy in (15, -15, 25, -25, 35, -35, 45, -45, 55, -55, 65, -65)
-    for dx in (5, -5, 30, -30)]
-
-
-def place_labels(fig: Any, ax: Any, labels: Sequence[PlotLabel],
-                 soft: Sequence[tuple[float, float]] = (), _moved: bool = False) -> list[Any]:
-    """Annotate each label's point at the first offset whose text stays inside the axes
-    and overlaps no earlier label, no labelled point and not the legend; given a choice,
-    also clear of ``soft`` (data points of lines, sampled: better not covered, but not
-    forbidden). Returns the annotations. If some label finds no such offset (measured
-    times can crowd a corner), the legend moves out to the right of the axes and every
-    label is placed again; only then is the offset overlapping least taken. ``fig`` must
-    be laid out already (``fig.tight_layout()``): the labels are measured where it is."""
-    from matplotlib.text import Text
-    from matplotlib.transforms import Bbox
-
-    # The figure is laid out (``tight_layout``, which the callers run first, fixed the
-    # limits and transforms): extents need only a renderer, not another draw (0.15 s).
-    renderer = fig.canvas.get_renderer()
-    inside = ax.get_window_extent(renderer).padded(-2)
-    centres = ax.transData.transform([(lab.x, lab.y) for lab in labels]) if labels else []
-    hard = [Bbox.from_extents(x - 4, y - 4, x + 4, y + 4) for x, y in centres]
-    legend = ax.get_legend()  # at a fixed corner: "best" could move it on a redraw
-    if legend is not None:
-        hard.append(legend.get_window_extent(renderer))
-    soft_boxes = [Bbox.from_extents(x - 2, y - 2, x + 2, y + 2)
-                  for x, y in (ax.transData.transform(list(soft)) if soft else [])]
-
-    def area(a: Any, b: Any) -> float:
-        w = min(a.x1, b.x1) - max(a.x0, b.x0)
-        h = min(a.y1, b.y1) - max(a.y0, b.y0)
-        return max(w, 0.0) * max(h, 0.0)
-
-    placed, crowded = [], False
-    order = sorted(range(len(labels)), key=lambda i: (labels[i].x, -labels[i].y))
-    for i in order:
-        lab = labels[i]
-        best: tuple[float, Any, Any] | None = None
-        for dx, dy in _LABEL_OFFSETS:
-            text = ax.annotate(
-                lab.text, (lab.x, lab.y), xytext=(dx, dy), textcoords="offset points",
-                fontsize=6.5, color="#222222", ha="left" if dx > 0 else "right",
-                va="center", fontweight="bold" if lab.bold else "normal", zorder=5,
-                arrowprops=({"arrowstyle": "-", "color": "#999999", "linewidth": 0.5,
-                             "shrinkA": 0, "shrinkB": 3} if abs(dy) > 10 else None))
-            text.update_positions(renderer)
-            # The text's own box: Annotation's includes the leader line to the point.
-            box = Text.get_window_extent(text, renderer).expanded(1.0, 1.15)
-            outside = 0.0 if inside.containsx(box.x0) and inside.containsx(box.x1) \
-                and inside.containsy(box.y0) and inside.containsy(box.y1) else 1e6
-            clash = outside + sum(area(box, b) for b in hard)
-            clear = clash == 0 and not any(box.overlaps(b) for b in soft_boxes)
-            if best is None or clash < best[0] or clear:
-                if best is not None:
-                    best[1].remove()
-                best = (clash, text, box)
-            else:
-                text.remove()
-            if clear:
-                break
-        assert best is not None
-        hard.append(best[2])
-        placed.append(best[1])
-        crowded = crowded or best[0] > 0
-    if crowded and legend is not None and not _moved:
-        for text in placed:
-            text.remove()
-        _legend_outside(ax, legend)
-        fig.tight_layout()
-        return place_labels(fig, ax, labels, soft, _moved=True)
-    return placed
-
-
-def _legend_outside(ax: Any, legend: Any) -> None:
-    """The axes' legend again, to the right of the axes (same entries, same size)."""
-    handles = getattr(legend, "legend_handles", None) or legend.legendHandles
-    texts = [t.get_text() for t in legend.get_texts()]
-    size = legend.get_texts()[0].get_fontsize() if texts else 8
-    legend.remove()
-    ax.legend(handles, texts, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
-              fontsize=size, framealpha=0.9)
 
 
 def error_time_figure(plt: Any, summaries: Sequence[Measurement], title: str) -> Any:
@@ -274,44 +178,54 @@ def error_time_figure(plt: Any, summaries: Sequence[Measurement], title: str) ->
     ax.grid(True, which="both", color="#e4e4e4", linewidth=0.5)
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)  # the slow, inaccurate
     fig.tight_layout()                                            # corner stays empty
-    place_labels(fig, ax, [PlotLabel(s.frame_ms, s.rmse, s.config.label, s.pareto)
-                           for s in shown])
+    place_labels(fig, ax, [PlotLabel(s.frame_ms, s.rmse, point_label(s.config.label),
+                                     s.pareto) for s in shown], merge_px=MERGE_PX)
     return fig
 
 
-def budget_figure(plt: Any, summaries: Sequence[Measurement], title: str) -> Any:
-    """The error budget as horizontal stacked bars (None without a complete chain).
-    Negative shares are left out of the bars (docs/report/method.md); each bar ends at its
-    technique's RMSE, written beside it, inside the axes (the axis is widened to fit)."""
-    chains = budget(summaries)
-    if not chains:
+def budget_figure(plt: Any, budgets: Sequence[ChainShares], title: str) -> Any:
+    """The error budget as horizontal stacked bars, one per chain, each step's share of
+    the chain's mean squared error in percent (None without a chain): positive shares
+    stack to the right of 0, negative ones to its left, so a bar's parts add up to
+    100 %. Each bar's MSE and RMSE are written beside it, inside the axes (the axis is
+    widened to fit)."""
+    if not budgets:
         return None
-    sources = list(dict.fromkeys(st.source for _, steps in chains for st in steps))
+    sources = list(dict.fromkeys(st.source for b in budgets for st in b.steps))
     palette = plt.get_cmap("tab20").colors  # 20 distinct colours, one per source
     colors = {src: palette[k % len(palette)] for k, src in enumerate(sources)}
     rows = -(-len(sources) // 3)  # legend rows below the axes
-    fig, ax = plt.subplots(figsize=(9.5, 1.5 + 0.6 * len(chains) + 0.2 * rows), dpi=110)
+    fig, ax = plt.subplots(figsize=(9.5, 1.5 + 0.6 * len(budgets) + 0.2 * rows), dpi=110)
     totals = []
-    for row, (_, steps) in enumerate(reversed(chains)):
-        left = 0.0
-        for st in steps:
-            if st.share > 0:
-                ax.barh(row, st.share, left=left, color=colors[st.source],
+    for row, found in enumerate(reversed(budgets)):
+        right = left = 0.0
+        for st in found.steps:
+            width = 100.0 * found.fraction(st)
+            if width > 0:
+                ax.barh(row, width, left=right, color=colors[st.source],
                         edgecolor="white", linewidth=0.6)
-                left += st.share
-        totals.append(ax.text(left, row, f" {steps[-1].measured.rmse:.2f}", va="center",
-                              fontsize=8))
-    ax.set_yticks(range(len(chains)), [c.name for c, _ in reversed(chains)], fontsize=8)
+                right += width
+            elif width < 0:
+                left += width
+                ax.barh(row, -width, left=left, color=colors[st.source],
+                        edgecolor="white", linewidth=0.6, hatch="///")
+        totals.append(ax.text(right, row, f" MSE {found.mse:.2f} (RMSE "
+                              f"{found.steps[-1].rmse:.2f})", va="center", fontsize=8))
+    ax.set_yticks(range(len(budgets)), [b.chain.name for b in reversed(budgets)],
+                  fontsize=8)
     from matplotlib.patches import Patch
 
     handles = [Patch(color=colors[src], label=src) for src in sources]
-    ax.set_xlabel("RMSE against the exact reference, 8-bit levels (mean over views); "
-                  "segment = the step's share")
+    ax.set_xlabel("share of the mean squared error against the exact reference, % "
+                  "(Shapley value over the steps; hatched, left of 0: negative shares)")
     ax.set_title(title, fontsize=10)
     legend = fig.legend(handles=handles, fontsize=7, ncol=3, loc="lower center",
                         bbox_to_anchor=(0.5, 0.01), frameon=False)
     ax.grid(True, axis="x", color="#e4e4e4", linewidth=0.5)
-    ax.set_xlim(0, None)
+    ax.axvline(0.0, color="#555555", linewidth=0.6)
+    lowest = min(0.0, *(100.0 * sum(min(b.fraction(st), 0.0) for st in b.steps)
+                        for b in budgets))
+    ax.set_xlim(lowest - 2.0 if lowest < 0 else 0.0, None)
     below = legend.get_window_extent(fig.canvas.get_renderer()).y1 / fig.bbox.height
     fig.tight_layout(rect=(0, below + 0.01, 1, 1))
     _fit_texts_right(fig, ax, totals)
@@ -381,14 +295,22 @@ def sweep_figure(plt: Any, summaries: Sequence[Measurement], title: str) -> Any:
     return fig
 
 
+def plot_place(size: tuple[int, int], gl_renderer: str) -> str:
+    """What every plot's title says in brackets: the frame size and the GL renderer."""
+    return f"{size[0]}×{size[1]}, {gl_renderer}"
+
+
+def budget_title(size: tuple[int, int], gl_renderer: str) -> str:
+    return f"bumpdemo: error budget ({plot_place(size, gl_renderer)})"
+
+
 def plot_jobs(report: Report) -> list[PlotJob]:
-    """The report's plots as (file name, drawing function, arguments): the error-vs-time
-    scatter first, then the budget and the sweep (:func:`draw_plots` draws them)."""
+    """The report's plots drawn from its rows as (file name, drawing function, arguments):
+    the error-vs-time scatter first, then the sweep (:func:`draw_plots` draws them; the
+    budget's plot needs its renders, :func:`.budget.with_budget`)."""
     summaries = summarise(report.results)
-    w, h = report.plan.size
-    where = f"{w}×{h}, {report.machine.get('gl_renderer', '')}"
+    where = plot_place(report.plan.size, report.machine.get("gl_renderer", ""))
     return [(PLOT_NAME, plot_png, (summaries, f"bumpdemo: error vs frame time ({where})")),
-            (BUDGET_PLOT, budget_png, (summaries, f"bumpdemo: error budget ({where})")),
             (SWEEP_PLOT, sweep_png, (summaries, f"bumpdemo: tessellation sweep ({where})"))]
 
 
