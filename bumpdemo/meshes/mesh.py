@@ -181,3 +181,17 @@ def unit_rows(a: np.ndarray) -> np.ndarray:
     """Rows scaled to unit length (zero rows stay zero)."""
     length = np.linalg.norm(a, axis=-1, keepdims=True)
     return np.divide(a, length, out=np.zeros_like(a), where=length > 0)
+
+
+@dataclass
+class Parts:
+    """What a reader found, before the common checks make a :class:`Mesh` of it:
+    arrays as in Mesh (``normals`` None where the file has none), the maps, notes."""
+
+    positions: np.ndarray
+    normals: np.ndarray | None
+    uvs: np.ndarray | None
+    tangents: np.ndarray | None
+    indices: np.ndarray
+    maps: MaterialMaps
+    notes: list[str]

@@ -1,0 +1,236 @@
+"""The glTF 2.0 reader (issue 36): .gltf with data URIs or files beside it, and .glb;
+strided, normalised and sparse accessors; the node hierarchy (TRS, matrix, mirroring);
+materials with texCoord sets, normalTexture.scale and KHR_texture_transform; the file's
+TANGENT; flat normals where none are given; meshes without UVs. Values are checked
+against transforms computed here."""
+
+from __future__ import annotations
+
+import base64
+import json
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bumpdemo.meshes import EmbeddedImage, load_mesh
+
+DATA = Path(__file__).resolve().parent / "data" / "meshes"
+FLOAT, UBYTE, USHORT, UINT = 5126, 5121, 5123, 5125
+PNG = (b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\1\0\0\0\1\x08\x02\0\0\0\x90wS\xde\0\0\0\x0c"
+       b"IDATx\x9cc\xf8\xff\xff?\0\x05\xfe\x02\xfe\xa7\x35\x81\x84\0\0\0\0IEND\xaeB`\x82")
+
+
+class Gltf:
+    """A glTF document built piece by piece, written as .gltf (data URI or .bin) or .glb."""
+
+    def __init__(self) -> None:
+        self.doc: dict = {"asset": {"version": "2.0"}, "bufferViews": [], "accessors": [],
+                          "meshes": [], "nodes": [], "scenes": [{"nodes": []}], "scene": 0}
+        self.blob = bytearray()
+
+    def view(self, data: bytes, stride: int | None = None) -> int:
+        self.blob += bytes(-len(self.blob) % 4)
+        v = {"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(data)}
+        if stride:
+            v["byteStride"] = stride
+        self.blob += data
+        self.doc["bufferViews"].append(v)
+        return len(self.doc["bufferViews"]) - 1
+
+    def accessor(self, array: np.ndarray | None = None, component: int = FLOAT,
+                 kind: str = "VEC3", **fields: object) -> int:
+        a = {"componentType": component, "type": kind, **fields}
+        if array is not None:
+            dtype = {FLOAT: "<f4", UBYTE: "u1", USHORT: "<u2", UINT: "<u4"}[component]
+            a.setdefault("bufferView", self.view(np.ascontiguousarray(array, dtype).tobytes()))
+            a.setdefault("count", len(array))
+        self.doc["accessors"].append(a)
+        return len(self.doc["accessors"]) - 1
+
+    def mesh(self, attributes: dict[str, int], indices: int | None = None, **fields: object
+             ) -> int:
+        prim = {"attributes": attributes, **fields}
+        if indices is not None:
+            prim["indices"] = indices
+        self.doc["meshes"].append({"primitives": [prim]})
+        return len(self.doc["meshes"]) - 1
+
+    def node(self, root: bool = True, **fields: object) -> int:
+        self.doc["nodes"].append(fields)
+        if root:
+            self.doc["scenes"][0]["nodes"].append(len(self.doc["nodes"]) - 1)
+        return len(self.doc["nodes"]) - 1
+
+    def write(self, path: Path, external: bool = False) -> Path:
+        doc = json.loads(json.dumps(self.doc))
+        blob = bytes(self.blob + bytes(-len(self.blob) % 4))
+        buffer = {"byteLength": len(blob)}
+        if path.suffix == ".glb":
+            doc["buffers"] = [buffer]
+            text = json.dumps(doc).encode()
+            text += b" " * (-len(text) % 4)
+            body = (struct.pack("<II", len(text), 0x4E4F534A) + text
+                    + struct.pack("<II", len(blob), 0x004E4942) + blob)
+            path.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+            return path
+        if external:
+            path.with_suffix(".bin").write_bytes(blob)
+            buffer["uri"] = path.with_suffix(".bin").name
+        else:
+            buffer["uri"] = "data:application/octet-stream;base64," + base64.b64encode(
+                blob).decode()
+        doc["buffers"] = [buffer]
+        path.write_text(json.dumps(doc))
+        return path
+
+
+def triangle_fan(builder: Gltf, **extra: object) -> tuple[int, np.ndarray]:
+    """A unit square (two triangles) in z = 0: positions, normals +z, and UVs whose u runs
+    along x and whose v (glTF's, down the image) along -y: the image upright."""
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], np.float32)
+    attributes = {"POSITION": builder.accessor(p, min=[0, 0, 0], max=[1, 1, 0]),
+                  "NORMAL": builder.accessor(np.tile([0, 0, 1], (4, 1))),
+                  "TEXCOORD_0": builder.accessor(np.c_[p[:, 0], 1 - p[:, 1]], kind="VEC2")}
+    attributes.update(extra)  # type: ignore[arg-type]
+    idx = builder.accessor(np.array([0, 1, 2, 0, 2, 3]), USHORT, "SCALAR")
+    return builder.mesh(attributes, idx), p
+
+
+def test_interleaved_normalised_and_a_transformed_hierarchy(tmp_path):
+    b = Gltf()
+    p = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+    n = np.tile(np.array([0, 0, 1], np.float32), (3, 1))
+    interleaved = np.concatenate([p, n, np.zeros((3, 2), np.float32)], 1)  # 32-byte stride
+    view = b.view(interleaved.tobytes(), stride=32)
+    pos = b.accessor(None, FLOAT, "VEC3", bufferView=view, count=3)
+    nor = b.accessor(None, FLOAT, "VEC3", bufferView=view, byteOffset=12, count=3)
+    uv_bytes = np.array([[0, 255, 0, 0], [255, 255, 0, 0], [0, 0, 0, 0]], np.uint8)
+    uv = b.accessor(None, UBYTE, "VEC2", bufferView=b.view(uv_bytes.tobytes(), stride=4),
+                    count=3, normalized=True)
+    mesh = b.mesh({"POSITION": pos, "NORMAL": nor, "TEXCOORD_0": uv})
+    c, s = np.cos(np.pi / 4), np.sin(np.pi / 4)  # a quarter turn about z: (0,0,s,c)
+    child = b.node(root=False, mesh=mesh, rotation=[0, 0, s, c], scale=[2, 2, 2])
+    b.node(children=[child], translation=[10, 0, 0])
+    loaded, notes = load_mesh(b.write(tmp_path / "h.gltf"))
+    expected = np.array([[10, 0, 0], [10, 2, 0], [8, 0, 0]])
+    np.testing.assert_allclose(loaded.positions, expected, atol=1e-6)
+    np.testing.assert_allclose(loaded.normals, np.tile([0, 0, 1], (3, 1)), atol=1e-12)
+    # Normalised bytes: 255 is 1.0; glTF's v = 1 - ours.
+    np.testing.assert_allclose(loaded.uvs, [[0, 0], [1, 0], [0, 1]])
+
+
+def test_sparse_values_replace_their_elements(tmp_path):
+    b = Gltf()
+    base = np.zeros((4, 3), np.float32)
+    indices = b.view(np.array([1, 3], "<u2").tobytes())
+    values = b.view(np.array([[1, 0, 0], [0, 1, 0]], "<f4").tobytes())
+    pos = b.accessor(base, sparse={"count": 2, "indices": {"bufferView": indices,
+                                                           "componentType": USHORT},
+                                   "values": {"bufferView": values}})
+    no_view = b.accessor(None, FLOAT, "VEC3", count=4, sparse={
+        "count": 1, "indices": {"bufferView": b.view(np.array([2], "u1").tobytes()),
+                                "componentType": UBYTE},
+        "values": {"bufferView": b.view(np.array([[0, 0, 1]], "<f4").tobytes())}})
+    idx = b.accessor(np.array([0, 1, 3, 0, 1, 2]), UINT, "SCALAR")
+    b.node(mesh=b.mesh({"POSITION": pos, "NORMAL": no_view}, idx))
+    loaded, _ = load_mesh(b.write(tmp_path / "s.gltf"))
+    np.testing.assert_allclose(loaded.positions, [[0, 0, 0], [1, 0, 0], [0, 0, 0], [0, 1, 0]])
+    assert loaded.uvs is None and loaded.triangle_count == 1  # (0, 1, 2) has zero area
+
+
+def test_a_mirroring_matrix_keeps_the_winding_and_flips_w(tmp_path):
+    b = Gltf()
+    tangent = b.accessor(np.tile([1, 0, 0, 1], (4, 1)), kind="VEC4")
+    mesh, p = triangle_fan(b, TANGENT=tangent)
+    b.node(mesh=mesh, matrix=[-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1])
+    loaded, _ = load_mesh(b.write(tmp_path / "m.gltf"))
+    np.testing.assert_allclose(loaded.positions[:, 0], -p[:, 0])
+    tri = loaded.positions[loaded.indices]
+    face = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    assert (face[:, 2] > 0).all()  # still counter-clockwise seen from its normal (+z)
+    np.testing.assert_allclose(loaded.tangents, np.tile([-1, 0, 0, -1], (4, 1)))
+    # The mirrored tangent frame still has its bitangent toward the image's top (+y).
+    bitangent = loaded.tangents[:, 3:] * np.cross(loaded.normals, loaded.tangents[:, :3])
+    np.testing.assert_allclose(bitangent, np.tile([0, 1, 0], (4, 1)))
+    regenerated, _ = load_mesh(tmp_path / "m.gltf", tangents="mikktspace")
+    np.testing.assert_allclose(regenerated.tangents, np.tile([-1, 0, 0, -1], (4, 1)))
+
+
+def test_materials_texcoord_sets_scale_and_texture_transform(tmp_path):
+    b = Gltf()
+    uv1 = np.array([[0, 0], [0.5, 0], [0.5, 0.5], [0, 0.5]], np.float32)
+    mesh, p = triangle_fan(b, TEXCOORD_1=b.accessor(uv1, kind="VEC2"))
+    transform = {"KHR_texture_transform": {"offset": [0.25, 0], "scale": [2, 2]}}
+    b.doc["meshes"][mesh]["primitives"][0]["material"] = 0
+    b.doc["materials"] = [{"normalTexture": {"index": 1, "texCoord": 1, "scale": 0.7,
+                                             "extensions": transform},
+                           "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+    b.doc["textures"] = [{"source": 0}, {"source": 1}]
+    (tmp_path / "n.png").write_bytes(PNG)
+    b.doc["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(PNG).decode()},
+                       {"uri": "n.png"}]
+    b.doc["extensionsUsed"] = ["KHR_texture_transform"]
+    b.node(mesh=mesh)
+    loaded, notes = load_mesh(b.write(tmp_path / "t.gltf", external=True))
+    assert loaded.maps.texcoord == 1 and loaded.maps.normal_scale == pytest.approx(0.7)
+    assert isinstance(loaded.maps.normal, EmbeddedImage) and loaded.maps.normal.data == PNG
+    assert loaded.maps.base_color.data == PNG
+    gltf_uv = uv1 * 2 + [0.25, 0]
+    np.testing.assert_allclose(loaded.uvs, np.c_[gltf_uv[:, 0], 1 - gltf_uv[:, 1]])
+    assert any("other texture coordinates" in n for n in notes)
+
+
+def test_missing_normals_are_flat_and_missing_uvs_allowed(tmp_path):
+    b = Gltf()
+    p = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], np.float32)
+    idx = b.accessor(np.array([0, 2, 1, 0, 1, 3]), USHORT, "SCALAR")
+    b.node(mesh=b.mesh({"POSITION": b.accessor(p)}, idx))
+    loaded, notes = load_mesh(b.write(tmp_path / "f.gltf"))
+    assert loaded.vertex_count == 6 and loaded.uvs is None
+    np.testing.assert_allclose(loaded.normals[:3], np.tile([0, 0, -1], (3, 1)))
+    np.testing.assert_allclose(loaded.normals[3:], np.tile([0, -1, 0], (3, 1)))
+    assert any("computed flat ones" in n for n in notes)
+    assert any("no texture coordinates" in n for n in notes)
+
+
+def _pack_glb(gltf: Path, out: Path) -> Path:
+    doc = json.loads(gltf.read_text())
+    blob = base64.b64decode(doc["buffers"][0].pop("uri").split(",", 1)[1])
+    for image in doc.get("images", []):  # images into the binary chunk, as exporters do
+        data = base64.b64decode(image.pop("uri").split(",", 1)[1])
+        blob += bytes(-len(blob) % 4)
+        doc["bufferViews"].append({"buffer": 0, "byteOffset": len(blob),
+                                   "byteLength": len(data)})
+        image.update(bufferView=len(doc["bufferViews"]) - 1, mimeType="image/png")
+        blob += data
+    blob += bytes(-len(blob) % 4)
+    doc["buffers"][0]["byteLength"] = len(blob)
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    body = (struct.pack("<II", len(text), 0x4E4F534A) + text
+            + struct.pack("<II", len(blob), 0x004E4942) + blob)
+    out.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+    return out
+
+
+def test_a_glb_reads_as_its_gltf(tmp_path):
+    gltf = DATA / "gltf_ntt_embedded" / "NormalTangentTest.gltf"
+    text, _ = load_mesh(gltf)
+    binary, _ = load_mesh(_pack_glb(gltf, tmp_path / "ntt.glb"))
+    for key in ("positions", "normals", "uvs", "indices"):
+        np.testing.assert_array_equal(getattr(text, key), getattr(binary, key))
+    assert binary.maps.normal.data == text.maps.normal.data
+
+
+def test_the_files_tangents_agree_with_the_port():
+    """NormalTangentMirrorTest's own tangents (transformed, glTF's handedness) against
+    tangents="mikktspace": corner by corner, within 1° with the same sign."""
+    path = DATA / "gltf_ntmt_embedded" / "NormalTangentMirrorTest.gltf"
+    own, _ = load_mesh(path)
+    ours, notes = load_mesh(path, tangents="mikktspace")
+    a, b = own.tangents[own.indices], ours.tangents[ours.indices]
+    cos = np.clip((a[..., :3] * b[..., :3]).sum(-1), -1, 1)
+    agree = (np.degrees(np.arccos(cos)) < 1) & (a[..., 3] == b[..., 3])
+    assert agree.mean() >= 0.995 and any("regenerated" in n for n in notes)
