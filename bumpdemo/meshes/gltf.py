@@ -415,6 +415,8 @@ def _primitive(d: _Doc, prim: dict[str, Any], label: str, world: np.ndarray
     maps, texcoord, transform = _material(d, material)
     p = d.accessor(attributes["POSITION"], ("VEC3",), f"{label} POSITION")
     count = len(p)
+    if not np.isfinite(p).all():
+        raise d.fail(f"{label}: its positions hold NaN or infinite values; fix the model")
 
     def attribute(key: str, types: tuple[str, ...]) -> np.ndarray | None:
         if key not in attributes:
@@ -422,6 +424,8 @@ def _primitive(d: _Doc, prim: dict[str, Any], label: str, world: np.ndarray
         a = d.accessor(attributes[key], types, f"{label} {key}")
         if len(a) != count:
             raise d.fail(f"{label}: {key} has {len(a)} elements, POSITION {count}")
+        if not np.isfinite(a).all():
+            raise d.fail(f"{label}: its {key} holds NaN or infinite values; fix the model")
         return a
 
     n = attribute("NORMAL", ("VEC3",))

@@ -34,12 +34,12 @@ def load_mesh(path: str | os.PathLike[str], tangents: str = "file", *,
     ``"mikktspace"`` regenerates them. Errors are :class:`MeshError`, one line."""
     if tangents not in TANGENT_SOURCES:
         raise MeshError(f"tangents must be {' or '.join(TANGENT_SOURCES)}, not {tangents!r}")
+    files = ModelFiles(path, max_file_bytes)
     suffix = Path(path).suffix.lower()
     if suffix not in MESH_SUFFIXES:
         known = ", ".join(MESH_SUFFIXES)
         raise MeshError(f"{path}: unknown model extension {suffix or '(none)'!r}; give a "
                         f"{known} file")
-    files = ModelFiles(path, max_file_bytes)
     if suffix == ".obj":
         parts = read_obj(files, max_memory)
     else:

@@ -212,6 +212,9 @@ def _assemble(name: str, v: array, vt: array, vn: array, corners: array,
             raise MeshError(f"{name}: a face names {what} {int(c[bad][0, k]) + 1}, but the "
                             f"file defines {sizes[k]}; fix the face indices")
     p = np.frombuffer(v, np.float64).reshape(-1, 3)
+    for what, a in (("positions", v), ("texture coordinates", vt), ("normals", vn)):
+        if not np.isfinite(np.frombuffer(a, np.float64)).all():
+            raise MeshError(f"{name}: its {what} hold NaN or infinite values; fix the model")
     unique, inverse = np.unique(c, axis=0, return_inverse=True)
     indices = inverse.reshape(-1, 3).astype(np.int64)
     positions = p[unique[:, 0]]
