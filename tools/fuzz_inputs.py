@@ -38,6 +38,7 @@ import io
 import os
 import random
 import re
+import shutil
 import signal
 import struct
 import sys
@@ -888,15 +889,336 @@ def run_c_cases(count: int, seed: int, keep: Path | None = None) -> Figures:
     return Figures(count, seed, outcomes, mutations, broken, time.perf_counter() - started)
 
 
+# ================================================================ meshes (--kind mesh)
+# Models (issue 36): OBJ (with a material library and maps) and glTF 2.0 (.gltf with a
+# data URI or a .bin beside it, .glb) made here, mutated as bytes, as OBJ statements
+# and as glTF JSON fields (counts, offsets, strides, types, modes, indices, URIs
+# pointing out of the folder). Each goes through load_mesh (both tangent choices) with
+# a memory limit of 64 MiB. The promise: a Mesh whose arrays are finite and in range
+# and within the limit, or one bounded line of BumpdemoError; never another exception,
+# never a hang, and nothing read outside the case's folder (every read is checked).
+
+MESH_CASE_SECONDS = 10
+MESH_MEMORY = 64 << 20
+_MESH_HOSTILE_NUMBERS = [-1, 0, 1, 3, 4, 5, 6, 7, 252, 255, 256, 4097, 65535, 2**31 - 1,
+                         2**31, 2**32, 2**53, 10**12, -(2**31), 1.5, 1e308, "7", None, [],
+                         {}, True]
+_MESH_HOSTILE_URIS = ["../outside.bin", "/etc/passwd", "file:///etc/passwd",
+                      "https://example.com/x.bin", "sub/../../outside.bin", "%2e%2e/outside.bin",
+                      "data:application/octet-stream;base64,!!!", "data:,abc", "", ".",
+                      "nowhere.bin", "C:\\x.bin", "\0x", "outside_link.bin"]
+_OBJ_HOSTILE = ["nan", "inf", "-1e999", "0", "-1", "-99999", "99999", "1/", "//", "1//",
+                "a", "9" * 5000, "1e-320", "-0", "1/2/3/4", "\\", "#", "\ufeff"]
+
+
+def _mesh_png() -> bytes:
+    return _save(Image.new("RGB", (4, 4), (128, 128, 255)), "PNG")
+
+
+def _gltf_parts(rng: random.Random) -> tuple[dict, bytes]:
+    """A small glTF document (a grid of quads, indexed, with a material) and its buffer."""
+    n = rng.randint(1, 4)
+    x, y = np.meshgrid(np.arange(n + 1, dtype=np.float32), np.arange(n + 1, dtype=np.float32))
+    p = np.stack([x.ravel(), y.ravel(), np.zeros(x.size, np.float32)], 1)
+    k = (np.arange(n)[:, None] * (n + 1) + np.arange(n)).ravel()
+    tri = np.concatenate([np.stack([k, k + 1, k + n + 2], 1),
+                          np.stack([k, k + n + 2, k + n + 1], 1)]).astype(np.uint16)
+    uv = (p[:, :2] / n).astype(np.float32)
+    normal = np.tile(np.array([0, 0, 1], np.float32), (len(p), 1))
+    tangent = np.tile(np.array([1, 0, 0, 1], np.float32), (len(p), 1))
+    blobs = [p.tobytes(), normal.tobytes(), uv.tobytes(), tangent.tobytes(), tri.tobytes()]
+    views, offset, blob = [], 0, b""
+    for data in blobs:
+        views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(data)})
+        blob += data + bytes(-len(data) % 4)
+        offset = len(blob)
+    count = len(p)
+    accessors = [{"bufferView": 0, "componentType": 5126, "count": count, "type": "VEC3"},
+                 {"bufferView": 1, "componentType": 5126, "count": count, "type": "VEC3"},
+                 {"bufferView": 2, "componentType": 5126, "count": count, "type": "VEC2"},
+                 {"bufferView": 3, "componentType": 5126, "count": count, "type": "VEC4"},
+                 {"bufferView": 4, "componentType": 5123, "count": tri.size, "type": "SCALAR"}]
+    if rng.random() < 0.3:  # a sparse accessor moving one vertex
+        idx = len(blob)
+        blob += np.array([0], "<u2").tobytes() + bytes(2)
+        val = len(blob)
+        blob += np.array([0.5, 0.5, 0.0], "<f4").tobytes()
+        views += [{"buffer": 0, "byteOffset": idx, "byteLength": 2},
+                  {"buffer": 0, "byteOffset": val, "byteLength": 12}]
+        accessors[0]["sparse"] = {"count": 1, "indices": {"bufferView": 5, "componentType": 5123},
+                                  "values": {"bufferView": 6}}
+    attributes = {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}
+    if rng.random() < 0.5:
+        attributes["TANGENT"] = 3
+    doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+           "nodes": [{"children": [1], "translation": [1, 2, 3]},
+                     {"mesh": 0, "rotation": [0, 0, 0.7071, 0.7071], "scale": [2, 2, 2]}],
+           "meshes": [{"primitives": [{"attributes": attributes, "indices": 4,
+                                       "material": 0}]}],
+           "materials": [{"normalTexture": {"index": 0, "scale": 0.5},
+                          "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+           "textures": [{"source": 0}], "images": [{"uri": "map.png"}],
+           "accessors": accessors, "bufferViews": views,
+           "buffers": [{"byteLength": len(blob)}]}
+    return doc, blob
+
+
+def _glb_bytes(doc: dict, blob: bytes) -> bytes:
+    import json
+
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    blob += bytes(-len(blob) % 4)
+    body = (struct.pack("<II", len(text), 0x4E4F534A) + text
+            + struct.pack("<II", len(blob), 0x004E4942) + blob)
+    return struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
+
+
+def mesh_seed(rng: random.Random) -> tuple[str, dict[str, bytes]]:
+    """A valid model: (its kind, {file name: bytes}) with the files it names."""
+    import base64
+    import json
+
+    kind = rng.choice(["obj", "gltf-embedded", "gltf-external", "glb"])
+    files = {"map.png": _mesh_png()}
+    if kind == "obj":
+        n = rng.randint(1, 4)
+        lines = ["mtllib m.mtl", "o grid"]
+        lines += [f"v {i} {j} 0" for j in range(n + 1) for i in range(n + 1)]
+        lines += [f"vt {i / n} {j / n}" for j in range(n + 1) for i in range(n + 1)]
+        lines += ["vn 0 0 1", "usemtl a", "g g"]
+        for j in range(n):
+            for i in range(n):
+                a = j * (n + 1) + i + 1
+                corners = (a, a + 1, a + n + 2, a + n + 1)
+                if rng.random() < 0.3:  # negative indices
+                    total = (n + 1) ** 2
+                    corners = tuple(c - total - 1 for c in corners)
+                lines.append("f " + " ".join(f"{c}/{c}/1" for c in corners))
+        files["model.obj"] = ("\n".join(lines) + "\n").encode()
+        files["m.mtl"] = b"newmtl a\nmap_Kd map.png\nbump -bm 0.5 map.png\nnorm map.png\n"
+        return kind, files
+    doc, blob = _gltf_parts(rng)
+    if kind == "glb":
+        files["model.glb"] = _glb_bytes(doc, blob)
+    elif kind == "gltf-external":
+        doc["buffers"][0]["uri"] = "model.bin"
+        files["model.bin"] = blob
+        files["model.gltf"] = json.dumps(doc).encode()
+    else:
+        doc["buffers"][0]["uri"] = ("data:application/octet-stream;base64,"
+                                    + base64.b64encode(blob).decode())
+        files["model.gltf"] = json.dumps(doc).encode()
+    return kind, files
+
+
+def _json_paths(node: object, path: tuple = ()) -> list[tuple]:
+    """Every (key path) to a value in a JSON tree, the buffers' data URIs left whole."""
+    out = [path] if path else []
+    if isinstance(node, dict):
+        for key, value in node.items():
+            out += _json_paths(value, path + (key,))
+    elif isinstance(node, list):
+        for k, value in enumerate(node):
+            out += _json_paths(value, path + (k,))
+    return out
+
+
+def _set(doc: object, path: tuple, value: object) -> None:
+    for key in path[:-1]:
+        doc = doc[key]  # type: ignore[index]
+    doc[path[-1]] = value  # type: ignore[index]
+
+
+def gltf_mutate(doc: dict, rng: random.Random) -> str:
+    """Change ``doc`` in place one hostile way; the mutation's name."""
+    paths = _json_paths(doc)
+    roll = rng.random()
+    if roll < 0.45:
+        path = rng.choice([p for p in paths if not isinstance(p[-1], str) or p[-1] != "uri"])
+        _set(doc, path, rng.choice(_MESH_HOSTILE_NUMBERS))
+        return "gltf field"
+    if roll < 0.6:
+        uris = [p for p in paths if p[-1] == "uri"] or [("buffers", 0, "uri")]
+        path = rng.choice(uris)
+        _set(doc, path, rng.choice(_MESH_HOSTILE_URIS))
+        return "gltf uri"
+    if roll < 0.7:
+        path = rng.choice(paths)
+        parent = doc
+        for key in path[:-1]:
+            parent = parent[key]
+        if isinstance(parent, dict):
+            del parent[path[-1]]
+        elif isinstance(parent, list):
+            parent.pop(path[-1])
+        return "gltf delete"
+    if roll < 0.8:
+        prim = doc["meshes"][0]["primitives"][0]
+        prim["mode"] = rng.choice([0, 1, 2, 3, 5, 6, 7, -1])
+        return "gltf mode"
+    if roll < 0.9:
+        doc["nodes"][1]["children"] = rng.choice([[0], [1], [5], [-1], "x", [0, 1]])
+        return "gltf nodes"
+    acc = doc["accessors"][rng.randrange(len(doc["accessors"]))]
+    acc["count"] = rng.choice([2**31, 10**9, 10**15, 0, -5, acc.get("count", 1) + 1])
+    return "gltf count"
+
+
+def obj_mutate(text: bytes, rng: random.Random) -> str | bytes:
+    lines = text.split(b"\n")
+    roll = rng.random()
+    k = rng.randrange(len(lines))
+    if roll < 0.4:
+        tokens = lines[k].split(b" ")
+        if len(tokens) > 1:
+            tokens[rng.randrange(1, len(tokens))] = rng.choice(_OBJ_HOSTILE).encode()
+        lines[k] = b" ".join(tokens)
+    elif roll < 0.55:
+        lines.insert(k, rng.choice([b"l 1 2", b"p 1", b"f 1", b"f", b"mtllib ../outside.mtl",
+                                    b"mtllib /etc/passwd", b"usemtl nothing", b"curv 0 1 1 2",
+                                    b"v", b"vt", b"vn 0 0 0", b"f 1/1/1/1 2 3"]))
+    elif roll < 0.7:
+        lines = lines[:k] + lines[k:k + 1] * rng.choice([2, 100, 5000]) + lines[k + 1:]
+    else:
+        del lines[k]
+    return b"\n".join(lines)
+
+
+def make_mesh_case(rng: random.Random) -> tuple[str, str, dict[str, bytes]]:
+    """(seed kind, mutation, {file name: bytes})."""
+    import json
+
+    kind, files = mesh_seed(rng)
+    model = next(n for n in files if n.startswith("model.") and not n.endswith(".bin"))
+    roll = rng.random()
+    if roll < 0.3:
+        mutation = rng.choice(["flip_bytes", "truncate", "insert_junk", "duplicate_slice"])
+        target = rng.choice([n for n in files if n != "map.png"])
+        files[target] = MUTATIONS[mutation](files[target], rng)
+        return kind, f"bytes {mutation}", files
+    if kind == "obj":
+        if rng.random() < 0.3:
+            files["m.mtl"] = rng.choice([b"newmtl a\nmap_Kd ../outside.png\n",
+                                         b"newmtl a\nmap_Kd /etc/hostname\n",
+                                         b"newmtl a\nbump -bm nan map.png\n",
+                                         b"newmtl a\nnorm -o 1 2 3\n",
+                                         b"newmtl a\nmap_Kd missing.png\n"])
+            return kind, "mtl", files
+        files[model] = obj_mutate(files[model], rng)  # type: ignore[assignment]
+        return kind, "obj statement", files
+    if kind == "glb":
+        data = files[model]
+        (jlen,) = struct.unpack_from("<I", data, 12)
+        doc = json.loads(data[20:20 + jlen])
+        blob = data[28 + jlen:]
+        mutation = gltf_mutate(doc, rng)
+        files[model] = _glb_bytes(doc, blob)
+        return kind, mutation, files
+    doc = json.loads(files[model])
+    mutation = gltf_mutate(doc, rng)
+    files[model] = json.dumps(doc).encode()
+    return kind, mutation, files
+
+
+def _check_mesh(mesh: object) -> str | None:
+    from bumpdemo.meshes import Mesh
+
+    if not isinstance(mesh, Mesh):
+        return f"not a Mesh: {type(mesh).__name__}"
+    arrays = [mesh.positions, mesh.normals, mesh.uvs, mesh.tangents]
+    if any(a is not None and not np.isfinite(a).all() for a in arrays):
+        return "non-finite values"
+    if mesh.indices.size and (mesh.indices.min() < 0
+                              or mesh.indices.max() >= mesh.vertex_count):
+        return "an index out of range"
+    if sum(a.nbytes for a in arrays + [mesh.indices] if a is not None) > MESH_MEMORY:
+        return "arrays above the memory limit"
+    if not np.allclose(np.linalg.norm(mesh.normals, axis=1), 1):
+        return "normals not unit"
+    return None
+
+
+def try_mesh(path: Path, tangents: str) -> Outcome:
+    import bumpdemo.meshes.source as mesh_source
+    from bumpdemo.meshes import load_mesh
+
+    folder = path.parent.resolve()
+    reads_outside: list[str] = []
+    original = mesh_source.read_input
+
+    def watched(source, limit):  # noqa: ANN001, ANN202
+        if not Path(source).resolve().is_relative_to(folder):
+            reads_outside.append(str(source))
+        return original(source, limit=limit)
+
+    mesh_source.read_input = watched
+    try:
+        with _deadline(MESH_CASE_SECONDS), warnings.catch_warnings():
+            warnings.simplefilter("error")  # a NumPy warning is a missed check
+            mesh, notes = load_mesh(path, tangents=tangents, max_memory=MESH_MEMORY)
+    except BumpdemoError as exc:
+        text = str(exc)
+        if not text or "\n" in text or len(text) > 600:
+            return Outcome("broken", f"error is not one bounded line: {text[:200]!r}")
+        if reads_outside:
+            return Outcome("broken", f"read outside the folder: {reads_outside}")
+        return Outcome("refused", text)
+    except _Hang as exc:
+        return Outcome("broken", f"hang: {exc}")
+    except Exception as exc:  # noqa: BLE001  # exactly what the promise forbids
+        return Outcome("broken", f"{type(exc).__name__}: {str(exc)[:200]}")
+    finally:
+        mesh_source.read_input = original
+    if reads_outside:
+        return Outcome("broken", f"read outside the folder: {reads_outside}")
+    if any("\n" in n for n in notes):
+        return Outcome("broken", "a note is not one line")
+    problem = _check_mesh(mesh)
+    return Outcome("broken", problem) if problem else Outcome("mesh")
+
+
+def run_mesh_cases(count: int, seed: int, folder: Path, keep: Path | None = None) -> Figures:
+    """``count`` model cases from ``seed`` in ``folder`` (two loads each: the file's
+    tangents and MikkTSpace's)."""
+    rng = random.Random(seed)
+    outcomes: Counter = Counter()
+    mutations: Counter = Counter()
+    broken = []
+    started = time.perf_counter()
+    (folder / "outside.bin").write_bytes(bytes(4096))  # what an escaping URI would find
+    (folder / "outside.mtl").write_bytes(b"newmtl a\n")
+    (folder / "outside.png").write_bytes(_mesh_png())
+    for k in range(count):
+        kind, mutation, files = make_mesh_case(rng)
+        mutations[mutation] += 1
+        case = folder / f"case{k:05d}"
+        case.mkdir()
+        for name, data in files.items():
+            (case / name).write_bytes(data)
+        if rng.random() < 0.05:
+            (case / "outside_link.bin").symlink_to(folder / "outside.bin")
+        model = next(case / n for n in files if n.startswith("model.") and n != "model.bin")
+        for tangents in ("file", "mikktspace"):
+            result = try_mesh(model, tangents)
+            outcomes[result.kind] += 1
+            if result.kind == "broken":
+                broken.append((kind, mutation, result.detail))
+                if keep is not None:
+                    shutil.copytree(case, keep / case.name, dirs_exist_ok=True)
+        shutil.rmtree(case)
+    return Figures(count, seed, outcomes, mutations, broken, time.perf_counter() - started)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--cases", type=int, default=3000)
     parser.add_argument("--seed", type=int, default=12)
     parser.add_argument("--keep", type=Path, default=None,
                         help="save the files that broke the promise here")
-    parser.add_argument("--kind", choices=["images", "c", "rc"], default="images",
-                        help="what to fuzz: image files (default), C combiner source or "
-                             "nvparse RC1.0 scripts")
+    parser.add_argument("--kind", choices=["images", "c", "rc", "mesh"], default="images",
+                        help="what to fuzz: image files (default), C combiner source, "
+                             "nvparse RC1.0 scripts or models (OBJ, glTF)")
     parser.add_argument("--rc", type=int, default=None, metavar="CASES",
                         help="the same as --kind rc --cases CASES")
     args = parser.parse_args(argv)
@@ -911,6 +1233,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"fuzz: {figures.cases} C cases (seed {figures.seed}) in {figures.seconds:.1f} s")
         for line in figures.lines()[1:]:
             print(line)
+        return 1 if figures.broken else 0
+    if args.kind == "mesh":
+        with tempfile.TemporaryDirectory(prefix="bumpdemo-fuzz-") as tmp:
+            figures = run_mesh_cases(args.cases, args.seed, Path(tmp), args.keep)
+        print(f"fuzz mesh: {figures.cases} model cases (seed {figures.seed}), "
+              f"{sum(figures.outcomes.values())} loads in {figures.seconds:.1f} s")
+        for line in figures.lines()[1:]:
+            print(line.replace("fuzz:", "fuzz mesh:"))
         return 1 if figures.broken else 0
     with tempfile.TemporaryDirectory(prefix="bumpdemo-fuzz-") as tmp:
         figures = run_cases(args.cases, args.seed, Path(tmp), args.keep)

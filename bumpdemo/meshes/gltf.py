@@ -140,7 +140,8 @@ class _Doc:
         check_bytes(self.name, what, count * width * 8, self.memory)
         a = np.ndarray((count, width), dtype, buffer=data, offset=start + offset,
                        strides=(step, size))
-        return a.astype(np.float64) if dtype != "<u4" else a.astype(np.int64)
+        with np.errstate(invalid="ignore"):  # a signalling NaN: refused by the value checks
+            return a.astype(np.float64) if dtype != "<u4" else a.astype(np.int64)
 
     def accessor(self, index: int, types: tuple[str, ...], what: str,
                  integers_only: bool = False) -> np.ndarray:
@@ -152,7 +153,8 @@ class _Doc:
         if kind not in types:
             raise self.fail(f"{label} must be {' or '.join(types)}, not {str(kind)[:20]}")
         component = a.get("componentType")
-        if component not in COMPONENTS or isinstance(component, bool):
+        if not isinstance(component, int) or isinstance(component, bool) \
+                or component not in COMPONENTS:
             raise self.fail(f"{label}: componentType {str(component)[:20]} is not one of "
                             "glTF's")
         if integers_only and component not in (5121, 5123, 5125):
@@ -289,11 +291,15 @@ def _node_matrix(d: _Doc, node: dict[str, Any], index: int) -> np.ndarray:
 
     if "matrix" in node:
         return numbers("matrix", 16, []).reshape(4, 4).T  # column-major in the file
-    t = numbers("translation", 3, [0, 0, 0])
-    x, y, z, w = numbers("rotation", 4, [0, 0, 0, 1])
-    s = numbers("scale", 3, [1, 1, 1])
-    norm = math.sqrt(x * x + y * y + z * z + w * w) or 1.0
-    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    with np.errstate(all="ignore"):
+        return _trs(numbers("translation", 3, [0, 0, 0]), numbers("rotation", 4, [0, 0, 0, 1]),
+                    numbers("scale", 3, [1, 1, 1]))
+
+
+def _trs(t: np.ndarray, q: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """The matrix of translation ``t``, unit quaternion ``q`` (x, y, z, w) and scale ``s``."""
+    norm = float(np.linalg.norm(q))
+    x, y, z, w = q / norm if np.isfinite(norm) and norm > 0 else (0.0, 0.0, 0.0, 1.0)
     r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
                   [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
                   [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
@@ -405,8 +411,9 @@ def _material(d: _Doc, index: int | None) -> tuple[MaterialMaps, int, np.ndarray
 def _primitive(d: _Doc, prim: dict[str, Any], label: str, world: np.ndarray
                ) -> tuple[dict[str, np.ndarray | None], int | None]:
     mode = prim.get("mode", 4)
-    if mode != 4:
-        raise d.fail(f"{label} has mode {MODES.get(mode, mode)!s:.20}; only TRIANGLES are "
+    if mode != 4 or isinstance(mode, bool):
+        shown = MODES.get(mode, mode) if isinstance(mode, int) else mode
+        raise d.fail(f"{label} has mode {str(shown)[:20]}; only TRIANGLES are "
                      "drawn (export the model as triangles)")
     attributes = prim.get("attributes")
     if not isinstance(attributes, dict) or "POSITION" not in attributes:
@@ -456,14 +463,20 @@ def _primitive(d: _Doc, prim: dict[str, Any], label: str, world: np.ndarray
         n = np.repeat(unit_rows(face_normals(p, tri)), 3, axis=0)
         d.notes.append(f"{d.name}: {label} has no normals; computed flat ones (as glTF asks)")
     linear = world[:3, :3]
-    if not np.isfinite(world).all() or abs(np.linalg.det(linear)) == 0:
-        raise d.fail(f"{label}: its node's transform is singular or not finite")
-    p = p @ linear.T + world[:3, 3]
-    n = unit_rows(n @ np.linalg.inv(linear))  # the inverse transpose, row-wise
-    mirrored = np.linalg.det(linear) < 0
-    if t is not None:
-        t = np.c_[unit_rows(t[:, :3] @ linear.T), np.where(t[:, 3] < 0, -1.0, 1.0)
-                  * (-1.0 if mirrored else 1.0)]
+    with np.errstate(all="ignore"):
+        det = np.linalg.det(linear) if np.isfinite(world).all() else np.nan
+        if not np.isfinite(det) or det == 0 or not np.isfinite(1 / det):
+            raise d.fail(f"{label}: its node's transform is singular or not finite; fix "
+                         "the node's matrix, rotation or scale")
+        p = p @ linear.T + world[:3, 3]
+        n = unit_rows(n @ np.linalg.inv(linear))  # the inverse transpose, row-wise
+        if t is not None:
+            t = np.c_[unit_rows(t[:, :3] @ linear.T), np.where(t[:, 3] < 0, -1.0, 1.0)
+                      * (-1.0 if det < 0 else 1.0)]
+    if not all(np.isfinite(a).all() for a in (p, n) + (() if t is None else (t,))):
+        raise d.fail(f"{label}: its node's transform takes the positions beyond floating "
+                     "point; fix the transform")
+    mirrored = det < 0
     if mirrored:  # a mirroring transform turns the winding round
         tri = tri[:, [0, 2, 1]]
     return dict(positions=p, normals=n, uvs=uv, tangents=t, indices=tri,

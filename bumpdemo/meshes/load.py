@@ -12,7 +12,7 @@ import numpy as np
 
 from .gltf import read_gltf
 from .limits import MAX_MESH_FILE_BYTES, MAX_MESH_MEMORY, check_memory
-from .mesh import Mesh, MeshError, Parts, unit_rows, zero_area
+from .mesh import Mesh, MeshError, Parts, unit_rows, vertex_normals, zero_area
 from .mikktspace import with_mikktspace
 from .obj import read_obj
 from .source import ModelFiles
@@ -71,15 +71,18 @@ def finish(name: str, parts: Parts, digest: str, memory: int = MAX_MESH_MEMORY) 
     if flat.any():
         parts.notes.append(f"{name}: skipped {int(flat.sum())} zero-area triangles")
         indices = indices[~flat]
-    normals = parts.normals
-    if normals is None:
-        raise MeshError(f"{name}: the reader gave no normals")  # readers always compute them
+    normals = unit_rows(parts.normals)
+    zero = np.linalg.norm(normals, axis=1) == 0
+    if zero.any():
+        normals[zero] = vertex_normals(parts.positions, indices)[zero]
+        parts.notes.append(f"{name}: {int(zero.sum())} normals have zero length; computed "
+                           "smooth ones for them")
     tangents = parts.tangents
     if tangents is not None:
         tangents = np.concatenate([unit_rows(tangents[:, :3]),
                                    np.where(tangents[:, 3:] < 0, -1.0, 1.0)], axis=1)
     return Mesh(positions=np.ascontiguousarray(parts.positions, np.float64),
-                normals=np.ascontiguousarray(unit_rows(normals)),
+                normals=np.ascontiguousarray(normals),
                 uvs=None if parts.uvs is None else np.ascontiguousarray(parts.uvs, np.float64),
                 tangents=tangents, indices=np.ascontiguousarray(indices, np.int64),
                 maps=parts.maps, name=name, digest=digest)

@@ -185,11 +185,11 @@ def unit_rows(a: np.ndarray) -> np.ndarray:
 
 @dataclass
 class Parts:
-    """What a reader found, before the common checks make a :class:`Mesh` of it:
-    arrays as in Mesh (``normals`` None where the file has none), the maps, notes."""
+    """What a reader found, before the common checks make a :class:`Mesh` of it: arrays
+    as in Mesh (the readers compute normals where the file has none), the maps, notes."""
 
     positions: np.ndarray
-    normals: np.ndarray | None
+    normals: np.ndarray
     uvs: np.ndarray | None
     tangents: np.ndarray | None
     indices: np.ndarray

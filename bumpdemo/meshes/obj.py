@@ -85,7 +85,7 @@ def _map(files: ModelFiles, tokens: list[bytes], what: str) -> tuple[Path, float
         raise MeshError(f"{files.name}: {what} names no file; give the image's name")
     reference = b" ".join(tokens[k:]).decode("utf-8", errors="replace")
     target = files.resolve(reference, what)
-    if not target.is_file():
+    if not files.is_file(reference, what):
         raise MeshError(f"{files.name}: {what} names {reference[:80]!r}, which is not a "
                         "file beside the model; copy the image there or fix the name")
     files.add_to_digest(f"map {what}:")
@@ -97,7 +97,7 @@ def _map(files: ModelFiles, tokens: list[bytes], what: str) -> tuple[Path, float
 
 def read_mtl(files: ModelFiles, reference: str, notes: list[str]) -> dict[str, MaterialMaps]:
     """The materials of one material library (maps only), by name."""
-    if not files.resolve(reference, "mtllib").exists():
+    if not files.is_file(reference, "mtllib"):
         notes.append(f"{files.name}: material library {reference!r} not found; "
                      "its materials have no maps")
         return {}
@@ -136,7 +136,8 @@ def read_obj(files: ModelFiles, memory: int = MAX_MESH_MEMORY) -> Parts:
     corners = array("q")  # (position, uv, normal) per triangle corner, -1: absent
     tri_material = array("l")
     materials: dict[str, MaterialMaps] = {}
-    used: list[str] = []
+    used: dict[str, int] = {}
+    libraries: set[str] = set()
     notes: list[str] = []
     unknown, first_unknown = 0, ""
     current = -1
@@ -175,12 +176,12 @@ def read_obj(files: ModelFiles, memory: int = MAX_MESH_MEMORY) -> Parts:
                 tri_material.append(current)
         elif key == b"usemtl":
             label = b" ".join(tokens[1:]).decode(errors="replace")
-            if label not in used:
-                used.append(label)
-            current = used.index(label)
+            current = used.setdefault(label, len(used))
         elif key == b"mtllib":
             for reference in b" ".join(tokens[1:]).decode(errors="replace").split():
-                materials.update(read_mtl(files, reference, notes))
+                if reference not in libraries:
+                    libraries.add(reference)
+                    materials.update(read_mtl(files, reference, notes))
         elif key in _UNSUPPORTED:
             raise MeshError(f"{name}: line {number}: {_UNSUPPORTED[key]}; only faces are "
                             "drawn (remove it, or export the model as triangles)")
@@ -195,7 +196,7 @@ def read_obj(files: ModelFiles, memory: int = MAX_MESH_MEMORY) -> Parts:
     if unknown:
         notes.append(f"{name}: ignored {unknown} statements it does not know (the first on "
                      f"{first_unknown})")
-    return _assemble(name, v, vt, vn, corners, tri_material, materials, used, notes)
+    return _assemble(name, v, vt, vn, corners, tri_material, materials, list(used), notes)
 
 
 def _assemble(name: str, v: array, vt: array, vn: array, corners: array,

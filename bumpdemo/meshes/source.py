@@ -32,6 +32,8 @@ class ModelFiles:
         self.limit = limit
         self.folder = self.path.resolve().parent
         self._digest = hashlib.sha256()
+        self._seen: dict[Path, bytes] = {}
+        self._resolved: dict[str, Path] = {}
 
     def read_model(self) -> bytes:
         """The model file's bytes (refused at once above the size bound)."""
@@ -45,6 +47,13 @@ class ModelFiles:
 
     def resolve(self, reference: str, what: str) -> Path:
         """The file that ``reference`` (a URI or an OBJ file name) names, inside the folder."""
+        if isinstance(reference, str) and reference in self._resolved:
+            return self._resolved[reference]
+        target = self._resolve(reference, what)
+        self._resolved[reference] = target
+        return target
+
+    def _resolve(self, reference: str, what: str) -> Path:
         if not isinstance(reference, str) or not reference.strip():
             raise MeshError(f"{self.name}: {what} has an empty or non-text file name")
         text = unquote(reference.strip()) if _SCHEME.match(reference) is None else reference
@@ -54,17 +63,31 @@ class ModelFiles:
                             "relative name)")
         if "\0" in text:
             raise MeshError(f"{self.name}: {what} names a file with a NUL byte")
-        target = (self.folder / text.replace("\\", "/")).resolve()
+        try:
+            target = (self.folder / text.replace("\\", "/")).resolve()
+        except (OSError, RuntimeError) as exc:  # a name too long, a symlink loop
+            raise MeshError(f"{self.name}: {what} names {reference[:80]!r}, which cannot "
+                            f"be opened ({exc.__class__.__name__}); fix the name") from None
         if not target.is_relative_to(self.folder):
             raise MeshError(f"{self.name}: {what} names {reference[:80]!r}, outside the "
                             "model's folder; only files beside the model are read (copy "
                             "it there)")
         return target
 
+    def is_file(self, reference: str, what: str) -> bool:
+        """Whether ``reference`` names a regular file inside the folder."""
+        target = self.resolve(reference, what)
+        try:
+            return target.is_file()
+        except OSError:
+            return False
+
     def read(self, reference: str, what: str) -> bytes:
         """The bytes of the file ``reference`` names (confined, bounded)."""
         target = self.resolve(reference, what)
-        return self._read(target, f"{self.name}: {what} {reference[:80]!r}")
+        if target not in self._seen:  # each file read (and digested) once
+            self._seen[target] = self._read(target, f"{self.name}: {what} {reference[:80]!r}")
+        return self._seen[target]
 
     def add_to_digest(self, text: str) -> None:
         self._digest.update(text.encode())
