@@ -47,19 +47,34 @@ def _numbers(name: str, number: int, tokens: list[bytes], need: int, keep: int) 
     return values + [0.0] * (keep - len(values))
 
 
-def _index(name: str, number: int, token: bytes, count: int) -> int:
-    """A 1-based (or negative, relative) OBJ index as a 0-based one."""
+def _face(name: str, number: int, tokens: list[bytes], counts: tuple[int, int, int]
+          ) -> list[int]:
+    """A face line's vertices as (position, uv, normal) triples, flat and 1-based, 0 where
+    absent; negative (relative) indices resolved against ``counts`` (defined so far)."""
+    body = b" ".join(tokens[1:]).replace(b"//", b"/0/")
+    slashes = body.count(b"/")
+    per = slashes // (len(tokens) - 1)
     try:
-        k = int(token)
+        if per > 2 or per * (len(tokens) - 1) != slashes or body.endswith(b"/") \
+                or b"/ " in body or b" /" in body or body.startswith(b"/"):
+            raise ValueError
+        values = list(map(int, body.replace(b"/", b" ").split()))
     except ValueError:
-        raise MeshError(f"{name}: line {number}: face index {token[:20]!r} is not a whole "
-                        "number; fix the line") from None
-    if k == 0:
-        raise MeshError(f"{name}: line {number}: face index 0 (OBJ counts from 1); fix the line")
-    if k < 0 and count + k < 0:
-        raise MeshError(f"{name}: line {number}: face index {k} reaches back past the "
-                        f"{count} defined so far; fix the face indices")
-    return k - 1 if k > 0 else count + k
+        raise MeshError(f"{name}: line {number}: a face vertex is not v, v/vt, v//vn or "
+                        "v/vt/vn with whole numbers; fix the line") from None
+    if per < 2:
+        values = [x for k in range(0, len(values), per + 1)
+                  for x in values[k:k + per + 1] + [0] * (2 - per)]
+    if b"-" in body:
+        for k, value in enumerate(values):
+            if value < 0:
+                count = counts[k % 3]
+                if count + value < 0:
+                    raise MeshError(f"{name}: line {number}: face index {value} reaches "
+                                    f"back past the {count} defined so far; fix the face "
+                                    "indices")
+                values[k] = count + value + 1
+    return values
 
 
 def _map(files: ModelFiles, tokens: list[bytes], what: str) -> tuple[Path, float]:
@@ -133,7 +148,7 @@ def read_obj(files: ModelFiles, memory: int = MAX_MESH_MEMORY) -> Parts:
         raise MeshError(f"{name}: holds NUL bytes, so it is not a Wavefront OBJ (a text "
                         "file); give an OBJ file")
     v, vt, vn = array("d"), array("d"), array("d")
-    corners = array("q")  # (position, uv, normal) per triangle corner, -1: absent
+    corners = array("q")  # (position, uv, normal) per triangle corner, 1-based, 0: absent
     tri_material = array("l")
     materials: dict[str, MaterialMaps] = {}
     used: dict[str, int] = {}
@@ -162,17 +177,11 @@ def read_obj(files: ModelFiles, memory: int = MAX_MESH_MEMORY) -> Parts:
             if len(tokens) < 4:
                 raise MeshError(f"{name}: line {number}: a face needs at least 3 vertices, "
                                 f"got {len(tokens) - 1}; fix the line")
-            counts = (len(v) // 3, len(vt) // 2, len(vn) // 3)
-            face = []
-            for token in tokens[1:]:
-                parts = token.split(b"/")
-                if len(parts) > 3 or not parts[0]:
-                    raise MeshError(f"{name}: line {number}: {token[:20]!r} is not a face "
-                                    "vertex (v, v/vt, v//vn or v/vt/vn); fix the line")
-                face.append(tuple(_index(name, number, parts[k], counts[k])
-                                  if k < len(parts) and parts[k] else -1 for k in range(3)))
-            for k in range(1, len(face) - 1):
-                corners.extend(face[0] + face[k] + face[k + 1])
+            face = _face(name, number, tokens, (len(v) // 3, len(vt) // 2, len(vn) // 3))
+            first = face[:3]
+            for k in range(3, len(face) - 3, 3):
+                corners.extend(first)
+                corners.extend(face[k:k + 6])
                 tri_material.append(current)
         elif key == b"usemtl":
             label = b" ".join(tokens[1:]).decode(errors="replace")
@@ -205,7 +214,10 @@ def _assemble(name: str, v: array, vt: array, vn: array, corners: array,
     if not corners:
         raise MeshError(f"{name}: has no faces, so there is nothing to draw; give an OBJ "
                         "with 'f' lines")
-    c = np.frombuffer(corners, np.int64).reshape(-1, 3)
+    c = np.frombuffer(corners, np.int64).reshape(-1, 3) - 1  # 0-based, -1: absent
+    if (c[:, 0] == -1).any():
+        raise MeshError(f"{name}: a face has vertex index 0 (OBJ counts from 1); fix the "
+                        "face indices")
     sizes = (len(v) // 3, len(vt) // 2, len(vn) // 3)
     for k, what in enumerate(("vertex", "texture coordinate", "normal")):
         bad = (c[:, k] >= sizes[k]) | ((c[:, k] == -1) if k == 0 else False)
