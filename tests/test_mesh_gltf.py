@@ -234,3 +234,16 @@ def test_the_files_tangents_agree_with_the_port():
     cos = np.clip((a[..., :3] * b[..., :3]).sum(-1), -1, 1)
     agree = (np.degrees(np.arccos(cos)) < 1) & (a[..., 3] == b[..., 3])
     assert agree.mean() >= 0.995 and any("regenerated" in n for n in notes)
+
+
+def test_a_missing_texcoord_set_falls_back_to_the_first(tmp_path):
+    b = Gltf()
+    mesh, p = triangle_fan(b)
+    b.doc["meshes"][mesh]["primitives"][0]["material"] = 0
+    b.doc["materials"] = [{"normalTexture": {"index": 0, "texCoord": 2}}]
+    b.doc["textures"] = [{"source": 0}]
+    b.doc["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(PNG).decode()}]
+    b.node(mesh=mesh)
+    loaded, notes = load_mesh(b.write(tmp_path / "t.gltf"))
+    np.testing.assert_allclose(loaded.uvs, p[:, :2])
+    assert any("no TEXCOORD_2" in n for n in notes)

@@ -439,7 +439,9 @@ def _primitive(d: _Doc, prim: dict[str, Any], label: str, world: np.ndarray
     t = attribute("TANGENT", ("VEC4",))
     uv = attribute(f"TEXCOORD_{texcoord}", ("VEC2",))
     if uv is None and texcoord != 0 and "TEXCOORD_0" in attributes:
-        raise d.fail(f"{label}: its material uses TEXCOORD_{texcoord}, which it lacks")
+        d.notes.append(f"{d.name}: {label} has no TEXCOORD_{texcoord}, which its material "
+                       "names; TEXCOORD_0 is used")
+        uv = attribute("TEXCOORD_0", ("VEC2",))
     if "indices" in prim:
         idx = d.accessor(prim["indices"], ("SCALAR",), f"{label} indices", integers_only=True)
         idx = idx.reshape(-1).astype(np.int64)
