@@ -22,8 +22,9 @@ from .gl.scene_cache import SceneResources
 from .gl.target import OffscreenTarget
 from .gl.textures import GL_TEXTURE_CUBE_MAP_SEAMLESS
 from .scene import Scene, check_scene, show
-from .techniques import check_technique, technique_class
+from .techniques import check_technique, registry, technique_class, technique_info
 from .techniques.base import Frame, Technique
+from .techniques.drawable import check_drawable
 
 #: The background colour every technique clears to (linear RGB).
 BACKGROUND = (0.07, 0.08, 0.10)
@@ -81,6 +82,7 @@ class Renderer:
             cls = technique_class(name)
             make_current(self.ctx)
             tech = cls(self.ctx, self.resources)
+            tech.surface = technique_info(name).surface
             self._techniques[name] = tech
         return tech
 
@@ -112,6 +114,8 @@ class Renderer:
         """Draw one frame into ``framebuffer`` (its full ``size``), clearing it first."""
         check_scene(scene)
         self._check_open()
+        if scene.mesh is not None and technique in registry():
+            check_drawable(scene, technique)  # a torus-only one, a model without UVs
         make_current(self.ctx)  # another context may have been used meanwhile
         tech = self.technique(technique)
         framebuffer.use()

@@ -24,6 +24,8 @@ from .combiners.profiles import PROFILE_NAMES
 from .errors import BumpdemoError, clip, did_you_mean
 from .maps.assets import asset_names, asset_path
 from .maps.mipmaps import MIPMAP_MODES
+from .meshes import TANGENT_SOURCES, Mesh
+from .models import load_model, model_path, normalising_matrix
 from .transforms import euler_xyz, look_at, perspective
 
 Vec3 = tuple[float, float, float]
@@ -110,7 +112,8 @@ class Field:
     The one table of settings (:data:`FIELDS`) checks every :class:`Scene` at
     construction, parses ``--set FIELD=VALUE`` and scene files, and is what
     ``bumpdemo list`` prints and the viewer writes back as a ``shot`` command.
-    ``kind`` is one of "number", "integer", "switch", "choice", "vector", "image".
+    ``kind`` is one of "number", "integer", "switch", "choice", "vector", "image",
+    "mesh" (None: the torus; a model file, held as its loaded Mesh).
     ``shared``: part of what every technique draws (torus, camera, light, surface);
     otherwise a technique switch, read only by the techniques whose ``switches`` list
     it (``tests/test_switches.py`` traces who reads what). ``viewer_range``: the
@@ -136,7 +139,8 @@ class Field:
     @property
     def type_name(self) -> str:
         return {"number": "float", "integer": "int", "switch": "on|off", "choice": "name",
-                "vector": f"{self.size} floats", "image": "name|path"}[self.kind]
+                "vector": f"{self.size} floats", "image": "name|path",
+                "mesh": "path"}[self.kind]
 
     def range_text(self) -> str:
         """The allowed values, as ``bumpdemo list`` shows them."""
@@ -144,6 +148,8 @@ class Field:
             return " | ".join(self.choices)
         if self.kind == "switch":
             return "on | off"
+        if self.kind == "mesh":
+            return "OBJ, .gltf or .glb file (default: the torus)"
         if self.kind == "image":
             return "shipped name or image file" + (" (default: the asset's)" if self.optional
                                                    else "")
@@ -212,6 +218,8 @@ class Field:
                     raise SceneError(f"scene: {name} must have no zero component, "
                                      f"got {show(value)}")
             return vec
+        if self.kind == "mesh":
+            return _check_mesh(self.name, value)
         return self._check_image(value)
 
     def _check_image(self, value: Any) -> Any:
@@ -249,7 +257,7 @@ class Field:
                 value = SWITCH_WORDS[word.lower()]
             elif self.kind == "vector":
                 value = tuple(parse_float(p.strip()) for p in word.split(","))
-            elif self.kind == "image":
+            elif self.kind in ("image", "mesh"):
                 value = None if self.optional and word == "default" else text
             else:
                 value = word
@@ -264,7 +272,8 @@ class Field:
                 "choice": " | ".join(self.choices),
                 "vector": ",".join("XYZW"[: self.size]) + " (numbers)",
                 "image": "a shipped name or an image path"
-                         + (" (or default)" if self.optional else "")}[self.kind]
+                         + (" (or default)" if self.optional else ""),
+                "mesh": "a model path (or default)"}[self.kind]
 
     def format(self, value: Any) -> str | None:
         """``value`` as :meth:`parse` reads it back; None where text cannot hold it (arrays)."""
@@ -280,12 +289,24 @@ class Field:
             if value is None:
                 return "default"
             return None if isinstance(value, np.ndarray) else os.fspath(value)
+        if self.kind == "mesh":
+            return "default" if value is None else model_path(value)
         return str(value)
 
     def is_default(self, value: Any) -> bool:
         if isinstance(value, np.ndarray):
             return False
         return bool(value == self.default)
+
+
+def _check_mesh(name: str, value: Any) -> Mesh | None:
+    """None (the torus), a :class:`Mesh`, or a model path, read into its Mesh."""
+    if value is None or isinstance(value, Mesh):
+        return value
+    if (isinstance(value, str) and value.strip()) or isinstance(value, os.PathLike):
+        return load_model(value)
+    raise SceneError(f"scene: {name} must be a model file path, a Mesh or None (the "
+                     f"torus), got {show(value)}")
 
 
 def frozen_image(array: np.ndarray) -> np.ndarray:
@@ -324,6 +345,10 @@ FIELDS: tuple[Field, ...] = (
           high=MAX_QUADS // 3, shared=True),
     Field("texture_repeat", "vector", (3.0, 1.0), "texture repeats around the torus, tube",
           size=2, nonzero=True, **_ANY, shared=True),
+    Field("mesh", "mesh", None, "model file drawn instead of the torus (OBJ, glTF 2.0)",
+          optional=True, shared=True),
+    Field("tangents", "choice", "file", "a model's tangents: the file's, or mikktspace",
+          choices=TANGENT_SOURCES, shared=True),
     # model and camera
     Field("model_rotation", "vector", (-62.0, 0.0, 18.0),
           "torus rotation: x, then y, z (degrees)", size=3, **_ANY, shared=True),
@@ -426,6 +451,8 @@ class Scene:
     rings: int = _D["rings"]
     sides: int = _D["sides"]
     texture_repeat: tuple[float, float] = _D["texture_repeat"]
+    mesh: Mesh | None = _D["mesh"]
+    tangents: str = _D["tangents"]
     # model and camera
     model_rotation: Vec3 = _D["model_rotation"]
     camera_distance: float = _D["camera_distance"]
@@ -507,8 +534,9 @@ class Scene:
 
     # ---- matrices -------------------------------------------------------------
     def model_matrix(self) -> np.ndarray:
-        """Model → world: the torus' rotation."""
-        return euler_xyz(self.model_rotation)
+        """Model → world: the rotation (of a mesh framed: its bounding sphere's centre
+        at the origin, its radius 1, so distances count in its radii)."""
+        return self._matrices()[3].copy()
 
     def eye_position(self) -> np.ndarray:
         """The camera position in world space."""
@@ -521,15 +549,15 @@ class Scene:
     def modelview_matrix(self) -> np.ndarray:
         return self._matrices()[1].copy()
 
-    def _matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(view, model-view, inverse model-view), read-only, shared between scenes.
+    def _matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(view, model-view, inverse model-view, model), read-only, shared between scenes.
 
         They depend on the model rotation and the camera only, so scenes that differ in
         anything else (the viewer makes a new scene every frame the light animates)
         share one computation.
         """
         return _view_matrices(self.model_rotation, self.camera_distance,
-                              self.camera_azimuth, self.camera_elevation)
+                              self.camera_azimuth, self.camera_elevation, self.mesh)
 
     def clip_planes(self) -> tuple[float, float]:
         """Near and far planes around the torus, wherever the camera is, at any scale.
@@ -545,6 +573,9 @@ class Scene:
         camera in the hole or in the tube (a near plane tied to the camera's distance
         to the origin made the torus vanish from the hole's centre).
         """
+        if self.mesh is not None:  # framed: the bounding sphere is the unit sphere
+            d = self.camera_distance
+            return max(0.5 * abs(d - 1.0), 1e-4), 1.1 * (d + 1.0)
         R, r, d = self.major_radius, self.minor_radius, self.camera_distance
         extent = R + r
         e = self.eye_model_space()
@@ -573,7 +604,7 @@ class Scene:
         position; then per vertex ``L = light − vertex`` is dotted with the tangent
         frame. ``L`` is left unnormalised here; the renderers decide when to normalise.
         """
-        view, _, inverse_modelview = self._matrices()
+        view, _, inverse_modelview, _ = self._matrices()
         light_eye = view @ np.append(self.light, 1.0)
         return (inverse_modelview @ light_eye)[:3]
 
@@ -669,14 +700,18 @@ def _eye(distance: float, azimuth: float, elevation: float) -> np.ndarray:
 
 
 @lru_cache(maxsize=64)
-def _view_matrices(model_rotation: Vec3, distance: float, azimuth: float,
-                   elevation: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _view_matrices(model_rotation: Vec3, distance: float, azimuth: float, elevation: float,
+                   mesh: Mesh | None = None
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     el = math.radians(elevation)
     eye = _eye(distance, azimuth, elevation)
     up = (0.0, 1.0, 0.0) if math.cos(el) > 1e-6 else (0.0, 0.0, -math.copysign(1.0, el))
     view = look_at(eye, np.zeros(3), np.array(up))
-    modelview = view @ euler_xyz(model_rotation)
-    matrices = (view, modelview, np.linalg.inv(modelview))
+    model = euler_xyz(model_rotation)
+    if mesh is not None:
+        model = model @ normalising_matrix(mesh)
+    modelview = view @ model
+    matrices = (view, modelview, np.linalg.inv(modelview), model)
     for m in matrices:
         m.setflags(write=False)
     return matrices

@@ -30,6 +30,7 @@ CHANGES = {
     "model_rotation": (10.0, -20.0, 5.0), "camera_distance": 9.0, "camera_azimuth": 33.0,
     "camera_elevation": -12.0, "major_radius": 1.4, "minor_radius": 0.3, "fov": 60.0,
     "light": (-2.0, 0.5, 3.0),
+    "mesh": "tests/data/meshes/gltf_ntt_embedded/NormalTangentTest.gltf",
 }
 
 

@@ -182,7 +182,8 @@ def test_scene_attributes_are_the_fields_with_their_types_and_defaults():
     from bumpdemo.scene import FIELDS
 
     hints = {"number": "float", "integer": "int", "switch": "bool", "choice": "str",
-             "vector": "tuple[float, float] | Vec3", "image": "ImageSource"}
+             "vector": "tuple[float, float] | Vec3", "image": "ImageSource",
+             "mesh": "Mesh"}
     attributes = dataclasses.fields(Scene)
     assert [a.name for a in attributes] == [f.name for f in FIELDS]
     for a, f in zip(attributes, FIELDS, strict=True):

@@ -15,11 +15,11 @@ from typing import Any, TypeVar
 import moderngl
 import numpy as np
 
+from .. import surfaces
 from ..files.inputs import is_stdin
-from ..geometry import torus
 from ..maps import cached
 from ..maps.assets import asset_names
-from ..scene import ImageSource, Scene, color_source
+from ..scene import ImageSource, Scene
 from .textures import upload_color, upload_cubemap, upload_mipmapped_2d
 
 T = TypeVar("T")
@@ -47,7 +47,8 @@ def release_all(value: Any) -> None:
 
 @dataclass
 class GpuMesh:
-    """The torus on the GPU: one interleaved vertex buffer, triangle and edge indices."""
+    """The surface on the GPU (the torus or a model): one interleaved vertex buffer,
+    triangle and edge indices."""
 
     vbo: moderngl.Buffer
     ibo: moderngl.Buffer
@@ -106,31 +107,35 @@ class SceneResources:
         self._slots.clear()
 
     # ---- the slots -------------------------------------------------------------
-    def mesh(self, scene: Scene) -> GpuMesh:
-        key = (scene.major_radius, scene.minor_radius, scene.rings, scene.sides,
-               scene.texture_repeat)
+    def mesh(self, scene: Scene, tangents: bool = True) -> GpuMesh:
+        """The scene's surface (:mod:`bumpdemo.surfaces`); a model's tangents are made
+        only where ``tangents`` is asked for (the torus always has its own)."""
+        key = surfaces.surface_key(scene, tangents)
+        held = self._slots.get("mesh")
+        if not tangents and held is not None and held[0] == surfaces.surface_key(scene, True):
+            return held[1]  # the same surface with tangents serves a view without them
 
         def build() -> GpuMesh:
-            m = torus(*key)
+            m = surfaces.surface(scene, tangents)
             # The arrays themselves, not .tobytes() copies: moderngl reads their buffers.
-            return GpuMesh(
-                vbo=self.ctx.buffer(m.interleaved()),
-                ibo=self.ctx.buffer(np.ascontiguousarray(m.indices)),
-                edge_ibo=self.ctx.buffer(m.edges()),
-            )
+            return GpuMesh(vbo=self.ctx.buffer(m.vertices), ibo=self.ctx.buffer(m.triangles),
+                           edge_ibo=self.ctx.buffer(m.edges))
 
         return self.slot("mesh", key, build)
 
     def color_texture(self, scene: Scene) -> moderngl.Texture:
-        if (scene.texture is None and isinstance(scene.heightfield, str)
+        source = surfaces.surface_color(scene)
+        if isinstance(source, np.ndarray) and scene.texture is None and scene.mesh is not None:
+            key: Hashable = surfaces.map_key(source)  # the model's, or grey
+        elif (scene.texture is None and isinstance(scene.heightfield, str)
                 and scene.heightfield in asset_names()):
             # A shipped asset's own colour texture, keyed by name: shipped files do not change.
-            key: Hashable = ("asset color", scene.heightfield)
+            key = ("asset color", scene.heightfield)
         else:
-            key = self.source_key("texture", color_source(scene))
+            key = self.source_key("texture", source)
 
         def build() -> moderngl.Texture:
-            rgb = cached.color_texture_of(color_source(scene), self.max_texture_size)
+            rgb = cached.color_texture_of(source, self.max_texture_size)
             # Uploaded as opaque RGBA, the normal map's format (same texels and mip levels).
             opaque = np.empty((*rgb.shape[:2], 4), np.uint8)
             opaque[..., :3] = rgb
@@ -141,10 +146,14 @@ class SceneResources:
 
     def height(self, scene: Scene) -> np.ndarray:
         """The scene's height field (float, GL row order), from the memo."""
-        return cached.heightfield_of(scene.heightfield, self.max_texture_size)
+        return cached.heightfield_of(surfaces.height_source(scene), self.max_texture_size)
 
     def _height_key(self, scene: Scene) -> Hashable:
-        return self.source_key("heightfield", scene.heightfield)
+        source = surfaces.height_source(scene)
+        if isinstance(source, np.ndarray) and scene.mesh is not None \
+                and source is not scene.heightfield:
+            return surfaces.map_key(source)  # a model's map (or flat)
+        return self.source_key("heightfield", source)
 
     def height_texture(self, scene: Scene) -> moderngl.Texture:
         """The height field as a grey texture reading (h, h, h, 1), with mipmaps (a source
@@ -158,7 +167,7 @@ class SceneResources:
         as on the card, or float (``quantized=False``, the report's error budget)."""
 
         def build() -> tuple[moderngl.Texture, moderngl.Texture]:
-            chains = cached.emboss_chains(scene.heightfield, self.max_texture_size,
+            chains = cached.emboss_chains(surfaces.height_source(scene), self.max_texture_size,
                                           half_intensity=True, quantized=quantized)
             # GL_LINEAR_MIPMAP_NEAREST, as NeHe's lesson 22 sets for its bump maps (the
             # period's cheap mip filter); read as (L, L, L, 1), like GL_LUMINANCE.
@@ -170,18 +179,30 @@ class SceneResources:
         return self.slot(name, self._height_key(scene), build)
 
     def normal_map(self, scene: Scene) -> moderngl.Texture:
-        """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain."""
+        """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain (of
+        the height field, or a model's own normal map)."""
+        vectors = surfaces.model_normals(scene)
+        if vectors is not None:
+            return self.slot("normal_map", ("model", id(vectors), scene.mipmaps),
+                             lambda: upload_mipmapped_2d(
+                                 self.ctx, surfaces.model_normal_chain(scene, vectors)))
         return self.slot("normal_map", (self._height_key(scene), scene.bump_scale,
                                         scene.mipmaps),
                          lambda: upload_mipmapped_2d(self.ctx, cached.normal_map_chain(
-                             scene.heightfield, self.max_texture_size, scene.bump_scale,
-                             scene.mipmaps)))
+                             surfaces.height_source(scene), self.max_texture_size,
+                             scene.bump_scale, scene.mipmaps)))
 
     def float_normal_map(self, scene: Scene) -> moderngl.Texture:
         """Float normal vectors with box-averaged float mip levels (the reference)."""
+        vectors = surfaces.model_normals(scene)
+        if vectors is not None:
+            return self.slot("float_normal_map", ("model", id(vectors)),
+                             lambda: upload_mipmapped_2d(
+                                 self.ctx, surfaces.model_float_chain(scene, vectors)))
         return self.slot("float_normal_map", (self._height_key(scene), scene.bump_scale),
                          lambda: upload_mipmapped_2d(self.ctx, cached.float_normal_chain(
-                             scene.heightfield, self.max_texture_size, scene.bump_scale)))
+                             surfaces.height_source(scene), self.max_texture_size,
+                             scene.bump_scale)))
 
     def cube_map(self, size: int) -> moderngl.TextureCube:
         """The normalisation cube map of ``size`` texels per face edge."""

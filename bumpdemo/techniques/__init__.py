@@ -39,7 +39,9 @@ class TechniqueInfo:
     moderngl. ``key`` is its viewer number key (None: the first free
     one). ``goldens`` maps golden-image names (``tests/golden/<name>.png``) to the
     scene fields that differ from the default scene. :func:`effective_settings`
-    reads ``switches``, ``needs`` and ``effective``.
+    reads ``switches``, ``needs`` and ``effective``. ``surface`` is what it reads of a
+    model besides positions and normals ("uvs", "tangents"); ``torus_only``: it draws
+    the torus alone (``techniques/drawable.py`` says so for a scene with a mesh).
     """
 
     name: str
@@ -54,6 +56,8 @@ class TechniqueInfo:
     in_report: bool = True
     in_extremes: bool = True
     goldens: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    surface: tuple[str, ...] = ("uvs", "tangents")
+    torus_only: bool = False
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -214,10 +218,10 @@ _SHININESS_NEEDS = {"shininess": "specular"}
 register_technique(TechniqueInfo(
     "wireframe", "the torus' edges, unlit: the tessellation every technique draws",
     "bumpdemo.techniques.simple:Wireframe", key=1, plot_color="#000000",
-    goldens={"wireframe": {}}))
+    goldens={"wireframe": {}}, surface=()))
 register_technique(TechniqueInfo(
     "textured", "colour texture with per-vertex (Gouraud) diffuse light, no bumps",
-    "bumpdemo.techniques.simple:Textured", key=2, plot_color="#999999",
+    "bumpdemo.techniques.simple:Textured", key=2, plot_color="#999999", surface=("uvs",),
     goldens={"textured": {},
              "textured_rivets_side_light": {"heightfield": "rivets", "light": (-3, 0.5, 1)}}))
 register_technique(TechniqueInfo(
@@ -247,7 +251,7 @@ register_technique(TechniqueInfo(
 register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
     "bumpdemo.techniques.reference.technique:Reference", switches=_EXACT,
-    needs=_SHININESS_NEEDS, key=6,
+    needs=_SHININESS_NEEDS, key=6, torus_only=True,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))
 

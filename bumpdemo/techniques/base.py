@@ -56,7 +56,7 @@ class Frame:
 #: in model space) are computed from: the pose, the camera, the torus' size (the clip
 #: planes wrap it) and the field of view. The light in model space adds ``light``.
 VIEW_FIELDS = ("model_rotation", "camera_distance", "camera_azimuth", "camera_elevation",
-               "major_radius", "minor_radius", "fov")
+               "major_radius", "minor_radius", "fov", "mesh")
 
 
 class _Derived:
@@ -225,6 +225,9 @@ class Technique:
     :class:`bumpdemo.techniques.TechniqueInfo`."""
 
     name: ClassVar[str] = ""
+    #: What it reads of a model besides positions and normals: the registry's
+    #: ``surface``, set by the renderer (a technique outside the registry reads all).
+    surface: tuple[str, ...] = ("uvs", "tangents")
 
     def __init__(self, ctx: moderngl.Context, resources: SceneResources) -> None:
         self.ctx = ctx
@@ -236,6 +239,11 @@ class Technique:
         """Register a program so :meth:`release` frees it."""
         self._programs.append(program)
         return program
+
+    def mesh(self, scene: Scene) -> GpuMesh:
+        """The scene's surface (the torus or a model: one path for every technique);
+        a model's tangent space is made only for a technique that reads it."""
+        return self.resources.mesh(scene, tangents="tangents" in self.surface)
 
     def vao(self, program: moderngl.Program, mesh: GpuMesh, index: str = "triangles"
             ) -> moderngl.VertexArray:

@@ -32,7 +32,7 @@ class SinglePass(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        mesh = self.resources.mesh(scene)
+        mesh = self.mesh(scene)
         samplers = {}
         for unit, (sampler, slot) in enumerate(self.textures):
             getattr(self.resources, slot)(scene).use(location=unit)

@@ -13,6 +13,7 @@ uniform vec3 u_eye_model;
 in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_tangent;
+flat in float v_handedness;
 in vec2 v_texcoord;
 
 out vec4 frag_color;
@@ -22,6 +23,7 @@ void main() {
     vec3 n = safe_normalize(v_normal);
     vec3 t = safe_normalize(v_tangent - n * dot(n, v_tangent));
     vec3 b = cross(n, t);
+    if (v_handedness < 0.0) b = -b;  // a mirrored mapping: B = w·N×T
 
     vec3 filtered = texture(u_normal_map, v_texcoord).xyz;
     vec3 material = texture(u_color_map, v_texcoord).rgb;

@@ -66,7 +66,7 @@ class Dot3(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        mesh = self.resources.mesh(scene)
+        mesh = self.mesh(scene)
         ctx = self.ctx
         fbo = ctx.fbo
         constants = {

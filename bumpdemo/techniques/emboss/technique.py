@@ -45,7 +45,7 @@ class Emboss(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        mesh = self.resources.mesh(scene)
+        mesh = self.mesh(scene)
         bump, inverted = self.resources.emboss_maps(scene, quantized=self.quantized_heights)
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
