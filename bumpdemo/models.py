@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from .files.inputs import is_stdin
+from .maps.assets import asset_path
 from .maps.cached import file_state
-from .meshes import Mesh, MeshError, ensure_tangents, load_mesh
+from .meshes import MESH_SUFFIXES, Mesh, MeshError, ensure_tangents, load_mesh
 from .meshes.mesh import face_normals
 from .meshes.mikktspace import with_mikktspace
 
@@ -112,6 +113,12 @@ def with_tangents(mesh: Mesh, source: str) -> tuple[Mesh, str | None]:
     return ensure_tangents(mesh)
 
 
+def sample_models() -> list[Path]:
+    """The sample models shipped in ``assets/meshes/`` (``bumpdemo list`` shows them)."""
+    folder = asset_path("meshes")
+    return sorted(p for p in folder.glob("*") if p.suffix.lower() in MESH_SUFFIXES)
+
+
 def forget_models() -> None:
     """Empty the memo (a test's fresh "process")."""
     _models.clear()
@@ -121,4 +128,4 @@ def forget_models() -> None:
 
 
 __all__ = ["MAX_MODELS", "forget_models", "framing", "load_model", "model_notes",
-           "model_path", "normalising_matrix", "with_tangents"]
+           "model_path", "normalising_matrix", "sample_models", "with_tangents"]

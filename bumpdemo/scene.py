@@ -352,8 +352,9 @@ FIELDS: tuple[Field, ...] = (
     # model and camera
     Field("model_rotation", "vector", (-62.0, 0.0, 18.0),
           "torus rotation: x, then y, z (degrees)", size=3, **_ANY, shared=True),
-    Field("camera_distance", "number", 3.8, "camera distance from the torus' centre",
-          low=MIN_LENGTH, high=MAX_MAGNITUDE, shared=True, viewer_range=(1.6, 15.0)),
+    Field("camera_distance", "number", 3.8,
+          "camera distance from the centre (a mesh: in its radii)", low=MIN_LENGTH,
+          high=MAX_MAGNITUDE, shared=True, viewer_range=(1.6, 15.0)),
     Field("camera_azimuth", "number", 0.0, "camera angle about +y (degrees)", **_ANY,
           shared=True),
     Field("camera_elevation", "number", 0.0, "camera angle above xz plane (degrees)",
@@ -361,8 +362,8 @@ FIELDS: tuple[Field, ...] = (
     Field("fov", "number", 45.0, "vertical field of view (degrees)", low=0.0, high=180.0,
           low_open=True, high_open=True, shared=True),
     # light
-    Field("light", "vector", (-3.2, 2.7, 0.6), "point light position in world space", size=3,
-          **_ANY, shared=True),
+    Field("light", "vector", (-3.2, 2.7, 0.6),
+          "point light in world space (a mesh: in its radii)", size=3, **_ANY, shared=True),
     Field("light_color", "vector", (1.0, 1.0, 1.0), "light colour (RGB, 1 = white)", size=3,
           low=0.0, high=MAX_MAGNITUDE, shared=True),
     # surface

@@ -39,6 +39,9 @@ def _value(name: str, value: Any, folder: Path) -> Any:
     an image path is checked as ``--set`` checks it (an image file, read up to its
     header), whether or not the technique drawn will read it."""
     f = field(name)
+    if f.kind == "mesh" and isinstance(value, str) and value != "default" \
+            and not Path(value).is_absolute():
+        value = str(folder / value)  # a model beside the scene file
     if f.kind == "image" and isinstance(value, str) and value != "default" \
             and value not in asset_names():
         if not Path(value).is_absolute():

@@ -37,6 +37,8 @@ from ..gl.context import BACKENDS
 from ..maps.assets import asset_names
 from ..maps.heightfield import ResampledWarning, resolve_source
 from ..maps.images import open_image
+from ..meshes import MESH_SUFFIXES, TANGENT_SOURCES
+from ..models import model_path
 from ..rendering import MAX_SIZE
 from ..scene import (
     FIELDS_BY_NAME,
@@ -471,9 +473,21 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--texture", type=heightfield_argument, metavar="NAME|PATH",
                        help="colour texture: shipped name or image (default: the one "
                             "matching the height field)")
+    group.add_argument("--mesh", type=mesh_argument, metavar="FILE",
+                       help=f"draw this model instead of the torus ({', '.join(MESH_SUFFIXES)}"
+                            "); its material's maps are used where no option names one")
+    group.add_argument("--tangents", choices=TANGENT_SOURCES,
+                       help="a model's tangents: the file's own (MikkTSpace where it has "
+                            "none), or mikktspace: always regenerated (default: file)")
     parser.add_argument("--no-cache", action="store_true",
                         help="build every map afresh, neither reading nor writing the "
                              "cache of built maps (also: BUMPDEMO_CACHE=off)")
+
+
+@argument_type
+def mesh_argument(text: str) -> Any:
+    """argparse type of ``--mesh FILE``: the model, read (one line if it cannot be)."""
+    return field("mesh").parse(text)
 
 
 @argument_type
@@ -488,7 +502,7 @@ def technique_or_all(text: str) -> str:
     return check_technique(text, allow_all=True)
 
 
-SCENE_ARGUMENTS = ("light", "heightfield", "texture")
+SCENE_ARGUMENTS = ("light", "heightfield", "texture", "mesh", "tangents")
 """The scene fields that ``shot``, ``view`` and ``turntable`` take as options."""
 
 
@@ -515,6 +529,9 @@ def scene_inputs(scene: Scene, args: argparse.Namespace | None = None
                               ("colour texture", color_source(scene), "color")):
         if isinstance(image, (str, Path)):
             inputs.append((what, resolve_source(image, kind)))
+    path = None if scene.mesh is None else model_path(scene.mesh)
+    if path is not None:
+        inputs.append(("mesh", path))
     return inputs
 
 

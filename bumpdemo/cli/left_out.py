@@ -7,7 +7,9 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
+from ..models import model_notes
 from ..scene import Scene
+from ..techniques import technique_info
 from ..techniques.unused import unused_settings
 from .common import PROG, SCENE_ARGUMENTS, tell
 
@@ -41,3 +43,20 @@ def note_left_out(args: argparse.Namespace, scene: Scene, techniques: Sequence[s
         return
     for line in unused_settings(scene, fields_set(args), techniques):
         note(args, line)
+
+
+def note_model(args: argparse.Namespace, scene: Scene, techniques: Sequence[str]) -> None:
+    """The notes of reading the scene's model (normals computed, triangles skipped, …)
+    and where its tangents come from, for ``techniques`` that read them."""
+    mesh = scene.mesh
+    if mesh is None or getattr(args, "quiet", False):
+        return
+    for line in model_notes(mesh):
+        note(args, line)
+    if mesh.uvs is None or not any("tangents" in technique_info(name).surface
+                                   for name in techniques):
+        return
+    if scene.tangents == "mikktspace":
+        note(args, f"{mesh.name}: tangents regenerated with MikkTSpace")
+    elif mesh.tangents is None:
+        note(args, f"{mesh.name}: has no tangents; made with MikkTSpace")

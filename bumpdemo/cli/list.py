@@ -13,6 +13,8 @@ import textwrap
 
 from ..files.outputs import write_text
 from ..maps.assets import asset_names
+from ..meshes import MESH_SUFFIXES
+from ..models import sample_models
 from ..scene import FIELDS, MAX_MAGNITUDE, Field
 from ..techniques import readers, registry
 
@@ -29,6 +31,8 @@ def brief_range(f: Field) -> str:
         return f.range_text()
     if f.kind == "image":
         return "name or file"
+    if f.kind == "mesh":
+        return "model file"
     low = None if f.low in (None, -MAX_MAGNITUDE) else f.low
     high = None if f.high in (None, MAX_MAGNITUDE) else f.high
     if low is None and high is None:
@@ -112,6 +116,8 @@ def lines(wide: bool = False) -> list[str]:
     out += ["", "shipped assets (--heightfield NAME, --texture NAME, --set heightfield=NAME):"]
     out += [f"  {name:<{width}}  height field {name}_height.png, colour texture "
             f"{name}_color.png" for name in asset_names()]
+    out += ["", "sample models (--mesh PATH; any OBJ or glTF 2.0 file of your own too):"]
+    out += [f"  {path}  {MESH_SUFFIXES[path.suffix.lower()]}" for path in sample_models()]
     out += ["", "scene fields (--set FIELD=VALUE, or FIELD = value in a --scene FILE.toml):"]
     header, rows = field_rows(wide)
     out += _table(header, rows, None if wide else WIDTH)

@@ -30,6 +30,7 @@ from ..maps.images import MAX_PIXELS
 from ..rendering import Renderer
 from ..scene import Scene
 from ..techniques import REFERENCE, effective_settings, technique_names
+from ..techniques.drawable import comparison_base, drawable
 
 SHEET_FILL = (18, 20, 24)  # the sheet's paper between the frames
 #: Captions break between settings (" · ") first, else between words.
@@ -61,18 +62,19 @@ def settings_text(scene: Scene, technique: str) -> str:
 
 
 def sheet_tiles(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> list[Tile]:
-    """Render every technique registered for the sheet and measure it against
-    ``reference``."""
+    """Render every technique registered for the sheet that can draw the scene and
+    measure it against ``reference`` (a mesh: against ``perpixel``)."""
     frames, covers = {}, {}
-    for name in technique_names(where="in_sheet"):
+    for name in drawable(scene, technique_names(where="in_sheet")):
         frames[name] = renderer.render(scene, name, size)
         covers[name] = renderer.target.read_coverage()
-    reference = frames.get(REFERENCE)
+    base = comparison_base(scene)
+    reference = frames.get(base)
     tiles = []
     for name, image in frames.items():
         error = None
-        if reference is not None and name != REFERENCE:
-            error = rmse(reference, image, covers[name] | covers[REFERENCE])
+        if reference is not None and name != base:
+            error = rmse(reference, image, covers[name] | covers[base])
         tiles.append(Tile(name, image, settings_text(scene, name), error))
     return tiles
 
@@ -185,7 +187,9 @@ def score_text(tile: Tile) -> str:
 
 def render_sheet(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> np.ndarray:
     """The whole comparison sheet of ``scene``, each frame ``size`` (w, h)."""
-    return compose_sheet(sheet_tiles(renderer, scene, size))
+    legend = LEGEND if scene.mesh is None else LEGEND.replace(
+        f"from {REFERENCE}", f"from {comparison_base(scene)}").replace("torus'", "mesh's")
+    return compose_sheet(sheet_tiles(renderer, scene, size), legend)
 
 
 # ---- heat maps (``shot --diff``) ------------------------------------------------------
@@ -235,7 +239,7 @@ def diff_tiles(renderer: Renderer, scene: Scene, base: str, size: tuple[int, int
     """The heat map of every other technique against ``base``, with its figures."""
     expected, covered = frame_and_coverage(renderer, scene, base, size)
     tiles = []
-    for name in technique_names(where="in_sheet"):
+    for name in drawable(scene, technique_names(where="in_sheet")):
         if name == base:
             continue
         actual, drawn = frame_and_coverage(renderer, scene, name, size)

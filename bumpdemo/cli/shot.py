@@ -8,7 +8,9 @@ from ..errors import BumpdemoError
 from ..files.outputs import check_output, check_picture_size, emit, write_image
 from ..gl.context import BACKENDS
 from ..rendering import Renderer
-from ..techniques import REFERENCE, check_technique, technique_names
+from ..scene import Scene
+from ..techniques import check_technique, technique_names
+from ..techniques.drawable import check_drawable, comparison_base, drawable
 from . import sheet
 from .common import (
     BACKEND_HELP,
@@ -19,7 +21,7 @@ from .common import (
     technique_name,
     technique_or_all,
 )
-from .left_out import add_quiet_argument, note_left_out
+from .left_out import add_quiet_argument, note_left_out, note_model
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,8 +47,17 @@ def run(args: argparse.Namespace) -> int:
     else:
         check_picture_size(target, *args.size)
     scene = scene_from_args(args)
+    if base is COMPARISON:  # --diff alone: reference, or perpixel for a mesh
+        base = comparison_base(scene)
+        if base == args.technique:
+            raise BumpdemoError(f"--diff would compare {base} with itself (with a mesh, "
+                                f"{base} is the comparison); choose another --technique")
+    for name in (args.technique, base):
+        if name not in (None, "all"):
+            check_drawable(scene, name)  # reference with a mesh: one line, exit 2
     refuse_to_overwrite_an_input(target, scene, args)
-    note_left_out(args, scene, drawn_techniques(args.technique, base))
+    note_model(args, scene, drawn_techniques(args.technique, base, scene))
+    note_left_out(args, scene, drawn_techniques(args.technique, base, scene))
     with Renderer(backend=args.backend) as renderer:
         if args.technique == "all" and base is not None:
             image = sheet.render_diff_sheet(renderer, scene, base, args.size)
@@ -62,9 +73,18 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def drawn_techniques(technique: str, base: str | None) -> tuple[str, ...]:
-    """The techniques a shot draws: ``technique`` (all: the sheet's) and the ``--diff`` base."""
-    names = technique_names(where="in_sheet") if technique == "all" else (technique,)
+#: ``--diff`` without a name: the scene's comparison (reference; perpixel for a mesh);
+#: not a string, which argparse would pass through the option's type.
+COMPARISON = object()
+
+
+def drawn_techniques(technique: str, base: str | None, scene: Scene | None = None
+                     ) -> tuple[str, ...]:
+    """The techniques a shot draws: ``technique`` (all: the sheet's that can draw
+    ``scene``) and the ``--diff`` base."""
+    names = ((technique_names(where="in_sheet") if scene is None else
+              drawable(scene, technique_names(where="in_sheet")))
+             if technique == "all" else (technique,))
     return (*names, *(() if base is None or base in names else (base,)))
 
 
@@ -81,10 +101,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     shot.add_argument("--out", required=True, metavar="PATH",
                       help="output file, format by extension (.png, .jpg, .webp, …); "
                            "- writes PNG to stdout")
-    shot.add_argument("--diff", nargs="?", const=REFERENCE, type=technique_name,
+    shot.add_argument("--diff", nargs="?", const=COMPARISON, type=technique_name,
                       metavar="reference|TECHNIQUE",
                       help="write the heat map of --technique against this technique "
-                           "(default: reference) instead of the picture: per pixel the "
+                           "(default: reference; with --mesh perpixel) instead of the "
+                           "picture: per pixel the "
                            "largest channel difference over the torus' pixels, a colour "
                            "bar in 8-bit levels and the statistics; with --technique all, "
                            "the sheet of heat maps")

@@ -28,6 +28,7 @@ from ..maps.fonts import load_font
 from ..rendering import Renderer
 from ..scene import Scene, parse_float, show
 from ..techniques import check_technique, technique_names
+from ..techniques.drawable import check_drawable, drawable
 from ..transforms import rotate_about
 from ..viewer.controls import fit_light
 from .common import (
@@ -38,7 +39,7 @@ from .common import (
     refuse_to_overwrite_an_input,
     scene_from_args,
 )
-from .left_out import add_quiet_argument, note, note_left_out
+from .left_out import add_quiet_argument, note, note_left_out, note_model
 from .progress import Progress
 
 ORBITS = ("model", "light", "camera", "camera-light")
@@ -146,7 +147,12 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     refuse_to_overwrite_an_input(target, scene, args)
     names: tuple[str, ...] = args.technique
+    if args.technique == technique_names():  # all: those that can draw the scene
+        names = drawable(scene, names)
+    for name in names:
+        check_drawable(scene, name)  # reference with a mesh: one line, exit 2
     check_loop_size(target, len(names), args.size, args.frames)
+    note_model(args, scene, names)
     note_left_out(args, scene, names)
     frames = []
     progress = Progress(args.frames, "turntable", warmup=True)  # frame 1 compiles, builds

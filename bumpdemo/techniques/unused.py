@@ -31,7 +31,7 @@ def unused_settings(scene: Scene, set_fields: Iterable[str],
     chosen = tuple(dict.fromkeys(check_technique(name) for name in techniques))
     wanted = set(set_fields)
     drawn = {name: {s.field: s for s in effective_settings(scene, name)} for name in chosen}
-    lines: list[str] = []
+    lines: list[str] = surface_unused(scene, wanted)
     for f in FIELDS:
         if f.name not in wanted or f.shared:
             continue
@@ -66,4 +66,21 @@ def unused_settings(scene: Scene, set_fields: Iterable[str],
     return lines
 
 
-__all__ = ["unused_settings"]
+#: The torus' own fields: a scene with a mesh draws none of them.
+TORUS_FIELDS = ("major_radius", "minor_radius", "rings", "sides", "texture_repeat")
+
+
+def surface_unused(scene: Scene, wanted: set[str]) -> list[str]:
+    """The torus fields set for a scene with a mesh, and a model's tangent choice set
+    for the torus: no technique reads them."""
+    if scene.mesh is not None:
+        torus = [f.name for f in FIELDS if f.name in TORUS_FIELDS and f.name in wanted]
+        return [f"the mesh is drawn instead of the torus: {_and(torus)} "
+                f"{'is' if len(torus) == 1 else 'are'} not read"] if torus else []
+    if "tangents" in wanted and scene.tangents != "file":
+        return [f"tangents={scene.tangents} is not read: the torus has its own tangent "
+                "frame (it applies to --mesh)"]
+    return []
+
+
+__all__ = ["TORUS_FIELDS", "surface_unused", "unused_settings"]
