@@ -24,6 +24,7 @@ from .combiners.profiles import PROFILE_NAMES
 from .errors import BumpdemoError, clip, did_you_mean
 from .maps.assets import asset_names, asset_path
 from .maps.mipmaps import MIPMAP_MODES
+from .maps.normal_file import CONVENTIONS as NORMAL_CONVENTIONS
 from .transforms import euler_xyz, look_at, perspective
 
 Vec3 = tuple[float, float, float]
@@ -345,6 +346,10 @@ FIELDS: tuple[Field, ...] = (
           shared=True),
     Field("texture", "image", None, "colour texture (default: the asset's)",
           optional=True, shared=True),
+    Field("normalmap", "image", None, "tangent-space normal map image, used instead of "
+          "the height field (default: none)", optional=True, shared=True),
+    Field("normal_convention", "choice", "gl", "the normal map's green: gl = up, dx = down",
+          choices=NORMAL_CONVENTIONS, shared=True),
     Field("bump_scale", "number", 4.0, "slope of the bumps (normal-map scale)", **_ANY,
           viewer_range=(0.25, 32.0)),
     Field("shininess", "number", 32.0, "specular exponent (dot3: a power of 2)",
@@ -403,6 +408,8 @@ class Scene:
     space with colour ``light_color``. Surface: ``heightfield`` and ``texture``
     are a shipped asset name ("bricks", "rivets", "stone"), a file path, or an
     array; ``texture=None`` takes the colour texture that belongs to the asset.
+    ``normalmap``, an image file or array, replaces the height field (and its colour):
+    docs/normal-maps.md.
     The technique switches (``specular`` … ``emboss_path``) are part of the scene
     because they change the frame; each technique reads only the ones it knows
     (``bumpdemo list`` says which; :func:`bumpdemo.techniques.effective_settings` gives
@@ -438,6 +445,8 @@ class Scene:
     # surface
     heightfield: ImageSource = _D["heightfield"]
     texture: ImageSource | None = _D["texture"]
+    normalmap: ImageSource | None = _D["normalmap"]
+    normal_convention: str = _D["normal_convention"]
     bump_scale: float = _D["bump_scale"]
     shininess: float = _D["shininess"]
     ambient: float = _D["ambient"]
@@ -625,9 +634,10 @@ def color_source(scene: Scene) -> ImageSource:
     """The scene's colour texture: explicit, or the one shipped with its height field."""
     if scene.texture is not None:
         return scene.texture
-    if isinstance(scene.heightfield, str) and scene.heightfield in asset_names():
+    if scene.normalmap is None and isinstance(scene.heightfield, str) \
+            and scene.heightfield in asset_names():
         return asset_path(f"{scene.heightfield}_color.png")
-    # A user height field without a colour texture: a neutral light grey surface.
+    # A user height field or normal map without a colour texture: a light grey surface.
     return np.full((4, 4, 3), 200, dtype=np.uint8)
 
 

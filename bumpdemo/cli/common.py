@@ -37,6 +37,8 @@ from ..gl.context import BACKENDS
 from ..maps.assets import asset_names
 from ..maps.heightfield import ResampledWarning, resolve_source
 from ..maps.images import open_image
+from ..maps.normal_file import CONVENTIONS as NORMAL_CONVENTIONS
+from ..maps.normal_file import NormalMapWarning
 from ..rendering import MAX_SIZE
 from ..scene import (
     FIELDS_BY_NAME,
@@ -212,7 +214,8 @@ def _one_line_warnings(prog: str) -> Iterator[None]:
     with warnings.catch_warnings():
 
         def show_one_line(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001, ANN202
-            text = str(message) if issubclass(category, ResampledWarning) \
+            text = str(message) if issubclass(category, (ResampledWarning,
+                                                         NormalMapWarning)) \
                 else f"{category.__name__}: {message}"
             tell(f"{prog}: warning: {one_line(text)}")
 
@@ -471,6 +474,12 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--texture", type=heightfield_argument, metavar="NAME|PATH",
                        help="colour texture: shipped name or image (default: the one "
                             "matching the height field)")
+    group.add_argument("--normalmap", type=existing_image, metavar="PATH",
+                       help="tangent-space normal map (8- or 16-bit PNG) used instead of "
+                            "the height field; docs/normal-maps.md")
+    group.add_argument("--normal-convention", choices=NORMAL_CONVENTIONS,
+                       help="the normal map's green channel: gl = up (OpenGL, Blender), "
+                            f"dx = down (DirectX) (default: {_default('normal_convention')})")
     parser.add_argument("--no-cache", action="store_true",
                         help="build every map afresh, neither reading nor writing the "
                              "cache of built maps (also: BUMPDEMO_CACHE=off)")
@@ -488,7 +497,7 @@ def technique_or_all(text: str) -> str:
     return check_technique(text, allow_all=True)
 
 
-SCENE_ARGUMENTS = ("light", "heightfield", "texture")
+SCENE_ARGUMENTS = ("light", "heightfield", "texture", "normalmap", "normal_convention")
 """The scene fields that ``shot``, ``view`` and ``turntable`` take as options."""
 
 
@@ -512,7 +521,8 @@ def scene_inputs(scene: Scene, args: argparse.Namespace | None = None
     if source is not None:
         inputs.append(("scene file", source.path))
     for what, image, kind in (("height field", scene.heightfield, "height"),
-                              ("colour texture", color_source(scene), "color")):
+                              ("colour texture", color_source(scene), "color"),
+                              ("normal map", scene.normalmap, "normal")):
         if isinstance(image, (str, Path)):
             inputs.append((what, resolve_source(image, kind)))
     return inputs

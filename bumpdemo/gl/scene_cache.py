@@ -122,7 +122,8 @@ class SceneResources:
         return self.slot("mesh", key, build)
 
     def color_texture(self, scene: Scene) -> moderngl.Texture:
-        if (scene.texture is None and isinstance(scene.heightfield, str)
+        if (scene.texture is None and scene.normalmap is None
+                and isinstance(scene.heightfield, str)
                 and scene.heightfield in asset_names()):
             # A shipped asset's own colour texture, keyed by name: shipped files do not change.
             key: Hashable = ("asset color", scene.heightfield)
@@ -140,10 +141,19 @@ class SceneResources:
         return self.slot("color_texture", key, build)
 
     def height(self, scene: Scene) -> np.ndarray:
-        """The scene's height field (float, GL row order), from the memo."""
+        """The scene's height field (float, GL row order), from the memo; with a normal
+        map, the heights integrated from it (maps/integrate.py)."""
+        if scene.normalmap is not None:
+            return cached.file_heights(scene.normalmap, scene.normal_convention,
+                                       self.max_texture_size)[0]
         return cached.heightfield_of(scene.heightfield, self.max_texture_size)
 
     def _height_key(self, scene: Scene) -> Hashable:
+        """What the surface's maps depend on: the height field, or the normal map (and
+        its convention) that replaces it."""
+        if scene.normalmap is not None:
+            return ("normal map", self.source_key("normalmap", scene.normalmap),
+                    scene.normal_convention)
         return self.source_key("heightfield", scene.heightfield)
 
     def height_texture(self, scene: Scene) -> moderngl.Texture:
@@ -158,8 +168,13 @@ class SceneResources:
         as on the card, or float (``quantized=False``, the report's error budget)."""
 
         def build() -> tuple[moderngl.Texture, moderngl.Texture]:
-            chains = cached.emboss_chains(scene.heightfield, self.max_texture_size,
-                                          half_intensity=True, quantized=quantized)
+            if scene.normalmap is not None:
+                chains = cached.file_emboss_chains(
+                    scene.normalmap, scene.normal_convention, self.max_texture_size,
+                    half_intensity=True, quantized=quantized)
+            else:
+                chains = cached.emboss_chains(scene.heightfield, self.max_texture_size,
+                                              half_intensity=True, quantized=quantized)
             # GL_LINEAR_MIPMAP_NEAREST, as NeHe's lesson 22 sets for its bump maps (the
             # period's cheap mip filter); read as (L, L, L, 1), like GL_LUMINANCE.
             return tuple(upload_mipmapped_2d(  # type: ignore[return-value]
@@ -170,7 +185,13 @@ class SceneResources:
         return self.slot(name, self._height_key(scene), build)
 
     def normal_map(self, scene: Scene) -> moderngl.Texture:
-        """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain."""
+        """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain: of
+        the height field at ``bump_scale``, or of the normal map's own normals."""
+        if scene.normalmap is not None:
+            return self.slot("normal_map", (self._height_key(scene), scene.mipmaps),
+                             lambda: upload_mipmapped_2d(self.ctx, cached.file_normal_chain(
+                                 scene.normalmap, scene.normal_convention,
+                                 self.max_texture_size, scene.mipmaps)))
         return self.slot("normal_map", (self._height_key(scene), scene.bump_scale,
                                         scene.mipmaps),
                          lambda: upload_mipmapped_2d(self.ctx, cached.normal_map_chain(
@@ -179,6 +200,12 @@ class SceneResources:
 
     def float_normal_map(self, scene: Scene) -> moderngl.Texture:
         """Float normal vectors with box-averaged float mip levels (the reference)."""
+        if scene.normalmap is not None:
+            return self.slot("float_normal_map", self._height_key(scene),
+                             lambda: upload_mipmapped_2d(
+                                 self.ctx, cached.file_float_normal_chain(
+                                     scene.normalmap, scene.normal_convention,
+                                     self.max_texture_size)))
         return self.slot("float_normal_map", (self._height_key(scene), scene.bump_scale),
                          lambda: upload_mipmapped_2d(self.ctx, cached.float_normal_chain(
                              scene.heightfield, self.max_texture_size, scene.bump_scale)))

@@ -26,7 +26,18 @@ import PIL.Image
 from ..errors import BumpdemoError
 from ..files import cache as disk
 from ..files.inputs import is_stdin, open_regular
-from . import cubemap, emboss, expected, heightfield, images, mipmaps, normalmap
+from . import (
+    cubemap,
+    deep_png,
+    emboss,
+    expected,
+    heightfield,
+    images,
+    integrate,
+    mipmaps,
+    normal_file,
+    normalmap,
+)
 from .heightfield import Source, load_color_texture, load_heightfield, resolve_source
 
 T = TypeVar("T")
@@ -35,7 +46,8 @@ MIN_DISK_SECONDS = 0.1
 #: The memo's size cap in bytes of arrays; the least recently used values go first.
 MAX_MEMORY = 1 << 30
 #: The modules whose code decides what the stored maps hold.
-BUILDERS = (cubemap, emboss, expected, heightfield, images, mipmaps, normalmap)
+BUILDERS = (cubemap, deep_png, emboss, expected, heightfield, images, integrate, mipmaps,
+            normal_file, normalmap)
 
 _memo: OrderedDict[Hashable, tuple[Any, int]] = OrderedDict()
 _held = 0
@@ -126,10 +138,19 @@ Expect = Callable[[list[np.ndarray], "tuple[int, int] | None"], bool]
 
 
 def _map(name: str, source: Source | None, params: tuple, build: Build, expect: Expect,
-         of_height: bool = False) -> list[np.ndarray]:
-    """``build()``'s arrays (``build(height)`` ``if of_height``) through the memo, and
-    the disk store if slow to build; an entry is used only if ``expect`` passes it."""
-    kind = "color" if name == "color" else "height"
+         of_height: bool = False, of_normals: str | None = None) -> list[np.ndarray]:
+    """``build()``'s arrays (``build(height)`` ``if of_height``; ``build(normals)`` of a
+    normal-map file in convention ``of_normals``) through the memo, and the disk store
+    if slow to build; an entry is used only if ``expect`` passes it."""
+    kind = "color" if name == "color" else "normal" if of_normals or name == "normals" \
+        else "height"
+    if of_normals:
+        def source_input() -> np.ndarray:
+            return normals_of(source, of_normals, params[0])  # type: ignore[arg-type]
+    else:
+        def source_input() -> np.ndarray:
+            return heightfield_of(source, params[0])  # type: ignore[arg-type]
+    of_height = of_height or bool(of_normals)
     if isinstance(source, np.ndarray):
         identity: Hashable = array_digest(source)
     elif source is None:
@@ -139,7 +160,7 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
     else:
         identity = file_state(resolve_source(source, kind))  # the errors of a missing file
     if identity is None:  # standard input, a FIFO: nothing is kept
-        return build(heightfield_of(source, params[0])) if of_height else build()
+        return build(source_input()) if of_height else build()
 
     def loaded_or_built() -> list[np.ndarray]:
         key = None
@@ -154,7 +175,7 @@ def _map(name: str, source: Source | None, params: tuple, build: Build, expect: 
                 return found
         except (ValueError, TypeError, IndexError, MemoryError):
             pass
-        inputs = (heightfield_of(source, params[0]),) if of_height else ()  # not timed
+        inputs = (source_input(),) if of_height else ()  # not timed
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             start = time.perf_counter()
@@ -251,5 +272,65 @@ def emboss_chains(source: Source, max_side: int | None, half_intensity: bool = T
     levels = _map("emboss", source, (max_side, half_intensity, quantized), build,
                   lambda a, size: expected.emboss_chains(a, size, half_intensity, quantized),
                   of_height=True)
+    n = len(levels) // 2
+    return levels[:n], levels[n:]
+
+
+# ---- a normal-map file's maps (bumpdemo/maps/normal_file.py) -----------------------
+
+
+def normals_of(source: Source, convention: str, max_side: int | None = None) -> np.ndarray:
+    """:func:`~bumpdemo.maps.normal_file.normals_of_file`, kept (its notes are warnings,
+    given once, when the file is read)."""
+    return _map("normals", source, (max_side, convention),
+                lambda: [normal_file.normals_of_file(source, convention, max_side=max_side)],
+                expected.normals)[0]
+
+
+def file_normal_chain(source: Source, convention: str, max_side: int | None, mode: str
+                      ) -> list[np.ndarray]:
+    """The Dot3 mip chain (``mode``) of a normal-map file's own normals, kept."""
+    return _map("file-normal-chain", source, (max_side, convention, mode),
+                lambda normals: mipmaps.normal_map_mip_chain(normalmap.with_magnitude(
+                    normalmap.encode_normals(normals)), mode),
+                lambda levels, size: expected.normal_chain(levels, size, mode),
+                of_normals=convention)
+
+
+def file_float_normal_chain(source: Source, convention: str, max_side: int | None
+                            ) -> list[np.ndarray]:
+    """``float_mip_chain`` of a normal-map file's normals (the reference), kept."""
+    return _map("file-float-normal-chain", source, (max_side, convention),
+                mipmaps.float_mip_chain, expected.float_normal_chain, of_normals=convention)
+
+
+def file_heights(source: Source, convention: str, max_side: int | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Heights integrated from a normal-map file (:func:`.integrate.integrate_normals`),
+    kept: float32 heights in [0, 1], and float64 (relief, RMS°, max°)."""
+    def build(normals: np.ndarray) -> list[np.ndarray]:
+        found = integrate.integrate_normals(normals)
+        return [found.heights, np.array([found.relief, found.rms_degrees,
+                                         found.max_degrees])]
+
+    heights, figures = _map("file-heights", source, (max_side, convention), build,
+                            expected.integrated_heights, of_normals=convention)
+    return heights, figures
+
+
+def file_emboss_chains(source: Source, convention: str, max_side: int | None,
+                       half_intensity: bool = True, *, quantized: bool = True
+                       ) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """:func:`emboss_chains` of the heights integrated from a normal-map file, kept."""
+    def build(_normals: np.ndarray) -> list[np.ndarray]:
+        heights = file_heights(source, convention, max_side)[0]
+        bumps, inverted = emboss.emboss_mip_chains(heights, half_intensity,
+                                                   quantized=quantized)
+        return [*bumps, *inverted]
+
+    levels = _map("file-emboss", source, (max_side, convention, half_intensity, quantized),
+                  build, lambda a, size: expected.emboss_chains(a, size, half_intensity,
+                                                                quantized),
+                  of_normals=convention)
     n = len(levels) // 2
     return levels[:n], levels[n:]

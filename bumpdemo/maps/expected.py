@@ -65,6 +65,22 @@ def float_normal_chain(levels: Sequence[np.ndarray], size: Size) -> bool:
         _within(lv, -1.0 - 1e-5, 1.0 + 1e-5) for lv in levels)
 
 
+def normals(arrays: Sequence[np.ndarray], size: Size) -> bool:
+    """normals_of_file: float32 (*size, 3) unit vectors (a float32 rounding) with z > 0."""
+    if not _are(arrays, np.float32, [(*size, 3)]) or not _within(arrays[0], -1.0, 1.0):
+        return False
+    length = np.sqrt(np.einsum("...i,...i->...", arrays[0], arrays[0]))
+    return bool(np.abs(length - 1.0).max() <= 1e-5) and bool(arrays[0][..., 2].min() > 0)
+
+
+def integrated_heights(arrays: Sequence[np.ndarray], size: Size) -> bool:
+    """file_heights: float32 ``size`` heights in [0, 1], then three finite figures
+    (relief ≥ 0, RMS and max angle in [0°, 180°])."""
+    return (len(arrays) == 2 and height_field(arrays[:1], size)
+            and _are(arrays[1:], np.float64, [(3,)]) and _within(arrays[1], 0.0, 1e300)
+            and bool(arrays[1][1:].max() <= 180.0))
+
+
 def cube_map(arrays: Sequence[np.ndarray], size: int) -> bool:
     """normalization_cubemap: uint8 (6, size, size, 3), each texel an encoded unit
     vector (bytes 1..255, decoded length 1 within the 8-bit rounding, ≤ √3·0.5/127)
