@@ -130,6 +130,7 @@ class Field:
     choices: tuple[str, ...] = ()
     nonzero: bool = False  # vectors: no component may be 0
     optional: bool = False  # images: None (= "default") allowed
+    assets: bool = True  # images: a shipped asset's name allowed
     shared: bool = False
     viewer_range: tuple[float, float] | None = None
 
@@ -137,7 +138,8 @@ class Field:
     @property
     def type_name(self) -> str:
         return {"number": "float", "integer": "int", "switch": "on|off", "choice": "name",
-                "vector": f"{self.size} floats", "image": "name|path"}[self.kind]
+                "vector": f"{self.size} floats",
+                "image": "name|path" if self.assets else "path"}[self.kind]
 
     def range_text(self) -> str:
         """The allowed values, as ``bumpdemo list`` shows them."""
@@ -145,6 +147,8 @@ class Field:
             return " | ".join(self.choices)
         if self.kind == "switch":
             return "on | off"
+        if self.kind == "image" and not self.assets:
+            return "image file" + (" (default: none)" if self.optional else "")
         if self.kind == "image":
             return "shipped name or image file" + (" (default: the asset's)" if self.optional
                                                    else "")
@@ -264,8 +268,9 @@ class Field:
         return {"number": "a number", "integer": "an integer", "switch": "on or off",
                 "choice": " | ".join(self.choices),
                 "vector": ",".join("XYZW"[: self.size]) + " (numbers)",
-                "image": "a shipped name or an image path"
-                         + (" (or default)" if self.optional else "")}[self.kind]
+                "image": ("a shipped name or an image path" if self.assets
+                          else "an image path") + (" (or default)" if self.optional
+                                                   else "")}[self.kind]
 
     def format(self, value: Any) -> str | None:
         """``value`` as :meth:`parse` reads it back; None where text cannot hold it (arrays)."""
@@ -346,8 +351,8 @@ FIELDS: tuple[Field, ...] = (
           shared=True),
     Field("texture", "image", None, "colour texture (default: the asset's)",
           optional=True, shared=True),
-    Field("normalmap", "image", None, "tangent-space normal map image, used instead of "
-          "the height field (default: none)", optional=True, shared=True),
+    Field("normalmap", "image", None, "tangent-space normal map, used instead of the "
+          "height field", optional=True, assets=False, shared=True),
     Field("normal_convention", "choice", "gl", "the normal map's green: gl = up, dx = down",
           choices=NORMAL_CONVENTIONS, shared=True),
     Field("bump_scale", "number", 4.0, "slope of the bumps (normal-map scale)", **_ANY,

@@ -427,7 +427,7 @@ def scene_assignment(text: str) -> tuple[str, object]:
                          f"{', '.join(FIELDS_BY_NAME)})")
     f = field(name.strip())
     if f.kind == "image" and not (f.optional and value == "default"):
-        value = heightfield_argument(value)
+        value = heightfield_argument(value) if f.assets else existing_image(value)
     return f.name, f.parse(value)
 
 

@@ -20,6 +20,11 @@ def _verb(names: Sequence[str], singular: str, plural: str) -> str:
     return f"{_and(names)} {singular if len(names) == 1 else plural}"
 
 
+#: The fields a normal map (``normalmap``) makes unread: the height field it replaces,
+#: and the slope scale applied to that field's slopes (a normal map's are its own).
+HEIGHT_FIELD_ONLY = ("heightfield", "bump_scale")
+
+
 def unused_settings(scene: Scene, set_fields: Iterable[str],
                     techniques: Sequence[str]) -> list[str]:
     """One line per field of ``set_fields`` (those the user set) that none of
@@ -27,12 +32,18 @@ def unused_settings(scene: Scene, set_fields: Iterable[str],
     the switch it needs is off — unless its value is the default (the picture is the
     same either way); and one per technique that draws such a field with another value
     than asked (dot3's power-of-two exponent), in the HUD's words. Fields every
-    technique draws (``shared``) give none. In :data:`~bumpdemo.scene.FIELDS` order."""
+    technique draws (``shared``) give none, but with a normal map the
+    :data:`HEIGHT_FIELD_ONLY` ones do. In :data:`~bumpdemo.scene.FIELDS` order."""
     chosen = tuple(dict.fromkeys(check_technique(name) for name in techniques))
     wanted = set(set_fields)
     drawn = {name: {s.field: s for s in effective_settings(scene, name)} for name in chosen}
     lines: list[str] = []
     for f in FIELDS:
+        if f.name in wanted and f.name in HEIGHT_FIELD_ONLY and scene.normalmap is not None:
+            asked = f"{f.name}={Setting(f.name, getattr(scene, f.name)).shown}"
+            lines.append(f"no technique reads {asked} with a normal map: the map's own "
+                         "normals replace the height field's")
+            continue
         if f.name not in wanted or f.shared:
             continue
         users = [name for name in chosen if f.name in drawn[name]]

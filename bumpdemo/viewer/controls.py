@@ -286,7 +286,8 @@ def _next_heightfield(state: ViewState, key: int) -> ViewState:
     names = state.heightfields
     if not names:
         return state.replace(message="no shipped height fields found")
-    return state.with_scene(heightfield=cycle(names, state.scene.heightfield), texture=None)
+    return state.with_scene(heightfield=cycle(names, state.scene.heightfield), texture=None,
+                            normalmap=None)
 
 
 def cycle(values: tuple[str, ...], current: object) -> str:

@@ -88,7 +88,9 @@ def hud_lines(state: ViewState, fps: float | None = None) -> tuple[str, ...]:
         light = "light paused (P), drawing on demand"
     if state.hud != "help":
         light += "      F1 / ? : keys"
-    lines = [f"{state.technique}   -   height field {_source_name(scene.heightfield)}",
+    surface = (f"height field {_source_name(scene.heightfield)}" if scene.normalmap is None
+               else f"normal map {_source_name(scene.normalmap)}")
+    lines = [f"{state.technique}   -   {surface}",
              *switch_lines(state), light]
     if state.message:
         lines.append(state.message)
