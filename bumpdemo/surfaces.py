@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 
 from .geometry import torus
-from .maps import cached, images, mipmaps
+from .maps import images
 from .maps.heightfield import Source
-from .maps.normalmap import encode_normals, with_magnitude
-from .meshes import EmbeddedImage, MeshError
-from .meshes.mesh import MapSource, unit_rows
+from .maps.normal_file import NormalSource
+from .meshes import EmbeddedImage
+from .meshes.mesh import MapSource
 from .models import with_tangents
 from .scene import Scene, color_source, field
 
@@ -77,21 +77,45 @@ def model_map(scene: Scene, kind: str) -> MapSource | None:
     return getattr(scene.mesh.maps, kind)
 
 
+def normal_source(scene: Scene) -> tuple[NormalSource, str] | None:
+    """The normal map the scene's bumps come from, with its convention: the scene's
+    ``normalmap``, else a model's normal map (glTF's convention, green up; its
+    ``scale`` applied) where the scene names no height field; None: bumps from heights."""
+    if scene.normalmap is not None:
+        return scene.normalmap, scene.normal_convention
+    source = model_map(scene, "normal")
+    if source is None:
+        return None
+    rgb = decoded(source)
+    scale = scene.mesh.maps.normal_scale
+    return (rgb if scale == 1.0 else _scaled(rgb, scale)), "gl"
+
+
+_scaled_memo: dict[tuple[int, float], tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _scaled(rgb: np.ndarray, scale: float) -> np.ndarray:
+    """glTF's ``normalTexture.scale``: x and y of the decoded vectors times it (float
+    vectors in [-1, 1], kept per decoded map)."""
+    held = _scaled_memo.get((id(rgb), scale))
+    if held is not None and held[0] is rgb:
+        return held[1]
+    v = rgb[..., :3].astype(np.float32) * np.float32(2 / 255) - np.float32(1)
+    v[..., :2] *= np.float32(scale)
+    v /= np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), np.float32(1e-12))
+    np.clip(v, -1.0, 1.0, out=v)
+    v.flags.writeable = False
+    if len(_scaled_memo) > 4:
+        _scaled_memo.clear()
+    _scaled_memo[(id(rgb), scale)] = (rgb, v)
+    return v
+
+
 def height_source(scene: Scene) -> Source:
-    """The height field the scene's bumps come from: the scene's, the model's height
-    map, a flat one for a model that brings only a normal map, or the default."""
+    """The height field the scene's bumps come from where no normal map gives them: the
+    scene's, the model's height map, or the default."""
     height = model_map(scene, "height")
-    if height is not None:
-        return decoded(height, grey=True)
-    if model_map(scene, "normal") is not None:
-        return FLAT
-    return scene.heightfield
-
-
-#: The height field of a surface without bumps (a model with only a normal map: emboss
-#: draws it flat until heights are integrated from its normals).
-FLAT = np.zeros((4, 4), np.float32)
-FLAT.flags.writeable = False
+    return scene.heightfield if height is None else decoded(height, grey=True)
 
 
 def surface_color(scene: Scene) -> Source:
@@ -102,7 +126,7 @@ def surface_color(scene: Scene) -> Source:
         return decoded(base)
     if scene.texture is None and scene.mesh is not None and (
             model_map(scene, "normal") is not None or model_map(scene, "height") is not None):
-        return GREY
+        return GREY  # (the scene's own normal map makes color_source grey too)
     return color_source(scene)
 
 
@@ -136,38 +160,5 @@ def decoded(source: MapSource, grey: bool = False) -> np.ndarray:
     return _decode(source, grey)
 
 
-def model_normals(scene: Scene) -> np.ndarray | None:
-    """The model's normal map as unit tangent-space vectors (float32, GL row order),
-    glTF's ``scale`` applied to x and y, where the scene's bumps come from it."""
-    source = model_map(scene, "normal")
-    if source is None or model_map(scene, "height") is not None:
-        return None
-    rgb = decoded(source)
-    if rgb.ndim != 3 or rgb.shape[2] < 3:
-        raise MeshError(f"{scene.mesh.name}: its normal map is not an RGB image")
-    scale = scene.mesh.maps.normal_scale
-
-    def build() -> list[np.ndarray]:
-        v = rgb[..., :3].astype(np.float64) * (2.0 / 255.0) - 1.0
-        v[..., :2] *= scale
-        return [np.ascontiguousarray(unit_rows(v), np.float32)]
-
-    return cached.memoised(("model normals", scene.mesh.digest, scale), build)[0]
-
-
-def model_normal_chain(scene: Scene, vectors: np.ndarray) -> list[np.ndarray]:
-    """dot3's 8-bit chain of the model's normal map, in the scene's mipmap mode."""
-    return cached.memoised(("model normal chain", scene.mesh.digest, scene.mipmaps),
-                           lambda: mipmaps.normal_map_mip_chain(
-                               with_magnitude(encode_normals(vectors)), scene.mipmaps))
-
-
-def model_float_chain(scene: Scene, vectors: np.ndarray) -> list[np.ndarray]:
-    """The float chain of the model's normal map (perpixel's)."""
-    return cached.memoised(("model float chain", scene.mesh.digest),
-                           lambda: mipmaps.float_mip_chain(vectors))
-
-
-__all__ = ["FLAT", "GREY", "Surface", "decoded", "height_source", "map_key", "model_map",
-           "model_normal_chain", "model_normals", "model_float_chain", "surface",
-           "surface_color", "surface_key"]
+__all__ = ["GREY", "Surface", "decoded", "height_source", "map_key", "model_map",
+           "normal_source", "surface", "surface_color", "surface_key"]

@@ -127,7 +127,8 @@ class SceneResources:
         source = surfaces.surface_color(scene)
         if isinstance(source, np.ndarray) and scene.texture is None and scene.mesh is not None:
             key: Hashable = surfaces.map_key(source)  # the model's, or grey
-        elif (scene.texture is None and isinstance(scene.heightfield, str)
+        elif (scene.texture is None and scene.normalmap is None
+                and isinstance(scene.heightfield, str)
                 and scene.heightfield in asset_names()):
             # A shipped asset's own colour texture, keyed by name: shipped files do not change.
             key = ("asset color", scene.heightfield)
@@ -145,14 +146,25 @@ class SceneResources:
         return self.slot("color_texture", key, build)
 
     def height(self, scene: Scene) -> np.ndarray:
-        """The scene's height field (float, GL row order), from the memo."""
+        """The scene's height field (float, GL row order), from the memo; with a normal
+        map (the scene's or a model's), the heights integrated from it (maps/integrate.py)."""
+        normals = surfaces.normal_source(scene)
+        if normals is not None:
+            return cached.file_heights(*normals, self.max_texture_size)[0]
         return cached.heightfield_of(surfaces.height_source(scene), self.max_texture_size)
 
     def _height_key(self, scene: Scene) -> Hashable:
+        """What the surface's maps depend on: the height field, or the normal map (and
+        its convention) that replaces it; a model's maps by their decoded arrays."""
+        normals = surfaces.normal_source(scene)
+        if normals is not None:
+            source, convention = normals
+            key = (surfaces.map_key(source) if source is not scene.normalmap
+                   else self.source_key("normalmap", source))
+            return ("normal map", key, convention)
         source = surfaces.height_source(scene)
-        if isinstance(source, np.ndarray) and scene.mesh is not None \
-                and source is not scene.heightfield:
-            return surfaces.map_key(source)  # a model's map (or flat)
+        if source is not scene.heightfield:
+            return surfaces.map_key(source)  # a model's height map
         return self.source_key("heightfield", source)
 
     def height_texture(self, scene: Scene) -> moderngl.Texture:
@@ -167,8 +179,15 @@ class SceneResources:
         as on the card, or float (``quantized=False``, the report's error budget)."""
 
         def build() -> tuple[moderngl.Texture, moderngl.Texture]:
-            chains = cached.emboss_chains(surfaces.height_source(scene), self.max_texture_size,
-                                          half_intensity=True, quantized=quantized)
+            normals = surfaces.normal_source(scene)
+            if normals is not None:
+                chains = cached.file_emboss_chains(
+                    *normals, self.max_texture_size, half_intensity=True,
+                    quantized=quantized)
+            else:
+                chains = cached.emboss_chains(surfaces.height_source(scene),
+                                              self.max_texture_size, half_intensity=True,
+                                              quantized=quantized)
             # GL_LINEAR_MIPMAP_NEAREST, as NeHe's lesson 22 sets for its bump maps (the
             # period's cheap mip filter); read as (L, L, L, 1), like GL_LUMINANCE.
             return tuple(upload_mipmapped_2d(  # type: ignore[return-value]
@@ -179,13 +198,14 @@ class SceneResources:
         return self.slot(name, self._height_key(scene), build)
 
     def normal_map(self, scene: Scene) -> moderngl.Texture:
-        """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain (of
-        the height field, or a model's own normal map)."""
-        vectors = surfaces.model_normals(scene)
-        if vectors is not None:
-            return self.slot("normal_map", ("model", id(vectors), scene.mipmaps),
-                             lambda: upload_mipmapped_2d(
-                                 self.ctx, surfaces.model_normal_chain(scene, vectors)))
+        """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain: of
+        the height field at ``bump_scale``, or of the normal map's (the scene's or a
+        model's) own normals."""
+        normals = surfaces.normal_source(scene)
+        if normals is not None:
+            return self.slot("normal_map", (self._height_key(scene), scene.mipmaps),
+                             lambda: upload_mipmapped_2d(self.ctx, cached.file_normal_chain(
+                                 *normals, self.max_texture_size, scene.mipmaps)))
         return self.slot("normal_map", (self._height_key(scene), scene.bump_scale,
                                         scene.mipmaps),
                          lambda: upload_mipmapped_2d(self.ctx, cached.normal_map_chain(
@@ -194,11 +214,12 @@ class SceneResources:
 
     def float_normal_map(self, scene: Scene) -> moderngl.Texture:
         """Float normal vectors with box-averaged float mip levels (the reference)."""
-        vectors = surfaces.model_normals(scene)
-        if vectors is not None:
-            return self.slot("float_normal_map", ("model", id(vectors)),
+        normals = surfaces.normal_source(scene)
+        if normals is not None:
+            return self.slot("float_normal_map", self._height_key(scene),
                              lambda: upload_mipmapped_2d(
-                                 self.ctx, surfaces.model_float_chain(scene, vectors)))
+                                 self.ctx, cached.file_float_normal_chain(
+                                     *normals, self.max_texture_size)))
         return self.slot("float_normal_map", (self._height_key(scene), scene.bump_scale),
                          lambda: upload_mipmapped_2d(self.ctx, cached.float_normal_chain(
                              surfaces.height_source(scene), self.max_texture_size,
