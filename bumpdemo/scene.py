@@ -309,7 +309,10 @@ def _check_mesh(name: str, value: Any) -> Mesh | None:
     if value is None or isinstance(value, Mesh):
         return value
     if (isinstance(value, str) and value.strip()) or isinstance(value, os.PathLike):
-        return load_model(value)
+        try:
+            return load_model(value)
+        except BumpdemoError as exc:  # a SceneError, as every field's, in the reader's words
+            raise SceneError(str(exc)) from None
     raise SceneError(f"scene: {name} must be a model file path, a Mesh or None (the "
                      f"torus), got {show(value)}")
 

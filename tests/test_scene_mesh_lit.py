@@ -54,11 +54,13 @@ def pieces(mesh, scene: Scene) -> list[tuple[str, np.ndarray, float]]:  # noqa: 
 
 def lit_margin(image: np.ndarray, centre: np.ndarray, radius: float) -> float:
     """Mean luminance of the disc's half toward the light minus the other half's."""
-    rows, cols = np.mgrid[: image.shape[0], : image.shape[1]]
+    x0, y0 = (int(max(0, c - radius)) for c in centre)
+    x1, y1 = (int(c + radius) + 1 for c in centre)
+    rows, cols = np.mgrid[y0:y1, x0:x1]
     offset = np.stack([cols + 0.5 - centre[0], rows + 0.5 - centre[1]], axis=-1)
     inside = (offset ** 2).sum(axis=-1) < (0.7 * radius) ** 2
     along = offset @ TOWARD_LIGHT
-    grey = image.astype(np.float64) @ np.array([0.299, 0.587, 0.114])
+    grey = image[y0:y1, x0:x1].astype(np.float64) @ np.array([0.299, 0.587, 0.114])
     near, far = inside & (along > 0.25 * radius), inside & (along < -0.25 * radius)
     return float(grey[near].mean() - grey[far].mean())
 
@@ -67,8 +69,10 @@ def lit_margin(image: np.ndarray, centre: np.ndarray, radius: float) -> float:
 def frames(renderer):  # noqa: ANN001, ANN201
     out = {}
     for model, (path, _) in MODELS.items():
+        # mipmaps="none": the frames test the tangent space, not mip filtering, and the
+        # 2048² maps' signed chains would cost a second each.
         scene = Scene(mesh=path, model_rotation=(0.0, 0.0, 0.0), camera_distance=2.0,
-                      light=LIGHT, specular=False)
+                      light=LIGHT, specular=False, mipmaps="none")
         out[model] = scene, {name: renderer.render(scene, name, SIZE)
                              for name in ("textured", "dot3", "emboss", "perpixel")}
     return out

@@ -1,0 +1,217 @@
+"""A scene around a mesh (issue 36, items 4 and 7): its identity by content, the camera
+framing its bounding sphere, the maps' order of precedence, what each technique needs
+and what is left out, through the API and the command line."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bumpdemo import models, surfaces
+from bumpdemo.meshes import Mesh
+from bumpdemo.meshes.mesh import MaterialMaps
+from bumpdemo.rendering import BACKGROUND
+from bumpdemo.scene import Scene, SceneError
+from bumpdemo.scene_text import read_scene_file, shot_command
+from bumpdemo.techniques.drawable import NotDrawable, comparison_base, drawable
+from bumpdemo.techniques.unused import unused_settings
+from tests.helpers import bumpdemo_main
+
+DATA = Path(__file__).resolve().parent / "data" / "meshes"
+NTT = DATA / "gltf_ntt_embedded" / "NormalTangentTest.gltf"
+BOX = DATA / "gltf_boxtextured_embedded" / "BoxTextured.gltf"
+SIZE = (96, 96)
+
+
+def plane(n: int = 6, uvs: bool = True, scale: float = 1.0,
+          offset: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> Mesh:
+    """A wavy n × n grid facing +z, made of arrays (the API's way in)."""
+    s, t = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
+    z = 0.1 * np.sin(3 * s) * np.cos(2 * t)
+    p = np.stack([s - 0.5, t - 0.5, z], axis=-1).reshape(-1, 3) * scale + offset
+    k = np.arange(n * n).reshape(n, n)
+    a, b, c, d = k[:-1, :-1], k[:-1, 1:], k[1:, :-1], k[1:, 1:]
+    tri = np.concatenate([np.stack([a, b, c], -1), np.stack([c, b, d], -1)]).reshape(-1, 3)
+    normals = np.tile([0.0, 0.0, 1.0], (n * n, 1))
+    return Mesh(positions=p, normals=normals,
+                uvs=np.stack([s, t], -1).reshape(-1, 2) if uvs else None, tangents=None,
+                indices=tri.astype(np.int64))
+
+
+# ---- identity --------------------------------------------------------------------
+def test_a_scene_with_a_mesh_compares_and_hashes_by_the_files_content(tmp_path):
+    copy = tmp_path / "elsewhere"
+    shutil.copytree(NTT.parent, copy)
+    here, there = Scene(mesh=NTT), Scene(mesh=copy / NTT.name)
+    assert here == there and hash(here) == hash(there)  # another path, the same bytes
+    assert here != Scene() and here != here.replace(tangents="mikktspace")
+    assert {here: 1}[there] == 1
+    changed = copy / NTT.name
+    changed.write_text(changed.read_text().replace('"doubleSided": true',
+                                                   '"doubleSided" : true'))
+    assert Scene(mesh=changed) != here  # one byte more: another mesh
+    # each scene names the file it was given
+    assert models.model_path(there.mesh) == str(copy / NTT.name)
+    assert models.model_path(here.mesh) == str(NTT)
+
+
+def test_a_mesh_field_is_a_path_a_mesh_or_none_and_round_trips_as_text(tmp_path):
+    scene = Scene(mesh=str(NTT), tangents="mikktspace")
+    line = shot_command(scene, "dot3", (64, 64))
+    assert f"--set mesh={NTT}" in line and "--set tangents=mikktspace" in line
+    toml = tmp_path / "s.toml"
+    shutil.copytree(NTT.parent, tmp_path / "m")
+    toml.write_text(f'mesh = "m/{NTT.name}"\n')  # relative to the scene file
+    assert Scene(**read_scene_file(toml)) == Scene(mesh=NTT)
+    assert Scene(mesh=plane()).mesh.vertex_count == 36
+    assert Scene(mesh=plane()).replace(mesh=None) == Scene()
+    with pytest.raises(SceneError, match="mesh must be a model file path"):
+        Scene(mesh=3)
+    with pytest.raises(SceneError, match="no such model file"):
+        Scene(mesh=tmp_path / "missing.obj")
+
+
+# ---- framing ---------------------------------------------------------------------
+def test_the_camera_frames_the_bounding_sphere_in_its_radii(renderer):
+    """The same mesh ten times larger and moved away gives the same picture: the camera
+    and the light distances count in the bounding sphere's radii."""
+    small = Scene(mesh=plane(), model_rotation=(-30.0, 20.0, 0.0))
+    large = small.replace(mesh=plane(scale=10.0, offset=(40.0, -7.0, 3.0)))
+    assert models.framing(large.mesh)[1] == pytest.approx(10 * models.framing(small.mesh)[1])
+    for technique in ("wireframe", "textured", "dot3", "perpixel"):
+        a, b = (renderer.render(s, technique, SIZE) for s in (small, large))
+        assert np.abs(a.astype(int) - b).max() <= 2, technique
+    # the framed sphere fills the frame as camera_distance says (unit sphere at 3.8)
+    centre, radius = models.framing(small.mesh)
+    framed = (small.modelview_matrix() @ np.r_[centre, 1.0])[:3]
+    assert np.linalg.norm(framed) == pytest.approx(small.camera_distance)
+
+
+def test_a_model_facing_one_way_is_turned_toward_the_camera():
+    mesh = Scene(mesh=NTT).mesh  # its root node turns it to face −z
+    assert abs(models.facing_yaw(mesh)) == pytest.approx(180.0, abs=1e-3)
+    assert models.facing_yaw(Scene(mesh=BOX).mesh) == 0.0  # a closed box faces every way
+
+
+# ---- maps -----------------------------------------------------------------------
+def test_maps_named_in_the_scene_override_the_models_which_override_the_defaults():
+    scene = Scene(mesh=NTT)
+    normal, convention = surfaces.normal_source(scene)
+    assert convention == "gl" and normal.shape == (2048, 2048, 3)
+    assert surfaces.surface_color(scene).shape == (2048, 2048, 3)  # its base colour
+    named = scene.replace(heightfield="rivets", texture="stone")
+    assert surfaces.normal_source(named) is None  # the scene's height field wins
+    assert surfaces.height_source(named) == "rivets"
+    assert surfaces.surface_color(named) == "stone"
+    plain = Scene(mesh=plane())  # no material maps: the defaults
+    assert surfaces.normal_source(plain) is None
+    assert surfaces.height_source(plain) == "bricks"
+    assert str(surfaces.surface_color(plain)).endswith("bricks_color.png")
+
+
+def test_a_models_normal_scale_multiplies_x_and_y():
+    rgb = np.full((4, 4, 3), (200, 128, 200), np.uint8)
+    flat = plane()
+    mesh = Mesh(flat.positions, flat.normals, flat.uvs, None, flat.indices,
+                maps=MaterialMaps(normal=rgb, normal_scale=0.5))
+    v, _ = surfaces.normal_source(Scene(mesh=mesh))
+    x, y, z = 200 * 2 / 255 - 1, 128 * 2 / 255 - 1, 200 * 2 / 255 - 1  # glTF's decoding
+    expected = np.array([0.5 * x, 0.5 * y, z])  # normalize(n · (scale, scale, 1))
+    assert np.allclose(v[0, 0], expected / np.linalg.norm(expected), atol=1e-6)
+
+
+# ---- what each technique needs, and what is left out -------------------------------
+def test_views_that_read_no_tangent_space_build_none(renderer, monkeypatch):
+    made = []
+    real = models.with_mikktspace
+    monkeypatch.setattr(models, "with_mikktspace", lambda m: made.append(m) or real(m))
+    monkeypatch.setattr(models, "ensure_tangents",
+                        lambda m: (made.append(m) or real(m), "made"))
+    models.with_tangents.cache_clear()
+    scene = Scene(mesh=plane(n=7))
+    for technique in ("wireframe", "textured"):
+        renderer.render(scene, technique, SIZE)
+    assert made == []
+    renderer.render(scene, "dot3", SIZE)
+    assert len(made) == 1
+    models.with_tangents.cache_clear()
+
+
+def test_a_mesh_without_uvs_draws_as_wireframe_and_refuses_the_rest(renderer):
+    scene = Scene(mesh=plane(uvs=False), model_rotation=(0.0, 0.0, 0.0))
+    image = renderer.render(scene, "wireframe", SIZE)
+    assert (np.abs(image.astype(int) - np.round(np.array(BACKGROUND) * 255)).max(-1)
+            > 30).sum() > 100
+    for technique in ("textured", "dot3", "emboss", "perpixel"):
+        with pytest.raises(NotDrawable, match=f"{technique} needs texture coordinates"):
+            renderer.render(scene, technique, SIZE)
+    assert drawable(scene) == ("wireframe",)
+
+
+def test_reference_is_the_torus_alone_and_perpixel_measures_a_mesh(renderer):
+    scene = Scene(mesh=plane())
+    with pytest.raises(NotDrawable, match="reference ray-casts the analytic torus.*"
+                                          "compare with perpixel"):
+        renderer.render(scene, "reference", SIZE)
+    assert comparison_base(scene) == "perpixel" and comparison_base(Scene()) == "reference"
+    assert "reference" not in drawable(scene)
+
+
+def test_torus_fields_are_named_unread_with_a_mesh():
+    scene = Scene(mesh=plane(), rings=12, texture_repeat=(2.0, 2.0))
+    lines = unused_settings(scene, ["rings", "texture_repeat", "light"], ["dot3"])
+    assert lines == ["the mesh is drawn instead of the torus: rings and texture_repeat "
+                     "are not read"]
+    assert unused_settings(Scene(tangents="mikktspace"), ["tangents"], ["dot3"]) == [
+        "tangents=mikktspace is not read: the torus has its own tangent frame (it "
+        "applies to --mesh)"]
+
+
+# ---- the command line ------------------------------------------------------------
+def test_shot_with_a_mesh_and_its_refusals(capsys, tmp_path):
+    out = tmp_path / "a.png"
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", NTT, "-t", "textured", "-s",
+                                 "64", "-o", out, "--set", "sides=8")
+    assert code == 0 and out.exists()
+    assert "sides is not read" in err
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", NTT, "-t", "reference", "-o",
+                                 tmp_path / "r.png")
+    assert code == 2 and err.count("\n") == 1 and "compare with perpixel" in err
+    assert not (tmp_path / "r.png").exists()
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", tmp_path / "nothing.glb", "-o",
+                                 tmp_path / "n.png")
+    assert code == 2 and "no such model file" in err
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", NTT, "-o", NTT.parent / NTT.name)
+    assert code == 2 and "mesh" in err  # --out may not replace the model
+
+
+def test_shot_diff_measures_a_mesh_against_perpixel(capsys, tmp_path, monkeypatch):
+    seen = []
+    from bumpdemo.cli import sheet
+    real = sheet.render_diff
+    monkeypatch.setattr(sheet, "render_diff", lambda r, s, name, base, size:
+                        seen.append(base) or real(r, s, name, base, size))
+    code, _, _ = bumpdemo_main(capsys, "shot", "--mesh", BOX, "-t", "dot3", "--diff",
+                               "-s", "48", "-o", tmp_path / "d.png", "-q")
+    assert code == 0 and seen == ["perpixel"]
+
+
+def test_missing_normals_are_computed_with_one_line(capsys, tmp_path):
+    obj = tmp_path / "tri.obj"
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                   "f 1/1 2/2 4/4 3/3\n")
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", obj, "-t", "wireframe", "-s",
+                                 "32", "-o", tmp_path / "t.png")
+    notes = [line for line in err.splitlines() if "normal" in line]
+    assert code == 0 and len(notes) == 1 and notes[0].startswith("bumpdemo: note:")
+
+
+def test_list_shows_the_sample_models(capsys):
+    code, out, _ = bumpdemo_main(capsys, "list")
+    assert code == 0 and "sample models" in out
+    for path in models.sample_models():
+        assert str(path) in out
+    assert {p.name for p in models.sample_models()} >= {"knot.obj", "rounded_box.glb"}
