@@ -24,6 +24,7 @@ from ..rendering import BACKGROUND, MAX_SIZE, Renderer
 from ..scene import Scene
 from ..scene_text import shortest_decimals, shot_command
 from ..techniques import check_technique, technique_names
+from ..techniques.drawable import comparison_base
 from ..techniques.reference.technique import FP64_EXTENSION, light_torus_units
 from .controls import (
     COMPARE_MODES,
@@ -46,6 +47,7 @@ from .diffview import (
     mode_lines,
 )
 from .diffview import divider_screen_x as _divider_x
+from .drops import apply_drop
 from .files import screenshot_names, write_new_png
 from .hud import (
     MARKER_SIZE,
@@ -286,6 +288,7 @@ class Viewer:
         glfw.set_framebuffer_size_callback(w, self._on_framebuffer_size)
         glfw.set_window_refresh_callback(w, self._on_refresh)
         glfw.set_window_content_scale_callback(w, self._on_content_scale)
+        glfw.set_drop_callback(w, self._on_drop)
 
     def _refresh_period(self) -> float:
         """Seconds per display refresh (60 Hz where the monitor does not say)."""
@@ -332,6 +335,10 @@ class Viewer:
         if action == self.glfw.RELEASE:
             return
         self.set_state(apply_key(self.state, key, mods, repeat=action == self.glfw.REPEAT))
+
+    def _on_drop(self, window: Any, paths: list[str]) -> None:
+        """Files dropped onto the window: a model, or an image by what it is (.drops)."""
+        self.set_state(apply_drop(self.state, paths))
 
     def _on_mouse_button(self, window: Any, button: int, action: int, mods: int) -> None:
         if action == self.glfw.PRESS:
@@ -413,7 +420,8 @@ class Viewer:
         comparing = state.compare in COMPARE_MODES[1:]
         lines = hud_lines(state, self._fps)
         if lines and comparing:
-            lines = (*lines[:1], *mode_lines(state.compare, self.diff.figures), *lines[1:])
+            lines = (*lines[:1], *mode_lines(state.compare, self.diff.figures,
+                                             comparison_base(state.scene)), *lines[1:])
         self.hud.update(lines, self._hud_scale)
         view, hud_rect = layout(size, self.hud.size, state.hud, self._hud_scale)
         view_size = (view[2], view[3])
@@ -493,13 +501,14 @@ class Viewer:
         shell comment, the switches in effect (:func:`~.hud.in_effect_comment`)."""
         w, h = self._fb_size
         size = (max(w, 1), max(h, 1))
-        diff = self.state.compare == "diff" and self.state.technique != REFERENCE
-        ray_cast = diff or self.state.technique == REFERENCE
+        base = comparison_base(self.state.scene)
+        diff = self.state.compare == "diff" and self.state.technique != base
+        ray_cast = (diff or self.state.technique == REFERENCE) and base == REFERENCE
         precision = np.float64 if FP64_EXTENSION in self.ctx.extensions else np.float32
         scene = shortest_light(self.state.scene, precision if ray_cast else None)
         command = shot_command(scene, self.state.technique, size)
         if diff:
-            command = diff_command(command)
+            command = diff_command(command, base)
         comment = in_effect_comment(self.state)
         print(command + (f"\n{comment}" if comment else ""), flush=True)
         self.state = self.state.replace(message="shot command printed to the terminal")

@@ -18,6 +18,7 @@ from ..combiners.profiles import PROFILES_BY_NAME
 from ..maps.mipmaps import MIPMAP_MODES
 from ..scene import EMBOSS_PATHS, FIELDS_BY_NAME, MAX_MAGNITUDE, Scene
 from ..techniques import DIGITS, Setting, effective_settings, readers, registry
+from ..techniques.drawable import MESH_REFERENCE
 from ..transforms import rotate_about
 
 # ---- GLFW key, modifier and button codes (values of glfw.KEY_* etc.) ---------------
@@ -134,6 +135,9 @@ def select_technique(state: ViewState, name: str) -> ViewState:
     """Switch to technique ``name``, or say that this build does not have it."""
     if name not in state.techniques:
         return state.replace(message=f"{name} is not available in this build")
+    if state.scene.mesh is not None and name in registry() and registry()[name].torus_only:
+        return state.replace(message=f"{name} draws the torus alone; {MESH_REFERENCE} is "
+                                     "the mesh's comparison")
     return state.replace(technique=name, message="")
 
 

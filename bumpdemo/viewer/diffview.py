@@ -19,6 +19,7 @@ from ..gl.programs import load_program
 from ..gl.target import OffscreenTarget
 from ..rendering import Renderer
 from ..scene import Scene
+from ..techniques.drawable import comparison_base
 from .controls import COMPARE_MODES
 from .hud import FONT_SIZE, TexturedQuad
 
@@ -66,19 +67,21 @@ def figures_line(figures: Figures | None) -> str:
     return f"RMSE {s.rmse:.2f}   p99 {s.p99}   max {s.max}"
 
 
-def mode_lines(mode: str, figures: Figures | None) -> tuple[str, ...]:
-    """The HUD line a compare mode adds (none when off)."""
+def mode_lines(mode: str, figures: Figures | None, base: str = REFERENCE
+               ) -> tuple[str, ...]:
+    """The HUD line a compare mode adds (none when off); ``base``: what it compares
+    with (reference; perpixel for a mesh)."""
     if mode == "diff":
-        return (f"heat map vs reference:  {figures_line(figures)}",)
+        return (f"heat map vs {base}:  {figures_line(figures)}",)
     if mode == "split":
-        return (f"split | reference:  {figures_line(figures)}",)
+        return (f"split | {base}:  {figures_line(figures)}",)
     return ()
 
 
-def diff_command(command: str) -> str:
-    """A ``bumpdemo shot`` command line turned into its ``--diff reference`` one."""
+def diff_command(command: str, base: str = REFERENCE) -> str:
+    """A ``bumpdemo shot`` command line turned into its ``--diff BASE`` one."""
     line, sep, comment = command.partition("  # ")
-    return f"{line} --diff {REFERENCE}{sep}{comment}"
+    return f"{line} --diff {base}{sep}{comment}"
 
 
 class DiffView:
@@ -154,7 +157,7 @@ class DiffView:
         renderer.draw(scene, technique, self.actual.ensure(size), size)
         fresh = self._expected_for
         if fresh is None or fresh[0] is not scene or fresh[1] != size:  # else: still valid
-            renderer.draw(scene, REFERENCE, self.expected.ensure(size), size)
+            renderer.draw(scene, comparison_base(scene), self.expected.ensure(size), size)
             self._expected_for = (scene, size)
         fbo = self.composed.ensure(size)
         fbo.use()
