@@ -30,6 +30,7 @@ from ..report.cases import MIN_SIDE, Plan, check_size
 from ..report.cases import plan as make_plan
 from ..report.heatmaps import HEATMAP_FILES, measure_where, with_where
 from ..report.measure import Measurement, default_jobs, run_report
+from ..report.mesh_case import MESH_FILES, measure_mesh_case, with_mesh_case
 from ..report.plots import PLOT_HINT, draw_plots, plot_jobs
 from ..report.text import REPORT_FILES, report_files
 from .common import BACKEND_HELP, argument_type, frame_count, parse_size
@@ -120,7 +121,7 @@ def check_out_dir(text: str) -> Path:
     if problem:
         raise BumpdemoError(f"{out}: folder is not writable ({problem}); choose another "
                             "--out")
-    for name in (*REPORT_FILES, *HEATMAP_FILES):
+    for name in (*REPORT_FILES, *HEATMAP_FILES, *MESH_FILES):
         check_output_file(out / name)
     return out
 
@@ -199,7 +200,7 @@ def run(args: argparse.Namespace) -> int:
     readme = check_readme(args.readme)
     # The README is read and rewritten on purpose; it must not be one of the report's
     # own files (then one write would undo the other).
-    refuse_overwriting_inputs([out / name for name in (*REPORT_FILES, *HEATMAP_FILES)],
+    refuse_overwriting_inputs([out / name for name in (*REPORT_FILES, *HEATMAP_FILES, *MESH_FILES)],
                               [("README (--readme)", readme)])
     plan = make_plan(quick=args.quick, size=args.size, frames=args.frames)
     width = max(len(c.name) for c in plan.configs)
@@ -231,6 +232,7 @@ def run(args: argparse.Namespace) -> int:
         print("bumpdemo report: heat maps and the error split by region", file=sys.stderr,
               flush=True)
         where = measure_where(plan, backend=args.backend, renderer=renderer)
+        mesh_rows = measure_mesh_case(renderer, plan.size)  # against perpixel
         # The estimates covered the measuring; the plots take a second or so more.
         print(f"bumpdemo report: measured in {pace.elapsed():.1f} s; writing the tables "
               "and plots", file=sys.stderr, flush=True)
@@ -238,6 +240,7 @@ def run(args: argparse.Namespace) -> int:
     # Everything is written aside, then swapped in together: all or nothing.
     files, findings, plot_missing = report_files(report, command_line(args), plots)
     files, findings = with_where(files, findings, where)
+    files = with_mesh_case(files, mesh_rows)
     targets = {out / name: data for name, data in files.items()}
     if readme is not None:
         targets[check_output_file(readme)] = readme_with(readme, findings)

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import BumpdemoError
+from ..maps.assets import asset_path
 from ..scene import Scene
 from ..techniques import technique_names
 
@@ -90,6 +91,11 @@ VIEWS: tuple[View, ...] = (
          {"model_rotation": (-20.0, 0.0, 0.0), "light": (0.0, -1.1, 1.0)}),
     FAR,
 )
+
+#: The mesh case (issue 36; report/mesh_case.py measures it against perpixel).
+MESH_VIEW = View("mesh", "The sample torus knot (assets/meshes/knot.obj) with its normal "
+                 "map of studs, turned a little", {"mesh": str(asset_path("meshes/knot.obj")),
+                                                    "model_rotation": (-30.0, 20.0, 0.0)})
 
 CUBE_SIZES = (8, 16, 32, 64, 128, 256, 512)
 QUICK_CUBE_SIZES = (8, 64, 256)
