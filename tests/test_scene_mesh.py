@@ -215,3 +215,20 @@ def test_list_shows_the_sample_models(capsys):
     for path in models.sample_models():
         assert str(path) in out
     assert {p.name for p in models.sample_models()} >= {"knot.obj", "rounded_box.glb"}
+
+
+def test_the_notes_say_where_bumps_and_tangents_come_from(capsys, tmp_path):
+    out = tmp_path / "b.png"
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", BOX, "-t", "dot3", "-s", "32",
+                                 "-o", out)
+    assert code == 0
+    assert "has no normal or height map; dot3 bumps it with the default height field " \
+           "bricks" in err
+    assert "has no tangents; made with MikkTSpace" in err
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", BOX, "-t", "textured", "-s",
+                                 "32", "-o", out, "--tangents", "mikktspace",
+                                 "--heightfield", "rivets")
+    assert code == 0 and "MikkTSpace" not in err and "default height" not in err
+    code, _, err = bumpdemo_main(capsys, "shot", "--mesh", BOX, "-t", "perpixel", "-s",
+                                 "32", "-o", out, "--tangents", "mikktspace")
+    assert code == 0 and "tangents regenerated with MikkTSpace" in err

@@ -8,7 +8,8 @@ import argparse
 from collections.abc import Sequence
 
 from ..models import model_notes
-from ..scene import Scene
+from ..scene import Scene, field
+from ..surfaces import height_source, normal_source
 from ..techniques import technique_info
 from ..techniques.unused import unused_settings
 from .common import PROG, SCENE_ARGUMENTS, tell
@@ -53,9 +54,14 @@ def note_model(args: argparse.Namespace, scene: Scene, techniques: Sequence[str]
         return
     for line in model_notes(mesh):
         note(args, line)
-    if mesh.uvs is None or not any("tangents" in technique_info(name).surface
-                                   for name in techniques):
+    bumped = [name for name in techniques if "tangents" in technique_info(name).surface]
+    if mesh.uvs is None or not bumped:
         return
+    if normal_source(scene) is None and height_source(scene) is scene.heightfield \
+            and field("heightfield").is_default(scene.heightfield):
+        note(args, f"{mesh.name}: has no normal or height map; {', '.join(bumped)} "
+                   f"{'bumps' if len(bumped) == 1 else 'bump'} it with the default height "
+                   f"field {scene.heightfield} (--heightfield or --normalmap names another)")
     if scene.tangents == "mikktspace":
         note(args, f"{mesh.name}: tangents regenerated with MikkTSpace")
     elif mesh.tangents is None:
