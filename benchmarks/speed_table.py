@@ -1,9 +1,9 @@
-"""The speed figures (docs/speed.md), from one run of the benchmarks, with their source.
+"""docs/speed.md's figures: start-up and map building from one benchmark run, frame
+times from the report's CSV (the figures README and the findings quote too).
 
-Runs ``bench_frame``, ``bench_startup`` and ``bench_maps`` once, records the run as JSON
-and writes the Markdown table between docs/speed.md's ``<!-- speed -->`` markers
-(``--doc``), ratios first; ``--from-json`` rewrites the table from a record.
-    python benchmarks/speed_table.py --doc docs/speed.md --json docs/speed.json
+Runs ``bench_startup`` and ``bench_maps``, records the run as JSON and writes its block
+(``<!-- speed -->``, ``--doc``); ``--from-json`` rewrites it from a record, and
+``--from-report CSV`` writes the frame-time block (``<!-- report:speed -->``) from it.
 """
 
 from __future__ import annotations
@@ -26,35 +26,7 @@ HERE = Path(__file__).resolve().parent
 BEGIN, END = "<!-- speed -->", "<!-- /speed -->"
 BARE = "import numpy, moderngl, PIL.Image"
 
-#: bench_frame's cases: (label, the case's own floor). Single-pass cases have the flat
-#: pass as their floor; the multi-pass ones the three one-texture passes over the same
-#: torus (depth EQUAL, additive blending), which read emboss's own textures.
-FLAT = "floor: flat colour"
-THREE = "floor: 3 one-texture passes"
-FRAME_CASES = (
-    (FLAT, FLAT),
-    ("textured", FLAT),
-    ("dot3 GeForce3 (1 pass)", FLAT),
-    ("perpixel", FLAT),
-    ("reference (ray-cast)", FLAT),
-    (THREE, THREE),
-    ("dot3 GeForce 256 (3 passes)", THREE),
-    ("emboss three-pass", THREE),
-    ("emboss multitexture", THREE),
-)
-FLOOR_NAMES = {FLAT: "flat colour, one pass", THREE: "3 one-texture passes"}
-
-
 # ---- measuring --------------------------------------------------------------------------
-def frame_run(frames: int, size: tuple[int, int]) -> tuple[dict[str, float], str]:
-    """bench_frame's medians (ms) and the GL renderer."""
-    sys.path.insert(0, str(HERE))
-    import bench_frame
-
-    times, renderer = bench_frame.measure(frames, size)
-    return {label: round(t * 1000, 4) for label, t in times.items()}, renderer
-
-
 def _ms(pattern: str, text: str) -> float | None:
     found = re.search(pattern, text, re.MULTILINE)
     return float(found.group(1)) if found else None
@@ -111,24 +83,20 @@ def maps_run(repeat: int) -> dict[str, Any]:
             "simple_ms": float(found.group(2))}
 
 
-def machine(renderer: str, note: str, load: dict[str, float]) -> dict[str, Any]:
+def machine(note: str, load: dict[str, float]) -> dict[str, Any]:
     sys.path.insert(0, str(ROOT))
     from bumpdemo.report.measure import cpu_name
 
-    return {"cpu": cpu_name(), "cores": os.cpu_count(), "gl_renderer": renderer,
-            "note": note, **load}
+    return {"cpu": cpu_name(), "cores": os.cpu_count(), "note": note, **load}
 
 
-def measure(frames: int, size: tuple[int, int], runs: int, repeat: int, note: str,
-            command: str) -> dict[str, Any]:
-    """One run of the three benchmarks, as the JSON record (``command``: as typed)."""
+def measure(runs: int, repeat: int, note: str, command: str) -> dict[str, Any]:
+    """One run of the two benchmarks, as the JSON record (``command``: as typed)."""
     load = {"load_average": round(os.getloadavg()[0], 2)} if hasattr(os, "getloadavg") else {}
-    ms, renderer = frame_run(frames, size)
     return {
         "command": command,
         "date": datetime.date.today().isoformat(),
-        "machine": machine(renderer, note, load),
-        "frame": {"size": list(size), "frames": frames, "ms": ms},
+        "machine": machine(note, load),
         "startup": startup_run(runs),
         "maps": maps_run(repeat),
     }
@@ -142,43 +110,15 @@ def _x(value: float) -> str:
 def speed_markdown(run: dict[str, Any]) -> str:
     """The block of docs/speed.md (between the markers, markers excluded), every figure
     computed from ``run``; links are relative to docs/."""
-    m, frame, startup, maps = run["machine"], run["frame"], run["startup"], run["maps"]
-    ms = frame["ms"]
-    w, h = frame["size"]
+    m, startup, maps = run["machine"], run["startup"], run["maps"]
     said = [m["note"]] if m.get("note") else []
     if "load_average" in m:
         said.append(f"load average {m['load_average']:.1f} when it started")
     note = f" ({'; '.join(said)})" if said else ""
     lines = [
         f"Measured by `{run['command']}` in one run on {run['date']}: {m['cpu']}, "
-        f"{m['cores']} cores{note}, "
-        f"{m['gl_renderer']}. The record is [docs/speed.json](speed.json). Ratios "
-        "first; milliseconds only beside the floors: run `python benchmarks/bench_frame.py` "
-        "and scale the ratios by your own floor.",
-        "",
-        f"Frame time at {w}×{h}, median of {frame['frames']} frames, every case taking "
-        "turns frame by frame (`benchmarks/bench_frame.py`):",
-        "",
-        "| case | × flat floor | × own floor | own floor |",
-        "|---|---:|---:|---|",
-    ]
-    for label, floor in FRAME_CASES:
-        if label not in ms:
-            continue
-        name = label
-        if label in FLOOR_NAMES:
-            name = f"**{FLOOR_NAMES[label]}** (floor: {ms[label]:.2f} ms here)"
-        lines.append(f"| {name} | {_x(ms[label] / ms[FLAT])} | {_x(ms[label] / ms[floor])} "
-                     f"| {FLOOR_NAMES[floor]} |")
-    dot3, perpixel = ms["dot3 GeForce3 (1 pass)"], ms["perpixel"]
-    ref = ms["reference (ray-cast)"]
-    lines += [
-        "",
-        f"Between techniques: dot3 costs {_x(dot3 / perpixel)}× perpixel (the exact "
-        f"formula on the same mesh; target ≤ 1); the ray-cast reference "
-        f"{_x(ref / perpixel)}× perpixel and {_x(ref / dot3)}× dot3; three-pass emboss "
-        f"{_x(ms['emboss three-pass'] / ms[THREE])}× its floor (target ≤ 1.2), the "
-        f"multitexture path {_x(ms['emboss multitexture'] / ms[THREE])}× (target ≤ 0.9).",
+        f"{m['cores']} cores{note}. The record is [docs/speed.json](speed.json). Ratios "
+        "first; milliseconds only beside the floors.",
         "",
         f"Start-up (`benchmarks/bench_startup.py`, median of {startup['runs']} runs): "
         f"`{startup['shot']}`, process start to PNG, takes "
@@ -195,6 +135,17 @@ def speed_markdown(run: dict[str, Any]) -> str:
         "faster.",
     ]
     return "\n".join(lines)
+
+
+def report_block(csv_path: Path) -> str:
+    """docs/speed.md's frame-time block from a report CSV (what ``bumpdemo report
+    --readme README.md`` writes there itself)."""
+    sys.path.insert(0, str(ROOT))
+    from bumpdemo.report.speed import speed_block, speeds_from_csv
+
+    source = os.path.relpath(csv_path.resolve(), ROOT)
+    return speed_block(speeds_from_csv(csv_path.read_text(encoding="utf-8")),
+                       Path(source).as_posix())
 
 
 def readme_with(text: str, block: str) -> str:
@@ -220,8 +171,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", metavar="FILE", help="write the run's record to FILE")
     ap.add_argument("--from-json", metavar="FILE",
                     help="no measuring: write the table from a recorded run")
-    ap.add_argument("--frames", type=int, default=40, help="bench_frame frames (default 40)")
-    ap.add_argument("--size", default="512x512", help="bench_frame size (default 512x512)")
+    ap.add_argument("--from-report", metavar="CSV",
+                    help="no measuring: write the frame-time block of --doc from this "
+                         "report CSV (docs/report/report.csv)")
     ap.add_argument("--runs", type=int, default=5, help="bench_startup runs (default 5)")
     ap.add_argument("--repeat", type=int, default=5, help="bench_maps repeats (default 5)")
     ap.add_argument("--note", default="shared with other work while measuring",
@@ -234,16 +186,24 @@ def main(argv: list[str] | None = None) -> int:
     try:
         targets = [check_output_file(p) for p in (args.readme, args.json) if p]
         readme = Path(args.readme) if args.readme else None
-        if readme is not None:
+        if readme is not None and not args.from_report:
             readme_with(readme.read_text(encoding="utf-8"), "")  # markers checked first
+        if args.from_report:
+            block = report_block(Path(args.from_report))
+            if readme is not None:
+                from bumpdemo.report.speed import with_block
+
+                write_files({targets[0]: with_block(readme.read_text(encoding="utf-8"),
+                                                    block).encode()})
+            print(block)
+            return 0
         if args.from_json:
             run = json.loads(Path(args.from_json).read_text(encoding="utf-8"))
         else:
-            size = tuple(int(v) for v in args.size.lower().split("x"))
             typed = sys.argv[1:] if argv is None else argv
             command = " ".join(["python benchmarks/speed_table.py",
                                 *(shlex.quote(a) for a in typed)])
-            run = measure(args.frames, size, args.runs, args.repeat, args.note, command)
+            run = measure(args.runs, args.repeat, args.note, command)
         block = speed_markdown(run)
         files: dict[Path, bytes] = {}
         if readme is not None:

@@ -26,11 +26,13 @@ from ..files.outputs import (
 )
 from ..gl.context import BACKENDS
 from ..rendering import Renderer
+from ..report import speed as speed_words
 from ..report.cases import MIN_SIDE, Plan, check_size
 from ..report.cases import plan as make_plan
 from ..report.heatmaps import HEATMAP_FILES, measure_where, with_where
 from ..report.measure import Measurement, default_jobs, run_report
 from ..report.plots import PLOT_HINT, draw_plots, plot_jobs
+from ..report.speed import Speeds, block_of, speed_block, speeds_from_csv, with_block
 from ..report.text import REPORT_FILES, report_files
 from .common import BACKEND_HELP, argument_type, frame_count, parse_size
 from .progress import RoundPace, describe_left
@@ -68,8 +70,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--frames", type=frame_count(MAX_FRAMES), default=None, metavar="N",
                    help="most timed frames per view and configuration, median taken; each "
                         "is timed until the 95%% interval of its median is within +-5%% "
-                        "(at least 8 frames, then at most 0.2 s), in up to 10 rounds over the "
-                        "sweep (default: 60; with --quick a fixed 3, one round)")
+                        "(at least 8 frames, then at most 0.2 s; else marked 'did not "
+                        "settle'), in up to 10 rounds over the sweep (default: 60; with "
+                        "--quick a fixed 3, one round: indicative times)")
     p.add_argument("--jobs", type=frame_count(MAX_JOBS, "jobs"), default=None, metavar="N",
                    help="processes measuring the errors, one GL context each (default: 1; "
                         "a second one pays off only on a machine with idle cores); "
@@ -80,7 +83,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                    help=BACKEND_HELP)
     p.add_argument("--readme", metavar="PATH", default=None,
                    help="also rewrite the findings between the <!-- report:findings --> "
-                        "markers of this Markdown file (the project's README.md)")
+                        "markers of this Markdown file (the project's README.md), its "
+                        "speed sentence between <!-- report:speed --> markers if it has "
+                        "them, and the frame-time table between those markers of "
+                        "docs/speed.md beside it, if that exists: every speed figure "
+                        "from this run's report.csv")
     return p
 
 
@@ -158,21 +165,54 @@ def check_readme(text: str | None) -> Path | None:
     return path
 
 
-def readme_with(path: Path, findings: Sequence[str]) -> bytes:
-    """``path``'s text (read again now) with its findings block replaced, numbered."""
+def readme_with(path: Path, findings: Sequence[str], speeds: Speeds | None = None) -> bytes:
+    """``path``'s text (read again now) with its findings block replaced, numbered, and
+    its speed block (if it has one) by the speed sentence of ``speeds``."""
     body = _readme_text(path)
     head, rest = body.split(README_BEGIN, 1)
     _, tail = rest.split(README_END, 1)
     lines = "\n".join(f"{k}. {sentence}" for k, sentence in enumerate(findings, 1))
-    return f"{head}{README_BEGIN}\n{lines}\n{README_END}{tail}".encode()
+    body = f"{head}{README_BEGIN}\n{lines}\n{README_END}{tail}"
+    if speeds is not None and block_of(body) is not None:
+        body = with_block(body, f"{speed_words.sentence(speeds)} The table: [docs/speed.md]"
+                                "(docs/speed.md).")
+    return body.encode()
+
+
+#: The speed page the README links, beside it (its frame-time block is the report's).
+SPEED_DOC = Path("docs") / "speed.md"
+
+
+def check_speed_doc(readme: Path | None) -> Path | None:
+    """docs/speed.md beside ``readme`` where it exists with a frame-time block, checked
+    before the long run; None otherwise."""
+    if readme is None:
+        return None
+    path = readme.parent / SPEED_DOC
+    if not path.is_file():
+        return None
+    try:
+        text = read_input(path, MAX_README_BYTES).decode("utf-8")
+    except UnicodeDecodeError:
+        raise BumpdemoError(f"{path}: is not UTF-8 text; fix it or move it away") from None
+    if block_of(text) is None:
+        return None
+    check_output_file(path)
+    return path
+
+
+def speed_doc_with(path: Path, speeds: Speeds, source: str) -> bytes:
+    """docs/speed.md's text (read again now) with its frame-time block from ``speeds``."""
+    text = read_input(path, MAX_README_BYTES).decode("utf-8")
+    return with_block(text, speed_block(speeds, source)).encode()
 
 
 def frames_text(plan: Plan) -> str:
     """How the frames are timed, for the first progress line."""
     if plan.first_frames >= plan.frames:
-        return f"median of {plan.frames} frames in 1 round"
-    return (f"median of {plan.first_frames} to {plan.frames} frames (until stable) in up "
-            f"to {plan.rounds} rounds")
+        return f"median of {plan.frames} frames in 1 round (indicative times)"
+    return (f"median of {plan.first_frames} to {plan.frames} frames (until its 95% "
+            f"interval is within +-{100 * plan.tolerance:g}%) in up to {plan.rounds} rounds")
 
 
 def command_line(args: argparse.Namespace) -> str:
@@ -191,10 +231,12 @@ def run(args: argparse.Namespace) -> int:
     """Measure, then write the outputs. Returns 0; raises BumpdemoError on bad input."""
     out = check_out_dir(args.out)  # every target checked before measuring
     readme = check_readme(args.readme)
+    speed_doc = check_speed_doc(readme)
     # The README is read and rewritten on purpose; it must not be one of the report's
     # own files (then one write would undo the other).
     refuse_overwriting_inputs([out / name for name in (*REPORT_FILES, *HEATMAP_FILES)],
-                              [("README (--readme)", readme)])
+                              [("README (--readme)", readme),
+                               ("docs/speed.md beside the README", speed_doc)])
     plan = make_plan(quick=args.quick, size=args.size, frames=args.frames)
     width = max(len(c.name) for c in plan.configs)
     jobs = args.jobs or default_jobs()
@@ -233,8 +275,13 @@ def run(args: argparse.Namespace) -> int:
     files, findings, plot_missing = report_files(report, command_line(args), plots)
     files, findings = with_where(files, findings, where)
     targets = {out / name: data for name, data in files.items()}
+    speeds = speeds_from_csv(files["report.csv"].decode())  # every speed figure: this CSV
     if readme is not None:
-        targets[check_output_file(readme)] = readme_with(readme, findings)
+        targets[check_output_file(readme)] = readme_with(readme, findings, speeds)
+    if speed_doc is not None:
+        source = os.path.relpath(out / "report.csv", speed_doc.parent.parent)
+        targets[check_output_file(speed_doc)] = speed_doc_with(
+            speed_doc, speeds, Path(source).as_posix())
     paths = write_files(targets, make_folders=[out])
     m = report.machine
     print(f"bumpdemo report: done in {time.perf_counter() - started:.1f} s on "

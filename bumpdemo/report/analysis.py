@@ -43,6 +43,7 @@ from .cases import (
     tessellation_sweep,
 )
 from .measure import Measurement, Report
+from .speed import speed_sentence
 
 #: Techniques outside the Pareto front (docs/report/method.md).
 NOT_ON_FRONT = frozenset({"reference", "wireframe"})
@@ -246,17 +247,16 @@ def techniques_finding(rows: Rows) -> str:
     """The techniques against the exact torus, and how much of dot3's error is the mesh's."""
     report = rows.report
     dot3, emboss, textured = rows(DOT3), rows(EMBOSS), rows(TEXTURED)
-    ref, perpixel = rows(REFERENCE), rows(PERPIXEL)
+    perpixel = rows(PERPIXEL)
+    rows(REFERENCE)  # the speed sentence quotes it: raises MissingRow, naming it
     return (
         f"Against the exact, ray-cast torus and averaged over {len(report.plan.views)} "
         f"views, GeForce3 Dot3 has {_times(dot3.rmse, emboss.rmse)} error than three-pass "
         f"emboss (RMSE {dot3.rmse:.1f} vs {emboss.rmse:.1f} 8-bit levels; textured without "
         f"bumps {textured.rmse:.1f}), but the exact formula per pixel on the same 64×32 "
         f"mesh (`perpixel`) already scores {perpixel.rmse:.2f}: the mesh's faceting is "
-        f"{perpixel.rmse / dot3.rmse:.0%} of Dot3's error. Frame times: Dot3 "
-        f"{dot3.frame_ms:.1f}, emboss {emboss.frame_ms:.1f}, perpixel "
-        f"{perpixel.frame_ms:.1f} ms, the ray-cast reference {ref.frame_ms:.1f} ms on "
-        f"{report.machine.get('gl_renderer', 'this GL')}."
+        f"{perpixel.rmse / dot3.rmse:.0%} of Dot3's error. "
+        + speed_sentence(report, rows.summaries)  # the figures of README and docs/speed.md
     )
 
 
@@ -320,17 +320,20 @@ def sweep_finding(rows: Rows) -> str:
                          "a technique of SWEEP_TECHNIQUES in bumpdemo/report/cases.py), "
                          "and this report has none")
     first, last = mesh_of(lines[0].points[0]), mesh_of(lines[0].points[-1])
+    indicative = rows.report.plan.indicative  # a quick run's times: speed left out
 
     def knee(line: SweepLine) -> str:
         if line.knee is None:
             finest = line.points[-1]
             return (f"{line.technique} is still mesh-limited at {last} (its last "
                     f"refinement, from {mesh_of(line.points[-2])}, still lowered RMSE "
-                    f"by {line.last_gain:.0%}, to {finest.rmse:.2f} at "
-                    f"{finest.frame_ms:.1f} ms; {first}: {line.points[0].rmse:.1f})")
+                    f"by {line.last_gain:.0%}, to {finest.rmse:.2f}"
+                    + ("" if indicative else f" at {finest.frame_ms:.1f} ms")
+                    + f"; {first}: {line.points[0].rmse:.1f})")
         return (f"{line.technique} stops at {mesh_of(line.knee)} (RMSE "
-                f"{line.knee.rmse:.2f}, {line.knee.frame_ms:.1f} ms; {first}: "
-                f"{line.points[0].rmse:.1f})")
+                f"{line.knee.rmse:.2f}"
+                + ("" if indicative else f", {line.knee.frame_ms:.1f} ms")
+                + f"; {first}: {line.points[0].rmse:.1f})")
 
     return (f"Over tori of {first} to {last} quads, refining the mesh helps each "
             f"technique until its error is within {MESH_LIMITED:.0%} of its {last} "

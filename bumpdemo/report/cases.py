@@ -15,6 +15,7 @@ from typing import Any
 from ..errors import BumpdemoError
 from ..scene import Scene
 from ..techniques import technique_names
+from .timing import Rule
 
 #: The scene every view starts from (docs/report/method.md says why shininess 32).
 BASE = Scene(heightfield="bricks", shininess=32.0)
@@ -65,6 +66,12 @@ class Config:
         """What the technique is asked to draw on ``view``."""
         return self.reference_scene(view).replace(**self.candidate_only)
 
+    def setup(self, view: View) -> tuple[str, Scene]:
+        """What is drawn on ``view``, so what is timed: the technique and its scene. Rows
+        of one setup draw the same frames; a run times them once (``cube=64`` and the
+        sweep's ``mesh=64x32`` of dot3 are one setup)."""
+        return self.technique, self.candidate_scene(view)
+
     def settings_text(self) -> str:
         """``key=value;...`` of every setting, for the CSV (machine-checkable)."""
         merged = {**self.settings, **{f"candidate.{k}": v for k, v in
@@ -95,9 +102,11 @@ CUBE_SIZES = (8, 16, 32, 64, 128, 256, 512)
 QUICK_CUBE_SIZES = (8, 64, 256)
 EMBOSS_STRENGTHS = (0.005, 0.01, 0.02, 0.04)
 QUICK_EMBOSS_STRENGTHS = (0.01, 0.04)
-#: (rings, sides) of the tessellation sweep; 64×32 is the Scene default.
+#: (rings, sides) of the tessellation sweep; 64×32 is the Scene default. The quick
+#: sweep keeps every mesh a main-table row of a sweep technique draws (16×8, 64×32):
+#: those rows are sweep points too, so every technique's line has the same meshes.
 SWEEP_MESHES = ((8, 4), (16, 8), (32, 16), (64, 32), (128, 64), (256, 128), (512, 256))
-QUICK_SWEEP_MESHES = ((8, 4), (32, 16), (128, 64))
+QUICK_SWEEP_MESHES = ((8, 4), (16, 8), (32, 16), (64, 32), (128, 64))
 #: The techniques of the tessellation sweep.
 SWEEP_TECHNIQUES = ("perpixel", "dot3", "emboss")
 #: The groups of rows that belong to the budget and the sweep, not the main table.
@@ -144,6 +153,7 @@ DOT3_GEFORCE256_9BIT = _dot3("geforce256 precision=geforce", "profile",
 DOT3_EXPONENT_8 = _dot3("geforce3 n=8", "specular exponent",
                         candidate_only={"shininess": 8.0})
 EMBOSS = _emboss("k=0.01", "strength", emboss_strength=0.01)  # the emboss baseline
+EMBOSS_MULTITEXTURE = _emboss("multitexture", "path", emboss_path="multitexture")
 
 
 def sweep(*, quick: bool) -> tuple[Config, ...]:
@@ -171,7 +181,7 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
     ]
     configs += [_emboss(f"k={k:g}", "strength", emboss_strength=k) for k in strengths]
     configs += [
-        _emboss("multitexture", "path", emboss_path="multitexture"),
+        EMBOSS_MULTITEXTURE,
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
     ]
     wanted = technique_names(where="in_report")
@@ -270,14 +280,14 @@ def views(*, quick: bool) -> tuple[View, ...]:
 class Plan:
     """What one report run renders, and how it times it.
 
-    Each (view, configuration) — a *case* — is timed until its median frame time is
-    stable (:mod:`.measure`, "Frame time"): at least ``min_frames`` frames, then more
-    until the ``confidence`` interval of the median lies within ±``tolerance`` of it,
-    but never more than ``frames`` frames nor (once ``min_frames`` are in) more than
-    ``case_seconds`` of timed frames. The frames are collected in up to ``rounds``
-    passes over the cases not yet stable, so that a slow phase of a shared machine
-    (another process running) spreads over every configuration instead of landing
-    on a few. ``min_frames`` 0 means ``frames``: a fixed count, no stopping rule.
+    Each (view, configuration) — a *case* — is timed by the :class:`~.timing.Rule` of
+    :attr:`rule`: at least ``min_frames`` frames, then more until the ``confidence``
+    interval of its median lies within ±``tolerance`` of it (the bound), but never more
+    than ``frames`` frames nor (once ``min_frames`` are in) more than ``case_seconds`` of
+    timed frames; a case that stops before its interval is within the bound is marked
+    as not settled. The frames are collected in up to ``rounds`` rounds over the cases
+    (docs/report/method.md). ``min_frames`` 0 means ``frames``: a fixed count, no
+    settling. ``quick``: the quick run, whose times are indicative only.
     """
 
     views: tuple[View, ...]
@@ -289,29 +299,36 @@ class Plan:
     tolerance: float = 0.05
     confidence: float = 0.95
     case_seconds: float = math.inf
+    quick: bool = False
+
+    @property
+    def rule(self) -> Rule:
+        return Rule(bound=self.tolerance, confidence=self.confidence,
+                    min_frames=self.min_frames, max_frames=self.frames,
+                    case_seconds=self.case_seconds, rounds=self.rounds)
+
+    @property
+    def indicative(self) -> bool:
+        """Whether the times only indicate: a quick run, or a fixed few frames per case
+        with no settling (no interval to judge them by)."""
+        return self.quick or self.rule.fixed
 
     @property
     def first_frames(self) -> int:
         """The frames every case gets in the first round (``min_frames``, at most ``frames``)."""
-        return min(self.frames, self.min_frames or self.frames)
+        return self.rule.first_frames
 
     def frames_in_round(self, round_index: int) -> int:
-        """How many frames a case not yet stable gets in round ``round_index`` (from 0):
-        ``min_frames`` in the first, the rest of ``frames`` spread over the others."""
-        if round_index == 0:
-            return self.first_frames
-        later = max(1, self.rounds - 1)
-        base, extra = divmod(self.frames - self.first_frames, later)
-        return base + (1 if round_index - 1 < extra else 0)
+        """How many frames a case still timed gets in round ``round_index`` (from 0)."""
+        return self.rule.frames_in_round(round_index)
 
 
 #: Full run: 384×384 keeps the far torus about 90 pixels wide, big enough for its
 #: mipmaps to show. Each case is timed until the 95 % confidence interval of its
-#: median is within ±5 %, with 8 to 60 frames and, once the first 8 are in, at most
-#: 0.2 s of timed frames: a case of 3 ms or less may take all 60, the ray-cast
-#: reference and the 512×256 meshes stop at 8. (On a loaded shared machine few cases
-#: reach ±5 %, so the time limit is what bounds the run; the CSV's ``frames`` column
-#: says where each case stopped.)
+#: median is within ±5 % (the bound), with 8 to 60 frames and, once the first 8 are
+#: in, at most 0.2 s of timed frames: a case of 3 ms or less may take all 60, the
+#: ray-cast reference and the 512×256 meshes stop at 8. A case that stops before its
+#: interval is within the bound is marked "did not settle" (CSV column ``settled``).
 FULL_SIZE, FULL_FRAMES, FULL_ROUNDS = (384, 384), 60, 10
 FULL_MIN_FRAMES, FULL_CASE_SECONDS, TOLERANCE, CONFIDENCE = 8, 0.2, 0.05, 0.95
 QUICK_SIZE, QUICK_FRAMES = (128, 128), 3
@@ -340,7 +357,7 @@ def plan(*, quick: bool, size: tuple[int, int] | None = None,
     size = check_size(size or (QUICK_SIZE if quick else FULL_SIZE))
     chosen = views(quick=quick), all_configs(quick=quick)
     if quick:
-        return Plan(*chosen, size, frames or QUICK_FRAMES)
+        return Plan(*chosen, size, frames or QUICK_FRAMES, quick=True)
     frames = frames or FULL_FRAMES
     first = min(FULL_MIN_FRAMES, frames)
     return Plan(*chosen, size, frames, rounds=min(FULL_ROUNDS, 1 + frames - first),

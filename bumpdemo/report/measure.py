@@ -31,8 +31,9 @@ from ..gl.scene_cache import SceneResources, release_all
 from ..maps.mipmaps import mip_level_shapes
 from ..rendering import Renderer
 from ..scene import Scene
-from .cases import Config, Plan, View
+from .cases import TEXTURED, Config, Plan, View
 from .stages import install as install_steps
+from .timing import Timing, time_cases
 
 #: Scene fields the ``reference`` technique does not read (it ray-casts the analytic
 #: torus, so the mesh's rings and sides too): reference renders of scenes that differ
@@ -62,6 +63,9 @@ class Measurement:
     pareto: bool = False
     #: Timed frames behind ``frame_ms`` (0: not recorded; "all" rows: the fewest of a view).
     frames: int = 0
+    #: How sure ``frame_ms`` is: interval, bound, settled, ratio to the floor (None: not
+    #: recorded); rows of one setup share one (:meth:`~.cases.Config.setup`).
+    timing: Timing | None = None
 
     @property
     def gl_bytes(self) -> int:
@@ -265,57 +269,6 @@ def frame_times_ms(renderer: Renderer, scene: Scene, technique: str, size: tuple
     return times
 
 
-@functools.cache
-def median_ranks(n: int, confidence: float) -> tuple[int, int] | None:
-    """The 1-based ranks (lo, hi) of the sorted sample whose interval holds the median of
-    the distribution with probability >= ``confidence``, the narrowest symmetric such
-    pair; None when ``n`` samples are too few (6 are needed for 95 %).
-
-    Distribution-free: the number of samples below the median is binomial(n, 1/2), so
-    [x_(k), x_(n+1-k)] misses it with probability 2·P(B <= k-1).
-    """
-    if n < 1:
-        return None
-    total = 2 ** n
-    below = 0  # P(B <= k-1) * 2**n
-    best = None
-    for k in range(1, n // 2 + 1):
-        below += math.comb(n, k - 1)
-        if 1 - 2 * below / total < confidence:
-            break
-        best = (k, n + 1 - k)
-    return best
-
-
-def median_interval(times: Sequence[float], confidence: float
-                    ) -> tuple[float, float] | None:
-    """The ``confidence`` interval of the median of ``times`` (:func:`median_ranks`)."""
-    ranks = median_ranks(len(times), confidence)
-    if ranks is None:
-        return None
-    ordered = sorted(times)
-    return ordered[ranks[0] - 1], ordered[ranks[1] - 1]
-
-
-def settled(times: Sequence[float], plan: Plan) -> bool:
-    """Whether a case's frame times are enough (the stopping rule of the module
-    docstring): ``plan.frames`` frames, or ``plan.case_seconds`` of them after the
-    first ``plan.min_frames``, or the median's interval within ±tolerance."""
-    n = len(times)
-    if n >= plan.frames:
-        return True
-    if n < plan.first_frames:
-        return False
-    if sum(times) >= plan.case_seconds * 1e3:
-        return True
-    interval = median_interval(times, plan.confidence)
-    if interval is None:
-        return False
-    median = float(np.median(times))
-    return (interval[0] >= median * (1 - plan.tolerance)
-            and interval[1] <= median * (1 + plan.tolerance))
-
-
 def reference_key(view: View, scene: Scene) -> tuple:
     """Identifies a reference picture: the view and every scene field it depends on."""
     return (view.name, tuple((f.name, repr(getattr(scene, f.name)))
@@ -335,8 +288,17 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
+def load_text() -> str:
+    """The machine's load averages over 1, 5 and 15 minutes ("?" where unknown)."""
+    try:
+        return " ".join(f"{v:.2f}" for v in os.getloadavg())
+    except (AttributeError, OSError):
+        return "?"
+
+
 def machine_info(renderer: Renderer) -> dict[str, str]:
-    """Where the times were measured: OS, CPU, Python and the GL implementation."""
+    """Where the times were measured: OS, CPU, Python and the GL implementation (the
+    load before and after timing is added by :func:`run_report`)."""
     info = renderer.ctx.info
     return {
         "platform": platform.platform(),
@@ -409,26 +371,53 @@ def using(renderer: Renderer | None, backend: str) -> AbstractContextManager[Ren
     return nullcontext(renderer) if renderer is not None else Renderer(backend=backend)
 
 
+def setups(plan: Plan) -> dict[Case, Case]:
+    """Each case's timed case: the first case of the plan with the same setup on the same
+    view (:meth:`~.cases.Config.setup`), itself where it is the first."""
+    first: dict[tuple, Case] = {}
+    out = {}
+    for ci, config in enumerate(plan.configs):
+        for vi, view in enumerate(plan.views):
+            out[ci, vi] = first.setdefault((vi, config.setup(view)), (ci, vi))
+    return out
+
+
+def floors(plan: Plan, timed: dict[Case, Case]) -> dict[Case, Case]:
+    """Each timed case's floor: the ``textured`` "no bumps" case of its view (none where
+    the plan has no such row)."""
+    floor = next((ci for ci, c in enumerate(plan.configs) if c.key == TEXTURED.key), None)
+    if floor is None:
+        return {}
+    return {case: timed[floor, case[1]] for case in set(timed.values())}
+
+
+def _named(plan: Plan, unit: Case, timing: Timing) -> Timing:
+    """``timing`` named by the row whose case was timed (the setup's first row)."""
+    return dataclasses.replace(timing, setup=plan.configs[unit[0]].name)
+
+
 def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None = None,
                on_round: RoundDone | None = None, jobs: int = 1,
                renderer: Renderer | None = None) -> Report:
     """Measure every configuration of ``plan`` on every view.
 
     Errors are measured first (with ``jobs`` > 1, in that many processes); frame times
-    are then collected in up to ``plan.rounds`` passes over the cases not yet stable
-    (docs/report/method.md). ``on_round(r, rounds, cases left)`` is called after each pass
-    that leaves cases to time; ``on_config(k, count, config, its results)`` as the
-    k-th configuration's numbers are complete (all its views stable). ``renderer``: draw
-    in this one (:func:`using`) instead of a new one on ``backend``.
+    are then collected in rounds (:func:`~.timing.time_cases`, docs/report/method.md),
+    each setup once, with the ``textured`` floor of each view timed in every round.
+    ``on_round(r, rounds, cases left)`` is called after each round that leaves cases to
+    time; ``on_config(k, count, config, its results)`` as the k-th configuration's
+    numbers are complete. ``renderer``: draw in this one (:func:`using`) instead of a
+    new one on ``backend``.
     """
     cases = [(ci, vi) for ci in range(len(plan.configs)) for vi in range(len(plan.views))]
     shares = _shares(cases, jobs) if jobs > 1 and len(cases) > 1 else [cases]
-    times: dict[Case, list[float]] = {case: [] for case in cases}
+    timed_as = setups(plan)
+    units = list(dict.fromkeys(timed_as.values()))
     acc: dict[Case, Measurement] = {}
-    results: dict[Case, Measurement] = {}
     with using(renderer, backend) as renderer, keeping_every_slot(renderer.resources):
         install_steps(renderer)
         machine = machine_info(renderer)
+        machine["load_before"] = load_text()
         references: dict[tuple, Capture] = {}
         if len(shares) > 1:
             _quiet_resource_tracker()
@@ -446,42 +435,66 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
                 _end_workers(pool)
                 raise
             pool.shutdown()
-        pending = cases
-        finished = 0
+        fbo = renderer.framebuffer(plan.size)
+        scenes = {u: plan.configs[u[0]].candidate_scene(plan.views[u[1]]) for u in units}
         drawn_here: set[Case] = set()  # drawn in this process (errors may come from workers)
-        for round_index in range(plan.rounds):
-            frames = plan.frames_in_round(round_index)
-            previous = None  # the configuration of the case timed just before
-            for case in pending:
-                config, view = plan.configs[case[0]], plan.views[case[1]]
-                fresh = case not in acc
-                if fresh:  # its capture is its warm-up frame
+        previous: list[int | None] = [None]  # the configuration drawn just before
+
+        def draw(unit: Case) -> None:
+            renderer.draw(scenes[unit], plan.configs[unit[0]].technique, fbo, plan.size)
+            renderer.ctx.finish()
+
+        def begin(unit: Case) -> None:
+            """The untimed frame before a run of ``unit``'s frames: its capture the first
+            time (the error), else a warm-up where the frame before drew another
+            configuration (docs/report/method.md)."""
+            if unit not in acc:
+                acc[unit] = _case_accuracy(renderer, plan, references, unit)
+            elif unit not in drawn_here or previous[0] != unit[0]:
+                draw(unit)
+            drawn_here.add(unit)
+            previous[0] = unit[0]
+
+        timings: dict[Case, Timing] = {}
+        reported: list[int] = []
+
+        def result(case: Case) -> Measurement:
+            unit = timed_as[case]
+            if case not in acc:  # a row that shares its setup: the same error where its
+                config, view = plan.configs[case[0]], plan.views[case[1]]  # target agrees
+                if config.reference_scene(view) == plan.configs[unit[0]].reference_scene(view):
+                    acc[case] = dataclasses.replace(acc[unit], config=config)
+                else:
                     acc[case] = _case_accuracy(renderer, plan, references, case)
-                warm_up = not fresh and (case not in drawn_here or previous != case[0])
-                times[case] += frame_times_ms(renderer, config.candidate_scene(view),
-                                              config.technique, plan.size, frames,
-                                              warm_up=warm_up)
-                drawn_here.add(case)
-                previous = case[0]
-            last = round_index == plan.rounds - 1
-            still = [case for case in pending if not (last or settled(times[case], plan))]
-            for case in pending:
-                if case not in still:
-                    results[case] = dataclasses.replace(
-                        acc[case], frame_ms=float(np.median(times[case])),
-                        frames=len(times[case]))
-            done_now = sorted({ci for ci, _ in pending} - {ci for ci, _ in still})
-            for ci in done_now:
-                finished += 1
+                    previous[0] = None  # the next timed case warms up again
+            t = timings[unit]
+            return dataclasses.replace(acc[case], frame_ms=t.median_ms, frames=t.frames,
+                                       timing=t)
+
+        def announce() -> None:
+            """``on_config`` for each configuration whose every case is timed now."""
+            for ci, config in enumerate(plan.configs):
+                views = range(len(plan.views))
+                if ci in reported or any(timed_as[ci, vi] not in timings for vi in views):
+                    continue
+                reported.append(ci)
                 if on_config is not None:
-                    on_config(finished, len(plan.configs), plan.configs[ci],
-                              [results[ci, vi] for vi in range(len(plan.views))])
-            pending = still
-            if not pending:
-                break
-            if on_round is not None:
-                on_round(round_index + 1, plan.rounds, len(pending))
-    return Report(plan, tuple(results[case] for case in cases), machine)
+                    on_config(len(reported), len(plan.configs), config,
+                              [result((ci, vi)) for vi in views])
+
+        def round_end(index: int, done: dict[Case, Timing], left: int) -> None:
+            timings.update({u: _named(plan, u, t) for u, t in done.items()})
+            if left and on_round is not None:
+                on_round(index + 1, plan.rounds, left)
+            announce()
+
+        got = time_cases(units, draw, plan.rule, floor_of=floors(plan, timed_as),
+                         begin=begin, on_round=round_end)
+        timings.update({u: _named(plan, u, t) for u, t in got.items()})
+        announce()
+        machine["load_after"] = load_text()
+        out = tuple(result(case) for case in cases)
+    return Report(plan, out, machine)
 
 
 #: The signals a terminal or a session sends the whole process group.

@@ -8,7 +8,9 @@ computes a figure (that is :mod:`.analysis`) or draws one (:mod:`.plots`).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,15 +20,36 @@ from .analysis import MESH_LIMITED, budget, findings, in_main_table, mesh, summa
 from .cases import Plan
 from .measure import Measurement, Report
 from .plots import BUDGET_PLOT, PLOT_NAME, SWEEP_PLOT, draw_plots, plot_jobs
+from .timing import Timing, mean_timing
 
 CSV_COLUMNS = ("view", "technique", "setting", "group", "settings", "rmse", "p99", "flip",
                "covered_px", "frame_ms", "texture_bytes", "buffer_bytes", "gl_bytes",
-               "pareto", "width", "height", "frames")
+               "pareto", "width", "height", "frames", "settled", "bound", "ms_low",
+               "ms_high", "floor_ratio", "ratio_low", "ratio_high", "timed_as", "times",
+               "gl_renderer", "load_before", "load_after")
+#: The ``times`` column: a quick run's times only indicate; a full run's settle.
+INDICATIVE, SETTLING = "indicative", "settling"
+
+
+def with_timings(summaries: Sequence[Measurement], results: Sequence[Measurement]
+                 ) -> list[Measurement]:
+    """``summaries`` with each configuration's timing: the mean of its views'
+    (:func:`~.timing.mean_timing`; left None where a view has none)."""
+    by_key: dict[tuple, list[Timing]] = {}
+    for r in results:
+        if r.timing is not None:
+            by_key.setdefault(r.config.key, []).append(r.timing)
+    counts: dict[tuple, int] = {}
+    for r in results:
+        counts[r.config.key] = counts.get(r.config.key, 0) + 1
+    return [dataclasses.replace(s, timing=mean_timing(by_key[s.config.key]))
+            if len(by_key.get(s.config.key, ())) == counts.get(s.config.key) else s
+            for s in summaries]
 
 
 # ---- CSV ----------------------------------------------------------------------------------
 def _num(value: float | None, digits: int) -> str:
-    return "" if value is None else f"{value:.{digits}f}"
+    return "" if value is None or math.isnan(value) else f"{value:.{digits}f}"
 
 
 def csv_text(report: Report, summaries: Sequence[Measurement]) -> str:
@@ -36,12 +59,20 @@ def csv_text(report: Report, summaries: Sequence[Measurement]) -> str:
     out = csv.writer(buf, lineterminator="\n")
     out.writerow(CSV_COLUMNS)
 
+    machine = report.machine
+    times = INDICATIVE if report.plan.indicative else SETTLING
+    where = [machine.get("gl_renderer", ""), machine.get("load_before", ""),
+             machine.get("load_after", "")]
+
     def row(m: Measurement, pareto: str) -> list[object]:
-        c = m.config
+        c, t = m.config, m.timing
+        timing: list[object] = ["", "", "", "", "", "", "", ""] if t is None else [
+            int(t.settled), f"{t.bound:g}", _num(t.low_ms, 4), _num(t.high_ms, 4),
+            _num(t.ratio, 4), _num(t.ratio_low, 4), _num(t.ratio_high, 4), t.setup]
         return [m.view, c.technique, c.label, c.group, c.settings_text(), _num(m.rmse, 4),
                 _num(m.p99, 2), _num(m.flip, 5), m.covered, _num(m.frame_ms, 4),
                 m.texture_bytes, m.buffer_bytes, m.gl_bytes, pareto, w, h,
-                m.frames or report.plan.frames]
+                m.frames or report.plan.frames, *timing, times, *where]
 
     for r in report.results:
         out.writerow(row(r, ""))
@@ -65,6 +96,10 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
     """The readable report (docs/report/method.md); ``plot``: link the PNG."""
     plan, m = report.plan, report.machine
     has_flip = any(s.flip is not None for s in summaries)
+    load = ""
+    if m.get("load_before"):
+        load = (f" Load average (1, 5, 15 min): {m['load_before']} before measuring, "
+                f"{m.get('load_after', '?')} after.")
     lines = [
         "# bumpdemo report: error against time",
         "",
@@ -72,8 +107,9 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
         f"{len(plan.views)} views at {plan.size[0]}×{plan.size[1]}, frame time the median "
         f"of {timing_text(plan)}.",
         "",
+        *([indicative_text(plan), ""] if plan.indicative else []),
         f"Machine: {m['platform']}, {m['cpu_count']} CPUs ({m['cpu']}), Python "
-        f"{m['python']}; GL: {m['gl_renderer']}, {m['gl_version']}. "
+        f"{m['python']}; GL: {m['gl_renderer']}, {m['gl_version']}.{load} "
         + ("A software rasteriser, running" if _software(m) else "The GPU runs")
         + " the register combiners as generated GLSL: the times rank the techniques on "
         "this machine, not on 2001 hardware.",
@@ -88,15 +124,18 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
         "Error in 8-bit levels against `reference` rendered with the same settings; "
         "**bold** rows are Pareto-optimal (no other approximation of the full look is "
         "both faster and more accurate; diffuse-target rows, measured against a "
-        "diffuse-only reference, are never on the front). × ref time: frame time "
-        "relative to the exact reference in the same run, steadier than the absolute "
-        "times when the machine is busy. GL memory: the textures and buffers the "
-        "technique reads.",
+        "diffuse-only reference, are never on the front). "
+        f"ms/frame{' (indicative)' if plan.indicative else ''}: the mean of the views' "
+        f"median frame times; interval: the mean of their {100 * plan.confidence:g} % "
+        "intervals; × floor: frame time over `textured no bumps` timed in the same "
+        "rounds, steadier than the milliseconds when the machine is busy; frames: the "
+        f"fewest of a view; settled: whether every view's interval came within "
+        f"±{100 * plan.tolerance:g} % (else how many did). GL memory: the textures and "
+        "buffers the technique reads.",
         "",
     ]
-    ref = next((s for s in summaries if s.config.technique == "reference"), None)
     header = ["setting", "axis", "RMSE", "P99", *(["FLIP"] if has_flip else []),
-              "ms/frame", *(["× ref time"] if ref else []), "GL MiB"]
+              "ms/frame", "interval", "× floor", "frames", "settled", "GL MiB"]
     main = [s for s in summaries if in_main_table(s.config)]
     order: list[str] = []
     for s in main:
@@ -108,10 +147,10 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
         for s in (s for s in main if s.config.technique == technique):
             cells = [s.config.label, s.config.group, f"{s.rmse:.2f}", f"{s.p99:.1f}",
                      *([f"{s.flip:.4f}" if s.flip is not None else ""] if has_flip else []),
-                     f"{s.frame_ms:.2f}",
-                     *([f"{s.frame_ms / ref.frame_ms:.2f}"] if ref else []), _mib(s.gl_bytes)]
+                     f"{s.frame_ms:.2f}", *timing_cells(s.timing, plan.indicative),
+                     _mib(s.gl_bytes)]
             if s.pareto:
-                cells = [f"**{c}**" for c in cells]
+                cells = [f"**{c}**" if c else c for c in cells]
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
     lines += budget_markdown(summaries, plot=plot)
@@ -124,8 +163,7 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
     for s in main:
         lines.append(f"| {s.config.name} | " + " | ".join(
             f"{per_view[(s.config.name, v)].rmse:.2f}" for v in view_names) + " |")
-    lines += [
-        "", "## Views", "",
+    lines += ["", *per_view_times(report, main), "## Views", "",
         *[f"- `{v.name}`: {v.description}" for v in plan.views],
         "", "## How it was measured", "",
         "- Reference: the `reference` technique — the analytic torus ray-cast per pixel, "
@@ -138,17 +176,74 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
         "channels; P99: the 99th percentile of each pixel's largest channel error."
         + (" FLIP: mean over covered pixels (flip_evaluator)." if has_flip else ""),
         "- Time: median wall time per frame, draw to `ctx.finish()`, the frames collected "
-        "in rounds over the whole sweep so that a busy phase of the machine hits every "
-        "configuration alike; a case's first frame (its error's capture) and the first "
-        "of each later round are not timed, so resource building and shader compilation "
-        "are excluded. Per-frame Python work (matrices, uniforms) is included. The CSV's "
-        "`frames` column says how many frames each median took.",
+        "in rounds over the whole sweep, every other round in reverse order, so that a "
+        "busy phase of the machine hits every configuration alike; the floor (`textured "
+        "no bumps`) is timed at the start and the end of every round, and each ratio "
+        "divides every frame by the floor's median of its round. Rows that draw the same "
+        "setup (technique and scene: `dot3 cube=64` and the sweep's `dot3 mesh=64x32`) "
+        "are timed once and share the numbers (CSV column `timed_as`). A case's first "
+        "frame (its error's capture) and the first after another configuration are not "
+        "timed, so resource building and shader compilation are excluded. Per-frame "
+        "Python work (matrices, uniforms) is included. The CSV has, per case, the frames, "
+        "the interval (`ms_low`, `ms_high`), the bound, `settled`, and the ratio to the "
+        "floor with its interval.",
         "- Memory: logical bytes of the textures (× full mip chain where mipmapped, × 6 "
         "for cube maps) and buffers the technique reads; framebuffer not counted.",
         "- `report.csv` has every number; rows with `view = all` are these means.",
         "",
     ]
     return "\n".join(lines)
+
+
+def _range(low: float, high: float) -> str:
+    return "–" if math.isnan(low) or math.isnan(high) else f"{low:.2f}–{high:.2f}"
+
+
+def timing_cells(t: Timing | None, indicative: bool = False) -> list[str]:
+    """The main table's interval, × floor, frames and settled cells of a timing."""
+    if t is None:
+        return ["", "", "", ""]
+    if indicative:
+        ratio = "" if math.isnan(t.ratio) else f"{t.ratio:.2f}"
+        return ["–", ratio, str(t.frames), "indicative"]
+    ratio = "" if math.isnan(t.ratio) else f"{t.ratio:.2f}"
+    if ratio and not math.isnan(t.ratio_low):
+        ratio += f" ({_range(t.ratio_low, t.ratio_high)})"
+    settled = ("yes" if t.settled else
+               f"did not settle ({t.settled_cases} of {t.cases})" if t.cases > 1 else
+               "did not settle")
+    return [_range(t.low_ms, t.high_ms), ratio, str(t.frames), settled]
+
+
+def per_view_times(report: Report, main: Sequence[Measurement]) -> list[str]:
+    """The frame time of every case of the main table: median, interval, frames, a
+    mark where it did not settle."""
+    names = [v.name for v in report.plan.views]
+    cells = {(r.config.key, r.view): r for r in report.results}
+    if any(r.timing is None for r in report.results):
+        return []
+    bound = f"±{100 * report.plan.tolerance:g} %"
+    out = ["## Frame time per view", "",
+           f"Median ms per frame, [its {100 * report.plan.confidence:g} % interval], "
+           f"frames timed; † did not settle (its interval is not within {bound}).", "",
+           "| configuration | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
+    for s in main:
+        row = []
+        for name in names:
+            t = cells[s.config.key, name].timing
+            assert t is not None
+            mark = "" if t.settled else " †"
+            row.append(f"{t.median_ms:.2f} [{_range(t.low_ms, t.high_ms)}] {t.frames}{mark}")
+        out.append(f"| {s.config.name} | " + " | ".join(row) + " |")
+    return [*out, ""]
+
+
+def indicative_text(plan: Plan) -> str:
+    """What a quick run's times are worth, said once above the tables."""
+    return (f"**Times are indicative only**: this run timed {timing_text(plan)}, too few "
+            f"frames for a {100 * plan.confidence:g} % interval, so no case settled; the "
+            "findings leave speed out or say so. Compare techniques' speed with a full "
+            "`bumpdemo report`.")
 
 
 def timing_text(plan: Plan) -> str:
@@ -159,9 +254,9 @@ def timing_text(plan: Plan) -> str:
     return (f"{plan.first_frames} to {plan.frames} frames per case, collected in up to "
             f"{plan.rounds} rounds over the sweep: each case is timed until the "
             f"{100 * plan.confidence:g} % confidence interval of its median (order "
-            f"statistics) is within ±{100 * plan.tolerance:g} % of it, or {plan.frames} "
-            f"frames, or {plan.case_seconds:g} s of timed frames after the first "
-            f"{plan.first_frames}")
+            f"statistics) is within the bound, ±{100 * plan.tolerance:g} % of it, or "
+            f"until {plan.frames} frames or {plan.case_seconds:g} s of timed frames after "
+            f"the first {plan.first_frames}, and then marked *did not settle*")
 
 
 def budget_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
@@ -193,7 +288,8 @@ def sweep_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
     if not lines_:
         return []
     out = ["## Tessellation sweep", "",
-           f"RMSE against `reference` and ms per frame (means over the views); **bold**: "
+           f"RMSE against `reference` and ms per frame (× floor) (means over the views); "
+           "a mesh that a main-table row draws too is that row's one measurement; **bold**: "
            f"the coarsest mesh within {MESH_LIMITED:.0%} of the technique's finest-mesh "
            "error, where it stops being limited by the mesh. A technique with no bold "
            f"mesh is still mesh-limited at the finest one: its last refinement still "
@@ -213,7 +309,9 @@ def sweep_markdown(summaries: Sequence[Measurement], plot: bool) -> list[str]:
                 cells += ["", ""]
                 continue
             mark = "**" if pt is line.knee else ""
-            cells += [f"{mark}{pt.rmse:.2f}{mark}", f"{pt.frame_ms:.2f}"]
+            ratio = "" if pt.timing is None or math.isnan(pt.timing.ratio) else \
+                f" ({pt.timing.ratio:.2f}×)"
+            cells += [f"{mark}{pt.rmse:.2f}{mark}", f"{pt.frame_ms:.2f}{ratio}"]
         out.append("| " + " | ".join(cells) + " |")
     return out + [""]
 
@@ -240,7 +338,7 @@ def report_files(report: Report, command: str,
     ``plots``: the PNGs of :func:`plot_jobs`, drawn elsewhere (None: drawn now). Without
     the error-vs-time plot (no matplotlib) no plot is written.
     """
-    summaries = summarise(report.results)
+    summaries = with_timings(summarise(report.results), report.results)
     sentences = findings(report, summaries)
     if plots is None:
         plots = draw_plots(plot_jobs(report))
