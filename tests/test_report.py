@@ -23,6 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from bumpdemo.cli.report import README_BEGIN, README_END
+from bumpdemo.report import speed
 from bumpdemo.report.analysis import (
     FINDINGS,
     budget,
@@ -53,10 +55,7 @@ from bumpdemo.report.measure import (
     error_stats,
     gl_memory,
     keeping_every_slot,
-    median_interval,
-    median_ranks,
     recording_slots,
-    settled,
     texture_bytes,
 )
 from bumpdemo.report.plots import budget_png, plot_png, sweep_png
@@ -80,8 +79,15 @@ def quick(tmp_path_factory: pytest.TempPathFactory, make_renderer
           ) -> tuple[Path, subprocess.CompletedProcess, list[dict[str, str]]]:
     with make_renderer():  # skip without GL (fail under CI=true)
         pass
-    out = tmp_path_factory.mktemp("report") / "nested" / "out"  # created by the command
-    proc = run_cli("report", "--quick", "--out", str(out))
+    base = tmp_path_factory.mktemp("report")
+    out = base / "nested" / "out"  # created by the command
+    # A README and its docs/speed.md with the report's blocks: --readme rewrites both.
+    (base / "docs").mkdir()
+    (base / "README.md").write_text(f"# x\n{README_BEGIN}\nold\n{README_END}\n"
+                                    f"{speed.BEGIN}\nold\n{speed.END}\n", encoding="utf-8")
+    (base / "docs" / "speed.md").write_text(f"# s\n{speed.BEGIN}\nold\n{speed.END}\nend\n",
+                                            encoding="utf-8")
+    proc = run_cli("report", "--quick", "--out", str(out), "--readme", str(base / "README.md"))
     assert proc.returncode == 0, proc.stderr
     with (out / "report.csv").open(newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -214,6 +220,53 @@ def test_quick_report_orderings(quick):
     assert mem["cube=256"] - mem["cube=8"] == 6 * (256**2 - 8**2) * 3
     assert int(_row(rows, "emboss", "k=0.01")["texture_bytes"]) < int(
         _row(rows, "dot3", "cube=8")["texture_bytes"])
+
+
+def test_quick_times_are_labelled_indicative(quick):
+    """A quick run's times are a median of 3 frames: every CSV row, report.md and the
+    findings say they only indicate, and the sweep finding leaves speed out."""
+    out, _, rows = quick
+    assert {r["times"] for r in rows} == {"indicative"}
+    assert all(r["settled"] == "0" and r["ms_low"] == "" for r in rows)
+    assert all(r["gl_renderer"] and re.fullmatch(r"(\d+\.\d\d ){2}\d+\.\d\d",
+                                                 r["load_before"]) for r in rows)
+    md = (out / "report.md").read_text()
+    assert "**Times are indicative only**" in md and "Load average (1, 5, 15 min)" in md
+    found = (out / "findings.md").read_text().split("\n\n")
+    assert "Indicative frame times (a quick run" in found[0]
+    sweep = next(f for f in found if f.startswith("Over tori"))
+    assert " ms" not in sweep
+
+
+def test_rows_of_one_setup_share_one_timing(quick):
+    """dot3 cube=64 and the sweep's dot3 mesh=64x32 draw the same frames: timed once,
+    both rows carry the very same numbers, and say whose they are."""
+    _, _, rows = quick
+    columns = ("frame_ms", "frames", "settled", "ms_low", "ms_high", "floor_ratio",
+               "ratio_low", "ratio_high", "timed_as", "rmse", "p99")
+    for view in [v.name for v in views(quick=True)] + ["all"]:
+        for main, sweep_row in ((("dot3", "cube=64"), ("dot3", "mesh=64x32")),
+                                (("emboss", "k=0.01"), ("emboss", "mesh=64x32"))):
+            a, b = _row(rows, *main, view), _row(rows, *sweep_row, view)
+            assert [a[c] for c in columns] == [b[c] for c in columns], (main, view)
+            assert b["timed_as"] == " ".join(main)
+    floor = [r for r in rows if (r["technique"], r["setting"]) == ("textured", "no bumps")]
+    assert all(r["floor_ratio"] == "1.0000" for r in floor)
+
+
+def test_every_speed_figure_is_the_csvs(quick):
+    """The findings, the README's speed sentence and docs/speed.md's table: one CSV."""
+    out, _, _ = quick
+    speeds = speed.speeds_from_csv((out / "report.csv").read_text())
+    said = speed.sentence(speeds)
+    assert said in (out / "findings.md").read_text().split("\n\n")[0]
+    readme = (out.parent.parent / "README.md").read_text()
+    assert speed.block_of(readme) == f"{said} The table: [docs/speed.md](docs/speed.md)."
+    assert "1. Against the exact" in readme  # the findings block too
+    doc = (out.parent.parent / "docs" / "speed.md").read_text()
+    assert speed.block_of(doc) == speed.speed_block(speeds, "nested/out/report.csv")
+    assert doc.startswith("# s\n") and doc.endswith("\nend\n")
+    assert "dot3 costs" in said and "indicative only" in speed.block_of(doc)
 
 
 # ---- CLI errors (no GL needed: they happen before any rendering) --------------------------
@@ -371,37 +424,18 @@ def test_errors_are_the_same_in_a_worker_process_and_frames_stop_when_stable(ren
         assert 6 <= r[6] <= 30 and r[7] > 0
 
 
-def test_median_ranks_against_the_binomial_by_brute_force():
-    from itertools import product
-
-    for n in range(1, 13):
-        ranks = median_ranks(n, 0.95)
-        # P(the median of a continuous distribution lies in [x_(lo), x_(hi)]): count the
-        # sign patterns (each sample below or above the median, 2**n equally likely).
-        def cover(lo: int, hi: int, n: int = n) -> float:
-            hits = sum(1 for signs in product((0, 1), repeat=n) if lo <= sum(signs) < hi)
-            return hits / 2 ** n
-
-        if n < 6:
-            assert ranks is None, n  # even [min, max] covers only 1 - 2/2**n < 95 %
-            continue
-        lo, hi = ranks
-        assert lo + hi == n + 1 and cover(lo, hi) >= 0.95
-        assert lo + 1 > hi - 1 or cover(lo + 1, hi - 1) < 0.95  # the narrowest such
-    assert median_interval([5.0, 1.0, 4.0, 2.0, 3.0, 6.0], 0.95) == (1.0, 6.0)
-
-
-def test_settled_stops_on_a_steady_median_the_frame_cap_or_the_time_cap():
+def test_plan_rule_and_rounds():
+    """The plan's timing rule (tested on a synthetic clock in test_report_timing.py)."""
     p = Plan((), (), (8, 8), 20, rounds=4, min_frames=6, tolerance=0.05, case_seconds=1.0)
-    assert not settled([1.0] * 5, p)  # fewer than min_frames
-    assert settled([1.0, 1.01, 0.99, 1.0, 1.02, 0.98], p)  # interval within ±5 %
-    noisy = [1.0, 2.0, 1.0, 3.0, 1.0, 2.5]
-    assert not settled(noisy, p)
-    assert settled(noisy * 4, p)  # 24 >= 20 frames
-    assert settled([400.0, 100.0, 300.0, 100.0, 200.0, 500.0], p)  # 1.6 s >= 1 s
+    rule = p.rule
+    assert (rule.bound, rule.min_frames, rule.max_frames, rule.case_seconds, rule.rounds) == (
+        0.05, 6, 20, 1.0, 4)
     assert [p.frames_in_round(i) for i in range(4)] == [6, 5, 5, 4]
+    assert not p.indicative
     fixed = plan(quick=True)
     assert fixed.first_frames == fixed.frames == 3 and fixed.rounds == 1
+    assert fixed.indicative and fixed.rule.fixed
+    assert not plan(quick=False).indicative
 
 
 def test_keeping_every_slot_builds_each_value_once_and_releases_them(renderer):
@@ -430,6 +464,39 @@ def test_keeping_every_slot_builds_each_value_once_and_releases_them(renderer):
         assert all(h.released == 0 for h in built)
     assert "slot" not in vars(resources) and "test:cube" not in resources.filled()
     assert [h.released for h in built] == [1, 1]  # each released once, at the end
+
+
+def test_one_setup_is_timed_once_and_the_floor_is_textured():
+    """The full plan: only the sweep's 64×32 rows of dot3 and emboss draw what a main
+    row draws; every timed case's floor is `textured no bumps` on its view."""
+    from bumpdemo.report.measure import floors, setups
+
+    p = plan(quick=False)
+    timed = setups(p)
+    names = {(p.configs[c[0]].name, p.configs[t[0]].name) for c, t in timed.items() if c != t}
+    assert names == {("dot3 mesh=64x32", "dot3 cube=64"), ("emboss mesh=64x32", "emboss k=0.01")}
+    assert len(set(timed.values())) == (len(p.configs) - 2) * len(p.views)
+    floor_of = floors(p, timed)
+    assert set(floor_of) == set(timed.values())
+    assert all(p.configs[f[0]].name == "textured no bumps" and f[1] == c[1]
+               for c, f in floor_of.items())
+
+
+@pytest.mark.parametrize("quick", [True, False], ids=["quick", "full"])
+def test_the_sweep_is_the_runs_with_the_same_meshes_for_every_technique(quick):
+    """The sweep's lines hold exactly this run's sweep meshes, the same for every
+    technique: a main-table row joins a line only as the setup it draws."""
+    from bumpdemo.report.analysis import SWEEP_KEYS
+    from bumpdemo.report.cases import QUICK_SWEEP_MESHES, SWEEP_MESHES
+
+    configs = plan(quick=quick).configs
+    assert {c.key for c in configs} & SWEEP_KEYS == {c.key for c in tessellation_sweep(
+        quick=quick)}
+    lines = tessellation(summarise(_synthetic_report(quick).results))
+    meshes = QUICK_SWEEP_MESHES if quick else SWEEP_MESHES
+    assert len(lines) == 3
+    assert all([(int(p.config.settings.get("rings", 64)), int(p.config.settings.get(
+        "sides", 32))) for p in line.points] == list(meshes) for line in lines)
 
 
 def test_config_scenes():

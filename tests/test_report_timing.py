@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import statistics
+import sys
 from collections import Counter
 from collections.abc import Callable
 from itertools import product
@@ -208,3 +209,62 @@ def test_median_ranks_against_the_binomial_by_brute_force():
         assert lo + hi == n + 1 and cover(lo, hi) >= 0.95
         assert lo + 1 > hi - 1 or cover(lo + 1, hi - 1) < 0.95  # the narrowest such
     assert median_interval([5.0, 1.0, 4.0, 2.0, 3.0, 6.0], 0.95) == (1.0, 6.0)
+
+
+# ---- two runs compared (tools/compare_report_runs.py), on CSVs the report writes ------------
+def _tool():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "tools" / "compare_report_runs.py"
+    spec = importlib.util.spec_from_file_location("compare_report_runs", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+def _run_csv(ratios: dict[str, tuple[float, float, float, bool]]) -> str:
+    """A report CSV (text.csv_text) of one view whose configurations have these
+    (ratio, low, high, settled) to the floor; the floor is `textured no bumps`."""
+    from bumpdemo.report.cases import TEXTURED, Config, Plan, View
+    from bumpdemo.report.measure import Measurement, Report
+    from bumpdemo.report.text import csv_text
+
+    view = View("front", "f")
+    configs = {name: Config("dot3", name, "g", {"cube_size": 8 * (k + 1)})
+               for k, name in enumerate(ratios)}
+    results = [Measurement("front", TEXTURED, 1.0, 1.0, None, 1, 2.0, 0, 0, frames=8,
+                           timing=Timing(2.0, 1.9, 2.1, 8, 1, 0.05, 0.95, 1.0, 1.0, 1.0,
+                                         setup=TEXTURED.name))]
+    for name, (ratio, low, high, ok) in ratios.items():
+        results.append(Measurement(
+            "front", configs[name], 1.0, 1.0, None, 1, 2 * ratio, 0, 0, frames=8,
+            timing=Timing(2 * ratio, 2 * low, 2 * high, 8, int(ok), 0.05, 0.95, ratio, low,
+                          high, setup=configs[name].name)))
+    plan = Plan((view,), (TEXTURED, *configs.values()), (64, 64), 60, rounds=10,
+                min_frames=8)
+    report = Report(plan, tuple(results), {"gl_renderer": "fake", "load_before": "0 0 0",
+                                           "load_after": "0 0 0"})
+    return csv_text(report, [])
+
+
+def test_compare_report_runs_counts_the_settled_cases_that_agree(tmp_path, capsys):
+    tool = _tool()
+    a = tmp_path / "a.csv"
+    b = tmp_path / "b.csv"
+    a.write_text(_run_csv({"same": (2.0, 1.9, 2.1, True), "near": (3.0, 2.8, 3.2, True),
+                           "off": (4.0, 3.9, 4.1, True), "loose": (5.0, 4.0, 6.0, False)}))
+    b.write_text(_run_csv({"same": (2.0, 1.9, 2.1, True), "near": (3.3, 3.15, 3.45, True),
+                           "off": (4.5, 4.3, 4.7, True), "loose": (9.0, 8.0, 10.0, True)}))
+    assert tool.main([str(a), str(b), "--target", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "2 of 3 cases settled in both runs agree" in out and "66.7%" in out
+    assert "disagree: dot3 off on front: 4.000 [3.900, 4.100] vs 4.500" in out
+    assert "1 cases not settled in one run or both" in out  # "loose"; the floor is left out
+    assert tool.main([str(a), str(b)]) == 1  # 67 % is below the default 90 %
+    capsys.readouterr()
+    old = tmp_path / "old.csv"
+    old.write_text("view,technique,setting,frame_ms\nfront,dot3,x,1.0\n")
+    assert tool.main([str(a), str(old)]) == 2
+    assert "ratio columns" in capsys.readouterr().err

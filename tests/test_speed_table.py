@@ -1,7 +1,8 @@
-"""The speed figures have their source: the block between docs/speed.md's
-``<!-- speed -->`` markers is exactly what ``benchmarks/speed_table.py`` writes from
-the run recorded in ``docs/speed.json``, it names the command, the date and the
-machine, and every number in it moves with the record. No benchmark is run here."""
+"""The speed figures have their source: docs/speed.md's start-up and map block is
+exactly what ``benchmarks/speed_table.py`` writes from ``docs/speed.json``, naming the
+command, date and machine, every number moving with the record; its frame-time block
+and README's speed sentence are exactly what the report writes from
+``docs/report/report.csv``. No benchmark is run here."""
 
 from __future__ import annotations
 
@@ -39,7 +40,7 @@ def test_block_names_command_date_and_machine(run):
     m = run["machine"]
     assert run["command"].startswith("python benchmarks/speed_table.py")
     for needle in (run["command"], run["date"], m["cpu"], f"{m['cores']} cores",
-                   m["gl_renderer"], "docs/speed.json"):
+                   "docs/speed.json"):
         assert needle in block, needle
     assert re.fullmatch(r"\d{4}-\d\d-\d\d", run["date"])
 
@@ -49,34 +50,54 @@ def _numbers(text: str) -> list[str]:
 
 
 def test_every_figure_moves_with_the_record(run):
-    """Double every measured millisecond but the floors' and the milliseconds stay the
-    floors', every ratio against a floor doubles: no figure is typed in by hand."""
+    """Double the shot's and bumpdemo's map times and their ratios double, the floors'
+    milliseconds stay: no figure is typed in by hand."""
     block = speed_table.speed_markdown(run)
     changed = copy.deepcopy(run)
-    floors = {speed_table.FLAT, speed_table.THREE}
-    for label in changed["frame"]["ms"]:
-        if label not in floors:
-            changed["frame"]["ms"][label] *= 2
     changed["startup"]["shot_ms"] *= 2
     changed["maps"]["bumpdemo_ms"] *= 2
-    rows = {line.split("|")[1].strip(): line for line in block.splitlines()
-            if line.startswith("| ") and "---" not in line}
-    new_rows = {line.split("|")[1].strip(): line
-                for line in speed_table.speed_markdown(changed).splitlines()
-                if line.startswith("| ") and "---" not in line}
-    ms = run["frame"]["ms"]
-    for label, floor in speed_table.FRAME_CASES:
-        if label in floors:
-            continue
-        old_cells, new_cells = rows[label].split("|")[2:4], new_rows[label].split("|")[2:4]
-        assert float(old_cells[0]) == pytest.approx(ms[label] / ms[speed_table.FLAT], abs=0.006)
-        assert float(old_cells[1]) == pytest.approx(ms[label] / ms[floor], abs=0.006)
-        for old, new in zip(old_cells, new_cells, strict=True):
-            assert float(new) == pytest.approx(2 * float(old), abs=0.011)
-    # The only milliseconds are the floors', each beside its "floor:".
-    for found in re.finditer(r"([\d.]+) ms", block):
+    new = speed_table.speed_markdown(changed)
+    bold = [float(v) for v in re.findall(r"\*\*([\d.]+)×\*\*", block)]
+    new_bold = [float(v) for v in re.findall(r"\*\*([\d.]+)×\*\*", new)]
+    startup, maps = run["startup"], run["maps"]
+    assert bold == [pytest.approx(startup["shot_ms"] / startup["floor_ms"], abs=0.006),
+                    pytest.approx(maps["bumpdemo_ms"] / maps["simple_ms"], abs=0.006)]
+    assert new_bold == [pytest.approx(2 * v, abs=0.011) for v in bold]
+    for found in re.finditer(r"([\d.]+) ms", block):  # the only milliseconds: the floors'
         assert "floor: " in block[max(0, found.start() - 12):found.start()], found.group()
-    assert len(_numbers(block)) > 30
+    assert len(_numbers(block)) > 8
+
+
+REPORT_CSV = ROOT / "docs" / "report" / "report.csv"
+
+
+def test_frame_times_here_and_in_readme_are_the_report_csvs():
+    """docs/speed.md's frame-time block and README's speed sentence are what
+    ``bumpdemo report --readme README.md`` writes from docs/report/report.csv."""
+    from bumpdemo.report import speed
+
+    speeds = speed.speeds_from_csv(REPORT_CSV.read_text(encoding="utf-8"))
+    doc = README.read_text(encoding="utf-8")
+    assert speed.block_of(doc) == speed.speed_block(speeds, "docs/report/report.csv"), (
+        "docs/speed.md's frame times differ from docs/report/report.csv: rerun `bumpdemo "
+        "report --out docs/report --readme README.md` (or `python benchmarks/speed_table.py "
+        "--from-report docs/report/report.csv --doc docs/speed.md`)")
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert speed.block_of(readme) == (f"{speed.sentence(speeds)} The table: "
+                                      "[docs/speed.md](docs/speed.md).")
+    assert speed_table.report_block(REPORT_CSV) == speed.block_of(doc)
+
+
+def test_from_report_writes_the_frame_block(tmp_path, capsys):
+    from bumpdemo.report import speed
+
+    doc = tmp_path / "speed.md"
+    doc.write_text(f"top\n{speed.BEGIN}\nold\n{speed.END}\n{speed_table.BEGIN}\nkept\n"
+                   f"{speed_table.END}\n", encoding="utf-8")
+    assert speed_table.main(["--from-report", str(REPORT_CSV), "--doc", str(doc)]) == 0
+    text = doc.read_text(encoding="utf-8")
+    assert speed.block_of(text) == speed_table.report_block(REPORT_CSV)
+    assert speed_table.readme_block(text) == "kept"
 
 
 def test_readme_with_replaces_only_the_block():
