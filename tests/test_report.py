@@ -59,7 +59,13 @@ from bumpdemo.report.measure import (
     texture_bytes,
 )
 from bumpdemo.report.plots import budget_png, plot_png, sweep_png
-from bumpdemo.report.text import CSV_COLUMNS, csv_text, markdown_text, write_report
+from bumpdemo.report.text import (
+    CSV_COLUMNS,
+    csv_text,
+    markdown_text,
+    with_timings,
+    write_report,
+)
 from bumpdemo.techniques import TECHNIQUES
 from tests.helpers import run_bumpdemo, run_process
 
@@ -227,7 +233,10 @@ def test_quick_times_are_labelled_indicative(quick):
     findings say they only indicate, and the sweep finding leaves speed out."""
     out, _, rows = quick
     assert {r["times"] for r in rows} == {"indicative"}
-    assert all(r["settled"] == "0" and r["ms_low"] == "" for r in rows)
+    # 3 frames: no interval, nothing settles (the floor, timed between every segment of
+    # the round, has more frames).
+    assert all(r["settled"] == "0" and r["ms_low"] == "" for r in rows
+               if r["timed_as"] != "textured no bumps")
     assert all(r["gl_renderer"] and re.fullmatch(r"(\d+\.\d\d ){2}\d+\.\d\d",
                                                  r["load_before"]) for r in rows)
     md = (out / "report.md").read_text()
@@ -544,6 +553,35 @@ def test_summaries_csv_and_markdown_agree():
             if line.startswith("| **")}
     assert bold == {label for _, label in front}
     assert "1. One." in md and "fake GL" in md
+
+
+def test_markdown_states_the_bound_and_marks_what_did_not_settle():
+    """A full run's report.md: the bound in its method line, each row's interval, ratio
+    to the floor, frames and settled mark; a case that did not settle marked †."""
+    import dataclasses
+
+    from bumpdemo.report.timing import Timing
+
+    report = _synthetic_report()
+    full = dataclasses.replace(report.plan, frames=60, rounds=10, min_frames=8,
+                               case_seconds=0.2)
+    results = tuple(dataclasses.replace(r, frames=8, timing=Timing(
+        r.frame_ms, 0.9 * r.frame_ms, 1.1 * r.frame_ms, 8, int(r.view == "far"), 0.05,
+        0.95, r.frame_ms / 2, r.frame_ms / 2.2, r.frame_ms / 1.8, setup=r.config.name))
+        for r in report.results)
+    report = dataclasses.replace(report, plan=full, results=results)
+    summaries = with_timings(summarise(report.results), report.results)
+    md = markdown_text(report, summaries, "bumpdemo report", ["One."])
+    assert "within the bound, ±5 % of it" in md and "marked *did not settle*" in md
+    assert "indicative" not in md.lower()
+    dot3 = next(line for line in md.splitlines() if line.startswith("| cube=64 |"))
+    ms = next(s for s in summaries if s.config.name == "dot3 cube=64").frame_ms
+    cells = [c.strip() for c in dot3.split("|")[1:-1]]
+    assert cells[4:9] == [f"{ms:.2f}", f"{0.9 * ms:.2f}–{1.1 * ms:.2f}",
+                          f"{ms / 2:.2f} ({ms / 2.2:.2f}–{ms / 1.8:.2f})", "8",
+                          "did not settle (1 of 2)"]
+    assert "## Frame time per view" in md and " 8 †" in md
+    assert "dot3 mesh=64x32 (timed as" not in md  # synthetic rows: each its own setup
 
 
 @pytest.mark.parametrize("quick", [True, False], ids=["quick", "full"])

@@ -122,6 +122,26 @@ def test_ratios_to_the_floor_of_the_same_rounds_survive_a_slower_machine():
     assert c.median_ms > 1.5 * COSTS["c"]  # its milliseconds did move
 
 
+def test_floor_runs_between_segments_follow_a_drift_inside_a_round():
+    """A machine slowing steadily (2.3× over the round): every case costs twice the
+    floor. With the floor timed between every case (segment 1), each ratio sees the
+    floor's frames around its own and stays 2; with the floor only at the round's two
+    ends, the first and last cases are far off."""
+    names = [f"c{k}" for k in range(8)]
+
+    def run(segment: int) -> dict[str, Timing]:
+        gpu = FakeGPU(lambda case, now, k: (1.0 if case == "floor" else 2.0) * (1 + 10 * now))
+        rule = Rule(min_frames=8, max_frames=8, rounds=1)
+        return time_cases(["floor", *names], gpu.draw, rule,
+                          floor_of={n: "floor" for n in names}, clock=gpu.clock,
+                          segment=segment)
+
+    near, ends = run(1), run(100)
+    assert all(near[n].ratio == pytest.approx(2.0, rel=0.03) for n in names)
+    assert ends[names[0]].ratio < 1.6 and ends[names[-1]].ratio > 2.4
+    assert near["floor"].frames == 4 * (len(names) + 1)  # half a case's frames per run
+
+
 def test_rounds_alternate_their_order_and_the_floor_brackets_each_round():
     """Round 0 forward, round 1 reversed; the floor's frames of each round come half
     before the other cases and half after them."""

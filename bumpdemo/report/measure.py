@@ -401,18 +401,19 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
                renderer: Renderer | None = None) -> Report:
     """Measure every configuration of ``plan`` on every view.
 
-    Errors are measured first (with ``jobs`` > 1, in that many processes); frame times
-    are then collected in rounds (:func:`~.timing.time_cases`, docs/report/method.md),
-    each setup once, with the ``textured`` floor of each view timed in every round.
+    Errors are measured first (with ``jobs`` > 1, in that many processes), each setup
+    once where its rows' references agree; frame times are then collected in rounds
+    (:func:`~.timing.time_cases`, docs/report/method.md), each setup once, with the
+    ``textured`` floor of each view timed between the segments of every round.
     ``on_round(r, rounds, cases left)`` is called after each round that leaves cases to
     time; ``on_config(k, count, config, its results)`` as the k-th configuration's
     numbers are complete. ``renderer``: draw in this one (:func:`using`) instead of a
     new one on ``backend``.
     """
     cases = [(ci, vi) for ci in range(len(plan.configs)) for vi in range(len(plan.views))]
-    shares = _shares(cases, jobs) if jobs > 1 and len(cases) > 1 else [cases]
     timed_as = setups(plan)
-    units = list(dict.fromkeys(timed_as.values()))
+    units = list(dict.fromkeys(timed_as.values()))  # the timed cases; the others share
+    shares = _shares(units, jobs) if jobs > 1 and len(units) > 1 else [units]
     acc: dict[Case, Measurement] = {}
     with using(renderer, backend) as renderer, keeping_every_slot(renderer.resources):
         install_steps(renderer)
@@ -435,9 +436,14 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
                 _end_workers(pool)
                 raise
             pool.shutdown()
+        else:
+            for case in units:
+                acc[case] = _case_accuracy(renderer, plan, references, case)
+        # Every texture and program the timed frames use is built now: the frames
+        # measure drawing only. Cases whose errors a worker measured were not drawn here.
+        drawn_here = set(shares[0])
         fbo = renderer.framebuffer(plan.size)
         scenes = {u: plan.configs[u[0]].candidate_scene(plan.views[u[1]]) for u in units}
-        drawn_here: set[Case] = set()  # drawn in this process (errors may come from workers)
         previous: list[int | None] = [None]  # the configuration drawn just before
 
         def draw(unit: Case) -> None:
@@ -445,12 +451,10 @@ def run_report(plan: Plan, backend: str = "auto", on_config: ConfigDone | None =
             renderer.ctx.finish()
 
         def begin(unit: Case) -> None:
-            """The untimed frame before a run of ``unit``'s frames: its capture the first
-            time (the error), else a warm-up where the frame before drew another
-            configuration (docs/report/method.md)."""
-            if unit not in acc:
-                acc[unit] = _case_accuracy(renderer, plan, references, unit)
-            elif unit not in drawn_here or previous[0] != unit[0]:
+            """The untimed frame before a run of ``unit``'s frames: a warm-up where the
+            frame before drew another configuration, or the case was never drawn in
+            this process (docs/report/method.md)."""
+            if unit not in drawn_here or previous[0] != unit[0]:
                 draw(unit)
             drawn_here.add(unit)
             previous[0] = unit[0]

@@ -163,7 +163,7 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
     for s in main:
         lines.append(f"| {s.config.name} | " + " | ".join(
             f"{per_view[(s.config.name, v)].rmse:.2f}" for v in view_names) + " |")
-    lines += ["", *per_view_times(report, main), "## Views", "",
+    lines += ["", *per_view_times(report, summaries), "## Views", "",
         *[f"- `{v.name}`: {v.description}" for v in plan.views],
         "", "## How it was measured", "",
         "- Reference: the `reference` technique — the analytic torus ray-cast per pixel, "
@@ -215,9 +215,9 @@ def timing_cells(t: Timing | None, indicative: bool = False) -> list[str]:
     return [_range(t.low_ms, t.high_ms), ratio, str(t.frames), settled]
 
 
-def per_view_times(report: Report, main: Sequence[Measurement]) -> list[str]:
-    """The frame time of every case of the main table: median, interval, frames, a
-    mark where it did not settle."""
+def per_view_times(report: Report, summaries: Sequence[Measurement]) -> list[str]:
+    """The frame time of every case: median, interval, frames, a mark where it did not
+    settle; a row that shares another's setup says whose numbers it has."""
     names = [v.name for v in report.plan.views]
     cells = {(r.config.key, r.view): r for r in report.results}
     if any(r.timing is None for r in report.results):
@@ -225,16 +225,19 @@ def per_view_times(report: Report, main: Sequence[Measurement]) -> list[str]:
     bound = f"±{100 * report.plan.tolerance:g} %"
     out = ["## Frame time per view", "",
            f"Median ms per frame, [its {100 * report.plan.confidence:g} % interval], "
-           f"frames timed; † did not settle (its interval is not within {bound}).", "",
+           f"frames timed; † did not settle (its interval is not within {bound}). Every "
+           "configuration: the main table's, the budget's steps, the sweep's.", "",
            "| configuration | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
-    for s in main:
+    for s in summaries:
         row = []
         for name in names:
             t = cells[s.config.key, name].timing
             assert t is not None
             mark = "" if t.settled else " †"
             row.append(f"{t.median_ms:.2f} [{_range(t.low_ms, t.high_ms)}] {t.frames}{mark}")
-        out.append(f"| {s.config.name} | " + " | ".join(row) + " |")
+        timed = cells[s.config.key, names[0]].timing
+        shared = f" (timed as {timed.setup})" if timed and timed.setup != s.config.name else ""
+        out.append(f"| {s.config.name}{shared} | " + " | ".join(row) + " |")
     return [*out, ""]
 
 

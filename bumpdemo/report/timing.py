@@ -144,11 +144,12 @@ def timing_of(times: Sequence[float], rule: Rule) -> Timing:
 
 def ratio_of(own: Sequence[Sequence[float]], floor: Sequence[Sequence[float]],
              confidence: float) -> tuple[float, float, float]:
-    """(ratio, low, high) of a case's frames to its floor's, both given per round (the
-    same rounds). Every frame of either is divided by the floor's median of its round, so
-    a machine that slows between rounds slows both alike; the ratio is the median of the
-    case's quotients over the median of the floor's, and its interval is the one their
-    two intervals allow (NaN: too few frames for one)."""
+    """(ratio, low, high) of a case's frames to its floor's, both given per piece (a run
+    of the case's frames, and the floor's frames around it). Every frame of either is
+    divided by the floor's median of its piece, so a machine that slows between pieces
+    slows both alike; the ratio is the median of the case's quotients over the median of
+    the floor's, and its interval is the one their two intervals allow (NaN: too few
+    frames for one)."""
     medians = [statistics.median(frames) for frames in floor]
     mine = [t / m for frames, m in zip(own, medians, strict=True) for t in frames]
     base = [t / m for frames, m in zip(floor, medians, strict=True) for t in frames]
@@ -183,80 +184,96 @@ def round_order(cases: Sequence[K], round_index: int) -> list[K]:
     return list(cases) if round_index % 2 == 0 else list(reversed(cases))
 
 
+#: Cases between two runs of the floor in a round (the report: four configurations
+#: of five views), so each case's floor frames are at most a few seconds from its own.
+SEGMENT = 20
+
+
 def time_cases(cases: Sequence[K], draw: Callable[[K], object], rule: Rule,
                floor_of: Mapping[K, K] | None = None,
                begin: Callable[[K], object] | None = None,
                clock: Callable[[], float] = time.perf_counter,
-               on_round: RoundEnd | None = None) -> dict[K, Timing]:
+               on_round: RoundEnd | None = None, segment: int = SEGMENT) -> dict[K, Timing]:
     """Time every case of ``cases``: ``draw(case)`` draws one frame (to the GPU's
     finish), timed by ``clock`` (seconds); ``begin(case)``, untimed, comes before each
     run of a case's frames (its warm-up).
 
     Each round times every case not yet stopped (:func:`stops`) for
     ``rule.frames_in_round`` frames, in :func:`round_order`. ``floor_of`` maps a case to
-    its floor case: the floors are timed in every round, half of their frames before the
-    other cases and half after, and each case's ratio is taken against its floor's frames
-    of the rounds the case was timed in. ``on_round(index, {case stopped in it: its
-    Timing}, cases still timed)`` is called after each round (the floors' timings come
-    with the return value only). Returns every case's :class:`Timing`.
+    its floor case: the floors are timed before the round's first case and after every
+    ``segment`` cases (half a case's frames each time), and each case's ratio is taken
+    against its floor's frames just before and just after its own, in every round it
+    was timed in. ``on_round(index, {case stopped in it: its Timing}, cases still
+    timed)`` is called after each round (the floors' timings come with the return value
+    only). Returns every case's :class:`Timing`.
     """
     floor_of = dict(floor_of or {})
     floors = list(dict.fromkeys(f for f in floor_of.values()))
     timed = [c for c in dict.fromkeys(cases) if c not in floors]
-    frames: dict[K, list[list[float]]] = {c: [] for c in (*timed, *floors)}
+    #: Per case, per round it was timed in: (its frames, its floor's frames around them).
+    pieces: dict[K, list[tuple[list[float], list[float]]]] = {c: [] for c in timed}
+    floor_frames: dict[K, list[float]] = {f: [] for f in floors}
 
-    def run(case: K, count: int) -> None:
+    def run(case: K, count: int) -> list[float]:
+        got: list[float] = []
         if count <= 0:
-            return
+            return got
         if begin is not None:
             begin(case)
-        got = frames[case][-1]
         for _ in range(count):
             start = clock()
             draw(case)
             got.append((clock() - start) * 1e3)
+        return got
+
+    def floor_run(count: int) -> dict[K, list[float]]:
+        slot = {f: run(f, count) for f in floors}
+        for f, got in slot.items():
+            floor_frames[f] += got
+        return slot
 
     out: dict[K, Timing] = {}
     pending = timed
     for round_index in range(max(1, rule.rounds)):
         count = rule.frames_in_round(round_index)
-        active_floors = floors if (pending or round_index == 0) else []
-        for case in (*pending, *active_floors):
-            frames[case].append([])
-        first = (count + 1) // 2
-        for case in active_floors:
-            run(case, first)
-        for case in round_order(pending, round_index):
-            run(case, count)
-        for case in reversed(active_floors):
-            run(case, count - first)
+        order = round_order(pending, round_index)
+        half = (count + 1) // 2
+        before = floor_run(half)
+        for start in range(0, max(1, len(order)), max(1, segment)):
+            chunk = order[start:start + max(1, segment)]
+            got = {case: run(case, count) for case in chunk}
+            after = floor_run(half)
+            for case, own in got.items():
+                floor = floor_of.get(case)
+                near = before.get(floor, []) + after.get(floor, []) if floor else []
+                pieces[case].append((own, near))
+            before = after
         last = round_index == max(1, rule.rounds) - 1
-        done = [c for c in pending if last or stops(_flat(frames[c]), rule)]
+        done = [c for c in pending if last or stops(_own(pieces[c]), rule)]
         for case in done:
-            out[case] = _timing(case, frames, floor_of, rule)
+            out[case] = _timing(pieces[case], rule)
         pending = [c for c in pending if c not in out]
         if on_round is not None:
             on_round(round_index, {c: out[c] for c in done}, len(pending))
         if not pending:
             break
-    for case in floors:
-        out[case] = _timing(case, frames, floor_of, rule)
+    for f in floors:
+        out[f] = dataclasses.replace(timing_of(floor_frames[f], rule), ratio=1.0,
+                                     ratio_low=1.0, ratio_high=1.0)
     return {c: out[c] for c in dict.fromkeys(cases)}
 
 
-def _flat(rounds: Sequence[Sequence[float]]) -> list[float]:
-    return [t for frames in rounds for t in frames]
+def _own(pieces: Sequence[tuple[Sequence[float], Sequence[float]]]) -> list[float]:
+    return [t for own, _ in pieces for t in own]
 
 
-def _timing(case: K, frames: Mapping[K, list[list[float]]], floor_of: Mapping[K, K],
-            rule: Rule) -> Timing:
-    """A case's timing, its ratio against its floor's frames of the same rounds (a case's
-    k-th round is the run's: every case is timed from the first round on)."""
-    own = frames[case]
-    floor = floor_of.get(case)
-    if floor is None:
-        return timing_of(_flat(own), rule)
-    ratio = (1.0, 1.0, 1.0) if floor == case else ratio_of(
-        own, frames[floor][:len(own)], rule.confidence)
-    return dataclasses.replace(timing_of(_flat(own), rule), ratio=ratio[0],
-                               ratio_low=ratio[1], ratio_high=ratio[2])
+def _timing(pieces: Sequence[tuple[list[float], list[float]]], rule: Rule) -> Timing:
+    """A case's timing and, where it has a floor, its ratio to the floor's frames timed
+    around its own."""
+    timing = timing_of(_own(pieces), rule)
+    if not all(near for _, near in pieces):
+        return timing
+    ratio = ratio_of([own for own, _ in pieces], [near for _, near in pieces],
+                     rule.confidence)
+    return dataclasses.replace(timing, ratio=ratio[0], ratio_low=ratio[1],
+                               ratio_high=ratio[2])
