@@ -284,6 +284,8 @@ def test_compare_report_runs_counts_the_settled_cases_that_agree(tmp_path, capsy
     assert "1 cases not settled in one run or both" in out  # "loose"; the floor is left out
     assert tool.main([str(a), str(b)]) == 1  # 67 % is below the default 90 %
     capsys.readouterr()
+    assert tool.main([str(a), str(b), "--unsettled-too"]) == 1
+    assert "2 of 4 cases with an interval in both runs" in capsys.readouterr().out
     old = tmp_path / "old.csv"
     old.write_text("view,technique,setting,frame_ms\nfront,dot3,x,1.0\n")
     assert tool.main([str(a), str(old)]) == 2

@@ -84,26 +84,33 @@ def agree(a: Case, b: Case) -> bool:
     return max(a.low, b.low) <= min(a.high, b.high)
 
 
-def compare(a: dict[tuple[str, str], Case], b: dict[tuple[str, str], Case]) -> Comparison:
+def compare(a: dict[tuple[str, str], Case], b: dict[tuple[str, str], Case],
+            unsettled_too: bool = False) -> Comparison:
+    """The settled cases of both runs compared (``unsettled_too``: every case with an
+    interval in both, a diagnosis when few settled)."""
     common = [k for k in a if k in b and not a[k].floor]
-    both = tuple((a[k], b[k]) for k in common if a[k].settled and b[k].settled
+    both = tuple((a[k], b[k]) for k in common
+                 if (unsettled_too or (a[k].settled and b[k].settled))
                  and not math.isnan(a[k].low) and not math.isnan(b[k].low))
     return Comparison(both, tuple(p for p in both if not agree(*p)),
                       len(common) - len(both), len(a.keys() ^ b.keys()))
 
 
-def report_text(c: Comparison, target: float) -> str:
+def report_text(c: Comparison, target: float, unsettled_too: bool = False) -> str:
+    which = "with an interval in both runs (settled or not)" if unsettled_too else \
+        "settled in both runs"
     lines = []
     if not c.both:
-        lines.append("no case settled in both runs: nothing to compare (a --quick run "
-                     "settles none)")
+        lines.append(f"no case {which}: nothing to compare (a --quick run settles none)")
     else:
         met = "meets" if c.share >= target else "misses"
-        lines.append(f"{len(c.both) - len(c.disagree)} of {len(c.both)} cases settled in "
-                     f"both runs agree on their ratio to the floor within their intervals: "
+        lines.append(f"{len(c.both) - len(c.disagree)} of {len(c.both)} cases {which} "
+                     f"agree on their ratio to the floor within their intervals: "
                      f"{c.share:.1%} ({met} the target {target:.0%})")
-    lines.append(f"not compared: {c.unsettled} cases not settled in one run or both, "
-                 f"{c.only_one} in one run only")
+    lines.append(f"not compared: {c.unsettled} cases "
+                 + ("without an interval in one run" if unsettled_too else
+                    "not settled in one run or both")
+                 + f", {c.only_one} in one run only")
     for x, y in c.disagree:
         lines.append(f"  disagree: {x.name}: {x.ratio:.3f} [{x.low:.3f}, {x.high:.3f}] vs "
                      f"{y.ratio:.3f} [{y.low:.3f}, {y.high:.3f}]")
@@ -116,13 +123,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("b", type=Path, help="the second run's report.csv")
     ap.add_argument("--target", type=float, default=0.9,
                     help="the share that must agree (default: 0.9)")
+    ap.add_argument("--unsettled-too", action="store_true",
+                    help="compare every case with an interval, settled or not (a "
+                         "diagnosis for runs on a busy machine)")
     args = ap.parse_args(argv)
     try:
-        result = compare(read_cases(args.a), read_cases(args.b))
+        result = compare(read_cases(args.a), read_cases(args.b), args.unsettled_too)
     except ValueError as exc:
         print(f"compare_report_runs: error: {exc}", file=sys.stderr)
         return 2
-    print(report_text(result, args.target))
+    print(report_text(result, args.target, args.unsettled_too))
     return 0 if result.both and result.share >= args.target else 1
 
 
