@@ -181,9 +181,10 @@ def markdown_text(report: Report, summaries: Sequence[Measurement], command: str
         "no bumps`) is timed at the start and the end of every round, and each ratio "
         "divides every frame by the floor's median of its round. Rows that draw the same "
         "setup (technique and scene: `dot3 cube=64` and the sweep's `dot3 mesh=64x32`) "
-        "are timed once and share the numbers (CSV column `timed_as`). A case's first "
-        "frame (its error's capture) and the first after another configuration are not "
-        "timed, so resource building and shader compilation are excluded. Per-frame "
+        "are timed once and share the numbers (CSV column `timed_as`). The errors are "
+        "measured first, which builds every map and program, and the first frame after "
+        "another configuration is not timed, so resource building and shader "
+        "compilation are excluded. Per-frame "
         "Python work (matrices, uniforms) is included. The CSV has, per case, the frames, "
         "the interval (`ms_low`, `ms_high`), the bound, `settled`, and the ratio to the "
         "floor with its interval.",
