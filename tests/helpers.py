@@ -601,7 +601,7 @@ def random_config(seed: int) -> CombinerConfig:
                        **outputs)
     for variable in (A, B, C, D, E, F, G):
         options = READABLE + ((E_TIMES_F,) if variable in (A, B, C, D) else ()) + (
-            (SPARE0_PLUS_SECONDARY_COLOR,) if variable is not G else ())
+            (SPARE0_PLUS_SECONDARY_COLOR,) if variable in (B, C, D) else ())  # the spec's rules
         reg = pick(options)
         if variable is G:
             usage = BLUE if reg is not FOG and rng.random() < 0.3 else ALPHA

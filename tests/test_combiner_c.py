@@ -644,3 +644,28 @@ def test_another_call_table_plugs_into_the_c_front_end():
     assert [s.line for s in replay.ignored] == [4]
     with pytest.raises(CSourceError, match="line 1: glTexEnvi: takes 3 arguments"):
         TexEnvReplay("glTexEnvi(GL_TEXTURE_2D);", {}).run()
+
+
+def test_rows_of_two_dimensional_constant_arrays():
+    # Issue 34: period engines keep colours in GLfloat[2][4] tables and pass a row.
+    text = """static const GLfloat lightSpecularColor[2][4] = {
+                  {0.1f, 0.2f, 0.3f, 1.0f}, {0.5f, 0.6f, 0.7f, 0.8f}};
+              GLfloat flat[][4] = {1, 0, 0, 1,  0, 0.25f};  /* C fills the rest with 0 */
+              glCombinerParameterfvNV(GL_CONSTANT_COLOR0_NV, lightSpecularColor[1]);
+              glCombinerParameterfvNV(GL_CONSTANT_COLOR1_NV, &flat[1][0]);
+              glFinalCombinerInputNV(GL_VARIABLE_A_NV, GL_CONSTANT_COLOR0_NV,
+                                     GL_UNSIGNED_IDENTITY_NV, GL_RGB);
+              glFinalCombinerInputNV(GL_VARIABLE_B_NV, GL_CONSTANT_COLOR1_NV,
+                                     GL_UNSIGNED_IDENTITY_NV, GL_RGB);"""
+    parsed = read_c(text)
+    assert parsed.config.constant_color0 == (0.5, 0.6, 0.7, 0.8)
+    assert parsed.config.constant_color1 == (0.0, 0.25, 0.0, 0.0)
+    assert not parsed.ignored  # both declarations were read, not skipped
+    row0 = parse_c(text.replace("lightSpecularColor[1]", "lightSpecularColor[ROW]"),
+                   variables={"ROW": 0})
+    assert row0.constant_color0 == (0.1, 0.2, 0.3, 1.0)
+    with pytest.raises(CSourceError, match=r"line 4, column \d+: glCombinerParameterfvNV: "
+                                           r"row 2 of lightSpecularColor, which has 2 rows"):
+        parse_c(text.replace("lightSpecularColor[1]", "lightSpecularColor[2]"))
+    with pytest.raises(CSourceError, match=r"row index 'k' of lightSpecularColor has no value"):
+        parse_c(text.replace("lightSpecularColor[1]", "lightSpecularColor[k]"))

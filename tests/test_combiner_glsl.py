@@ -231,12 +231,12 @@ def final_config(variant: int) -> CombinerConfig:
     cfg.input(0, RGB, B, TEXTURE1, SIGNED_IDENTITY)
     cfg.output(0, RGB, ab=SPARE0)
     specials = [E_TIMES_F, SPARE0_PLUS_SECONDARY_COLOR]
-    cfg.final_input(E, [TEXTURE2, SPARE0_PLUS_SECONDARY_COLOR, FOG][variant % 3],
+    cfg.final_input(E, [TEXTURE2, SECONDARY_COLOR, FOG][variant % 3],
                     UNSIGNED_IDENTITY, RGB)
     cfg.final_input(F, [PRIMARY_COLOR, TEXTURE3, SPARE0][variant % 3], UNSIGNED_INVERT,
                     [RGB, ALPHA][variant % 2])
     unsigned = (UNSIGNED_IDENTITY, UNSIGNED_INVERT)
-    cfg.final_input(A, specials[variant % 2], unsigned[variant // 2 % 2])
+    cfg.final_input(A, [E_TIMES_F, TEXTURE3][variant % 2], unsigned[variant // 2 % 2])
     cfg.final_input(B, [SPARE0, TEXTURE0, CONSTANT_COLOR0][variant % 3], UNSIGNED_IDENTITY,
                     [RGB, ALPHA][variant // 2 % 2])
     cfg.final_input(C, specials[(variant + 1) % 2], UNSIGNED_INVERT)
@@ -271,12 +271,22 @@ def stage_constants_config(variant: int) -> CombinerConfig:
     return cfg.build()
 
 
+def color_sum_config(clamp: bool) -> CombinerConfig:
+    """Signed spare0 (expand) into SPARE0_PLUS_SECONDARY_COLOR: both summands max(·, 0)."""
+    cfg = CombinerSetup(GEFORCE3).color_sum_clamp(clamp)
+    cfg.input(0, RGB, A, TEXTURE0, EXPAND_NORMAL).input(0, RGB, B, ZERO, UNSIGNED_INVERT)
+    cfg.output(0, RGB, ab=SPARE0)
+    cfg.final_input(D, SPARE0_PLUS_SECONDARY_COLOR).final_input(C, SPARE0_PLUS_SECONDARY_COLOR)
+    return cfg.final_input(A, TEXTURE1, usage=ALPHA).build()
+
+
 CONFIGS = (
     [(f"mapping-{m.name}", mapping_config(m)) for m in Mapping]
     + [(f"output-{s.name}-{b.name}-{dots}-{'mux' if mux else 'sum'}",
         output_config(s, b, dots == "ab_dot", dots == "cd_dot", mux))
        for s, b in SCALE_BIAS for dots in ("none", "ab_dot", "cd_dot") for mux in (False, True)]
     + [(f"final-{v}", final_config(v)) for v in range(6)]
+    + [(f"color-sum-clamp-{c}", color_sum_config(c)) for c in (True, False)]
     + [(f"random-{seed}", random_config(seed)) for seed in range(12)]
     + [(f"stage-constants-{v}", stage_constants_config(v)) for v in range(2)]
 )

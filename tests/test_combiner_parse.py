@@ -131,9 +131,9 @@ def test_c_named_constants_and_the_other_parameter_calls():
     text = """glCombinerParameterfvNV(GL_CONSTANT_COLOR0_NV, &light[0]);
               glCombinerParameterfNV(GL_NUM_GENERAL_COMBINERS_NV, 2.0f);
               glCombinerParameterivNV(GL_COLOR_SUM_CLAMP_NV, {1});
-              glFinalCombinerInputNV(GL_VARIABLE_A_NV, GL_SPARE0_PLUS_SECONDARY_COLOR_NV,
+              glFinalCombinerInputNV(GL_VARIABLE_B_NV, GL_SPARE0_PLUS_SECONDARY_COLOR_NV,
                                      GL_UNSIGNED_IDENTITY_NV, GL_RGB);
-              glFinalCombinerInputNV(GL_VARIABLE_B_NV, GL_CONSTANT_COLOR0_NV,
+              glFinalCombinerInputNV(GL_VARIABLE_A_NV, GL_CONSTANT_COLOR0_NV,
                                      GL_UNSIGNED_IDENTITY_NV, GL_RGB);"""
     config = parse_c(text, {"light": (0.25, 0.5, 0.75, 1.0)})
     assert config.constant_color0 == (0.25, 0.5, 0.75, 1.0)

@@ -147,7 +147,7 @@ def test_combiner_error_is_a_bumpdemo_error():
         (lambda c: c.final_input(B, TEXTURE0, usage=BLUE), r"variable B: usage BLUE"),
         (lambda c: c.final_input(G, E_TIMES_F, usage=ALPHA), r"variable G: E_TIMES_F has RGB"),
         (lambda c: c.final_input(A, SPARE0_PLUS_SECONDARY_COLOR, usage=ALPHA), r"RGB only"),
-        (lambda c: c.final_input(E, E_TIMES_F), r"variable E: E_TIMES_F cannot feed"),
+        (lambda c: c.final_input(E, E_TIMES_F), r"variable E: E_TIMES_F cannot be read by E"),
         (lambda c: c.final_input(D, DISCARD), r"cannot be read"),
         (lambda c: c.constant_color(2, (0, 0, 0, 0)), r"constant colours 0 and 1"),
         (lambda c: c.constant_color(0, (0, 0, 0)), r"4 values"),
@@ -167,7 +167,7 @@ def test_legal_corner_cases():
                scale=SCALE_BY_TWO, bias=BIAS_BY_NEGATIVE_ONE_HALF)
     cfg.output(0, ALPHA, ab=SPARE0, mux=True, sum=SPARE1)  # alpha may write what rgb writes
     cfg.final_input(G, FOG, usage=ALPHA)  # the fog factor: final combiner only
-    cfg.final_input(E, SPARE0_PLUS_SECONDARY_COLOR)
+    cfg.final_input(D, SPARE0_PLUS_SECONDARY_COLOR)
     cfg.final_input(A, E_TIMES_F, mapping=UNSIGNED_INVERT)
     cfg.final_input(G, TEXTURE1, usage=BLUE)
     validate(cfg.build())

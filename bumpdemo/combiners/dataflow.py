@@ -152,7 +152,7 @@ def _forward_final(final: FinalCombiner, known: dict[Key, float | None]) -> Fina
     spare0, secondary = known.get((SPARE0, "rgb")), known.get((SECONDARY_COLOR, "rgb"))
     color_sum = None
     if spare0 is not None and secondary is not None:
-        color_sum = spare0 + secondary
+        color_sum = max(spare0, 0.0) + max(secondary, 0.0)  # both UNSIGNED_IDENTITY
         color_sum = min(1.0, max(0.0, color_sum)) if final.color_sum_clamp else color_sum
     specials: dict[Register, float | None] = {SPARE0_PLUS_SECONDARY_COLOR: color_sum}
     values: dict[Variable, float | None] = {}

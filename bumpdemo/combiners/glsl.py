@@ -219,7 +219,7 @@ def _final_code(final: FinalCombiner, flow: FinalFlow, geforce: bool) -> list[st
     specials: dict[Register, str] = {}
     if flow.uses_color_sum:  # read by a per-pixel variable, so the sum is per pixel too
         code = " + ".join(
-            _literal(known, True) if known is not None else f"{local}.rgb"
+            _literal(max(known, 0.0), True) if known is not None else f"max({local}.rgb, 0.0)"
             for known, local in zip(flow.color_sum_parts, ("spare0", "secondary"), strict=True)
         )
         code = f"clamp({code}, 0.0, 1.0)" if final.color_sum_clamp else code

@@ -44,6 +44,7 @@ from .registers import (
     Register,
     Variable,
 )
+from .registers import Mapping as InputMapping
 from .validation import CombinerError
 
 Array = np.ndarray
@@ -137,7 +138,8 @@ def _final(final: FinalCombiner, regs: dict[Register, Array]) -> Array:
             return reg[..., :3]
         return reg[..., 2:3] if inp.usage is BLUE else reg[..., 3:4]
 
-    color_sum = regs[SPARE0][..., :3] + regs[SECONDARY_COLOR][..., :3]
+    unsigned = MAPPINGS[InputMapping.UNSIGNED_IDENTITY]  # both summands mapped (3.8.12.3)
+    color_sum = unsigned(regs[SPARE0][..., :3]) + unsigned(regs[SECONDARY_COLOR][..., :3])
     if final.color_sum_clamp:
         color_sum = np.clip(color_sum, 0.0, 1.0)
     extra = {SPARE0_PLUS_SECONDARY_COLOR: color_sum}
@@ -178,8 +180,9 @@ def evaluate(
     stage's portions map their inputs (usage, then mapping), form ``AB`` and ``CD``
     (products, or dot products splatted to rgb) and ``SUM`` or ``MUX`` (on spare0 alpha
     from before the stage); every output is ``clamp((x + bias)·scale, −1, 1)``, written
-    after both portions have read. Final: ``E_TIMES_F``, ``SPARE0_PLUS_SECONDARY_COLOR``
-    (clamped when ``color_sum_clamp``), ``rgb = min(A·B + (1 − A)·C + D, 1)``,
+    after both portions have read. Final: ``E_TIMES_F``, ``SPARE0_PLUS_SECONDARY_COLOR =
+    max(spare0, 0) + max(secondary, 0)`` (clamped when ``color_sum_clamp``),
+    ``rgb = min(A·B + (1 − A)·C + D, 1)``,
     ``alpha = G``. With per-stage constants each general stage reads its own
     CONSTANT_COLOR0/1; the final combiner reads the global ones.
     """

@@ -62,6 +62,7 @@ class Replay:
         self.runs = pre.runs
         self.match = matching(self.tokens)
         self.arrays: dict[str, tuple[float, ...] | None] = {}
+        self.tables: dict[str, tuple[tuple[float, ...], ...]] = {}  # name[rows][n]
         self.ignored = StatementLog(text)
         self._any_call: bool | None = None
         self.calls = 0
@@ -322,8 +323,9 @@ class Replay:
         return next((c for c in self.call_names if last.endswith(c)), None)
 
     def _array(self, toks: list[Token]) -> bool:
-        """``[qualifiers] type name[N] = {…}`` of constants: remembered for the calls that
-        pass ``name``. Arithmetic C rejects is an error; other initialisers are skipped."""
+        """``[qualifiers] type name[N] = {…}`` (or ``name[R][N] = {{…}, …}``) of constants:
+        remembered for the calls that pass ``name`` (or a row ``name[i]``). Arithmetic C
+        rejects is an error; other initialisers are skipped."""
         if toks[-1].text != "}":
             return False
         eq = next((i for i, t in enumerate(toks) if t.text == "=" and t.kind == "op"), -1)
@@ -331,16 +333,53 @@ class Replay:
         if eq < 3 or head[-1].text != "]" or not init or init[0].text != "{" \
                 or closing(init, 0) != len(init) - 1:
             return False
-        bracket = max((i for i, t in enumerate(head) if t.text == "["), default=-1)
-        if bracket < 1 or head[bracket - 1].kind != "id":
+        dims: list[list[Token]] = []
+        j = len(head)
+        while j > 0 and head[j - 1].text == "]" and len(dims) < 3:
+            k = j - 1
+            while k >= 0 and head[k].text != "[":
+                k -= 1
+            if k < 0:
+                return False
+            dims.insert(0, head[k + 1:j - 1])
+            j = k
+        if j < 1 or head[j - 1].kind != "id" or len(dims) > 2:
             return False
-        name = head[bracket - 1].text
+        name = head[j - 1].text
         try:
-            self.arrays[name] = tuple(float(v) for v in self.elements(init, None))
+            if len(dims) == 1:
+                self.arrays[name] = tuple(float(v) for v in self.elements(init, None))
+            else:
+                self.tables[name] = self._rows(init, dims[1])
+                self.arrays[name] = None
         except (Unknown, _Syntax):
             self.arrays[name] = None  # not constants: a later call names the variable
+            self.tables.pop(name, None)
             return False
         return True
+
+    def _rows(self, init: list[Token], width: list[Token]) -> tuple[tuple[float, ...], ...]:
+        """A two-dimensional initialiser: ``{{…}, {…}}`` or flat ``{…}`` in rows of
+        ``width``; short rows are filled with zeros, as C fills them."""
+        try:
+            n = evaluate_tokens(width, self.lookup) if width else 0
+        except EvalError:
+            raise _Syntax from None
+        if n != int(n) or not 1 <= n <= 64:
+            raise _Syntax
+        n = int(n)
+        items = split_commas(init[1:-1])
+        if items and not items[-1]:
+            items = items[:-1]
+        if items and all(item and item[0].text == "{" and closing(item, 0) == len(item) - 1
+                         for item in items):
+            rows = [[float(v) for v in self.elements(item, None)] for item in items]
+        else:
+            flat = [float(v) for v in self.elements(init, None)]
+            rows = [flat[i:i + n] for i in range(0, len(flat), n)]
+        if any(len(row) > n for row in rows):
+            raise _Syntax
+        return tuple(tuple(row + [0.0] * (n - len(row))) for row in rows)
 
     def elements(self, init: list[Token], call: Call | None) -> list[int | float]:
         items = split_commas(init[1:-1])
@@ -444,11 +483,14 @@ class Call:
         else:
             while toks and toks[0].text == "&":
                 toks = toks[1:]
+            row = self._row(toks)
             if len(toks) == 4 and toks[1].text == "[" and toks[2].text == "0" and \
                     toks[3].text == "]":
                 toks = toks[:1]
             name = toks[0].text if len(toks) == 1 and toks[0].kind == "id" else None
-            if name is not None and name in self.reader.constants:
+            if row is not None:
+                values = list(row)
+            elif name is not None and name in self.reader.constants:
                 values = list(self.reader.constants[name])
             elif name is not None and self.reader.arrays.get(name) is not None:
                 values = list(self.reader.arrays[name])  # type: ignore[arg-type]
@@ -461,6 +503,28 @@ class Call:
         if integer:  # integer colours (the …iv calls): the int range maps to [0, 1]
             values = [v / 2147483647 for v in values]
         return values
+
+    def _row(self, toks: list[Token]) -> tuple[float, ...] | None:
+        """``table[i]`` or ``table[i][0]`` of a two-dimensional constant array: row i."""
+        tables = self.reader.tables
+        if len(toks) < 4 or toks[0].text not in tables or toks[1].text != "[":
+            return None
+        close = closing(toks, 1)
+        rest = toks[close + 1:]
+        if close < 0 or not (not rest or [t.text for t in rest] == ["[", "0", "]"]):
+            return None
+        try:
+            index = evaluate_tokens(toks[2:close], self.reader.lookup) if close > 2 else -1
+        except Unknown as exc:
+            self.fail(f"the row index {clip(exc.name, 40)!r} of {toks[0].text} has no value; "
+                      "pass it in variables=", toks[2])
+        except EvalError as exc:
+            self.fail(f"the row index of {toks[0].text}: {exc.message}", exc.token or toks[2])
+        rows = tables[toks[0].text]
+        if index != int(index) or not 0 <= index < len(rows):
+            self.fail(f"row {clip(repr(index), 20)} of {toks[0].text}, which has "
+                      f"{len(rows)} rows", toks[2] if close > 2 else toks[1])
+        return rows[int(index)]
 
     def replay(self) -> None:
         """Make the call: change the replayed state, or fail naming the argument."""

@@ -246,7 +246,8 @@ class _CombinerCall(Call):
         if pname == NUM_GENERAL_COMBINERS:
             if value != int(value) or not 1 <= value <= r.profile.general_combiners:
                 self.fail(f"GL_NUM_GENERAL_COMBINERS_NV = {clip(repr(value), 30)}: "
-                          f"{r.profile.name} allows 1..{r.profile.general_combiners}")
+                          f"{r.profile.name} allows 1..{r.profile.general_combiners} "
+                          "(GL_INVALID_VALUE)")
             r.num_stages = int(value)
         else:
             r.clamp = bool(value)
