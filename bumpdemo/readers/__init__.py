@@ -1,7 +1,8 @@
-"""Readers of period register-combiner code: C calls (:func:`parse_c`, :func:`read_c`) and
-nvparse ``!!RC1.0`` scripts (:func:`parse_rc`). The C front end (``c_*`` modules) knows
-no GL call; a call table (:mod:`.combiner_calls`) plugs the calls into it. Nothing on a
-frame's path imports this package; printing C and RC1.0 is :mod:`bumpdemo.combiners`'.
+"""Readers of period pixel-pipeline code: C calls (:func:`parse_c`, :func:`read_c`,
+:func:`read_pipeline_c`), nvparse ``!!RC1.0`` / ``!!TS1.0`` scripts (:func:`parse_rc`,
+:func:`parse_ts`) and several in order (:func:`read_setup`). The C front end (``c_*``)
+knows no GL call; call tables (:mod:`.combiner_calls`, :mod:`.ts_calls`) plug into it.
+Nothing on a frame's path imports this package; printing is the models' part.
 """
 
 from __future__ import annotations
@@ -12,8 +13,14 @@ from .combiner_state import GLState, initial_state
 from .rc10_parser import parse_rc
 from .rc10_scripts import embedded_scripts, is_rc
 from .rc10_tokens import RCSourceError
+from .setup_reader import SetupError, SetupRead, read_setup
+from .ts10_parser import ParsedTS, is_ts, parse_ts
+from .ts_calls import ParsedPipelineC, read_pipeline_c
+from .ts_texenv import TSError, TSSourceError
 
 __all__ = [
-    "CSourceError", "GLState", "ParsedC", "RCSourceError", "embedded_scripts",
-    "evaluate_expression", "initial_state", "is_rc", "parse_c", "parse_rc", "read_c",
+    "CSourceError", "GLState", "ParsedC", "ParsedPipelineC", "ParsedTS", "RCSourceError",
+    "SetupError", "SetupRead", "TSError", "TSSourceError", "embedded_scripts",
+    "evaluate_expression", "initial_state", "is_rc", "is_ts", "parse_c", "parse_rc",
+    "parse_ts", "read_c", "read_pipeline_c", "read_setup",
 ]

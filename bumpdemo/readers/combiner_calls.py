@@ -323,12 +323,28 @@ def read_c(text: str, constants: Mapping[str, Sequence[float]] | None = None, *,
            aliases: Mapping[str, str] | None = None,
            variables: Mapping[str, float] | None = None) -> ParsedC:
     """Replay the register-combiner calls in C ``text``; see :func:`parse_c`."""
+    reader, start = replay_reader(_CombinerReplay, text, constants, profile=profile,
+                                  state=state, aliases=aliases, variables=variables)
+    reader.run()
+    return finish(reader, start)
+
+
+def replay_reader(kind: type[_CombinerReplay], text: str,
+                  constants: Mapping[str, Sequence[float]] | None, *,
+                  profile: HardwareProfile | None, state: object,
+                  aliases: Mapping[str, str] | None, variables: Mapping[str, float] | None,
+                  ) -> tuple[_CombinerReplay, GLState]:
+    """A replay of ``kind`` (this table or one extending it) on the checked arguments."""
     if not isinstance(text, str):
         raise CArgumentTypeError(f"text must be a str, not {type(text).__name__}")
     start = _check_state(state, profile)
-    reader = _CombinerReplay(text, check_constants(constants), check_variables(variables),
-                     check_aliases(aliases, CALLS), start)
-    reader.run()
+    reader = kind(text, check_constants(constants), check_variables(variables),
+                  check_aliases(aliases, kind.call_names), start)
+    return reader, start
+
+
+def finish(reader: _CombinerReplay, start: GLState) -> ParsedC:
+    """The combiner state a run replay left, checked as GL would draw with it."""
     end = GLState(reader.profile, tuple(reader.stages), tuple(reader.final),
                   reader.num_stages, reader.clamp, tuple(reader.colors),  # type: ignore[arg-type]
                   reader.per_stage)

@@ -21,9 +21,10 @@ _BETWEEN = re.compile(r"(?:\s|//[^\n]*|/\*.*?\*/)*", re.S)
 _ESCAPES = {"n": "\n", "t": "\t", "r": "\r", '"': '"', "\\": "\\", "'": "'", "0": ""}
 
 
-def embedded_scripts(text: str) -> list[tuple[int, str]]:
-    """RC1.0 scripts held in C string literals (``nvparse("!!RC1.0\\n" "{ …")``), with the
-    line each starts on; adjacent literals are joined as the C compiler joins them."""
+def embedded_scripts(text: str, header: str = HEADER) -> list[tuple[int, str]]:
+    """RC1.0 scripts (or those starting with ``header``, such as ``!!TS1.0``) held in C
+    string literals (``nvparse("!!RC1.0\\n" "{ …")``), with the line each starts on;
+    adjacent literals are joined as the C compiler joins them."""
     scripts: list[tuple[int, str]] = []
     pos = 0
     while (match := _STRING.search(text, pos)) is not None:
@@ -32,7 +33,7 @@ def embedded_scripts(text: str) -> list[tuple[int, str]]:
             parts.append(following.group(1))
             end = following.end()
         value = re.sub(r"\\(.)", lambda m: _ESCAPES.get(m.group(1), m.group(1)), "".join(parts))
-        if value.lstrip().startswith(HEADER):
+        if value.lstrip().startswith(header):
             scripts.append((text.count("\n", 0, start) + 1, value))
         pos = end
     return scripts
