@@ -43,3 +43,13 @@ def test_fuzzed_rc_scripts_are_configurations_or_one_line():
     assert not figures.broken, "\n".join(figures.lines())
     assert figures.outcomes["parsed"] > 30 and figures.outcomes["refused"] > 100
     assert figures.sources["grammar"] > 100 and len(figures.sources) == 12
+
+
+def test_fuzzed_ts_scripts_are_states_or_one_line():
+    """Issue 34: 300 nvparse TS1.0 scripts, generated from nvparse's grammar and mutated,
+    through parse_ts, ts_source and the texture-shader C printer and reader."""
+    figures = load_tool().run_ts_cases(300, seed=34)
+    print("\n".join(figures.lines()))
+    assert not figures.broken, "\n".join(figures.lines())
+    assert figures.outcomes["parsed"] > 20 and figures.outcomes["refused"] > 100
+    assert figures.sources["grammar"] > 100 and len(figures.sources) == 5

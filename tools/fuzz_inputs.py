@@ -27,6 +27,11 @@ the promise, listing the first few (``--keep`` saves them for a bug report).
 runs nvparse RC1.0 scripts instead (its own section below: the shipped examples
 mutated as text and scripts generated from nvparse's grammar, through ``parse_rc`` and
 ``rc_source``).
+
+    python tools/fuzz_inputs.py --kind ts --cases 20000 --seed 34
+
+runs nvparse TS1.0 scripts (generated from nvparse's grammar and mutated) through
+``parse_ts``, ``ts_source`` and the texture-shader C printer and reader.
 """
 
 from __future__ import annotations
@@ -888,22 +893,138 @@ def run_c_cases(count: int, seed: int, keep: Path | None = None) -> Figures:
     return Figures(count, seed, outcomes, mutations, broken, time.perf_counter() - started)
 
 
+# ------------------------------------------------------------------ nvparse TS1.0 scripts
+
+TS_CASE_SECONDS = 10
+_TS_WORDS = ("tex0", "tex1", "tex2", "tex3", "expand", "GEQUAL_TO_ZERO", "LESS_THAN_ZERO",
+             "!!TS1.0", "(", ")", ";", ",", "0.5", "-1", ".25", "1.", "1e9", "9" * 300, "#",
+             "//", "/*", "*/", "\ufeff", "\0", "\r\n", "é", "{", "texture_2dd", "nop")
+
+
+def ts_generate(rng: random.Random) -> str:
+    """A script from nvparse's TS1.0 grammar: 1 to 5 instructions, arguments mostly right."""
+    from bumpdemo.readers.ts10_parser import INSTRUCTIONS
+
+    names = sorted(INSTRUCTIONS)
+    lines = ["!!TS1.0"]
+    follow = None  # the next instruction of a group begun, most times taken
+    for unit in range(rng.randrange(1, 6)):
+        name = follow if follow and rng.random() < 0.9 else rng.choice(names)
+        inst = INSTRUCTIONS[name]
+        follow = None
+        if inst.position + 1 < inst.group_size:
+            stem = name.rsplit("_", 1)[0]
+            follow = f"{stem}_{inst.position + 2}of{inst.group_size}"
+        elif unit == 0 and rng.random() < 0.7:
+            inst = INSTRUCTIONS[rng.choice(["texture_2d", "texture_cube_map", "nop"])]
+        tex = f"tex{rng.randrange(max(1, unit)) if rng.random() < 0.9 else rng.randrange(4)}"
+        if inst.args in ("mapped", "mapped_eye") and rng.random() < 0.5:
+            tex = f"expand({tex})"
+        numbers = [repr(round(rng.uniform(-4, 4), rng.randrange(5))) for _ in range(6)]
+        args = {"": [], "cull": [rng.choice(("GEQUAL_TO_ZERO", "LESS_THAN_ZERO"))
+                                 for _ in range(4)],
+                "tex": [tex], "offset": [tex, *numbers[:4]], "offset_scale": [tex, *numbers],
+                "mapped": [tex], "mapped_eye": [tex, *numbers[:3]]}[inst.args]
+        lines.append(f"{inst.name}({', '.join(args)});")
+    return "\n".join(lines) + "\n"
+
+
+def ts_mutate(text: str, rng: random.Random) -> tuple[str, str]:
+    """(mutation, text): a word inserted, a piece cut or repeated, a character flipped."""
+    pos = rng.randrange(len(text) + 1)
+    kind = rng.choice(("insert", "cut", "repeat", "flip"))
+    if kind == "insert":
+        return kind, text[:pos] + rng.choice(_TS_WORDS) + text[pos:]
+    end = min(len(text), pos + rng.randrange(1, 30))
+    if kind == "cut":
+        return kind, text[:pos] + text[end:]
+    if kind == "repeat":
+        return kind, text[:pos] + text[pos:end] * rng.choice((2, 10, 1000)) + text[end:]
+    if pos >= len(text):
+        return kind, text
+    return kind, text[:pos] + chr(rng.randrange(1, 0x250)) + text[pos + 1:]
+
+
+def try_ts(text: str) -> tuple[str, str]:
+    """(outcome, detail) of one script: parse_ts, then ts_source and the C printer read
+    back ("parsed"), or one bounded line ("refused"); anything else is "broken"."""
+    from bumpdemo.combiners import CombinerError
+    from bumpdemo.readers import parse_ts, read_pipeline_c
+    from bumpdemo.texture_shaders.ts_printer import effective, ts_gl_calls, ts_source
+
+    try:
+        with _cpu_deadline(TS_CASE_SECONDS):
+            state = parse_ts(text).state
+            if read_pipeline_c("\n".join(ts_gl_calls(state))).texture_shaders != state:
+                return "broken", "ts_gl_calls did not read back to the same state"
+            try:
+                printed = ts_source(state)
+            except CombinerError as exc:
+                if "\n" in str(exc):
+                    return "broken", f"ts_source: {str(exc)[:200]!r}"
+                return "parsed", ""
+            if effective(parse_ts(printed, None).state) != effective(
+                    type(state)(False, state.stages)):
+                return "broken", "ts_source did not print back to the same state"
+    except BumpdemoError as exc:
+        message = str(exc)
+        if not message or "\n" in message or len(message) > 400:
+            return "broken", f"error is not one bounded line: {message[:200]!r}"
+        return "refused", ""
+    except _Hang as exc:
+        return "broken", f"hang: {exc}"
+    except Exception as exc:  # noqa: BLE001 - exactly what the promise forbids
+        return "broken", f"{type(exc).__name__}: {str(exc)[:200]}"
+    return "parsed", ""
+
+
+def run_ts_cases(count: int, seed: int, keep: Path | None = None) -> TSFigures:
+    """``count`` TS1.0 cases from ``seed``: half generated, half generated and mutated."""
+    rng = random.Random(seed)
+    outcomes: Counter = Counter()
+    sources: Counter = Counter()
+    broken = []
+    started = time.perf_counter()
+    for k in range(count):
+        text, source = ts_generate(rng), "grammar"
+        if rng.random() < 0.5:
+            for _ in range(rng.randrange(1, 4)):
+                mutation, text = ts_mutate(text, rng)
+            source = f"mutation {mutation}"
+        sources[source] += 1
+        kind, detail = try_ts(text)
+        outcomes[kind] += 1
+        if kind == "broken":
+            broken.append((source, detail, text))
+            if keep is not None:
+                keep.mkdir(parents=True, exist_ok=True)
+                (keep / f"ts{k:05d}.ts").write_text(text, errors="surrogatepass")
+    return TSFigures(count, seed, outcomes, sources, broken, time.perf_counter() - started)
+
+
+class TSFigures(RCFigures):
+    def lines(self) -> list[str]:
+        return [line.replace("fuzz rc:", "fuzz ts:").replace("RC1.0", "TS1.0")
+                for line in super().lines()]
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--cases", type=int, default=3000)
     parser.add_argument("--seed", type=int, default=12)
     parser.add_argument("--keep", type=Path, default=None,
                         help="save the files that broke the promise here")
-    parser.add_argument("--kind", choices=["images", "c", "rc"], default="images",
-                        help="what to fuzz: image files (default), C combiner source or "
-                             "nvparse RC1.0 scripts")
+    parser.add_argument("--kind", choices=["images", "c", "rc", "ts"], default="images",
+                        help="what to fuzz: image files (default), C combiner source, "
+                             "nvparse RC1.0 or TS1.0 scripts")
     parser.add_argument("--rc", type=int, default=None, metavar="CASES",
                         help="the same as --kind rc --cases CASES")
     args = parser.parse_args(argv)
     if args.rc is not None:
         args.kind, args.cases = "rc", args.rc
-    if args.kind == "rc":
-        rc_figures = run_rc_cases(args.cases, args.seed, args.keep)
+    if args.kind in ("rc", "ts"):
+        run = run_rc_cases if args.kind == "rc" else run_ts_cases
+        rc_figures = run(args.cases, args.seed, args.keep)
         print("\n".join(rc_figures.lines()))
         return 1 if rc_figures.broken else 0
     if args.kind == "c":
