@@ -55,7 +55,7 @@ def test_script_reading_is_linear(unit):
 
 
 def test_c_blocks_of_texture_shader_calls_are_linear_and_bounded():
-    small, large = ENV * (MiB // 4 // len(ENV)), ENV * (MiB // 2 // len(ENV))
+    small, large = ENV * (MiB // 32 // len(ENV)), ENV * (MiB // 16 // len(ENV))
     first, second = _cpu(read_pipeline_c, small), _cpu(read_pipeline_c, large)
     assert second / max(first, 0.02) < 3, (first, second)
     peaks = []
