@@ -473,3 +473,29 @@ def test_printed_pipeline_c_compiles_and_reads_back(tmp_path):
                           "declaration", "-Werror=int-conversion", *map(str, files)],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[:2000]
+
+
+def test_engine_wrappers_taking_the_unit_number_and_array_offsets():
+    # DarkPlaces' GL_ActiveTexture(1) takes the unit's number; a Quake II engine passes
+    # &args[1], the four values after the array's first.
+    text = """float args[5] = {9.0f, 0.05f, 0.0f, 0.0f, 0.04f};
+              GL_ActiveTexture(0);
+              qglTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_TEXTURE_2D);
+              GL_ActiveTexture(1);
+              qglTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_OFFSET_TEXTURE_2D_NV);
+              qglTexEnvfv(GL_TEXTURE_SHADER_NV, GL_OFFSET_TEXTURE_MATRIX_NV, &args[1]);"""
+    read = read_pipeline_c(text, aliases={"GL_ActiveTexture": "glActiveTextureIndex"})
+    assert read.active_unit == 1
+    assert read.texture_shaders.stages[1].offset_texture_matrix == ((0.05, 0.0), (0.0, 0.04))
+    with pytest.raises(CSourceError, match=r"'4' is not 0\.\.3"):
+        read_pipeline_c("GL_ActiveTexture(4);",
+                        aliases={"GL_ActiveTexture": "glActiveTextureIndex"})
+
+
+def test_a_file_holding_a_ts_and_an_rc_script_reads_both():
+    read = read_setup([("water.txt", "!!TS1.0\ntexture_2d();\nnop();\n\n" + RC)])
+    assert read.kinds == ("TS1.0 and RC1.0",)
+    assert read.pipeline.texture_shaders.operations[0] is Op.TEXTURE_2D
+    assert read.pipeline.combiners is not None
+    with pytest.raises(SetupError, match=r"^water\.txt: the RC1\.0 script at line 3: "):
+        read_setup([("water.txt", "!!TS1.0\nnop();\n!!RC1.0\nout.rgb = bogus;\n")])

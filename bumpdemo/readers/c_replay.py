@@ -484,16 +484,18 @@ class Call:
             while toks and toks[0].text == "&":
                 toks = toks[1:]
             row = self._row(toks)
-            if len(toks) == 4 and toks[1].text == "[" and toks[2].text == "0" and \
-                    toks[3].text == "]":
+            start = 0
+            if len(toks) == 4 and toks[1].text == "[" and toks[3].text == "]" and \
+                    toks[2].kind == "num" and toks[2].text.isdigit():
+                start = int(toks[2].text)  # &name[k]: the values from k on
                 toks = toks[:1]
             name = toks[0].text if len(toks) == 1 and toks[0].kind == "id" else None
             if row is not None:
                 values = list(row)
             elif name is not None and name in self.reader.constants:
-                values = list(self.reader.constants[name])
+                values = list(self.reader.constants[name])[start:]
             elif name is not None and self.reader.arrays.get(name) is not None:
-                values = list(self.reader.arrays[name])  # type: ignore[arg-type]
+                values = list(self.reader.arrays[name])[start:]  # type: ignore[index]
             elif name is not None and name in self.reader.variables:
                 values = [float(self.reader.variables[name])]
             else:

@@ -62,15 +62,28 @@ def _script(name: str, text: str, kind: str, at: _Progress, profile: HardwarePro
 
 def _one(name: str, text: str, at: _Progress, profile: HardwareProfile,
          aliases: Mapping[str, str], variables: Mapping[str, float],
-         warnings: list[str], notes: list[str]) -> str:
-    if is_ts(text):
-        _script(name, text, "TS1.0", at, profile, warnings)
-        return "TS1.0"
-    if is_rc(text):
-        _script(name, text, "RC1.0", at, profile, warnings)
-        return "RC1.0"
-    parsed = read_pipeline_c(text, profile=profile, state=at.combiners, ts_state=at.ts,
-                             active_unit=at.active, aliases=aliases, variables=variables)
+         constants: Mapping[str, Sequence[float]], warnings: list[str],
+         notes: list[str]) -> str:
+    kind = "TS1.0" if is_ts(text) else "RC1.0" if is_rc(text) else None
+    if kind is not None:
+        other = "!!RC1.0" if kind == "TS1.0" else TS_HEADER
+        cut = text.find(other)
+        if cut < 0:
+            _script(name, text, kind, at, profile, warnings)
+            return kind
+        # One file holding both scripts, as period material files did: each in turn.
+        second = "RC1.0" if kind == "TS1.0" else "TS1.0"
+        line = text.count("\n", 0, cut) + 1
+        _script(name, text[:cut], kind, at, profile, warnings)
+        try:
+            _script(f"{name} line {line}", text[cut:], second, at, profile, warnings)
+        except CombinerError as exc:
+            raise SetupError(f"{name}: the {second} script at line {line}: {exc}") from None
+        notes.append(f"{name}: read the {kind} script, then the {second} script at line {line}")
+        return f"{kind} and {second}"
+    parsed = read_pipeline_c(text, constants, profile=profile, state=at.combiners,
+                             ts_state=at.ts, active_unit=at.active, aliases=aliases,
+                             variables=variables)
     if parsed.calls == 0:
         scripts = [(line, s, "TS1.0") for line, s in embedded_scripts(text, TS_HEADER)]
         scripts += [(line, s, "RC1.0") for line, s in embedded_scripts(text)]
@@ -100,14 +113,16 @@ def _one(name: str, text: str, at: _Progress, profile: HardwareProfile,
 def read_setup(texts: Sequence[str | tuple[str, str]], *,
                profile: HardwareProfile = GEFORCE3,
                aliases: Mapping[str, str] | None = None,
-               variables: Mapping[str, float] | None = None) -> SetupRead:
+               variables: Mapping[str, float] | None = None,
+               constants: Mapping[str, Sequence[float]] | None = None) -> SetupRead:
     """The pipeline that ``texts`` set up, applied in the order given.
 
     Each text is ``(name, text)`` (the name prefixes its errors and notes) or a bare
     text. A text is a ``!!TS1.0`` script (:func:`~.ts10_parser.parse_ts`), an ``!!RC1.0``
     script (:func:`~.rc10_parser.parse_rc`: it sets the whole combiner state) or C
     (:func:`~.ts_calls.read_pipeline_c`, continuing from the combiner and texture-shader
-    state and the active unit the texts before left); C holding no call but nvparse
+    state and the active unit the texts before left; ``aliases``, ``variables`` and
+    ``constants`` are its); C holding no call but nvparse
     strings has those strings read. The pipeline's ``combiners`` is None when no text
     set up combiners. nvparse never enables the texture shaders: when a TS1.0 script was
     read and no C block enables or disables them, the reader enables them as the
@@ -127,7 +142,7 @@ def read_setup(texts: Sequence[str | tuple[str, str]], *,
             raise TypeError(f"{name}: the text must be a str, not {type(text).__name__}")
         try:
             kinds.append(_one(name, text, at, profile, dict(aliases or {}),
-                              dict(variables or {}), warnings, notes))
+                              dict(variables or {}), dict(constants or {}), warnings, notes))
         except SetupError:
             raise
         except CombinerError as exc:

@@ -56,6 +56,7 @@ TS_NAMES: dict[str, int] = {
     "GL_TEXTURE_RECTANGLE_ARB": 0x84F5, "GL_TEXTURE_RECTANGLE_EXT": 0x84F5,
     "GL_TEXTURE_3D_EXT": 0x806F, "GL_LESS": CullMode.LESS.gl_enum,
     "GL_GEQUAL": CullMode.GEQUAL.gl_enum, "GL_TEXTURE_ENV": 0x2300,
+    "GL_NOOP": 0x1505,  # a logic op that period code gave as an operation (INVALID_ENUM)
     "GL_NV_texture_shader": 1, "GL_NV_texture_shader2": 1,
 }
 """The ``GL_*`` names of the texture-shader calls, with their ``glext.h`` values."""
@@ -65,9 +66,12 @@ _NAME_OF: dict[int, str] = {}
 for _name, _value in NAMES.items():
     _NAME_OF.setdefault(_value, _name)  # type: ignore[arg-type]
 
+UNIT_INDEX = "glActiveTextureIndex"
 TS_CALLS = ("glTexEnvi", "glTexEnvf", "glTexEnviv", "glTexEnvfv", "glActiveTextureARB",
-            "glActiveTexture")
-"""The texture-shader calls the reader replays, besides glEnable/glDisable."""
+            "glActiveTexture", UNIT_INDEX)
+"""The texture-shader calls the reader replays, besides glEnable/glDisable.
+``glActiveTextureIndex`` is no GL call: an alias names it for an engine's wrapper that
+takes the unit's number (``GL_ActiveTexture(1)``, ``GL_SelectTexture(0)``)."""
 
 _MAPPINGS = {0x8536: UNSIGNED_IDENTITY, 0x8538: EXPAND_NORMAL}
 _CULLS = {m.gl_enum: m for m in CullMode}
@@ -80,7 +84,7 @@ class _PipelineCall(_CombinerCall):
 
     def replay(self) -> None:
         name = self.name
-        if name.startswith("glActiveTexture"):
+        if name.startswith("glActiveTexture"):  # glActiveTextureIndex too
             self._active()
         elif name.startswith("glTexEnv"):
             self._tex_env()
@@ -99,11 +103,13 @@ class _PipelineCall(_CombinerCall):
 
     def _active(self) -> None:
         r = self.reader
-        unit = self.value(0) - TEXTURE0
+        unit = self.value(0) - (0 if self.name == UNIT_INDEX else TEXTURE0)
         units = r.profile.texture_units
         if unit != int(unit) or not 0 <= unit < units:
-            self.fail(f"{self._param(0)} {self._text(0)!r} is not GL_TEXTURE0_ARB.."
-                      f"GL_TEXTURE{units - 1}_ARB ({r.profile.name}; GL_INVALID_ENUM)")
+            what = f"0..{units - 1}" if self.name == UNIT_INDEX else \
+                f"GL_TEXTURE0_ARB..GL_TEXTURE{units - 1}_ARB"
+            self.fail(f"{self._param(0)} {self._text(0)!r} is not {what} ({r.profile.name}; "
+                      "GL_INVALID_ENUM)")
         r.active = int(unit)
         r.ts_calls += 1
 
@@ -201,7 +207,8 @@ class _PipelineReplay(_CombinerReplay):
     signatures = {**SIGNATURES,
                   **{name: ("target", "pname", "params" if name.endswith("v") else "param")
                      for name in TS_CALLS if name.startswith("glTexEnv")},
-                  "glActiveTextureARB": ("texture",), "glActiveTexture": ("texture",)}
+                  "glActiveTextureARB": ("texture",), "glActiveTexture": ("texture",),
+                  UNIT_INDEX: ("unit",)}
     call_type = _PipelineCall
 
     def __init__(self, text: str, constants: Mapping[str, tuple[float, ...]],
@@ -218,7 +225,7 @@ class _PipelineReplay(_CombinerReplay):
         toks = self.tokens
         name = toks[k].text
         arg = toks[k + 2].text if k + 2 < len(toks) else ""
-        if name.endswith(("glActiveTextureARB", "glActiveTexture")):
+        if name.endswith(("glActiveTextureARB", "glActiveTexture")) or name in self.alias_names:
             return self.has_ts
         if name.endswith(TS_CALLS[:4]):
             return arg == "GL_TEXTURE_SHADER_NV" or not arg.startswith("GL_")

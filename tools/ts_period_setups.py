@@ -1,0 +1,180 @@
+#!/usr/bin/env python3
+"""Read the period texture-shader setups found in public code (issue 34) from their text.
+
+    python tools/ts_period_setups.py [FOLDER]     (default /tmp/period-ts)
+
+The texts stay out of the repository (their licences vary): FOLDER holds them, one file
+each, as fetched from the stored index of public code (the file names below). This table
+says where each came from (the index's file id, readable with its read_file tool, and the
+character offset of the setup in that file), what it is, and what the reader is told
+(``aliases`` for an engine's wrappers, ``variables`` for branch conditions, ``constants``
+for colour arrays defined elsewhere, a ``prelude`` text for state set up before). Each is
+read with :func:`bumpdemo.readers.read_setup`; the outcome (the four operations, the
+enable, combiners, warnings and notes, or the one-line refusal) is printed, and
+``FOLDER/manifest.json`` is written. docs/texture-shader-readers.md lists the results.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from bumpdemo.errors import BumpdemoError  # noqa: E402
+from bumpdemo.readers import read_setup  # noqa: E402
+
+
+@dataclass(frozen=True)
+class Setup:
+    file: str
+    index_id: str  # the stored file version's id (read_file id=…)
+    offset: int  # where the setup starts in that file (characters)
+    source: str  # the project, as the code names or shows itself
+    what: str
+    aliases: dict[str, str] = field(default_factory=dict)
+    variables: dict[str, float] = field(default_factory=dict)
+    constants: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    prelude: str = ""  # one C line put first: state an earlier function set
+    replace: tuple[tuple[str, str], ...] = ()  # textual edits, named in the results
+
+
+UNIT = "glActiveTextureIndex"
+SETUPS = [
+    Setup("01-sdk-dsdt-offset.cpp", "26655331394", 7180,
+          "NVIDIA OpenGL SDK demo (glh, nvparse; DSDT offset bump)",
+          "nvparse TS1.0 string in a display list: texture_2d, texture_2d, nop, offset_2d"),
+    Setup("02-sdk-bumpy-reflect.cpp", "26328223653", 10465,
+          "NVIDIA OpenGL SDK demo (bumpy reflection/refraction, glh, nvparse)",
+          "TS1.0 'reflection shader config' (# comment): eye_from_qs reflect group"),
+    Setup("03-sdk-bumpy-refract.cpp", "26328223653", 10900,
+          "the same demo, the next string", "TS1.0 'refraction shader config': cube map group"),
+    Setup("04-nvparse-two-textures.cpp", "47928058291", 7073,
+          "a C++ program using nvparse (nvparse(…, 0) form)",
+          "TS1.0 string: texture_2d, texture_2d, nop, nop"),
+    Setup("05-material-ts-rc-a.txt", "78579780075", 0,
+          "a material/shader text file holding both scripts",
+          "!!TS1.0 texture_2d + three nop, then !!RC1.0 tex0·col0"),
+    Setup("06-material-ts-rc-b.txt", "49855714590", 0,
+          "another such file", "!!TS1.0 then !!RC1.0 (spare0.a = one)"),
+    Setup("07-quake-qmb-waterwarp.c", "46206995775", 6687,
+          "a Quake engine (\"qmb: water wave\", MrG's texture shader water warp)",
+          "C: unit 0 TEXTURE_2D, unit 1 OFFSET_TEXTURE_2D of unit 0, matrix args",
+          aliases={"GL_EnableTMU": "glActiveTextureARB"}, variables={"gl_shader": 1}),
+    Setup("08-darkplaces-water-a.c", "10893232918", 22735,
+          "DarkPlaces (gl_rsurf.c of a 2004-5 version: R_Mesh_State, GL_ActiveTexture(i))",
+          "C water distortion: unit 1 OFFSET_TEXTURE_2D",
+          aliases={"GL_ActiveTexture": UNIT},
+          constants={"args": (0.05, 0.0, 0.0, 0.04)}),  # args as in the later version (09)
+    Setup("09-darkplaces-water-b.c", "4609672857", 18388,
+          "DarkPlaces (a later gl_rmain.c: 'NVIDIA Geforce3 distortion texture shader')",
+          "C water distortion with args[4] = {0.05f,0,0,0.04f} in the text",
+          aliases={"GL_ActiveTexture": UNIT}),
+    Setup("10-quake2-warp-combine.c", "17040379011", 5797,
+          "a Quake II engine (r_RefDef, qgl…, GL_COMBINE_ARB water)",
+          "C: TEXTURE_2D then OFFSET_TEXTURE_2D on the unit selected before the excerpt",
+          constants={"args": (0.05, 0.0, 0.0, 0.05)},
+          prelude="glActiveTextureARB(GL_TEXTURE1_ARB);"),
+    Setup("11-quake-mrg-waterwarp.c", "20521792448", 8705,
+          "a Quake engine (MrG's 'Texture Shader waterwarp', GL_SelectTexture)",
+          "C water warp, GL_EnableTMU selecting unit 1",
+          aliases={"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"},
+          variables={"gl_shader": 1}, constants={"args": (0.05, 0.0, 0.0, 0.02)}),
+    Setup("12-quake2-texshaderwarp.c", "8963629344", 8770,
+          "a Quake II engine (texShaderWarpNV, Psychospaz's lighting; KMQuake2 lineage)",
+          "C: &args[1] (the matrix after the array's first value)",
+          aliases={"GL_SelectTexture": UNIT, "GL_EnableTexture": UNIT, "GL_Enable": "glEnable"},
+          variables={"texShaderWarpNV": 1, "light": 1},
+          prelude="float args[5] = {0.0f, 0.05f, 0.0f, 0.0f, 0.05f}; /* placeholder */"),
+    Setup("13-dsdt3d-turbulence.cpp", "12011892116", 8223,
+          "a GeForce3 3D-DSDT turbulence test (SHCONST consistency probes)",
+          "C: unit 3 OFFSET_TEXTURE_2D reading unit 0, a function-like #define between"),
+    Setup("14-bump-reflect-demo.cpp", "8049185036", 1699,
+          "a bump-reflection demo (cube maps ../Textures/Cubemaps)",
+          "C: TEXTURE_2D, DOT_PRODUCT, DOT_PRODUCT, DOT_PRODUCT_REFLECT_CUBE_MAP + combiners"),
+    Setup("15-engine-shader-bump.cpp", "77299539903", 95547,
+          "an engine's model shader switch (GLRender::SetActiveTexture(i))",
+          "C: the bump-reflect case, expand mapping (case label left out: the reader "
+          "refuses switch)", aliases={"GLRender::SetActiveTexture": UNIT}),
+    Setup("16-lookup-specular.cpp", "31457250733", 22898,
+          "a per-pixel lighting demo (SetLookUpSpecularStates, vertex program)",
+          "C: DOT_PRODUCT + DOT_PRODUCT_TEXTURE_2D into a specular ramp, combiners after",
+          variables={"showBumps": 1}),
+    Setup("17-coin3d-sorted-layers.cpp", "3860403667", 76530,
+          "Coin3D (SoGLRenderActionP::setupRegisterCombinersNV, sorted-layers blend)",
+          "C: DOT_PRODUCT, DOT_PRODUCT_DEPTH_REPLACE on HILO",
+          replace=(("cc_glglue_glActiveTexture(glue, ", "glActiveTexture("),)),
+    Setup("18-cmgui-depth-replace.c", "25245445309", 29212,
+          "cmgui (render_scene_from_camera_view: per-pixel z/w for shadow maps)",
+          "C: TEXTURE_2D, DOT_PRODUCT, DOT_PRODUCT_DEPTH_REPLACE"),
+    Setup("19-bumpref-vp-hilo.c", "21853103703", 14863,
+          "a bump-reflection program with NV vertex programs (bumpref, hilo switch)",
+          "C: reflect group with 'if (!hilo)' expand mappings", variables={"hilo": 0}),
+    Setup("20-palette-dependent-ar.c", "42288921442", 1730,
+          "a palette-blit program (draw_palleted_NV)",
+          "C: TEXTURE_2D, DEPENDENT_AR_TEXTURE_2D palette lookup"),
+    Setup("21-volume-dependent-ar.cpp", "1654190466", 22097,
+          "a medical volume renderer (density tile, intensity range texture)",
+          "C: TEXTURE_2D, DEPENDENT_AR_TEXTURE_2D transfer function"),
+    Setup("22-virvo-enable-nv-shaders.cpp", "38778113301", 87184,
+          "Virvo / DeskVOX (vvTexRend::enableNVShaders)",
+          "C: DEPENDENT_AR on unit 1, NONE on units 2, 3"),
+    Setup("23-dependent-ar-noop-combiners.cpp", "15243612873", 11401,
+          "a volume/colour-table program with combiners",
+          "C: DEPENDENT_AR, then GL_NOOP given as a shader operation"),
+    Setup("24-nv20volren-setup.cpp", "17675941033", 19088,
+          "Simian / gluvv (NV20VolRen3D::setupShaders)",
+          "C: TEXTURE_3D, DEPENDENT_AR; unit 2 under if (gluvv.shade == …)"),
+    Setup("25-volume-post-classification.cpp", "32454342276", 42819,
+          "a volume renderer (#ifdef POST_CLASSIFICATION)",
+          "C: TEXTURE_3D and DEPENDENT_AR_TEXTURE_2D under #ifdef",
+          variables={"POST_CLASSIFICATION": 1}),
+]
+
+
+def read_one(folder: Path, setup: Setup) -> dict[str, object]:
+    path = folder / setup.file
+    if not path.is_file():
+        return {"outcome": "missing", "detail": f"{path} is not there"}
+    text = path.read_text()
+    for old, new in setup.replace:
+        text = text.replace(old, new)
+    if setup.prelude:  # one line before the text (its line numbers shift by one)
+        text = setup.prelude + "\n" + text
+    try:
+        read = read_setup([(setup.file, text)], aliases=setup.aliases, variables=setup.variables,
+                          constants=setup.constants)
+    except BumpdemoError as exc:
+        return {"outcome": "refused", "detail": str(exc)}
+    ts = read.pipeline.texture_shaders
+    combiners = read.pipeline.combiners
+    return {"outcome": "read", "kinds": list(read.kinds),
+            "operations": [op.name for op in ts.operations], "enabled": ts.enabled,
+            "combiner_stages": None if combiners is None else combiners.num_stages,
+            "warnings": list(read.warnings), "notes": list(read.notes)}
+
+
+def main(argv: list[str]) -> int:
+    folder = Path(argv[0]) if argv else Path("/tmp/period-ts")
+    results = []
+    for setup in SETUPS:
+        result = read_one(folder, setup)
+        results.append({**asdict(setup), **result})
+        head = f"{setup.file}: {result['outcome']}"
+        if result["outcome"] == "read":
+            head += (f" ({', '.join(result['kinds'])}): {' '.join(result['operations'])}, "  # type: ignore[arg-type]
+                     f"{'enabled' if result['enabled'] else 'not enabled'}, combiner stages "
+                     f"{result['combiner_stages']}, {len(result['warnings'])} warning(s)")  # type: ignore[arg-type]
+        else:
+            head += f": {result['detail']}"
+        print(head)
+    (folder / "manifest.json").write_text(json.dumps(results, indent=1) + "\n")
+    read = sum(r["outcome"] == "read" for r in results)
+    print(f"{read} of {len(results)} read; {folder / 'manifest.json'} written")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
