@@ -10,6 +10,7 @@ from __future__ import annotations
 from ..combiners.error import CSourceError
 from .combiner_calls import ParsedC, evaluate_expression, parse_c, read_c
 from .combiner_state import GLState, initial_state
+from .ps10_parser import is_ps, parse_ps
 from .rc10_parser import parse_rc
 from .rc10_scripts import embedded_scripts, is_rc
 from .rc10_tokens import RCSourceError
@@ -21,6 +22,6 @@ from .ts_texenv import TSError, TSSourceError
 __all__ = [
     "CSourceError", "GLState", "ParsedC", "ParsedPipelineC", "ParsedTS", "RCSourceError",
     "SetupError", "SetupRead", "TSError", "TSSourceError", "embedded_scripts",
-    "evaluate_expression", "initial_state", "is_rc", "is_ts", "parse_c", "parse_rc",
-    "parse_ts", "read_c", "read_pipeline_c", "read_setup",
+    "evaluate_expression", "initial_state", "is_ps", "is_rc", "is_ts", "parse_c",
+    "parse_ps", "parse_rc", "parse_ts", "read_c", "read_pipeline_c", "read_setup",
 ]

@@ -16,6 +16,7 @@ from ..texture_shaders.state import TextureShaderState
 from ..texture_shaders.state import initial_state as initial_ts_state
 from .combiner_state import GLState, state_of
 from .combiner_state import initial_state as initial_combiner_state
+from .ps10_parser import is_ps, parse_ps
 from .rc10_parser import parse_rc
 from .rc10_scripts import embedded_scripts, is_rc
 from .ts10_parser import HEADER as TS_HEADER
@@ -64,6 +65,11 @@ def _one(name: str, text: str, at: _Progress, profile: HardwareProfile,
          aliases: Mapping[str, str], variables: Mapping[str, float],
          constants: Mapping[str, Sequence[float]], warnings: list[str],
          notes: list[str]) -> str:
+    if is_ps(text):
+        read = parse_ps(text, at.ts)
+        at.ts, at.ts_script = read.state, True
+        warnings.extend(f"{name}: {w}" for w in read.warnings)
+        return "ps.1.x"
     kind = "TS1.0" if is_ts(text) else "RC1.0" if is_rc(text) else None
     if kind is not None:
         other = "!!RC1.0" if kind == "TS1.0" else TS_HEADER
