@@ -789,3 +789,20 @@ def check_plain_ticks(fig) -> None:
     assert shown or not ticks
     for text in shown:
         assert re.fullmatch(r"[−-]?\d+(\.\d+)?", text), f"tick label {text!r} is not plain"
+
+
+def c_compiler() -> str:
+    """The system C compiler, where it and the GL headers are installed (else skip)."""
+    import shutil
+
+    import pytest
+
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        pytest.skip("no C compiler installed (tools/bootstrap.sh installs gcc)")
+    probe = subprocess.run([cc, "-fsyntax-only", "-x", "c", "-"], input=(
+        "#define GL_GLEXT_PROTOTYPES\n#include <GL/gl.h>\n#include <GL/glext.h>\n"),
+        capture_output=True, text=True)
+    if probe.returncode:
+        pytest.skip("no GL headers (<GL/glext.h>, Debian libgl-dev): " + probe.stderr[:120])
+    return cc

@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 import random
 import re
-import shutil
 import subprocess
 import sys
 import time
@@ -53,7 +52,7 @@ from bumpdemo.errors import BumpdemoError, clip
 from bumpdemo.maps.assets import asset_path
 from bumpdemo.readers import CSourceError, initial_state, parse_c, parse_rc, read_c
 
-from .helpers import gl_initial_setup
+from .helpers import c_compiler, gl_initial_setup
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -242,16 +241,7 @@ def test_colours_print_as_valid_float_literals():
 
 
 def _compiler() -> str:
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler installed (tools/bootstrap.sh installs gcc)")
-    probe = subprocess.run([cc, "-fsyntax-only", "-x", "c", "-"], input=(
-        "#define GL_GLEXT_PROTOTYPES\n#include <GL/gl.h>\n#include <GL/glext.h>\n"),
-        capture_output=True, text=True)
-    if probe.returncode:
-        pytest.skip("no GL headers (<GL/glext.h>, Debian libgl-dev): " +
-                    clip(probe.stderr, 120))
-    return cc
+    return c_compiler()
 
 
 def test_printed_c_compiles(tmp_path):

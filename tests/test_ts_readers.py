@@ -456,10 +456,9 @@ def test_ts_printer_refuses_what_ts_cannot_say():
 
 
 def test_printed_pipeline_c_compiles_and_reads_back(tmp_path):
-    from tests.helpers import random_config
-    from tests.test_combiner_c import _compiler
+    from tests.helpers import c_compiler, random_config
 
-    cc = _compiler()
+    cc = c_compiler()
     files = []
     for seed in range(6):
         state = random_state(random.Random(seed))
