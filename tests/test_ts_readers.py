@@ -300,18 +300,18 @@ C_ERRORS = [  # one per NV_texture_shader TexEnv error, and the enums a call doe
     ("glActiveTextureARB(GL_TEXTURE1_ARB);\nglTexEnvi(GL_TEXTURE_SHADER_NV, "
      "GL_PREVIOUS_TEXTURE_INPUT_NV, GL_TEXTURE1_ARB);", r"line 2: .*names itself.*INVALID_OP"),
     ("glTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_OFFSET_TEXTURE_2D_NV);",
-     r"texture unit 0 cannot run GL_OFFSET_TEXTURE_2D_NV.*GL_INVALID_OPERATION"),
+     r"GL refuses GL_OFFSET_TEXTURE_2D_NV on texture unit 0 .*GL_INVALID_OPERATION"),
     ("glActiveTextureARB(GL_TEXTURE1_ARB);\nglTexEnvi(GL_TEXTURE_SHADER_NV, "
      "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_TEXTURE_2D_NV);",
-     r"texture unit 1 cannot run GL_DOT_PRODUCT_TEXTURE_2D_NV.*GL_INVALID_OPERATION"),
+     r"GL refuses GL_DOT_PRODUCT_TEXTURE_2D_NV on texture unit 1 .*GL_INVALID_OPERATION"),
     ("glActiveTextureARB(GL_TEXTURE2_ARB);\nglTexEnvi(GL_TEXTURE_SHADER_NV, "
      "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_REFLECT_CUBE_MAP_NV);",
-     r"texture unit 2 cannot run .*three previous results.*GL_INVALID_OPERATION"),
+     r"on texture unit 2 \(it needs three previous results.*GL_INVALID_OPERATION"),
     ("glActiveTextureARB(GL_TEXTURE3_ARB);\nglTexEnvi(GL_TEXTURE_SHADER_NV, "
      "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_DIFFUSE_CUBE_MAP_NV);",
-     r"texture unit 3 cannot run GL_DOT_PRODUCT_DIFFUSE_CUBE_MAP_NV.*GL_INVALID_OPERATION"),
+     r"GL refuses GL_DOT_PRODUCT_DIFFUSE_CUBE_MAP_NV on texture unit 3.*GL_INVALID_OPERATION"),
     ("glActiveTextureARB(GL_TEXTURE3_ARB);\nglTexEnvi(GL_TEXTURE_SHADER_NV, "
-     "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_NV);", r"unit 3 cannot run GL_DOT_PRODUCT_NV"),
+     "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_NV);", r"GL refuses GL_DOT_PRODUCT_NV on texture unit 3"),
     ("glTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_MODULATE_X);",
      r"'GL_MODULATE_X', a variable or a name"),
     ("glTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_RGB);",

@@ -9,6 +9,7 @@ from collections.abc import Sequence
 
 from ..combiners.error import CombinerError
 from ..combiners.registers import Mapping
+from ..texture_shaders.consistency import restriction_error
 from ..texture_shaders.state import (
     DOT_PRODUCT_MAPPINGS,
     NUM_UNITS,
@@ -16,8 +17,6 @@ from ..texture_shaders.state import (
     Operation,
     TextureShaderState,
 )
-
-Op = Operation
 
 
 class TSError(CombinerError):
@@ -29,27 +28,6 @@ class TSSourceError(TSError):
     the line)."""
 
 
-#: "INVALID_OPERATION is generated when TexEnv is called and the SHADER_OPERATION_NV
-#: parameter for texture unit 0 [1, 2, n-1] is assigned one of …" (Errors). The
-#: NV_texture_shader2 operation DOT_PRODUCT_TEXTURE_3D needs two previous dot products,
-#: as DOT_PRODUCT_TEXTURE_CUBE_MAP does.
-_NEEDS_PREVIOUS = frozenset({
-    Op.OFFSET_TEXTURE_2D, Op.OFFSET_TEXTURE_2D_SCALE, Op.OFFSET_TEXTURE_RECTANGLE,
-    Op.OFFSET_TEXTURE_RECTANGLE_SCALE, Op.DEPENDENT_AR_TEXTURE_2D, Op.DEPENDENT_GB_TEXTURE_2D,
-    Op.DOT_PRODUCT, Op.DOT_PRODUCT_DEPTH_REPLACE, Op.DOT_PRODUCT_TEXTURE_2D,
-    Op.DOT_PRODUCT_TEXTURE_RECTANGLE, Op.DOT_PRODUCT_TEXTURE_3D, Op.DOT_PRODUCT_TEXTURE_CUBE_MAP,
-    Op.DOT_PRODUCT_DIFFUSE_CUBE_MAP, Op.DOT_PRODUCT_REFLECT_CUBE_MAP,
-    Op.DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP})
-_NEEDS_TWO = frozenset({
-    Op.DOT_PRODUCT_DEPTH_REPLACE, Op.DOT_PRODUCT_TEXTURE_2D, Op.DOT_PRODUCT_TEXTURE_RECTANGLE,
-    Op.DOT_PRODUCT_TEXTURE_3D, Op.DOT_PRODUCT_TEXTURE_CUBE_MAP, Op.DOT_PRODUCT_DIFFUSE_CUBE_MAP,
-    Op.DOT_PRODUCT_REFLECT_CUBE_MAP, Op.DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP})
-_NEEDS_THREE = frozenset({
-    Op.DOT_PRODUCT_TEXTURE_CUBE_MAP, Op.DOT_PRODUCT_REFLECT_CUBE_MAP,
-    Op.DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP})
-_NOT_LAST = frozenset({Op.DOT_PRODUCT, Op.DOT_PRODUCT_DIFFUSE_CUBE_MAP})
-
-
 def check_unit(unit: int) -> None:
     if not 0 <= unit < NUM_UNITS:
         raise TSError(f"texture unit {unit}: the GeForce3 has {NUM_UNITS} texture shader "
@@ -57,21 +35,12 @@ def check_unit(unit: int) -> None:
 
 
 def check_operation(unit: int, op: Operation) -> None:
-    """The SHADER_OPERATION_NV errors of NV_texture_shader for texture unit ``unit``."""
+    """The SHADER_OPERATION_NV errors of NV_texture_shader for texture unit ``unit`` (the
+    model's table of them, :func:`~bumpdemo.texture_shaders.consistency.restriction_error`)."""
     check_unit(unit)
-    reason = None
-    if unit == 0 and op in _NEEDS_PREVIOUS:
-        reason = "it reads a previous stage's result, which unit 0 has none of"
-    elif unit == 1 and op in _NEEDS_TWO:
-        reason = "it needs two previous results or a dot product that unit 0 cannot make"
-    elif unit == 2 and op in _NEEDS_THREE:
-        reason = "it needs three previous results"
-    elif unit == NUM_UNITS - 1 and op in _NOT_LAST:
-        reason = ("only a later stage can use it" if op is Op.DOT_PRODUCT
-                  else "it must be followed by a reflect cube map stage")
-    if reason:
-        raise TSError(f"texture unit {unit} cannot run {op.gl_name}: {reason} "
-                      "(GL_INVALID_OPERATION)")
+    error = restriction_error(unit, op)
+    if error:
+        raise TSError(f"{error} (GL_INVALID_OPERATION)")
 
 
 def check_previous(unit: int, previous: int) -> None:
