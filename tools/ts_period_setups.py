@@ -23,8 +23,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+import numpy as np  # noqa: E402
+
 from bumpdemo.errors import BumpdemoError  # noqa: E402
 from bumpdemo.readers import read_setup  # noqa: E402
+from bumpdemo.texture_shaders import twin  # noqa: E402
+from bumpdemo.texture_shaders.consistency import OFFSET_OPS, PREVIOUS_INPUT_OPS  # noqa: E402
+from bumpdemo.texture_shaders.formats import InternalFormat  # noqa: E402
+from bumpdemo.texture_shaders.state import Operation, TextureShaderState  # noqa: E402
+from bumpdemo.texture_shaders.texture import Target, Texture  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -134,6 +141,50 @@ SETUPS = [
 ]
 
 
+_TARGETS = {Operation.TEXTURE_1D: Target.TEXTURE_1D, Operation.TEXTURE_3D: Target.TEXTURE_3D,
+            Operation.TEXTURE_RECTANGLE: Target.TEXTURE_RECTANGLE}
+_CUBE_OPS = {Operation.TEXTURE_CUBE_MAP, Operation.DOT_PRODUCT_TEXTURE_CUBE_MAP,
+             Operation.DOT_PRODUCT_DIFFUSE_CUBE_MAP, Operation.DOT_PRODUCT_REFLECT_CUBE_MAP,
+             Operation.DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP}
+
+
+def _texture(state: TextureShaderState, unit: int, rng: np.random.Generator) -> Texture | None:
+    """What a period program bound: a signed normal map under dot products, a DSDT map
+    under offset reads, a cube map for the cube operations, RGBA8 otherwise."""
+    op = state.stages[unit].operation
+    if op in (Operation.NONE, Operation.PASS_THROUGH, Operation.CULL_FRAGMENT,
+              Operation.DOT_PRODUCT, Operation.DOT_PRODUCT_DEPTH_REPLACE):
+        return None
+    readers = [s for s in state.stages if s.operation in PREVIOUS_INPUT_OPS
+               and s.previous_texture_input == unit]
+    fmt = InternalFormat.RGBA8
+    if any(s.operation in OFFSET_OPS for s in readers):
+        fmt = InternalFormat.DSDT8
+    elif readers:
+        fmt = InternalFormat.SIGNED_RGB8 if any(
+            s.operation.name.startswith("DOT_PRODUCT") for s in readers) else fmt
+    target = Target.TEXTURE_CUBE_MAP if op in _CUBE_OPS else _TARGETS.get(op, Target.TEXTURE_2D)
+    shape = {Target.TEXTURE_1D: (8,), Target.TEXTURE_3D: (4, 8, 8),
+             Target.TEXTURE_CUBE_MAP: (6, 8, 8)}.get(target, (8, 8))
+    values = rng.uniform(-1, 1, (*shape, len(fmt.components)))
+    return Texture(target, fmt, (values,))
+
+
+def twin_check(state: TextureShaderState) -> str:
+    """The state through the NumPy twin on 256 fragments with such textures: each
+    stage's consistency, and that every result is finite."""
+    rng = np.random.default_rng(34)
+    textures = [_texture(state, u, rng) for u in range(4)]
+    coords = rng.uniform(-1, 1, (256, 4, 4))
+    coords[..., 3] = rng.uniform(0.5, 1.5, (256, 4))
+    result = twin.run(TextureShaderState(True, state.stages), coords, textures,
+                      depth=np.full(256, 0.5))
+    finite = bool(np.isfinite(result.rgba).all())
+    stages = "; ".join(r.describe() for r in result.reports
+                       if r.operation is not Operation.NONE)
+    return f"twin: {'finite' if finite else 'NOT FINITE'}; {stages}"
+
+
 def read_one(folder: Path, setup: Setup) -> dict[str, object]:
     path = folder / setup.file
     if not path.is_file():
@@ -150,7 +201,7 @@ def read_one(folder: Path, setup: Setup) -> dict[str, object]:
         return {"outcome": "refused", "detail": str(exc)}
     ts = read.pipeline.texture_shaders
     combiners = read.pipeline.combiners
-    return {"outcome": "read", "kinds": list(read.kinds),
+    return {"outcome": "read", "kinds": list(read.kinds), "twin": twin_check(ts),
             "operations": [op.name for op in ts.operations], "enabled": ts.enabled,
             "combiner_stages": None if combiners is None else combiners.num_stages,
             "warnings": list(read.warnings), "notes": list(read.notes)}
@@ -170,6 +221,8 @@ def main(argv: list[str]) -> int:
         else:
             head += f": {result['detail']}"
         print(head)
+        if result["outcome"] == "read":
+            print(f"    {result['twin']}")
     (folder / "manifest.json").write_text(json.dumps(results, indent=1) + "\n")
     read = sum(r["outcome"] == "read" for r in results)
     print(f"{read} of {len(results)} read; {folder / 'manifest.json'} written")
