@@ -47,9 +47,11 @@ def test_fuzzed_rc_scripts_are_configurations_or_one_line():
 
 def test_fuzzed_ts_scripts_are_states_or_one_line():
     """Issue 34: 300 nvparse TS1.0 scripts, generated from nvparse's grammar and mutated,
-    through parse_ts, ts_source and the texture-shader C printer and reader."""
+    through parse_ts, ts_source and the texture-shader C printer and reader; a quarter
+    as C calls, damaged as C, through read_pipeline_c."""
     figures = load_tool().run_ts_cases(300, seed=34)
     print("\n".join(figures.lines()))
     assert not figures.broken, "\n".join(figures.lines())
     assert figures.outcomes["parsed"] > 20 and figures.outcomes["refused"] > 100
-    assert figures.sources["grammar"] > 100 and len(figures.sources) == 5
+    assert figures.sources["grammar"] > 100 and figures.sources["C calls"] > 10
+    assert sum(k.startswith("mutation") for k in figures.sources) == 4

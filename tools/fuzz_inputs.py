@@ -978,8 +978,32 @@ def try_ts(text: str) -> tuple[str, str]:
     return "parsed", ""
 
 
+def try_ts_c(text: str) -> tuple[str, str]:
+    """(outcome, detail) of C texture-shader calls through read_pipeline_c: a state that
+    prints back to itself ("parsed"), or one bounded line ("refused")."""
+    from bumpdemo.readers import read_pipeline_c
+    from bumpdemo.texture_shaders.ts_printer import ts_gl_calls
+
+    try:
+        with _cpu_deadline(TS_CASE_SECONDS):
+            state = read_pipeline_c(text, variables={"k": 1}).texture_shaders
+            if read_pipeline_c("\n".join(ts_gl_calls(state))).texture_shaders != state:
+                return "broken", "ts_gl_calls did not read back to the same state"
+    except BumpdemoError as exc:
+        message = str(exc)
+        if not message or "\n" in message or len(message) > 600:
+            return "broken", f"error is not one bounded line: {message[:200]!r}"
+        return "refused", ""
+    except _Hang as exc:
+        return "broken", f"hang: {exc}"
+    except Exception as exc:  # noqa: BLE001 - exactly what the promise forbids
+        return "broken", f"{type(exc).__name__}: {str(exc)[:200]}"
+    return "parsed", ""
+
+
 def run_ts_cases(count: int, seed: int, keep: Path | None = None) -> TSFigures:
-    """``count`` TS1.0 cases from ``seed``: half generated, half generated and mutated."""
+    """``count`` texture-shader cases from ``seed``: TS1.0 scripts generated and mutated,
+    and (a quarter) the C calls of a script's state, mutated as C."""
     rng = random.Random(seed)
     outcomes: Counter = Counter()
     sources: Counter = Counter()
@@ -987,6 +1011,14 @@ def run_ts_cases(count: int, seed: int, keep: Path | None = None) -> TSFigures:
     started = time.perf_counter()
     for k in range(count):
         text, source = ts_generate(rng), "grammar"
+        if rng.random() < 0.25:
+            kind, detail = _ts_as_c(text, rng)
+            source = f"C {kind}"
+            sources[source] += 1
+            outcomes[detail[0]] += 1
+            if detail[0] == "broken":
+                broken.append((source, detail[1], text))
+            continue
         if rng.random() < 0.5:
             for _ in range(rng.randrange(1, 4)):
                 mutation, text = ts_mutate(text, rng)
@@ -1000,6 +1032,21 @@ def run_ts_cases(count: int, seed: int, keep: Path | None = None) -> TSFigures:
                 keep.mkdir(parents=True, exist_ok=True)
                 (keep / f"ts{k:05d}.ts").write_text(text, errors="surrogatepass")
     return TSFigures(count, seed, outcomes, sources, broken, time.perf_counter() - started)
+
+
+def _ts_as_c(script: str, rng: random.Random) -> tuple[str, tuple[str, str]]:
+    """A generated script's state as C calls (when it reads), damaged as C once or more."""
+    from bumpdemo.readers import parse_ts
+    from bumpdemo.texture_shaders.ts_printer import ts_gl_calls
+
+    try:
+        calls = ts_gl_calls(parse_ts(script).state)
+    except BumpdemoError:
+        calls = ["glTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_TEXTURE_2D);"]
+    text, kind = "\n".join(calls), "calls"
+    for _ in range(rng.randrange(0, 3)):
+        kind, text = c_mutate(text, rng)
+    return kind, try_ts_c(text)
 
 
 class TSFigures(RCFigures):
