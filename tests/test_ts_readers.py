@@ -311,7 +311,8 @@ C_ERRORS = [  # one per NV_texture_shader TexEnv error, and the enums a call doe
      "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_DIFFUSE_CUBE_MAP_NV);",
      r"GL refuses GL_DOT_PRODUCT_DIFFUSE_CUBE_MAP_NV on texture unit 3.*GL_INVALID_OPERATION"),
     ("glActiveTextureARB(GL_TEXTURE3_ARB);\nglTexEnvi(GL_TEXTURE_SHADER_NV, "
-     "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_NV);", r"GL refuses GL_DOT_PRODUCT_NV on texture unit 3"),
+     "GL_SHADER_OPERATION_NV, GL_DOT_PRODUCT_NV);",
+     r"GL refuses GL_DOT_PRODUCT_NV on texture unit 3"),
     ("glTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_MODULATE_X);",
      r"'GL_MODULATE_X', a variable or a name"),
     ("glTexEnvi(GL_TEXTURE_SHADER_NV, GL_SHADER_OPERATION_NV, GL_RGB);",
