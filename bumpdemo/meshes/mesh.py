@@ -114,7 +114,8 @@ class Mesh:
         """The distinct triangle edges (k, 2), each once, for the wireframe view."""
         e = np.concatenate([self.indices[:, [0, 1]], self.indices[:, [1, 2]],
                             self.indices[:, [2, 0]]])
-        return np.unique(np.sort(e, axis=1), axis=0)
+        e = np.sort(e, axis=1)
+        return e[row_ids(e)[1]]
 
 
 def array_digest(*arrays: np.ndarray | None) -> str:
@@ -175,6 +176,22 @@ def zero_area(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     """Which triangles have no area (a repeated corner, or three corners on a line)."""
     fn = face_normals(positions, indices)
     return ~(np.abs(fn) > 0).any(axis=1)
+
+
+def row_ids(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ids, first): one id per row of the 2-D ``a``, equal exactly for equal rows (``==``
+    on each column, so -0.0 is 0.0), numbered in sorted row order; and the index of the
+    first row (in sorted order) of each id. A lexsort: far faster than unique(axis=0)."""
+    if len(a) == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    order = np.lexsort(a.T[::-1])
+    ordered = a[order]
+    change = np.empty(len(a), bool)
+    change[0] = True
+    change[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    ids = np.empty(len(a), np.int64)
+    ids[order] = np.cumsum(change) - 1
+    return ids, order[change]
 
 
 def unit_rows(a: np.ndarray) -> np.ndarray:

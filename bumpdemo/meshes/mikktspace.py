@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mesh import Mesh, MeshError
+from .mesh import Mesh, MeshError, row_ids
 
 #: The reference's "not zero": anything above the smallest normal float32.
 FLT_MIN = float(np.finfo(np.float32).tiny)
@@ -31,8 +31,7 @@ def _project(v: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def _weld(p: np.ndarray, n: np.ndarray, uv: np.ndarray) -> np.ndarray:
     """One id per corner: equal exactly when position, normal and UV are equal."""
-    key = np.concatenate([p, n, uv], axis=1) + 0.0  # -0.0 welds with 0.0, as == does
-    return np.unique(key, axis=0, return_inverse=True)[1].reshape(-1)
+    return row_ids(np.concatenate([p, n, uv], axis=1))[0]
 
 
 def _neighbours(w: np.ndarray) -> np.ndarray:
@@ -46,8 +45,8 @@ def _neighbours(w: np.ndarray) -> np.ndarray:
     face = np.repeat(np.arange(g), 3)
     if g == 0:
         return np.full((0, 3), -1, np.int64)
-    ids, inv = np.unique(np.concatenate([np.stack([a, b], 1), np.stack([b, a], 1)]),
-                         axis=0, return_inverse=True)
+    span = int(w.max()) + 1
+    inv = np.unique(np.concatenate([a * span + b, b * span + a]), return_inverse=True)[1]
     inv = inv.reshape(-1)
     fwd, rev = inv[:3 * g], inv[3 * g:]
     order = np.lexsort((face, fwd))
@@ -86,18 +85,21 @@ def _components(pairs: np.ndarray, count: int) -> np.ndarray:
 
 
 def _resolve_any(orient: np.ndarray, any_: np.ndarray, nb: np.ndarray) -> np.ndarray:
-    """The orientation a group-with-anything triangle takes: that of the earliest
-    healthy triangle reaching it through neighbours (the reference: "the first group to
-    reach it decides"); its own where none does."""
+    """The orientation a group-with-anything triangle takes: that of the earliest healthy
+    triangle bordering its connected patch of such triangles (the reference: "the first
+    group to reach it decides"); its own where none borders it."""
     g = len(orient)
-    source = np.where(any_, g, np.arange(g))  # the deciding healthy triangle, g: none yet
-    for _ in range(g):
-        there = np.where(nb >= 0, source[np.maximum(nb, 0)], g).min(axis=1)
-        new = np.where(any_, np.minimum(source, there), source)
-        if np.array_equal(new, source):
-            break
-        source = new
-    return np.where(source < g, orient[np.minimum(source, g - 1)], orient)
+    if not any_.any():
+        return orient
+    f, e = np.nonzero(nb >= 0)
+    other = nb[f, e]
+    both = any_[f] & any_[other]
+    patch = _components(np.stack([f[both], other[both]], 1), g)
+    border = any_[f] & ~any_[other]
+    first = np.full(g, g)
+    np.minimum.at(first, patch[f[border]], other[border])
+    source = first[patch]
+    return np.where(any_ & (source < g), orient[np.minimum(source, g - 1)], orient)
 
 
 def corner_tangents(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
@@ -190,11 +192,11 @@ def split_by_corner(mesh: Mesh, per_corner: np.ndarray, digest_suffix: str) -> M
     corner = mesh.indices.reshape(-1)
     key = np.concatenate([corner[:, None].astype(np.float64), per_corner.reshape(-1, 4)],
                          axis=1) + 0.0
-    unique, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    inverse, first = row_ids(key)
     source = corner[first]
     return Mesh(positions=mesh.positions[source], normals=mesh.normals[source],
                 uvs=None if mesh.uvs is None else mesh.uvs[source],
-                tangents=np.ascontiguousarray(unique[:, 1:]),
+                tangents=np.ascontiguousarray(key[first, 1:]),
                 indices=inverse.reshape(t, 3).astype(np.int64), maps=mesh.maps,
                 name=mesh.name, digest=mesh.digest + digest_suffix)
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .limits import MAX_MESH_MEMORY, check_bytes
-from .mesh import MaterialMaps, MeshError, Parts, unit_rows, vertex_normals
+from .mesh import MaterialMaps, MeshError, Parts, row_ids, unit_rows, vertex_normals
 from .source import ModelFiles, sniff
 
 #: Map options and how many values each takes (``-o``, ``-s``, ``-t``: one to three).
@@ -228,7 +228,8 @@ def _assemble(name: str, v: array, vt: array, vn: array, corners: array,
     for what, a in (("positions", v), ("texture coordinates", vt), ("normals", vn)):
         if not np.isfinite(np.frombuffer(a, np.float64)).all():
             raise MeshError(f"{name}: its {what} hold NaN or infinite values; fix the model")
-    unique, inverse = np.unique(c, axis=0, return_inverse=True)
+    inverse, first = row_ids(c)
+    unique = c[first]
     indices = inverse.reshape(-1, 3).astype(np.int64)
     positions = p[unique[:, 0]]
     uvs = normals = None
