@@ -13,7 +13,7 @@ import pytest
 
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.meshes import load_mesh
-from tests.test_mesh_gltf import PNG, UINT, USHORT, Gltf, triangle_fan
+from tests.mesh_builders import PNG, UINT, USHORT, Gltf, triangle_fan
 
 
 def refused(path: Path, *words: str, **options: object) -> str:

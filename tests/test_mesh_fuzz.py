@@ -5,7 +5,20 @@ mesh`` runs thousands with any seed)."""
 
 from __future__ import annotations
 
-from tests.test_fuzz_inputs import load_tool
+import importlib.util
+import sys
+from pathlib import Path
+
+TOOL = Path(__file__).resolve().parents[1] / "tools" / "fuzz_inputs.py"
+
+
+def load_tool():  # noqa: ANN201
+    spec = importlib.util.spec_from_file_location("fuzz_inputs_mesh_tool", TOOL)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look themselves up there
+    spec.loader.exec_module(module)
+    return module
 
 
 def test_fuzzed_models_are_meshes_or_one_line(tmp_path):
