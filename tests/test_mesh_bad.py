@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from bumpdemo.errors import BumpdemoError
-from bumpdemo.meshes import load_mesh
+from bumpdemo.meshes import ensure_tangents, load_mesh
 from tests.mesh_builders import PNG, UINT, USHORT, Gltf, triangle_fan
 
 
@@ -232,3 +232,14 @@ def test_indices_must_be_unsigned_integers(tmp_path):
     b.node(mesh=b.mesh({"POSITION": b.accessor(p)}, b.accessor(np.zeros((3, 1)), kind="SCALAR")))
     refused(b.write(tmp_path / "f.gltf"), "unsigned")
     assert UINT == 5125
+
+
+def test_tangents_beyond_the_memory_limit_are_refused(tmp_path):
+    obj = tmp_path / "q.obj"
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                   "f 1/1 2/2 3/3 4/4\n")
+    refused(obj, "making tangents for 2 triangles", tangents="mikktspace", max_memory=3000)
+    mesh, _ = load_mesh(obj)
+    with pytest.raises(BumpdemoError, match="own TANGENT attribute"):
+        ensure_tangents(mesh, max_memory=3000)
+    assert ensure_tangents(mesh)[0].tangents is not None

@@ -18,6 +18,8 @@ MAX_MESH_MEMORY = 1 << 30
 VERTEX_BYTES = 8 * 12
 #: Bytes a triangle costs once loaded: three int64 indices and the per-corner work arrays.
 TRIANGLE_BYTES = 8 * 3 * 8
+#: Bytes MikkTSpace's working arrays cost per triangle at their peak (measured: 1540).
+TANGENT_TRIANGLE_BYTES = 1600
 #: The deepest glTF node hierarchy followed (a cycle or a chain deeper is refused).
 MAX_NODE_DEPTH = 64
 

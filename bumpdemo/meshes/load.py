@@ -48,7 +48,7 @@ def load_mesh(path: str | os.PathLike[str], tangents: str = "file", *,
     mesh = finish(files.name, parts, files.digest(), max_memory)
     notes = parts.notes
     if tangents == "mikktspace":
-        mesh = with_mikktspace(mesh) if mesh.uvs is not None else mesh
+        mesh = with_mikktspace(mesh, max_memory) if mesh.uvs is not None else mesh
         notes.append(f"{files.name}: tangents regenerated with MikkTSpace"
                      if mesh.uvs is not None else
                      f"{files.name}: no texture coordinates, so no tangents")
@@ -88,9 +88,10 @@ def finish(name: str, parts: Parts, digest: str, memory: int = MAX_MESH_MEMORY) 
                 maps=parts.maps, name=name, digest=digest)
 
 
-def ensure_tangents(mesh: Mesh) -> tuple[Mesh, str | None]:
+def ensure_tangents(mesh: Mesh, max_memory: int = MAX_MESH_MEMORY
+                    ) -> tuple[Mesh, str | None]:
     """``mesh`` with tangents (MikkTSpace where it has none) and a note when they were made;
     a :class:`MeshError` if it has no texture coordinates to make them from."""
     if mesh.tangents is not None:
         return mesh, None
-    return with_mikktspace(mesh), f"{mesh.name}: tangents made with MikkTSpace"
+    return with_mikktspace(mesh, max_memory), f"{mesh.name}: tangents made with MikkTSpace"

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .limits import MAX_MESH_MEMORY, TANGENT_TRIANGLE_BYTES
 from .mesh import Mesh, MeshError, row_ids
 
 #: The reference's "not zero": anything above the smallest normal float32.
@@ -201,11 +202,17 @@ def split_by_corner(mesh: Mesh, per_corner: np.ndarray, digest_suffix: str) -> M
                 name=mesh.name, digest=mesh.digest + digest_suffix)
 
 
-def with_mikktspace(mesh: Mesh) -> Mesh:
+def with_mikktspace(mesh: Mesh, memory: int = MAX_MESH_MEMORY) -> Mesh:
     """``mesh`` with MikkTSpace tangents (vertices split where the tangent spaces of the
-    corners differ); it needs UVs."""
+    corners differ); it needs UVs, and refuses a mesh whose working arrays would need
+    more than ``memory`` bytes."""
     if mesh.uvs is None:
         raise MeshError(f"{mesh.name}: has no texture coordinates, so it has no tangents; "
                         "give a model with UVs for the techniques that need a tangent space")
+    need = mesh.triangle_count * TANGENT_TRIANGLE_BYTES
+    if need > memory:
+        raise MeshError(f"{mesh.name}: making tangents for {mesh.triangle_count} triangles "
+                        f"needs about {need >> 20} MiB, above the {memory >> 20} MiB limit; "
+                        "give a model with its own TANGENT attribute, or a smaller one")
     tangents = corner_tangents(mesh.positions, mesh.normals, mesh.uvs, mesh.indices)
     return split_by_corner(mesh, tangents, "+mikktspace")
