@@ -13,6 +13,7 @@ import os
 import re
 import shlex
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
@@ -52,6 +53,8 @@ from ..readers.combiner_calls import CALLS
 from ..rendering import Renderer
 from ..scene import Scene, parse_float
 from ..techniques.combiner_setup import CombinerSetupTechnique
+from ..texture_shaders.state import TextureShaderState
+from . import texture_shaders
 from .common import (
     BACKEND_HELP,
     PROG,
@@ -149,13 +152,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "own options in a comment line such as `// bumpdemo: --bind 1=height` (or `# "
         "bumpdemo: ...`): --profile, --bind, --size, --backend and the scene options; "
         "those given on the command line win.")
-    source = p.add_argument("file", metavar="FILE", help="a C or RC1.0 file (- reads "
-                            "standard input), or a shipped example name")
+    source = p.add_argument("files", metavar="FILE", nargs="+",
+                            help="C, RC1.0 or TS1.0 files applied in the order given (- reads "
+                            "standard input), or shipped example names")
     source.completions = shipped_examples()  # type: ignore[attr-defined]  # for Tab
-    p.add_argument("--print", dest="form", choices=("c", "rc", "glsl"),
-                   help="print the setup as C calls, an RC1.0 script or the compiled GLSL")
+    p.add_argument("--print", dest="form", choices=("c", "rc", "ts", "glsl"),
+                   help="print the setup as C calls (texture shaders too), an RC1.0 or TS1.0 "
+                   "script or the compiled GLSL")
     p.add_argument("--out", metavar="PATH", help="render the setup on the torus to a picture "
                    "(format by extension; - writes PNG to stdout)")
+    p.add_argument("--view", action="store_true", help="open the setup in the viewer (orbit, "
+                   "light and difference view as in bumpdemo view)")
+    texture_shaders.add_arguments(p)
     _add_setup_options(p)
     return p
 
@@ -278,13 +286,47 @@ def load_text(text: str, path: Path, profile_name: str,
                          f"(lines {', '.join(str(n) for n, _ in scripts[1:])})")
         return config, "RC1.0 in C strings", notes
     if parsed.calls == 0:
-        raise BumpdemoError(f"{name}: no register-combiner calls found (an RC1.0 script "
-                            "starts with !!RC1.0)")
+        raise NoCombinerCalls(f"{name}: no register-combiner calls found (an RC1.0 script "
+                              "starts with !!RC1.0)")
     notes = []
     if parsed.ignored:
         notes.append(f"{name}: skipped {len(parsed.ignored)} statement(s) that set no "
                      f"combiner state (line {parsed.ignored_lines()})")
     return parsed.config, "C", notes
+
+
+class NoCombinerCalls(BumpdemoError):
+    """A C file with no register-combiner call (it may still set texture shaders)."""
+
+
+@dataclass(frozen=True)
+class Loaded:
+    """One FILE as read: the combiner setup and/or texture-shader state it gives."""
+
+    config: CombinerConfig | None
+    state: TextureShaderState | None
+    kind: str  # "RC1.0", "C", "TS1.0", "RC1.0 in C strings", ...
+    notes: list[str]
+    options: list[str] | None  # its bumpdemo: option lines
+
+
+def load_any(text: str, path: Path, profile_name: str, aliases: Sequence[tuple[str, str]],
+             variables: Sequence[tuple[str, float]],
+             options: tuple[argparse.Namespace, list[str]] | None = None) -> Loaded:
+    """FILE's combiner setup (RC1.0 or C) and texture-shader state (TS1.0 or C)."""
+    lines = None if options is None else options[1]
+    ts = texture_shaders.read_texture_shader_text(text, label(path), aliases, variables)
+    if ts is not None and ts.kind == "TS1.0":
+        return Loaded(None, ts.state, ts.kind, ts.notes, lines)
+    try:
+        config, kind, notes = load_text(text, path, profile_name, aliases, variables)
+    except NoCombinerCalls:
+        if ts is None:
+            raise
+        return Loaded(None, ts.state, ts.kind, ts.notes, lines)
+    if ts is None:
+        return Loaded(config, None, kind, notes, lines)
+    return Loaded(config, ts.state, kind, notes + ts.notes, lines)
 
 
 def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int, str]:
@@ -295,32 +337,51 @@ def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int,
     return bindings
 
 
+def read_files(args: argparse.Namespace, paths: Sequence[Path]) -> list[Loaded]:
+    """Every FILE read (its ``bumpdemo:`` options merged first, in order), as loaded."""
+    texts = []
+    try:
+        for path in paths:
+            text = read_text(path)
+            options = file_options(text, label(path))
+            if options is not None:
+                merge_file_options(args, options[0])
+            texts.append((path, text, options))
+        profile = args.profile or "geforce3"
+        return [load_any(text, path, profile, args.alias, args.define, options)
+                for path, text, options in texts]
+    except MemoryError:
+        raise BumpdemoError(f"{label(paths[-1])}: out of memory reading the setup; give a "
+                            "smaller file") from None
+
+
 def run(args: argparse.Namespace) -> int:
-    path = resolve(args.file)
-    name = label(path)
+    paths = [resolve(name) for name in args.files]
     out = None if args.out is None else check_output(args.out)  # format by extension
     written = [None if out is None else out.path]  # --out's file; stdout is always checked
-    refuse_overwriting_inputs(written, [("combiner setup", path)])
-    try:
-        text = read_text(path)
-        options = file_options(text, name)
-        if options is not None:
-            merge_file_options(args, options[0])
-        profile = args.profile or "geforce3"
-        config, kind, notes = load_text(text, path, profile, args.alias, args.define)
-    except MemoryError:
-        raise BumpdemoError(f"{name}: out of memory reading the setup; give a smaller "
-                            "file") from None
+    refuse_overwriting_inputs(written, [("combiner setup", path) for path in paths])
+    loaded = read_files(args, paths)
     scene = scene_from_args(args)
-    refuse_overwriting_inputs(written, scene_inputs(scene, args))
-    for note in notes:
-        tell(f"bumpdemo: note: {note}")
+    refuse_overwriting_inputs(written, scene_inputs(scene, args)
+                              + [("texture image", Path(source)) for _, source, _ in
+                                 args.tex if source not in texture_shaders.MAPS])
+    for item in loaded:
+        for note in item.notes:
+            tell(f"bumpdemo: note: {note}")
+    configs = [item.config for item in loaded if item.config is not None]
+    states = [item.state for item in loaded if item.state is not None]
+    name = ", ".join(label(path) for path in paths)
+    if states:
+        return texture_shaders.run_pipeline(args, loaded, configs[-1] if configs else None,
+                                            states[-1], scene, out, name)
+    config = configs[-1]
+    options = [item.options for item in loaded if item.options is not None]
     try:
         bindings = bindings_from(args, config)
         targets = texture_targets(bindings)
-        if options is not None:
+        for lines in options:
             units = " ".join(f"{u}={s}" for u, s in sorted(bindings.items()))
-            tell(f"bumpdemo: note: {name}: options from the file ({'; '.join(options[1])}), "
+            tell(f"bumpdemo: note: {name}: options from the file ({'; '.join(lines)}), "
                  f"command-line flags win; texture units {units}")
         if args.form == "c":
             write_text(c_source(config), end="")
@@ -328,18 +389,22 @@ def run(args: argparse.Namespace) -> int:
             write_text(rc_source(config), end="")
         elif args.form == "glsl":
             write_text(compile_glsl(config, targets), end="")
+        elif args.form == "ts":
+            raise BumpdemoError(f"{name}: sets no texture shaders; --print ts prints a TS1.0 "
+                                "script of texture-shader state")
         reads = used_resources(config, targets)
     except CombinerError as exc:
         raise BumpdemoError(f"{name}: {exc}") from None
-    if args.form is None and out is None:
+    kind = " + ".join(item.kind for item in loaded)
+    if args.form is None and out is None and not args.view:
         units = ", ".join(f"{s.removeprefix('u_texture')}={bindings[int(s[-1])]}"
                           for s in reads.samplers) or "none"
         write_text(f"{name}: {kind}, {config.num_stages} general combiner stage(s) on "
                    f"{config.profile.name}; texture units read: {units}"
                    f"{'; per-stage constants' if config.per_stage_constants else ''}. "
                    "Show it with --print c|rc|glsl, draw it with --out PNG.")
+    size = args.size or (512, 512)
     if out is not None:
-        size = args.size or (512, 512)
         try:
             image = render_setup(config, bindings, scene, size, args.backend or "auto")
         except MemoryError:
@@ -348,6 +413,10 @@ def run(args: argparse.Namespace) -> int:
         write_image(image, out)
         if not out.stdout:
             emit(str(out))
+    if args.view:
+        return texture_shaders.view(
+            lambda ctx, resources: CombinerSetupTechnique(ctx, resources, config, bindings),
+            scene, args.size)
     return 0
 
 

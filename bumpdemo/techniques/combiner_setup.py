@@ -1,14 +1,14 @@
-"""Any register-combiner setup drawn on the torus: ``bumpdemo combiners FILE --out``.
+"""Any register-combiner setup, alone or fed by texture shaders, drawn on the torus.
 
-The fragment shader is :func:`~bumpdemo.combiners.compile_glsl`'s, the vertex half
-``shaders/combiner_setup/setup.vert``; texture units are bound to named sources
-(:mod:`bumpdemo.combiners.bindings`). Primary and secondary colours are per-vertex
+Combiners alone: :func:`~bumpdemo.combiners.compile_glsl`'s shader with units bound to
+named sources; with texture shaders, their stages' GLSL in front of it
+(:class:`PipelineTechnique`). Primary and secondary colours are per-vertex
 fixed-function lighting, fog reads as zero, constant colours are the setup's own.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import moderngl
 import numpy as np
@@ -17,6 +17,12 @@ from ..combiners import CombinerConfig, compile_glsl, uniform_values
 from ..combiners.bindings import SOURCES, canonical_bindings, check_bindings, texture_targets
 from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
+from ..gl.ts_harness import combiner_config, pipeline_fragment_shader
+from ..gl.ts_textures import TextureUploads
+from ..texture_shaders.glsl import sampler_layout
+from ..texture_shaders.pipeline import Pipeline
+from ..texture_shaders.state import NUM_UNITS, TextureShaderState
+from ..texture_shaders.texture import Texture
 from .base import (
     Frame,
     Technique,
@@ -60,3 +66,75 @@ class CombinerSetupTechnique(Technique):
                      u_fog=(0.0, 0.0, 0.0, 0.0), **samplers, **uniform_values(self.config))
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.vao(prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
+
+
+#: Texture coordinate sources of the texture-shader vertex shader
+#: (``shaders/texture_shaders/pipeline.vert`` says what each is).
+COORDINATE_SOURCES = ("uv", "light_t", "half_t", "eye_t", "row0", "row1", "row2",
+                      "depth_p", "depth_q")
+
+
+class PipelineTechnique(Technique):
+    """A :class:`~bumpdemo.texture_shaders.Pipeline` (texture shaders enabled, every
+    binding a :class:`~bumpdemo.texture_shaders.Texture`) drawn on the torus: the texture
+    shader stages of :mod:`bumpdemo.texture_shaders.glsl` feed the combiner shader."""
+
+    name = "pipeline-setup"
+
+    def __init__(self, ctx: moderngl.Context, resources: SceneResources, pipeline: Pipeline,
+                 coordinates: Sequence[str], *, debug_outputs: bool = False) -> None:
+        super().__init__(ctx, resources)
+        unknown = [c for c in coordinates if c not in COORDINATE_SOURCES]
+        if len(coordinates) != NUM_UNITS or unknown:
+            raise ValueError(f"coordinates: {NUM_UNITS} of {', '.join(COORDINATE_SOURCES)}, "
+                             f"not {tuple(coordinates)!r}")
+        self.pipeline, self.coordinates = pipeline, tuple(coordinates)
+        self.config = combiner_config(pipeline)
+        self.uploads = TextureUploads(ctx)
+        self.samplers = sampler_layout(pipeline)
+        self.prog = self.program(load_program(
+            ctx, "texture_shaders/pipeline.vert",
+            fragment_source=pipeline_fragment_shader(pipeline, debug_outputs=debug_outputs),
+            defines=texcoord_defines(self.coordinates)))
+
+    def draw(self, frame: Frame) -> None:
+        scene, prog = frame.scene, self.prog
+        values: dict[str, object] = {}
+        for location, sampler in enumerate(self.samplers):
+            texture = self.pipeline.textures[sampler.unit]
+            assert isinstance(texture, Texture)
+            self.uploads.get(texture).use(location=location)
+            values[f"u_ts{sampler.unit}"] = location
+            values[f"u_ts_size{sampler.unit}"] = tuple(float(n) for n in texture.size[:2])
+        set_uniforms(prog, **frame_uniforms(frame, u_light_color=np.clip(scene.light_color,
+                                                                          0.0, 1.0)),
+                     u_fog=(0.0, 0.0, 0.0, 0.0), **values, **uniform_values(self.config))
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.vao(prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
+
+    def release(self) -> None:
+        self.uploads.release()
+        super().release()
+
+
+_CUBE_CHAINS = ("DOT_PRODUCT_TEXTURE_CUBE_MAP", "DOT_PRODUCT_TEXTURE_3D",
+                "DOT_PRODUCT_REFLECT_CUBE_MAP", "DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP")
+
+
+def default_coordinates(state: TextureShaderState) -> tuple[str, ...]:
+    """Each unit's texture coordinates unless told otherwise, as period programs set them:
+    the three stages of a chain ending in a cube-map or 3-D lookup read the rows of the
+    tangent-to-model matrix (q: the model-space eye vector), the two of
+    DOT_PRODUCT_TEXTURE_2D/RECTANGLE the tangent-space light and half-angle vectors, those
+    of DOT_PRODUCT_DEPTH_REPLACE the clip-space depth pair, TEXTURE_CUBE_MAP the
+    tangent-space light vector (a normalisation cube map); everything else uv."""
+    ops = [s.operation.name for s in state.stages]
+    coords = ["light_t" if op == "TEXTURE_CUBE_MAP" else "uv" for op in ops]
+    for i, op in enumerate(ops):
+        if op in _CUBE_CHAINS and i >= 2:
+            coords[i - 2:i + 1] = ["row0", "row1", "row2"]
+        elif op in ("DOT_PRODUCT_TEXTURE_2D", "DOT_PRODUCT_TEXTURE_RECTANGLE") and i >= 1:
+            coords[i - 1:i + 1] = ["light_t", "half_t"]
+        elif op == "DOT_PRODUCT_DEPTH_REPLACE" and i >= 1:
+            coords[i - 1:i + 1] = ["depth_p", "depth_q"]
+    return tuple(coords)

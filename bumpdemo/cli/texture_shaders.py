@@ -1,0 +1,267 @@
+"""``bumpdemo combiners`` with texture shaders: what each unit binds and reads, drawing.
+
+A unit binds a map of the project (:data:`bumpdemo.gl.ts_sources.MAPS`) or an image
+(``--tex 0=bumps.png:SIGNED_RGB8``) and reads the texture coordinates its source
+names (``--coords 1=row0``); unnamed units get what period programs gave them
+(:func:`~bumpdemo.gl.ts_sources.default_maps`, ``default_coordinates``).
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from ..combiners import GEFORCE3, CombinerConfig, CombinerError, c_source, rc_source
+from ..errors import BumpdemoError, did_you_mean
+from ..files.outputs import OutputTarget, emit, write_image, write_text
+from ..gl.scene_cache import SceneResources
+from ..gl.ts_harness import pipeline_fragment_shader
+from ..gl.ts_sources import MAPS, default_maps, image_texture, load_image, map_texture
+from ..readers import parse_rc
+from ..rendering import Renderer
+from ..scene import Scene
+from ..techniques.base import Technique
+from ..techniques.combiner_setup import (
+    COORDINATE_SOURCES,
+    PipelineTechnique,
+    default_coordinates,
+)
+from ..texture_shaders.consistency import check
+from ..texture_shaders.formats import FORMATS_BY_GL_NAME
+from ..texture_shaders.pipeline import Pipeline
+from ..texture_shaders.state import NUM_UNITS, TextureShaderState
+from ..texture_shaders.texture import Texture
+from ..viewer import ViewerOptions
+from ..viewer.app import Viewer
+from .common import tell
+
+#: Operations whose unit RGBA result is (0,0,0,0) and whose texture function is NONE
+#: (section 3.8.9): GL's default MODULATE leaves the colour as it is for them.
+_NO_COLOUR = ("NONE", "CULL_FRAGMENT", "DOT_PRODUCT", "DOT_PRODUCT_DEPTH_REPLACE")
+
+
+def _unit(text: str, whole: str, what: str) -> int:
+    unit = text.strip().removeprefix("tex")
+    if not unit.isascii() or not unit.isdigit() or not 0 <= int(unit) < NUM_UNITS:
+        raise argparse.ArgumentTypeError(f"expected UNIT={what} with UNIT 0..{NUM_UNITS - 1}, "
+                                         f"got {whole!r}")
+    return int(unit)
+
+
+def parse_texture(text: str) -> tuple[int, str, str | None]:
+    """argparse type: ``UNIT=MAP`` or ``UNIT=IMAGE[:FORMAT]`` → (unit, map or path, format)."""
+    unit, sep, source = text.partition("=")
+    if not sep or not source:
+        raise argparse.ArgumentTypeError(f"expected UNIT=MAP or UNIT=IMAGE[:FORMAT], got "
+                                         f"{text!r}")
+    number = _unit(unit, text, "MAP")
+    if source in MAPS:
+        return number, source, None
+    path, colon, fmt = source.rpartition(":")
+    key = fmt.upper() if fmt.upper().startswith("GL_") else f"GL_{fmt.upper()}"
+    if colon and (key in FORMATS_BY_GL_NAME or f"{key}_NV" in FORMATS_BY_GL_NAME):
+        return number, path, fmt
+    return number, source, None
+
+
+def parse_coords(text: str) -> tuple[int, str]:
+    """argparse type: ``UNIT=SOURCE``, SOURCE one of :data:`COORDINATE_SOURCES`."""
+    unit, sep, source = text.partition("=")
+    number = _unit(unit, text, "SOURCE")
+    if not sep or source not in COORDINATE_SOURCES:
+        hint = did_you_mean(source, list(COORDINATE_SOURCES)) if sep else ""
+        raise argparse.ArgumentTypeError(f"unknown coordinate source in {text!r}{hint}; "
+                                         f"choose one of {', '.join(COORDINATE_SOURCES)}")
+    return number, source
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The texture-shader options of ``bumpdemo combiners``."""
+    p.add_argument("--tex", action="append", type=parse_texture, default=[],
+                   metavar="UNIT=MAP|IMAGE[:FORMAT]",
+                   help="with texture shaders: unit 0-3 binds one of the maps "
+                        f"{', '.join(MAPS)} or an image file (RGBA8, or an internal format "
+                        "such as SIGNED_RGB8, HILO16, DSDT8; repeatable)")
+    p.add_argument("--coords", action="append", type=parse_coords, default=[],
+                   metavar="UNIT=SOURCE",
+                   help="with texture shaders: unit 0-3's texture coordinates, one of "
+                        f"{', '.join(COORDINATE_SOURCES)} (repeatable; default: what period "
+                        "programs used for the unit's operation)")
+
+
+def modulate_combiners() -> CombinerConfig:
+    """GL's default texture environment (MODULATE on every unit) as combiners: the
+    primary colour times each unit's RGBA result, skipping units whose operation has no
+    colour (texture function NONE). What a pipeline without a combiner setup draws."""
+    return _modulate_config(["col0", "tex0", "tex1", "tex2", "tex3"])
+
+
+def _modulate_config(factors: list[str]) -> CombinerConfig:
+    """``col0 · tex…`` in two general stages and the final combiner."""
+    padded = factors + ["unsigned_invert(zero)"] * (5 - len(factors))
+    script = ("!!RC1.0\n"
+              f"{{ rgb {{ spare0 = {padded[0]} * {padded[1]}; "
+              f"spare1 = {padded[2]} * {padded[3]}; }} }}\n"
+              f"{{ rgb {{ spare0 = spare0 * spare1; }} }}\n"
+              f"out.rgb = spare0 * {padded[4]};\n")
+    return parse_rc(script, profile=GEFORCE3)
+
+
+def default_combiners(state: TextureShaderState) -> CombinerConfig:
+    """:func:`modulate_combiners` over the units whose operation gives a colour."""
+    return _modulate_config(["col0", *(f"tex{u}" for u, s in enumerate(state.stages)
+                                       if s.operation.name not in _NO_COLOUR)])
+
+
+def bound_textures(state: TextureShaderState, scene: Scene,
+                   given: Sequence[tuple[int, str, str | None]],
+                   ) -> tuple[tuple[Texture | None, ...], tuple[str, ...]]:
+    """Each unit's Texture (the defaults, then ``--texture``) and how it is named."""
+    names: list[str | None] = list(default_maps(state))
+    formats: list[str | None] = [None] * NUM_UNITS
+    for unit, source, fmt in given:
+        names[unit], formats[unit] = source, fmt
+    textures: list[Texture | None] = []
+    for unit, name in enumerate(names):
+        if name is None:
+            textures.append(None)
+        elif name in MAPS:
+            textures.append(map_texture(name, scene))
+        else:
+            pixels = load_image(Path(name))
+            textures.append(image_texture(pixels, formats[unit], Path(name).name))
+    labels = tuple("none" if n is None else n if n in MAPS else Path(n).name
+                   + (f":{formats[u]}" if formats[u] else "") for u, n in enumerate(names))
+    return tuple(textures), labels
+
+
+def coordinates(state: TextureShaderState, given: Sequence[tuple[int, str]]) -> tuple[str, ...]:
+    coords = list(default_coordinates(state))
+    for unit, source in given:
+        coords[unit] = source
+    return tuple(coords)
+
+
+def enabled(state: TextureShaderState) -> TextureShaderState:
+    return state if state.enabled else replace(state, enabled=True)
+
+
+def render_pipeline(pipeline: Pipeline, coords: Sequence[str], scene: Scene,
+                    size: tuple[int, int], backend: str = "auto") -> np.ndarray:
+    """``pipeline`` drawn on the scene's torus: (h, w, 3) uint8, row 0 on top."""
+    with Renderer(backend=backend) as renderer:
+        technique = PipelineTechnique(renderer.ctx, renderer.resources, pipeline, coords)
+        renderer.add_technique(technique)
+        return renderer.render(scene, technique.name, size)
+
+
+def view(make: Callable[[moderngl.Context, SceneResources], Technique], scene: Scene,
+         size: tuple[int, int] | None) -> int:
+    """Open the viewer on the technique ``make`` builds (orbit, light, the difference view:
+    keys as for ``bumpdemo view``); it is one more technique, on the next free number key."""
+    viewer = Viewer(ViewerOptions(scene=scene, technique="dot3", size=size or (800, 600)))
+    try:
+        technique = make(viewer.renderer.ctx, viewer.renderer.resources)
+        viewer.renderer.add_technique(technique, name=SETUP_TECHNIQUE)
+        state = viewer.state
+        viewer.set_state(state.replace(technique=SETUP_TECHNIQUE,
+                                       techniques=(*state.techniques, SETUP_TECHNIQUE)))
+        return viewer.run()
+    finally:
+        viewer.close()
+
+
+#: The name the viewer shows for the setup being viewed.
+SETUP_TECHNIQUE = "setup"
+
+
+def check_no_bind(bind: Sequence[object]) -> None:
+    if bind:
+        raise BumpdemoError("--bind names the sources of combiner-only setups; with texture "
+                            "shaders, bind a unit with --tex UNIT=MAP|IMAGE[:FORMAT]")
+
+
+@dataclass(frozen=True)
+class ReadShaders:
+    """A FILE's texture-shader state as read: the state, "TS1.0" or "C", notes."""
+
+    state: TextureShaderState
+    kind: str
+    notes: list[str]
+
+
+def read_texture_shader_text(text: str, name: str, aliases: Sequence[tuple[str, str]],
+                             variables: Sequence[tuple[str, float]]) -> ReadShaders | None:
+    """FILE's texture shaders: a ``!!TS1.0`` script, or the texture-shader calls of a C
+    block (None when it has none)."""
+    if text.lstrip().startswith("!!TS1.0"):
+        raise BumpdemoError(f"{name}: reading !!TS1.0 scripts is not available in this build")
+    return None
+
+
+def ts_source(state: TextureShaderState) -> str:
+    """The state as a TS1.0 script (the printer of :mod:`bumpdemo.readers`)."""
+    raise BumpdemoError("printing TS1.0 is not available in this build")
+
+
+def ts_c_source(state: TextureShaderState) -> str:
+    """The state as glTexEnvi calls (the printer of :mod:`bumpdemo.readers`)."""
+    raise BumpdemoError("printing texture-shader C is not available in this build")
+
+
+def run_pipeline(args: argparse.Namespace, loaded: Sequence[object],
+                 config: CombinerConfig | None, state: TextureShaderState, scene: Scene,
+                 out: OutputTarget | None, name: str) -> int:  # noqa: PLR0912
+    """``bumpdemo combiners`` for files that set texture shaders."""
+    check_no_bind(args.bind)
+    if not state.enabled:
+        tell(f"bumpdemo: note: {name}: GL_TEXTURE_SHADER_NV is never enabled (nvparse does "
+             "not enable it); drawn as after glEnable(GL_TEXTURE_SHADER_NV)")
+    state = enabled(state)
+    combiners = config if config is not None else default_combiners(state)
+    textures, labels = bound_textures(state, scene, args.tex)
+    coords = coordinates(state, args.coords)
+    pipeline = Pipeline(state, combiners, textures)
+    reports = check(state, textures)
+    for report in reports:
+        if not report.consistent:
+            tell(f"bumpdemo: note: {name}: {report.describe()}; it operates as NONE")
+    try:
+        if args.form == "c":
+            write_text(c_source(combiners) + "\n" + ts_c_source(state), end="")
+        elif args.form == "rc":
+            write_text(rc_source(combiners), end="")
+        elif args.form == "ts":
+            write_text(ts_source(state), end="")
+        elif args.form == "glsl":
+            write_text(pipeline_fragment_shader(pipeline), end="")
+    except CombinerError as exc:
+        raise BumpdemoError(f"{name}: {exc}") from None
+    kinds = " + ".join(item.kind for item in loaded)  # type: ignore[attr-defined]
+    if args.form is None and out is None and not args.view:
+        units = ", ".join(f"{u}={report.operation.name}({labels[u]}, {coords[u]})"
+                          for u, report in enumerate(reports)
+                          if report.operation.name != "NONE")
+        write_text(f"{name}: {kinds}; texture shaders: {units or 'all NONE'}; "
+                   f"{combiners.num_stages} general combiner stage(s)"
+                   f"{'' if config is not None else ' (GL default MODULATE)'}. Show it with "
+                   "--print c|rc|ts|glsl, draw it with --out PNG.")
+    size = args.size or (512, 512)
+    if out is not None:
+        try:
+            image = render_pipeline(pipeline, coords, scene, size, args.backend or "auto")
+        except MemoryError:
+            raise BumpdemoError(f"out of memory rendering {size[0]}x{size[1]}; use a "
+                                "smaller --size") from None
+        write_image(image, out)
+        if not out.stdout:
+            emit(str(out))
+    if args.view:
+        return view(lambda ctx, resources: PipelineTechnique(ctx, resources, pipeline, coords),
+                    scene, args.size)
+    return 0
