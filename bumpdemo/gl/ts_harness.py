@@ -42,7 +42,7 @@ class HarnessResult:
 
 
 def pipeline_fragment_shader(pipeline: Pipeline, *, coordinates: str = "varyings",
-                             debug_outputs: bool = False) -> str:
+                             debug_outputs: str | None = None) -> str:
     """The complete fragment shader of ``pipeline`` (combiners: GL's initial ones if
     None); in ``"texture"`` mode the primary and secondary colours are uniforms."""
     config = combiner_config(pipeline)
@@ -67,7 +67,8 @@ class Harness:
         self._programs: dict[str, moderngl.Program] = {}
 
     def program(self, pipeline: Pipeline) -> moderngl.Program:
-        source = pipeline_fragment_shader(pipeline, coordinates="texture", debug_outputs=True)
+        source = pipeline_fragment_shader(pipeline, coordinates="texture",
+                                          debug_outputs="units")
         prog = self._programs.get(source)
         if prog is None:
             prog = self._programs[source] = self.ctx.program(vertex_shader=_VERTEX,
@@ -98,6 +99,8 @@ class Harness:
             for sampler in sampler_layout(pipeline):
                 texture = pipeline.textures[sampler.unit]
                 assert isinstance(texture, Texture)
+                if f"u_ts{sampler.unit}" not in prog:
+                    continue  # read, but nothing uses what it reads
                 self.uploads.get(texture).use(location=unit)
                 prog[f"u_ts{sampler.unit}"].value = unit
                 unit += 1

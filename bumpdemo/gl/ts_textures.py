@@ -23,7 +23,7 @@ GL_TEXTURE_BORDER_COLOR = 0x1004
 GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER = 0x2801, 0x2800
 GL_NEAREST, GL_LINEAR = 0x2600, 0x2601
 _WRAP_ENUMS = {Wrap.REPEAT: 0x2901, Wrap.CLAMP_TO_EDGE: 0x812F, Wrap.MIRRORED_REPEAT: 0x8370,
-               Wrap.CLAMP_TO_BORDER: 0x812D, Wrap.CLAMP: 0x812D}  # CLAMP: + clamp in GLSL
+               Wrap.CLAMP_TO_BORDER: 0x812D}
 
 AnyTexture = moderngl.Texture | moderngl.Texture3D | moderngl.TextureCube
 
@@ -32,6 +32,15 @@ def level_filter(texture: Texture) -> Filter:
     """The filter a base-level read uses: level of detail 0 is magnification (GL picks the
     magnification filter when λ ≤ 0), as the twin's base-level reads."""
     return texture.mag_filter
+
+
+def wrap_enum(wrap: Wrap, filter_mode: int) -> int:
+    """The core-GL wrap mode: GL_CLAMP (not in core GL) is CLAMP_TO_EDGE under NEAREST
+    (the clamped coordinate never reaches the border) and CLAMP_TO_BORDER under LINEAR,
+    after the GLSL's clamp of the coordinate to [0, 1]."""
+    if wrap is Wrap.CLAMP:
+        wrap = Wrap.CLAMP_TO_BORDER if filter_mode == GL_LINEAR else Wrap.CLAMP_TO_EDGE
+    return _WRAP_ENUMS[wrap]
 
 
 class _Raw:
@@ -83,7 +92,7 @@ def upload_texture(ctx: moderngl.Context, texture: Texture) -> AnyTexture:
     raw.parameteri(gl_target, GL_TEXTURE_MAG_FILTER, mode)
     wraps = (texture.wrap_s, texture.wrap_t, texture.wrap_r)
     for axis in range(axes):
-        raw.parameteri(gl_target, GL_TEXTURE_WRAP[axis], _WRAP_ENUMS[wraps[axis]])
+        raw.parameteri(gl_target, GL_TEXTURE_WRAP[axis], wrap_enum(wraps[axis], mode))
     if axes == 1:  # the one row is read at its centre; t's wrap never matters
         raw.parameteri(gl_target, GL_TEXTURE_WRAP[1], _WRAP_ENUMS[Wrap.CLAMP_TO_EDGE])
     if axes == 0:

@@ -77,12 +77,14 @@ COORDINATE_SOURCES = ("uv", "light_t", "half_t", "eye_t", "row0", "row1", "row2"
 class PipelineTechnique(Technique):
     """A :class:`~bumpdemo.texture_shaders.Pipeline` (texture shaders enabled, every
     binding a :class:`~bumpdemo.texture_shaders.Texture`) drawn on the torus: the texture
-    shader stages of :mod:`bumpdemo.texture_shaders.glsl` feed the combiner shader."""
+    shader stages of :mod:`bumpdemo.texture_shaders.glsl` feed the combiner shader
+    (``debug_outputs``: its extra outputs for the agreement checks, into a float
+    framebuffer with that many colour attachments)."""
 
     name = "pipeline-setup"
 
     def __init__(self, ctx: moderngl.Context, resources: SceneResources, pipeline: Pipeline,
-                 coordinates: Sequence[str], *, debug_outputs: bool = False) -> None:
+                 coordinates: Sequence[str], *, debug_outputs: str | None = None) -> None:
         super().__init__(ctx, resources)
         unknown = [c for c in coordinates if c not in COORDINATE_SOURCES]
         if len(coordinates) != NUM_UNITS or unknown:

@@ -59,9 +59,12 @@ class StageView:
 
     @property
     def wraps(self) -> tuple[str, str, str]:
+        """The wrap modes, GL_CLAMP with LINEAR filtering as "CLAMP_LINEAR"."""
         tex = self.texture
         assert tex is not None
-        return tuple(w.name for w in (tex.wrap_s, tex.wrap_t, tex.wrap_r))  # type: ignore
+        linear = "_LINEAR" if tex.mag_filter.linear_within_level else ""
+        return tuple(w.name + (linear if w.name == "CLAMP" else "")  # type: ignore[return-value]
+                     for w in (tex.wrap_s, tex.wrap_t, tex.wrap_r))
 
 
 def effective_state(pipeline: Pipeline) -> TextureShaderState:
@@ -156,9 +159,10 @@ def sampler_layout(pipeline: Pipeline) -> tuple[SamplerInfo, ...]:
 
 def _fold(axis_code: str, wrap: str, size: str | None) -> str:
     """Coordinate ``axis_code``, clamped to [0, 1] (a rectangle's [0, size]) for GL_CLAMP,
-    which core GL lacks: the sampler then clamps to the border (:mod:`bumpdemo.gl.ts_textures`),
-    so that filtering at the edge mixes edge and border texels as GL_CLAMP does."""
-    if wrap == "CLAMP":
+    which core GL lacks, with LINEAR filtering: the sampler then clamps to the border
+    (:mod:`bumpdemo.gl.ts_textures`), so that filtering at the edge mixes edge and border
+    texels as GL_CLAMP does (NEAREST GL_CLAMP is CLAMP_TO_EDGE)."""
+    if wrap == "CLAMP_LINEAR":
         return f"clamp({axis_code}, 0.0, {size or '1.0'})"
     return axis_code
 
@@ -317,16 +321,18 @@ _DECLARATION = re.compile(r"^(uniform sampler\w+ u_texture\d|in vec4 v_texcoord\
 
 
 def compile_pipeline_glsl(pipeline: Pipeline, combiner_glsl: str, *,
-                          coordinates: str = "varyings", debug_outputs: bool = False) -> str:
+                          coordinates: str = "varyings", debug_outputs: str | None = None
+                          ) -> str:
     """``combiner_glsl`` (:func:`bumpdemo.combiners.compile_glsl` of the pipeline's setup,
     every read unit as ``"2d"``) with each TEXTURE<i> fetch replaced by the texture shader
     stages' ``ts_rgba<i>``.
 
     ``coordinates="varyings"`` reads unit i's (s, t, r, q) from ``in vec4 v_texcoord<i>``;
     ``"texture"`` from ``uniform sampler2D u_coords<i>`` at the fragment's pixel (exact
-    inputs for the agreement tests). ``debug_outputs`` adds ``layout(location = 1..4) out
-    vec4 unit_rgba0..3``, ``location = 5`` ``(depth, 1, 0, 1)`` and ``location = 6`` the
-    four dot products, for the agreement checks.
+    inputs for the agreement tests). For the agreement checks, ``debug_outputs="units"``
+    adds ``layout(location = 1..4) out vec4 unit_rgba0..3``, ``location = 5`` ``(depth, 1,
+    0, 1)`` and ``location = 6`` the four dot products; ``"coords"`` adds ``location =
+    1..4`` ``unit_coords0..3``, each unit's (s, t, r, q) as the fragment received it.
     """
     code = texture_shader_code(pipeline)
     units = range(4)
@@ -337,10 +343,12 @@ def compile_pipeline_glsl(pipeline: Pipeline, combiner_glsl: str, *,
             continue
         if line == "out vec4 frag_color;":
             head.append("layout(location = 0) out vec4 frag_color;")
-            if debug_outputs:
+            if debug_outputs == "units":
                 head += [f"layout(location = {u + 1}) out vec4 unit_rgba{u};" for u in units]
                 head.append("layout(location = 5) out vec4 unit_depth;")
                 head.append("layout(location = 6) out vec4 unit_dots;")
+            elif debug_outputs == "coords":
+                head += [f"layout(location = {u + 1}) out vec4 unit_coords{u};" for u in units]
             if coordinates == "varyings":
                 head += [f"in vec4 v_texcoord{u};" for u in units]
             else:
@@ -354,7 +362,9 @@ def compile_pipeline_glsl(pipeline: Pipeline, combiner_glsl: str, *,
                           f"texelFetch(u_coords{u}, ivec2(gl_FragCoord.xy), 0)")
                 body.append(f"    vec4 tc{u} = {source};")
             body.append(code.body)
-            if debug_outputs:
+            if debug_outputs == "coords":
+                body += [f"    unit_coords{u} = tc{u};" for u in units]
+            if debug_outputs == "units":
                 body += [f"    unit_rgba{u} = ts_rgba{u};" for u in units]
                 depth = "ts_depth" if code.replaces_depth else "gl_FragCoord.z"
                 body.append(f"    unit_depth = vec4({depth}, 1.0, 0.0, 1.0);")

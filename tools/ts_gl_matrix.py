@@ -1,0 +1,80 @@
+"""Every texture-shader operation on every internal format, on GL and in the NumPy twin.
+
+For each operation and each sized internal format, in each role the format can take
+(the texture the operation fetches; the previous texture input a later stage reads),
+with NEAREST and LINEAR filtering: the case runs where the consistency rules allow it,
+and the table says pass/fail and the largest difference (docs/texture-shaders-gpu.md).
+
+    PYTHONPATH=. .venv/bin/python tools/ts_gl_matrix.py [--wrap REPEAT] [--seeds 1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from bumpdemo.gl.ts_cases import FORMATS, build_case, compare
+from bumpdemo.gl.ts_harness import Harness
+from bumpdemo.rendering import Renderer
+from bumpdemo.texture_shaders.consistency import OPERATION_TARGETS, PREVIOUS_INPUT_OPS
+from bumpdemo.texture_shaders.state import Operation
+from bumpdemo.texture_shaders.texture import Filter, Wrap
+
+
+def roles(op: Operation) -> list[str]:
+    found = []
+    if op in OPERATION_TARGETS:
+        found.append("fetch")
+    if op in PREVIOUS_INPUT_OPS:
+        found.append("previous")
+    return found or ["fetch"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--wrap", choices=[w.name for w in Wrap], default="REPEAT")
+    parser.add_argument("--seeds", type=int, default=1, help="random cases per cell")
+    args = parser.parse_args(argv)
+    wrap = Wrap[args.wrap]
+    start = time.perf_counter()
+    rows = []
+    with Renderer() as renderer:
+        harness = Harness(renderer.ctx)
+        for op in Operation:
+            for role in roles(op):
+                for fmt in FORMATS:
+                    cell = []
+                    for filt in (Filter.NEAREST, Filter.LINEAR):
+                        for seed in range(args.seeds):
+                            case = build_case(op, fmt, role, seed, filter=filt, wrap=wrap)
+                            if not case.consistent:
+                                cell = None
+                                break
+                            cell.append(compare(harness, case))
+                        if cell is None:
+                            break
+                    rows.append((op, role, fmt, cell))
+        harness.release()
+    ran = [r for r in rows if r[3] is not None]
+    failed = [r for r in ran if not all(a.ok for a in r[3])]
+    print(f"{'operation':40s} {'role':8s} {'format':28s} result  max error  tolerance  "
+          "compared/masked")
+    for op, role, fmt, cell in ran:
+        worst = max(a.max_error for a in cell)
+        verdict = "pass" if all(a.ok for a in cell) else "FAIL"
+        compared = sum(a.compared for a in cell)
+        masked = sum(a.masked for a in cell)
+        print(f"{op.name:40s} {role:8s} {fmt.name:28s} {verdict:6s}  {worst:9.2e}  "
+              f"{cell[0].tolerance:9.2e}  {compared}/{masked}")
+    worst = max((a.max_error for *_, cell in ran for a in cell), default=0.0)
+    print(f"\n{len(ran)} consistent (operation, role, format) cells of {len(rows)} run "
+          f"({sum(len(c) for *_, c in ran)} cases, NEAREST and LINEAR, wrap {wrap.name}); "
+          f"{len(ran) - len(failed)} pass, {len(failed)} fail; largest difference "
+          f"{worst:.2e}; {len(rows) - len(ran)} cells inconsistent (NONE); "
+          f"{time.perf_counter() - start:.0f} s")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
