@@ -13,7 +13,6 @@ import os
 import re
 import shlex
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
@@ -53,7 +52,6 @@ from ..readers.combiner_calls import CALLS
 from ..rendering import Renderer
 from ..scene import Scene, parse_float
 from ..techniques.combiner_setup import CombinerSetupTechnique
-from ..texture_shaders.state import TextureShaderState
 from . import texture_shaders
 from .common import (
     BACKEND_HELP,
@@ -299,36 +297,6 @@ class NoCombinerCalls(BumpdemoError):
     """A C file with no register-combiner call (it may still set texture shaders)."""
 
 
-@dataclass(frozen=True)
-class Loaded:
-    """One FILE as read: the combiner setup and/or texture-shader state it gives."""
-
-    config: CombinerConfig | None
-    state: TextureShaderState | None
-    kind: str  # "RC1.0", "C", "TS1.0", "RC1.0 in C strings", ...
-    notes: list[str]
-    options: list[str] | None  # its bumpdemo: option lines
-
-
-def load_any(text: str, path: Path, profile_name: str, aliases: Sequence[tuple[str, str]],
-             variables: Sequence[tuple[str, float]],
-             options: tuple[argparse.Namespace, list[str]] | None = None) -> Loaded:
-    """FILE's combiner setup (RC1.0 or C) and texture-shader state (TS1.0 or C)."""
-    lines = None if options is None else options[1]
-    ts = texture_shaders.read_texture_shader_text(text, label(path), aliases, variables)
-    if ts is not None and ts.kind == "TS1.0":
-        return Loaded(None, ts.state, ts.kind, ts.notes, lines)
-    try:
-        config, kind, notes = load_text(text, path, profile_name, aliases, variables)
-    except NoCombinerCalls:
-        if ts is None:
-            raise
-        return Loaded(None, ts.state, ts.kind, ts.notes, lines)
-    if ts is None:
-        return Loaded(config, None, kind, notes, lines)
-    return Loaded(config, ts.state, kind, notes + ts.notes, lines)
-
-
 def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int, str]:
     """The Dot3 layout on the profile's units, overridden by ``--bind``."""
     bindings = {u: s for u, s in DEFAULT_BINDINGS.items() if u < config.profile.texture_units}
@@ -337,22 +305,18 @@ def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int,
     return bindings
 
 
-def read_files(args: argparse.Namespace, paths: Sequence[Path]) -> list[Loaded]:
-    """Every FILE read (its ``bumpdemo:`` options merged first, in order), as loaded."""
+def read_files(args: argparse.Namespace, paths: Sequence[Path]
+               ) -> list[tuple[Path, str, list[str] | None]]:
+    """Every FILE's text and its ``bumpdemo:`` option lines (merged into ``args`` in
+    order; the command line wins)."""
     texts = []
-    try:
-        for path in paths:
-            text = read_text(path)
-            options = file_options(text, label(path))
-            if options is not None:
-                merge_file_options(args, options[0])
-            texts.append((path, text, options))
-        profile = args.profile or "geforce3"
-        return [load_any(text, path, profile, args.alias, args.define, options)
-                for path, text, options in texts]
-    except MemoryError:
-        raise BumpdemoError(f"{label(paths[-1])}: out of memory reading the setup; give a "
-                            "smaller file") from None
+    for path in paths:
+        text = read_text(path)
+        options = file_options(text, label(path))
+        if options is not None:
+            merge_file_options(args, options[0])
+        texts.append((path, text, None if options is None else options[1]))
+    return texts
 
 
 def run(args: argparse.Namespace) -> int:
@@ -360,22 +324,31 @@ def run(args: argparse.Namespace) -> int:
     out = None if args.out is None else check_output(args.out)  # format by extension
     written = [None if out is None else out.path]  # --out's file; stdout is always checked
     refuse_overwriting_inputs(written, [("combiner setup", path) for path in paths])
-    loaded = read_files(args, paths)
+    name = ", ".join(label(path) for path in paths)
+    try:
+        texts = read_files(args, paths)
+        profile = args.profile or "geforce3"
+        if len(texts) == 1 and not texture_shaders.mentions_texture_shaders(texts[0][1]):
+            path, text, _ = texts[0]
+            config, kind, notes = load_text(text, path, profile, args.alias, args.define)
+            setup = None
+        else:
+            setup = texture_shaders.read_texts(texts, profile, args.alias, args.define)
+            config, kind, notes = setup.pipeline.combiners, " + ".join(setup.kinds), []
+    except MemoryError:
+        raise BumpdemoError(f"{label(paths[-1])}: out of memory reading the setup; give a "
+                            "smaller file") from None
     scene = scene_from_args(args)
     refuse_overwriting_inputs(written, scene_inputs(scene, args)
                               + [("texture image", Path(source)) for _, source, _ in
                                  args.tex if source not in texture_shaders.MAPS])
-    for item in loaded:
-        for note in item.notes:
-            tell(f"bumpdemo: note: {note}")
-    configs = [item.config for item in loaded if item.config is not None]
-    states = [item.state for item in loaded if item.state is not None]
-    name = ", ".join(label(path) for path in paths)
-    if states:
-        return texture_shaders.run_pipeline(args, loaded, configs[-1] if configs else None,
-                                            states[-1], scene, out, name)
-    config = configs[-1]
-    options = [item.options for item in loaded if item.options is not None]
+    for note in notes:
+        tell(f"bumpdemo: note: {note}")
+    if setup is not None and texture_shaders.sets_texture_shaders(setup.pipeline):
+        return texture_shaders.run_pipeline(args, setup, scene, out, name)
+    if config is None:
+        raise BumpdemoError(f"{name}: sets neither texture shaders nor register combiners")
+    options = [lines for _, _, lines in texts if lines is not None]
     try:
         bindings = bindings_from(args, config)
         targets = texture_targets(bindings)
@@ -395,7 +368,6 @@ def run(args: argparse.Namespace) -> int:
         reads = used_resources(config, targets)
     except CombinerError as exc:
         raise BumpdemoError(f"{name}: {exc}") from None
-    kind = " + ".join(item.kind for item in loaded)
     if args.form is None and out is None and not args.view:
         units = ", ".join(f"{s.removeprefix('u_texture')}={bindings[int(s[-1])]}"
                           for s in reads.samplers) or "none"

@@ -10,19 +10,18 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
 from pathlib import Path
 
 import moderngl
 import numpy as np
 
-from ..combiners import GEFORCE3, CombinerConfig, CombinerError, c_source, rc_source
+from ..combiners import GEFORCE3, PROFILES_BY_NAME, CombinerConfig, CombinerError, rc_source
 from ..errors import BumpdemoError, did_you_mean
 from ..files.outputs import OutputTarget, emit, write_image, write_text
 from ..gl.scene_cache import SceneResources
 from ..gl.ts_harness import pipeline_fragment_shader
 from ..gl.ts_sources import MAPS, default_maps, image_texture, load_image, map_texture
-from ..readers import parse_rc
+from ..readers import SetupRead, is_ts, parse_rc, read_setup
 from ..rendering import Renderer
 from ..scene import Scene
 from ..techniques.base import Technique
@@ -34,8 +33,9 @@ from ..techniques.combiner_setup import (
 from ..texture_shaders.consistency import check
 from ..texture_shaders.formats import FORMATS_BY_GL_NAME
 from ..texture_shaders.pipeline import Pipeline
-from ..texture_shaders.state import NUM_UNITS, TextureShaderState
+from ..texture_shaders.state import NUM_UNITS, Operation, TextureShaderState
 from ..texture_shaders.texture import Texture
+from ..texture_shaders.ts_printer import pipeline_c_source, ts_source
 from ..viewer import ViewerOptions
 from ..viewer.app import Viewer
 from .common import tell
@@ -147,10 +147,6 @@ def coordinates(state: TextureShaderState, given: Sequence[tuple[int, str]]) -> 
     return tuple(coords)
 
 
-def enabled(state: TextureShaderState) -> TextureShaderState:
-    return state if state.enabled else replace(state, enabled=True)
-
-
 def render_pipeline(pipeline: Pipeline, coords: Sequence[str], scene: Scene,
                     size: tuple[int, int], backend: str = "auto") -> np.ndarray:
     """``pipeline`` drawn on the scene's torus: (h, w, 3) uint8, row 0 on top."""
@@ -186,69 +182,75 @@ def check_no_bind(bind: Sequence[object]) -> None:
                             "shaders, bind a unit with --tex UNIT=MAP|IMAGE[:FORMAT]")
 
 
-@dataclass(frozen=True)
-class ReadShaders:
-    """A FILE's texture-shader state as read: the state, "TS1.0" or "C", notes."""
-
-    state: TextureShaderState
-    kind: str
-    notes: list[str]
+def mentions_texture_shaders(text: str) -> bool:
+    """Whether a text may set texture shaders (a TS1.0 script, or C naming them): such
+    texts, and several files, go through :func:`bumpdemo.readers.read_setup`."""
+    return is_ts(text) or "TEXTURE_SHADER_NV" in text or "!!TS1.0" in text
 
 
-def read_texture_shader_text(text: str, name: str, aliases: Sequence[tuple[str, str]],
-                             variables: Sequence[tuple[str, float]]) -> ReadShaders | None:
-    """FILE's texture shaders: a ``!!TS1.0`` script, or the texture-shader calls of a C
-    block (None when it has none)."""
-    if text.lstrip().startswith("!!TS1.0"):
-        raise BumpdemoError(f"{name}: reading !!TS1.0 scripts is not available in this build")
-    return None
+def read_texts(texts: Sequence[tuple[Path, str, object]], profile: str,
+               aliases: Sequence[tuple[str, str]], variables: Sequence[tuple[str, float]]
+               ) -> SetupRead:
+    """The files' pipeline, in order (each continuing from the state the ones before left);
+    nvparse's behaviours met are warnings, the reader's notes notes."""
+    try:
+        setup = read_setup([(label_of(path), text) for path, text, _ in texts],
+                           profile=PROFILES_BY_NAME[profile], aliases=dict(aliases),
+                           variables=dict(variables))
+    except CombinerError as exc:
+        raise BumpdemoError(str(exc)) from None
+    for warning in setup.warnings:
+        tell(f"bumpdemo: warning: {warning}")
+    for note in setup.notes:
+        tell(f"bumpdemo: note: {note}")
+    return setup
 
 
-def ts_source(state: TextureShaderState) -> str:
-    """The state as a TS1.0 script (the printer of :mod:`bumpdemo.readers`)."""
-    raise BumpdemoError("printing TS1.0 is not available in this build")
+def label_of(path: Path) -> str:
+    return "stdin" if str(path) == "-" else path.name
 
 
-def ts_c_source(state: TextureShaderState) -> str:
-    """The state as glTexEnvi calls (the printer of :mod:`bumpdemo.readers`)."""
-    raise BumpdemoError("printing texture-shader C is not available in this build")
+def sets_texture_shaders(pipeline: Pipeline) -> bool:
+    """Whether the texture shaders take part: enabled, or any operation set."""
+    state = pipeline.texture_shaders
+    return state.enabled or any(op is not Operation.NONE for op in state.operations)
 
 
-def run_pipeline(args: argparse.Namespace, loaded: Sequence[object],
-                 config: CombinerConfig | None, state: TextureShaderState, scene: Scene,
-                 out: OutputTarget | None, name: str) -> int:  # noqa: PLR0912
+def run_pipeline(args: argparse.Namespace, setup: SetupRead, scene: Scene,  # noqa: PLR0912
+                 out: OutputTarget | None, name: str) -> int:
     """``bumpdemo combiners`` for files that set texture shaders."""
     check_no_bind(args.bind)
-    if not state.enabled:
-        tell(f"bumpdemo: note: {name}: GL_TEXTURE_SHADER_NV is never enabled (nvparse does "
-             "not enable it); drawn as after glEnable(GL_TEXTURE_SHADER_NV)")
-    state = enabled(state)
+    state, config = setup.pipeline.texture_shaders, setup.pipeline.combiners
     combiners = config if config is not None else default_combiners(state)
     textures, labels = bound_textures(state, scene, args.tex)
     coords = coordinates(state, args.coords)
     pipeline = Pipeline(state, combiners, textures)
-    reports = check(state, textures)
+    reports = check(state, textures) if state.enabled else ()
     for report in reports:
         if not report.consistent:
             tell(f"bumpdemo: note: {name}: {report.describe()}; it operates as NONE")
     try:
         if args.form == "c":
-            write_text(c_source(combiners) + "\n" + ts_c_source(state), end="")
+            write_text(pipeline_c_source(Pipeline(state, config)), end="")
+        elif args.form == "rc" and config is None:
+            raise BumpdemoError(f"{name}: sets no register combiners (drawn with GL's default "
+                                "MODULATE texture environment); --print ts shows the texture "
+                                "shaders")
         elif args.form == "rc":
-            write_text(rc_source(combiners), end="")
+            write_text(rc_source(config), end="")
         elif args.form == "ts":
             write_text(ts_source(state), end="")
         elif args.form == "glsl":
             write_text(pipeline_fragment_shader(pipeline), end="")
     except CombinerError as exc:
         raise BumpdemoError(f"{name}: {exc}") from None
-    kinds = " + ".join(item.kind for item in loaded)  # type: ignore[attr-defined]
     if args.form is None and out is None and not args.view:
-        units = ", ".join(f"{u}={report.operation.name}({labels[u]}, {coords[u]})"
-                          for u, report in enumerate(reports)
-                          if report.operation.name != "NONE")
-        write_text(f"{name}: {kinds}; texture shaders: {units or 'all NONE'}; "
-                   f"{combiners.num_stages} general combiner stage(s)"
+        units = ", ".join(f"{u}={stage.operation.name}({labels[u]}, {coords[u]})"
+                          for u, stage in enumerate(state.stages)
+                          if stage.operation is not Operation.NONE)
+        enable = "" if state.enabled else " (disabled: conventional texturing)"
+        write_text(f"{name}: {' + '.join(setup.kinds)}; texture shaders{enable}: "
+                   f"{units or 'all NONE'}; {combiners.num_stages} general combiner stage(s)"
                    f"{'' if config is not None else ' (GL default MODULATE)'}. Show it with "
                    "--print c|rc|ts|glsl, draw it with --out PNG.")
     size = args.size or (512, 512)

@@ -92,7 +92,7 @@ def cube_env(scene: Scene) -> Texture:
     up = d[..., 1:2]
     sky = np.where(up > 0, (0.35 + 0.4 * up) * np.array([0.45, 0.65, 1.0]),
                    (0.35 - 0.25 * up) * np.array([0.55, 0.42, 0.3]))
-    light = np.asarray(scene.light, dtype=np.float64)
+    light = np.asarray(scene.light_model_space(), dtype=np.float64)[:3]
     sun = np.clip(d @ (light / np.linalg.norm(light)), 0.0, 1.0)[..., None] ** 64
     grid = (np.abs(np.sin(d * 12.0)) < 0.08).any(axis=-1, keepdims=True) * 0.25
     return Texture(Target.TEXTURE_CUBE_MAP, _F.RGB8, (_unsigned8(sky + sun + grid),),
@@ -103,7 +103,7 @@ def cube_diffuse(scene: Scene) -> Texture:
     """A diffuse (irradiance) cube map of the scene's light seen from the torus' centre:
     ``ambient + max(N·L, 0)`` in the light colour, per model-space normal N."""
     d = _directions(max(scene.cube_size, 32))
-    light = np.asarray(scene.light, dtype=np.float64)
+    light = np.asarray(scene.light_model_space(), dtype=np.float64)[:3]
     lit = np.clip(d @ (light / np.linalg.norm(light)), 0.0, 1.0)[..., None]
     rgb = (scene.ambient + lit) * np.clip(np.asarray(scene.light_color), 0.0, 1.0)
     return Texture(Target.TEXTURE_CUBE_MAP, _F.RGB8, (_unsigned8(rgb),), name="cube:diffuse")
