@@ -3,7 +3,7 @@
 Every format is stored as RGBA32F holding the record's stored components in order (the
 GLSL of :mod:`bumpdemo.texture_shaders.glsl` maps them), so the GPU filters the twin's
 exact values. moderngl has no 1D or rectangle target: 1D is a one-row 2-D texture and a
-rectangle a 2-D texture read at (s/w, t/h); GL_CLAMP is a coordinate clamp plus border.
+rectangle a 2-D texture read at (s/w, t/h); GL_CLAMP is :func:`wrap_enum`'s.
 """
 
 from __future__ import annotations
