@@ -18,15 +18,13 @@ from bumpdemo.gl.ts_cases import (
     HIGH_PRECISION,
     build_case,
     compare,
-    edge_mask,
+    compare_fragments,
     mixing_combiners,
 )
 from bumpdemo.gl.ts_harness import Harness
 from bumpdemo.gl.ts_sources import map_texture
 from bumpdemo.scene import Scene
-from bumpdemo.techniques.base import Frame
-from bumpdemo.techniques.combiner_setup import PipelineTechnique, default_coordinates
-from bumpdemo.texture_shaders import twin
+from bumpdemo.techniques.combiner_setup import default_coordinates, read_fragments
 from bumpdemo.texture_shaders.formats import InternalFormat as F
 from bumpdemo.texture_shaders.glsl import compile_pipeline_glsl, texture_shader_code
 from bumpdemo.texture_shaders.pipeline import Pipeline
@@ -134,23 +132,6 @@ def test_glsl_text_names_each_stage_and_replaces_the_fetches():
 # ------------------------------------------------------------------------- the torus
 
 
-def _draw(renderer, technique, size, outputs):  # noqa: ANN001, ANN202
-    ctx = renderer.ctx
-    targets = [ctx.texture(size, 4, dtype="f4") for _ in range(outputs)]
-    depth = ctx.depth_renderbuffer(size)
-    fbo = ctx.framebuffer(targets, depth)
-    try:
-        fbo.use()
-        ctx.viewport = (0, 0, *size)
-        fbo.clear(-7.0, -7.0, -7.0, -7.0, depth=1.0)
-        technique.draw(Frame.of(Scene(), size))
-        return [np.frombuffer(t.read(), np.float32).reshape(size[1], size[0], 4)
-                for t in targets]
-    finally:
-        for obj in (*targets, depth, fbo):
-            obj.release()
-
-
 SETUPS = {
     "bumpy-shiny": (stages(O.TEXTURE_2D, O.DOT_PRODUCT, O.DOT_PRODUCT,
                            O.DOT_PRODUCT_REFLECT_CUBE_MAP),
@@ -171,26 +152,10 @@ def test_glsl_agrees_with_the_twin_on_the_torus(renderer, gl_ctx, name):
     if name == "offset":
         state = state.with_stage(1, offset_texture_matrix=((0.05, 0.0), (0.0, 0.05)))
     pipeline = Pipeline(state, mixing_combiners(), textures)
-    coords = default_coordinates(state)
-    size = (96, 96)
-    outs = {}
-    for mode, count in (("units", 7), ("coords", 5)):
-        technique = PipelineTechnique(renderer.ctx, renderer.resources, pipeline, coords,
-                                      debug_outputs=mode)
-        try:
-            outs[mode] = _draw(renderer, technique, size, count)
-        finally:
-            technique.release()
-    covered = (outs["coords"][1][..., 3] != -7.0).reshape(-1)
-    assert covered.mean() > 0.3  # the torus fills a good part of the frame
-    tc = np.stack([o.reshape(-1, 4) for o in outs["coords"][1:]], axis=1)[covered]
-    result = twin.run(state, tc.astype(np.float64), textures)
-    ok = edge_mask(result, textures)
-    assert ok.mean() > 0.8
-    units = np.stack([o.reshape(-1, 4) for o in outs["units"][1:5]], axis=1)[covered]
-    assert np.abs(units[ok] - result.rgba[ok]).max() <= HIGH_PRECISION
-    from bumpdemo.combiners import evaluate
-    colour = evaluate(pipeline.combiners, result.registers())
-    gl_colour = outs["units"][0].reshape(-1, 4)[covered]
-    assert np.abs(gl_colour[ok] - colour[ok]).max() <= HIGH_PRECISION
-    assert np.abs(result.rgba[ok]).max() > 0.1  # a real picture, not zeros
+    gl = read_fragments(renderer.ctx, renderer.resources, pipeline, default_coordinates(state),
+                        scene, (96, 96))
+    assert gl.texcoords.shape[0] > 0.3 * 96 * 96  # the torus fills a good part of the frame
+    result = compare_fragments(name, pipeline, gl, HIGH_PRECISION)
+    assert result.masked < 0.2 * gl.texcoords.shape[0], result
+    assert result.ok, result
+    assert np.abs(gl.units).max() > 0.1  # a real picture, not zeros

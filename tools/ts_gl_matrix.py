@@ -6,6 +6,10 @@ with NEAREST and LINEAR filtering: the case runs where the consistency rules all
 and the table says pass/fail and the largest difference (docs/texture-shaders-gpu.md).
 
     PYTHONPATH=. .venv/bin/python tools/ts_gl_matrix.py [--wrap REPEAT] [--seeds 1]
+    PYTHONPATH=. .venv/bin/python tools/ts_gl_matrix.py --torus   # each operation drawn
+
+``--torus`` draws every operation's chain on the torus instead, with the maps and
+texture coordinates ``bumpdemo combiners`` gives it, and compares each covered pixel.
 """
 
 from __future__ import annotations
@@ -14,10 +18,23 @@ import argparse
 import sys
 import time
 
-from bumpdemo.gl.ts_cases import FORMATS, build_case, compare
+from bumpdemo.gl.ts_cases import (
+    EIGHT_BIT,
+    FORMATS,
+    HIGH_PRECISION,
+    build_case,
+    chain_state,
+    compare,
+    compare_fragments,
+    mixing_combiners,
+)
 from bumpdemo.gl.ts_harness import Harness
+from bumpdemo.gl.ts_sources import default_maps, map_texture
 from bumpdemo.rendering import Renderer
+from bumpdemo.scene import Scene
+from bumpdemo.techniques.combiner_setup import default_coordinates, read_fragments
 from bumpdemo.texture_shaders.consistency import OPERATION_TARGETS, PREVIOUS_INPUT_OPS
+from bumpdemo.texture_shaders.pipeline import Pipeline
 from bumpdemo.texture_shaders.state import Operation
 from bumpdemo.texture_shaders.texture import Filter, Wrap
 
@@ -35,7 +52,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--wrap", choices=[w.name for w in Wrap], default="REPEAT")
     parser.add_argument("--seeds", type=int, default=1, help="random cases per cell")
+    parser.add_argument("--torus", action="store_true", help="every operation on the torus")
     args = parser.parse_args(argv)
+    if args.torus:
+        return torus()
     wrap = Wrap[args.wrap]
     start = time.perf_counter()
     rows = []
@@ -73,6 +93,35 @@ def main(argv: list[str] | None = None) -> int:
           f"{len(ran) - len(failed)} pass, {len(failed)} fail; largest difference "
           f"{worst:.2e}; {len(rows) - len(ran)} cells inconsistent (NONE); "
           f"{time.perf_counter() - start:.0f} s")
+    return 1 if failed else 0
+
+
+def torus(size: tuple[int, int] = (128, 128)) -> int:
+    """Every operation's chain drawn on the torus and compared per pixel."""
+    start = time.perf_counter()
+    scene = Scene()
+    failed = 0
+    print(f"{'operation':40s} result  max error  tolerance  compared/masked  maps")
+    with Renderer() as renderer:
+        for op in Operation:
+            state = chain_state(op)
+            maps = default_maps(state)
+            textures = tuple(None if m is None else map_texture(m, scene) for m in maps)
+            pipeline = Pipeline(state, mixing_combiners(), textures)
+            gl = read_fragments(renderer.ctx, renderer.resources, pipeline,
+                                default_coordinates(state), scene, size)
+            high = any(o.name.startswith("DOT_PRODUCT") for o in state.operations)
+            result = compare_fragments(op.name, pipeline, gl,
+                                       HIGH_PRECISION if high else EIGHT_BIT)
+            failed += not (result.ok and result.consistent)
+            verdict = "pass" if result.ok else "FAIL"
+            if not result.consistent:
+                verdict += "(NONE)"
+            print(f"{op.name:40s} {verdict:6s}  {result.max_error:9.2e}  "
+                  f"{result.tolerance:9.2e}  {result.compared}/{result.masked}  "
+                  f"{', '.join(m or '-' for m in maps)}")
+    print(f"\n{len(Operation) - failed} of {len(Operation)} operations agree on the torus "
+          f"({size[0]}x{size[1]}); {time.perf_counter() - start:.0f} s")
     return 1 if failed else 0
 
 

@@ -130,19 +130,16 @@ def _unit_coords(rng: np.random.Generator, op: Operation, n: int) -> np.ndarray:
     return c
 
 
-def build_case(op: Operation, fmt: InternalFormat, role: str, seed: int = 0, *,
-               filter: Filter = Filter.NEAREST, wrap: Wrap = Wrap.REPEAT,  # noqa: A002
-               combiners: CombinerConfig | None = None) -> Case:
-    """``op`` on its chain's unit with ``fmt`` as the ``role`` texture: "fetch" (the one
-    the operation samples; the previous input a signed RGB, DSDT_MAG or RGBA as the
-    operation reads) or "previous" (the unit-0 texture a later stage reads; what the
-    operation samples an RGBA8 texture)."""
-    rng = np.random.default_rng(seed)
+def chain_state(op: Operation, rng: np.random.Generator | None = None) -> TextureShaderState:
+    """``op`` on the unit its chain needs, after the stages it reads (a unit-0 TEXTURE_2D,
+    one or two DOT_PRODUCT stages; a reflect stage after the diffuse one), with
+    parameters that matter: random cull modes, an offset matrix, scale and bias, a
+    constant eye."""
     chain = (*_CHAINS[op], op)
     if op is Op.DOT_PRODUCT_DIFFUSE_CUBE_MAP:
         chain = (*chain, Op.DOT_PRODUCT_REFLECT_CUBE_MAP)
     state = stages(*chain)
-    if op is Op.CULL_FRAGMENT:
+    if op is Op.CULL_FRAGMENT and rng is not None:
         modes = tuple(CullMode.LESS if rng.random() < 0.5 else CullMode.GEQUAL for _ in "str")
         state = state.with_stage(0, cull_modes=(*modes, CullMode.GEQUAL))
     if op in (Op.OFFSET_TEXTURE_2D, Op.OFFSET_TEXTURE_2D_SCALE, Op.OFFSET_TEXTURE_RECTANGLE,
@@ -151,6 +148,19 @@ def build_case(op: Operation, fmt: InternalFormat, role: str, seed: int = 0, *,
                                  offset_texture_scale=0.8, offset_texture_bias=0.1)
     if op is Op.DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP:
         state = state.with_stage(3, const_eye=(0.2, -0.4, 1.1))
+    return state
+
+
+def build_case(op: Operation, fmt: InternalFormat, role: str, seed: int = 0, *,
+               filter: Filter = Filter.NEAREST, wrap: Wrap = Wrap.REPEAT,  # noqa: A002
+               combiners: CombinerConfig | None = None) -> Case:
+    """``op`` on its chain's unit with ``fmt`` as the ``role`` texture: "fetch" (the one
+    the operation samples; the previous input a signed RGB, DSDT_MAG or RGBA as the
+    operation reads) or "previous" (the unit-0 texture a later stage reads; what the
+    operation samples an RGBA8 texture)."""
+    rng = np.random.default_rng(seed)
+    state = chain_state(op, rng)
+    chain = tuple(o for o in state.operations if o is not Op.NONE) or (Op.NONE,)
     if role == "previous" and not fmt.any_signed:
         state = _expand(state)
     prev_fmt = {"previous": fmt}.get(role) or _default_previous(op)
@@ -270,33 +280,53 @@ class Agreement:
         return self.discard_mismatches == 0 and self.max_error <= self.tolerance
 
 
+@dataclass(frozen=True)
+class Fragments:
+    """What GL computed for N fragments, and their inputs: ``texcoords`` (N, 4, 4) as each
+    fragment received them, ``units`` (N, 4, 4) RGBA results, ``color`` (N, 4), ``depth``
+    (N,), ``dots`` (N, 4), ``kept`` (N,) not discarded."""
+
+    texcoords: np.ndarray
+    units: np.ndarray
+    color: np.ndarray
+    depth: np.ndarray
+    dots: np.ndarray
+    kept: np.ndarray
+
+
+def compare_fragments(name: str, pipeline: Pipeline, gl: Fragments, tolerance: float,
+                      depth: float | np.ndarray | None = None) -> Agreement:
+    """The twin on ``gl``'s inputs (the window ``depth`` before any replace), against what
+    GL computed: the largest differences on the fragments :func:`edge_mask` keeps."""
+    n = gl.texcoords.shape[0]
+    textures = tuple(t if isinstance(t, Texture) else None for t in pipeline.textures)
+    state = pipeline.texture_shaders
+    result = twin.run(state, gl.texcoords.astype(np.float64), textures,
+                      depth=None if depth is None else np.broadcast_to(depth, (n,)))
+    ok = edge_mask(result, textures)
+    mismatched = int(((gl.kept == result.discarded) & ok).sum())
+    use = ok & gl.kept & ~result.discarded
+
+    def error(a: np.ndarray, b: np.ndarray) -> float:
+        return float(np.abs(a[use] - b[use]).max(initial=0.0))
+
+    colours = {PRIMARY_COLOR: np.ones((n, 4)), SECONDARY_COLOR: np.zeros((n, 4))}
+    colour = evaluate(combiner_config(pipeline), {**result.registers(), **colours})
+    depth_error = 0.0 if result.depth is None else error(gl.depth, result.depth)
+    dot_error = max((error(gl.dots[:, u], d) for u, d in enumerate(result.dots)
+                     if d is not None), default=0.0)
+    consistent = all(r.consistent for r in result.reports)
+    return Agreement(name, consistent, int(use.sum()), int((~ok).sum()),
+                     error(gl.units, result.rgba), error(gl.color, colour), depth_error,
+                     dot_error, mismatched, tolerance)
+
+
 def compare(harness: Harness, case: Case, depth: float = 0.5) -> Agreement:
     """Run ``case`` on GL and in the twin; the largest differences where compared."""
     gl = harness.run(case.pipeline, case.coords)
     n = SIZE[0] * SIZE[1]
     texcoords = np.moveaxis(case.coords.reshape(4, n, 4), 0, 1).astype(np.float32)
-    textures = tuple(t if isinstance(t, Texture) else None for t in case.pipeline.textures)
-    result = twin.run(case.pipeline.texture_shaders, texcoords.astype(np.float64), textures,
-                      depth=np.full(n, depth))
-    ok = edge_mask(result, textures)
-    kept = gl.kept.reshape(n)
-    mismatched = int(((kept == result.discarded) & ok).sum())
-    use = ok & kept & ~result.discarded
-    units = np.moveaxis(gl.units.reshape(4, n, 4), 0, 1)
-    unit_error = float(np.abs(units[use] - result.rgba[use]).max(initial=0.0))
-    config = combiner_config(case.pipeline)
-    colours = {PRIMARY_COLOR: np.ones((n, 4)), SECONDARY_COLOR: np.zeros((n, 4))}
-    colour = evaluate(config, {**result.registers(), **colours})
-    color_error = float(np.abs(gl.color.reshape(n, 4)[use] - colour[use]).max(initial=0.0))
-    depth_error = 0.0
-    if result.depth is not None:
-        depth_error = float(np.abs(gl.depth.reshape(n)[use] - result.depth[use]).max(
-            initial=0.0))
-    dot_error = 0.0
-    gl_dots = gl.dots.reshape(n, 4)
-    for unit, dots in enumerate(result.dots):
-        if dots is not None:
-            dot_error = max(dot_error, float(np.abs(gl_dots[use, unit] - dots[use]).max(
-                initial=0.0)))
-    return Agreement(case.name, case.consistent, int(use.sum()), int((~ok).sum()), unit_error,
-                     color_error, depth_error, dot_error, mismatched, case.tolerance)
+    fragments = Fragments(texcoords, np.moveaxis(gl.units.reshape(4, n, 4), 0, 1),
+                          gl.color.reshape(n, 4), gl.depth.reshape(n), gl.dots.reshape(n, 4),
+                          gl.kept.reshape(n))
+    return compare_fragments(case.name, case.pipeline, fragments, case.tolerance, depth)

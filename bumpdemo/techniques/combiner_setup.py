@@ -17,12 +17,14 @@ from ..combiners import CombinerConfig, compile_glsl, uniform_values
 from ..combiners.bindings import SOURCES, canonical_bindings, check_bindings, texture_targets
 from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
+from ..gl.ts_cases import Fragments
 from ..gl.ts_harness import combiner_config, pipeline_fragment_shader
 from ..gl.ts_textures import TextureUploads
+from ..scene import Scene
 from ..texture_shaders.glsl import sampler_layout
 from ..texture_shaders.pipeline import Pipeline
 from ..texture_shaders.state import NUM_UNITS, TextureShaderState
-from ..texture_shaders.texture import Texture
+from ..texture_shaders.texture import Target, Texture
 from .base import (
     Frame,
     Technique,
@@ -70,7 +72,7 @@ class CombinerSetupTechnique(Technique):
 
 #: Texture coordinate sources of the texture-shader vertex shader
 #: (``shaders/texture_shaders/pipeline.vert`` says what each is).
-COORDINATE_SOURCES = ("uv", "light_t", "half_t", "eye_t", "row0", "row1", "row2",
+COORDINATE_SOURCES = ("uv", "uv_rect", "light_t", "half_t", "eye_t", "row0", "row1", "row2",
                       "depth_p", "depth_q")
 
 
@@ -101,7 +103,10 @@ class PipelineTechnique(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene, prog = frame.scene, self.prog
-        values: dict[str, object] = {}
+        rects = [t.size[:2] for t in self.pipeline.textures
+                 if isinstance(t, Texture) and t.target is Target.TEXTURE_RECTANGLE]
+        values: dict[str, object] = {"u_rect_size": tuple(float(n) for n in
+                                                          (rects[0] if rects else (1, 1)))}
         for location, sampler in enumerate(self.samplers):
             texture = self.pipeline.textures[sampler.unit]
             assert isinstance(texture, Texture)
@@ -119,6 +124,7 @@ class PipelineTechnique(Technique):
         super().release()
 
 
+_RECT_READS = ("TEXTURE_RECTANGLE", "OFFSET_TEXTURE_RECTANGLE", "OFFSET_TEXTURE_RECTANGLE_SCALE")
 _CUBE_CHAINS = ("DOT_PRODUCT_TEXTURE_CUBE_MAP", "DOT_PRODUCT_TEXTURE_3D",
                 "DOT_PRODUCT_REFLECT_CUBE_MAP", "DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP")
 
@@ -129,9 +135,11 @@ def default_coordinates(state: TextureShaderState) -> tuple[str, ...]:
     tangent-to-model matrix (q: the model-space eye vector), the two of
     DOT_PRODUCT_TEXTURE_2D/RECTANGLE the tangent-space light and half-angle vectors, those
     of DOT_PRODUCT_DEPTH_REPLACE the clip-space depth pair, TEXTURE_CUBE_MAP the
-    tangent-space light vector (a normalisation cube map); everything else uv."""
+    tangent-space light vector (a normalisation cube map), the rectangle fetches uv in
+    texels; everything else uv."""
     ops = [s.operation.name for s in state.stages]
-    coords = ["light_t" if op == "TEXTURE_CUBE_MAP" else "uv" for op in ops]
+    coords = ["light_t" if op == "TEXTURE_CUBE_MAP" else "uv_rect" if op in _RECT_READS
+              else "uv" for op in ops]
     for i, op in enumerate(ops):
         if op in _CUBE_CHAINS and i >= 2:
             coords[i - 2:i + 1] = ["row0", "row1", "row2"]
@@ -140,3 +148,39 @@ def default_coordinates(state: TextureShaderState) -> tuple[str, ...]:
         elif op == "DOT_PRODUCT_DEPTH_REPLACE" and i >= 1:
             coords[i - 1:i + 1] = ["depth_p", "depth_q"]
     return tuple(coords)
+
+
+def read_fragments(ctx: moderngl.Context, resources: SceneResources, pipeline: Pipeline,
+                   coordinates: Sequence[str], scene: Scene, size: tuple[int, int]
+                   ) -> Fragments:
+    """``pipeline`` on the torus, read back per covered pixel for the agreement checks:
+    drawn twice into float framebuffers (the same fragments: the vertex transform is
+    invariant), once with the units' results, depth and dot products, once with the
+    texture coordinates each fragment received."""
+    frame = Frame.of(scene, size)
+    outs = {}
+    for mode, count in (("units", 7), ("coords", 5)):
+        technique = PipelineTechnique(ctx, resources, pipeline, coordinates,
+                                      debug_outputs=mode)
+        targets = [ctx.texture(size, 4, dtype="f4") for _ in range(count)]
+        depth = ctx.depth_renderbuffer(size)
+        fbo = ctx.framebuffer(targets, depth)
+        try:
+            fbo.use()
+            ctx.viewport = (0, 0, *size)
+            fbo.clear(_UNDRAWN, _UNDRAWN, _UNDRAWN, _UNDRAWN, depth=1.0)
+            technique.draw(frame)
+            outs[mode] = [np.frombuffer(t.read(), np.float32).reshape(-1, 4) for t in targets]
+        finally:
+            for obj in (*targets, depth, fbo):
+                obj.release()
+            technique.release()
+    covered = outs["coords"][1][:, 3] != _UNDRAWN
+    units = np.stack(outs["units"][1:5], axis=1)[covered]
+    texcoords = np.stack(outs["coords"][1:5], axis=1)[covered]
+    return Fragments(texcoords, units, outs["units"][0][covered],
+                     outs["units"][5][covered, 0], outs["units"][6][covered],
+                     np.ones(int(covered.sum()), dtype=bool))
+
+
+_UNDRAWN = -7.0  # what the read-back framebuffers are cleared to

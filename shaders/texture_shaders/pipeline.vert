@@ -1,6 +1,6 @@
 // `bumpdemo combiners` with texture shaders: the vertex half. Every unit gets the
 // (s, t, r, q) its source names (bumpdemo.techniques.combiner_setup.COORDINATE_SOURCES):
-// uv; the tangent-space unit light, half-angle or eye vector (normalised per vertex,
+// uv (uv_rect: in a rectangle texture's texels); the tangent-space unit light, half-angle or eye vector (normalised per vertex,
 // q = 1, for dot products with the normal map); row k of the
 // tangent-to-model matrix with q = the model-space eye vector's k-th component (what
 // period bumpy-shiny code put in units 1-3 for the dot-product-reflect chain); or the
@@ -14,6 +14,7 @@ uniform vec3 u_eye_model;
 uniform vec3 u_light_color;
 uniform float u_ambient;
 uniform float u_shininess;
+uniform vec2 u_rect_size;  // texels of the setup's (first) rectangle texture
 
 in vec3 in_normal;
 in vec3 in_tangent;
@@ -27,6 +28,7 @@ out vec4 v_secondary;
 void main() {
     transform_vertex();
     vec4 uv = vec4(in_texcoord, 0.0, 1.0);
+    vec4 uv_rect = vec4(in_texcoord * u_rect_size, 0.0, 1.0);
     vec3 l_model = u_light_model - in_position;
     vec3 e_model = u_eye_model - in_position;
     vec3 h_model = safe_normalize(safe_normalize(l_model) + safe_normalize(e_model));
