@@ -71,7 +71,7 @@ class CombinerSetupTechnique(Technique):
 
 
 #: Texture coordinate sources of the texture-shader vertex shader
-#: (``shaders/texture_shaders/pipeline.vert`` says what each is).
+#: (``shaders/combiner_setup/pipeline.vert`` says what each is).
 COORDINATE_SOURCES = ("uv", "uv_rect", "light_t", "half_t", "eye_t", "row0", "row1", "row2",
                       "depth_p", "depth_q")
 
@@ -97,7 +97,7 @@ class PipelineTechnique(Technique):
         self.uploads = TextureUploads(ctx)
         self.samplers = sampler_layout(pipeline)
         self.prog = self.program(load_program(
-            ctx, "texture_shaders/pipeline.vert",
+            ctx, "combiner_setup/pipeline.vert",
             fragment_source=pipeline_fragment_shader(pipeline, debug_outputs=debug_outputs),
             defines=texcoord_defines(self.coordinates)))
 
