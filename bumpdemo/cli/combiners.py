@@ -1,9 +1,9 @@
-"""``bumpdemo combiners FILE``: period register-combiner code, read, shown and rendered.
+"""``bumpdemo combiners FILE...``: period pixel-pipeline code, read, shown and rendered.
 
-FILE holds C calls (``glCombinerInputNV`` …) or an nvparse ``!!RC1.0`` script, told
-apart by its content; a shipped example is named by its file name (``dot3.rc``).
-``--print`` shows the setup as C, RC1.0 or the compiled GLSL; ``--out`` draws it on
-the torus with the texture units bound by name. Errors are one line, exit status 2.
+A FILE holds C calls or an nvparse ``!!RC1.0`` / ``!!TS1.0`` script (told apart by its
+content; shipped examples by name); several apply in order. ``--print`` shows C, RC1.0,
+TS1.0 or GLSL; ``--out`` and ``--view`` draw it on the torus (texture shaders:
+:mod:`.texture_shaders`). Errors are one line, exit status 2.
 """
 
 from __future__ import annotations
@@ -68,11 +68,14 @@ from .common import (
 EXAMPLES = "combiners"  # the folder of assets/ holding the shipped setups
 
 DESCRIPTION = (
-    "Read register-combiner code as written in 2000-2003 - C calls (glCombinerInputNV, "
-    "glCombinerOutputNV, ...) or an nvparse !!RC1.0 script - and print it as C, RC1.0 or "
-    "GLSL, or render it on the torus. Texture units default to the Dot3 layout "
-    "0=normalmap 1=cube:L 2=cube:H 3=colour; the primary and secondary colours are "
-    "per-vertex lighting. Shipped examples: "
+    "Read register-combiner and texture-shader code as written in 2000-2003 - C calls "
+    "(glCombinerInputNV, glTexEnvi(GL_TEXTURE_SHADER_NV, ...), ...) or nvparse !!RC1.0 and "
+    "!!TS1.0 scripts, several files applied in the order given - and print it as C, RC1.0, "
+    "TS1.0 or GLSL, render it on the torus or open it in the viewer. Without texture "
+    "shaders, texture units default to the Dot3 layout 0=normalmap 1=cube:L 2=cube:H "
+    "3=colour (--bind); with them, each unit binds the map its operation wants (--tex) "
+    "and reads the texture coordinates period programs gave it (--coords). The primary "
+    "and secondary colours are per-vertex lighting. Shipped examples: "
 )
 
 
@@ -145,7 +148,8 @@ def _add_setup_options(p: argparse.ArgumentParser) -> None:
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``combiners`` subcommand on ``bumpdemo``'s subparsers."""
     p = subparsers.add_parser(
-        "combiners", help="read period register-combiner code (C or RC1.0), print or render it",
+        "combiners", help="read period combiner and texture-shader code (C, RC1.0, TS1.0), "
+        "print or render it",
         description=DESCRIPTION + ", ".join(shipped_examples()) + ". A file may give its "
         "own options in a comment line such as `// bumpdemo: --bind 1=height` (or `# "
         "bumpdemo: ...`): --profile, --bind, --size, --backend and the scene options; "
