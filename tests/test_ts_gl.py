@@ -23,6 +23,7 @@ from bumpdemo.gl.ts_cases import (
 )
 from bumpdemo.gl.ts_harness import Harness
 from bumpdemo.gl.ts_sources import map_texture
+from bumpdemo.readers import parse_rc
 from bumpdemo.scene import Scene
 from bumpdemo.techniques.combiner_setup import default_coordinates, read_fragments
 from bumpdemo.texture_shaders.formats import InternalFormat as F
@@ -149,9 +150,11 @@ def test_glsl_agrees_with_the_twin_on_the_torus(renderer, gl_ctx, name):
     state, maps = SETUPS[name]
     scene = Scene()
     textures = tuple(None if m is None else map_texture(m, scene) for m in maps)
-    if name == "offset":
+    combiners = mixing_combiners()
+    if name == "offset":  # and the per-vertex lighting: the primary colour
         state = state.with_stage(1, offset_texture_matrix=((0.05, 0.0), (0.0, 0.05)))
-    pipeline = Pipeline(state, mixing_combiners(), textures)
+        combiners = parse_rc("!!RC1.0\nout.rgb = tex1 * col0;\n")
+    pipeline = Pipeline(state, combiners, textures)
     gl = read_fragments(renderer.ctx, renderer.resources, pipeline, default_coordinates(state),
                         scene, (96, 96))
     assert gl.texcoords.shape[0] > 0.3 * 96 * 96  # the torus fills a good part of the frame

@@ -9,7 +9,9 @@ and the table says pass/fail and the largest difference (docs/texture-shaders-gp
     PYTHONPATH=. .venv/bin/python tools/ts_gl_matrix.py --torus   # each operation drawn
 
 ``--torus`` draws every operation's chain on the torus instead, with the maps and
-texture coordinates ``bumpdemo combiners`` gives it, and compares each covered pixel.
+texture coordinates ``bumpdemo combiners`` gives it, and compares each covered pixel;
+``--setup FILE...`` does the same for the pipeline that period files set up (TS1.0,
+RC1.0, C, in order, as ``bumpdemo combiners`` reads them), ``--out`` saving its picture.
 """
 
 from __future__ import annotations
@@ -17,7 +19,10 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
+from bumpdemo.cli.texture_shaders import bound_textures, default_combiners, render_pipeline
+from bumpdemo.combiners import CombinerError
 from bumpdemo.gl.ts_cases import (
     EIGHT_BIT,
     FORMATS,
@@ -30,6 +35,8 @@ from bumpdemo.gl.ts_cases import (
 )
 from bumpdemo.gl.ts_harness import Harness
 from bumpdemo.gl.ts_sources import default_maps, map_texture
+from bumpdemo.maps.images import write_png
+from bumpdemo.readers import read_setup
 from bumpdemo.rendering import Renderer
 from bumpdemo.scene import Scene
 from bumpdemo.techniques.combiner_setup import default_coordinates, read_fragments
@@ -53,9 +60,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--wrap", choices=[w.name for w in Wrap], default="REPEAT")
     parser.add_argument("--seeds", type=int, default=1, help="random cases per cell")
     parser.add_argument("--torus", action="store_true", help="every operation on the torus")
+    parser.add_argument("--setup", nargs="+", metavar="FILE",
+                        help="the pipeline these files set up, on the torus")
+    parser.add_argument("--out", help="with --setup: write its picture here (PNG)")
     args = parser.parse_args(argv)
     if args.torus:
         return torus()
+    if args.setup:
+        return setup_on_torus([Path(f) for f in args.setup], args.out)
     wrap = Wrap[args.wrap]
     start = time.perf_counter()
     rows = []
@@ -94,6 +106,37 @@ def main(argv: list[str] | None = None) -> int:
           f"{worst:.2e}; {len(rows) - len(ran)} cells inconsistent (NONE); "
           f"{time.perf_counter() - start:.0f} s")
     return 1 if failed else 0
+
+
+def setup_on_torus(paths: list[Path], out: str | None, size: tuple[int, int] = (128, 128)
+                   ) -> int:
+    """The files' pipeline on the torus (maps, coordinates and default combiners as
+    ``bumpdemo combiners``), compared per pixel with the twin."""
+    try:
+        read = read_setup([(p.name, p.read_text(encoding="utf-8")) for p in paths])
+    except (OSError, CombinerError) as exc:
+        print(f"{', '.join(p.name for p in paths)}: {exc}")
+        return 2
+    state = read.pipeline.texture_shaders
+    scene = Scene()
+    textures, labels = bound_textures(state, scene, [])
+    combiners = read.pipeline.combiners or default_combiners(state)
+    pipeline = Pipeline(state, combiners, textures)
+    coords = default_coordinates(state)
+    with Renderer() as renderer:
+        gl = read_fragments(renderer.ctx, renderer.resources, pipeline, coords, scene, size)
+    high = any(o.name.startswith("DOT_PRODUCT") for o in state.operations)
+    result = compare_fragments(", ".join(p.name for p in paths), pipeline, gl,
+                               HIGH_PRECISION if high else EIGHT_BIT)
+    ops = ", ".join(f"{u}={o.name}({labels[u]}, {coords[u]})"
+                    for u, o in enumerate(state.operations))
+    print(f"{result.name}: {'pass' if result.ok else 'FAIL'}, max error "
+          f"{result.max_error:.2e} (tolerance {result.tolerance:.2e}), "
+          f"{result.compared} pixels compared, {result.masked} masked; {ops}")
+    if out:
+        write_png(out, render_pipeline(pipeline, coords, scene, (384, 384)), flip=False)
+        print(out)
+    return 0 if result.ok else 1
 
 
 def torus(size: tuple[int, int] = (128, 128)) -> int:

@@ -284,7 +284,8 @@ class Agreement:
 class Fragments:
     """What GL computed for N fragments, and their inputs: ``texcoords`` (N, 4, 4) as each
     fragment received them, ``units`` (N, 4, 4) RGBA results, ``color`` (N, 4), ``depth``
-    (N,), ``dots`` (N, 4), ``kept`` (N,) not discarded."""
+    (N,), ``dots`` (N, 4), ``kept`` (N,) not discarded; ``primary`` and ``secondary``
+    (N, 4) the colours the combiners read (None: 1 and 0)."""
 
     texcoords: np.ndarray
     units: np.ndarray
@@ -292,6 +293,8 @@ class Fragments:
     depth: np.ndarray
     dots: np.ndarray
     kept: np.ndarray
+    primary: np.ndarray | None = None
+    secondary: np.ndarray | None = None
 
 
 def compare_fragments(name: str, pipeline: Pipeline, gl: Fragments, tolerance: float,
@@ -310,7 +313,8 @@ def compare_fragments(name: str, pipeline: Pipeline, gl: Fragments, tolerance: f
     def error(a: np.ndarray, b: np.ndarray) -> float:
         return float(np.abs(a[use] - b[use]).max(initial=0.0))
 
-    colours = {PRIMARY_COLOR: np.ones((n, 4)), SECONDARY_COLOR: np.zeros((n, 4))}
+    colours = {PRIMARY_COLOR: np.ones((n, 4)) if gl.primary is None else gl.primary,
+               SECONDARY_COLOR: np.zeros((n, 4)) if gl.secondary is None else gl.secondary}
     colour = evaluate(combiner_config(pipeline), {**result.registers(), **colours})
     depth_error = 0.0 if result.depth is None else error(gl.depth, result.depth)
     dot_error = max((error(gl.dots[:, u], d) for u, d in enumerate(result.dots)

@@ -156,10 +156,10 @@ def read_fragments(ctx: moderngl.Context, resources: SceneResources, pipeline: P
     """``pipeline`` on the torus, read back per covered pixel for the agreement checks:
     drawn twice into float framebuffers (the same fragments: the vertex transform is
     invariant), once with the units' results, depth and dot products, once with the
-    texture coordinates each fragment received."""
+    texture coordinates and colours each fragment received."""
     frame = Frame.of(scene, size)
     outs = {}
-    for mode, count in (("units", 7), ("coords", 5)):
+    for mode, count in (("units", 7), ("coords", 7)):
         technique = PipelineTechnique(ctx, resources, pipeline, coordinates,
                                       debug_outputs=mode)
         targets = [ctx.texture(size, 4, dtype="f4") for _ in range(count)]
@@ -180,7 +180,8 @@ def read_fragments(ctx: moderngl.Context, resources: SceneResources, pipeline: P
     texcoords = np.stack(outs["coords"][1:5], axis=1)[covered]
     return Fragments(texcoords, units, outs["units"][0][covered],
                      outs["units"][5][covered, 0], outs["units"][6][covered],
-                     np.ones(int(covered.sum()), dtype=bool))
+                     np.ones(int(covered.sum()), dtype=bool), outs["coords"][5][covered],
+                     outs["coords"][6][covered])
 
 
 _UNDRAWN = -7.0  # what the read-back framebuffers are cleared to

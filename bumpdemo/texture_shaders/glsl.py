@@ -332,7 +332,8 @@ def compile_pipeline_glsl(pipeline: Pipeline, combiner_glsl: str, *,
     inputs for the agreement tests). For the agreement checks, ``debug_outputs="units"``
     adds ``layout(location = 1..4) out vec4 unit_rgba0..3``, ``location = 5`` ``(depth, 1,
     0, 1)`` and ``location = 6`` the four dot products; ``"coords"`` adds ``location =
-    1..4`` ``unit_coords0..3``, each unit's (s, t, r, q) as the fragment received it.
+    1..4`` ``unit_coords0..3``, each unit's (s, t, r, q) as the fragment received it, and
+    5, 6 the primary and secondary colours (1 and 0 where the combiners read none).
     """
     code = texture_shader_code(pipeline)
     units = range(4)
@@ -349,6 +350,8 @@ def compile_pipeline_glsl(pipeline: Pipeline, combiner_glsl: str, *,
                 head.append("layout(location = 6) out vec4 unit_dots;")
             elif debug_outputs == "coords":
                 head += [f"layout(location = {u + 1}) out vec4 unit_coords{u};" for u in units]
+                head += ["layout(location = 5) out vec4 unit_primary;",
+                         "layout(location = 6) out vec4 unit_secondary;"]
             if coordinates == "varyings":
                 head += [f"in vec4 v_texcoord{u};" for u in units]
             else:
@@ -364,6 +367,10 @@ def compile_pipeline_glsl(pipeline: Pipeline, combiner_glsl: str, *,
             body.append(code.body)
             if debug_outputs == "coords":
                 body += [f"    unit_coords{u} = tc{u};" for u in units]
+                for colour, default in (("primary", "1.0"), ("secondary", "0.0")):
+                    read = f"in vec4 v_{colour};" in combiner_glsl
+                    value = f"v_{colour}" if read else f"vec4({default})"
+                    body.append(f"    unit_{colour} = {value};")
             if debug_outputs == "units":
                 body += [f"    unit_rgba{u} = ts_rgba{u};" for u in units]
                 depth = "ts_depth" if code.replaces_depth else "gl_FragCoord.z"
