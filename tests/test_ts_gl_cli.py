@@ -108,8 +108,16 @@ def test_a_texture_shader_file_alone_modulates_as_gl_does(files, capsys):
     assert "(GL default MODULATE)" in capsys.readouterr().out
     state = read_setup([SHINY_TS]).pipeline.texture_shaders
     from bumpdemo.combiners import rc_source
-    text = rc_source(default_combiners(state))  # units 0 and 3 have colours
+    scene = Scene()
+    textures = [None if m is None else map_texture(m, scene) for m in default_maps(state)]
+    text = rc_source(default_combiners(state, textures))  # units 0 and 3 have colours
     assert "col0 * tex0" in text and "tex3" in text and "tex1" not in text
+    # A DSDT texture's texture function is NONE (section 3.8.9): it passes the colour on.
+    offset = read_setup(["!!TS1.0\ntexture_2d();\noffset_2d(tex0, 1, 0, 0, 1);\n"])
+    state = offset.pipeline.texture_shaders
+    textures = [None if m is None else map_texture(m, scene) for m in default_maps(state)]
+    text = rc_source(default_combiners(state, textures))
+    assert "col0 * tex1" in text and "tex0" not in text
 
 
 @pytest.mark.parametrize(("argv", "message"), [

@@ -11,12 +11,14 @@ and the table says pass/fail and the largest difference (docs/texture-shaders-gp
 ``--torus`` draws every operation's chain on the torus instead, with the maps and
 texture coordinates ``bumpdemo combiners`` gives it, and compares each covered pixel;
 ``--setup FILE...`` does the same for the pipeline that period files set up (TS1.0,
-RC1.0, C, in order, as ``bumpdemo combiners`` reads them), ``--out`` saving its picture.
+RC1.0, C, in order, as ``bumpdemo combiners`` reads them), ``--out`` saving its picture;
+``--period FOLDER`` for each period setup of tools/ts_period_setups.py.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import sys
 import time
 from pathlib import Path
@@ -36,7 +38,7 @@ from bumpdemo.gl.ts_cases import (
 from bumpdemo.gl.ts_harness import Harness
 from bumpdemo.gl.ts_sources import default_maps, map_texture
 from bumpdemo.maps.images import write_png
-from bumpdemo.readers import read_setup
+from bumpdemo.readers import SetupRead, read_setup
 from bumpdemo.rendering import Renderer
 from bumpdemo.scene import Scene
 from bumpdemo.techniques.combiner_setup import default_coordinates, read_fragments
@@ -62,12 +64,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--torus", action="store_true", help="every operation on the torus")
     parser.add_argument("--setup", nargs="+", metavar="FILE",
                         help="the pipeline these files set up, on the torus")
-    parser.add_argument("--out", help="with --setup: write its picture here (PNG)")
+    parser.add_argument("--out", help="with --setup: write its picture here (PNG); with "
+                        "--period: a folder for the pictures")
+    parser.add_argument("--period", metavar="FOLDER", help="the period setups of "
+                        "tools/ts_period_setups.py in FOLDER, each on the torus")
     args = parser.parse_args(argv)
     if args.torus:
         return torus()
     if args.setup:
         return setup_on_torus([Path(f) for f in args.setup], args.out)
+    if args.period:
+        return period(Path(args.period), None if args.out is None else Path(args.out))
     wrap = Wrap[args.wrap]
     start = time.perf_counter()
     rows = []
@@ -108,35 +115,71 @@ def main(argv: list[str] | None = None) -> int:
     return 1 if failed else 0
 
 
-def setup_on_torus(paths: list[Path], out: str | None, size: tuple[int, int] = (128, 128)
-                   ) -> int:
+def setup_on_torus(paths: list[Path], out: str | None) -> int:
     """The files' pipeline on the torus (maps, coordinates and default combiners as
     ``bumpdemo combiners``), compared per pixel with the twin."""
+    name = ", ".join(p.name for p in paths)
     try:
         read = read_setup([(p.name, p.read_text(encoding="utf-8")) for p in paths])
     except (OSError, CombinerError) as exc:
-        print(f"{', '.join(p.name for p in paths)}: {exc}")
+        print(f"{name}: {exc}")
         return 2
+    return 0 if check_read(name, read, out) else 1
+
+
+def period(folder: Path, pictures: Path | None) -> int:
+    """Each period setup of tools/ts_period_setups.py (read with its table's aliases,
+    variables, constants, prelude and edits) on the torus against the twin."""
+    spec = importlib.util.spec_from_file_location(
+        "ts_period_setups", Path(__file__).with_name("ts_period_setups.py"))
+    assert spec is not None and spec.loader is not None
+    table = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = table  # (its dataclasses look their module up)
+    spec.loader.exec_module(table)
+    failed = 0
+    for setup in table.SETUPS:
+        path = folder / setup.file
+        if not path.is_file():
+            print(f"{setup.file}: missing")
+            continue
+        text = path.read_text()
+        for old, new in setup.replace:
+            text = text.replace(old, new)
+        if setup.prelude:
+            text = setup.prelude + "\n" + text
+        try:
+            read = read_setup([(setup.file, text)], aliases=setup.aliases,
+                              variables=setup.variables, constants=setup.constants)
+        except CombinerError as exc:
+            print(f"{setup.file}: refused by the reader: {exc}")
+            continue
+        out = None if pictures is None else str(pictures / (Path(setup.file).stem + ".png"))
+        failed += not check_read(setup.file, read, out)
+    return 1 if failed else 0
+
+
+def check_read(name: str, read: SetupRead, out: str | None,
+               size: tuple[int, int] = (128, 128)) -> bool:
+    """One read setup on the torus against the twin, printed; its picture to ``out``."""
     state = read.pipeline.texture_shaders
     scene = Scene()
     textures, labels = bound_textures(state, scene, [])
-    combiners = read.pipeline.combiners or default_combiners(state)
+    combiners = read.pipeline.combiners or default_combiners(state, textures)
     pipeline = Pipeline(state, combiners, textures)
     coords = default_coordinates(state)
     with Renderer() as renderer:
         gl = read_fragments(renderer.ctx, renderer.resources, pipeline, coords, scene, size)
     high = any(o.name.startswith("DOT_PRODUCT") for o in state.operations)
-    result = compare_fragments(", ".join(p.name for p in paths), pipeline, gl,
-                               HIGH_PRECISION if high else EIGHT_BIT)
+    result = compare_fragments(name, pipeline, gl, HIGH_PRECISION if high else EIGHT_BIT)
     ops = ", ".join(f"{u}={o.name}({labels[u]}, {coords[u]})"
-                    for u, o in enumerate(state.operations))
-    print(f"{result.name}: {'pass' if result.ok else 'FAIL'}, max error "
-          f"{result.max_error:.2e} (tolerance {result.tolerance:.2e}), "
-          f"{result.compared} pixels compared, {result.masked} masked; {ops}")
+                    for u, o in enumerate(state.operations) if o.name != "NONE")
+    enabled = "" if state.enabled else " [texture shaders disabled: conventional texturing]"
+    print(f"{name}: {'pass' if result.ok else 'FAIL'}, max error {result.max_error:.2e} "
+          f"(tolerance {result.tolerance:.2e}), {result.compared} pixels compared, "
+          f"{result.masked} masked; {ops or 'all NONE'}{enabled}")
     if out:
         write_png(out, render_pipeline(pipeline, coords, scene, (384, 384)), flip=False)
-        print(out)
-    return 0 if result.ok else 1
+    return result.ok
 
 
 def torus(size: tuple[int, int] = (128, 128)) -> int:

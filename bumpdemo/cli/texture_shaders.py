@@ -31,7 +31,7 @@ from ..techniques.combiner_setup import (
     default_coordinates,
 )
 from ..texture_shaders.consistency import check
-from ..texture_shaders.formats import FORMATS_BY_GL_NAME
+from ..texture_shaders.formats import FORMATS_BY_GL_NAME, BaseFormat
 from ..texture_shaders.pipeline import Pipeline
 from ..texture_shaders.state import NUM_UNITS, Operation, TextureShaderState
 from ..texture_shaders.texture import Texture
@@ -112,10 +112,25 @@ def _modulate_config(factors: list[str]) -> CombinerConfig:
     return parse_rc(script, profile=GEFORCE3)
 
 
-def default_combiners(state: TextureShaderState) -> CombinerConfig:
-    """:func:`modulate_combiners` over the units whose operation gives a colour."""
-    return _modulate_config(["col0", *(f"tex{u}" for u, s in enumerate(state.stages)
-                                       if s.operation.name not in _NO_COLOUR)])
+def default_combiners(state: TextureShaderState, textures: Sequence[Texture | None]
+                      ) -> CombinerConfig:
+    """:func:`modulate_combiners` over the units whose texture function is not NONE:
+    section 3.8.9 makes it NONE (the colour passes unchanged) for the operations NONE,
+    CULL_FRAGMENT, DOT_PRODUCT and DOT_PRODUCT_DEPTH_REPLACE, for an inconsistent stage
+    (it operates as NONE) and for a HILO, DSDT or DSDT_MAG texture."""
+    reports = check(state, textures) if state.enabled else None
+    units = []
+    for u, (stage, tex) in enumerate(zip(state.stages, textures, strict=True)):
+        op = stage.operation if reports is None else reports[u].effective
+        if state.enabled and op.name in _NO_COLOUR:
+            continue
+        if tex is None or tex.internal_format.base in _NO_COLOUR_FORMATS:
+            continue
+        units.append(u)
+    return _modulate_config(["col0", *(f"tex{u}" for u in units)])
+
+
+_NO_COLOUR_FORMATS = (BaseFormat.HILO, BaseFormat.DSDT, BaseFormat.DSDT_MAG)
 
 
 def bound_textures(state: TextureShaderState, scene: Scene,
@@ -221,8 +236,8 @@ def run_pipeline(args: argparse.Namespace, setup: SetupRead, scene: Scene,  # no
     """``bumpdemo combiners`` for files that set texture shaders."""
     check_no_bind(args.bind)
     state, config = setup.pipeline.texture_shaders, setup.pipeline.combiners
-    combiners = config if config is not None else default_combiners(state)
     textures, labels = bound_textures(state, scene, args.tex)
+    combiners = config if config is not None else default_combiners(state, textures)
     coords = coordinates(state, args.coords)
     pipeline = Pipeline(state, combiners, textures)
     reports = check(state, textures) if state.enabled else ()

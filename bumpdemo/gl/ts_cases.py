@@ -18,6 +18,7 @@ from ..combiners.registers import (
     ALPHA,
     CONSTANT_COLOR0,
     EXPAND_NORMAL,
+    FOG,
     PRIMARY_COLOR,
     RGB,
     SECONDARY_COLOR,
@@ -314,7 +315,8 @@ def compare_fragments(name: str, pipeline: Pipeline, gl: Fragments, tolerance: f
         return float(np.abs(a[use] - b[use]).max(initial=0.0))
 
     colours = {PRIMARY_COLOR: np.ones((n, 4)) if gl.primary is None else gl.primary,
-               SECONDARY_COLOR: np.zeros((n, 4)) if gl.secondary is None else gl.secondary}
+               SECONDARY_COLOR: np.zeros((n, 4)) if gl.secondary is None else gl.secondary,
+               FOG: np.zeros((n, 4))}  # as drawn: u_fog = 0
     colour = evaluate(combiner_config(pipeline), {**result.registers(), **colours})
     depth_error = 0.0 if result.depth is None else error(gl.depth, result.depth)
     dot_error = max((error(gl.dots[:, u], d) for u, d in enumerate(result.dots)
