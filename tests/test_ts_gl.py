@@ -162,3 +162,23 @@ def test_glsl_agrees_with_the_twin_on_the_torus(renderer, gl_ctx, name):
     assert result.masked < 0.2 * gl.texcoords.shape[0], result
     assert result.ok, result
     assert np.abs(gl.units).max() > 0.1  # a real picture, not zeros
+
+
+def test_without_a_gl_loader_moderngl_sets_what_it_can(renderer, gl_ctx, monkeypatch):
+    from bumpdemo.errors import BumpdemoError
+    from bumpdemo.gl import ts_textures
+
+    def no_loader(ctx):  # noqa: ANN001, ANN202
+        raise LookupError("glTexParameteri")
+
+    monkeypatch.setattr(ts_textures, "_Raw", no_loader)
+    harness = Harness(renderer.ctx)
+    try:
+        for wrap in (Wrap.REPEAT, Wrap.CLAMP_TO_EDGE):
+            case = build_case(O.TEXTURE_2D, F.RGBA8, "fetch", seed=2, filter=L, wrap=wrap)
+            assert compare(harness, case).ok
+        case = build_case(O.TEXTURE_2D, F.RGBA8, "fetch", wrap=Wrap.MIRRORED_REPEAT)
+        with pytest.raises(BumpdemoError, match="wrap modes need glTexParameteri"):
+            compare(harness, case)
+    finally:
+        harness.release()

@@ -14,6 +14,7 @@ from collections.abc import Iterable
 import moderngl
 import numpy as np
 
+from ..errors import BumpdemoError
 from ..texture_shaders.texture import Filter, Target, Texture, Wrap
 
 GL_TEXTURE_2D, GL_TEXTURE_3D, GL_TEXTURE_CUBE_MAP = 0x0DE1, 0x806F, 0x8513
@@ -82,7 +83,11 @@ def upload_texture(ctx: moderngl.Context, texture: Texture) -> AnyTexture:
         tex = ctx.texture_cube((data.shape[2], data.shape[1]), 4, data, dtype="f4")
         gl_target, axes = GL_TEXTURE_CUBE_MAP, 0
     mode = GL_LINEAR if level_filter(texture).linear_within_level else GL_NEAREST
-    raw = _Raw(ctx)
+    try:
+        raw = _Raw(ctx)
+    except (AttributeError, TypeError, LookupError):  # no loader to ask: moderngl's own
+        _moderngl_parameters(tex, texture, mode, axes)
+        return tex
     for _ in range(8):  # errors left from before are not this upload's
         if not raw.error():
             break
@@ -109,6 +114,22 @@ def upload_texture(ctx: moderngl.Context, texture: Texture) -> AnyTexture:
         raise moderngl.Error(f"setting up a {target.gl_name} texture failed "
                              f"(GL error 0x{error:04x})")
     return tex
+
+
+def _moderngl_parameters(tex: AnyTexture, texture: Texture, mode: int, axes: int) -> None:
+    """Filter and wraps through moderngl, which knows only REPEAT and CLAMP_TO_EDGE."""
+    wraps = [wrap_enum(w, mode) for w in (texture.wrap_s, texture.wrap_t, texture.wrap_r)]
+    kept = {_WRAP_ENUMS[Wrap.REPEAT], _WRAP_ENUMS[Wrap.CLAMP_TO_EDGE]}
+    if any(w not in kept for w in wraps[:axes]):
+        tex.release()
+        raise BumpdemoError(f"{texture.name or 'a texture'}: its wrap modes need "
+                            "glTexParameteri, which this GL context's loader does not give; "
+                            "use REPEAT or CLAMP_TO_EDGE")
+    f = moderngl.LINEAR if mode == GL_LINEAR else moderngl.NEAREST
+    tex.filter = (f, f)
+    for axis, name in enumerate(("repeat_x", "repeat_y", "repeat_z")[:max(axes, 1)]):
+        if hasattr(tex, name):
+            setattr(tex, name, axes > 0 and wraps[axis] == _WRAP_ENUMS[Wrap.REPEAT])
 
 
 class TextureUploads:
