@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 import random
 import re
-import shutil
 import subprocess
 import sys
 import time
@@ -53,7 +52,7 @@ from bumpdemo.errors import BumpdemoError, clip
 from bumpdemo.maps.assets import asset_path
 from bumpdemo.readers import CSourceError, initial_state, parse_c, parse_rc, read_c
 
-from .helpers import gl_initial_setup
+from .helpers import c_compiler, gl_initial_setup
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -242,16 +241,7 @@ def test_colours_print_as_valid_float_literals():
 
 
 def _compiler() -> str:
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler installed (tools/bootstrap.sh installs gcc)")
-    probe = subprocess.run([cc, "-fsyntax-only", "-x", "c", "-"], input=(
-        "#define GL_GLEXT_PROTOTYPES\n#include <GL/gl.h>\n#include <GL/glext.h>\n"),
-        capture_output=True, text=True)
-    if probe.returncode:
-        pytest.skip("no GL headers (<GL/glext.h>, Debian libgl-dev): " +
-                    clip(probe.stderr, 120))
-    return cc
+    return c_compiler()
 
 
 def test_printed_c_compiles(tmp_path):
@@ -644,3 +634,28 @@ def test_another_call_table_plugs_into_the_c_front_end():
     assert [s.line for s in replay.ignored] == [4]
     with pytest.raises(CSourceError, match="line 1: glTexEnvi: takes 3 arguments"):
         TexEnvReplay("glTexEnvi(GL_TEXTURE_2D);", {}).run()
+
+
+def test_rows_of_two_dimensional_constant_arrays():
+    # Issue 34: period engines keep colours in GLfloat[2][4] tables and pass a row.
+    text = """static const GLfloat lightSpecularColor[2][4] = {
+                  {0.1f, 0.2f, 0.3f, 1.0f}, {0.5f, 0.6f, 0.7f, 0.8f}};
+              GLfloat flat[][4] = {1, 0, 0, 1,  0, 0.25f};  /* C fills the rest with 0 */
+              glCombinerParameterfvNV(GL_CONSTANT_COLOR0_NV, lightSpecularColor[1]);
+              glCombinerParameterfvNV(GL_CONSTANT_COLOR1_NV, &flat[1][0]);
+              glFinalCombinerInputNV(GL_VARIABLE_A_NV, GL_CONSTANT_COLOR0_NV,
+                                     GL_UNSIGNED_IDENTITY_NV, GL_RGB);
+              glFinalCombinerInputNV(GL_VARIABLE_B_NV, GL_CONSTANT_COLOR1_NV,
+                                     GL_UNSIGNED_IDENTITY_NV, GL_RGB);"""
+    parsed = read_c(text)
+    assert parsed.config.constant_color0 == (0.5, 0.6, 0.7, 0.8)
+    assert parsed.config.constant_color1 == (0.0, 0.25, 0.0, 0.0)
+    assert not parsed.ignored  # both declarations were read, not skipped
+    row0 = parse_c(text.replace("lightSpecularColor[1]", "lightSpecularColor[ROW]"),
+                   variables={"ROW": 0})
+    assert row0.constant_color0 == (0.1, 0.2, 0.3, 1.0)
+    with pytest.raises(CSourceError, match=r"line 4, column \d+: glCombinerParameterfvNV: "
+                                           r"row 2 of lightSpecularColor, which has 2 rows"):
+        parse_c(text.replace("lightSpecularColor[1]", "lightSpecularColor[2]"))
+    with pytest.raises(CSourceError, match=r"row index 'k' of lightSpecularColor has no value"):
+        parse_c(text.replace("lightSpecularColor[1]", "lightSpecularColor[k]"))
