@@ -280,3 +280,20 @@ def test_a_normal_map_leaves_the_height_field_and_its_scale_unread() -> None:
                      "replace the height field's" for f in ("heightfield=rivets",
                                                             "bump_scale=8")]
     assert unused_settings(Scene(heightfield="rivets"), ["heightfield"], ["dot3"]) == []
+
+
+def test_the_error_budget_states_the_integration_error() -> None:
+    from bumpdemo.maps.integrate import round_trip_error
+    from bumpdemo.report.budget import budget_markdown, integration_sentence
+    from bumpdemo.report.cases import BUDGET, EMBOSS_CHAIN
+    from bumpdemo.report.shares import chain_shares
+
+    rms, worst = round_trip_error(load_heightfield("bricks"), 4.0)
+    assert 0 < rms < 0.002 and rms < worst < 0.01  # the figures docs/normal-maps.md gives
+    sentence = integration_sentence()
+    assert f"RMS {rms:.2%}, at most {worst:.2%}" in sentence
+    zeros = [[np.zeros(3)] * len(chain.steps) for chain in BUDGET]
+    budgets = [chain_shares(chain, [z]) for chain, z in zip(BUDGET, zeros, strict=True)]
+    md = budget_markdown(budgets, plot=False)
+    assert md.count(sentence) == 1
+    assert md.index(sentence) > md.index(f"### {EMBOSS_CHAIN.name}")

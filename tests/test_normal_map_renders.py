@@ -73,3 +73,25 @@ def test_dx_with_green_flipped_lights_as_gl(renderer, technique: str) -> None:  
     # the convention is read: the dx file taken as gl is lit otherwise
     assert difference(renderer, technique, gl_scene,
                       dx_scene.replace(normal_convention="gl")).max() > 40
+
+
+def test_the_readme_command_draws_a_normal_map_of_ones_own(tmp_path: Path) -> None:
+    """README's one command, after docs/normal-maps.md's way of making a map to try."""
+    import re
+    import shlex
+
+    from PIL import Image
+
+    from tests.helpers import run_bumpdemo
+
+    root = Path(__file__).resolve().parents[1]
+    line = next(x for x in re.findall(r"^bumpdemo shot .*$", (root / "README.md").read_text(),
+                                      re.M) if "--normalmap" in x)
+    words = shlex.split(line, comments=True)
+    made = run_bumpdemo("normalmap", "bricks", words[words.index("--normalmap") + 1],
+                        cwd=tmp_path)
+    assert made.returncode == 0, made.stderr
+    proc = run_bumpdemo(*words[1:], "--size", "64x64", cwd=tmp_path)
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    with Image.open(tmp_path / words[words.index("--out") + 1]) as img:
+        assert img.size == (64, 64) and np.asarray(img).std() > 10

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .normalmap import decode_normals, normal_map
+
 _F32 = np.float32
 #: Normals flatter than this z are taken as this steep (slopes at most ~1000 per texel).
 MIN_Z = 1e-3
@@ -82,3 +84,14 @@ def integrate_normals(normals: np.ndarray) -> Integration:
     return Integration(heights=np.clip(unit, 0.0, 1.0).astype(_F32), relief=relief,
                        rms_degrees=float(np.sqrt(np.mean(angle * angle))),
                        max_degrees=float(angle.max()))
+
+
+def round_trip_error(height: np.ndarray, scale: float) -> tuple[float, float]:
+    """RMS and largest error, in the height field's units (its range is [0, 1]), of the
+    heights integrated from ``height``'s 8-bit normal map at ``scale``, up to a constant
+    (the figure the error budget states for emboss with a normal map)."""
+    h = np.asarray(height, dtype=np.float64)
+    found = integrate_normals(decode_normals(normal_map(h, scale).rgb))
+    back = found.heights * (found.relief / scale)
+    error = (back - back.mean()) - (h - h.mean())
+    return float(np.sqrt(np.mean(error * error))), float(np.abs(error).max())

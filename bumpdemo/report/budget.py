@@ -7,7 +7,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from .cases import DOT3_CHAIN, EMBOSS_CHAIN
+from ..maps.cached import heightfield_of
+from ..maps.integrate import round_trip_error
+from .cases import BASE, DOT3_CHAIN, EMBOSS_CHAIN
 from .plots import BUDGET_PLOT, PLOT_NAME, budget_png
 from .shares import ChainShares
 
@@ -34,6 +36,17 @@ METHOD = (
 def percent(fraction: float) -> str:
     """A share in percent: whole ones from 10 %, one decimal below ("0.8%", "-0.3%")."""
     return f"{fraction:.0%}" if abs(fraction) >= 0.095 else f"{fraction:.1%}"
+
+
+def integration_sentence() -> str:
+    """What emboss adds with a normal map: the heights integrated from it (a step no
+    chain here draws, so a figure of its own, measured on the report's height field)."""
+    rms, worst = round_trip_error(heightfield_of(BASE.heightfield), BASE.bump_scale)
+    return ("With a normal map (`--normalmap`), emboss integrates its heights from the "
+            "normals (least squares, Frankot–Chellappa; `bumpdemo/maps/integrate.py`): on "
+            f"this report's height field, through its 8-bit normal map, they differ from the "
+            f"field by RMS {rms:.2%}, at most {worst:.2%} of its range, up to a constant "
+            "(docs/normal-maps.md).")
 
 
 def budget_finding(budgets: Sequence[ChainShares]) -> str | None:
@@ -72,6 +85,8 @@ def budget_markdown(budgets: Sequence[ChainShares], plot: bool) -> list[str]:
                          f"{st.mse:.2f} | {st.in_order:+.2f} | {st.share:+.2f} | "
                          f"{percent(found.fraction(st))} |")
         lines.append("")
+        if found.chain.name == EMBOSS_CHAIN.name:
+            lines += [integration_sentence(), ""]
     return lines
 
 
