@@ -95,3 +95,22 @@ def test_the_readme_command_draws_a_normal_map_of_ones_own(tmp_path: Path) -> No
     assert proc.returncode == 0 and proc.stderr == "", proc.stderr
     with Image.open(tmp_path / words[words.index("--out") + 1]) as img:
         assert img.size == (64, 64) and np.asarray(img).std() > 10
+
+
+def test_a_scene_file_names_the_map_relative_to_itself(renderer, tmp_path: Path,  # noqa: ANN001
+                                                        bricks_normals: Path) -> None:
+    from PIL import Image
+
+    from tests.helpers import run_bumpdemo
+
+    folder = tmp_path / "scene"
+    folder.mkdir()
+    (folder / "n.png").write_bytes(bricks_normals.read_bytes())
+    (folder / "s.toml").write_text('normalmap = "n.png"\nnormal_convention = "dx"\n')
+    proc = run_bumpdemo("shot", "-t", "perpixel", "-s", "64", "--scene", folder / "s.toml",
+                        "-o", tmp_path / "x.png")
+    assert proc.returncode == 0, proc.stderr
+    api = renderer.render(Scene(normalmap=folder / "n.png", normal_convention="dx"),
+                          "perpixel", (64, 64))
+    with Image.open(tmp_path / "x.png") as img:
+        assert np.array_equal(np.asarray(img.convert("RGB")), api)
