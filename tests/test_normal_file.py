@@ -17,12 +17,14 @@ from PIL import Image
 from bumpdemo import Scene
 from bumpdemo.errors import BumpdemoError
 from bumpdemo.maps import cached, normal_file
+from bumpdemo.maps.deep_png import read_deep_colour
 from bumpdemo.maps.heightfield import load_heightfield
 from bumpdemo.maps.images import encode_png
 from bumpdemo.maps.integrate import central_slopes, integrate_normals, integrate_slopes
 from bumpdemo.maps.mipmaps import float_mip_chain, signed_mip_chain
 from bumpdemo.maps.normal_file import load_normal_map
 from bumpdemo.maps.normalmap import normal_map
+from bumpdemo.maps.pngcheck import check_png
 from bumpdemo.techniques.unused import unused_settings
 from tests.helpers import run_bumpdemo
 
@@ -46,6 +48,38 @@ def png16(samples: np.ndarray) -> bytes:
     header = struct.pack(">IIBBBBB", w, h, 16, {3: 2, 4: 6}[c], 0, 0, 0)
     return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", body)
             + chunk(b"IEND", b""))
+
+
+ADAM7 = ((0, 0, 8, 8), (4, 0, 8, 8), (0, 4, 4, 8), (2, 0, 4, 4), (0, 2, 2, 4), (1, 0, 2, 2),
+         (0, 1, 1, 2))
+
+
+def png16_interlaced(samples: np.ndarray) -> bytes:
+    """The same as :func:`png16`, Adam7-interlaced (filter None)."""
+    h, w, c = samples.shape
+    rows = b""
+    for x0, y0, dx, dy in ADAM7:
+        sub = samples[y0::dy, x0::dx]
+        if sub.size:
+            raw = sub.astype(">u2").view(np.uint8).reshape(sub.shape[0], -1)
+            rows += np.concatenate([np.zeros((len(raw), 1), np.uint8), raw], 1).tobytes()
+    plain = png16(samples)
+    header = plain[8:33]
+    ihdr = header[8:20] + b"\x01"  # the interlace flag
+    chunk = struct.pack(">I", 13) + b"IHDR" + ihdr + struct.pack(">I", zlib.crc32(b"IHDR" + ihdr))
+    body = zlib.compress(rows)
+    idat = (struct.pack(">I", len(body)) + b"IDAT" + body
+            + struct.pack(">I", zlib.crc32(b"IDAT" + body)))
+    return plain[:8] + chunk + idat + plain[-12:]
+
+
+@pytest.mark.parametrize("shape", [(13, 11, 3), (16, 16, 4)])
+@pytest.mark.parametrize("write", [png16, png16_interlaced])
+def test_the_16_bit_reader_gives_every_sample_exactly(shape, write) -> None:  # noqa: ANN001
+    samples = np.random.default_rng(5).integers(0, 65536, shape).astype(np.uint16)
+    data = write(samples)
+    assert check_png(data) is None
+    assert np.array_equal(read_deep_colour(data), samples)
 
 
 def unit(v: np.ndarray) -> np.ndarray:
@@ -297,3 +331,12 @@ def test_the_error_budget_states_the_integration_error() -> None:
     md = budget_markdown(budgets, plot=False)
     assert md.count(sentence) == 1
     assert md.index(sentence) > md.index(f"### {EMBOSS_CHAIN.name}")
+
+
+def test_a_damaged_16_bit_map_is_one_line(tmp_path: Path) -> None:
+    data = bytearray(png16(to16(bumpy_normals(16))))
+    data[60] ^= 0xFF  # inside the image data: its CRC no longer holds
+    with pytest.raises(BumpdemoError, match="damaged or truncated .*CRC"):
+        load_normal_map(bytes(data), name="bad.png")
+    with pytest.raises(BumpdemoError, match="damaged or truncated"):
+        load_normal_map(bytes(data[:-30]), name="short.png")
