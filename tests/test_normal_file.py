@@ -340,3 +340,15 @@ def test_a_damaged_16_bit_map_is_one_line(tmp_path: Path) -> None:
         load_normal_map(bytes(data), name="bad.png")
     with pytest.raises(BumpdemoError, match="damaged or truncated"):
         load_normal_map(bytes(data[:-30]), name="short.png")
+
+
+def test_the_viewer_names_the_map_and_its_h_key_leaves_it() -> None:
+    from bumpdemo.viewer import controls as c
+    from bumpdemo.viewer.hud import hud_lines
+
+    s = c.ViewState(scene=Scene(normalmap="maps/mine.png"), technique="dot3",
+                    techniques=("dot3",), heightfields=("bricks", "rivets"))
+    assert hud_lines(s)[0] == "dot3   -   normal map mine.png"
+    after = c.apply_key(s, c.KEY_H, 0)
+    assert after.scene.normalmap is None and after.scene.heightfield == "rivets"
+    assert hud_lines(after)[0] == "dot3   -   height field rivets"
