@@ -171,9 +171,15 @@ class Setting(NamedTuple):
         return f"{self.label} {self.shown}" + (f" ({self.note})" if self.note else "")
 
 
+#: The fields a normal map (``Scene.normalmap``) makes unread: the height field it
+#: replaces, and the scale of that field's slopes (a normal map's are its own).
+HEIGHT_FIELD_ONLY = ("heightfield", "bump_scale")
+
+
 def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
     """The switches ``technique`` reads, as it really draws ``scene``: in the order of
-    its ``switches``, without those that have no effect (their ``needs`` is off), and
+    its ``switches``, without those that have no effect (their ``needs`` is off, or a
+    normal map replaces them: :data:`HEIGHT_FIELD_ONLY`), and
     with the values its ``effective`` function substitutes. The one source of what the
     HUD, the sheet's captions and the viewer's printed command say is in effect;
     tests/test_effective.py checks it against what the shaders receive."""
@@ -186,6 +192,8 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
     for name in info.switches:
         needed = info.needs.get(name)
         if needed is not None and not getattr(scene, needed):
+            continue
+        if name in HEIGHT_FIELD_ONLY and scene.normalmap is not None:
             continue
         value, note = changed.get(name, (getattr(scene, name), ""))
         settings.append(Setting(name, value, note))
@@ -255,6 +263,6 @@ register_technique(TechniqueInfo(
 #: unless told otherwise.
 REFERENCE = "reference"
 
-__all__ = ["REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo", "check_technique",
-           "effective_settings", "readers", "register_technique", "registry",
+__all__ = ["HEIGHT_FIELD_ONLY", "REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo",
+           "check_technique", "effective_settings", "readers", "register_technique", "registry",
            "technique_class", "technique_info", "technique_names", "unregister_technique"]

@@ -8,7 +8,14 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 from ..scene import FIELDS, Scene
-from . import Setting, check_technique, effective_settings, readers, technique_info
+from . import (
+    HEIGHT_FIELD_ONLY,
+    Setting,
+    check_technique,
+    effective_settings,
+    readers,
+    technique_info,
+)
 
 
 def _and(names: Sequence[str]) -> str:
@@ -18,11 +25,6 @@ def _and(names: Sequence[str]) -> str:
 
 def _verb(names: Sequence[str], singular: str, plural: str) -> str:
     return f"{_and(names)} {singular if len(names) == 1 else plural}"
-
-
-#: The fields a normal map (``normalmap``) makes unread: the height field it replaces,
-#: and the slope scale applied to that field's slopes (a normal map's are its own).
-HEIGHT_FIELD_ONLY = ("heightfield", "bump_scale")
 
 
 def unused_settings(scene: Scene, set_fields: Iterable[str],
