@@ -114,3 +114,18 @@ def test_a_scene_file_names_the_map_relative_to_itself(renderer, tmp_path: Path,
                           "perpixel", (64, 64))
     with Image.open(tmp_path / "x.png") as img:
         assert np.array_equal(np.asarray(img.convert("RGB")), api)
+
+
+def test_a_renormalised_map_is_drawn_with_one_warning_line(tmp_path: Path) -> None:
+    from bumpdemo.maps.normalmap import encode_normals
+    from tests.helpers import run_bumpdemo
+
+    vectors = normal_map(load_heightfield("rivets"), 4.0).vectors.copy()
+    vectors[:64] *= 0.85  # a quarter of the rows 15 % short
+    (tmp_path / "short.png").write_bytes(encode_png(encode_normals(vectors), flip=True))
+    proc = run_bumpdemo("shot", "-t", "all", "-s", "32", "--normalmap", tmp_path / "short.png",
+                        "-o", tmp_path / "x.png")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.splitlines() == [
+        f"bumpdemo: warning: {tmp_path / 'short.png'}: renormalised 16384 of 65536 texels "
+        "(25.0%) that were more than 2% from unit length (mean 15.0%, up to 16% off)"]
