@@ -314,6 +314,10 @@ def test_a_normal_map_leaves_the_height_field_and_its_scale_unread() -> None:
                      "replace the height field's" for f in ("heightfield=rivets",
                                                             "bump_scale=8")]
     assert unused_settings(Scene(heightfield="rivets"), ["heightfield"], ["dot3"]) == []
+    assert unused_settings(Scene(normal_convention="dx"), ["normal_convention"], ["dot3"]) == [
+        "no technique reads normal_convention=dx without a normal map (--normalmap)"]
+    assert unused_settings(scene.replace(normal_convention="dx"), ["normal_convention"],
+                           ["dot3"]) == []
 
 
 def test_the_error_budget_states_the_integration_error() -> None:

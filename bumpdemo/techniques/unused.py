@@ -35,7 +35,8 @@ def unused_settings(scene: Scene, set_fields: Iterable[str],
     same either way); and one per technique that draws such a field with another value
     than asked (dot3's power-of-two exponent), in the HUD's words. Fields every
     technique draws (``shared``) give none, but with a normal map the
-    :data:`HEIGHT_FIELD_ONLY` ones do. In :data:`~bumpdemo.scene.FIELDS` order."""
+    :data:`HEIGHT_FIELD_ONLY` ones do, and without one ``normal_convention``. In
+    :data:`~bumpdemo.scene.FIELDS` order."""
     chosen = tuple(dict.fromkeys(check_technique(name) for name in techniques))
     wanted = set(set_fields)
     drawn = {name: {s.field: s for s in effective_settings(scene, name)} for name in chosen}
@@ -45,6 +46,11 @@ def unused_settings(scene: Scene, set_fields: Iterable[str],
             asked = f"{f.name}={Setting(f.name, getattr(scene, f.name)).shown}"
             lines.append(f"no technique reads {asked} with a normal map: the map's own "
                          "normals replace the height field's")
+            continue
+        if f.name in wanted and f.name == "normal_convention" and scene.normalmap is None \
+                and not f.is_default(scene.normal_convention):
+            lines.append(f"no technique reads normal_convention={scene.normal_convention} "
+                         "without a normal map (--normalmap)")
             continue
         if f.name not in wanted or f.shared:
             continue
