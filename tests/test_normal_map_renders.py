@@ -73,3 +73,59 @@ def test_dx_with_green_flipped_lights_as_gl(renderer, technique: str) -> None:  
     # the convention is read: the dx file taken as gl is lit otherwise
     assert difference(renderer, technique, gl_scene,
                       dx_scene.replace(normal_convention="gl")).max() > 40
+
+
+def test_the_readme_command_draws_a_normal_map_of_ones_own(tmp_path: Path) -> None:
+    """README's one command, after docs/normal-maps.md's way of making a map to try."""
+    import re
+    import shlex
+
+    from PIL import Image
+
+    from tests.helpers import run_bumpdemo
+
+    root = Path(__file__).resolve().parents[1]
+    line = next(x for x in re.findall(r"^bumpdemo shot .*$", (root / "README.md").read_text(),
+                                      re.M) if "--normalmap" in x)
+    words = shlex.split(line, comments=True)
+    made = run_bumpdemo("normalmap", "bricks", words[words.index("--normalmap") + 1],
+                        cwd=tmp_path)
+    assert made.returncode == 0, made.stderr
+    proc = run_bumpdemo(*words[1:], "--size", "64x64", cwd=tmp_path)
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    with Image.open(tmp_path / words[words.index("--out") + 1]) as img:
+        assert img.size == (64, 64) and np.asarray(img).std() > 10
+
+
+def test_a_scene_file_names_the_map_relative_to_itself(renderer, tmp_path: Path,  # noqa: ANN001
+                                                        bricks_normals: Path) -> None:
+    from PIL import Image
+
+    from tests.helpers import run_bumpdemo
+
+    folder = tmp_path / "scene"
+    folder.mkdir()
+    (folder / "n.png").write_bytes(bricks_normals.read_bytes())
+    (folder / "s.toml").write_text('normalmap = "n.png"\nnormal_convention = "dx"\n')
+    proc = run_bumpdemo("shot", "-t", "perpixel", "-s", "64", "--scene", folder / "s.toml",
+                        "-o", tmp_path / "x.png")
+    assert proc.returncode == 0, proc.stderr
+    api = renderer.render(Scene(normalmap=folder / "n.png", normal_convention="dx"),
+                          "perpixel", (64, 64))
+    with Image.open(tmp_path / "x.png") as img:
+        assert np.array_equal(np.asarray(img.convert("RGB")), api)
+
+
+def test_a_renormalised_map_is_drawn_with_one_warning_line(tmp_path: Path) -> None:
+    from bumpdemo.maps.normalmap import encode_normals
+    from tests.helpers import run_bumpdemo
+
+    vectors = normal_map(load_heightfield("rivets"), 4.0).vectors.copy()
+    vectors[:64] *= 0.85  # a quarter of the rows 15 % short
+    (tmp_path / "short.png").write_bytes(encode_png(encode_normals(vectors), flip=True))
+    proc = run_bumpdemo("shot", "-t", "all", "-s", "32", "--normalmap", tmp_path / "short.png",
+                        "-o", tmp_path / "x.png")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.splitlines() == [
+        f"bumpdemo: warning: {tmp_path / 'short.png'}: renormalised 16384 of 65536 texels "
+        "(25.0%) that were more than 2% from unit length (mean 15.0%, up to 16% off)"]
