@@ -404,6 +404,8 @@ def fake_measurement(monkeypatch, files: dict[str, bytes] | None = None) -> None
     monkeypatch.setattr(report_cli, "measure_where", lambda *a, **k: None)
     monkeypatch.setattr(report_cli, "with_where",
                         lambda files, findings, where: (files, tuple(findings)))
+    monkeypatch.setattr(report_cli, "measure_mesh_case", lambda *a, **k: [])  # renders too
+    monkeypatch.setattr(report_cli, "with_mesh_case", lambda files, rows: files)
 
 
 def old_report(folder: Path) -> dict[str, bytes]:

@@ -492,6 +492,8 @@ rc.report_files = lambda r, c, plots: ({{n: b"new" for n in names}}, (), False)
 # cache's writes would be among the writes counted here)
 rc.measure_where = lambda *a, **k: None
 rc.with_where = lambda files, findings, where: (files, tuple(findings))
+rc.measure_mesh_case = lambda *a, **k: []  # the mesh case renders too
+rc.with_mesh_case = lambda files, rows: files
 real, n = a.write_all, [0]
 def slow(fd, data):
     real(fd, data)
@@ -533,6 +535,8 @@ names = ("report.csv", "report.md", "findings.md")
 rc.report_files = lambda r, c, plots: ({{n: b"new" for n in names}}, (), False)
 rc.measure_where = lambda *a, **k: None
 rc.with_where = lambda files, findings, where: (files, tuple(findings))
+rc.measure_mesh_case = lambda *a, **k: []  # the mesh case renders too
+rc.with_mesh_case = lambda files, rows: files
 real = os.replace
 def replace(src, dst):
     real(src, dst)

@@ -113,7 +113,7 @@ class SceneResources:
         key = surfaces.surface_key(scene, tangents)
         held = self._slots.get("mesh")
         if not tangents and held is not None and held[0] == surfaces.surface_key(scene, True):
-            return held[1]  # the same surface with tangents serves a view without them
+            key = held[0]  # the same surface with tangents serves a view without them
 
         def build() -> GpuMesh:
             m = surfaces.surface(scene, tangents)

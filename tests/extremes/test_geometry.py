@@ -152,7 +152,7 @@ def test_2048_by_1024_frames(fine_mesh):
 
 
 def test_2048_by_1024_renders_converge(renderer, fine_mesh, monkeypatch):
-    from bumpdemo.gl import scene_cache as gpu_resources
+    from bumpdemo import surfaces as gpu_resources  # builds the GPU side's arrays
 
     real = gpu_resources.torus
 
