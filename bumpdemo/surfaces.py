@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .geometry import torus
-from .maps import images
+from .maps import cached, images
 from .maps.heightfield import Source
 from .maps.normal_file import NormalSource
 from .meshes import EmbeddedImage
@@ -130,6 +130,25 @@ def surface_color(scene: Scene) -> Source:
     return color_source(scene)
 
 
+def surface_heights(scene: Scene, max_side: int | None = None) -> np.ndarray:
+    """The scene's heights (float, GL row order): of its height field, or integrated
+    from its normal map (the scene's or the model's)."""
+    normals = normal_source(scene)
+    if normals is not None:
+        return cached.file_heights(*normals, max_side)[0]
+    return cached.heightfield_of(height_source(scene), max_side)
+
+
+def surface_normal_chain(scene: Scene, max_side: int | None = None) -> list[np.ndarray]:
+    """The scene's 8-bit Dot3 normal-map chain (RGB = N', A = mag), in its mipmap mode:
+    of its height field at ``bump_scale``, or of its normal map's own normals."""
+    normals = normal_source(scene)
+    if normals is not None:
+        return cached.file_normal_chain(*normals, max_side, scene.mipmaps)
+    return cached.normal_map_chain(height_source(scene), max_side, scene.bump_scale,
+                                   scene.mipmaps)
+
+
 GREY = np.full((4, 4, 3), 200, np.uint8)
 GREY.flags.writeable = False
 
@@ -161,4 +180,5 @@ def decoded(source: MapSource, grey: bool = False) -> np.ndarray:
 
 
 __all__ = ["GREY", "Surface", "decoded", "height_source", "map_key", "model_map",
-           "normal_source", "surface", "surface_color", "surface_key"]
+           "normal_source", "surface", "surface_color", "surface_heights", "surface_key",
+           "surface_normal_chain"]

@@ -107,3 +107,11 @@ def test_a_drop_onto_the_window_draws_the_model(display, tmp_path):
     assert out["drew"] and out["mesh"] and out["switched"] == "perpixel"
     assert out["technique"] == "dot3" and "reference draws the torus alone" in out["refused"]
     assert out["hud"] and "heat map vs perpixel" in out["hud"][0], out
+
+
+def test_the_hud_names_the_mesh():
+    from bumpdemo.viewer.hud import hud_lines
+
+    dropped = apply_drop(state(), [str(BOX)])
+    assert hud_lines(dropped)[0].startswith("dot3   -   mesh BoxTextured.gltf   -   ")
+    assert "mesh" not in hud_lines(state())[0]

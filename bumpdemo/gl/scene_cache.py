@@ -148,10 +148,7 @@ class SceneResources:
     def height(self, scene: Scene) -> np.ndarray:
         """The scene's height field (float, GL row order), from the memo; with a normal
         map (the scene's or a model's), the heights integrated from it (maps/integrate.py)."""
-        normals = surfaces.normal_source(scene)
-        if normals is not None:
-            return cached.file_heights(*normals, self.max_texture_size)[0]
-        return cached.heightfield_of(surfaces.height_source(scene), self.max_texture_size)
+        return surfaces.surface_heights(scene, self.max_texture_size)
 
     def _height_key(self, scene: Scene) -> Hashable:
         """What the surface's maps depend on: the height field, or the normal map (and
@@ -200,17 +197,11 @@ class SceneResources:
     def normal_map(self, scene: Scene) -> moderngl.Texture:
         """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain: of
         the height field at ``bump_scale``, or of the normal map's (the scene's or a
-        model's) own normals."""
-        normals = surfaces.normal_source(scene)
-        if normals is not None:
-            return self.slot("normal_map", (self._height_key(scene), scene.mipmaps),
-                             lambda: upload_mipmapped_2d(self.ctx, cached.file_normal_chain(
-                                 *normals, self.max_texture_size, scene.mipmaps)))
-        return self.slot("normal_map", (self._height_key(scene), scene.bump_scale,
-                                        scene.mipmaps),
-                         lambda: upload_mipmapped_2d(self.ctx, cached.normal_map_chain(
-                             surfaces.height_source(scene), self.max_texture_size,
-                             scene.bump_scale, scene.mipmaps)))
+        model's) own normals (:func:`bumpdemo.surfaces.surface_normal_chain`)."""
+        scale = () if surfaces.normal_source(scene) is not None else (scene.bump_scale,)
+        return self.slot("normal_map", (self._height_key(scene), *scale, scene.mipmaps),
+                         lambda: upload_mipmapped_2d(self.ctx, surfaces.surface_normal_chain(
+                             scene, self.max_texture_size)))
 
     def float_normal_map(self, scene: Scene) -> moderngl.Texture:
         """Float normal vectors with box-averaged float mip levels (the reference)."""

@@ -17,7 +17,8 @@ from ..errors import BumpdemoError, did_you_mean
 from ..maps import cached, images
 from ..maps.cubemap import face_directions
 from ..maps.normalmap import decode_normals
-from ..scene import Scene, color_source
+from ..scene import Scene
+from ..surfaces import surface_color, surface_heights, surface_normal_chain
 from ..texture_shaders.formats import FORMATS_BY_GL_NAME, FormatType, InternalFormat
 from ..texture_shaders.state import TextureShaderState
 from ..texture_shaders.texture import Filter, Target, Texture, Wrap
@@ -35,7 +36,7 @@ def _unsigned8(x: np.ndarray) -> np.ndarray:
 
 
 def _normal_rgba(scene: Scene) -> np.ndarray:
-    levels = cached.normal_map_chain(scene.heightfield, None, scene.bump_scale, scene.mipmaps)
+    levels = surface_normal_chain(scene)  # of the height field, or a normal map's own
     return levels[0]
 
 
@@ -52,7 +53,7 @@ def normal_rgb(scene: Scene) -> Texture:
 
 
 def _slopes(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
-    h = cached.heightfield_of(scene.heightfield).astype(np.float64)
+    h = surface_heights(scene).astype(np.float64)
     ds = (np.roll(h, -1, axis=1) - np.roll(h, 1, axis=1)) * 0.5
     dt = (np.roll(h, -1, axis=0) - np.roll(h, 1, axis=0)) * 0.5
     return _signed8(-ds * scene.bump_scale), _signed8(-dt * scene.bump_scale)
@@ -68,7 +69,7 @@ def dsdt_mag(scene: Scene) -> Texture:
     """DSDT8_MAG8: the offsets and MAG = 1 − ½·height (OFFSET_TEXTURE_2D_SCALE darkens
     the hollows)."""
     ds, dt = _slopes(scene)
-    h = cached.heightfield_of(scene.heightfield).astype(np.float64)
+    h = surface_heights(scene).astype(np.float64)
     return Texture(Target.TEXTURE_2D, _F.DSDT8_MAG8,
                    (np.stack([ds, dt, _unsigned8(1.0 - 0.5 * h)], -1),), name="dsdt-mag")
 
@@ -121,7 +122,7 @@ def lighting_table(scene: Scene) -> Texture:
 
 
 def colour(scene: Scene) -> Texture:
-    rgb = cached.color_texture_of(color_source(scene)).astype(np.float64) / 255.0
+    rgb = cached.color_texture_of(surface_color(scene)).astype(np.float64) / 255.0
     return Texture(Target.TEXTURE_2D, _F.RGB8, (rgb[..., :3],), name="colour")
 
 
@@ -132,7 +133,7 @@ def colour_rect(scene: Scene) -> Texture:
 
 
 def height(scene: Scene) -> Texture:
-    h = cached.heightfield_of(scene.heightfield).astype(np.float64)
+    h = surface_heights(scene).astype(np.float64)
     return Texture(Target.TEXTURE_2D, _F.LUMINANCE8, (_unsigned8(h),), name="height")
 
 

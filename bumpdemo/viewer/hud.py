@@ -90,6 +90,8 @@ def hud_lines(state: ViewState, fps: float | None = None) -> tuple[str, ...]:
         light += "      F1 / ? : keys"
     surface = (f"height field {_source_name(scene.heightfield)}" if scene.normalmap is None
                else f"normal map {_source_name(scene.normalmap)}")
+    if scene.mesh is not None:  # a model's own maps where the scene names none
+        surface = f"mesh {Path(scene.mesh.name).name}   -   {surface}"
     lines = [f"{state.technique}   -   {surface}",
              *switch_lines(state), light]
     if state.message:
