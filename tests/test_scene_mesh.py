@@ -232,3 +232,8 @@ def test_the_notes_say_where_bumps_and_tangents_come_from(capsys, tmp_path):
     code, _, err = bumpdemo_main(capsys, "shot", "--mesh", BOX, "-t", "perpixel", "-s",
                                  "32", "-o", out, "--tangents", "mikktspace")
     assert code == 0 and "tangents regenerated with MikkTSpace" in err
+
+
+def test_view_refuses_reference_with_a_mesh_before_opening_a_window(capsys):
+    code, _, err = bumpdemo_main(capsys, "view", "--mesh", BOX, "-t", "reference")
+    assert code == 2 and err.count("\n") == 1 and "compare with perpixel" in err

@@ -223,6 +223,8 @@ def render_diff(renderer: Renderer, scene: Scene, name: str, base: str,
     expected, covered = frame_and_coverage(renderer, scene, base, size)
     actual, drawn = frame_and_coverage(renderer, scene, name, size)
     caption = diff_line(name, base, measure_edges(expected, actual, covered, drawn))
+    if scene.mesh is not None:
+        caption = caption.replace("torus'", "mesh's")
     return heat_map_figure(expected, actual, covered | drawn, caption=caption)
 
 

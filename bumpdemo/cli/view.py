@@ -14,6 +14,7 @@ from ..errors import BumpdemoError
 from ..gl.context import BACKENDS
 from ..scene import Scene
 from ..techniques import technique_names
+from ..techniques.drawable import check_drawable
 from ..viewer import NoDisplay, ViewerOptions, run
 from ..viewer.controls import help_text
 from .common import (
@@ -90,8 +91,10 @@ def run_view(args: argparse.Namespace) -> int:
         raise BumpdemoError(f"--backend {backend} draws headless, and the viewer draws in a "
                             "glfw window: use --backend auto or glfw here, or "
                             f"`bumpdemo shot --backend {backend}`")
+    options = _options(args)
+    check_drawable(options.scene, options.technique)  # reference with a mesh: one line
     try:
-        return run(_options(args))
+        return run(options)
     except NoDisplay as exc:
         raise BumpdemoError(f"{exc}; `bumpdemo shot` renders without a window") from None
 
