@@ -5,8 +5,9 @@
 
 The texts stay out of the repository (their licences vary): FOLDER holds them, one file
 each, as fetched from the stored index of public code (the file names below). This table
-says where each came from (the index's file id, readable with its read_file tool, and the
-character offset of the setup in that file), what it is, and what the reader is told
+says where each came from (the index's file id, readable with its read_file tool, the
+character offset of the setup in that file and, where found, the repository, path, commit
+and lines), what it is, and what the reader is told
 (``aliases`` for an engine's wrappers, ``variables`` for branch conditions, ``constants``
 for colour arrays defined elsewhere, a ``prelude`` text for state set up before). Each is
 read with :func:`bumpdemo.readers.read_setup`; the outcome (the four operations, the
@@ -38,7 +39,7 @@ from bumpdemo.texture_shaders.texture import Target, Texture  # noqa: E402
 class Setup:
     file: str
     index_id: str  # the stored file version's id (read_file id=…)
-    offset: int  # where the setup starts in that file (characters)
+    offset: int  # a matched string of the setup in that file (characters); -1: not measured
     source: str  # the project, as the code names or shows itself
     what: str
     aliases: dict[str, str] = field(default_factory=dict)
@@ -46,26 +47,39 @@ class Setup:
     constants: dict[str, tuple[float, ...]] = field(default_factory=dict)
     prelude: str = ""  # one C line put first: state an earlier function set
     replace: tuple[tuple[str, str], ...] = ()  # textual edits, named in the results
+    repo: str = ""  # GitHub owner/name holding the file
+    path: str = ""  # the file's path in that repository
+    commit: str = ""  # the commit of the version the lines count in
+    lines: str = ""  # the setup's lines in that file ("" where not counted)
+    # located: "id" (repo/path/commit read back with this very index id), "text" (the
+    # setup's statements read in repo/path/commit, the index's own version not identified),
+    # "index" (repository not identified; lines counted in the index's stored version)
+    located: str = ""
 
 
 UNIT = "glActiveTextureIndex"
 SETUPS = [
     Setup("01-sdk-dsdt-offset.cpp", "26655331394", 7180,
           "NVIDIA OpenGL SDK demo (glh, nvparse; DSDT offset bump)",
-          "nvparse TS1.0 string in a display list: texture_2d, texture_2d, nop, offset_2d"),
+          "nvparse TS1.0 string in a display list: texture_2d, texture_2d, nop, offset_2d",
+          lines="229-238", located="index"),
     Setup("02-sdk-bumpy-reflect.cpp", "26328223653", 10465,
-          "NVIDIA OpenGL SDK demo (bumpy reflection/refraction, glh, nvparse)",
-          "TS1.0 'reflection shader config' (# comment): eye_from_qs reflect group"),
+          "NVIDIA OpenGL SDK demo bumpy_shiny_patch (Cass Everitt, 8-30-00; glh, nvparse)",
+          "TS1.0 'reflection shader config' (# comment): eye_from_qs reflect group",
+          lines="373-382", located="index"),
     Setup("03-sdk-bumpy-refract.cpp", "26328223653", 10900,
-          "the same demo, the next string", "TS1.0 'refraction shader config': cube map group"),
+          "the same demo, the next string", "TS1.0 'refraction shader config': cube map group",
+          lines="384-393", located="index"),
     Setup("04-nvparse-two-textures.cpp", "47928058291", 7073,
           "a C++ program using nvparse (nvparse(…, 0) form)",
           "TS1.0 string: texture_2d, texture_2d, nop, nop"),
     Setup("05-material-ts-rc-a.txt", "78579780075", 0,
           "a material/shader text file holding both scripts",
-          "!!TS1.0 texture_2d + three nop, then !!RC1.0 tex0·col0"),
+          "!!TS1.0 texture_2d + three nop, then !!RC1.0 tex0·col0",
+          lines="1-17", located="index"),
     Setup("06-material-ts-rc-b.txt", "49855714590", 0,
-          "another such file", "!!TS1.0 then !!RC1.0 (spare0.a = one)"),
+          "another such file", "!!TS1.0 then !!RC1.0 (spare0.a = one)",
+          lines="1-20", located="index"),
     Setup("07-quake-qmb-waterwarp.c", "46206995775", 6687,
           "a Quake engine (\"qmb: water wave\", MrG's texture shader water warp)",
           "C: unit 0 TEXTURE_2D, unit 1 OFFSET_TEXTURE_2D of unit 0, matrix args",
@@ -85,22 +99,28 @@ SETUPS = [
           constants={"args": (0.05, 0.0, 0.0, 0.05)},
           prelude="glActiveTextureARB(GL_TEXTURE1_ARB);"),
     Setup("11-quake-mrg-waterwarp.c", "20521792448", 8705,
-          "a Quake engine (MrG's 'Texture Shader waterwarp', GL_SelectTexture)",
+          "Vengeance r2, a Quake engine of the QMB line (DoWater_Multi, MrG's waterwarp)",
           "C water warp, GL_EnableTMU selecting unit 1",
           aliases={"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"},
-          variables={"gl_shader": 1}, constants={"args": (0.05, 0.0, 0.0, 0.02)}),
+          variables={"gl_shader": 1},
+          constants={"args": (0.05, 0.0, 0.0, 0.02)},  # the array, at line 316
+          repo="OrphicAbyss/Vengeance-r2", path="gl_warp.c",
+          commit="25a8f9949cdfeb9135d74964965a47e7264bc417", lines="322-355", located="id"),
     Setup("12-quake2-texshaderwarp.c", "8963629344", 8770,
-          "a Quake II engine (texShaderWarpNV, Psychospaz's lighting; KMQuake2 lineage)",
+          "KMQuake2 (RB_RenderWarpSurface: texShaderWarpNV, Psychospaz's lighting)",
           "C: &args[1] (the matrix after the array's first value)",
           aliases={"GL_SelectTexture": UNIT, "GL_EnableTexture": UNIT, "GL_Enable": "glEnable"},
           variables={"texShaderWarpNV": 1, "light": 1},
-          prelude="float args[5] = {0.0f, 0.05f, 0.0f, 0.0f, 0.05f}; /* placeholder */"),
+          prelude="float args[7] = {0,0.05,0,0,0.04,0,0};",  # line 304 of that file
+          repo="mczero80/KMQuake2", path="renderer/r_warp.c",
+          commit="4c235193d96d538ce05209bf9e75b7da6e8527b3", lines="344-365", located="text"),
     Setup("13-dsdt3d-turbulence.cpp", "12011892116", 8223,
           "a GeForce3 3D-DSDT turbulence test (SHCONST consistency probes)",
           "C: unit 3 OFFSET_TEXTURE_2D reading unit 0, a function-like #define between"),
     Setup("14-bump-reflect-demo.cpp", "8049185036", 1699,
-          "a bump-reflection demo (cube maps ../Textures/Cubemaps)",
-          "C: TEXTURE_2D, DOT_PRODUCT, DOT_PRODUCT, DOT_PRODUCT_REFLECT_CUBE_MAP + combiners"),
+          "Alex Boreskov's per-pixel reflective bump-mapping sample (steps3d; libExt, Torus)",
+          "C: TEXTURE_2D, DOT_PRODUCT, DOT_PRODUCT, DOT_PRODUCT_REFLECT_CUBE_MAP + combiners",
+          lines="52-85", located="index"),
     Setup("15-engine-shader-bump.cpp", "77299539903", 95547,
           "an engine's model shader switch (GLRender::SetActiveTexture(i))",
           "C: the bump-reflect case, expand mapping (case label left out: the reader "
@@ -120,8 +140,9 @@ SETUPS = [
           "a bump-reflection program with NV vertex programs (bumpref, hilo switch)",
           "C: reflect group with 'if (!hilo)' expand mappings", variables={"hilo": 0}),
     Setup("20-palette-dependent-ar.c", "42288921442", 1730,
-          "a palette-blit program (draw_palleted_NV)",
-          "C: TEXTURE_2D, DEPENDENT_AR_TEXTURE_2D palette lookup"),
+          "glpallet.c of an SDL/GLEW visualiser (draw_palleted_NV; gl_maxsrc.h, pixmisc.h)",
+          "C: TEXTURE_2D, DEPENDENT_AR_TEXTURE_2D palette lookup",
+          lines="55-69", located="index"),
     Setup("21-volume-dependent-ar.cpp", "1654190466", 22097,
           "a medical volume renderer (density tile, intensity range texture)",
           "C: TEXTURE_2D, DEPENDENT_AR_TEXTURE_2D transfer function"),
@@ -133,11 +154,55 @@ SETUPS = [
           "C: DEPENDENT_AR, then GL_NOOP given as a shader operation"),
     Setup("24-nv20volren-setup.cpp", "17675941033", 19088,
           "Simian / gluvv (NV20VolRen3D::setupShaders)",
-          "C: TEXTURE_3D, DEPENDENT_AR; unit 2 under if (gluvv.shade == …)"),
+          "C: TEXTURE_3D, DEPENDENT_AR; unit 2 under if (gluvv.shade == …) (unit 3's switch, "
+          "553-580, left out)",
+          repo="ouyting/simian-spacemonkey", path="NV20VolRen3D-old.cpp",
+          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="523-552", located="id"),
     Setup("25-volume-post-classification.cpp", "32454342276", 42819,
           "a volume renderer (#ifdef POST_CLASSIFICATION)",
           "C: TEXTURE_3D and DEPENDENT_AR_TEXTURE_2D under #ifdef",
           variables={"POST_CLASSIFICATION": 1}),
+    Setup("26-sdk-bumpy-gloss.cpp", "26328223653", 11331,
+          "the same demo (bumpy_shiny_patch), the third string",
+          "TS1.0 'gloss pass shader config': nop, nop, nop, texture_2d",
+          lines="395-404", located="index"),
+    Setup("27-qmb-waterwarp.c", "46443738358", -1,
+          "QMB, a Quake engine (EmitWaterPolysMulti, MrG's texture-shader waterwarp)",
+          "C: args[4] declared, unit 0 TEXTURE_2D, unit 1 OFFSET_TEXTURE_2D; else branch unread",
+          aliases={"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"},
+          variables={"gl_shader": 1},
+          repo="OrphicAbyss/QMB", path="gl_warp.c",
+          commit="2a49e0efc2ae2010bd75f43940e727524e110409", lines="259-309", located="id"),
+    Setup("28-nv20volren-cull-clip.cpp", "17675941033", 10980,
+          "Simian / gluvv (NV20VolRen3D::drawClip, the clip-plane case)",
+          "C: unit 2 CULL_FRAGMENT, GL's initial cull modes (the switch's case labels left out)",
+          repo="ouyting/simian-spacemonkey", path="NV20VolRen3D-old.cpp",
+          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="332-337", located="id"),
+    Setup("29-nv20volren-dependent-gb.cpp", "17675941033", 18541,
+          "Simian / gluvv (NV20VolRen3D::setupShaders, the 3rd/4th-axis case)",
+          "C: TEXTURE_3D, DEPENDENT_AR; unit 3 DEPENDENT_GB (body of case GDM_VGH … GDM_V4)",
+          repo="ouyting/simian-spacemonkey", path="NV20VolRen3D-old.cpp",
+          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="525-539, 553, 562-566",
+          located="id"),
+    Setup("30-nv20volren2d-dependent-gb.cpp", "17648519494", 10759,
+          "Simian / gluvv (NV20VolRen::drawVolume, the 2D-texture renderer)",
+          "C: TEXTURE_2D, DEPENDENT_GB transfer function; unit 2 CULL_FRAGMENT for a clip plane",
+          variables={"shade": 0, "clip": 1},
+          replace=(("(gluvv.shade == gluvvShadeDiff) || (gluvv.shade == gluvvShadeDSpec)", "shade"),
+                   ("gluvv.clip.on && (!gluvv.clip.ortho)", "clip")),
+          repo="ouyting/simian-spacemonkey", path="NV20VolRen.cpp",
+          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="286-322", located="id"),
+    Setup("31-pointools-clipbox-cull.cpp", "79406428", 1952,
+          "Pointools Vortex API (ptgl ClipBox: a clip box by two culling units)",
+          "C: units 1 and 2 CULL_FRAGMENT, glTexEnviv(GL_CULL_MODES_NV) from GLint arrays",
+          lines="52-95", located="index"),
+    Setup("32-vengeance-emitwaterpolys.c", "20521792448", -1,
+          "Vengeance r2 (EmitWaterPolys, the same file as 11: a second copy of the warp)",
+          "C: args[4] declared (line 870), TEXTURE_2D, OFFSET_TEXTURE_2D (871-878 left out)",
+          aliases={"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"},
+          variables={"gl_shader": 1},
+          repo="OrphicAbyss/Vengeance-r2", path="gl_warp.c",
+          commit="25a8f9949cdfeb9135d74964965a47e7264bc417", lines="870, 879-909", located="id"),
 ]
 
 
@@ -207,6 +272,15 @@ def read_one(folder: Path, setup: Setup) -> dict[str, object]:
             "warnings": list(read.warnings), "notes": list(read.notes)}
 
 
+def where(setup: Setup) -> str:
+    """The setup's citation: repository, path, commit and lines, or the index's id."""
+    lines = f", lines {setup.lines}" if setup.lines else ""
+    if setup.repo:
+        return (f"{setup.repo} {setup.path} @{setup.commit[:7]}{lines} "
+                f"({'this index version' if setup.located == 'id' else 'same statements'})")
+    return f"index file {setup.index_id}{lines} (repository not identified)"
+
+
 def main(argv: list[str]) -> int:
     folder = Path(argv[0]) if argv else Path("/tmp/period-ts")
     results = []
@@ -221,6 +295,7 @@ def main(argv: list[str]) -> int:
         else:
             head += f": {result['detail']}"
         print(head)
+        print(f"    {where(setup)}")
         if result["outcome"] == "read":
             print(f"    {result['twin']}")
     (folder / "manifest.json").write_text(json.dumps(results, indent=1) + "\n")
