@@ -17,7 +17,7 @@ from .maps import cached, images
 from .maps.heightfield import Source
 from .maps.normal_file import NormalSource
 from .meshes import EmbeddedImage
-from .meshes.mesh import MapSource
+from .meshes.mesh import MapSource, unit_rows
 from .models import with_tangents
 from .scene import Scene, color_source, field
 
@@ -51,8 +51,10 @@ def surface(scene: Scene, tangents: bool) -> Surface:
     mesh = with_tangents(scene.mesh, scene.tangents)[0] if tangents else scene.mesh
     n = mesh.vertex_count
     frame = np.zeros((n, 6))
-    if tangents:
-        t = mesh.tangents[:, :3]
+    if tangents:  # T made orthogonal to N (a file's may not be), then B = w·N×T
+        nt = mesh.tangents[:, :3] - mesh.normals * (mesh.normals * mesh.tangents[:, :3]
+                                                    ).sum(axis=1, keepdims=True)
+        t = unit_rows(nt)
         frame[:, :3] = t
         frame[:, 3:] = mesh.tangents[:, 3:] * np.cross(mesh.normals, t)
     uvs = mesh.uvs if mesh.uvs is not None else np.zeros((n, 2))

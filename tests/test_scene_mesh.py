@@ -237,3 +237,20 @@ def test_the_notes_say_where_bumps_and_tangents_come_from(capsys, tmp_path):
 def test_view_refuses_reference_with_a_mesh_before_opening_a_window(capsys):
     code, _, err = bumpdemo_main(capsys, "view", "--mesh", BOX, "-t", "reference")
     assert code == 2 and err.count("\n") == 1 and "compare with perpixel" in err
+
+
+def test_the_surface_frame_is_orthonormal_with_the_models_handedness():
+    """The vertex buffer's T, B, N: unit, orthogonal, B = w·N×T (w from the tangent),
+    also for a file's tangents that are not quite orthogonal to its normals."""
+    base = plane()
+    rng = np.random.default_rng(7)
+    w = np.where(rng.random(len(base.positions)) < 0.5, -1.0, 1.0)
+    skew = np.c_[np.tile([1.0, 0.0, 0.3], (len(w), 1)), w]  # 0.3 along N
+    mesh = Mesh(base.positions, base.normals, base.uvs, skew, base.indices)
+    v = surfaces.surface(Scene(mesh=mesh), tangents=True).vertices.astype(np.float64)
+    n, t, b = v[:, 3:6], v[:, 6:9], v[:, 9:12]
+    assert np.allclose(np.linalg.norm(t, axis=1), 1, atol=1e-6)
+    assert np.allclose((t * n).sum(1), 0, atol=1e-6)
+    assert np.allclose(b, w[:, None] * np.cross(n, t), atol=1e-6)
+    bare = surfaces.surface(Scene(mesh=mesh), tangents=False).vertices
+    assert not bare[:, 6:12].any()  # no tangent space asked: none in the buffer
