@@ -132,6 +132,14 @@ def surface_color(scene: Scene) -> Source:
     return color_source(scene)
 
 
+def bump_scale(scene: Scene) -> float:
+    """The slope the height field is drawn with: ``bump_scale``, times a model's own
+    height map's multiplier (OBJ's ``bump -bm``) where that map is the one drawn."""
+    if normal_source(scene) is None and model_map(scene, "height") is not None:
+        return scene.bump_scale * scene.mesh.maps.height_scale
+    return scene.bump_scale
+
+
 def surface_heights(scene: Scene, max_side: int | None = None) -> np.ndarray:
     """The scene's heights (float, GL row order): of its height field, or integrated
     from its normal map (the scene's or the model's)."""
@@ -147,7 +155,7 @@ def surface_normal_chain(scene: Scene, max_side: int | None = None) -> list[np.n
     normals = normal_source(scene)
     if normals is not None:
         return cached.file_normal_chain(*normals, max_side, scene.mipmaps)
-    return cached.normal_map_chain(height_source(scene), max_side, scene.bump_scale,
+    return cached.normal_map_chain(height_source(scene), max_side, bump_scale(scene),
                                    scene.mipmaps)
 
 
@@ -181,6 +189,6 @@ def decoded(source: MapSource, grey: bool = False) -> np.ndarray:
     return _decode(source, grey)
 
 
-__all__ = ["GREY", "Surface", "decoded", "height_source", "map_key", "model_map",
+__all__ = ["GREY", "Surface", "bump_scale", "decoded", "height_source", "map_key", "model_map",
            "normal_source", "surface", "surface_color", "surface_heights", "surface_key",
            "surface_normal_chain"]

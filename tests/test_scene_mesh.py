@@ -254,3 +254,40 @@ def test_the_surface_frame_is_orthonormal_with_the_models_handedness():
     assert np.allclose(b, w[:, None] * np.cross(n, t), atol=1e-6)
     bare = surfaces.surface(Scene(mesh=mesh), tangents=False).vertices
     assert not bare[:, 6:12].any()  # no tangent space asked: none in the buffer
+
+
+def _plane_obj(folder: Path, material: str) -> Path:
+    """A 4 × 4 quad plane facing +z with UVs and normals, and a material library."""
+    n = 5
+    lines = ["mtllib m.mtl", "usemtl bumps"]
+    lines += [f"v {x / 4 - 0.5} {y / 4 - 0.5} 0" for y in range(n) for x in range(n)]
+    lines += [f"vt {x / 4} {y / 4}" for y in range(n) for x in range(n)]
+    lines += ["vn 0 0 1"]
+    for y in range(n - 1):
+        for x in range(n - 1):
+            a = y * n + x + 1
+            lines.append(f"f {a}/{a}/1 {a + 1}/{a + 1}/1 {a + n + 1}/{a + n + 1}/1 "
+                         f"{a + n}/{a + n}/1")
+    (folder / "plane.obj").write_text("\n".join(lines) + "\n")
+    (folder / "m.mtl").write_text(f"newmtl bumps\n{material}\n")
+    return folder / "plane.obj"
+
+
+def test_a_models_height_map_draws_as_the_same_file_named_with_its_multiplier(
+        renderer, tmp_path):
+    """OBJ's ``bump -bm 2 h.png`` draws exactly as ``heightfield=h.png`` with twice the
+    bump scale: the model's map is the scene's default, its multiplier the slope's."""
+    rng = np.random.default_rng(3)
+    heights = (rng.random((32, 32)) * 255).astype(np.uint8)
+    from PIL import Image
+    Image.fromarray(heights).save(tmp_path / "h.png")
+    obj = _plane_obj(tmp_path, "bump -bm 2 h.png")
+    model = Scene(mesh=obj, model_rotation=(0.0, 0.0, 0.0), camera_distance=2.0)
+    assert surfaces.bump_scale(model) == 2 * model.bump_scale
+    named = model.replace(heightfield=str(tmp_path / "h.png"), bump_scale=8.0)
+    for technique in ("dot3", "perpixel", "emboss"):
+        a, b = (renderer.render(s, technique, SIZE) for s in (model, named))
+        assert np.array_equal(a, b), technique
+    flat = model.replace(heightfield="rivets")  # named: the model's map gives way
+    assert not np.array_equal(renderer.render(flat, "dot3", SIZE),
+                              renderer.render(model, "dot3", SIZE))

@@ -198,7 +198,8 @@ class SceneResources:
         """The 8-bit Dot3 normal map (RGB = N', A = mag) with the scene's mip chain: of
         the height field at ``bump_scale``, or of the normal map's (the scene's or a
         model's) own normals (:func:`bumpdemo.surfaces.surface_normal_chain`)."""
-        scale = () if surfaces.normal_source(scene) is not None else (scene.bump_scale,)
+        scale = () if surfaces.normal_source(scene) is not None else (
+            surfaces.bump_scale(scene),)
         return self.slot("normal_map", (self._height_key(scene), *scale, scene.mipmaps),
                          lambda: upload_mipmapped_2d(self.ctx, surfaces.surface_normal_chain(
                              scene, self.max_texture_size)))
@@ -211,10 +212,11 @@ class SceneResources:
                              lambda: upload_mipmapped_2d(
                                  self.ctx, cached.file_float_normal_chain(
                                      *normals, self.max_texture_size)))
-        return self.slot("float_normal_map", (self._height_key(scene), scene.bump_scale),
+        return self.slot("float_normal_map", (self._height_key(scene),
+                                              surfaces.bump_scale(scene)),
                          lambda: upload_mipmapped_2d(self.ctx, cached.float_normal_chain(
                              surfaces.height_source(scene), self.max_texture_size,
-                             scene.bump_scale)))
+                             surfaces.bump_scale(scene))))
 
     def cube_map(self, size: int) -> moderngl.TextureCube:
         """The normalisation cube map of ``size`` texels per face edge."""
