@@ -132,7 +132,7 @@ def test_the_uniforms_a_technique_s_shaders_declare_read_only_its_switches(techn
 def test_a_forgotten_switch_is_named(probe, monkeypatch):
     """perpixel's switches without bump_scale fail the trace, naming it and the place."""
     read = switch_reads(probe, "perpixel", monkeypatch)
-    says = "perpixel reads scene.bump_scale while it draws (bumpdemo/gl/scene_cache.py:"
+    says = "perpixel reads scene.bump_scale while it draws (bumpdemo/surfaces.py:"
     with pytest.raises(AssertionError, match=re.escape(says)) as caught:
         check_switches("perpixel", read, ("specular", "shininess"))
     assert f"add 'bump_scale' to perpixel's switches=(...) in {REGISTRY}" in str(caught.value)
