@@ -36,8 +36,9 @@ def load_model(path: str | os.PathLike[str]) -> Mesh:
         raise MeshError("a mesh is read from a file, not stdin (its buffers and maps lie "
                         "beside it); give the model's path")
     state = file_state(Path(path))
-    if state is None:
-        raise MeshError(f"{os.fspath(path)}: no such model file; check the path")
+    if state is None:  # missing, a folder, a FIFO: the reader's own line says which
+        load_mesh(path)
+        raise MeshError(f"{os.fspath(path)}: not a regular model file; check the path")
     key = (os.fspath(path), state)
     mesh = _models.get(key)
     if mesh is None:

@@ -70,8 +70,10 @@ def test_a_mesh_field_is_a_path_a_mesh_or_none_and_round_trips_as_text(tmp_path)
     assert Scene(mesh=plane()).replace(mesh=None) == Scene()
     with pytest.raises(SceneError, match="mesh must be a model file path"):
         Scene(mesh=3)
-    with pytest.raises(SceneError, match="no such model file"):
+    with pytest.raises(SceneError, match="missing.obj: no such file"):
         Scene(mesh=tmp_path / "missing.obj")
+    with pytest.raises(SceneError, match="unknown model extension"):
+        Scene(mesh=tmp_path)
 
 
 # ---- framing ---------------------------------------------------------------------
@@ -183,7 +185,7 @@ def test_shot_with_a_mesh_and_its_refusals(capsys, tmp_path):
     assert not (tmp_path / "r.png").exists()
     code, _, err = bumpdemo_main(capsys, "shot", "--mesh", tmp_path / "nothing.glb", "-o",
                                  tmp_path / "n.png")
-    assert code == 2 and "no such model file" in err
+    assert code == 2 and "nothing.glb: no such file" in err
     code, _, err = bumpdemo_main(capsys, "shot", "--mesh", NTT, "-o", NTT.parent / NTT.name)
     assert code == 2 and "mesh" in err  # --out may not replace the model
 

@@ -25,6 +25,7 @@ from .common import (
     technique_name,
     tell,
 )
+from .left_out import note_model
 
 DEFAULT_SIZE = (800, 600)
 
@@ -93,6 +94,7 @@ def run_view(args: argparse.Namespace) -> int:
                             f"`bumpdemo shot --backend {backend}`")
     options = _options(args)
     check_drawable(options.scene, options.technique)  # reference with a mesh: one line
+    note_model(args, options.scene, (options.technique,))
     try:
         return run(options)
     except NoDisplay as exc:
