@@ -591,8 +591,8 @@ class Scene:
         to the origin made the torus vanish from the hole's centre).
         """
         if self.mesh is not None:  # framed: the bounding sphere is the unit sphere
-            d = self.camera_distance
-            return max(0.5 * abs(d - 1.0), 1e-4), 1.1 * (d + 1.0)
+            d = self.camera_distance  # (inside it: a near plane of 1e-3 radii)
+            return max(0.5 * (d - 1.0), 1e-3), 1.1 * (d + 1.0)
         R, r, d = self.major_radius, self.minor_radius, self.camera_distance
         extent = R + r
         e = self.eye_model_space()

@@ -293,3 +293,13 @@ def test_a_models_height_map_draws_as_the_same_file_named_with_its_multiplier(
     flat = model.replace(heightfield="rivets")  # named: the model's map gives way
     assert not np.array_equal(renderer.render(flat, "dot3", SIZE),
                               renderer.render(model, "dot3", SIZE))
+
+
+@pytest.mark.parametrize("distance", [0.3, 1.0, 1.5, 3.8, 40.0])
+def test_a_meshs_clip_planes_hold_its_bounding_sphere(distance):
+    """Near lies before every point of the unit sphere the camera can see (or at 1e-3
+    inside it), far beyond the farthest: the whole mesh is inside the depth range."""
+    scene = Scene(mesh=plane(), camera_distance=distance)
+    near, far = scene.clip_planes()
+    assert near <= max(distance - 1.0, 1e-3) and far >= distance + 1.0
+    assert far / near < 1e5  # the 24-bit depth buffer still resolves it
