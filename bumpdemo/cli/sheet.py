@@ -254,7 +254,10 @@ def diff_tiles(renderer: Renderer, scene: Scene, base: str, size: tuple[int, int
 def render_diff_sheet(renderer: Renderer, scene: Scene, base: str,
                       size: tuple[int, int]) -> np.ndarray:
     """The sheet of heat maps of every other technique against ``base``."""
-    return compose_sheet(diff_tiles(renderer, scene, base, size), diff_legend(base),
+    legend = diff_legend(base)
+    if scene.mesh is not None:
+        legend = legend.replace("torus'", "mesh's").replace("the torus", "the mesh")
+    return compose_sheet(diff_tiles(renderer, scene, base, size), legend,
                          diff_sheet_bar(size))
 
 
