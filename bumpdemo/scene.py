@@ -45,6 +45,9 @@ MAX_MAGNITUDE = 1e30
 MIN_LENGTH = 1e-9
 #: The most quads a torus may have (rings × sides): 4 Mi quads are ~230 MB of vertices.
 MAX_QUADS = 1 << 22
+#: How a mesh is turned while ``model_rotation`` is at its default (the torus' pose):
+#: seen a little from above and from its right (x, then y, z, degrees).
+MESH_POSE = (20.0, -30.0, 0.0)
 #: Words a switch accepts on the command line and in a scene file.
 SWITCH_WORDS = {"on": True, "off": False, "true": True, "false": False, "yes": True,
                 "no": False, "1": True, "0": False}
@@ -573,8 +576,15 @@ class Scene:
         anything else (the viewer makes a new scene every frame the light animates)
         share one computation.
         """
-        return _view_matrices(self.model_rotation, self.camera_distance,
+        return _view_matrices(self.pose(), self.camera_distance,
                               self.camera_azimuth, self.camera_elevation, self.mesh)
+
+    def pose(self) -> Vec3:
+        """The rotation drawn: ``model_rotation``; for a mesh at the default (the torus'
+        pose, meaningless for a y-up model) :data:`MESH_POSE` instead."""
+        if self.mesh is not None and self.model_rotation == _D["model_rotation"]:
+            return MESH_POSE
+        return self.model_rotation
 
     def clip_planes(self) -> tuple[float, float]:
         """Near and far planes around the torus, wherever the camera is, at any scale.

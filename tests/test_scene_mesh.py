@@ -303,3 +303,20 @@ def test_a_meshs_clip_planes_hold_its_bounding_sphere(distance):
     near, far = scene.clip_planes()
     assert near <= max(distance - 1.0, 1e-3) and far >= distance + 1.0
     assert far / near < 1e5  # the 24-bit depth buffer still resolves it
+
+
+def test_a_mesh_at_the_default_rotation_takes_the_mesh_pose_and_turns_from_it():
+    from bumpdemo.cli.turntable import orbit_scene
+    from bumpdemo.scene import MESH_POSE
+    from bumpdemo.transforms import euler_xyz
+
+    torus, mesh = Scene(), Scene(mesh=plane())
+    assert torus.pose() == torus.model_rotation and mesh.pose() == MESH_POSE
+    turned = mesh.replace(model_rotation=(0.0, 0.0, 0.0))
+    assert turned.pose() == (0.0, 0.0, 0.0)  # set: drawn as set
+    assert np.allclose(mesh.model_matrix(),
+                       euler_xyz(MESH_POSE) @ models.normalising_matrix(mesh.mesh), atol=1e-12)
+    # the turntable turns a mesh from the pose it shows, without a jump
+    first, second = (orbit_scene(mesh, "model", k / 12) for k in (0, 1))
+    assert first.pose() == MESH_POSE
+    assert second.pose() == (MESH_POSE[0], MESH_POSE[1] + 30.0, MESH_POSE[2])

@@ -86,7 +86,7 @@ def orbit_scene(scene: Scene, orbit: str, fraction: float) -> Scene:
     """
     degrees = 360.0 * fraction
     if orbit == "model":
-        rx, ry, rz = scene.model_rotation
+        rx, ry, rz = scene.pose()  # a mesh's default pose is MESH_POSE
         return scene.replace(model_rotation=(rx, (ry + degrees + 180.0) % 360.0 - 180.0, rz))
     if orbit in ("camera", "camera-light"):
         turned = scene.replace(camera_azimuth=(scene.camera_azimuth + degrees + 180.0)
