@@ -679,6 +679,14 @@ def fields_doc() -> str:
 Scene.__doc__ = f"{Scene.__doc__.rstrip()}\n\n    " + fields_doc().replace("\n", "\n    ")
 
 
+def normal_mapped(scene: Scene) -> bool:
+    """Whether the scene's bumps come from a normal map (its ``normalmap``, or its mesh's
+    where it names no height field of its own) rather than from a height field."""
+    return scene.normalmap is not None or (
+        scene.mesh is not None and scene.mesh.maps.normal is not None
+        and FIELDS_BY_NAME["heightfield"].is_default(scene.heightfield))
+
+
 def color_source(scene: Scene) -> ImageSource:
     """The scene's colour texture: explicit, or the one shipped with its height field."""
     if scene.texture is not None:

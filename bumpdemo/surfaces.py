@@ -19,7 +19,7 @@ from .maps.normal_file import NormalSource
 from .meshes import EmbeddedImage
 from .meshes.mesh import MapSource, unit_rows
 from .models import with_tangents
-from .scene import Scene, color_source, field
+from .scene import Scene, color_source, field, normal_mapped
 
 
 @dataclass(frozen=True)
@@ -83,11 +83,11 @@ def normal_source(scene: Scene) -> tuple[NormalSource, str] | None:
     """The normal map the scene's bumps come from, with its convention: the scene's
     ``normalmap``, else a model's normal map (glTF's convention, green up; its
     ``scale`` applied) where the scene names no height field; None: bumps from heights."""
+    if not normal_mapped(scene):
+        return None
     if scene.normalmap is not None:
         return scene.normalmap, scene.normal_convention
-    source = model_map(scene, "normal")
-    if source is None:
-        return None
+    source = scene.mesh.maps.normal
     rgb = decoded(source)
     scale = scene.mesh.maps.normal_scale
     return (rgb if scale == 1.0 else _scaled(rgb, scale)), "gl"

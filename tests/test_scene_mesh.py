@@ -320,3 +320,18 @@ def test_a_mesh_at_the_default_rotation_takes_the_mesh_pose_and_turns_from_it():
     first, second = (orbit_scene(mesh, "model", k / 12) for k in (0, 1))
     assert first.pose() == MESH_POSE
     assert second.pose() == (MESH_POSE[0], MESH_POSE[1] + 30.0, MESH_POSE[2])
+
+
+def test_a_models_normal_map_leaves_bump_scale_unread_as_the_scenes_does():
+    from bumpdemo.scene import normal_mapped
+    from bumpdemo.techniques import effective_settings
+
+    knot = Scene(mesh=models.sample_models()[0])  # knot.obj: its material's norm map
+    assert knot.mesh.maps.normal is not None and normal_mapped(knot)
+    assert "bump_scale" not in {s.field for s in effective_settings(knot, "dot3")}
+    assert unused_settings(knot.replace(bump_scale=8.0), ["bump_scale"], ["dot3"]) == [
+        "no technique reads bump_scale=8 with a normal map: the map's own normals replace "
+        "the height field's"]
+    named = knot.replace(heightfield="rivets")  # a height field named: it is drawn
+    assert not normal_mapped(named)
+    assert "bump_scale" in {s.field for s in effective_settings(named, "dot3")}

@@ -14,7 +14,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 from ..errors import BumpdemoError, did_you_mean
-from ..scene import FIELDS_BY_NAME, Scene
+from ..scene import FIELDS_BY_NAME, Scene, normal_mapped
 
 if TYPE_CHECKING:  # the base class pulls in moderngl; naming techniques should not
     from .base import Technique
@@ -197,7 +197,7 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
         needed = info.needs.get(name)
         if needed is not None and not getattr(scene, needed):
             continue
-        if name in HEIGHT_FIELD_ONLY and scene.normalmap is not None:
+        if name in HEIGHT_FIELD_ONLY and normal_mapped(scene):  # a mesh's too
             continue
         value, note = changed.get(name, (getattr(scene, name), ""))
         settings.append(Setting(name, value, note))

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from ..scene import FIELDS, Scene
+from ..scene import FIELDS, Scene, normal_mapped
 from . import (
     HEIGHT_FIELD_ONLY,
     Setting,
@@ -42,7 +42,7 @@ def unused_settings(scene: Scene, set_fields: Iterable[str],
     drawn = {name: {s.field: s for s in effective_settings(scene, name)} for name in chosen}
     lines: list[str] = surface_unused(scene, wanted)
     for f in FIELDS:
-        if f.name in wanted and f.name in HEIGHT_FIELD_ONLY and scene.normalmap is not None:
+        if f.name in wanted and f.name in HEIGHT_FIELD_ONLY and normal_mapped(scene):
             asked = f"{f.name}={Setting(f.name, getattr(scene, f.name)).shown}"
             lines.append(f"no technique reads {asked} with a normal map: the map's own "
                          "normals replace the height field's")

@@ -18,7 +18,7 @@ from PIL import Image, ImageDraw
 
 from ..gl.programs import load_program
 from ..maps.fonts import load_font
-from ..scene import Scene
+from ..scene import Scene, normal_mapped
 from ..techniques import effective_settings, registry
 from .controls import ViewState, help_rows
 
@@ -55,7 +55,8 @@ def switch_lines(state: ViewState) -> list[str]:
     info = registry().get(state.technique)
     if info is None:  # a technique only this viewer knows
         return []
-    key = (id(info), *(getattr(state.scene, name) for name in info.switches))
+    key = (id(info), normal_mapped(state.scene),  # a normal map hides bump_scale
+           *(getattr(state.scene, name) for name in info.switches))
     held = _SWITCH_LINES.get(key)
     if held is None:
         items = [s.text() for s in effective_settings(state.scene, state.technique)]
