@@ -32,6 +32,15 @@ ImageSource = str | Path | np.ndarray
 #: The emboss technique's two ways to draw: three blended passes, or passes 1 + 2 in one
 #: on two texture units.
 EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
+#: What the ``reference`` technique draws: the exact formula (today's ground truth), or
+#: the exact counterpart of a technique of issue 35 (techniques/reference/<mode>.py).
+REFERENCE_MODES: tuple[str, ...] = (
+    "exact",  # the exact per-pixel formula
+    "mirror",  # the true mirror reflection of the environment (reflect, embm)
+)
+#: Where ``reflect``'s eye vector comes from: per vertex (texture coordinate q), or one
+#: constant direction (the const-eye variant of DOT_PRODUCT_REFLECT_CUBE_MAP).
+REFLECT_EYES: tuple[str, ...] = ("local", "const")
 
 
 #: No number in a scene may exceed this in magnitude: the GPU computes in 32-bit float
@@ -129,6 +138,7 @@ class Field:
     choices: tuple[str, ...] = ()
     nonzero: bool = False  # vectors: no component may be 0
     optional: bool = False  # images: None (= "default") allowed
+    folder: bool = False  # images: a folder of images allowed too (an environment)
     shared: bool = False
     viewer_range: tuple[float, float] | None = None
 
@@ -365,6 +375,16 @@ FIELDS: tuple[Field, ...] = (
           **_ANY, viewer_range=(0.0005, 0.05)),
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
+    Field("environment", "image", None, "cube map (folder, cross) or sphere map "
+          "(default: the generated sky)", optional=True, folder=True),
+    Field("reference_mode", "choice", "exact", "what reference draws: the exact formula, "
+          "or a technique's exact counterpart", choices=REFERENCE_MODES),
+    Field("reflect_eye", "choice", "local", "reflect: eye vector per vertex, or constant",
+          choices=REFLECT_EYES),
+    Field("fresnel_base", "number", 0.25, "reflect: reflectance facing the eye (Fresnel F0)",
+          low=0.0, high=1.0, viewer_range=(0.0, 1.0)),
+    Field("reflect_color", "vector", (0.42, 0.45, 0.5), "reflect: diffuse colour (RGB)",
+          size=3, low=0.0, high=1.0),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -450,6 +470,11 @@ class Scene:
     profile: str = _D["profile"]
     emboss_strength: float = _D["emboss_strength"]
     emboss_path: str = _D["emboss_path"]
+    environment: ImageSource | None = _D["environment"]
+    reference_mode: str = _D["reference_mode"]
+    reflect_eye: str = _D["reflect_eye"]
+    fresnel_base: float = _D["fresnel_base"]
+    reflect_color: Vec3 = _D["reflect_color"]
 
     def __post_init__(self) -> None:
         for f in FIELDS:

@@ -246,7 +246,8 @@ register_technique(TechniqueInfo(
     plot_color="#CC79A7", goldens={"perpixel": {}, "perpixel_rivets": {"heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
-    "bumpdemo.techniques.reference.technique:Reference", switches=_EXACT,
+    "bumpdemo.techniques.reference.technique:Reference",
+    switches=(*_EXACT, "reference_mode"),
     needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))

@@ -59,6 +59,8 @@ uniform vec2 u_repeat;            // texture repeats along u and v
 
 out vec4 frag_color;
 
+#include "reference/modes.glsl"
+
 const int MAX_POLISH = 60;
 const float TWO_PI = 6.28318530717958647692;
 
@@ -210,12 +212,16 @@ void main() {
     vec2 dst_dx = scale * vec2(dot(T, dpx) / ring_radius, dot(B, dpx) / float(u_r));
     vec2 dst_dy = scale * vec2(dot(T, dpy) / ring_radius, dot(B, dpy) / float(u_r));
 
+#ifdef REFERENCE_MODE
+    frag_color = vec4(shade_mode(ReferenceHit(vec3(p), T, B, N, st, dst_dx, dst_dy, -dn)), 1.0);
+#else
     vec3 filtered = textureGrad(u_normal_map, st, dst_dx, dst_dy).xyz;
     vec3 material = textureGrad(u_color_map, st, dst_dx, dst_dy).rgb;
     vec3 to_light = vec3(u_light - p);
     vec3 to_eye = -dn;
     frag_color = vec4(shade_exact(to_tangent(to_light, T, B, N), to_tangent(to_eye, T, B, N),
                                   filtered, material), 1.0);
+#endif
 
     real eye_depth = t / dir_len;
     gl_FragDepth = float(0.5 * (real(u_depth.x) - real(u_depth.y) / eye_depth) + 0.5);

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from importlib import import_module
 
 import moderngl
 import numpy as np
@@ -16,8 +17,15 @@ import numpy as np
 from ...gl.programs import load_program
 from ...scene import Scene
 from ..base import Frame, Technique, frame_uniforms, set_uniforms
+from .mode import ReferenceMode
 
 FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
+
+#: The modes (``Scene.reference_mode``) besides "exact", each "module:Class" of a
+#: :class:`~.mode.ReferenceMode` (imported when first drawn).
+MODES: dict[str, str] = {
+    "mirror": "bumpdemo.techniques.reference.mirror:Mirror",
+}
 
 
 @dataclass(frozen=True)
@@ -111,24 +119,45 @@ class Reference(Technique):
             ctx, "reference/reference.vert", "reference/reference.frag",
             defines={"REFERENCE_FP64": True if self.fp64 else None}))
         self.proxy = ctx.vertex_array(self.prog, [])
+        self._modes: dict[str, ReferenceMode] = {}
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        rays = ray_uniforms(scene, frame.size)
+        if scene.reference_mode != "exact":
+            self.mode(scene.reference_mode).draw(frame)
+            return
         self.resources.float_normal_map(scene).use(location=0)
         self.resources.color_texture(scene).use(location=1)
+        self.ray_cast(self.prog, self.proxy, frame, u_normal_map=0, u_color_map=1)
+
+    def ray_cast(self, prog: moderngl.Program, proxy: moderngl.VertexArray, frame: Frame,
+                 **values: object) -> None:
+        """Draw ``proxy`` with ``prog`` (the ray cast of reference.frag) and ``values``
+        besides the frame's and the rays' uniforms."""
+        scene = frame.scene
+        rays = ray_uniforms(scene, frame.size)
         # The ray values are double uniforms with fp64 and float ones without; the
         # uniform's own type does the conversion, as glUniform would.
-        set_uniforms(self.prog, **frame_uniforms(frame),
+        set_uniforms(prog, **frame_uniforms(frame),
                      u_R=rays.R, u_r=rays.r, u_eye=rays.eye, u_forward=rays.forward,
                      u_right=rays.right, u_up=rays.up, u_light=rays.light,
                      u_bounds=np.asarray(rays.bounds), u_center=rays.center,
                      u_clip=rays.clip, u_depth=rays.depth,
-                     u_repeat=tuple(float(x) for x in scene.texture_repeat),
-                     u_normal_map=0, u_color_map=1)
+                     u_repeat=tuple(float(x) for x in scene.texture_repeat), **values)
         self.ctx.enable(moderngl.DEPTH_TEST)
-        self.proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
+        proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
+
+    def mode(self, name: str) -> ReferenceMode:
+        """The mode ``name`` of :data:`MODES`, compiled on first use."""
+        held = self._modes.get(name)
+        if held is None:
+            module, _, attr = MODES[name].partition(":")
+            held = self._modes[name] = getattr(import_module(module), attr)(self)
+        return held
 
     def release(self) -> None:
+        for mode in self._modes.values():
+            mode.release()
+        self._modes.clear()
         self.proxy.release()
         super().release()
