@@ -7,13 +7,25 @@ modes.glsl) and gives its own uniforms and textures; the ray cast is the exact m
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar, Protocol
+
+import moderngl
 
 from ...gl.programs import load_program
 from ..base import Frame
 
-if TYPE_CHECKING:
-    from .technique import Reference
+
+class RayCaster(Protocol):
+    """What a mode uses of :class:`~.technique.Reference` (named here without importing it)."""
+
+    ctx: moderngl.Context
+    resources: Any
+    fp64: bool
+
+    def program(self, program: moderngl.Program) -> moderngl.Program: ...
+
+    def ray_cast(self, prog: moderngl.Program, proxy: moderngl.VertexArray, frame: Frame,
+                 **values: object) -> None: ...
 
 
 class ReferenceMode:
@@ -23,7 +35,7 @@ class ReferenceMode:
 
     define: ClassVar[str] = ""
 
-    def __init__(self, reference: Reference) -> None:
+    def __init__(self, reference: RayCaster) -> None:
         self.reference = reference
         self.ctx = reference.ctx
         self.resources = reference.resources
@@ -44,4 +56,4 @@ class ReferenceMode:
         self.proxy.release()
 
 
-__all__ = ["ReferenceMode"]
+__all__ = ["RayCaster", "ReferenceMode"]
