@@ -381,9 +381,9 @@ FIELDS: tuple[Field, ...] = (
           "or a technique's exact counterpart", choices=REFERENCE_MODES),
     Field("reflect_eye", "choice", "local", "reflect: eye vector per vertex, or constant",
           choices=REFLECT_EYES),
-    Field("fresnel_base", "number", 0.25, "reflect: reflectance facing the eye (Fresnel F0)",
+    Field("fresnel_base", "number", 0.3, "reflect: reflectance facing the eye (Fresnel F0)",
           low=0.0, high=1.0, viewer_range=(0.0, 1.0)),
-    Field("reflect_color", "vector", (0.42, 0.45, 0.5), "reflect: diffuse colour (RGB)",
+    Field("reflect_color", "vector", (0.62, 0.52, 0.4), "reflect: diffuse colour (RGB)",
           size=3, low=0.0, high=1.0),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}

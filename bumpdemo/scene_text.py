@@ -20,6 +20,7 @@ else:  # pragma: no cover - Python 3.10
 from .errors import BumpdemoError
 from .files.inputs import display_name, is_stdin, read_input
 from .maps.assets import asset_names
+from .maps.environment import check_environment_path
 from .maps.images import open_image
 from .scene import FIELDS, Scene, SceneError, field
 
@@ -43,7 +44,10 @@ def _value(name: str, value: Any, folder: Path) -> Any:
             and value not in asset_names():
         if not Path(value).is_absolute():
             value = str(folder / value)  # relative paths are relative to the scene file
-        open_image(value).close()
+        if f.folder:
+            check_environment_path(value)
+        else:
+            open_image(value).close()
     if isinstance(value, str):
         return f.parse(value)
     return f.check(value)

@@ -35,6 +35,7 @@ from ..files.outputs import (
 )
 from ..gl.context import BACKENDS
 from ..maps.assets import asset_names
+from ..maps.environment import check_environment_path
 from ..maps.heightfield import ResampledWarning, resolve_source
 from ..maps.images import open_image
 from ..rendering import MAX_SIZE
@@ -424,8 +425,15 @@ def scene_assignment(text: str) -> tuple[str, object]:
                          f"{', '.join(FIELDS_BY_NAME)})")
     f = field(name.strip())
     if f.kind == "image" and not (f.optional and value == "default"):
-        value = heightfield_argument(value)
+        value = environment_argument(value) if f.folder else heightfield_argument(value)
     return f.name, f.parse(value)
+
+
+def environment_argument(text: str) -> str:
+    """An environment (``--environment``): a folder of six faces, a cross image or a
+    sphere map, read now so that a bad one is one line before anything is drawn."""
+    check_environment_path(text)
+    return text
 
 
 @dataclass(frozen=True)
@@ -471,6 +479,11 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--texture", type=heightfield_argument, metavar="NAME|PATH",
                        help="colour texture: shipped name or image (default: the one "
                             "matching the height field)")
+    group.add_argument("--environment", type=argument_type(environment_argument),
+                       metavar="PATH",
+                       help="embm's and reflect's environment: a folder of six faces "
+                            "(px..nz or posx..negz), a cross image or a sphere map "
+                            "(default: the generated sky)")
     parser.add_argument("--no-cache", action="store_true",
                         help="build every map afresh, neither reading nor writing the "
                              "cache of built maps (also: BUMPDEMO_CACHE=off)")
@@ -488,7 +501,7 @@ def technique_or_all(text: str) -> str:
     return check_technique(text, allow_all=True)
 
 
-SCENE_ARGUMENTS = ("light", "heightfield", "texture")
+SCENE_ARGUMENTS = ("light", "heightfield", "texture", "environment")
 """The scene fields that ``shot``, ``view`` and ``turntable`` take as options."""
 
 

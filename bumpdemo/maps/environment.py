@@ -35,10 +35,10 @@ HORIZONTAL_CROSS = ((1, 2), (1, 0), (0, 1), (2, 1), (1, 1), (1, 3))
 VERTICAL_CROSS = ((1, 2), (1, 0), (0, 1), (2, 1), (1, 1), (3, 1))
 
 # The generated sky's colours (linear RGB in [0, 1]).
-ZENITH = np.array([0.16, 0.34, 0.74])
+ZENITH = np.array([0.20, 0.40, 0.80])
 HORIZON = np.array([0.80, 0.87, 0.96])
-GROUND_NEAR = np.array([0.46, 0.42, 0.36])
-GROUND_FAR = np.array([0.17, 0.15, 0.13])
+GROUND_NEAR = np.array([0.55, 0.50, 0.42])
+GROUND_FAR = np.array([0.27, 0.24, 0.20])
 SUN_GLOW = np.array([1.0, 0.85, 0.6])
 SUN_DISC = np.array([1.0, 0.97, 0.9])
 
@@ -60,7 +60,7 @@ def sky(directions: np.ndarray, sun: np.ndarray, light_color: np.ndarray) -> np.
     """float64 (..., 3) RGB in [0, 1] of the generated sky along world ``directions``.
 
     Blue from the horizon to the zenith, brown ground below, blended over ±0.02 of
-    the horizon; a glow ``0.45·exp(12(c − 1))`` and a disc (smoothstep of c over
+    the horizon; a glow ``0.6·exp(8(c − 1))`` and a disc (smoothstep of c over
     [0.9965, 0.9990]) about the sun, c = d·sun, in the light's colour. Smooth
     everywhere: the GL twin (shaders/reference/mirror.glsl) is compared with it.
     """
@@ -73,7 +73,7 @@ def sky(directions: np.ndarray, sun: np.ndarray, light_color: np.ndarray) -> np.
     ground = GROUND_NEAR + (GROUND_FAR - GROUND_NEAR) * (down * (2.0 - down))
     base = ground + (air - ground) * _smoothstep(-0.02, 0.02, y)
     c = (d @ np.asarray(sun, dtype=np.float64))[..., None]
-    glow = 0.45 * np.exp(12.0 * (c - 1.0))
+    glow = 0.6 * np.exp(8.0 * (c - 1.0))
     disc = _smoothstep(0.9965, 0.9990, c)
     sun_light = (glow * SUN_GLOW + disc * SUN_DISC) * np.asarray(light_color, np.float64)
     return np.clip(base + sun_light, 0.0, 1.0)
@@ -151,11 +151,7 @@ def faces_from_cross(name: str, image: np.ndarray) -> np.ndarray:
     """The six faces of a horizontal (4:3) or vertical (3:4) cross image."""
     h, w = image.shape[:2]
     horizontal = w * 3 == h * 4
-    cells = (4, 3) if horizontal else (3, 4)
-    if w % cells[0] or h % cells[1]:
-        raise BumpdemoError(f"{name}: a {'horizontal' if horizontal else 'vertical'} cross "
-                            f"must be {cells[0]}×{cells[1]} square faces; {w}x{h} does not "
-                            "divide into them")
+    cells = (4, 3) if horizontal else (3, 4)  # w·3 = h·4: w = 4m, h = 3m (or 3:4)
     n = w // cells[0]
     _check_face(name, n)
     layout = HORIZONTAL_CROSS if horizontal else VERTICAL_CROSS
@@ -165,15 +161,32 @@ def faces_from_cross(name: str, image: np.ndarray) -> np.ndarray:
     return np.stack(faces)
 
 
-def read_environment(source: str | os.PathLike[str]) -> Environment:
+def _array_rgb(array: np.ndarray) -> np.ndarray:
+    """An image array (h, w[, 3|4]), top row first, uint8 or floats in [0, 1], as RGB."""
+    a = np.asarray(array)
+    if a.ndim == 2:
+        a = np.repeat(a[..., None], 3, axis=2)
+    if a.ndim != 3 or a.shape[2] not in (3, 4):
+        raise BumpdemoError(f"environment array must be (h, w), (h, w, 3) or (h, w, 4), "
+                            f"got {a.shape}")
+    a = a[..., :3]
+    if a.dtype == np.uint8:
+        return a.astype(np.float32) / np.float32(255.0)
+    if not np.isfinite(a).all() or a.min() < 0 or a.max() > 1:
+        raise BumpdemoError("environment array: float values must be finite in [0, 1]")
+    return a.astype(np.float32)
+
+
+def read_environment(source: str | os.PathLike[str] | np.ndarray) -> Environment:
     """The environment at ``source``: a folder of six faces, or one image whose aspect
     says what it is (4:3 horizontal cross, 3:4 vertical cross, 1:1 sphere map). Any
     other shape, non-square or unequal faces: a one-line :class:`BumpdemoError`."""
-    path = Path(source)
-    name = display_name(source)
-    if path.is_dir():
-        return Environment(name, faces=faces_from_folder(path))
-    image = _rgb(source)
+    if isinstance(source, np.ndarray):
+        name, image = "environment array", _array_rgb(source)
+    elif Path(source).is_dir():
+        return Environment(display_name(source), faces=faces_from_folder(Path(source)))
+    else:
+        name, image = display_name(source), _rgb(source)
     h, w = image.shape[:2]
     if w == h:
         _check_face(name, w)

@@ -252,6 +252,14 @@ register_technique(TechniqueInfo(
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))
 
+register_technique(TechniqueInfo(
+    "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
+    "bumpdemo.techniques.reflect.technique:Reflect",
+    switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
+              "reflect_color"), plot_color="#56B4E9",
+    goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
+                                                  "heightfield": "rivets"}}))
+
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
 #: unless told otherwise.
 REFERENCE = "reference"

@@ -1,0 +1,149 @@
+"""``reflect``'s pixel pipeline as the period set it up, GL-free: the TS1.0 and RC1.0
+scripts (what ``bumpdemo combiners --print`` shows), their Pipeline with the scene's
+constants, and the textures it binds: the 8-bit normal map and the environment cube.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ...maps import cached
+from ...maps.environment import SKY_SIZE, cube_faces_of, read_environment, sky_faces, sun_direction
+from ...readers import parse_rc, parse_ts
+from ...scene import Scene
+from ...texture_shaders.formats import InternalFormat
+from ...texture_shaders.pipeline import Pipeline
+from ...texture_shaders.state import Operation
+from ...texture_shaders.texture import Filter, Target, Texture, Wrap
+
+#: Units 1-3 read the rows of the tangent-to-world matrix, q the eye vector.
+COORDINATES = ("uv", "row0", "row1", "row2")
+#: The largest environment face the card's copy keeps (larger ones are box-halved).
+CARD_FACE = 512
+
+TS_SCRIPT = """!!TS1.0
+// reflect: bumpy shiny reflection (units: normal map, 3 x tangent-to-world row)
+texture_2d();
+dot_product_reflect_cube_map_eye_from_qs_1of3(expand(tex0));
+dot_product_reflect_cube_map_eye_from_qs_2of3(expand(tex0));
+dot_product_reflect_cube_map_eye_from_qs_3of3(expand(tex0));
+"""
+
+RC_SCRIPT = """!!RC1.0
+// reflect's combiners: tex0 = N' (n/2 + 1/2), col0 = the tangent-space light vector
+// (l/2 + 1/2, per vertex), col1 = the Fresnel-like weight F (per vertex), tex3 = the
+// environment along R. const0 = diffuse colour * light colour, const1 = * ambient.
+// out = lerp(F, env, c_d * (ambient + light * max(0, N'.L)))
+const0 = (0.42, 0.45, 0.5, 1);
+const1 = (0.05, 0.054, 0.06, 1);
+{
+    rgb {
+        spare0 = expand(tex0) . expand(col0);
+    }
+}
+{
+    rgb {
+        discard = unsigned(spare0) * const0;
+        discard = const1 * unsigned_invert(zero);
+        spare0 = sum();
+    }
+}
+out.rgb = lerp(col1, tex3, spare0);
+out.a = unsigned_invert(zero);
+"""
+
+
+def _parsed() -> Pipeline:
+    """The scripts as read by the project's readers (the defaults' constants)."""
+    # nvparse never enables the texture shaders; the program around it did.
+    return cached.memoised(("reflect scripts",), lambda: Pipeline(
+        texture_shaders=dataclasses.replace(parse_ts(TS_SCRIPT).state, enabled=True),
+        combiners=parse_rc(RC_SCRIPT)))
+
+
+def const_eye(scene: Scene) -> tuple[float, float, float]:
+    """The const-eye variant's eye vector: the world direction from the torus' centre
+    to the camera (what a period demo set once per frame)."""
+    e = scene.eye_position()
+    return tuple(float(x) for x in e / np.linalg.norm(e))  # type: ignore[return-value]
+
+
+def normal_texture(scene: Scene) -> Texture:
+    """Unit 0: the 8-bit normal map's base level as RGB8 ``n/2 + ½`` (read with
+    EXPAND_NORMAL), bilinear: texture-shader fetches read level 0."""
+    def build() -> Texture:
+        level = cached.normal_map_chain(scene.heightfield, None, scene.bump_scale,
+                                        scene.mipmaps)[0]
+        rgb = level[..., :3].astype(np.float64) / 255.0
+        return Texture(Target.TEXTURE_2D, InternalFormat.RGB8, (rgb,),
+                       min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR, name="normal-rgb")
+
+    key = ("reflect normal", _source_key(scene.heightfield), scene.bump_scale, scene.mipmaps)
+    return cached.memoised(key, build)
+
+
+def _source_key(source: object) -> object:
+    if isinstance(source, np.ndarray):
+        return ("array", cached.array_digest(source))
+    return str(source)
+
+
+def halved(faces: np.ndarray, largest: int = CARD_FACE) -> np.ndarray:
+    """``faces`` box-averaged by 2 until a side is at most ``largest`` (when a power of 2)."""
+    while faces.shape[1] > largest and faces.shape[1] % 2 == 0:
+        n = faces.shape[1] // 2
+        faces = faces.reshape(6, n, 2, n, 2, -1).mean(axis=(2, 4))
+    return faces
+
+
+def environment_faces(scene: Scene) -> np.ndarray:
+    """float (6, n, n, 3): the scene's environment (the generated sky at
+    :data:`SKY_SIZE`, or ``scene.environment``) as cube faces in [0, 1]."""
+    if scene.environment is None:
+        key = ("sky faces", tuple(sun_direction(scene.light)), scene.light_color)
+        return cached.memoised(key, lambda: sky_faces(SKY_SIZE, sun_direction(scene.light),
+                                                      np.asarray(scene.light_color)))
+    key = ("environment faces", _source_key(scene.environment))
+    return cached.memoised(key, lambda: cube_faces_of(read_environment(scene.environment)))
+
+
+def environment_texture(scene: Scene) -> Texture:
+    """Unit 3: the environment as the card held it, RGB8 faces, bilinear, clamped."""
+    def build() -> Texture:
+        faces = halved(environment_faces(scene).astype(np.float64))
+        stored = np.round(np.clip(faces, 0.0, 1.0) * 255.0) / 255.0
+        return Texture(Target.TEXTURE_CUBE_MAP, InternalFormat.RGB8, (stored,),
+                       min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR,
+                       wrap_s=Wrap.CLAMP_TO_EDGE, wrap_t=Wrap.CLAMP_TO_EDGE,
+                       name="environment")
+
+    key = ("reflect environment", _source_key(scene.environment),
+           tuple(sun_direction(scene.light)) if scene.environment is None else None,
+           scene.light_color if scene.environment is None else None)
+    return cached.memoised(key, build)
+
+
+def constants(scene: Scene) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(const0, const1): diffuse colour × light colour and × ambient, clamped to [0, 1]."""
+    c = np.asarray(scene.reflect_color)
+    lit = np.clip(c * np.asarray(scene.light_color), 0.0, 1.0)
+    ambient = np.clip(c * scene.ambient, 0.0, 1.0)
+    return (*map(float, lit), 1.0), (*map(float, ambient), 1.0)
+
+
+def reflect_pipeline(scene: Scene) -> Pipeline:
+    """The whole pipeline for ``scene``: the scripts' state (the const-eye variant with
+    the camera's direction), the scene's constants, the normal map and environment."""
+    parsed = _parsed()
+    state = parsed.texture_shaders
+    if scene.reflect_eye == "const":
+        state = state.with_stage(3, operation=Operation.DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP,
+                                 const_eye=const_eye(scene))
+    lit, ambient = constants(scene)
+    assert parsed.combiners is not None
+    combiners = dataclasses.replace(parsed.combiners, constant_color0=lit,
+                                    constant_color1=ambient)
+    return Pipeline(state, combiners,
+                    (normal_texture(scene), None, None, environment_texture(scene)))
