@@ -309,3 +309,48 @@ def compare(image: np.ndarray, covered: np.ndarray, picture: Picture) -> Compari
     diff = np.abs(image.astype(np.int16) - picture.image.astype(np.int16))
     return Comparison(int(mismatch.sum()), int(hood.sum()), int((mismatch & ~hood).sum()),
                       interior, diff)
+
+
+# ---- the mirror mode's picture (reference_mode=mirror, issue 35) -----------------------
+def shade_mirror(scene: Scene, size: tuple[int, int], window: Window | None = None) -> Picture:
+    """The picture ``reference_mode=mirror`` should draw, from the same hits and filtered
+    float normal map as :func:`shade`: the bumped normal in the exact frame, the exact
+    reflection of the eye vector, rotated into the world and looked up in the generated
+    sky (:func:`bumpdemo.maps.environment.sky` in float64) or the given environment
+    (bilinear within its faces), blended by Schlick's weight with the diffuse term
+    ``c_d·(a + L_c·max(N·L, 0))``."""
+    from bumpdemo.maps.environment import read_environment, sample, sky, sun_direction
+
+    hits = cast(scene, size, window=window)
+    R = scene.major_radius / hits.unit
+    u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
+    rep = np.asarray(scene.texture_repeat, dtype=np.float64)
+    st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[hits.covered]
+    vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
+    normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
+    lod_n = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1], window)
+    filtered = trilinear(normals, st, lod_n)
+    sel = hits.covered
+    mag = np.linalg.norm(filtered, axis=1, keepdims=True)
+    n = np.where(mag > 0, filtered / np.where(mag > 0, mag, 1.0), [0.0, 0.0, 1.0])
+    bumped = n[:, :1] * T[sel] + n[:, 1:2] * B[sel] + n[:, 2:] * N[sel]
+    bumped /= np.linalg.norm(bumped, axis=1, keepdims=True)
+    e = -hits.direction[sel]
+    to_light = scene.light_model_space() / hits.unit - hits.point[sel]
+    l_hat = to_light / np.linalg.norm(to_light, axis=1, keepdims=True)
+    ne = np.sum(bumped * e, axis=1, keepdims=True)
+    world = (2.0 * ne * bumped - e) @ np.asarray(scene.model_matrix())[:3, :3].T
+    light_color = np.asarray(scene.light_color, dtype=np.float64)
+    env = (sky(world, sun_direction(scene.light), light_color) if scene.environment is None
+           else sample(read_environment(scene.environment), world))
+    f = scene.fresnel_base + (1.0 - scene.fresnel_base) * (1.0 - np.clip(ne, 0.0, 1.0)) ** 5
+    diffuse = np.asarray(scene.reflect_color) * (
+        scene.ambient + light_color * np.maximum(np.sum(bumped * l_hat, 1, keepdims=True), 0))
+    color = (1.0 - f) * diffuse + f * env
+    h, w = hits.covered.shape
+    image = np.zeros((h, w, 3), np.uint8)
+    image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
+    image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
+    lod = np.full((h, w), np.nan)
+    lod[sel] = lod_n
+    return Picture(image, sel, lod)

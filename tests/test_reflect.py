@@ -1,0 +1,87 @@
+"""``reflect`` and its exact counterpart ``reference_mode=mirror``: the mirror mode
+against the float64 caster, the pipeline's NumPy twin against its GLSL on the torus,
+and reflect's error against the mirror within its budget."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from bumpdemo.gl.context import make_current
+from bumpdemo.gl.ts_cases import compare_fragments
+from bumpdemo.maps.cubemap import face_directions
+from bumpdemo.maps.environment import FACE_NAMES, sky, sun_direction
+from bumpdemo.scene import Scene
+from bumpdemo.techniques.combiner_setup import read_fragments
+from bumpdemo.techniques.reflect.setup import reflect_pipeline
+from tests.helpers import render_with_depth
+from tests.torus_raycaster import compare, shade_mirror
+
+SIZE = (192, 192)
+CLOSE = Scene(camera_distance=2.0, reference_mode="mirror")
+TILTED = CLOSE.replace(heightfield="rivets", model_rotation=(-30.0, 10.0, 5.0))
+#: As the exact mode's: mean and 99th percentile of |GL − caster| on magnified pixels.
+BOUND_MEAN, BOUND_P99 = 0.5, 2.0
+#: reflect against the mirror (8-bit levels, default-size frames): its error budget.
+REFLECT_RMSE = 16.0
+
+
+def check_mirror(renderer, scene: Scene) -> None:  # noqa: ANN001
+    image, depth = render_with_depth(renderer, scene, "reference", SIZE)
+    picture = shade_mirror(scene, SIZE)
+    result = compare(image, depth < 1.0, picture)
+    assert picture.covered.mean() > 0.05 and image[picture.covered].std() > 10
+    assert result.stray == 0 and result.mismatch_fraction <= 0.005
+    magnified = result.interior & (picture.lod <= 0.0)
+    assert magnified.mean() > 0.1
+    mean, p99, _ = result.stats(magnified)
+    assert mean <= BOUND_MEAN and p99 <= BOUND_P99, (mean, p99)
+
+
+@pytest.mark.parametrize("scene", [CLOSE, TILTED], ids=["close", "tilted-rivets"])
+def test_the_mirror_mode_is_the_float64_mirror_reflection(renderer, scene):
+    check_mirror(renderer, scene)
+
+
+def test_the_mirror_mode_reads_a_given_environment(renderer, tmp_path):
+    """Six smooth faces in a folder: GL's float cube against the caster's bilinear."""
+    faces = sky(face_directions(32).astype(np.float64), sun_direction((1.0, 0.3, 2.0)),
+                np.array([1.0, 0.8, 0.6]))
+    for name, face in zip(FACE_NAMES[1], faces, strict=True):
+        Image.fromarray(np.round(face * 255).astype(np.uint8)).save(tmp_path / f"{name}.png")
+    check_mirror(renderer, CLOSE.replace(environment=str(tmp_path)))
+
+
+@pytest.mark.parametrize("eye", ["local", "const"])
+def test_the_pipeline_s_twin_and_glsl_agree_on_the_torus(renderer, eye):
+    """The setup reflect draws, on the torus, through tsgl's read-back: every unit's
+    result, the dot products and the combined colour within 1/255 (8-bit textures)
+    away from texel and cube-face edges."""
+    make_current(renderer.ctx)
+    scene = Scene(reflect_eye=eye)
+    pipeline = reflect_pipeline(scene)
+    fragments = read_fragments(renderer.ctx, renderer.resources, pipeline,
+                               ("uv", "row0", "row1", "row2"), scene, (64, 64))
+    agreement = compare_fragments(f"reflect-{eye}", pipeline, fragments, 1 / 255)
+    assert agreement.compared > 1000
+    assert agreement.ok, agreement
+
+
+@pytest.mark.parametrize("changes", [{}, {"reflect_eye": "const"}, {"heightfield": "rivets"}],
+                         ids=["default", "const-eye", "rivets"])
+def test_reflect_is_within_its_budget_of_the_mirror(renderer, changes):
+    scene = Scene(**changes)
+    drawn = renderer.render(scene, "reflect", (256, 256)).astype(np.float64)
+    exact = renderer.render(scene.replace(reference_mode="mirror"), "reference",
+                            (256, 256)).astype(np.float64)
+    assert drawn.std() > 10 and np.isfinite(drawn).all()
+    rmse = float(np.sqrt(np.mean((drawn - exact) ** 2)))
+    assert 0.5 < rmse <= REFLECT_RMSE, rmse  # an approximation, but a close one
+
+
+def test_the_environment_and_the_fresnel_weight_change_the_picture(renderer):
+    base = renderer.render(Scene(), "reflect", (64, 64)).astype(int)
+    assert np.abs(renderer.render(Scene(fresnel_base=1.0), "reflect", (64, 64)) - base).max() > 40
+    moved = renderer.render(Scene(light=(3.0, 1.0, 3.0)), "reflect", (64, 64)).astype(int)
+    assert np.abs(moved - base).max() > 20  # the generated sky's sun follows the light
