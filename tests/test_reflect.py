@@ -85,3 +85,20 @@ def test_the_environment_and_the_fresnel_weight_change_the_picture(renderer):
     assert np.abs(renderer.render(Scene(fresnel_base=1.0), "reflect", (64, 64)) - base).max() > 40
     moved = renderer.render(Scene(light=(3.0, 1.0, 3.0)), "reflect", (64, 64)).astype(int)
     assert np.abs(moved - base).max() > 20  # the generated sky's sun follows the light
+
+
+def test_the_goldens_are_within_budget_of_their_exact_counterparts(renderer):
+    """Each reflect golden against the mirror of its scene (tests/golden/reference_mirror
+    for the default one): RMSE in 8-bit levels, the budget above."""
+    from tests.helpers import golden_cases
+    from tests.test_goldens import GOLDEN_DIR
+
+    cases = golden_cases()
+    for name in ("reflect", "reflect_const_eye"):
+        drawn = np.asarray(Image.open(GOLDEN_DIR / f"{name}.png").convert("RGB"), float)
+        scene = cases[name][1].replace(reference_mode="mirror")
+        exact = renderer.render(scene, "reference", drawn.shape[1::-1]).astype(float)
+        assert float(np.sqrt(np.mean((drawn - exact) ** 2))) <= REFLECT_RMSE, name
+    mirror = np.asarray(Image.open(GOLDEN_DIR / "reference_mirror.png").convert("RGB"), float)
+    drawn = np.asarray(Image.open(GOLDEN_DIR / "reflect.png").convert("RGB"), float)
+    assert float(np.sqrt(np.mean((drawn - mirror) ** 2))) <= REFLECT_RMSE

@@ -250,7 +250,8 @@ register_technique(TechniqueInfo(
     switches=(*_EXACT, "reference_mode"),
     needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
-    goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))
+    goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
+             "reference_mirror": {"reference_mode": "mirror"}}))
 
 register_technique(TechniqueInfo(
     "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
