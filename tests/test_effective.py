@@ -222,11 +222,48 @@ def measure_emboss(r, scene: Scene, record: Record, tech: Any, shown: dict[str, 
             "emboss_strength": strengths[0]}
 
 
+def measure_reference(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                      ) -> dict[str, Any]:
+    """The mode whose program drew (the exact one is the technique's own)."""
+    programs = {id(p) for p, _ in record.uniforms}
+    drawn = [name for name, mode in tech._modes.items() if id(mode.prog) in programs]
+    return {"reference_mode": drawn[0] if drawn else "exact"}
+
+
+def measure_reflect(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                    ) -> dict[str, Any]:
+    """The eye variant of the program drawn, the Fresnel base and the diffuse colour it
+    received, and what the uploaded normal map and environment were made from."""
+    from bumpdemo.maps.environment import SKY_SIZE, sky_faces, sun_direction
+    from bumpdemo.techniques.reflect.setup import halved
+
+    programs = {id(p) for p, _ in record.uniforms}
+    (eye,) = [e for e, p in tech._programs_by_eye.items() if id(p) in programs]
+    (held,) = [h for p, h in record.uniforms if id(p) in programs]
+    colour = np.asarray(held["u_constant0"][:3]) / np.asarray(scene.light_color)
+    textures = [t for t, _ in tech.uploads._held.values()]
+    (normal,) = [t for t in textures if t.name == "normal-rgb"]
+    (cube,) = [t for t in textures if t.name == "environment"]
+    height = r.resources.height(scene)
+    made = np.round(normal_map_rgba(height, scene.bump_scale)[..., :3] / 255.0 * 255.0)
+    sky = halved(sky_faces(SKY_SIZE, sun_direction(scene.light), np.asarray(scene.light_color))
+                 .astype(np.float64))
+    return {"reflect_eye": eye, "fresnel_base": held["u_fresnel_base"],
+            # float32 constants: the shown colour where they hold it to float32 precision
+            "reflect_color": tuple(shown["reflect_color"]) if np.allclose(
+                colour, shown["reflect_color"], rtol=1e-6, atol=0) else tuple(colour),
+            "bump_scale": scene.bump_scale if np.array_equal(
+                np.round(normal.levels[0] * 255.0), made) else None,
+            "environment": None if np.allclose(cube.levels[0], np.round(sky * 255) / 255)
+            else "given"}
+
+
 #: How a technique's frame shows the switches that neither a SCENE_UNIFORMS uniform
 #: carries nor the normal map (those are measured for every technique, by
 #: :func:`measure_uniforms` and :func:`measure_normal_map`): technique → function
 #: returning {field: the value the frame was drawn with}.
-MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss}
+MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss, "reference": measure_reference,
+            "reflect": measure_reflect}
 
 
 def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:

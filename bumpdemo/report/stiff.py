@@ -16,7 +16,7 @@ from ..rendering import Renderer
 from ..scene import Scene
 from ..techniques import technique_names
 from .measure import error_stats
-from .stiff_cases import CASES, SPECKLE_LEVELS, StiffCase
+from .stiff_cases import CASES, COUNTERPART_MODES, SPECKLE_LEVELS, StiffCase
 
 
 @dataclass(frozen=True)
@@ -136,6 +136,7 @@ def measure_case(renderer: Renderer, case: StiffCase,
     exact_covered = renderer.target.read_coverage()
     target = FloatTarget(renderer, case.size)
     outcomes = []
+    truths = {"exact": (exact, exact_covered)}  # each technique's exact counterpart
     try:
         for name in names:
             if name == "reference":
@@ -146,9 +147,15 @@ def measure_case(renderer: Renderer, case: StiffCase,
             bound = case.rmse_bound(name)
             rmse = p99 = top = None
             if name != "reference" and bound is not None:
-                both = covered | exact_covered
-                rmse, p99 = error_stats(exact, image, both)
-                diff = np.abs(exact.astype(np.int16) - image.astype(np.int16))[both]
+                mode = COUNTERPART_MODES.get(name, "exact")
+                if mode not in truths:
+                    truths[mode] = (renderer.render(case.scene.replace(reference_mode=mode),
+                                                    "reference", case.size),
+                                    renderer.target.read_coverage())
+                truth, truth_covered = truths[mode]
+                both = covered | truth_covered
+                rmse, p99 = error_stats(truth, image, both)
+                diff = np.abs(truth.astype(np.int16) - image.astype(np.int16))[both]
                 top = int(diff.max()) if diff.size else 0
             speckles = 0 if name == "wireframe" else int(speckle_mask(image, covered).sum())
             outcomes.append(Outcome(name, image, int(covered.sum()),

@@ -27,6 +27,11 @@ SPECKLE_LEVELS = 64
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
     "perpixel": 8.0, "reference": None,
+    "reflect": 12.0,  # against the mirror
+})
+#: The ``reference_mode`` a technique's error is measured against (default: "exact").
+COUNTERPART_MODES: Mapping[str, str] = MappingProxyType({
+    "reflect": "mirror",
 })
 
 
@@ -55,11 +60,31 @@ class StiffCase:
 
     def rmse_bound(self, technique: str) -> float | None:
         """The RMSE ``technique`` must stay within here (None: not compared)."""
-        return self.bounds.get(technique, RMSE_BOUND.get(technique))
+        own = CASE_BOUNDS.get(technique, {})
+        return self.bounds.get(technique, own.get(self.name, RMSE_BOUND.get(technique)))
 
     def speckle_bound(self, technique: str) -> int:
         """How many speckles ``technique`` may draw here."""
-        return self.speckles.get(technique, 0)
+        return self.speckles.get(technique, CASE_SPECKLES.get(technique, {}).get(self.name, 0))
+
+
+#: The issue-35 techniques' bounds where a case's differ from RMSE_BOUND, by technique
+#: and case name, measured against their counterparts (docs/limits.md says why).
+CASE_BOUNDS: Mapping[str, Mapping[str, float]] = MappingProxyType({
+    # reflect: the thin tube and coarse mesh are far from the exact torus; huge bump
+    # scales and cancelling normals are the 8-bit normal map's; a light above white is
+    # clamped in the combiners' constants; the 1024 frame minifies the cube at level 0.
+    "reflect": {"thinnest tube allowed, r = 1e-9 R": 72.0, "3 × 3 mesh": 80.0,
+                "bump scale 1e6": 64.0, "bump scale 1e30": 64.0,
+                "checkerboard of 2-texel squares": 32.0,
+                "normals that cancel in a mip level": 64.0,
+                "light brighter than white": 24.0, "1024 × 1024 frame": 20.0},
+})
+#: Speckles allowed where a case's differ from none, by technique and case name: single
+#: pixels where a bump tilts the reflection onto the dark ground (the mirror has them too).
+CASE_SPECKLES: Mapping[str, Mapping[str, int]] = MappingProxyType({
+    "reflect": {"inside the spindle's lemon": 1, "3 × 3 mesh": 1, "1024 × 1024 frame": 1},
+})
 
 
 #: The cases' own light, fixed so that a new default look does not move their bounds

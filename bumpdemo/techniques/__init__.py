@@ -257,7 +257,8 @@ register_technique(TechniqueInfo(
     "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
     "bumpdemo.techniques.reflect.technique:Reflect",
     switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
-              "reflect_color"), plot_color="#56B4E9",
+              "reflect_color"),
+    plot_color="#56B4E9",
     goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
                                                   "heightfield": "rivets"}}))
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from ...maps import cached
 from ...maps.environment import SKY_SIZE, cube_faces_of, read_environment, sky_faces, sun_direction
+from ...maps.normalmap import normal_map_rgba
 from ...readers import parse_rc, parse_ts
 from ...scene import Scene
 from ...texture_shaders.formats import InternalFormat
@@ -72,16 +73,15 @@ def const_eye(scene: Scene) -> tuple[float, float, float]:
 
 def normal_texture(scene: Scene) -> Texture:
     """Unit 0: the 8-bit normal map's base level as RGB8 ``n/2 + ½`` (read with
-    EXPAND_NORMAL), bilinear: texture-shader fetches read level 0."""
+    EXPAND_NORMAL), bilinear: texture-shader fetches read level 0 (no mipmaps)."""
     def build() -> Texture:
-        level = cached.normal_map_chain(scene.heightfield, None, scene.bump_scale,
-                                        scene.mipmaps)[0]
-        rgb = level[..., :3].astype(np.float64) / 255.0
+        height = cached.heightfield_of(scene.heightfield)
+        rgb = normal_map_rgba(height, scene.bump_scale)[..., :3].astype(np.float64) / 255.0
         return Texture(Target.TEXTURE_2D, InternalFormat.RGB8, (rgb,),
                        min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR, name="normal-rgb")
 
-    key = ("reflect normal", _source_key(scene.heightfield), scene.bump_scale, scene.mipmaps)
-    return cached.memoised(key, build)
+    return cached.memoised(("reflect normal", _source_key(scene.heightfield),
+                            scene.bump_scale), build)
 
 
 def _source_key(source: object) -> object:

@@ -1,6 +1,7 @@
 """``reflect``: bumpy shiny reflection on the torus, one pass of the GeForce3 pipeline
 that :mod:`.setup` builds (texture shaders + register combiners, generated GLSL); the
-vertex shader feeds units 1-3 the tangent-to-world rows and the eye vector in q.
+vertex shader feeds units 1-3 the tangent-to-world rows and the eye vector in q. Unit 0
+reads the 8-bit normal map with its mip levels, as the card's conventional fetch did.
 """
 
 from __future__ import annotations
@@ -14,8 +15,22 @@ from ...gl.scene_cache import SceneResources
 from ...gl.ts_harness import pipeline_fragment_shader
 from ...gl.ts_textures import TextureUploads
 from ...texture_shaders.glsl import sampler_layout
+from ...texture_shaders.pipeline import Pipeline
 from ..base import Frame, Technique, frame_uniforms, set_uniforms, texcoord_defines
 from .setup import COORDINATES, reflect_pipeline
+
+#: Unit 0's fetch as the generated GLSL writes it (level 0, as the twin reads it) ...
+LEVEL0_FETCH = "textureLod(u_ts0, vec2(tc0.x / tc0.w, tc0.y / tc0.w), 0.0)"
+#: ... and as the GeForce3 did it: a conventional TEXTURE_2D fetch is mipmapped.
+MIPMAPPED_FETCH = "texture(u_ts0, vec2(tc0.x / tc0.w, tc0.y / tc0.w))"
+
+
+def mipmapped_unit0(fragment: str) -> str:
+    """``fragment`` with unit 0's normal-map fetch mipmapped (the dependent cube fetch
+    stays at level 0, the twin's and the spec's implementation-defined choice)."""
+    if fragment.count(LEVEL0_FETCH) != 1:
+        raise RuntimeError("reflect: unit 0's fetch is not in the generated GLSL as expected")
+    return fragment.replace(LEVEL0_FETCH, MIPMAPPED_FETCH)
 
 
 class Reflect(Technique):
@@ -28,12 +43,12 @@ class Reflect(Technique):
         self.uploads = TextureUploads(ctx)
         self._programs_by_eye: dict[str, moderngl.Program] = {}
 
-    def _program(self, eye: str, pipeline: object) -> moderngl.Program:
+    def _program(self, eye: str, pipeline: Pipeline) -> moderngl.Program:
         prog = self._programs_by_eye.get(eye)
         if prog is None:
             prog = self._programs_by_eye[eye] = self.program(load_program(
                 self.ctx, "reflect/reflect.vert",
-                fragment_source=pipeline_fragment_shader(pipeline),  # type: ignore[arg-type]
+                fragment_source=mipmapped_unit0(pipeline_fragment_shader(pipeline)),
                 defines=texcoord_defines(COORDINATES)))
         return prog
 
@@ -45,8 +60,11 @@ class Reflect(Technique):
         used = []
         for location, sampler in enumerate(sampler_layout(pipeline)):
             texture = pipeline.textures[sampler.unit]
-            used.append(texture)
-            self.uploads.get(texture).use(location=location)  # type: ignore[arg-type]
+            if sampler.unit == 0:  # its texels, with the scene's mip levels
+                self.resources.normal_map(scene).use(location=location)
+            else:
+                used.append(texture)
+                self.uploads.get(texture).use(location=location)  # type: ignore[arg-type]
             values[f"u_ts{sampler.unit}"] = location
             values[f"u_ts_size{sampler.unit}"] = tuple(float(n) for n in texture.size[:2])  # type: ignore[union-attr]
         self.uploads.keep_only(used)  # type: ignore[arg-type]
