@@ -241,19 +241,19 @@ def measure_reflect(r, scene: Scene, record: Record, tech: Any, shown: dict[str,
     (eye,) = [e for e, p in tech._programs_by_eye.items() if id(p) in programs]
     (held,) = [h for p, h in record.uniforms if id(p) in programs]
     colour = np.asarray(held["u_constant0"][:3]) / np.asarray(scene.light_color)
-    textures = [t for t, _ in tech.uploads._held.values()]
-    (normal,) = [t for t in textures if t.name == "normal-rgb"]
-    (cube,) = [t for t in textures if t.name == "environment"]
-    height = r.resources.height(scene)
-    made = np.round(normal_map_rgba(height, scene.bump_scale)[..., :3] / 255.0 * 255.0)
+    (cube,) = [t for t, _ in tech.uploads._held.values()]
+    (levels,) = [u for u in record.uploads if u[0].dtype == np.uint8]  # the normal map
+    expected = normal_map_mip_chain(normal_map_rgba(r.resources.height(scene),
+                                                    shown["bump_scale"]), shown["mipmaps"])
+    same = len(levels) == len(expected) and all(
+        np.array_equal(a, b) for a, b in zip(levels, expected, strict=True))
     sky = halved(sky_faces(SKY_SIZE, sun_direction(scene.light), np.asarray(scene.light_color))
                  .astype(np.float64))
     return {"reflect_eye": eye, "fresnel_base": held["u_fresnel_base"],
             # float32 constants: the shown colour where they hold it to float32 precision
             "reflect_color": tuple(shown["reflect_color"]) if np.allclose(
                 colour, shown["reflect_color"], rtol=1e-6, atol=0) else tuple(colour),
-            "bump_scale": scene.bump_scale if np.array_equal(
-                np.round(normal.levels[0] * 255.0), made) else None,
+            "mipmaps": shown["mipmaps"] if same else None,
             "environment": None if np.allclose(cube.levels[0], np.round(sky * 255) / 255)
             else "given"}
 
