@@ -4,6 +4,8 @@ and reflect's error against the mirror within its budget."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from PIL import Image
@@ -25,6 +27,7 @@ TILTED = CLOSE.replace(heightfield="rivets", model_rotation=(-30.0, 10.0, 5.0))
 BOUND_MEAN, BOUND_P99 = 0.5, 2.0
 #: reflect against the mirror (8-bit levels, default-size frames): its error budget.
 REFLECT_RMSE = 16.0
+GOLDEN_DIR = Path(__file__).parent / "golden"
 
 
 def check_mirror(renderer, scene: Scene) -> None:  # noqa: ANN001
@@ -91,7 +94,6 @@ def test_the_goldens_are_within_budget_of_their_exact_counterparts(renderer):
     """Each reflect golden against the mirror of its scene (tests/golden/reference_mirror
     for the default one): RMSE in 8-bit levels, the budget above."""
     from tests.helpers import golden_cases
-    from tests.test_goldens import GOLDEN_DIR
 
     cases = golden_cases()
     for name in ("reflect", "reflect_const_eye"):

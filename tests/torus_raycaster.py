@@ -318,7 +318,7 @@ def shade_mirror(scene: Scene, size: tuple[int, int], window: Window | None = No
     reflection of the eye vector, rotated into the world and looked up in the generated
     sky (:func:`bumpdemo.maps.environment.sky` in float64) or the given environment
     (bilinear within its faces), blended by Schlick's weight with the diffuse term
-    ``c_d·(a + L_c·max(N·L, 0))``."""
+    ``c_d·L_c·(a + max(N·L, 0))``."""
     from bumpdemo.maps.environment import read_environment, sample, sky, sun_direction
 
     hits = cast(scene, size, window=window)
@@ -344,8 +344,8 @@ def shade_mirror(scene: Scene, size: tuple[int, int], window: Window | None = No
     env = (sky(world, sun_direction(scene.light), light_color) if scene.environment is None
            else sample(read_environment(scene.environment), world))
     f = scene.fresnel_base + (1.0 - scene.fresnel_base) * (1.0 - np.clip(ne, 0.0, 1.0)) ** 5
-    diffuse = np.asarray(scene.reflect_color) * (
-        scene.ambient + light_color * np.maximum(np.sum(bumped * l_hat, 1, keepdims=True), 0))
+    diffuse = np.asarray(scene.reflect_color) * light_color * (
+        scene.ambient + np.maximum(np.sum(bumped * l_hat, 1, keepdims=True), 0))
     color = (1.0 - f) * diffuse + f * env
     h, w = hits.covered.shape
     image = np.zeros((h, w, 3), np.uint8)

@@ -61,8 +61,8 @@ def sky(directions: np.ndarray, sun: np.ndarray, light_color: np.ndarray) -> np.
 
     Blue from the horizon to the zenith, brown ground below, blended over ±0.02 of
     the horizon; a glow ``0.6·exp(8(c − 1))`` and a disc (smoothstep of c over
-    [0.9965, 0.9990]) about the sun, c = d·sun, in the light's colour. Smooth
-    everywhere: the GL twin (shaders/reference/mirror.glsl) is compared with it.
+    [0.9965, 0.9990]) about the sun, c = d·sun; all lit by the light's colour (a black
+    light, a black sky). Smooth everywhere: shaders/reference/mirror.glsl is its twin.
     """
     d = np.asarray(directions, dtype=np.float64)
     d = d / np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-300)
@@ -75,8 +75,8 @@ def sky(directions: np.ndarray, sun: np.ndarray, light_color: np.ndarray) -> np.
     c = (d @ np.asarray(sun, dtype=np.float64))[..., None]
     glow = 0.6 * np.exp(8.0 * (c - 1.0))
     disc = _smoothstep(0.9965, 0.9990, c)
-    sun_light = (glow * SUN_GLOW + disc * SUN_DISC) * np.asarray(light_color, np.float64)
-    return np.clip(base + sun_light, 0.0, 1.0)
+    lit = (base + glow * SUN_GLOW + disc * SUN_DISC) * np.asarray(light_color, np.float64)
+    return np.clip(lit, 0.0, 1.0)
 
 
 def sky_faces(size: int, sun: np.ndarray, light_color: np.ndarray) -> np.ndarray:

@@ -4,7 +4,8 @@
 // one from the hit; the environment (at infinity, world directions) is looked up along
 // the exact reflection R = 2(N·E)N − E, the generated sky evaluated analytically
 // (maps/environment.py's sky(), its NumPy twin) or a given map's float texels:
-//   C = (1 − F)·c_d·(a + L_c·max(N·L, 0)) + F·env(R),  F = F0 + (1 − F0)(1 − N·E)⁵
+//   C = (1 − F)·c_d·L_c·(a + max(N·L, 0)) + F·env(R),  F = F0 + (1 − F0)(1 − N·E)⁵
+// (the generated sky is lit by the light's colour L_c too)
 uniform samplerCube u_environment;    // RGB32F faces, level 0 (u_sky off)
 uniform bool u_sky;
 uniform mat3 u_model_to_world;
@@ -29,7 +30,7 @@ vec3 generated_sky(vec3 d) {
     float c = dot(d, u_sun);
     float glow = 0.6 * exp(8.0 * (c - 1.0));
     float disc = smoothstep(0.9965, 0.9990, c);
-    return clamp(base + (glow * SUN_GLOW + disc * SUN_DISC) * u_light_color, 0.0, 1.0);
+    return clamp((base + glow * SUN_GLOW + disc * SUN_DISC) * u_light_color, 0.0, 1.0);
 }
 
 vec3 shade_mode(ReferenceHit hit) {
@@ -43,6 +44,6 @@ vec3 shade_mode(ReferenceHit hit) {
     vec3 world = u_model_to_world * (2.0 * ne * nb - e);
     vec3 env = u_sky ? generated_sky(world) : textureLod(u_environment, world, 0.0).rgb;
     float f = u_fresnel_base + (1.0 - u_fresnel_base) * pow(1.0 - clamp(ne, 0.0, 1.0), 5.0);
-    vec3 diffuse = u_reflect_color * (u_ambient + u_light_color * max(dot(nb, l), 0.0));
+    vec3 diffuse = u_reflect_color * u_light_color * (u_ambient + max(dot(nb, l), 0.0));
     return mix(diffuse, env, f);
 }

@@ -35,10 +35,10 @@ dot_product_reflect_cube_map_eye_from_qs_3of3(expand(tex0));
 RC_SCRIPT = """!!RC1.0
 // reflect's combiners: tex0 = N' (n/2 + 1/2), col0 = the tangent-space light vector
 // (l/2 + 1/2, per vertex), col1 = the Fresnel-like weight F (per vertex), tex3 = the
-// environment along R. const0 = diffuse colour * light colour, const1 = * ambient.
-// out = lerp(F, env, c_d * (ambient + light * max(0, N'.L)))
-const0 = (0.42, 0.45, 0.5, 1);
-const1 = (0.05, 0.054, 0.06, 1);
+// environment along R. const0 = diffuse colour * light colour, const1 = that * ambient.
+// out = lerp(F, env, c_d * L_c * (ambient + max(0, N'.L)))
+const0 = (0.62, 0.52, 0.4, 1);
+const1 = (0.0744, 0.0624, 0.048, 1);
 {
     rgb {
         spare0 = expand(tex0) . expand(col0);
@@ -126,9 +126,10 @@ def environment_texture(scene: Scene) -> Texture:
 
 
 def constants(scene: Scene) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """(const0, const1): diffuse colour × light colour and × ambient, clamped to [0, 1]."""
-    c = np.asarray(scene.reflect_color)
-    lit = np.clip(c * np.asarray(scene.light_color), 0.0, 1.0)
+    """(const0, const1): diffuse colour × light colour, and that × ambient, clamped to
+    [0, 1] as GL clamps constant colours."""
+    c = np.asarray(scene.reflect_color) * np.asarray(scene.light_color)
+    lit = np.clip(c, 0.0, 1.0)
     ambient = np.clip(c * scene.ambient, 0.0, 1.0)
     return (*map(float, lit), 1.0), (*map(float, ambient), 1.0)
 
