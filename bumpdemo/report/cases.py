@@ -154,6 +154,10 @@ DOT3_EXPONENT_8 = _dot3("geforce3 n=8", "specular exponent",
                         candidate_only={"shininess": 8.0})
 EMBOSS = _emboss("k=0.01", "strength", emboss_strength=0.01)  # the emboss baseline
 EMBOSS_MULTITEXTURE = _emboss("multitexture", "path", emboss_path="multitexture")
+#: reflect's rows, measured against the mirror (its exact counterpart).
+MIRROR = {"reference_mode": "mirror"}
+REFLECT = Config("reflect", "local eye", "eye vector", {**MIRROR, "reflect_eye": "local"})
+REFLECT_CONST = Config("reflect", "const eye", "eye vector", {**MIRROR, "reflect_eye": "const"})
 
 
 def sweep(*, quick: bool) -> tuple[Config, ...]:
@@ -184,6 +188,7 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
         EMBOSS_MULTITEXTURE,
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
     ]
+    configs += [REFLECT, REFLECT_CONST]
     wanted = technique_names(where="in_report")
     configs = [c for c in configs if c.technique in wanted]
     named = {c.technique for c in configs}
@@ -242,8 +247,16 @@ def _budget() -> tuple[Chain, ...]:
               Step("first-order slope, shift", Config("step:emboss-float", "float heights",
                                                       BUDGET_GROUP, dict(EMBOSS_BASE))),
               Step("8-bit heights", EMBOSS))
+    reflect = tuple(Step(source, Config(f"step:reflect-{step}", "local eye", BUDGET_GROUP,
+                                        dict(REFLECT.settings)))
+                    for source, step in (("mesh, per-vertex L", "mesh"),
+                                         ("per-vertex Fresnel", "fresnel"),
+                                         ("8-bit normal map", "8-bit"),
+                                         ("environment 128², 8-bit", "cube")))
     return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
-            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss))
+            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss),
+            Chain("reflect", (*reflect, Step("texture shaders, combiners", REFLECT))),
+            Chain("reflect const eye", (*reflect, Step("constant eye", REFLECT_CONST))))
 
 
 BUDGET: tuple[Chain, ...] = _budget()
