@@ -113,6 +113,8 @@ def measure(frames: int, size: tuple[int, int]) -> tuple[dict[str, float], str]:
             (THREE_PASS_FLOOR, "floor:3x one-texture", scene),
             ("emboss three-pass", "emboss", scene),
             ("emboss multitexture", "emboss", scene.replace(emboss_path="multitexture")),
+            ("reflect (texture shaders)", "reflect", scene),
+            ("reflect const eye", "reflect", scene.replace(reflect_eye="const")),
         ]
         return time_frames(r, rows, size, frames), str(r.ctx.info["GL_RENDERER"])
 
@@ -140,6 +142,7 @@ def main() -> None:
           "(target <= 1.2)")
     print(f"  emboss multitexture / floor    {times['emboss multitexture'] / floor3:5.2f}   "
           "(target <= 0.9)")
+    print(f"  reflect / dot3                 {times['reflect (texture shaders)'] / dot3:5.2f}")
 
 
 if __name__ == "__main__":

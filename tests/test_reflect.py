@@ -104,3 +104,19 @@ def test_the_goldens_are_within_budget_of_their_exact_counterparts(renderer):
     mirror = np.asarray(Image.open(GOLDEN_DIR / "reference_mirror.png").convert("RGB"), float)
     drawn = np.asarray(Image.open(GOLDEN_DIR / "reflect.png").convert("RGB"), float)
     assert float(np.sqrt(np.mean((drawn - mirror) ** 2))) <= REFLECT_RMSE
+
+
+def test_the_shipped_scripts_are_the_pipeline_and_the_command_prints_them(tmp_path):
+    """``bumpdemo combiners`` reads assets/combiners/reflect.ts and .rc as the technique
+    does: the same texture-shader state and combiners (the default scene's constants)."""
+    from bumpdemo.readers import read_setup
+    from bumpdemo.techniques.reflect.setup import RC_FILE, TS_FILE
+    from tests.helpers import run_bumpdemo
+
+    read = read_setup([(p.name, p.read_text("utf-8")) for p in (TS_FILE, RC_FILE)])
+    pipeline = reflect_pipeline(Scene())
+    assert read.pipeline.texture_shaders == pipeline.texture_shaders
+    assert read.pipeline.combiners == pipeline.combiners
+    proc = run_bumpdemo("combiners", TS_FILE, RC_FILE, "--print", "ts")
+    assert proc.returncode == 0, proc.stderr
+    assert "dot_product_reflect_cube_map_eye_from_qs_3of3(expand(tex0));" in proc.stdout

@@ -10,6 +10,7 @@ import dataclasses
 import numpy as np
 
 from ...maps import cached
+from ...maps.assets import asset_path
 from ...maps.environment import SKY_SIZE, cube_faces_of, read_environment, sky_faces, sun_direction
 from ...maps.normalmap import normal_map_rgba
 from ...readers import parse_rc, parse_ts
@@ -24,44 +25,18 @@ COORDINATES = ("uv", "row0", "row1", "row2")
 #: The largest environment face the card's copy keeps (larger ones are box-halved).
 CARD_FACE = 512
 
-TS_SCRIPT = """!!TS1.0
-// reflect: bumpy shiny reflection (units: normal map, 3 x tangent-to-world row)
-texture_2d();
-dot_product_reflect_cube_map_eye_from_qs_1of3(expand(tex0));
-dot_product_reflect_cube_map_eye_from_qs_2of3(expand(tex0));
-dot_product_reflect_cube_map_eye_from_qs_3of3(expand(tex0));
-"""
-
-RC_SCRIPT = """!!RC1.0
-// reflect's combiners: tex0 = N' (n/2 + 1/2), col0 = the tangent-space light vector
-// (l/2 + 1/2, per vertex), col1 = the Fresnel-like weight F (per vertex), tex3 = the
-// environment along R. const0 = diffuse colour * light colour, const1 = that * ambient.
-// out = lerp(F, env, c_d * L_c * (ambient + max(0, N'.L)))
-const0 = (0.62, 0.52, 0.4, 1);
-const1 = (0.0744, 0.0624, 0.048, 1);
-{
-    rgb {
-        spare0 = expand(tex0) . expand(col0);
-    }
-}
-{
-    rgb {
-        discard = unsigned(spare0) * const0;
-        discard = const1 * unsigned_invert(zero);
-        spare0 = sum();
-    }
-}
-out.rgb = lerp(col1, tex3, spare0);
-out.a = unsigned_invert(zero);
-"""
+#: The period setup as nvparse scripts (``bumpdemo combiners`` reads and prints them):
+#: the TS1.0 texture shaders and the RC1.0 combiners with the default scene's constants.
+TS_FILE, RC_FILE = asset_path("combiners/reflect.ts"), asset_path("combiners/reflect.rc")
 
 
 def _parsed() -> Pipeline:
     """The scripts as read by the project's readers (the defaults' constants)."""
     # nvparse never enables the texture shaders; the program around it did.
     return cached.memoised(("reflect scripts",), lambda: Pipeline(
-        texture_shaders=dataclasses.replace(parse_ts(TS_SCRIPT).state, enabled=True),
-        combiners=parse_rc(RC_SCRIPT)))
+        texture_shaders=dataclasses.replace(parse_ts(TS_FILE.read_text("utf-8")).state,
+                                            enabled=True),
+        combiners=parse_rc(RC_FILE.read_text("utf-8"))))
 
 
 def const_eye(scene: Scene) -> tuple[float, float, float]:
