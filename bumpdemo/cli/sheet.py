@@ -29,7 +29,7 @@ from ..maps.fonts import load_font
 from ..maps.images import MAX_PIXELS
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import REFERENCE, effective_settings, technique_names
+from ..techniques import REFERENCE, counterpart_scene, effective_settings, technique_names
 
 SHEET_FILL = (18, 20, 24)  # the sheet's paper between the frames
 #: Captions break between settings (" · ") first, else between words.
@@ -216,7 +216,8 @@ def render_diff(renderer: Renderer, scene: Scene, name: str, base: str,
                 size: tuple[int, int]) -> np.ndarray:
     """The heat map of ``name`` against ``base`` over the torus' pixels (where either
     frame drew geometry), with its colour bar and the statistics under it."""
-    expected, covered = frame_and_coverage(renderer, scene, base, size)
+    exact = counterpart_scene(scene, name) if base == REFERENCE else scene
+    expected, covered = frame_and_coverage(renderer, exact, base, size)
     actual, drawn = frame_and_coverage(renderer, scene, name, size)
     caption = diff_line(name, base, measure_edges(expected, actual, covered, drawn))
     return heat_map_figure(expected, actual, covered | drawn, caption=caption)

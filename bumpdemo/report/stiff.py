@@ -14,9 +14,9 @@ import numpy as np
 
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import technique_names
+from ..techniques import counterpart_scene, technique_names
 from .measure import error_stats
-from .stiff_cases import CASES, COUNTERPART_MODES, SPECKLE_LEVELS, StiffCase
+from .stiff_cases import CASES, SPECKLE_LEVELS, StiffCase
 
 
 @dataclass(frozen=True)
@@ -147,10 +147,10 @@ def measure_case(renderer: Renderer, case: StiffCase,
             bound = case.rmse_bound(name)
             rmse = p99 = top = None
             if name != "reference" and bound is not None:
-                mode = COUNTERPART_MODES.get(name, "exact")
+                exact_scene = counterpart_scene(case.scene, name)
+                mode = exact_scene.reference_mode
                 if mode not in truths:
-                    truths[mode] = (renderer.render(case.scene.replace(reference_mode=mode),
-                                                    "reference", case.size),
+                    truths[mode] = (renderer.render(exact_scene, "reference", case.size),
                                     renderer.target.read_coverage())
                 truth, truth_covered = truths[mode]
                 both = covered | truth_covered

@@ -27,11 +27,7 @@ SPECKLE_LEVELS = 64
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
     "perpixel": 8.0, "reference": None,
-    "reflect": 12.0,  # against the mirror
-})
-#: The ``reference_mode`` a technique's error is measured against (default: "exact").
-COUNTERPART_MODES: Mapping[str, str] = MappingProxyType({
-    "reflect": "mirror",
+    "reflect": 12.0,  # against its counterpart, the mirror (the registry's counterpart)
 })
 
 

@@ -54,6 +54,9 @@ class TechniqueInfo:
     in_report: bool = True
     in_extremes: bool = True
     goldens: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    #: The scene fields with which ``reference`` draws this technique's exact
+    #: counterpart (reflect: ``reference_mode="mirror"``); none: the exact formula.
+    counterpart: Mapping[str, Any] = field(default_factory=dict)
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -192,6 +195,14 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
     return tuple(settings)
 
 
+def counterpart_scene(scene: Scene, technique: str) -> Scene:
+    """What ``reference`` draws as ``technique``'s exact answer for ``scene``: the scene
+    with its ``counterpart`` fields (the difference view, ``shot --diff``, the stiff
+    cases); ``scene`` itself for the techniques the exact formula is the answer of."""
+    changes = technique_info(technique).counterpart
+    return scene.replace(**changes) if changes else scene
+
+
 def readers(field_name: str) -> tuple[str, ...]:
     """The techniques whose switches include ``field_name``, in registry order (none:
     a field of the scene every technique draws, such as the torus and the light)."""
@@ -258,7 +269,7 @@ register_technique(TechniqueInfo(
     "bumpdemo.techniques.reflect.technique:Reflect",
     switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
               "reflect_color"),
-    plot_color="#56B4E9",
+    plot_color="#56B4E9", counterpart={"reference_mode": "mirror"},
     goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
                                                   "heightfield": "rivets"}}))
 
@@ -267,5 +278,6 @@ register_technique(TechniqueInfo(
 REFERENCE = "reference"
 
 __all__ = ["REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo", "check_technique",
+           "counterpart_scene",
            "effective_settings", "readers", "register_technique", "registry",
            "technique_class", "technique_info", "technique_names", "unregister_technique"]

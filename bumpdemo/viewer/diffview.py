@@ -19,6 +19,7 @@ from ..gl.programs import load_program
 from ..gl.target import OffscreenTarget
 from ..rendering import Renderer
 from ..scene import Scene
+from ..techniques import counterpart_scene
 from .controls import COMPARE_MODES
 from .hud import FONT_SIZE, TexturedQuad
 
@@ -109,7 +110,7 @@ class DiffView:
         self.pending = False  # the picture changed since the figures were measured
         #: The scene (by identity: Scene values are frozen) and size the reference frame
         #: shows; the ray-cast reference is the dear frame, redrawn only when they change.
-        self._expected_for: tuple[Scene, tuple[int, int]] | None = None
+        self._expected_for: tuple[Scene, tuple[int, int], str] | None = None
         #: Read-backs done (tests and the interactive-speed check read it).
         self.measurements = 0
 
@@ -153,9 +154,10 @@ class DiffView:
         assert self.program is not None and self.vao is not None and self.lut is not None
         renderer.draw(scene, technique, self.actual.ensure(size), size)
         fresh = self._expected_for
-        if fresh is None or fresh[0] is not scene or fresh[1] != size:  # else: still valid
-            renderer.draw(scene, REFERENCE, self.expected.ensure(size), size)
-            self._expected_for = (scene, size)
+        if fresh is None or fresh[0] is not scene or fresh[1:] != (size, technique):
+            renderer.draw(counterpart_scene(scene, technique), REFERENCE,
+                          self.expected.ensure(size), size)  # the technique's exact answer
+            self._expected_for = (scene, size, technique)
         fbo = self.composed.ensure(size)
         fbo.use()
         ctx = self.ctx
