@@ -120,3 +120,20 @@ def test_the_shipped_scripts_are_the_pipeline_and_the_command_prints_them(tmp_pa
     proc = run_bumpdemo("combiners", TS_FILE, RC_FILE, "--print", "ts")
     assert proc.returncode == 0, proc.stderr
     assert "dot_product_reflect_cube_map_eye_from_qs_3of3(expand(tex0));" in proc.stdout
+
+
+def test_reflect_and_the_mirror_build_only_their_own_maps(make_renderer):
+    """reflect: the mesh, the 8-bit normal map and (in its own uploads) the environment;
+    no colour texture, no normalisation cube, no DSDT. The mirror: the float normal map
+    and the float environment, not the colour texture."""
+    r = make_renderer()
+    try:
+        r.render(Scene(), "reflect", (32, 32))
+        assert r.resources.filled() == ["mesh", "normal_map"]
+        uploads = r.technique("reflect").uploads._held.values()
+        assert [t.name for t, _ in uploads] == ["environment"]
+        r.resources.release()
+        r.render(Scene(reference_mode="mirror"), "reference", (32, 32))
+        assert r.resources.filled() == ["environment_float", "float_normal_map"]
+    finally:
+        r.close()

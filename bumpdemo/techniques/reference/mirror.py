@@ -22,7 +22,7 @@ class Mirror(ReferenceMode):
     def values(self, frame: Frame) -> dict[str, Any]:
         scene = frame.scene
         self.resources.float_normal_map(scene).use(location=0)
-        environment_cube(self.resources, scene, exact=True).use(location=2)
+        environment_cube(self.resources, scene).use(location=2)
         return {"u_normal_map": 0, "u_environment": 2, "u_sky": scene.environment is None,
                 "u_model_to_world": np.asarray(scene.model_matrix())[:3, :3],
                 "u_sun": sun_direction(scene.light),

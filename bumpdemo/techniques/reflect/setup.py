@@ -6,6 +6,7 @@ constants, and the textures it binds: the 8-bit normal map and the environment c
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 
@@ -60,8 +61,11 @@ def normal_texture(scene: Scene) -> Texture:
 
 
 def _source_key(source: object) -> object:
+    """A memo key that changes with the image (or folder) behind ``source``."""
     if isinstance(source, np.ndarray):
         return ("array", cached.array_digest(source))
+    if isinstance(source, (str, Path)) and Path(source).exists():
+        return (str(source), cached.file_state(Path(source)))
     return str(source)
 
 
