@@ -137,3 +137,19 @@ def test_reflect_and_the_mirror_build_only_their_own_maps(make_renderer):
         assert r.resources.filled() == ["environment_float", "float_normal_map"]
     finally:
         r.close()
+
+
+@pytest.mark.parametrize("kind", ["cross", "sphere"])
+def test_reflect_draws_a_given_cross_or_sphere_map(renderer, tmp_path, kind):
+    """A warm-red environment instead of the blue sky: the reflection turns red."""
+    side = 16
+    shape = (3 * side, 4 * side) if kind == "cross" else (4 * side, 4 * side)
+    path = tmp_path / f"{kind}.png"
+    Image.fromarray(np.full((*shape, 3), (230, 60, 40), np.uint8)).save(path)
+    scene = Scene(fresnel_base=1.0)
+    sky_picture = renderer.render(scene, "reflect", (64, 64)).astype(int)
+    red = renderer.render(scene.replace(environment=str(path)), "reflect", (64, 64)).astype(int)
+    lit = red.sum(-1) > 120
+    assert lit.mean() > 0.2
+    assert (red[lit, 0] > red[lit, 2]).mean() > 0.95
+    assert (sky_picture[lit, 2] >= sky_picture[lit, 0]).mean() > 0.5

@@ -24,8 +24,8 @@ FACE_NAMES: tuple[tuple[str, ...], ...] = (("px", "nx", "py", "ny", "pz", "nz"),
                                            ("posx", "negx", "posy", "negy", "posz", "negz"))
 #: The image suffixes a face file may have (case does not matter).
 FACE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tga", ".bmp", ".tif", ".tiff")
-#: The largest face side read (a 4096² cube is 400 MB of float texels).
-MAX_FACE = 2048
+#: The largest face side read (a 1024² cube is 72 MB of float texels).
+MAX_FACE = 1024
 #: Texels per face side of the generated sky's cube map (the card's copy).
 SKY_SIZE = 128
 

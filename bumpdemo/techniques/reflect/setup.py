@@ -79,19 +79,21 @@ def halved(faces: np.ndarray, largest: int = CARD_FACE) -> np.ndarray:
 
 def environment_faces(scene: Scene) -> np.ndarray:
     """float (6, n, n, 3): the scene's environment (the generated sky at
-    :data:`SKY_SIZE`, or ``scene.environment``) as cube faces in [0, 1]."""
+    :data:`SKY_SIZE`, or ``scene.environment``, box-halved to at most
+    :data:`CARD_FACE`) as cube faces in [0, 1]: what reflect and the mirror both read."""
     if scene.environment is None:
         key = ("sky faces", tuple(sun_direction(scene.light)), scene.light_color)
         return cached.memoised(key, lambda: sky_faces(SKY_SIZE, sun_direction(scene.light),
                                                       np.asarray(scene.light_color)))
     key = ("environment faces", _source_key(scene.environment))
-    return cached.memoised(key, lambda: cube_faces_of(read_environment(scene.environment)))
+    return cached.memoised(key, lambda: halved(
+        cube_faces_of(read_environment(scene.environment)).astype(np.float64)))
 
 
 def environment_texture(scene: Scene) -> Texture:
     """Unit 3: the environment as the card held it, RGB8 faces, bilinear, clamped."""
     def build() -> Texture:
-        faces = halved(environment_faces(scene).astype(np.float64))
+        faces = environment_faces(scene).astype(np.float64)
         stored = np.round(np.clip(faces, 0.0, 1.0) * 255.0) / 255.0
         return Texture(Target.TEXTURE_CUBE_MAP, InternalFormat.RGB8, (stored,),
                        min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR,
