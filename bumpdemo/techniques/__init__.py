@@ -198,9 +198,11 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
 def counterpart_scene(scene: Scene, technique: str) -> Scene:
     """What ``reference`` draws as ``technique``'s exact answer for ``scene``: the scene
     with its ``counterpart`` fields (the difference view, ``shot --diff``, the stiff
-    cases); ``scene`` itself for the techniques the exact formula is the answer of."""
-    changes = technique_info(technique).counterpart
-    return scene.replace(**changes) if changes else scene
+    cases); ``scene`` itself for the techniques the exact formula is the answer of, and
+    for one drawn outside the registry (the viewer's pasted setup)."""
+    info = _REGISTRY.get(technique)
+    return scene.replace(**info.counterpart) if info is not None and info.counterpart \
+        else scene
 
 
 def readers(field_name: str) -> tuple[str, ...]:

@@ -30,10 +30,11 @@ def environment_cube(resources: SceneResources, scene: Scene) -> moderngl.Textur
     ctx = resources.ctx
 
     def build() -> moderngl.TextureCube:
-        faces = np.ascontiguousarray(environment_faces(scene), np.float32)
+        faces = np.ascontiguousarray(environment_faces(scene, key), np.float32)
         tex = ctx.texture_cube(faces.shape[1:3][::-1], 3, faces, dtype="f4")
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
         return tex
 
-    return resources.slot("environment_float", environment_key(resources, scene), build)
+    key = environment_key(resources, scene)
+    return resources.slot("environment_float", key, build)

@@ -6,7 +6,7 @@ constants, and the textures it binds: the 8-bit normal map and the environment c
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
+from collections.abc import Hashable
 
 import numpy as np
 
@@ -61,11 +61,10 @@ def normal_texture(scene: Scene) -> Texture:
 
 
 def _source_key(source: object) -> object:
-    """A memo key that changes with the image (or folder) behind ``source``."""
+    """A memo key of ``source`` that reads no file: an array's digest, a path's text (a
+    drawer passes the key of its resources, which notices a changed file)."""
     if isinstance(source, np.ndarray):
         return ("array", cached.array_digest(source))
-    if isinstance(source, (str, Path)) and Path(source).exists():
-        return (str(source), cached.file_state(Path(source)))
     return str(source)
 
 
@@ -77,33 +76,35 @@ def halved(faces: np.ndarray, largest: int = CARD_FACE) -> np.ndarray:
     return faces
 
 
-def environment_faces(scene: Scene) -> np.ndarray:
+def environment_faces(scene: Scene, key: Hashable = None) -> np.ndarray:
     """float (6, n, n, 3): the scene's environment (the generated sky at
     :data:`SKY_SIZE`, or ``scene.environment``, box-halved to at most
-    :data:`CARD_FACE`) as cube faces in [0, 1]: what reflect and the mirror both read."""
+    :data:`CARD_FACE`) as cube faces in [0, 1]: what reflect and the mirror both read.
+    ``key``: what the environment's texels depend on (default: the path's text)."""
     if scene.environment is None:
         key = ("sky faces", tuple(sun_direction(scene.light)), scene.light_color)
         return cached.memoised(key, lambda: sky_faces(SKY_SIZE, sun_direction(scene.light),
                                                       np.asarray(scene.light_color)))
-    key = ("environment faces", _source_key(scene.environment))
+    key = ("environment faces", key if key is not None else _source_key(scene.environment))
     return cached.memoised(key, lambda: halved(
         cube_faces_of(read_environment(scene.environment)).astype(np.float64)))
 
 
-def environment_texture(scene: Scene) -> Texture:
+def environment_texture(scene: Scene, key: Hashable = None) -> Texture:
     """Unit 3: the environment as the card held it, RGB8 faces, bilinear, clamped."""
     def build() -> Texture:
-        faces = environment_faces(scene).astype(np.float64)
+        faces = environment_faces(scene, key).astype(np.float64)
         stored = np.round(np.clip(faces, 0.0, 1.0) * 255.0) / 255.0
         return Texture(Target.TEXTURE_CUBE_MAP, InternalFormat.RGB8, (stored,),
                        min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR,
                        wrap_s=Wrap.CLAMP_TO_EDGE, wrap_t=Wrap.CLAMP_TO_EDGE,
                        name="environment")
 
-    key = ("reflect environment", _source_key(scene.environment),
-           tuple(sun_direction(scene.light)) if scene.environment is None else None,
-           scene.light_color if scene.environment is None else None)
-    return cached.memoised(key, build)
+    source = key if key is not None else _source_key(scene.environment)
+    memo = ("reflect environment", source,
+            tuple(sun_direction(scene.light)) if scene.environment is None else None,
+            scene.light_color if scene.environment is None else None)
+    return cached.memoised(memo, build)
 
 
 def constants(scene: Scene) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -115,7 +116,7 @@ def constants(scene: Scene) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return (*map(float, lit), 1.0), (*map(float, ambient), 1.0)
 
 
-def reflect_pipeline(scene: Scene) -> Pipeline:
+def reflect_pipeline(scene: Scene, environment_key: Hashable = None) -> Pipeline:
     """The whole pipeline for ``scene``: the scripts' state (the const-eye variant with
     the camera's direction), the scene's constants, the normal map and environment."""
     parsed = _parsed()
@@ -128,4 +129,5 @@ def reflect_pipeline(scene: Scene) -> Pipeline:
     combiners = dataclasses.replace(parsed.combiners, constant_color0=lit,
                                     constant_color1=ambient)
     return Pipeline(state, combiners,
-                    (normal_texture(scene), None, None, environment_texture(scene)))
+                    (normal_texture(scene), None, None,
+                     environment_texture(scene, environment_key)))

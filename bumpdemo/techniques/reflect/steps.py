@@ -14,6 +14,7 @@ from ...gl.scene_cache import SceneResources
 from ...gl.ts_textures import TextureUploads
 from ...maps.environment import sun_direction
 from ..base import Frame, Technique, frame_uniforms, set_uniforms, texcoord_defines
+from .environment_gl import environment_key
 from .setup import COORDINATES, environment_texture
 
 
@@ -38,7 +39,7 @@ class ReflectStep(Technique):
                 else self.resources.float_normal_map(scene))
         nmap.use(location=0)
         if self.cube:
-            texture = environment_texture(scene)
+            texture = environment_texture(scene, environment_key(self.resources, scene))
             self.uploads.keep_only([texture])
             self.uploads.get(texture).use(location=1)
         set_uniforms(self.prog, **frame_uniforms(frame), u_normal_map=0, u_environment=1,

@@ -17,6 +17,7 @@ from ...gl.ts_textures import TextureUploads
 from ...texture_shaders.glsl import sampler_layout
 from ...texture_shaders.pipeline import Pipeline
 from ..base import Frame, Technique, frame_uniforms, set_uniforms, texcoord_defines
+from .environment_gl import environment_key
 from .setup import COORDINATES, reflect_pipeline
 
 #: Unit 0's fetch as the generated GLSL writes it (level 0, as the twin reads it) ...
@@ -54,7 +55,7 @@ class Reflect(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        pipeline = reflect_pipeline(scene)
+        pipeline = reflect_pipeline(scene, environment_key(self.resources, scene))
         prog = self._program(scene.reflect_eye, pipeline)
         values: dict[str, object] = {"u_rect_size": (1.0, 1.0)}
         used = []
