@@ -25,8 +25,13 @@ CLOSE = Scene(camera_distance=2.0, reference_mode="mirror")
 TILTED = CLOSE.replace(heightfield="rivets", model_rotation=(-30.0, 10.0, 5.0))
 #: As the exact mode's: mean and 99th percentile of |GL − caster| on magnified pixels.
 BOUND_MEAN, BOUND_P99 = 0.5, 2.0
-#: reflect against the mirror (8-bit levels, default-size frames): its error budget.
-REFLECT_RMSE = 16.0
+#: reflect's budget against the mirror: RMSE in 8-bit levels over the torus' pixels
+#: (covered in either frame) of a 256² frame, local and constant eye (measured: 14.1,
+#: 17.9 on bricks; 10.1, 13.8 on rivets).
+REFLECT_RMSE, CONST_EYE_RMSE = 16.0, 20.0
+#: Each golden against the mirror of its scene: RMSE over the whole 256² frame
+#: (measured 9.3 and 9.1).
+GOLDEN_RMSE = 12.0
 GOLDEN_DIR = Path(__file__).parent / "golden"
 
 
@@ -71,16 +76,20 @@ def test_the_pipeline_s_twin_and_glsl_agree_on_the_torus(renderer, eye):
     assert agreement.ok, agreement
 
 
-@pytest.mark.parametrize("changes", [{}, {"reflect_eye": "const"}, {"heightfield": "rivets"}],
-                         ids=["default", "const-eye", "rivets"])
+@pytest.mark.parametrize("changes", [{}, {"reflect_eye": "const"}, {"heightfield": "rivets"},
+                                     {"reflect_eye": "const", "heightfield": "rivets"}],
+                         ids=["default", "const-eye", "rivets", "const-eye-rivets"])
 def test_reflect_is_within_its_budget_of_the_mirror(renderer, changes):
     scene = Scene(**changes)
     drawn = renderer.render(scene, "reflect", (256, 256)).astype(np.float64)
+    covered = renderer.target.read_coverage()
     exact = renderer.render(scene.replace(reference_mode="mirror"), "reference",
                             (256, 256)).astype(np.float64)
-    assert drawn.std() > 10 and np.isfinite(drawn).all()
-    rmse = float(np.sqrt(np.mean((drawn - exact) ** 2)))
-    assert 0.5 < rmse <= REFLECT_RMSE, rmse  # an approximation, but a close one
+    covered |= renderer.target.read_coverage()
+    assert drawn.std() > 10 and covered.mean() > 0.2
+    rmse = float(np.sqrt(np.mean((drawn - exact)[covered] ** 2)))
+    budget = CONST_EYE_RMSE if scene.reflect_eye == "const" else REFLECT_RMSE
+    assert 2.0 < rmse <= budget, rmse  # an approximation, but a close one
 
 
 def test_the_environment_and_the_fresnel_weight_change_the_picture(renderer):
@@ -92,7 +101,7 @@ def test_the_environment_and_the_fresnel_weight_change_the_picture(renderer):
 
 def test_the_goldens_are_within_budget_of_their_exact_counterparts(renderer):
     """Each reflect golden against the mirror of its scene (tests/golden/reference_mirror
-    for the default one): RMSE in 8-bit levels, the budget above."""
+    for the default one): RMSE in 8-bit levels over the frame, within GOLDEN_RMSE."""
     from tests.helpers import golden_cases
 
     cases = golden_cases()
@@ -100,10 +109,10 @@ def test_the_goldens_are_within_budget_of_their_exact_counterparts(renderer):
         drawn = np.asarray(Image.open(GOLDEN_DIR / f"{name}.png").convert("RGB"), float)
         scene = cases[name][1].replace(reference_mode="mirror")
         exact = renderer.render(scene, "reference", drawn.shape[1::-1]).astype(float)
-        assert float(np.sqrt(np.mean((drawn - exact) ** 2))) <= REFLECT_RMSE, name
+        assert float(np.sqrt(np.mean((drawn - exact) ** 2))) <= GOLDEN_RMSE, name
     mirror = np.asarray(Image.open(GOLDEN_DIR / "reference_mirror.png").convert("RGB"), float)
     drawn = np.asarray(Image.open(GOLDEN_DIR / "reflect.png").convert("RGB"), float)
-    assert float(np.sqrt(np.mean((drawn - mirror) ** 2))) <= REFLECT_RMSE
+    assert float(np.sqrt(np.mean((drawn - mirror) ** 2))) <= GOLDEN_RMSE
 
 
 def test_the_shipped_scripts_are_the_pipeline_and_the_command_prints_them(tmp_path):

@@ -72,7 +72,11 @@ def sheet_tiles(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> list
     for name, image in frames.items():
         error = None
         if reference is not None and name != REFERENCE:
-            error = rmse(reference, image, covers[name] | covers[REFERENCE])
+            exact, exact_cover = reference, covers[REFERENCE]
+            if counterpart_scene(scene, name) is not scene:  # its own exact answer
+                exact, exact_cover = frame_and_coverage(renderer, counterpart_scene(
+                    scene, name), REFERENCE, size)
+            error = rmse(exact, image, covers[name] | exact_cover)
         tiles.append(Tile(name, image, settings_text(scene, name), error))
     return tiles
 
@@ -240,8 +244,12 @@ def diff_tiles(renderer: Renderer, scene: Scene, base: str, size: tuple[int, int
         if name == base:
             continue
         actual, drawn = frame_and_coverage(renderer, scene, name, size)
-        split = measure_edges(expected, actual, covered, drawn)
-        tiles.append(Tile(name, heat_map(expected, actual, covered | drawn),
+        exact, exact_cover = expected, covered
+        if base == REFERENCE and counterpart_scene(scene, name) is not scene:
+            exact, exact_cover = frame_and_coverage(renderer, counterpart_scene(scene, name),
+                                                    base, size)
+        split = measure_edges(exact, actual, exact_cover, drawn)
+        tiles.append(Tile(name, heat_map(exact, actual, exact_cover | drawn),
                           settings_text(scene, name), split.all.rmse, diff_score(split)))
     return tiles
 
