@@ -145,6 +145,8 @@ class Field:
     # ---- describing ---------------------------------------------------------------
     @property
     def type_name(self) -> str:
+        if self.folder:
+            return "path"
         return {"number": "float", "integer": "int", "switch": "on|off", "choice": "name",
                 "vector": f"{self.size} floats", "image": "name|path"}[self.kind]
 
@@ -154,6 +156,8 @@ class Field:
             return " | ".join(self.choices)
         if self.kind == "switch":
             return "on | off"
+        if self.folder:
+            return "folder of six faces, cross or sphere image (default: generated)"
         if self.kind == "image":
             return "shipped name or image file" + (" (default: the asset's)" if self.optional
                                                    else "")
@@ -273,7 +277,8 @@ class Field:
         return {"number": "a number", "integer": "an integer", "switch": "on or off",
                 "choice": " | ".join(self.choices),
                 "vector": ",".join("XYZW"[: self.size]) + " (numbers)",
-                "image": "a shipped name or an image path"
+                "image": ("a folder or an image path" if self.folder
+                          else "a shipped name or an image path")
                          + (" (or default)" if self.optional else "")}[self.kind]
 
     def format(self, value: Any) -> str | None:

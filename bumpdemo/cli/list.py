@@ -28,7 +28,7 @@ def brief_range(f: Field) -> str:
     if f.kind in ("choice", "switch", "integer"):
         return f.range_text()
     if f.kind == "image":
-        return "name or file"
+        return "folder or file" if f.folder else "name or file"
     low = None if f.low in (None, -MAX_MAGNITUDE) else f.low
     high = None if f.high in (None, MAX_MAGNITUDE) else f.high
     if low is None and high is None:
