@@ -162,3 +162,18 @@ def test_reflect_draws_a_given_cross_or_sphere_map(renderer, tmp_path, kind):
     assert lit.mean() > 0.2
     assert (red[lit, 0] > red[lit, 2]).mean() > 0.95
     assert (sky_picture[lit, 2] >= sky_picture[lit, 0]).mean() > 0.5
+
+
+def test_the_mirror_mode_shows_and_notes_the_settings_it_reads():
+    """In mirror mode the reference reads reflect's settings: the HUD's list shows them
+    and no note calls them unread; in the exact mode they are unread."""
+    from bumpdemo.techniques import effective_settings
+    from bumpdemo.techniques.unused import unused_settings
+
+    mirror = Scene(reference_mode="mirror", fresnel_base=0.5)
+    shown = [s.field for s in effective_settings(mirror, "reference")]
+    assert shown[-3:] == ["environment", "fresnel_base", "reflect_color"]
+    assert unused_settings(mirror, ["reference_mode", "fresnel_base"], ["reference"]) == []
+    assert unused_settings(Scene(fresnel_base=0.5), ["fresnel_base"], ["reference"]) == [
+        "reference does not read fresnel_base=0.5; the picture is as without it (reflect "
+        "reads it)"]

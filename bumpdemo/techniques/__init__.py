@@ -57,6 +57,10 @@ class TechniqueInfo:
     #: The scene fields with which ``reference`` draws this technique's exact
     #: counterpart (reflect: ``reference_mode="mirror"``); none: the exact formula.
     counterpart: Mapping[str, Any] = field(default_factory=dict)
+    #: Switches read only while one field has one value, by (field, value): the
+    #: reference's mirror mode reads reflect's settings. The HUD and the notes show them
+    #: then (:func:`effective_settings`); ``switches`` are what the default draws.
+    chosen_switches: Mapping[tuple[str, Any], tuple[str, ...]] = field(default_factory=dict)
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -81,7 +85,9 @@ def register_technique(info: TechniqueInfo) -> TechniqueInfo:
         if info.key in taken:
             raise BumpdemoError(f"technique {name!r}: viewer key {info.key} is "
                                 f"{taken[info.key]}'s")
-    unknown = [s for s in info.switches if s not in FIELDS_BY_NAME]
+    unknown = [s for s in (*info.switches, *(n for (f, _), names in info.chosen_switches.items()
+                                             for n in (f, *names)))
+               if s not in FIELDS_BY_NAME]
     if unknown:
         raise BumpdemoError(f"technique {name!r}: unknown scene field(s) {', '.join(unknown)}")
     shared = [s for s in info.switches if FIELDS_BY_NAME[s].shared]
@@ -192,6 +198,10 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
             continue
         value, note = changed.get(name, (getattr(scene, name), ""))
         settings.append(Setting(name, value, note))
+    for (chooser, chosen), extra in info.chosen_switches.items():
+        if getattr(scene, chooser) == chosen:
+            settings += [Setting(name, getattr(scene, name)) for name in extra
+                         if name not in info.switches]
     return tuple(settings)
 
 
@@ -261,6 +271,8 @@ register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
     "bumpdemo.techniques.reference.technique:Reference",
     switches=(*_EXACT, "reference_mode"),
+    chosen_switches={("reference_mode", "mirror"): ("environment", "fresnel_base",
+                                                    "reflect_color")},
     needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},

@@ -18,7 +18,7 @@ from PIL import Image, ImageDraw
 
 from ..gl.programs import load_program
 from ..maps.fonts import load_font
-from ..scene import Scene
+from ..scene import Scene, value_key
 from ..techniques import effective_settings, registry
 from .controls import ViewState, help_rows
 
@@ -55,7 +55,9 @@ def switch_lines(state: ViewState) -> list[str]:
     info = registry().get(state.technique)
     if info is None:  # a technique only this viewer knows
         return []
-    key = (id(info), *(getattr(state.scene, name) for name in info.switches))
+    key = (id(info), *(getattr(state.scene, name) for name in info.switches),
+           *(value_key(getattr(state.scene, name)) for names in info.chosen_switches.values()
+             for name in names))
     held = _SWITCH_LINES.get(key)
     if held is None:
         items = [s.text() for s in effective_settings(state.scene, state.technique)]
