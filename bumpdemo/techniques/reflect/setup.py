@@ -51,13 +51,20 @@ def normal_texture(scene: Scene) -> Texture:
     """Unit 0: the 8-bit normal map's base level as RGB8 ``n/2 + ½`` (read with
     EXPAND_NORMAL), bilinear: texture-shader fetches read level 0 (no mipmaps)."""
     def build() -> Texture:
-        height = cached.heightfield_of(scene.heightfield)
-        rgb = normal_map_rgba(height, scene.bump_scale)[..., :3].astype(np.float64) / 255.0
+        if scene.normalmap is not None:  # the given normal map's own base level
+            level = cached.file_normal_chain(scene.normalmap, scene.normal_convention,
+                                             None, scene.mipmaps)[0]
+        else:
+            level = normal_map_rgba(cached.heightfield_of(scene.heightfield),
+                                    scene.bump_scale)
+        rgb = level[..., :3].astype(np.float64) / 255.0
         return Texture(Target.TEXTURE_2D, InternalFormat.RGB8, (rgb,),
                        min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR, name="normal-rgb")
 
-    return cached.memoised(("reflect normal", _source_key(scene.heightfield),
-                            scene.bump_scale), build)
+    source = (("normal map", _source_key(scene.normalmap), scene.normal_convention)
+              if scene.normalmap is not None else (_source_key(scene.heightfield),
+                                                   scene.bump_scale))
+    return cached.memoised(("reflect normal", source), build)
 
 
 def _source_key(source: object) -> object:
