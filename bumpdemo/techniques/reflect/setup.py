@@ -47,15 +47,15 @@ def const_eye(scene: Scene) -> tuple[float, float, float]:
     return tuple(float(x) for x in e / np.linalg.norm(e))  # type: ignore[return-value]
 
 
-def normal_texture(scene: Scene) -> Texture:
+def normal_texture(scene: Scene, max_side: int | None = None) -> Texture:
     """Unit 0: the 8-bit normal map's base level as RGB8 ``n/2 + ½`` (read with
     EXPAND_NORMAL), bilinear: texture-shader fetches read level 0 (no mipmaps)."""
     def build() -> Texture:
         if scene.normalmap is not None:  # the given normal map's own base level
             level = cached.file_normal_chain(scene.normalmap, scene.normal_convention,
-                                             None, scene.mipmaps)[0]
+                                             max_side, scene.mipmaps)[0]
         else:
-            level = normal_map_rgba(cached.heightfield_of(scene.heightfield),
+            level = normal_map_rgba(cached.heightfield_of(scene.heightfield, max_side),
                                     scene.bump_scale)
         rgb = level[..., :3].astype(np.float64) / 255.0
         return Texture(Target.TEXTURE_2D, InternalFormat.RGB8, (rgb,),
@@ -64,7 +64,7 @@ def normal_texture(scene: Scene) -> Texture:
     source = (("normal map", _source_key(scene.normalmap), scene.normal_convention)
               if scene.normalmap is not None else (_source_key(scene.heightfield),
                                                    scene.bump_scale))
-    return cached.memoised(("reflect normal", source), build)
+    return cached.memoised(("reflect normal", source, max_side), build)
 
 
 def _source_key(source: object) -> object:
@@ -123,7 +123,8 @@ def constants(scene: Scene) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return (*map(float, lit), 1.0), (*map(float, ambient), 1.0)
 
 
-def reflect_pipeline(scene: Scene, environment_key: Hashable = None) -> Pipeline:
+def reflect_pipeline(scene: Scene, environment_key: Hashable = None,
+                     max_side: int | None = None) -> Pipeline:
     """The whole pipeline for ``scene``: the scripts' state (the const-eye variant with
     the camera's direction), the scene's constants, the normal map and environment."""
     parsed = _parsed()
@@ -136,5 +137,5 @@ def reflect_pipeline(scene: Scene, environment_key: Hashable = None) -> Pipeline
     combiners = dataclasses.replace(parsed.combiners, constant_color0=lit,
                                     constant_color1=ambient)
     return Pipeline(state, combiners,
-                    (normal_texture(scene), None, None,
+                    (normal_texture(scene, max_side), None, None,
                      environment_texture(scene, environment_key)))

@@ -55,7 +55,8 @@ class Reflect(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        pipeline = reflect_pipeline(scene, environment_key(self.resources, scene))
+        pipeline = reflect_pipeline(scene, environment_key(self.resources, scene),
+                                    self.resources.max_texture_size)
         prog = self._program(scene.reflect_eye, pipeline)
         values: dict[str, object] = {"u_rect_size": (1.0, 1.0)}
         used = []
