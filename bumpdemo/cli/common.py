@@ -35,6 +35,7 @@ from ..files.outputs import (
 )
 from ..gl.context import BACKENDS
 from ..maps.assets import asset_names
+from ..maps.environment import check_environment_path
 from ..maps.heightfield import ResampledWarning, resolve_source
 from ..maps.images import open_image
 from ..maps.normal_file import CONVENTIONS as NORMAL_CONVENTIONS
@@ -429,8 +430,16 @@ def scene_assignment(text: str) -> tuple[str, object]:
                          f"{', '.join(FIELDS_BY_NAME)})")
     f = field(name.strip())
     if f.kind == "image" and not (f.optional and value == "default"):
-        value = heightfield_argument(value) if f.assets else existing_image(value)
+        value = (environment_argument(value) if f.folder else heightfield_argument(value)
+                 if f.assets else existing_image(value))
     return f.name, f.parse(value)
+
+
+def environment_argument(text: str) -> str:
+    """An environment (``--environment``): a folder of six faces, a cross image or a
+    sphere map, read now so that a bad one is one line before anything is drawn."""
+    check_environment_path(text)
+    return text
 
 
 @dataclass(frozen=True)
@@ -488,6 +497,11 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--tangents", choices=TANGENT_SOURCES,
                        help="a model's tangents: the file's own (MikkTSpace where it has "
                             "none), or mikktspace: always regenerated (default: file)")
+    group.add_argument("--environment", type=argument_type(environment_argument),
+                       metavar="PATH",
+                       help="embm's and reflect's environment: a folder of six faces "
+                            "(px..nz or posx..negz), a cross image or a sphere map "
+                            "(default: the generated sky)")
     parser.add_argument("--no-cache", action="store_true",
                         help="build every map afresh, neither reading nor writing the "
                              "cache of built maps (also: BUMPDEMO_CACHE=off)")
@@ -512,7 +526,7 @@ def technique_or_all(text: str) -> str:
 
 
 SCENE_ARGUMENTS = ("light", "heightfield", "texture", "normalmap", "normal_convention",
-                   "mesh", "tangents")
+                   "mesh", "tangents", "environment")
 """The scene fields that ``shot``, ``view`` and ``turntable`` take as options."""
 
 

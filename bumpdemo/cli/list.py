@@ -30,7 +30,7 @@ def brief_range(f: Field) -> str:
     if f.kind in ("choice", "switch", "integer"):
         return f.range_text()
     if f.kind == "image":
-        return "name or file"
+        return "folder or file" if f.folder else "name or file"
     if f.kind == "mesh":
         return "model file"
     low = None if f.low in (None, -MAX_MAGNITUDE) else f.low

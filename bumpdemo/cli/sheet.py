@@ -29,7 +29,7 @@ from ..maps.fonts import load_font
 from ..maps.images import MAX_PIXELS
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import REFERENCE, effective_settings, technique_names
+from ..techniques import REFERENCE, counterpart_scene, effective_settings, technique_names
 from ..techniques.drawable import comparison_base, drawable
 
 SHEET_FILL = (18, 20, 24)  # the sheet's paper between the frames
@@ -74,7 +74,11 @@ def sheet_tiles(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> list
     for name, image in frames.items():
         error = None
         if reference is not None and name != base:
-            error = rmse(reference, image, covers[name] | covers[base])
+            exact, exact_cover = reference, covers[base]
+            if base == REFERENCE and counterpart_scene(scene, name) is not scene:
+                exact, exact_cover = frame_and_coverage(renderer, counterpart_scene(
+                    scene, name), REFERENCE, size)  # its own exact answer
+            error = rmse(exact, image, covers[name] | exact_cover)
         tiles.append(Tile(name, image, settings_text(scene, name), error))
     return tiles
 
@@ -220,7 +224,8 @@ def render_diff(renderer: Renderer, scene: Scene, name: str, base: str,
                 size: tuple[int, int]) -> np.ndarray:
     """The heat map of ``name`` against ``base`` over the torus' pixels (where either
     frame drew geometry), with its colour bar and the statistics under it."""
-    expected, covered = frame_and_coverage(renderer, scene, base, size)
+    exact = counterpart_scene(scene, name) if base == REFERENCE else scene
+    expected, covered = frame_and_coverage(renderer, exact, base, size)
     actual, drawn = frame_and_coverage(renderer, scene, name, size)
     caption = diff_line(name, base, measure_edges(expected, actual, covered, drawn))
     if scene.mesh is not None:
@@ -245,8 +250,12 @@ def diff_tiles(renderer: Renderer, scene: Scene, base: str, size: tuple[int, int
         if name == base:
             continue
         actual, drawn = frame_and_coverage(renderer, scene, name, size)
-        split = measure_edges(expected, actual, covered, drawn)
-        tiles.append(Tile(name, heat_map(expected, actual, covered | drawn),
+        exact, exact_cover = expected, covered
+        if base == REFERENCE and counterpart_scene(scene, name) is not scene:
+            exact, exact_cover = frame_and_coverage(renderer, counterpart_scene(scene, name),
+                                                    base, size)
+        split = measure_edges(exact, actual, exact_cover, drawn)
+        tiles.append(Tile(name, heat_map(exact, actual, exact_cover | drawn),
                           settings_text(scene, name), split.all.rmse, diff_score(split)))
     return tiles
 

@@ -58,6 +58,13 @@ class TechniqueInfo:
     goldens: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     surface: tuple[str, ...] = ("uvs", "tangents")
     torus_only: bool = False
+    #: The scene fields with which ``reference`` draws this technique's exact
+    #: counterpart (reflect: ``reference_mode="mirror"``); none: the exact formula.
+    counterpart: Mapping[str, Any] = field(default_factory=dict)
+    #: Switches read only while one field has one value, by (field, value): the
+    #: reference's mirror mode reads reflect's settings. The HUD and the notes show them
+    #: then (:func:`effective_settings`); ``switches`` are what the default draws.
+    chosen_switches: Mapping[tuple[str, Any], tuple[str, ...]] = field(default_factory=dict)
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -82,7 +89,9 @@ def register_technique(info: TechniqueInfo) -> TechniqueInfo:
         if info.key in taken:
             raise BumpdemoError(f"technique {name!r}: viewer key {info.key} is "
                                 f"{taken[info.key]}'s")
-    unknown = [s for s in info.switches if s not in FIELDS_BY_NAME]
+    unknown = [s for s in (*info.switches, *(n for (f, _), names in info.chosen_switches.items()
+                                             for n in (f, *names)))
+               if s not in FIELDS_BY_NAME]
     if unknown:
         raise BumpdemoError(f"technique {name!r}: unknown scene field(s) {', '.join(unknown)}")
     shared = [s for s in info.switches if FIELDS_BY_NAME[s].shared]
@@ -201,7 +210,21 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
             continue
         value, note = changed.get(name, (getattr(scene, name), ""))
         settings.append(Setting(name, value, note))
+    for (chooser, chosen), extra in info.chosen_switches.items():
+        if getattr(scene, chooser) == chosen:
+            settings += [Setting(name, getattr(scene, name)) for name in extra
+                         if name not in info.switches]
     return tuple(settings)
+
+
+def counterpart_scene(scene: Scene, technique: str) -> Scene:
+    """What ``reference`` draws as ``technique``'s exact answer for ``scene``: the scene
+    with its ``counterpart`` fields (the difference view, ``shot --diff``, the stiff
+    cases); ``scene`` itself for the techniques the exact formula is the answer of, and
+    for one drawn outside the registry (the viewer's pasted setup)."""
+    info = _REGISTRY.get(technique)
+    return scene.replace(**info.counterpart) if info is not None and info.counterpart \
+        else scene
 
 
 def readers(field_name: str) -> tuple[str, ...]:
@@ -258,15 +281,29 @@ register_technique(TechniqueInfo(
     plot_color="#CC79A7", goldens={"perpixel": {}, "perpixel_rivets": {"heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
-    "bumpdemo.techniques.reference.technique:Reference", switches=_EXACT,
+    "bumpdemo.techniques.reference.technique:Reference",
+    switches=(*_EXACT, "reference_mode"),
+    chosen_switches={("reference_mode", "mirror"): ("environment", "fresnel_base",
+                                                    "reflect_color")},
     needs=_SHININESS_NEEDS, key=6, torus_only=True,
     plot_color="#009E73",
-    goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))
+    goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
+             "reference_mirror": {"reference_mode": "mirror"}}))
+
+register_technique(TechniqueInfo(
+    "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
+    "bumpdemo.techniques.reflect.technique:Reflect",
+    switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
+              "reflect_color"),
+    plot_color="#56B4E9", counterpart={"reference_mode": "mirror"},
+    goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
+                                                  "heightfield": "rivets"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
 #: unless told otherwise.
 REFERENCE = "reference"
 
 __all__ = ["HEIGHT_FIELD_ONLY", "REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo",
-           "check_technique", "effective_settings", "readers", "register_technique", "registry",
+           "check_technique", "counterpart_scene", "effective_settings", "readers",
+           "register_technique", "registry",
            "technique_class", "technique_info", "technique_names", "unregister_technique"]

@@ -19,6 +19,7 @@ from ..gl.programs import load_program
 from ..gl.target import OffscreenTarget
 from ..rendering import Renderer
 from ..scene import Scene
+from ..techniques import counterpart_scene
 from ..techniques.drawable import comparison_base
 from .controls import COMPARE_MODES
 from .hud import FONT_SIZE, TexturedQuad
@@ -112,7 +113,7 @@ class DiffView:
         self.pending = False  # the picture changed since the figures were measured
         #: The scene (by identity: Scene values are frozen) and size the reference frame
         #: shows; the ray-cast reference is the dear frame, redrawn only when they change.
-        self._expected_for: tuple[Scene, tuple[int, int]] | None = None
+        self._expected_for: tuple[Scene, tuple[int, int], str] | None = None
         #: Read-backs done (tests and the interactive-speed check read it).
         self.measurements = 0
 
@@ -156,9 +157,11 @@ class DiffView:
         assert self.program is not None and self.vao is not None and self.lut is not None
         renderer.draw(scene, technique, self.actual.ensure(size), size)
         fresh = self._expected_for
-        if fresh is None or fresh[0] is not scene or fresh[1] != size:  # else: still valid
-            renderer.draw(scene, comparison_base(scene), self.expected.ensure(size), size)
-            self._expected_for = (scene, size)
+        if fresh is None or fresh[0] is not scene or fresh[1:] != (size, technique):
+            base = comparison_base(scene)
+            exact = counterpart_scene(scene, technique) if base == REFERENCE else scene
+            renderer.draw(exact, base, self.expected.ensure(size), size)  # its exact answer
+            self._expected_for = (scene, size, technique)
         fbo = self.composed.ensure(size)
         fbo.use()
         ctx = self.ctx

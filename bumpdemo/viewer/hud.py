@@ -18,7 +18,7 @@ from PIL import Image, ImageDraw
 
 from ..gl.programs import load_program
 from ..maps.fonts import load_font
-from ..scene import Scene, normal_mapped
+from ..scene import Scene, normal_mapped, value_key
 from ..techniques import effective_settings, registry
 from .controls import ViewState, help_rows
 
@@ -56,7 +56,9 @@ def switch_lines(state: ViewState) -> list[str]:
     if info is None:  # a technique only this viewer knows
         return []
     key = (id(info), normal_mapped(state.scene),  # a normal map hides bump_scale
-           *(getattr(state.scene, name) for name in info.switches))
+           *(getattr(state.scene, name) for name in info.switches),
+           *(value_key(getattr(state.scene, name)) for names in info.chosen_switches.values()
+             for name in names))
     held = _SWITCH_LINES.get(key)
     if held is None:
         items = [s.text() for s in effective_settings(state.scene, state.technique)]
