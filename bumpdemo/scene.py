@@ -32,6 +32,10 @@ ImageSource = str | Path | np.ndarray
 #: The emboss technique's two ways to draw: three blended passes, or passes 1 + 2 in one
 #: on two texture units.
 EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
+#: embm's two forms: OFFSET_TEXTURE_2D on a DSDT map, or _SCALE on DSDT_MAG (luminance).
+EMBM_FORMS: tuple[str, ...] = ("offset", "luminance")
+#: What the reference draws: the exact formula, or embm's exact mirror reflection.
+REFERENCE_MODES: tuple[str, ...] = ("exact", "offset")
 
 
 #: No number in a scene may exceed this in magnitude: the GPU computes in 32-bit float
@@ -365,6 +369,10 @@ FIELDS: tuple[Field, ...] = (
           **_ANY, viewer_range=(0.0005, 0.05)),
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
+    Field("embm_form", "choice", "offset", "embm: offset lookup, or luminance-scaled",
+          choices=EMBM_FORMS),
+    Field("reference_mode", "choice", "exact", "reference: what it draws exactly",
+          choices=REFERENCE_MODES),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -450,6 +458,8 @@ class Scene:
     profile: str = _D["profile"]
     emboss_strength: float = _D["emboss_strength"]
     emboss_path: str = _D["emboss_path"]
+    embm_form: str = _D["embm_form"]
+    reference_mode: str = _D["reference_mode"]
 
     def __post_init__(self) -> None:
         for f in FIELDS:

@@ -309,3 +309,41 @@ def compare(image: np.ndarray, covered: np.ndarray, picture: Picture) -> Compari
     diff = np.abs(image.astype(np.int16) - picture.image.astype(np.int16))
     return Comparison(int(mismatch.sum()), int(hood.sum()), int((mismatch & ~hood).sum()),
                       interior, diff)
+
+
+# ---- embm's exact counterpart: the reference's offset mode ----------------------------
+def shade_offset(scene: Scene, size: tuple[int, int], window: Window | None = None
+                 ) -> Picture:
+    """The picture the reference's ``offset`` mode should draw: the environment
+    (bumpdemo.maps.sphere_env's definition) along the mirror reflection of each pixel's
+    ray off the bumped surface (float normals, trilinear at the caster's own λ), world
+    space; times clamp(bias + scale·n_z) in the luminance form. 8-bit, as ``shade``."""
+    from bumpdemo.maps.sphere_env import environment, light_direction
+    from bumpdemo.techniques.embm.setup import LUMINANCE_BIAS, LUMINANCE_SCALE
+
+    hits = cast(scene, size, window=window)
+    R = scene.major_radius / hits.unit
+    u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
+    rep = np.asarray(scene.texture_repeat, dtype=np.float64)
+    sel = hits.covered
+    st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[sel]
+    vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
+    normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
+    lod = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1], window)
+    f = trilinear(normals, st, lod)
+    f /= np.linalg.norm(f, axis=1, keepdims=True)
+    bumped = f[:, :1] * T[sel] + f[:, 1:2] * B[sel] + f[:, 2:] * N[sel]
+    bumped /= np.linalg.norm(bumped, axis=1, keepdims=True)
+    ray = hits.direction[sel]
+    mirror = ray - 2.0 * bumped * np.sum(bumped * ray, axis=1, keepdims=True)
+    world = mirror @ scene.model_matrix()[:3, :3].T
+    color = environment(world, light_direction(scene.light), np.asarray(scene.light_color))
+    if scene.embm_form == "luminance":
+        color = color * np.clip(LUMINANCE_BIAS + LUMINANCE_SCALE * f[:, 2:], 0.0, 1.0)
+    h, w = sel.shape
+    image = np.zeros((h, w, 3), np.uint8)
+    image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
+    image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
+    lods = np.full((h, w), np.nan)
+    lods[sel] = lod
+    return Picture(image, sel, lods)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from importlib import import_module
 
 import moderngl
 import numpy as np
@@ -18,6 +19,8 @@ from ...scene import Scene
 from ..base import Frame, Technique, frame_uniforms, set_uniforms
 
 FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
+#: The scene's ``reference_mode`` values other than "exact": the class that draws each.
+MODES = {"offset": "bumpdemo.techniques.reference.offset:OffsetMode"}
 
 
 @dataclass(frozen=True)
@@ -111,9 +114,16 @@ class Reference(Technique):
             ctx, "reference/reference.vert", "reference/reference.frag",
             defines={"REFERENCE_FP64": True if self.fp64 else None}))
         self.proxy = ctx.vertex_array(self.prog, [])
+        self.modes: dict[str, Technique] = {}
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
+        if scene.reference_mode != "exact":  # another exact counterpart (MODES)
+            if scene.reference_mode not in self.modes:
+                module, _, name = MODES[scene.reference_mode].partition(":")
+                self.modes[scene.reference_mode] = getattr(import_module(module), name)(
+                    self.ctx, self.resources, self.fp64)
+            return self.modes[scene.reference_mode].draw(frame)
         rays = ray_uniforms(scene, frame.size)
         self.resources.float_normal_map(scene).use(location=0)
         self.resources.color_texture(scene).use(location=1)
@@ -130,5 +140,7 @@ class Reference(Technique):
         self.proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
 
     def release(self) -> None:
+        for mode in self.modes.values():
+            mode.release()
         self.proxy.release()
         super().release()

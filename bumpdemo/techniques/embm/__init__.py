@@ -1,0 +1,1 @@
+"""`embm`: offset (environment-mapped) bump mapping (:mod:`.technique`, :mod:`.setup`)."""

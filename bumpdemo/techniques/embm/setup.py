@@ -1,0 +1,141 @@
+"""embm's period setup as data: the DSDT (DSDT_MAG) and sphere-map textures, the offset
+matrix of the bump scale and the view, and the texture-shader + combiner
+:class:`~bumpdemo.texture_shaders.Pipeline` (unit 0 TEXTURE_2D on the DSDT map, unit 1
+OFFSET_TEXTURE_2D(_SCALE) on the sphere map, the combiners pass TEXTURE1 on). No GL.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...combiners import GEFORCE3, CombinerConfig, CombinerSetup
+from ...combiners.registers import TEXTURE1, UNSIGNED_INVERT, ZERO, D, G
+from ...maps import cached
+from ...maps.dsdt import DsdtMap, dsdt_map, magnitude_map, quantize_signed8, quantize_unsigned8
+from ...maps.sphere_env import SPHERE_SIZE, light_direction, sphere_map, sphere_texgen
+from ...scene import Scene
+from ...texture_shaders.formats import InternalFormat
+from ...texture_shaders.pipeline import Pipeline
+from ...texture_shaders.state import Operation, stages
+from ...texture_shaders.texture import Target, Texture, Wrap
+
+#: The luminance form: Scale = clamp(bias + scale·MAG) with MAG the normal's z.
+LUMINANCE_SCALE, LUMINANCE_BIAS = 1.0, 0.0
+#: The texture coordinates of units 0-3 (techniques/embm/technique.py's vertex shader).
+COORDINATES = ("uv", "sphere", None, None)
+#: Torus points searched for the one facing the eye (:func:`facing_frame`): u × v.
+_FACING_GRID = (96, 48)
+
+
+def offset_dsdt(height: np.ndarray) -> DsdtMap:
+    """The height field's DSDT map, kept in the process memo."""
+    key = ("embm-dsdt", cached.array_digest(np.ascontiguousarray(height)))
+
+    def build() -> list[np.ndarray]:
+        found = dsdt_map(height)
+        return [found.dsdt, np.array(found.slope)]
+
+    dsdt, slope = cached.memoised(key, build)
+    return DsdtMap(dsdt, float(slope))
+
+
+def facing_frame(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """The eye-space (x, y) of the tangent T and binormal B where the torus faces the eye
+    most directly (largest N·E over a grid of its points): the one frame the 2×2 matrix
+    assumes for the whole object."""
+    R, r = scene.major_radius, scene.minor_radius
+    u = np.linspace(0.0, 2.0 * np.pi, _FACING_GRID[0], endpoint=False)[:, None]
+    v = np.linspace(0.0, 2.0 * np.pi, _FACING_GRID[1], endpoint=False)[None, :]
+    cu, su, cv, sv = np.cos(u), np.sin(u), np.cos(v), np.sin(v)
+    p = np.stack(np.broadcast_arrays((R + r * cv) * cu, (R + r * cv) * su, r * sv), -1)
+    n = np.stack(np.broadcast_arrays(cv * cu, cv * su, sv), -1)
+    t = np.stack(np.broadcast_arrays(-su, cu, 0.0 * sv), -1)
+    b = np.cross(n, t)
+    e = scene.eye_model_space() - p
+    facing = np.sum(n * e, axis=-1) / np.linalg.norm(e, axis=-1)
+    i, j = np.unravel_index(int(np.argmax(facing)), facing.shape)
+    rot = scene.modelview_matrix()[:3, :3]
+    return (rot @ t[i, j])[:2], (rot @ b[i, j])[:2]
+
+
+def offset_matrix(scene: Scene, slope: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """GL's ((a1, a2), (a3, a4)) so that M·(ds, dt) = ½·k·(ds·T_xy + dt·B_xy), k = bump scale
+    × the map's slope: the first-order shift of the sphere-map coordinates (½ of the
+    eye-space normal's tilt) in the facing frame, the same for every pixel."""
+    t, b = facing_frame(scene)
+    k = 0.5 * float(scene.bump_scale) * float(slope)
+    return ((k * t[0], k * t[1]), (k * b[0], k * b[1]))
+
+
+def dsdt_texture(scene: Scene, height: np.ndarray) -> Texture:
+    """Unit 0's texture: DSDT8 (the offset form) or DSDT8_MAG8 (the luminance form),
+    8-bit values as stored, REPEAT, LINEAR, base level only."""
+    dsdt = offset_dsdt(height)
+    d = quantize_signed8(dsdt.dsdt)
+    if scene.embm_form == "luminance":
+        mag = quantize_unsigned8(magnitude_map(height, scene.bump_scale))
+        return Texture(Target.TEXTURE_2D, InternalFormat.DSDT8_MAG8,
+                       (np.concatenate([d, mag[..., None]], axis=-1),),
+                       wrap_s=Wrap.REPEAT, wrap_t=Wrap.REPEAT, name="dsdt-mag")
+    return Texture(Target.TEXTURE_2D, InternalFormat.DSDT8, (d,), wrap_s=Wrap.REPEAT,
+                   wrap_t=Wrap.REPEAT, name="dsdt")
+
+
+def eye_to_world(scene: Scene) -> np.ndarray:
+    """The 3×3 rotation from eye to world space (the view's inverse)."""
+    return scene.view_matrix()[:3, :3].T
+
+
+def sphere_rgb(scene: Scene, size: int = SPHERE_SIZE) -> np.ndarray:
+    """The scene's environment as a sphere map for its camera, float RGB (memo)."""
+    key = ("embm-sphere", size, eye_to_world(scene).round(12).tobytes(),
+           tuple(scene.light), tuple(scene.light_color))
+    return cached.memoised(key, lambda: [sphere_map(
+        eye_to_world(scene), light_direction(scene.light), np.asarray(scene.light_color),
+        size)])[0]
+
+
+def sphere_texture(scene: Scene, size: int = SPHERE_SIZE) -> Texture:
+    """Unit 1's texture: the sphere map as RGBA8 (opaque), CLAMP_TO_EDGE, LINEAR."""
+    rgb = quantize_unsigned8(sphere_rgb(scene, size))
+    rgba = np.concatenate([rgb, np.ones((*rgb.shape[:2], 1))], axis=-1)
+    return Texture(Target.TEXTURE_2D, InternalFormat.RGBA8, (rgba,),
+                   wrap_s=Wrap.CLAMP_TO_EDGE, wrap_t=Wrap.CLAMP_TO_EDGE, name="sphere-env")
+
+
+def embm_combiners() -> CombinerConfig:
+    """The final combiner alone: rgb = D = TEXTURE1 (the perturbed environment), alpha 1."""
+    setup = CombinerSetup(GEFORCE3)
+    setup.final_input(D, TEXTURE1)
+    setup.final_input(G, ZERO, UNSIGNED_INVERT)
+    return setup.build()
+
+
+def embm_pipeline(scene: Scene, height: np.ndarray,
+                  matrix: tuple[tuple[float, float], tuple[float, float]] | None = None,
+                  sphere: Texture | None = None) -> Pipeline:
+    """The whole pixel pipeline of ``scene``'s embm frame (``matrix``: another offset
+    matrix, e.g. a placeholder the GL side replaces by a uniform)."""
+    luminance = scene.embm_form == "luminance"
+    op = Operation.OFFSET_TEXTURE_2D_SCALE if luminance else Operation.OFFSET_TEXTURE_2D
+    state = stages(Operation.TEXTURE_2D, op).with_stage(
+        1, previous_texture_input=0,
+        offset_texture_matrix=matrix or offset_matrix(scene, offset_dsdt(height).slope),
+        offset_texture_scale=LUMINANCE_SCALE, offset_texture_bias=LUMINANCE_BIAS)
+    textures = (dsdt_texture(scene, height), sphere or sphere_texture(scene), None, None)
+    return Pipeline(state, embm_combiners(), textures)
+
+
+def vertex_texcoords(scene: Scene, position: np.ndarray, normal: np.ndarray,
+                     texcoord: np.ndarray) -> np.ndarray:
+    """(N, 4, 4) texture coordinates the vertex shader gives model-space vertices: unit 0
+    (s, t, 0, 1), unit 1 GL_SPHERE_MAP's (s, t, 0, 1) from the eye-space position and
+    normal, units 2 and 3 (0, 0, 0, 1)."""
+    mv = scene.modelview_matrix()
+    p_eye = position @ mv[:3, :3].T + mv[:3, 3]
+    n_eye = normal @ mv[:3, :3].T
+    out = np.zeros((position.shape[0], 4, 4))
+    out[:, :, 3] = 1.0
+    out[:, 0, :2] = texcoord
+    out[:, 1, :2] = sphere_texgen(p_eye, n_eye)
+    return out

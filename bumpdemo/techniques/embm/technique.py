@@ -1,0 +1,106 @@
+"""`embm`: offset (environment-mapped) bump mapping through the texture shaders.
+
+The pipeline of :mod:`.setup` drawn on the torus: its stages' GLSL
+(:func:`~bumpdemo.gl.ts_harness.pipeline_fragment_shader`) with the offset matrix as a
+uniform (it changes with the view), GL_SPHERE_MAP coordinates from
+``shaders/embm/embm.vert``. It builds only its DSDT map and its sphere map.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable
+
+import moderngl
+import numpy as np
+
+from ...gl.programs import load_program
+from ...gl.scene_cache import SceneResources
+from ...gl.ts_harness import pipeline_fragment_shader
+from ...gl.ts_textures import TextureUploads
+from ...maps import cached
+from ...scene import Scene
+from ...texture_shaders.glsl import sampler_layout
+from ...texture_shaders.pipeline import Pipeline
+from ...texture_shaders.texture import Texture
+from ..base import Frame, Technique, frame_uniforms, set_uniforms
+from .setup import (
+    dsdt_texture,
+    embm_pipeline,
+    eye_to_world,
+    offset_dsdt,
+    offset_matrix,
+    sphere_texture,
+)
+
+#: A matrix no real frame has: its GLSL literal is replaced by ``u_offset_matrix``.
+_PLACEHOLDER = ((0.3141592653589793, 0.2718281828459045),
+                (0.1414213562373095, 0.1732050807568877))
+
+
+def matrix_uniform_shader(source: str) -> str:
+    """``source`` with the placeholder matrix literal replaced by ``uniform mat2
+    u_offset_matrix`` (column-major, as GL's a1 a2 | a3 a4)."""
+    (a1, a2), (a3, a4) = _PLACEHOLDER
+    literal = f"mat2({a1!r}, {a2!r}, {a3!r}, {a4!r})"
+    if source.count(literal) != 1:
+        raise RuntimeError("embm: the offset stage's matrix is not where it was expected")
+    head, _, rest = source.partition("\n")
+    return f"{head}\nuniform mat2 u_offset_matrix;\n{rest}".replace(literal, "u_offset_matrix")
+
+
+class Embm(Technique):
+    """Unit 0 fetches (ds, dt[, mag]); unit 1 fetches the sphere map at (s, t) + M·(ds, dt)
+    (scaled by clamp(bias + scale·mag) in the luminance form); the final combiner shows
+    TEXTURE1. One program per form, compiled on first use."""
+
+    name = "embm"
+
+    def __init__(self, ctx: moderngl.Context, resources: SceneResources) -> None:
+        super().__init__(ctx, resources)
+        self.uploads = TextureUploads(ctx)
+        self._programs_by_form: dict[str, moderngl.Program] = {}
+        self._layouts: dict[str, Pipeline] = {}
+        self._textures: dict[str, tuple[Hashable, Texture]] = {}
+
+    def _program(self, scene: Scene, height: np.ndarray) -> moderngl.Program:
+        form = scene.embm_form
+        if form not in self._programs_by_form:
+            self._layouts[form] = embm_pipeline(scene, height, _PLACEHOLDER)
+            source = pipeline_fragment_shader(self._layouts[form])
+            self._programs_by_form[form] = self.program(load_program(
+                self.ctx, "embm/embm.vert", fragment_source=matrix_uniform_shader(source)))
+        return self._programs_by_form[form]
+
+    def draw(self, frame: Frame) -> None:
+        scene = frame.scene
+        height = self.resources.height(scene)
+        prog = self._program(scene, height)
+        (a1, a2), (a3, a4) = offset_matrix(scene, offset_dsdt(height).slope)
+        textures = (self._held("dsdt", (cached.array_digest(height), scene.embm_form,
+                                        scene.bump_scale if scene.embm_form == "luminance"
+                                        else None), lambda: dsdt_texture(scene, height)),
+                    self._held("sphere", (eye_to_world(scene).round(12).tobytes(),
+                                          scene.light, scene.light_color),
+                               lambda: sphere_texture(scene)))
+        values: dict[str, object] = {}
+        for location, sampler in enumerate(sampler_layout(self._layouts[scene.embm_form])):
+            self.uploads.get(textures[sampler.unit]).use(location=location)
+            values[f"u_ts{sampler.unit}"] = location
+        self.uploads.keep_only(textures)
+        set_uniforms(prog, **frame_uniforms(frame), **values,
+                     u_model_to_eye=scene.modelview_matrix()[:3, :3],
+                     u_offset_matrix=(a1, a2, a3, a4))
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.vao(prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
+
+    def _held(self, slot: str, key: Hashable, build: Callable[[], Texture]) -> Texture:
+        """The texture record of ``slot`` for ``key`` (the same object while the key
+        holds, so that it is uploaded once)."""
+        held = self._textures.get(slot)
+        if held is None or held[0] != key:
+            held = self._textures[slot] = (key, build())
+        return held[1]
+
+    def release(self) -> None:
+        self.uploads.release()
+        super().release()
