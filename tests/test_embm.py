@@ -16,6 +16,8 @@
 * Bump scale 0: embm is the unperturbed sphere-map lookup, so it matches step 3 of the
   budget (no tilt) within the mesh's per-vertex texture generation.
 * It builds only its own maps (no normal map, no cube map, no emboss maps).
+* Stiff views: no covered pixel is darker than the environment's darkest colour (no
+  black speckle: the dark dots docs/limits.md allows are the ground's reflection).
 """
 
 from __future__ import annotations
@@ -120,3 +122,18 @@ def test_builds_only_its_own_maps(renderer):
     renderer.render(Scene(), "embm", (32, 32))
     filled = set(renderer.resources.filled())
     assert not filled & {"normal_map", "float_normal_map", "cube_map", "emboss_maps"}, filled
+
+
+@pytest.mark.parametrize("name", ["grazing view, 0.5° off edge-on", "edge-on",
+                                  "bump scale 1e30", "camera inside the tube", "scale 1e5",
+                                  "checkerboard of 2-texel squares"])
+def test_no_pixel_is_darker_than_the_environment(renderer, name):
+    from bumpdemo.maps.sphere_env import GROUND_FAR
+    from bumpdemo.report.stiff_cases import CASES_BY_NAME
+
+    case = CASES_BY_NAME[name]
+    image = renderer.render(case.scene, "embm", case.size)
+    covered = renderer.target.read_coverage()
+    assert covered.any()
+    darkest = np.floor(GROUND_FAR.max() * 255) - 1
+    assert image[covered].max(axis=-1).min() >= darkest

@@ -120,6 +120,8 @@ DEFAULT_GROUP = "default settings"
 DOT3_BASE = {"profile": "geforce3", "cube_map": True, "cube_size": 64, "mipmaps": "signed",
              "precision": "float"}
 EMBOSS_BASE = {"emboss_path": "three-pass", "emboss_strength": 0.01}
+#: embm rows are measured against the reference's offset mode (its exact mirror).
+EMBM_BASE = {"reference_mode": "offset", "embm_form": "offset"}
 
 
 def _dot3(label: str, group: str, candidate_only: Mapping[str, Any] | None = None,
@@ -154,6 +156,8 @@ DOT3_EXPONENT_8 = _dot3("geforce3 n=8", "specular exponent",
                         candidate_only={"shininess": 8.0})
 EMBOSS = _emboss("k=0.01", "strength", emboss_strength=0.01)  # the emboss baseline
 EMBOSS_MULTITEXTURE = _emboss("multitexture", "path", emboss_path="multitexture")
+EMBM = Config("embm", "offset", "form", dict(EMBM_BASE))  # the embm baseline
+EMBM_LUMINANCE = Config("embm", "luminance", "form", {**EMBM_BASE, "embm_form": "luminance"})
 
 
 def sweep(*, quick: bool) -> tuple[Config, ...]:
@@ -183,6 +187,7 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
     configs += [
         EMBOSS_MULTITEXTURE,
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
+        EMBM, EMBM_LUMINANCE,
     ]
     wanted = technique_names(where="in_report")
     configs = [c for c in configs if c.technique in wanted]
@@ -242,8 +247,19 @@ def _budget() -> tuple[Chain, ...]:
               Step("first-order slope, shift", Config("step:emboss-float", "float heights",
                                                       BUDGET_GROUP, dict(EMBOSS_BASE))),
               Step("8-bit heights", EMBOSS))
+    embm = tuple(Step(source, Config(f"step:embm-{k}", "offset", BUDGET_GROUP,
+                                     dict(EMBM_BASE)))
+                 for k, source in enumerate(EMBM_SOURCES[:-1], start=1)) + (
+        Step(EMBM_SOURCES[-1], EMBM),)
     return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
-            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss))
+            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss), Chain("embm", embm))
+
+
+#: embm's error sources in its chain's order (steps 1-5 of the reference's offset mode,
+#: shaders/embm/offset_mode.glsl, then embm itself).
+EMBM_SOURCES = ("sphere map 256², 8-bit", "first-order offset", "one 2×2 matrix (no "
+                "tangent-space rotation)", "DSDT base level only", "8-bit DSDT",
+                "mesh, per-vertex sphere texgen")
 
 
 BUDGET: tuple[Chain, ...] = _budget()

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import technique_names
+from ..techniques import technique_info, technique_names
 from .measure import error_stats
 from .stiff_cases import CASES, SPECKLE_LEVELS, StiffCase
 
@@ -132,12 +132,19 @@ def measure_case(renderer: Renderer, case: StiffCase,
     """Draw ``case`` with every technique and measure each (module docstring)."""
     started = time.perf_counter()
     names = tuple(stiff_techniques() if techniques is None else techniques)
-    exact = renderer.render(case.scene, "reference", case.size)
-    exact_covered = renderer.target.read_coverage()
+    counterparts: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     target = FloatTarget(renderer, case.size)
     outcomes = []
     try:
         for name in names:
+            # Each technique against its exact counterpart (TechniqueInfo.exact).
+            changes = technique_info(name).exact if name != "reference" else {}
+            key = repr(sorted(changes.items()))
+            if key not in counterparts:
+                counterparts[key] = (renderer.render(case.scene.replace(**changes),
+                                                     "reference", case.size),
+                                     renderer.target.read_coverage())
+            exact, exact_covered = counterparts[key]
             if name == "reference":
                 image, covered = exact, exact_covered
             else:

@@ -26,8 +26,13 @@ SPECKLE_LEVELS = 64
 #: reference is the exact answer). Measured worst over the cases: docs/limits.md.
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
-    "perpixel": 8.0, "reference": None,
+    "perpixel": 8.0, "reference": None, "embm": 66.0,
 })
+#: Speckles a technique may draw in every case, as a fraction of the frame's pixels
+#: (above it a case's own ``speckles``). embm reads its DSDT at the base level, so at
+#: 64² its slopes alias and a texel reflecting the dark ground shows as a dark dot;
+#: none is black (tests/test_embm.py: no pixel below the environment's darkest).
+SPECKLE_FRACTION: Mapping[str, float] = MappingProxyType({"embm": 0.02})
 
 
 @dataclass(frozen=True)
@@ -59,7 +64,8 @@ class StiffCase:
 
     def speckle_bound(self, technique: str) -> int:
         """How many speckles ``technique`` may draw here."""
-        return self.speckles.get(technique, 0)
+        share = SPECKLE_FRACTION.get(technique, 0.0) * self.size[0] * self.size[1]
+        return self.speckles.get(technique, int(np.ceil(share)))
 
 
 #: The cases' own light, fixed so that a new default look does not move their bounds
@@ -114,6 +120,8 @@ _NO_BUMP_SCALE = ("textured has no bumps and emboss ignores bump_scale: the exac
 _TOO_SMALL = ("textured has no bumps, and emboss cannot follow bumps smaller than its "
               "shift: noise and double edges (docs/limits.md, Emboss)")
 _NOT_BUMPED = {"textured": None, "emboss": None}
+_EMBM_LINEAR = ("embm's offset is linear in the slope and bounded by the sphere map's "
+                "edge, the exact mirror tilts with the normal (docs/techniques.md, embm)")
 
 CASES: tuple[StiffCase, ...] = (
     # ---- degenerate tori
@@ -146,7 +154,8 @@ CASES: tuple[StiffCase, ...] = (
               "and mesh agree down to r = 1e-7 R, seen the same way."),
     StiffCase("3 × 3 mesh", "torus", BASE.replace(rings=3, sides=3),
               "triangles spanning 120° of the tube", bounds={
-                  "textured": 80.0, "dot3": 80.0, "emboss": 80.0, "perpixel": 80.0},
+                  "textured": 80.0, "dot3": 80.0, "emboss": 80.0, "perpixel": 80.0,
+                  "embm": 110.0},
               why=_COARSE),
     StiffCase("scale 1e-5", "torus", scaled(BASE, 1e-5),
               "radii, camera and light 1e-5: near the float32 rounding of small numbers"),
@@ -165,7 +174,9 @@ CASES: tuple[StiffCase, ...] = (
               "far/near of 1e8, the view narrowed to keep the torus' size"),
     StiffCase("camera 1e-3 from the surface", "view",
               Scene(model_rotation=SIDE, camera_distance=1.4 + 1e-3),
-              "the near plane 5e-4 from the surface"),
+              "the near plane 5e-4 from the surface", bounds={"embm": 90.0},
+              why="embm: one 2×2 matrix for a frame whose every pixel sees the tube at "
+                  "another angle"),
     StiffCase("camera inside the tube", "view",
               Scene(model_rotation=(0.0, -90.0, 0.0), camera_distance=1.0),
               "the near wall is culled: the far side of the torus shows"),
@@ -185,7 +196,9 @@ CASES: tuple[StiffCase, ...] = (
     StiffCase("light inside the tube", "light", FLAT.replace(light=(1.0, 0.0, 0.0)),
               "the light on the tube's centre circle: every point lit from behind"),
     StiffCase("light behind the surface", "light", FLAT.replace(light=(0.0, 0.0, -100.0)),
-              "every lit point self-shadowed: only ambient may show"),
+              "every lit point self-shadowed: only ambient may show", bounds={"embm": 75.0},
+              why="embm: the light's glow below the torus, where the mirror sees it through "
+                  "the steepest offsets"),
     StiffCase("grazing light", "light",
               FLAT.replace(camera_elevation=60.0, light=(100.0, 0.0, 0.5)),
               "the light 0.3° above the torus' plane"),
@@ -201,20 +214,21 @@ CASES: tuple[StiffCase, ...] = (
               "a flat normal map", bounds={"emboss": None},
               why="emboss ignores bump_scale: its relief stays (docs/limits.md, Emboss)"),
     StiffCase("bump scale 1e6", "bumps", BASE.replace(bump_scale=1e6),
-              "every sloped normal lies in the surface", bounds=_NOT_BUMPED,
-              why=_NO_BUMP_SCALE),
+              "every sloped normal lies in the surface", bounds={**_NOT_BUMPED, "embm": 85.0},
+              why=f"{_NO_BUMP_SCALE}; {_EMBM_LINEAR}"),
     StiffCase("bump scale 1e30", "bumps", BASE.replace(bump_scale=1e30),
-              "slope² overflows float32 unless clamped", bounds=_NOT_BUMPED,
-              why=_NO_BUMP_SCALE),
+              "slope² overflows float32 unless clamped", bounds={**_NOT_BUMPED, "embm": 85.0},
+              why=f"{_NO_BUMP_SCALE}; {_EMBM_LINEAR}"),
     StiffCase("checkerboard of 2-texel squares", "bumps",
               BASE.replace(heightfield=checkerboard(64, 2)),
-              "maximal slopes: 63° tilts flipping every two texels", bounds=_NOT_BUMPED,
-              speckles={"emboss": 4}, why=_TOO_SMALL),
+              "maximal slopes: 63° tilts flipping every two texels",
+              bounds={**_NOT_BUMPED, "embm": 82.0},
+              speckles={"emboss": 4}, why=f"{_TOO_SMALL}; {_EMBM_LINEAR}"),
     StiffCase("normals that cancel in a mip level", "bumps",
               BASE.replace(heightfield=stripes_that_cancel(), bump_scale=1e6,
                            camera_distance=12.0),
               "pairs of opposite normals: mip level 1 averages them to zero length",
-              bounds=_NOT_BUMPED, why=_NO_BUMP_SCALE),
+              bounds={**_NOT_BUMPED, "embm": 92.0}, why=f"{_NO_BUMP_SCALE}; {_EMBM_LINEAR}"),
     StiffCase("checkerboard of 1-texel squares", "bumps",
               BASE.replace(heightfield=checkerboard(64, 1)),
               "the Nyquist pattern: central differences see no slope",

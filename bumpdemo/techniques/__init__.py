@@ -54,6 +54,9 @@ class TechniqueInfo:
     in_report: bool = True
     in_extremes: bool = True
     goldens: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    #: The scene changes under which ``reference`` draws this technique's exact
+    #: counterpart (e.g. ``{"reference_mode": "offset"}``; empty: the exact formula).
+    exact: Mapping[str, Any] = field(default_factory=dict)
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -247,7 +250,7 @@ register_technique(TechniqueInfo(
 register_technique(TechniqueInfo(
     "embm", "offset (environment-mapped) bump mapping: DSDT offsets a sphere-map lookup",
     "bumpdemo.techniques.embm.technique:Embm", switches=("embm_form", "bump_scale"),
-    plot_color="#E69F00",
+    plot_color="#E69F00", exact={"reference_mode": "offset"},
     goldens={"embm": {}, "embm_luminance": {"embm_form": "luminance"}}))
 register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",

@@ -1,6 +1,6 @@
 """The reference's ``offset`` mode: embm's exact counterpart, and the budget's steps.
 
-The ray-cast torus of :mod:`.technique` with another shading at the hit
+The ray-cast torus of :mod:`.technique`, another shading at the hit
 (``shaders/embm/offset_mode.glsl``): the environment along the true mirror reflection
 of the eye ray off the bumped surface (float normal, exact level of detail), as an
 exact function of direction. :class:`OffsetStep` makes embm's approximations one by one.
@@ -33,9 +33,9 @@ from .technique import FP64_EXTENSION, ray_uniforms
 
 _SHADE = re.compile(r"frag_color = vec4\(shade_exact\(.*?\), 1\.0\);", re.S)
 _CALL = "frag_color = vec4(offset_shade(T, B, N, dn, st, filtered), 1.0);"
-#: The budget's steps (shaders/embm/offset_mode.glsl says what each switches on).
-STEPS = ("environment map", "first-order offset", "constant matrix", "base level",
-         "8-bit DSDT")
+#: The budget's steps 1 .. NUM_STEPS (shaders/embm/offset_mode.glsl says what each
+#: switches on; report/cases.py's EMBM_SOURCES names them).
+NUM_STEPS = 5
 
 
 def offset_fragment_source(fp64: bool) -> str:
@@ -53,7 +53,7 @@ def offset_fragment_source(fp64: bool) -> str:
 
 
 class OffsetMode(Technique):
-    """``reference`` with ``reference_mode="offset"``: step 0 of :data:`STEPS`."""
+    """``reference`` with ``reference_mode="offset"``: step 0 (no approximation)."""
 
     name = "reference"
     step = 0
@@ -136,8 +136,8 @@ class OffsetStep(OffsetMode):
 #: The budget's step techniques by name (bumpdemo.report.stages installs them).
 STEP_TECHNIQUES: dict[str, Callable[[moderngl.Context, SceneResources], Technique]] = {
     f"step:embm-{k}": (lambda ctx, res, k=k: OffsetStep(ctx, res, f"step:embm-{k}", k))
-    for k in range(1, len(STEPS) + 1)
+    for k in range(1, NUM_STEPS + 1)
 }
 
-__all__ = ["STEPS", "STEP_TECHNIQUES", "OffsetMode", "OffsetStep",
+__all__ = ["NUM_STEPS", "STEP_TECHNIQUES", "OffsetMode", "OffsetStep",
            "offset_fragment_source"]
