@@ -41,6 +41,7 @@ SCENES = {
     "no-mipmaps": Scene(mipmaps="none", bump_scale=7.5),
     "geforce256-bare": Scene(profile="geforce256", cube_map=False, specular=False),
     "multitexture": Scene(emboss_path="multitexture", emboss_strength=0.02),
+    "embm-luminance": Scene(embm_form="luminance", bump_scale=2.0),
 }
 
 
@@ -226,7 +227,31 @@ def measure_emboss(r, scene: Scene, record: Record, tech: Any, shown: dict[str, 
 #: carries nor the normal map (those are measured for every technique, by
 #: :func:`measure_uniforms` and :func:`measure_normal_map`): technique → function
 #: returning {field: the value the frame was drawn with}.
-MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss}
+def measure_embm(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                 ) -> dict[str, Any]:
+    """The form whose program (OFFSET_TEXTURE_2D or _SCALE) drew the frame, and the bump
+    scale whose offset matrix it received."""
+    from bumpdemo.techniques.embm.setup import offset_dsdt, offset_matrix
+
+    programs = {id(p) for p, _ in record.uniforms}
+    (a1, a2), (a3, a4) = offset_matrix(scene, offset_dsdt(r.resources.height(scene)).slope)
+    (matrix,) = {tuple(np.ravel(v)) for v in record.values("u_offset_matrix")}
+    same = np.allclose(matrix, (a1, a2, a3, a4), rtol=1e-6, atol=0.0)
+    return {"embm_form": next(f for f, p in tech._programs_by_form.items()
+                              if id(p) in programs),
+            "bump_scale": scene.bump_scale if same else None}
+
+
+def measure_reference(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                      ) -> dict[str, Any]:
+    """The mode whose program drew the frame: the exact formula's or a mode's."""
+    programs = {id(p) for p, _ in record.uniforms}
+    modes = [m for m, t in tech.modes.items() if id(t.prog) in programs]
+    return {"reference_mode": modes[0] if modes else "exact"}
+
+
+MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss, "embm": measure_embm,
+            "reference": measure_reference}
 
 
 def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:

@@ -248,20 +248,20 @@ register_technique(TechniqueInfo(
     needs=_SHININESS_NEEDS, key=5,
     plot_color="#CC79A7", goldens={"perpixel": {}, "perpixel_rivets": {"heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
-    "embm", "offset (environment-mapped) bump mapping: DSDT offsets a sphere-map lookup",
-    "bumpdemo.techniques.embm.technique:Embm", switches=("embm_form", "bump_scale"),
-    plot_color="#E69F00", exact={"reference_mode": "offset"},
-    goldens={"embm": {}, "embm_luminance": {"embm_form": "luminance"}}))
-register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
     "bumpdemo.techniques.reference.technique:Reference",
-    switches=(*_EXACT, "reference_mode", "embm_form"),
+    switches=(*_EXACT, "reference_mode"),
     needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
              "reference_offset": {"reference_mode": "offset"},
              "reference_offset_luminance": {"reference_mode": "offset",
                                             "embm_form": "luminance"}}))
+register_technique(TechniqueInfo(
+    "embm", "offset (environment-mapped) bump mapping: DSDT offsets a sphere-map lookup",
+    "bumpdemo.techniques.embm.technique:Embm", switches=("embm_form", "bump_scale"),
+    plot_color="#E69F00", exact={"reference_mode": "offset"},
+    goldens={"embm": {}, "embm_luminance": {"embm_form": "luminance"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
 #: unless told otherwise.
