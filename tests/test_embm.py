@@ -137,3 +137,20 @@ def test_no_pixel_is_darker_than_the_environment(renderer, name):
     assert covered.any()
     darkest = np.floor(GROUND_FAR.max() * 255) - 1
     assert image[covered].max(axis=-1).min() >= darkest
+
+
+@pytest.mark.parametrize(("form", "name"), [("offset", "embm.ts"),
+                                            ("luminance", "embm_luminance.ts")])
+def test_shipped_scripts_are_the_default_scenes_setup(form, name):
+    from dataclasses import replace
+
+    from bumpdemo.combiners.rc_printer import rc_source
+    from bumpdemo.maps.assets import asset_path
+    from bumpdemo.readers import parse_rc, parse_ts
+
+    pipeline = embm_pipeline(Scene(embm_form=form), cached.heightfield_of("bricks"))
+    folder = asset_path("combiners")
+    read = parse_ts((folder / name).read_text()).state
+    assert replace(read, enabled=True) == pipeline.texture_shaders
+    assert (folder / "embm.rc").read_text() == rc_source(pipeline.combiners)
+    assert parse_rc((folder / "embm.rc").read_text()) == pipeline.combiners
