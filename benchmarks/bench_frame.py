@@ -113,6 +113,9 @@ def measure(frames: int, size: tuple[int, int]) -> tuple[dict[str, float], str]:
             (THREE_PASS_FLOOR, "floor:3x one-texture", scene),
             ("emboss three-pass", "emboss", scene),
             ("emboss multitexture", "emboss", scene.replace(emboss_path="multitexture")),
+            ("embm offset", "embm", scene),
+            ("embm luminance", "embm", scene.replace(embm_form="luminance")),
+            ("reference offset mode", "reference", scene.replace(reference_mode="offset")),
         ]
         return time_frames(r, rows, size, frames), str(r.ctx.info["GL_RENDERER"])
 
@@ -140,6 +143,8 @@ def main() -> None:
           "(target <= 1.2)")
     print(f"  emboss multitexture / floor    {times['emboss multitexture'] / floor3:5.2f}   "
           "(target <= 0.9)")
+    for label in ("embm offset", "embm luminance"):
+        print(f"  {label + ' / dot3':<30} {times[label] / dot3:5.2f}")
 
 
 if __name__ == "__main__":
