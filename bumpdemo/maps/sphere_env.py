@@ -8,6 +8,8 @@ shaders/embm/environment.glsl evaluates the same function. No GL here.
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 
 #: Sphere-map texels per side (power of two, as a GeForce3 needs).
@@ -66,10 +68,12 @@ def sphere_texgen(position_eye: np.ndarray, normal_eye: np.ndarray) -> np.ndarra
     return sphere_coords(r)
 
 
+@cache
 def sphere_directions(size: int) -> np.ndarray:
     """Eye-space (size, size, 3) reflections at the texel centres (row j = t): the mirror
     ball's normal n = (x, y, √(1 − x² − y²)) reflects (0, 0, −1) to (2zx, 2zy, 2z² − 1).
-    Outside the ball the texel takes the rim's direction (0, 0, −1), as a clamped map."""
+    Outside the ball the texel takes the rim's direction (0, 0, −1), as a clamped map.
+    Kept per size (read-only): every view's sphere map starts from it."""
     c = (np.arange(size, dtype=np.float64) + 0.5) / size * 2.0 - 1.0
     x, y = np.meshgrid(c, c)
     rr = x * x + y * y
@@ -77,7 +81,9 @@ def sphere_directions(size: int) -> np.ndarray:
     z = np.sqrt(np.clip(1.0 - rr, 0.0, 1.0))
     r = np.stack([2.0 * z * x, 2.0 * z * y, 2.0 * z * z - 1.0], axis=-1)
     r[~inside] = (0.0, 0.0, -1.0)
-    return r / np.linalg.norm(r, axis=-1, keepdims=True)
+    r /= np.linalg.norm(r, axis=-1, keepdims=True)
+    r.flags.writeable = False  # kept for every later call
+    return r
 
 
 def sphere_map(eye_to_world: np.ndarray, light_dir: np.ndarray, light_color: np.ndarray,
