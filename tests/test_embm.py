@@ -154,3 +154,16 @@ def test_shipped_scripts_are_the_default_scenes_setup(form, name):
     assert replace(read, enabled=True) == pipeline.texture_shaders
     assert (folder / "embm.rc").read_text() == rc_source(pipeline.combiners)
     assert parse_rc((folder / "embm.rc").read_text()) == pipeline.combiners
+
+
+def test_heat_maps_measure_embm_against_its_mirror(renderer):
+    from bumpdemo.cli.sheet import diff_tiles
+    from bumpdemo.compare import measure_edges
+
+    size = (64, 64)
+    (tile,) = [t for t in diff_tiles(renderer, Scene(), "reference", size) if t.name == "embm"]
+    exact = renderer.render(OFFSET, "reference", size)
+    covered = renderer.target.read_coverage()
+    image = renderer.render(Scene(), "embm", size)
+    split = measure_edges(exact, image, covered, renderer.target.read_coverage())
+    assert tile.rmse == pytest.approx(split.all.rmse)

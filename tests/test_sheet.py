@@ -11,7 +11,7 @@ import pytest
 
 from bumpdemo import Scene
 from bumpdemo.cli.sheet import compose_sheet, diff_tiles, sheet_tiles
-from bumpdemo.techniques import TECHNIQUES
+from bumpdemo.techniques import TECHNIQUES, exact_scene
 
 
 def test_sheet_tiles_measure_rmse_against_the_reference(renderer):
@@ -25,9 +25,12 @@ def test_sheet_tiles_measure_rmse_against_the_reference(renderer):
         if tile.name == "reference":
             assert tile.rmse is None
             continue
+        # Each against its own exact counterpart (embm: the reference's offset mode).
+        truth = renderer.render(exact_scene(Scene(), tile.name), "reference",
+                                size).astype(float)
         # Independent coverage: pixels that differ from the cleared background.
-        covered = (tile.image != background).any(-1) | (reference != background).any(-1)
-        diff = reference[covered] - tile.image.astype(float)[covered]
+        covered = (tile.image != background).any(-1) | (truth != background).any(-1)
+        diff = truth[covered] - tile.image.astype(float)[covered]
         oracle = np.sqrt(np.mean(diff**2))
         assert abs(tile.rmse - oracle) <= 0.03 * oracle + 0.05, (tile.name, tile.rmse, oracle)
     assert by_name["dot3"].rmse < by_name["emboss"].rmse < by_name["wireframe"].rmse

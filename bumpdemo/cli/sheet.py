@@ -29,7 +29,7 @@ from ..maps.fonts import load_font
 from ..maps.images import MAX_PIXELS
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import REFERENCE, effective_settings, technique_names
+from ..techniques import REFERENCE, effective_settings, exact_scene, technique_names
 
 SHEET_FILL = (18, 20, 24)  # the sheet's paper between the frames
 #: Captions break between settings (" · ") first, else between words.
@@ -72,7 +72,11 @@ def sheet_tiles(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> list
     for name, image in frames.items():
         error = None
         if reference is not None and name != REFERENCE:
-            error = rmse(reference, image, covers[name] | covers[REFERENCE])
+            truth, covered = reference, covers[REFERENCE]
+            if exact_scene(scene, name) is not scene:  # its own exact counterpart
+                truth, covered = frame_and_coverage(renderer, exact_scene(scene, name),
+                                                    REFERENCE, size)
+            error = rmse(truth, image, covers[name] | covered)
         tiles.append(Tile(name, image, settings_text(scene, name), error))
     return tiles
 
@@ -216,7 +220,8 @@ def render_diff(renderer: Renderer, scene: Scene, name: str, base: str,
                 size: tuple[int, int]) -> np.ndarray:
     """The heat map of ``name`` against ``base`` over the torus' pixels (where either
     frame drew geometry), with its colour bar and the statistics under it."""
-    expected, covered = frame_and_coverage(renderer, scene, base, size)
+    truth = exact_scene(scene, name) if base == REFERENCE else scene
+    expected, covered = frame_and_coverage(renderer, truth, base, size)
     actual, drawn = frame_and_coverage(renderer, scene, name, size)
     caption = diff_line(name, base, measure_edges(expected, actual, covered, drawn))
     return heat_map_figure(expected, actual, covered | drawn, caption=caption)
@@ -233,11 +238,15 @@ def diff_legend(base: str) -> str:
 def diff_tiles(renderer: Renderer, scene: Scene, base: str, size: tuple[int, int]
                ) -> list[Tile]:
     """The heat map of every other technique against ``base``, with its figures."""
-    expected, covered = frame_and_coverage(renderer, scene, base, size)
+    base_frame = frame_and_coverage(renderer, scene, base, size)
     tiles = []
     for name in technique_names(where="in_sheet"):
         if name == base:
             continue
+        expected, covered = base_frame
+        if base == REFERENCE and exact_scene(scene, name) is not scene:  # its own
+            expected, covered = frame_and_coverage(renderer, exact_scene(scene, name),
+                                                   base, size)
         actual, drawn = frame_and_coverage(renderer, scene, name, size)
         split = measure_edges(expected, actual, covered, drawn)
         tiles.append(Tile(name, heat_map(expected, actual, covered | drawn),

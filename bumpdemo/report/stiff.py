@@ -14,7 +14,7 @@ import numpy as np
 
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import technique_info, technique_names
+from ..techniques import exact_scene, technique_names
 from .measure import error_stats
 from .stiff_cases import CASES, SPECKLE_LEVELS, StiffCase
 
@@ -138,11 +138,10 @@ def measure_case(renderer: Renderer, case: StiffCase,
     try:
         for name in names:
             # Each technique against its exact counterpart (TechniqueInfo.exact).
-            changes = technique_info(name).exact if name != "reference" else {}
-            key = repr(sorted(changes.items()))
+            truth = case.scene if name == "reference" else exact_scene(case.scene, name)
+            key = repr(truth)
             if key not in counterparts:
-                counterparts[key] = (renderer.render(case.scene.replace(**changes),
-                                                     "reference", case.size),
+                counterparts[key] = (renderer.render(truth, "reference", case.size),
                                      renderer.target.read_coverage())
             exact, exact_covered = counterparts[key]
             if name == "reference":

@@ -195,6 +195,13 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
     return tuple(settings)
 
 
+def exact_scene(scene: Scene, technique: str) -> Scene:
+    """The scene under which ``reference`` draws ``technique``'s exact counterpart
+    (:attr:`TechniqueInfo.exact`; ``scene`` itself for the exact formula's techniques)."""
+    changes = technique_info(technique).exact
+    return scene.replace(**changes) if changes else scene
+
+
 def readers(field_name: str) -> tuple[str, ...]:
     """The techniques whose switches include ``field_name``, in registry order (none:
     a field of the scene every technique draws, such as the torus and the light)."""
@@ -268,5 +275,5 @@ register_technique(TechniqueInfo(
 REFERENCE = "reference"
 
 __all__ = ["REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo", "check_technique",
-           "effective_settings", "readers", "register_technique", "registry",
+           "effective_settings", "exact_scene", "readers", "register_technique", "registry",
            "technique_class", "technique_info", "technique_names", "unregister_technique"]

@@ -19,6 +19,7 @@ from ..gl.programs import load_program
 from ..gl.target import OffscreenTarget
 from ..rendering import Renderer
 from ..scene import Scene
+from ..techniques import exact_scene
 from .controls import COMPARE_MODES
 from .hud import FONT_SIZE, TexturedQuad
 
@@ -109,7 +110,7 @@ class DiffView:
         self.pending = False  # the picture changed since the figures were measured
         #: The scene (by identity: Scene values are frozen) and size the reference frame
         #: shows; the ray-cast reference is the dear frame, redrawn only when they change.
-        self._expected_for: tuple[Scene, tuple[int, int]] | None = None
+        self._expected_for: tuple[Scene, tuple[int, int], Scene] | None = None
         #: Read-backs done (tests and the interactive-speed check read it).
         self.measurements = 0
 
@@ -153,9 +154,11 @@ class DiffView:
         assert self.program is not None and self.vao is not None and self.lut is not None
         renderer.draw(scene, technique, self.actual.ensure(size), size)
         fresh = self._expected_for
-        if fresh is None or fresh[0] is not scene or fresh[1] != size:  # else: still valid
-            renderer.draw(scene, REFERENCE, self.expected.ensure(size), size)
-            self._expected_for = (scene, size)
+        truth = exact_scene(scene, technique)  # the technique's exact counterpart
+        if fresh is None or fresh[0] is not scene or fresh[1] != size \
+                or fresh[2] != truth:  # else: still valid
+            renderer.draw(truth, REFERENCE, self.expected.ensure(size), size)
+            self._expected_for = (scene, size, truth)
         fbo = self.composed.ensure(size)
         fbo.use()
         ctx = self.ctx
