@@ -32,10 +32,18 @@ ImageSource = str | Path | np.ndarray
 #: The emboss technique's two ways to draw: three blended passes, or passes 1 + 2 in one
 #: on two texture units.
 EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
+#: What the ``reference`` technique draws: the exact formula (today's ground truth), or
+#: the exact counterpart of a technique of issue 35 (techniques/reference/<mode>.py).
+REFERENCE_MODES: tuple[str, ...] = (
+    "exact",  # the exact per-pixel formula
+    "mirror",  # the true mirror reflection of the environment (reflect)
+    "offset",  # embm's: the mirror reflection of its environment, exact (no 2×2 matrix)
+)
+#: Where ``reflect``'s eye vector comes from: per vertex (texture coordinate q), or one
+#: constant direction (the const-eye variant of DOT_PRODUCT_REFLECT_CUBE_MAP).
+REFLECT_EYES: tuple[str, ...] = ("local", "const")
 #: embm's two forms: OFFSET_TEXTURE_2D on a DSDT map, or _SCALE on DSDT_MAG (luminance).
 EMBM_FORMS: tuple[str, ...] = ("offset", "luminance")
-#: What the reference draws: the exact formula, or embm's exact mirror reflection.
-REFERENCE_MODES: tuple[str, ...] = ("exact", "offset")
 
 
 #: No number in a scene may exceed this in magnitude: the GPU computes in 32-bit float
@@ -133,6 +141,7 @@ class Field:
     choices: tuple[str, ...] = ()
     nonzero: bool = False  # vectors: no component may be 0
     optional: bool = False  # images: None (= "default") allowed
+    folder: bool = False  # images: a folder of images allowed too (an environment)
     shared: bool = False
     viewer_range: tuple[float, float] | None = None
 
@@ -369,10 +378,18 @@ FIELDS: tuple[Field, ...] = (
           **_ANY, viewer_range=(0.0005, 0.05)),
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
+    Field("environment", "image", None, "cube map (folder, cross) or sphere map "
+          "(default: the generated sky)", optional=True, folder=True),
+    Field("reference_mode", "choice", "exact", "what reference draws: the exact formula, "
+          "or a technique's exact counterpart", choices=REFERENCE_MODES),
+    Field("reflect_eye", "choice", "local", "reflect: eye vector per vertex, or constant",
+          choices=REFLECT_EYES),
+    Field("fresnel_base", "number", 0.3, "reflect: reflectance facing the eye (Fresnel F0)",
+          low=0.0, high=1.0, viewer_range=(0.0, 1.0)),
+    Field("reflect_color", "vector", (0.62, 0.52, 0.4), "reflect: diffuse colour (RGB)",
+          size=3, low=0.0, high=1.0),
     Field("embm_form", "choice", "offset", "embm: offset lookup, or luminance-scaled",
           choices=EMBM_FORMS),
-    Field("reference_mode", "choice", "exact", "reference: what it draws exactly",
-          choices=REFERENCE_MODES),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -458,8 +475,12 @@ class Scene:
     profile: str = _D["profile"]
     emboss_strength: float = _D["emboss_strength"]
     emboss_path: str = _D["emboss_path"]
-    embm_form: str = _D["embm_form"]
+    environment: ImageSource | None = _D["environment"]
     reference_mode: str = _D["reference_mode"]
+    reflect_eye: str = _D["reflect_eye"]
+    fresnel_base: float = _D["fresnel_base"]
+    reflect_color: Vec3 = _D["reflect_color"]
+    embm_form: str = _D["embm_form"]
 
     def __post_init__(self) -> None:
         for f in FIELDS:

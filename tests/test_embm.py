@@ -32,8 +32,9 @@ from bumpdemo.gl.ts_cases import Case, compare
 from bumpdemo.gl.ts_harness import Harness
 from bumpdemo.maps import cached
 from bumpdemo.maps.dsdt import dsdt_map
+from bumpdemo.maps.environment import sphere_coords
 from bumpdemo.maps.normalmap import normal_vectors
-from bumpdemo.maps.sphere_env import sphere_coords, sphere_directions
+from bumpdemo.maps.sphere_env import sphere_directions
 from bumpdemo.techniques.embm.setup import embm_pipeline, vertex_texcoords
 from tests.helpers import render_with_depth
 from tests.test_goldens import GOLDEN_DIR
@@ -128,7 +129,7 @@ def test_builds_only_its_own_maps(renderer):
                                   "bump scale 1e30", "camera inside the tube", "scale 1e5",
                                   "checkerboard of 2-texel squares"])
 def test_no_pixel_is_darker_than_the_environment(renderer, name):
-    from bumpdemo.maps.sphere_env import GROUND_FAR
+    from bumpdemo.maps.environment import GROUND_FAR
     from bumpdemo.report.stiff_cases import CASES_BY_NAME
 
     case = CASES_BY_NAME[name]

@@ -21,12 +21,14 @@ SIZE = (64, 64)
 #: is more than this many 8-bit levels below the second-darkest of theirs: a dark dot of
 #: one or two pixels, not a line (docs/limits.md, "The stiff cases").
 SPECKLE_LEVELS = 64
-#: Each technique's bound on RMSE (8-bit levels) against the exact ``reference`` over the
+#: Each technique's bound on RMSE (8-bit levels) against its exact counterpart over the
 #: pixels either covers, silhouette included; None: not compared (wireframe draws lines,
 #: reference is the exact answer). Measured worst over the cases: docs/limits.md.
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
-    "perpixel": 8.0, "reference": None, "embm": 66.0,
+    "perpixel": 8.0, "reference": None,
+    "reflect": 12.0,  # against the mirror
+    "embm": 66.0,  # against its offset mode
 })
 #: Speckles a technique may draw in every case, as a fraction of the frame's pixels
 #: (above it a case's own ``speckles``). embm reads its DSDT at the base level, so at
@@ -60,12 +62,42 @@ class StiffCase:
 
     def rmse_bound(self, technique: str) -> float | None:
         """The RMSE ``technique`` must stay within here (None: not compared)."""
-        return self.bounds.get(technique, RMSE_BOUND.get(technique))
+        own = CASE_BOUNDS.get(technique, {})
+        return self.bounds.get(technique, own.get(self.name, RMSE_BOUND.get(technique)))
 
     def speckle_bound(self, technique: str) -> int:
         """How many speckles ``technique`` may draw here."""
         share = SPECKLE_FRACTION.get(technique, 0.0) * self.size[0] * self.size[1]
-        return self.speckles.get(technique, int(np.ceil(share)))
+        return self.speckles.get(technique, CASE_SPECKLES.get(technique, {}).get(
+            self.name, int(np.ceil(share))))
+
+
+#: The issue-35 techniques' bounds where a case's differ from RMSE_BOUND, by technique
+#: and case name, measured against their counterparts (docs/limits.md says why).
+CASE_BOUNDS: Mapping[str, Mapping[str, float]] = MappingProxyType({
+    # reflect: the thin tube and coarse mesh are far from the exact torus; huge bump
+    # scales and cancelling normals are the 8-bit normal map's; a light above white is
+    # clamped in the combiners' constants; the 1024 frame minifies the cube at level 0.
+    "reflect": {"thinnest tube allowed, r = 1e-9 R": 72.0, "3 × 3 mesh": 80.0,
+                "bump scale 1e6": 64.0, "bump scale 1e30": 64.0,
+                "checkerboard of 2-texel squares": 32.0,
+                "normals that cancel in a mip level": 64.0,
+                "light brighter than white": 24.0, "1024 × 1024 frame": 20.0},
+    # embm: its offset is linear in the slope and clamps at the sphere map's rim where
+    # the exact mirror tilts with the normal (huge bump scales, the checkerboard,
+    # cancelling normals); one 2×2 matrix for a frame whose every pixel sees the tube at
+    # another angle (camera at the surface, the coarse mesh); the light's glow below
+    # the torus, seen through the steepest offsets (light behind the surface).
+    "embm": {"3 × 3 mesh": 110.0, "camera 1e-3 from the surface": 90.0,
+             "light behind the surface": 75.0, "bump scale 1e6": 85.0,
+             "bump scale 1e30": 85.0, "checkerboard of 2-texel squares": 82.0,
+             "normals that cancel in a mip level": 92.0},
+})
+#: Speckles allowed where a case's differ from none, by technique and case name: single
+#: pixels where a bump tilts the reflection onto the dark ground (the mirror has them too).
+CASE_SPECKLES: Mapping[str, Mapping[str, int]] = MappingProxyType({
+    "reflect": {"inside the spindle's lemon": 1, "3 × 3 mesh": 1, "1024 × 1024 frame": 1},
+})
 
 
 #: The cases' own light, fixed so that a new default look does not move their bounds
@@ -120,8 +152,6 @@ _NO_BUMP_SCALE = ("textured has no bumps and emboss ignores bump_scale: the exac
 _TOO_SMALL = ("textured has no bumps, and emboss cannot follow bumps smaller than its "
               "shift: noise and double edges (docs/limits.md, Emboss)")
 _NOT_BUMPED = {"textured": None, "emboss": None}
-_EMBM_LINEAR = ("embm's offset is linear in the slope and bounded by the sphere map's "
-                "edge, the exact mirror tilts with the normal (docs/techniques.md, embm)")
 
 CASES: tuple[StiffCase, ...] = (
     # ---- degenerate tori
@@ -154,8 +184,7 @@ CASES: tuple[StiffCase, ...] = (
               "and mesh agree down to r = 1e-7 R, seen the same way."),
     StiffCase("3 × 3 mesh", "torus", BASE.replace(rings=3, sides=3),
               "triangles spanning 120° of the tube", bounds={
-                  "textured": 80.0, "dot3": 80.0, "emboss": 80.0, "perpixel": 80.0,
-                  "embm": 110.0},
+                  "textured": 80.0, "dot3": 80.0, "emboss": 80.0, "perpixel": 80.0},
               why=_COARSE),
     StiffCase("scale 1e-5", "torus", scaled(BASE, 1e-5),
               "radii, camera and light 1e-5: near the float32 rounding of small numbers"),
@@ -174,9 +203,7 @@ CASES: tuple[StiffCase, ...] = (
               "far/near of 1e8, the view narrowed to keep the torus' size"),
     StiffCase("camera 1e-3 from the surface", "view",
               Scene(model_rotation=SIDE, camera_distance=1.4 + 1e-3),
-              "the near plane 5e-4 from the surface", bounds={"embm": 90.0},
-              why="embm: one 2×2 matrix for a frame whose every pixel sees the tube at "
-                  "another angle"),
+              "the near plane 5e-4 from the surface"),
     StiffCase("camera inside the tube", "view",
               Scene(model_rotation=(0.0, -90.0, 0.0), camera_distance=1.0),
               "the near wall is culled: the far side of the torus shows"),
@@ -196,9 +223,7 @@ CASES: tuple[StiffCase, ...] = (
     StiffCase("light inside the tube", "light", FLAT.replace(light=(1.0, 0.0, 0.0)),
               "the light on the tube's centre circle: every point lit from behind"),
     StiffCase("light behind the surface", "light", FLAT.replace(light=(0.0, 0.0, -100.0)),
-              "every lit point self-shadowed: only ambient may show", bounds={"embm": 75.0},
-              why="embm: the light's glow below the torus, where the mirror sees it through "
-                  "the steepest offsets"),
+              "every lit point self-shadowed: only ambient may show"),
     StiffCase("grazing light", "light",
               FLAT.replace(camera_elevation=60.0, light=(100.0, 0.0, 0.5)),
               "the light 0.3° above the torus' plane"),
@@ -214,21 +239,20 @@ CASES: tuple[StiffCase, ...] = (
               "a flat normal map", bounds={"emboss": None},
               why="emboss ignores bump_scale: its relief stays (docs/limits.md, Emboss)"),
     StiffCase("bump scale 1e6", "bumps", BASE.replace(bump_scale=1e6),
-              "every sloped normal lies in the surface", bounds={**_NOT_BUMPED, "embm": 85.0},
-              why=f"{_NO_BUMP_SCALE}; {_EMBM_LINEAR}"),
+              "every sloped normal lies in the surface", bounds=_NOT_BUMPED,
+              why=_NO_BUMP_SCALE),
     StiffCase("bump scale 1e30", "bumps", BASE.replace(bump_scale=1e30),
-              "slope² overflows float32 unless clamped", bounds={**_NOT_BUMPED, "embm": 85.0},
-              why=f"{_NO_BUMP_SCALE}; {_EMBM_LINEAR}"),
+              "slope² overflows float32 unless clamped", bounds=_NOT_BUMPED,
+              why=_NO_BUMP_SCALE),
     StiffCase("checkerboard of 2-texel squares", "bumps",
               BASE.replace(heightfield=checkerboard(64, 2)),
-              "maximal slopes: 63° tilts flipping every two texels",
-              bounds={**_NOT_BUMPED, "embm": 82.0},
-              speckles={"emboss": 4}, why=f"{_TOO_SMALL}; {_EMBM_LINEAR}"),
+              "maximal slopes: 63° tilts flipping every two texels", bounds=_NOT_BUMPED,
+              speckles={"emboss": 4}, why=_TOO_SMALL),
     StiffCase("normals that cancel in a mip level", "bumps",
               BASE.replace(heightfield=stripes_that_cancel(), bump_scale=1e6,
                            camera_distance=12.0),
               "pairs of opposite normals: mip level 1 averages them to zero length",
-              bounds={**_NOT_BUMPED, "embm": 92.0}, why=f"{_NO_BUMP_SCALE}; {_EMBM_LINEAR}"),
+              bounds=_NOT_BUMPED, why=_NO_BUMP_SCALE),
     StiffCase("checkerboard of 1-texel squares", "bumps",
               BASE.replace(heightfield=checkerboard(64, 1)),
               "the Nyquist pattern: central differences see no slope",

@@ -261,9 +261,19 @@ register_technique(TechniqueInfo(
     needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
+             "reference_mirror": {"reference_mode": "mirror"},
              "reference_offset": {"reference_mode": "offset"},
              "reference_offset_luminance": {"reference_mode": "offset",
                                             "embm_form": "luminance"}}))
+
+register_technique(TechniqueInfo(
+    "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
+    "bumpdemo.techniques.reflect.technique:Reflect",
+    switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
+              "reflect_color"),
+    plot_color="#56B4E9", exact={"reference_mode": "mirror"},
+    goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
+                                                  "heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
     "embm", "offset (environment-mapped) bump mapping: DSDT offsets a sphere-map lookup",
     "bumpdemo.techniques.embm.technique:Embm", switches=("embm_form", "bump_scale"),

@@ -6,13 +6,17 @@ OFFSET_TEXTURE_2D(_SCALE) on the sphere map, the combiners pass TEXTURE1 on). No
 
 from __future__ import annotations
 
+from collections.abc import Hashable
+from pathlib import Path
+
 import numpy as np
 
 from ...combiners import GEFORCE3, CombinerConfig, CombinerSetup
 from ...combiners.registers import TEXTURE1, UNSIGNED_INVERT, ZERO, D, G
 from ...maps import cached
 from ...maps.dsdt import DsdtMap, dsdt_map, magnitude_map, quantize_signed8, quantize_unsigned8
-from ...maps.sphere_env import SPHERE_SIZE, light_direction, sphere_map, sphere_texgen
+from ...maps.environment import read_environment, sample, sky, sun_direction
+from ...maps.sphere_env import SPHERE_SIZE, EnvironmentFunction, sphere_map, sphere_texgen
 from ...scene import Scene
 from ...texture_shaders.formats import InternalFormat
 from ...texture_shaders.pipeline import Pipeline
@@ -86,13 +90,33 @@ def eye_to_world(scene: Scene) -> np.ndarray:
     return scene.view_matrix()[:3, :3].T
 
 
+def environment_key(scene: Scene) -> Hashable:
+    """What the scene's environment's texels depend on: the generated sky's sun and
+    light colour, or the given array's content, or the file (path, size, time)."""
+    source = scene.environment
+    if source is None:
+        return ("sky", tuple(sun_direction(scene.light)), tuple(scene.light_color))
+    if isinstance(source, np.ndarray):
+        return ("array", cached.array_digest(source))
+    return ("file", str(source), cached.file_state(Path(source)))
+
+
+def environment_function(scene: Scene) -> EnvironmentFunction:
+    """The scene's environment along world directions: the generated sky, or the given
+    cube or sphere map (bilinear, maps/environment.py's ``sample``)."""
+    if scene.environment is None:
+        sun, color = sun_direction(scene.light), np.asarray(scene.light_color, np.float64)
+        return lambda d: sky(d, sun, color)
+    found = read_environment(scene.environment)
+    return lambda d: sample(found, d)
+
+
 def sphere_rgb(scene: Scene, size: int = SPHERE_SIZE) -> np.ndarray:
     """The scene's environment as a sphere map for its camera, float RGB (memo)."""
     key = ("embm-sphere", size, eye_to_world(scene).round(12).tobytes(),
-           tuple(scene.light), tuple(scene.light_color))
-    return cached.memoised(key, lambda: [sphere_map(
-        eye_to_world(scene), light_direction(scene.light), np.asarray(scene.light_color),
-        size)])[0]
+           environment_key(scene))
+    return cached.memoised(key, lambda: [np.clip(sphere_map(
+        eye_to_world(scene), environment_function(scene), size), 0.0, 1.0)])[0]
 
 
 def sphere_texture(scene: Scene, size: int = SPHERE_SIZE) -> Texture:

@@ -26,6 +26,7 @@ from ..base import Frame, Technique, frame_uniforms, set_uniforms
 from .setup import (
     dsdt_texture,
     embm_pipeline,
+    environment_key,
     eye_to_world,
     offset_dsdt,
     offset_matrix,
@@ -80,7 +81,7 @@ class Embm(Technique):
                                         scene.bump_scale if scene.embm_form == "luminance"
                                         else None), lambda: dsdt_texture(scene, height)),
                     self._held("sphere", (eye_to_world(scene).round(12).tobytes(),
-                                          scene.light, scene.light_color),
+                                          environment_key(scene)),
                                lambda: sphere_texture(scene)))
         values: dict[str, object] = {}
         for location, sampler in enumerate(sampler_layout(self._layouts[scene.embm_form])):

@@ -1,136 +1,112 @@
-"""The reference's ``offset`` mode: embm's exact counterpart, and the budget's steps.
+"""``reference_mode=offset``: embm's exact counterpart, and its budget's steps.
 
-The ray-cast torus of :mod:`.technique`, another shading at the hit
-(``shaders/embm/offset_mode.glsl``): the environment along the true mirror reflection
-of the eye ray off the bumped surface (float normal, exact level of detail), as an
-exact function of direction. :class:`OffsetStep` makes embm's approximations one by one.
+The environment (the generated sky or the given map, as ``mirror`` reads it) along the
+true mirror reflection of the eye ray off the bumped surface: no sphere map, no 2×2
+matrix, no 8-bit DSDT (shaders/embm/offset_mode.glsl). :class:`OffsetStep` draws it
+with embm's approximations switched on up to one step (the report's error budget).
 """
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable, Hashable
+from typing import Any
 
 import moderngl
 import numpy as np
 
-from ...gl.programs import build_source, preprocess
 from ...gl.scene_cache import SceneResources
 from ...gl.ts_textures import TextureUploads
 from ...maps import cached
-from ...maps.sphere_env import light_direction
-from ..base import Frame, Technique, frame_uniforms, set_uniforms
+from ...maps.environment import sun_direction
+from ...texture_shaders.texture import Texture
+from ..base import Frame, Technique
 from ..embm.setup import (
     LUMINANCE_BIAS,
     LUMINANCE_SCALE,
     dsdt_texture,
+    environment_key,
     eye_to_world,
     offset_dsdt,
     offset_matrix,
     sphere_texture,
 )
-from .technique import FP64_EXTENSION, ray_uniforms
+from ..reflect.environment_gl import environment_cube
+from .mode import RayCaster, ReferenceMode
+from .technique import Reference
 
-_SHADE = re.compile(r"frag_color = vec4\(shade_exact\(.*?\), 1\.0\);", re.S)
-_CALL = "frag_color = vec4(offset_shade(T, B, N, dn, st, filtered), 1.0);"
 #: The budget's steps 1 .. NUM_STEPS (shaders/embm/offset_mode.glsl says what each
 #: switches on; report/cases.py's EMBM_SOURCES names them).
 NUM_STEPS = 5
 
 
-def offset_fragment_source(fp64: bool) -> str:
-    """reference.frag with the offset mode's functions before ``main`` and its call in
-    place of the exact formula."""
-    source, _ = build_source("reference/reference.frag",
-                             {"REFERENCE_FP64": True if fp64 else None})
-    snippet = "\n".join(line for name in ("embm/environment.glsl", "embm/offset_mode.glsl")
-                        for line in preprocess(name)[0].splitlines()
-                        if not line.startswith("#line"))
-    if source.count("void main() {") != 1 or len(_SHADE.findall(source)) != 1:
-        raise RuntimeError("reference.frag changed: the offset mode cannot find its hooks")
-    source = source.replace("void main() {", f"{snippet}\nvoid main() {{")
-    return _SHADE.sub(_CALL, source)
+class Offset(ReferenceMode):
+    """Float normal map at unit 0, the float environment cube at 4; from step 1 the
+    sphere map at 2, from step 5 the DSDT map at 3 (embm's own textures)."""
 
+    define = "OFFSET"
 
-class OffsetMode(Technique):
-    """``reference`` with ``reference_mode="offset"``: step 0 (no approximation)."""
+    def __init__(self, reference: RayCaster, step: int = 0) -> None:
+        super().__init__(reference)
+        self.step = step
+        self.uploads = TextureUploads(self.ctx)
+        self._held: dict[str, tuple[Hashable, Texture]] = {}
 
-    name = "reference"
-    step = 0
-
-    def __init__(self, ctx: moderngl.Context, resources: SceneResources,
-                 fp64: bool | None = None) -> None:
-        super().__init__(ctx, resources)
-        self.fp64 = FP64_EXTENSION in ctx.extensions if fp64 is None else fp64
-        self.prog = self.program(load_offset_program(ctx, self.fp64))
-        self.proxy = ctx.vertex_array(self.prog, [])
-        self.uploads = TextureUploads(ctx)
-        self._textures: dict[str, tuple[Hashable, object]] = {}
-
-    def _held(self, slot: str, key: Hashable, build: Callable[[], object]) -> object:
-        held = self._textures.get(slot)
+    def _texture(self, slot: str, key: Hashable, build: Callable[[], Texture]) -> Texture:
+        held = self._held.get(slot)
         if held is None or held[0] != key:
-            held = self._textures[slot] = (key, build())
+            held = self._held[slot] = (key, build())
         return held[1]
 
-    def draw(self, frame: Frame) -> None:
+    def values(self, frame: Frame) -> dict[str, Any]:
         scene = frame.scene
-        rays = ray_uniforms(scene, frame.size)
         height = self.resources.height(scene)
         dsdt = offset_dsdt(height)
         self.resources.float_normal_map(scene).use(location=0)
-        self.resources.color_texture(scene).use(location=1)
-        samplers = {"u_normal_map": 0, "u_color_map": 1, "u_sphere": 2, "u_dsdt": 3}
+        environment_cube(self.resources, scene, exact=True).use(location=4)
+        units = {"u_sphere": 0, "u_dsdt": 0}  # unread below their steps
+        used = []
         if self.step >= 1:
-            sphere = self._held("sphere", (eye_to_world(scene).round(12).tobytes(),
-                                           scene.light, scene.light_color),
-                                lambda: sphere_texture(scene))
-            self.uploads.get(sphere).use(location=2)  # type: ignore[arg-type]
+            used.append(self._texture("sphere", (eye_to_world(scene).round(12).tobytes(),
+                                                 environment_key(scene)),
+                                      lambda: sphere_texture(scene)))
+            self.uploads.get(used[-1]).use(location=2)
+            units["u_sphere"] = 2
         if self.step >= 5:
             key = (cached.array_digest(height), scene.embm_form, scene.bump_scale)
-            table = self._held("dsdt", key, lambda: dsdt_texture(scene, height))
-            self.uploads.get(table).use(location=3)  # type: ignore[arg-type]
+            used.append(self._texture("dsdt", key, lambda: dsdt_texture(scene, height)))
+            self.uploads.get(used[-1]).use(location=3)
+            units["u_dsdt"] = 3
+        self.uploads.keep_only(used)
         (a1, a2), (a3, a4) = offset_matrix(scene, dsdt.slope)
-        set_uniforms(self.prog, **frame_uniforms(frame),
-                     u_R=rays.R, u_r=rays.r, u_eye=rays.eye, u_forward=rays.forward,
-                     u_right=rays.right, u_up=rays.up, u_light=rays.light,
-                     u_bounds=np.asarray(rays.bounds), u_center=rays.center,
-                     u_clip=rays.clip, u_depth=rays.depth,
-                     u_repeat=tuple(float(x) for x in scene.texture_repeat),
-                     u_model_to_world=scene.model_matrix()[:3, :3],
-                     u_model_to_eye=scene.modelview_matrix()[:3, :3],
-                     u_env_light_dir=tuple(light_direction(scene.light)),
-                     u_env_light_color=tuple(float(c) for c in scene.light_color),
-                     u_offset_step=self.step, u_luminance=scene.embm_form == "luminance",
-                     u_lum_scale=LUMINANCE_SCALE, u_lum_bias=LUMINANCE_BIAS,
-                     u_offset_matrix=(a1, a2, a3, a4),
-                     u_tilt_gain=float(scene.bump_scale) * dsdt.slope, **samplers)
-        self.ctx.enable(moderngl.DEPTH_TEST)
-        self.proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
+        return {"u_normal_map": 0, "u_environment": 4, "u_sky": scene.environment is None,
+                "u_model_to_world": np.asarray(scene.model_matrix())[:3, :3],
+                "u_model_to_eye": scene.modelview_matrix()[:3, :3],
+                "u_sun": sun_direction(scene.light), "u_offset_step": self.step,
+                "u_luminance": scene.embm_form == "luminance",
+                "u_lum_scale": LUMINANCE_SCALE, "u_lum_bias": LUMINANCE_BIAS,
+                "u_offset_matrix": (a1, a2, a3, a4),
+                "u_tilt_gain": float(scene.bump_scale) * dsdt.slope, **units}
 
     def release(self) -> None:
-        self.proxy.release()
         self.uploads.release()
         super().release()
 
 
-def load_offset_program(ctx: moderngl.Context, fp64: bool) -> moderngl.Program:
-    """The offset mode's program (the reference's vertex shader)."""
-    vertex, _ = build_source("reference/reference.vert",
-                             {"REFERENCE_FP64": True if fp64 else None})
-    program = ctx.program(vertex_shader=vertex, fragment_shader=offset_fragment_source(fp64))
-    program.extra = {"label": "reference/reference.vert + offset mode"}
-    return program
-
-
-class OffsetStep(OffsetMode):
+class OffsetStep(Reference):
     """One budget step: the offset mode with embm's approximations up to ``step``."""
 
     def __init__(self, ctx: moderngl.Context, resources: SceneResources, name: str,
                  step: int) -> None:
-        self.step = step
         super().__init__(ctx, resources)
-        self.name = name  # type: ignore[misc]
+        self.name = name  # type: ignore[misc]  # instances of one class, several names
+        self.offset = Offset(self, step)
+
+    def draw(self, frame: Frame) -> None:
+        self.offset.draw(frame)
+
+    def release(self) -> None:
+        self.offset.release()
+        super().release()
 
 
 #: The budget's step techniques by name (bumpdemo.report.stages installs them).
@@ -139,5 +115,4 @@ STEP_TECHNIQUES: dict[str, Callable[[moderngl.Context, SceneResources], Techniqu
     for k in range(1, NUM_STEPS + 1)
 }
 
-__all__ = ["NUM_STEPS", "STEP_TECHNIQUES", "OffsetMode", "OffsetStep",
-           "offset_fragment_source"]
+__all__ = ["NUM_STEPS", "STEP_TECHNIQUES", "Offset", "OffsetStep"]
