@@ -273,9 +273,19 @@ def measure_embm(r, scene: Scene, record: Record, tech: Any, shown: dict[str, An
     (a1, a2), (a3, a4) = offset_matrix(scene, offset_dsdt(r.resources.height(scene)).slope)
     (matrix,) = {tuple(np.ravel(v)) for v in record.values("u_offset_matrix")}
     same = np.allclose(matrix, (a1, a2, a3, a4), rtol=1e-6, atol=0.0)
+    # The sphere map uploaded: the generated sky's, resampled for this camera, or not.
+    from bumpdemo.maps.environment import sky, sun_direction
+    from bumpdemo.maps.sphere_env import sphere_map
+    from bumpdemo.techniques.embm.setup import eye_to_world
+
+    (sphere,) = [t for t, _ in tech.uploads._held.values() if t.name == "sphere-env"]
+    generated = sphere_map(eye_to_world(scene), lambda d: sky(
+        d, sun_direction(scene.light), np.asarray(scene.light_color)))
     return {"embm_form": next(f for f, p in tech._programs_by_form.items()
                               if id(p) in programs),
-            "bump_scale": scene.bump_scale if same else None}
+            "bump_scale": scene.bump_scale if same else None,
+            "environment": None if np.allclose(sphere.levels[0][..., :3],
+                                               np.round(generated * 255) / 255) else "given"}
 
 
 MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss, "reference": measure_reference,

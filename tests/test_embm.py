@@ -7,12 +7,13 @@
   agree within 1/255 on the torus' vertices as fragments (both forms).
 * The offset mode against float64 NumPy (tests/torus_raycaster.shade_offset) on
   interior pixels: mean ≤ 0.5, p99 ≤ 5 levels, at most 1 % of them beyond 8 (measured
-  on llvmpipe at 160²: 0.26 / 4, 0.6 %: reflections sweeping across the horizon band
-  turn float32 differences of the filtered normal into colour; max 68).
+  on llvmpipe at 160²: 0.26 / 4, under 1 %: reflections sweeping across the horizon
+  band turn float32 differences of the filtered normal into colour; max 119).
 * The goldens against their exact counterpart (RMSE over covered pixels, 8-bit levels;
-  measured at 256²: offset 52.4, luminance 45.1): at most 56 and 48. The error is the 2×2
-  matrix's (docs/techniques.md: most of it is the first-order offset and the missing
-  rotation into each pixel's frame, see the report's budget).
+  measured at 256²: offset 49.8, luminance 42.6): at most 56 and 48 — the 2×2 matrix's
+  error (docs/techniques.md: mostly the missing rotation into each pixel's frame and
+  the first-order offset, the report's budget). A given environment replaces the sky
+  in both, within the offset form's bound.
 * Bump scale 0: embm is the unperturbed sphere-map lookup, so it matches step 3 of the
   budget (no tilt) within the mesh's per-vertex texture generation.
 * It builds only its own maps (no normal map, no cube map, no emboss maps).
@@ -168,3 +169,18 @@ def test_heat_maps_measure_embm_against_its_mirror(renderer):
     image = renderer.render(Scene(), "embm", size)
     split = measure_edges(exact, image, covered, renderer.target.read_coverage())
     assert tile.rmse == pytest.approx(split.all.rmse)
+
+
+def test_a_given_environment_replaces_the_sky_in_both(renderer):
+    y, x = np.mgrid[0:64, 0:64] / 63.0
+    sphere = (np.stack([x, y, 1.0 - x * y], -1) * 255).astype(np.uint8)
+    given = Scene(environment=sphere)
+    size = (96, 96)
+    embm = renderer.render(given, "embm", size).astype(float)
+    covered = renderer.target.read_coverage()
+    exact = renderer.render(given.replace(reference_mode="offset"), "reference", size)
+    both = covered | renderer.target.read_coverage()
+    sky = renderer.render(Scene(), "embm", size).astype(float)
+    assert np.sqrt(((embm - sky)[both] ** 2).mean()) > 30.0  # the picture changed
+    rmse = float(np.sqrt(((embm - exact)[both] ** 2).mean()))
+    assert rmse <= GOLDEN_RMSE["offset"], rmse

@@ -276,7 +276,8 @@ register_technique(TechniqueInfo(
                                                   "heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
     "embm", "offset (environment-mapped) bump mapping: DSDT offsets a sphere-map lookup",
-    "bumpdemo.techniques.embm.technique:Embm", switches=("embm_form", "bump_scale"),
+    "bumpdemo.techniques.embm.technique:Embm",
+    switches=("embm_form", "bump_scale", "environment"),
     plot_color="#E69F00", exact={"reference_mode": "offset"},
     goldens={"embm": {}, "embm_luminance": {"embm_form": "luminance"}}))
 
