@@ -267,10 +267,10 @@ def measure_embm(r, scene: Scene, record: Record, tech: Any, shown: dict[str, An
                  ) -> dict[str, Any]:
     """The form whose program (OFFSET_TEXTURE_2D or _SCALE) drew the frame, and the bump
     scale whose offset matrix it received."""
-    from bumpdemo.techniques.embm.setup import offset_dsdt, offset_matrix
+    from bumpdemo.techniques.embm.setup import offset_matrix, surface
 
     programs = {id(p) for p, _ in record.uniforms}
-    (a1, a2), (a3, a4) = offset_matrix(scene, offset_dsdt(r.resources.height(scene)).slope)
+    (a1, a2), (a3, a4) = offset_matrix(scene, surface(scene).tilt_gain)
     (matrix,) = {tuple(np.ravel(v)) for v in record.values("u_offset_matrix")}
     same = np.allclose(matrix, (a1, a2, a3, a4), rtol=1e-6, atol=0.0)
     # The sphere map uploaded: the generated sky's, resampled for this camera, or not.

@@ -69,8 +69,7 @@ def test_sphere_map_texels_give_back_their_coordinates():
 @pytest.mark.parametrize("form", ["offset", "luminance"])
 def test_twin_and_glsl_agree_on_the_pipeline(gl_ctx, form):
     scene = Scene(embm_form=form, rings=16, sides=16)
-    height = cached.heightfield_of(scene.heightfield)
-    pipeline = embm_pipeline(scene, height)
+    pipeline = embm_pipeline(scene)
     mesh = torus(scene.major_radius, scene.minor_radius, scene.rings, scene.sides,
                  scene.texture_repeat)
     coords = vertex_texcoords(scene, mesh.position, mesh.normal, mesh.texcoord)[:256]
@@ -150,7 +149,7 @@ def test_shipped_scripts_are_the_default_scenes_setup(form, name):
     from bumpdemo.maps.assets import asset_path
     from bumpdemo.readers import parse_rc, parse_ts
 
-    pipeline = embm_pipeline(Scene(embm_form=form), cached.heightfield_of("bricks"))
+    pipeline = embm_pipeline(Scene(embm_form=form))
     folder = asset_path("combiners")
     read = parse_ts((folder / name).read_text()).state
     assert replace(read, enabled=True) == pipeline.texture_shaders

@@ -3,7 +3,7 @@
 ``ds, dt`` = −(∂h/∂s, ∂h/∂t) per texel, divided by the map's steepest slope so that they
 fill the signed range [−1, 1] of a DSDT8 texture; the offset matrix carries that slope
 and the bump scale back (techniques/embm). MAG is the bumped normal's z, the luminance of
-the scale form. No GL here.
+the scale form. A normal map given instead has its own tilts. No GL here.
 """
 
 from __future__ import annotations
@@ -33,6 +33,16 @@ def dsdt_map(height: np.ndarray) -> DsdtMap:
     tilt (x/z, y/z) of the normal map of the same scale."""
     gs, gt = height_gradient(np.asarray(height, np.float32))
     d = -np.stack([gs, gt], axis=-1).astype(np.float64)
+    slope = max(float(np.abs(d).max(initial=0.0)), MIN_SLOPE)
+    return DsdtMap(d / slope, slope)
+
+
+def dsdt_of_normals(normals: np.ndarray) -> DsdtMap:
+    """The normalised tilts (x/z, y/z) of unit ``normals`` (h, w, 3), for a normal map
+    given instead of a height field: ``slope·dsdt`` is its tangent-plane tilt (z kept
+    above 1e-3, a normal 89.9° from the surface's)."""
+    n = np.asarray(normals, np.float64)
+    d = n[..., :2] / np.maximum(n[..., 2:], 1e-3)
     slope = max(float(np.abs(d).max(initial=0.0)), MIN_SLOPE)
     return DsdtMap(d / slope, slope)
 

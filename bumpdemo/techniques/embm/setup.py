@@ -7,6 +7,7 @@ OFFSET_TEXTURE_2D(_SCALE) on the sphere map, the combiners pass TEXTURE1 on). No
 from __future__ import annotations
 
 from collections.abc import Hashable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,14 @@ import numpy as np
 from ...combiners import GEFORCE3, CombinerConfig, CombinerSetup
 from ...combiners.registers import TEXTURE1, UNSIGNED_INVERT, ZERO, D, G
 from ...maps import cached
-from ...maps.dsdt import DsdtMap, dsdt_map, magnitude_map, quantize_signed8, quantize_unsigned8
+from ...maps.dsdt import (
+    DsdtMap,
+    dsdt_map,
+    dsdt_of_normals,
+    magnitude_map,
+    quantize_signed8,
+    quantize_unsigned8,
+)
 from ...maps.environment import read_environment, sample, sky, sun_direction
 from ...maps.sphere_env import SPHERE_SIZE, EnvironmentFunction, sphere_map, sphere_texgen
 from ...scene import Scene
@@ -43,6 +51,52 @@ def offset_dsdt(height: np.ndarray) -> DsdtMap:
     return DsdtMap(dsdt, float(slope))
 
 
+@dataclass(frozen=True)
+class Surface:
+    """What embm reads of the scene's surface: its DSDT map, ``gain`` (the bump scale
+    for a height field, 1 for a normal map's own tilts) and, for the luminance form,
+    ``mag`` (the unit normal's z, else None). ``gain·slope·dsdt`` is the tilt."""
+
+    dsdt: DsdtMap
+    gain: float
+    mag: np.ndarray | None
+
+    @property
+    def tilt_gain(self) -> float:
+        """bump scale × slope: tilt = tilt_gain · (ds, dt)."""
+        return self.gain * self.dsdt.slope
+
+
+def surface(scene: Scene, max_side: int | None = None) -> Surface:
+    """The scene's surface as embm reads it: the height field at ``bump_scale``, or the
+    normal map given instead (``Scene.normalmap``, its own tilts; bump_scale unread)."""
+    luminance = scene.embm_form == "luminance"
+    if scene.normalmap is not None:
+        normals = cached.file_float_normal_chain(scene.normalmap, scene.normal_convention,
+                                                 max_side)[0]
+        key = ("embm-dsdt-normals", cached.array_digest(normals))
+
+        def build() -> list[np.ndarray]:
+            found = dsdt_of_normals(normals)
+            return [found.dsdt, np.array(found.slope)]
+
+        dsdt, slope = cached.memoised(key, build)
+        mag = np.asarray(normals[..., 2], np.float64) if luminance else None
+        return Surface(DsdtMap(dsdt, float(slope)), 1.0, mag)
+    height = cached.heightfield_of(scene.heightfield, max_side)
+    mag = None
+    if luminance:
+        key = ("embm-mag", cached.array_digest(height), repr(float(scene.bump_scale)))
+        mag = cached.memoised(key, lambda: [magnitude_map(height, scene.bump_scale)])[0]
+    return Surface(offset_dsdt(height), float(scene.bump_scale), mag)
+
+
+def surface_key(found: Surface) -> Hashable:
+    """What unit 0's texture is made of (its DSDT and MAG values)."""
+    return (cached.array_digest(found.dsdt.dsdt),
+            None if found.mag is None else cached.array_digest(found.mag))
+
+
 def facing_frame(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """The eye-space (x, y) of the tangent T and binormal B where the torus faces the eye
     most directly (largest N·E over a grid of its points): the one frame the 2×2 matrix
@@ -62,22 +116,23 @@ def facing_frame(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     return (rot @ t[i, j])[:2], (rot @ b[i, j])[:2]
 
 
-def offset_matrix(scene: Scene, slope: float) -> tuple[tuple[float, float], tuple[float, float]]:
-    """GL's ((a1, a2), (a3, a4)) so that M·(ds, dt) = ½·k·(ds·T_xy + dt·B_xy), k = bump scale
-    × the map's slope: the first-order shift of the sphere-map coordinates (½ of the
-    eye-space normal's tilt) in the facing frame, the same for every pixel."""
+def offset_matrix(scene: Scene, tilt_gain: float
+                  ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """GL's ((a1, a2), (a3, a4)) so that M·(ds, dt) = ½·k·(ds·T_xy + dt·B_xy), k =
+    ``tilt_gain`` (:attr:`Surface.tilt_gain`: bump scale × the map's slope): the
+    first-order shift of the sphere-map coordinates (½ of the eye-space normal's tilt)
+    in the facing frame, the same for every pixel."""
     t, b = facing_frame(scene)
-    k = 0.5 * float(scene.bump_scale) * float(slope)
+    k = 0.5 * float(tilt_gain)
     return ((k * t[0], k * t[1]), (k * b[0], k * b[1]))
 
 
-def dsdt_texture(scene: Scene, height: np.ndarray) -> Texture:
+def dsdt_texture(scene: Scene, found: Surface) -> Texture:
     """Unit 0's texture: DSDT8 (the offset form) or DSDT8_MAG8 (the luminance form),
     8-bit values as stored, REPEAT, LINEAR, base level only."""
-    dsdt = offset_dsdt(height)
-    d = quantize_signed8(dsdt.dsdt)
-    if scene.embm_form == "luminance":
-        mag = quantize_unsigned8(magnitude_map(height, scene.bump_scale))
+    d = quantize_signed8(found.dsdt.dsdt)
+    if found.mag is not None:
+        mag = quantize_unsigned8(found.mag)
         return Texture(Target.TEXTURE_2D, InternalFormat.DSDT8_MAG8,
                        (np.concatenate([d, mag[..., None]], axis=-1),),
                        wrap_s=Wrap.REPEAT, wrap_t=Wrap.REPEAT, name="dsdt-mag")
@@ -135,18 +190,19 @@ def embm_combiners() -> CombinerConfig:
     return setup.build()
 
 
-def embm_pipeline(scene: Scene, height: np.ndarray,
+def embm_pipeline(scene: Scene, max_side: int | None = None,
                   matrix: tuple[tuple[float, float], tuple[float, float]] | None = None,
                   sphere: Texture | None = None) -> Pipeline:
     """The whole pixel pipeline of ``scene``'s embm frame (``matrix``: another offset
     matrix, e.g. a placeholder the GL side replaces by a uniform)."""
+    found = surface(scene, max_side)
     luminance = scene.embm_form == "luminance"
     op = Operation.OFFSET_TEXTURE_2D_SCALE if luminance else Operation.OFFSET_TEXTURE_2D
     state = stages(Operation.TEXTURE_2D, op).with_stage(
         1, previous_texture_input=0,
-        offset_texture_matrix=matrix or offset_matrix(scene, offset_dsdt(height).slope),
+        offset_texture_matrix=matrix or offset_matrix(scene, found.tilt_gain),
         offset_texture_scale=LUMINANCE_SCALE, offset_texture_bias=LUMINANCE_BIAS)
-    textures = (dsdt_texture(scene, height), sphere or sphere_texture(scene), None, None)
+    textures = (dsdt_texture(scene, found), sphere or sphere_texture(scene), None, None)
     return Pipeline(state, embm_combiners(), textures)
 
 

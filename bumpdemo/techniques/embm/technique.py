@@ -11,13 +11,11 @@ from __future__ import annotations
 from collections.abc import Callable, Hashable
 
 import moderngl
-import numpy as np
 
 from ...gl.programs import load_program
 from ...gl.scene_cache import SceneResources
 from ...gl.ts_harness import pipeline_fragment_shader
 from ...gl.ts_textures import TextureUploads
-from ...maps import cached
 from ...scene import Scene
 from ...texture_shaders.glsl import sampler_layout
 from ...texture_shaders.pipeline import Pipeline
@@ -28,9 +26,10 @@ from .setup import (
     embm_pipeline,
     environment_key,
     eye_to_world,
-    offset_dsdt,
     offset_matrix,
     sphere_texture,
+    surface,
+    surface_key,
 )
 
 #: A matrix no real frame has: its GLSL literal is replaced by ``u_offset_matrix``.
@@ -63,10 +62,11 @@ class Embm(Technique):
         self._layouts: dict[str, Pipeline] = {}
         self._textures: dict[str, tuple[Hashable, Texture]] = {}
 
-    def _program(self, scene: Scene, height: np.ndarray) -> moderngl.Program:
+    def _program(self, scene: Scene) -> moderngl.Program:
         form = scene.embm_form
         if form not in self._programs_by_form:
-            self._layouts[form] = embm_pipeline(scene, height, _PLACEHOLDER)
+            self._layouts[form] = embm_pipeline(scene, self.resources.max_texture_size,
+                                                _PLACEHOLDER)
             source = pipeline_fragment_shader(self._layouts[form])
             self._programs_by_form[form] = self.program(load_program(
                 self.ctx, "embm/embm.vert", fragment_source=matrix_uniform_shader(source)))
@@ -74,12 +74,10 @@ class Embm(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        height = self.resources.height(scene)
-        prog = self._program(scene, height)
-        (a1, a2), (a3, a4) = offset_matrix(scene, offset_dsdt(height).slope)
-        textures = (self._held("dsdt", (cached.array_digest(height), scene.embm_form,
-                                        scene.bump_scale if scene.embm_form == "luminance"
-                                        else None), lambda: dsdt_texture(scene, height)),
+        found = surface(scene, self.resources.max_texture_size)
+        prog = self._program(scene)
+        (a1, a2), (a3, a4) = offset_matrix(scene, found.tilt_gain)
+        textures = (self._held("dsdt", surface_key(found), lambda: dsdt_texture(scene, found)),
                     self._held("sphere", (eye_to_world(scene).round(12).tobytes(),
                                           environment_key(scene)),
                                lambda: sphere_texture(scene)))

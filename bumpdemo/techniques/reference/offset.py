@@ -16,7 +16,6 @@ import numpy as np
 
 from ...gl.scene_cache import SceneResources
 from ...gl.ts_textures import TextureUploads
-from ...maps import cached
 from ...maps.environment import sun_direction
 from ...texture_shaders.texture import Texture
 from ..base import Frame, Technique
@@ -26,9 +25,10 @@ from ..embm.setup import (
     dsdt_texture,
     environment_key,
     eye_to_world,
-    offset_dsdt,
     offset_matrix,
     sphere_texture,
+    surface,
+    surface_key,
 )
 from ..reflect.environment_gl import environment_cube
 from .mode import RayCaster, ReferenceMode
@@ -59,8 +59,7 @@ class Offset(ReferenceMode):
 
     def values(self, frame: Frame) -> dict[str, Any]:
         scene = frame.scene
-        height = self.resources.height(scene)
-        dsdt = offset_dsdt(height)
+        found = surface(scene, self.resources.max_texture_size)
         self.resources.float_normal_map(scene).use(location=0)
         environment_cube(self.resources, scene, exact=True).use(location=4)
         units = {"u_sphere": 0, "u_dsdt": 0}  # unread below their steps
@@ -72,12 +71,12 @@ class Offset(ReferenceMode):
             self.uploads.get(used[-1]).use(location=2)
             units["u_sphere"] = 2
         if self.step >= 5:
-            key = (cached.array_digest(height), scene.embm_form, scene.bump_scale)
-            used.append(self._texture("dsdt", key, lambda: dsdt_texture(scene, height)))
+            used.append(self._texture("dsdt", surface_key(found),
+                                      lambda: dsdt_texture(scene, found)))
             self.uploads.get(used[-1]).use(location=3)
             units["u_dsdt"] = 3
         self.uploads.keep_only(used)
-        (a1, a2), (a3, a4) = offset_matrix(scene, dsdt.slope)
+        (a1, a2), (a3, a4) = offset_matrix(scene, found.tilt_gain)
         return {"u_normal_map": 0, "u_environment": 4, "u_sky": scene.environment is None,
                 "u_model_to_world": np.asarray(scene.model_matrix())[:3, :3],
                 "u_model_to_eye": scene.modelview_matrix()[:3, :3],
@@ -85,7 +84,7 @@ class Offset(ReferenceMode):
                 "u_luminance": scene.embm_form == "luminance",
                 "u_lum_scale": LUMINANCE_SCALE, "u_lum_bias": LUMINANCE_BIAS,
                 "u_offset_matrix": (a1, a2, a3, a4),
-                "u_tilt_gain": float(scene.bump_scale) * dsdt.slope, **units}
+                "u_tilt_gain": found.tilt_gain, **units}
 
     def release(self) -> None:
         self.uploads.release()
