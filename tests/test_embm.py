@@ -17,6 +17,8 @@
 * Bump scale 0: embm is the unperturbed sphere-map lookup, so it matches step 3 of the
   budget (no tilt) within the mesh's per-vertex texture generation.
 * It builds only its own maps (no normal map, no cube map, no emboss maps).
+* A normal map given instead of the height field gives its own tilts (bump scale
+  unread): within 1/100 of the heights' where it was made from them.
 * Stiff views: no covered pixel is darker than the environment's darkest colour (no
   black speckle: the dark dots docs/limits.md allows are the ground's reflection).
 """
@@ -183,3 +185,22 @@ def test_a_given_environment_replaces_the_sky_in_both(renderer):
     assert np.sqrt(((embm - sky)[both] ** 2).mean()) > 30.0  # the picture changed
     rmse = float(np.sqrt(((embm - exact)[both] ** 2).mean()))
     assert rmse <= GOLDEN_RMSE["offset"], rmse
+
+
+def test_a_normal_map_gives_its_own_tilts():
+    from bumpdemo.maps.normalmap import normal_map_rgba
+    from bumpdemo.techniques.embm.setup import surface
+
+    height = cached.heightfield_of("bricks")
+    rgb = np.ascontiguousarray(normal_map_rgba(height, 4.0)[..., :3])  # GL row order
+    from_map = surface(Scene(normalmap=rgb, bump_scale=9.0))  # bump_scale unread
+    from_heights = surface(Scene(bump_scale=4.0))
+    assert from_map.gain == 1.0 and from_heights.gain == 4.0
+    tilt_map = from_map.tilt_gain * from_map.dsdt.dsdt
+    tilt_heights = from_heights.tilt_gain * from_heights.dsdt.dsdt
+    # 8-bit normals: their tilt is within 1/100 where the slope is gentle (measured
+    # median 0.002, max 0.0065)
+    gentle = np.abs(tilt_heights).max(axis=-1) < 0.5
+    assert gentle.mean() > 0.5
+    assert np.median(np.abs(tilt_map - tilt_heights)[gentle]) < 0.004
+    assert np.abs(tilt_map - tilt_heights)[gentle].max() < 0.01
