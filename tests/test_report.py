@@ -366,11 +366,19 @@ def test_recording_slots_sees_what_each_technique_reads(renderer):
     assert "slot" not in vars(resources)
 
 
+#: The slots of the generated sky's environment cubes (techniques/reflect/environment_gl.py):
+#: keyed by the light, its sun.
+SKY_SLOTS = frozenset({"environment", "environment_float"})
+
+
 def test_the_views_of_a_configuration_read_the_same_maps(make_renderer):
     """The report skips the warm-up frame between two views of one configuration
     (measure module docstring): that holds only if the views change nothing but
     uniforms. For one configuration of every technique the full report times (the
-    budget's steps too), every view reads the very same mesh, textures and cube map."""
+    budget's steps too), every view reads the very same mesh, textures and cube map;
+    the generated sky's cube (embm's offset mode, reflect) changes exactly where the
+    view moves the light, its sun (one rebuild in a view's frames, which the median
+    absorbs)."""
     from bumpdemo.report.stages import install as install_steps
 
     one_each = {c.technique: c for c in reversed(all_configs(quick=False))}
@@ -380,12 +388,20 @@ def test_the_views_of_a_configuration_read_the_same_maps(make_renderer):
             # Drawn once first: the maps are built then (and the CPU data they are built
             # from is read then only).
             capture(renderer, config.candidate_scene(VIEWS[-1]), config.technique, (8, 8))
-            seen = []
+            seen, lights = [], []
             for view in VIEWS:
-                got = capture(renderer, config.candidate_scene(view), config.technique,
-                              (8, 8)).slots
+                scene = config.candidate_scene(view)
+                got = capture(renderer, scene, config.technique, (8, 8)).slots
                 seen.append({name: id(value) for name, value in got.items()})
-            assert seen[0] and all(s == seen[0] for s in seen), config.name
+                lights.append((scene.light, scene.light_color))
+            assert seen[0], config.name
+            for s, light in zip(seen, lights, strict=True):
+                # The generated sky's sun is the light: its cube follows the view's light
+                # (and only it); every other map is the very same.
+                assert {k: v for k, v in s.items() if k not in SKY_SLOTS} == {
+                    k: v for k, v in seen[0].items() if k not in SKY_SLOTS}, config.name
+                for k in SKY_SLOTS & s.keys():
+                    assert (s[k] == seen[0][k]) == (light == lights[0]), (config.name, k)
     assert len(one_each) >= 8, sorted(one_each)
 
 
