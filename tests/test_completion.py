@@ -46,7 +46,7 @@ def test_bash_completes_subcommands_options_and_techniques(script):
     assert complete(script, "bumpdemo", "sh") == ["shot"]
     assert complete(script, "bumpdemo", "turn") == ["turntable"]
     assert complete(script, "bumpdemo", "shot", "-t", "") == [*technique_names(), "all"]
-    assert complete(script, "bumpdemo", "shot", "--technique", "e") == ["emboss"]
+    assert complete(script, "bumpdemo", "shot", "--technique", "e") == ["emboss", "embm"]
     assert complete(script, "bumpdemo", "view", "-t", "d") == ["dot3"]  # no "all" there
     assert complete(script, "bumpdemo", "turntable", "--orbit", "") == list(ORBITS)
     assert {"--out", "--orbit"} <= set(complete(script, "bumpdemo", "turntable", "--o"))

@@ -25,6 +25,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from PIL import Image
@@ -40,10 +42,10 @@ from bumpdemo.maps.normalmap import normal_vectors
 from bumpdemo.maps.sphere_env import sphere_directions
 from bumpdemo.techniques.embm.setup import embm_pipeline, vertex_texcoords
 from tests.helpers import render_with_depth
-from tests.test_goldens import GOLDEN_DIR
 from tests.torus_raycaster import compare as compare_caster
 from tests.torus_raycaster import shade_offset
 
+GOLDEN_DIR = Path(__file__).parent / "golden"
 SIZE = (160, 160)
 OFFSET = Scene(reference_mode="offset")
 GOLDEN_RMSE = {"offset": 56.0, "luminance": 48.0}

@@ -206,8 +206,8 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
 def exact_scene(scene: Scene, technique: str) -> Scene:
     """The scene under which ``reference`` draws ``technique``'s exact counterpart
     (:attr:`TechniqueInfo.exact`; ``scene`` itself for the exact formula's techniques)."""
-    changes = technique_info(technique).exact
-    return scene.replace(**changes) if changes else scene
+    info = _REGISTRY.get(technique)  # a pasted combiner setup is no registered one
+    return scene.replace(**info.exact) if info is not None and info.exact else scene
 
 
 def readers(field_name: str) -> tuple[str, ...]:

@@ -67,9 +67,11 @@ class Surface:
         return self.gain * self.dsdt.slope
 
 
-def surface(scene: Scene, max_side: int | None = None) -> Surface:
-    """The scene's surface as embm reads it: the height field at ``bump_scale``, or the
-    normal map given instead (``Scene.normalmap``, its own tilts; bump_scale unread)."""
+def surface(scene: Scene, max_side: int | None = None, height: np.ndarray | None = None
+            ) -> Surface:
+    """The scene's surface as embm reads it: the height field at ``bump_scale``
+    (``height``: the one a caller holds already), or the normal map given instead
+    (``Scene.normalmap``, its own tilts; bump_scale unread)."""
     luminance = scene.embm_form == "luminance"
     if scene.normalmap is not None:
         normals = cached.file_float_normal_chain(scene.normalmap, scene.normal_convention,
@@ -83,7 +85,8 @@ def surface(scene: Scene, max_side: int | None = None) -> Surface:
         dsdt, slope = cached.memoised(key, build)
         mag = np.asarray(normals[..., 2], np.float64) if luminance else None
         return Surface(DsdtMap(dsdt, float(slope)), 1.0, mag)
-    height = cached.heightfield_of(scene.heightfield, max_side)
+    if height is None:
+        height = cached.heightfield_of(scene.heightfield, max_side)
     mag = None
     if luminance:
         key = ("embm-mag", cached.array_digest(height), repr(float(scene.bump_scale)))
@@ -166,17 +169,21 @@ def environment_function(scene: Scene) -> EnvironmentFunction:
     return lambda d: sample(found, d)
 
 
-def sphere_rgb(scene: Scene, size: int = SPHERE_SIZE) -> np.ndarray:
-    """The scene's environment as a sphere map for its camera, float RGB (memo)."""
+def sphere_rgb(scene: Scene, size: int = SPHERE_SIZE, source: Hashable = None
+               ) -> np.ndarray:
+    """The scene's environment as a sphere map for its camera, float RGB (memo;
+    ``source``: the environment's key where the caller knows it, else
+    :func:`environment_key`'s)."""
     key = ("embm-sphere", size, eye_to_world(scene).round(12).tobytes(),
-           environment_key(scene))
+           environment_key(scene) if source is None else source)
     return cached.memoised(key, lambda: [np.clip(sphere_map(
         eye_to_world(scene), environment_function(scene), size), 0.0, 1.0)])[0]
 
 
-def sphere_texture(scene: Scene, size: int = SPHERE_SIZE) -> Texture:
+def sphere_texture(scene: Scene, size: int = SPHERE_SIZE, source: Hashable = None
+                   ) -> Texture:
     """Unit 1's texture: the sphere map as RGBA8 (opaque), CLAMP_TO_EDGE, LINEAR."""
-    rgb = quantize_unsigned8(sphere_rgb(scene, size))
+    rgb = quantize_unsigned8(sphere_rgb(scene, size, source))
     rgba = np.concatenate([rgb, np.ones((*rgb.shape[:2], 1))], axis=-1)
     return Texture(Target.TEXTURE_2D, InternalFormat.RGBA8, (rgba,),
                    wrap_s=Wrap.CLAMP_TO_EDGE, wrap_t=Wrap.CLAMP_TO_EDGE, name="sphere-env")

@@ -21,10 +21,11 @@ from ...texture_shaders.glsl import sampler_layout
 from ...texture_shaders.pipeline import Pipeline
 from ...texture_shaders.texture import Texture
 from ..base import Frame, Technique, frame_uniforms, set_uniforms
+from ..reflect.environment_gl import environment_key as gl_environment_key
 from .setup import (
+    Surface,
     dsdt_texture,
     embm_pipeline,
-    environment_key,
     eye_to_world,
     offset_matrix,
     sphere_texture,
@@ -48,6 +49,27 @@ def matrix_uniform_shader(source: str) -> str:
     return f"{head}\nuniform mat2 u_offset_matrix;\n{rest}".replace(literal, "u_offset_matrix")
 
 
+class SurfaceCache:
+    """The scene's :class:`~.setup.Surface`, rebuilt only when what it is made of
+    changes (keyed through the resources' source keys: no file lookup per frame)."""
+
+    def __init__(self, resources: SceneResources) -> None:
+        self.resources = resources
+        self._held: tuple[Hashable, Surface] | None = None
+
+    def get(self, scene: Scene) -> Surface:
+        res = self.resources
+        source = (("normal map", res.source_key("normalmap", scene.normalmap),
+                   scene.normal_convention) if scene.normalmap is not None
+                  else ("height", res.source_key("heightfield", scene.heightfield),
+                        scene.bump_scale))
+        key = (source, scene.embm_form)
+        if self._held is None or self._held[0] != key:
+            height = None if scene.normalmap is not None else res.height(scene)
+            self._held = (key, surface(scene, res.max_texture_size, height))
+        return self._held[1]
+
+
 class Embm(Technique):
     """Unit 0 fetches (ds, dt[, mag]); unit 1 fetches the sphere map at (s, t) + M·(ds, dt)
     (scaled by clamp(bias + scale·mag) in the luminance form); the final combiner shows
@@ -61,6 +83,7 @@ class Embm(Technique):
         self._programs_by_form: dict[str, moderngl.Program] = {}
         self._layouts: dict[str, Pipeline] = {}
         self._textures: dict[str, tuple[Hashable, Texture]] = {}
+        self.surfaces = SurfaceCache(resources)
 
     def _program(self, scene: Scene) -> moderngl.Program:
         form = scene.embm_form
@@ -74,13 +97,13 @@ class Embm(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        found = surface(scene, self.resources.max_texture_size)
+        found = self.surfaces.get(scene)
         prog = self._program(scene)
         (a1, a2), (a3, a4) = offset_matrix(scene, found.tilt_gain)
+        source = gl_environment_key(self.resources, scene)
         textures = (self._held("dsdt", surface_key(found), lambda: dsdt_texture(scene, found)),
-                    self._held("sphere", (eye_to_world(scene).round(12).tobytes(),
-                                          environment_key(scene)),
-                               lambda: sphere_texture(scene)))
+                    self._held("sphere", (eye_to_world(scene).round(12).tobytes(), source),
+                               lambda: sphere_texture(scene, source=source)))
         values: dict[str, object] = {}
         for location, sampler in enumerate(sampler_layout(self._layouts[scene.embm_form])):
             self.uploads.get(textures[sampler.unit]).use(location=location)

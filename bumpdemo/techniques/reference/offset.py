@@ -23,14 +23,14 @@ from ..embm.setup import (
     LUMINANCE_BIAS,
     LUMINANCE_SCALE,
     dsdt_texture,
-    environment_key,
     eye_to_world,
     offset_matrix,
     sphere_texture,
-    surface,
     surface_key,
 )
+from ..embm.technique import SurfaceCache
 from ..reflect.environment_gl import environment_cube
+from ..reflect.environment_gl import environment_key as gl_environment_key
 from .mode import RayCaster, ReferenceMode
 from .technique import Reference
 
@@ -50,6 +50,7 @@ class Offset(ReferenceMode):
         self.step = step
         self.uploads = TextureUploads(self.ctx)
         self._held: dict[str, tuple[Hashable, Texture]] = {}
+        self.surfaces = SurfaceCache(self.resources)
 
     def _texture(self, slot: str, key: Hashable, build: Callable[[], Texture]) -> Texture:
         held = self._held.get(slot)
@@ -59,15 +60,16 @@ class Offset(ReferenceMode):
 
     def values(self, frame: Frame) -> dict[str, Any]:
         scene = frame.scene
-        found = surface(scene, self.resources.max_texture_size)
+        found = self.surfaces.get(scene)
         self.resources.float_normal_map(scene).use(location=0)
         environment_cube(self.resources, scene, exact=True).use(location=4)
         units = {"u_sphere": 0, "u_dsdt": 0}  # unread below their steps
         used = []
         if self.step >= 1:
+            source = gl_environment_key(self.resources, scene)
             used.append(self._texture("sphere", (eye_to_world(scene).round(12).tobytes(),
-                                                 environment_key(scene)),
-                                      lambda: sphere_texture(scene)))
+                                                 source),
+                                      lambda: sphere_texture(scene, source=source)))
             self.uploads.get(used[-1]).use(location=2)
             units["u_sphere"] = 2
         if self.step >= 5:
