@@ -150,6 +150,8 @@ class Field:
     # ---- describing ---------------------------------------------------------------
     @property
     def type_name(self) -> str:
+        if self.folder:
+            return "path"
         return {"number": "float", "integer": "int", "switch": "on|off", "choice": "name",
                 "vector": f"{self.size} floats",
                 "image": "name|path" if self.assets else "path"}[self.kind]
@@ -160,6 +162,8 @@ class Field:
             return " | ".join(self.choices)
         if self.kind == "switch":
             return "on | off"
+        if self.folder:
+            return "folder of six faces, cross or sphere image (default: generated)"
         if self.kind == "image" and not self.assets:
             return "image file" + (" (default: none)" if self.optional else "")
         if self.kind == "image":
@@ -281,7 +285,8 @@ class Field:
         return {"number": "a number", "integer": "an integer", "switch": "on or off",
                 "choice": " | ".join(self.choices),
                 "vector": ",".join("XYZW"[: self.size]) + " (numbers)",
-                "image": ("a shipped name or an image path" if self.assets
+                "image": ("a folder or an image path" if self.folder
+                          else "a shipped name or an image path" if self.assets
                           else "an image path") + (" (or default)" if self.optional
                                                    else "")}[self.kind]
 
@@ -389,7 +394,7 @@ FIELDS: tuple[Field, ...] = (
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
     Field("environment", "image", None, "cube map (folder, cross) or sphere map "
-          "(default: the generated sky)", optional=True, folder=True),
+          "(default: the generated sky)", optional=True, folder=True, assets=False),
     Field("reference_mode", "choice", "exact", "what reference draws: the exact formula, "
           "or a technique's exact counterpart", choices=REFERENCE_MODES),
     Field("reflect_eye", "choice", "local", "reflect: eye vector per vertex, or constant",

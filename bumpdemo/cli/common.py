@@ -428,8 +428,8 @@ def scene_assignment(text: str) -> tuple[str, object]:
                          f"{', '.join(FIELDS_BY_NAME)})")
     f = field(name.strip())
     if f.kind == "image" and not (f.optional and value == "default"):
-        value = (environment_argument(value) if f.folder else
-                 heightfield_argument(value) if f.assets else existing_image(value))
+        value = (environment_argument(value) if f.folder else heightfield_argument(value)
+                 if f.assets else existing_image(value))
     return f.name, f.parse(value)
 
 
@@ -483,17 +483,17 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--texture", type=heightfield_argument, metavar="NAME|PATH",
                        help="colour texture: shipped name or image (default: the one "
                             "matching the height field)")
-    group.add_argument("--environment", type=argument_type(environment_argument),
-                       metavar="PATH",
-                       help="embm's and reflect's environment: a folder of six faces "
-                            "(px..nz or posx..negz), a cross image or a sphere map "
-                            "(default: the generated sky)")
     group.add_argument("--normalmap", type=existing_image, metavar="PATH",
                        help="tangent-space normal map (8- or 16-bit PNG) used instead of "
                             "the height field; docs/normal-maps.md")
     group.add_argument("--normal-convention", choices=NORMAL_CONVENTIONS,
                        help="the normal map's green channel: gl = up (OpenGL, Blender), "
                             f"dx = down (DirectX) (default: {_default('normal_convention')})")
+    group.add_argument("--environment", type=argument_type(environment_argument),
+                       metavar="PATH",
+                       help="embm's and reflect's environment: a folder of six faces "
+                            "(px..nz or posx..negz), a cross image or a sphere map "
+                            "(default: the generated sky)")
     parser.add_argument("--no-cache", action="store_true",
                         help="build every map afresh, neither reading nor writing the "
                              "cache of built maps (also: BUMPDEMO_CACHE=off)")

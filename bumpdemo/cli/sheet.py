@@ -29,7 +29,7 @@ from ..maps.fonts import load_font
 from ..maps.images import MAX_PIXELS
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import REFERENCE, effective_settings, exact_scene, technique_names
+from ..techniques import REFERENCE, counterpart_scene, effective_settings, technique_names
 
 SHEET_FILL = (18, 20, 24)  # the sheet's paper between the frames
 #: Captions break between settings (" · ") first, else between words.
@@ -72,11 +72,11 @@ def sheet_tiles(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> list
     for name, image in frames.items():
         error = None
         if reference is not None and name != REFERENCE:
-            truth, covered = reference, covers[REFERENCE]
-            if exact_scene(scene, name) is not scene:  # its own exact counterpart
-                truth, covered = frame_and_coverage(renderer, exact_scene(scene, name),
-                                                    REFERENCE, size)
-            error = rmse(truth, image, covers[name] | covered)
+            exact, exact_cover = reference, covers[REFERENCE]
+            if counterpart_scene(scene, name) is not scene:  # its own exact answer
+                exact, exact_cover = frame_and_coverage(renderer, counterpart_scene(
+                    scene, name), REFERENCE, size)
+            error = rmse(exact, image, covers[name] | exact_cover)
         tiles.append(Tile(name, image, settings_text(scene, name), error))
     return tiles
 
@@ -220,8 +220,8 @@ def render_diff(renderer: Renderer, scene: Scene, name: str, base: str,
                 size: tuple[int, int]) -> np.ndarray:
     """The heat map of ``name`` against ``base`` over the torus' pixels (where either
     frame drew geometry), with its colour bar and the statistics under it."""
-    truth = exact_scene(scene, name) if base == REFERENCE else scene
-    expected, covered = frame_and_coverage(renderer, truth, base, size)
+    exact = counterpart_scene(scene, name) if base == REFERENCE else scene
+    expected, covered = frame_and_coverage(renderer, exact, base, size)
     actual, drawn = frame_and_coverage(renderer, scene, name, size)
     caption = diff_line(name, base, measure_edges(expected, actual, covered, drawn))
     return heat_map_figure(expected, actual, covered | drawn, caption=caption)
@@ -238,18 +238,18 @@ def diff_legend(base: str) -> str:
 def diff_tiles(renderer: Renderer, scene: Scene, base: str, size: tuple[int, int]
                ) -> list[Tile]:
     """The heat map of every other technique against ``base``, with its figures."""
-    base_frame = frame_and_coverage(renderer, scene, base, size)
+    expected, covered = frame_and_coverage(renderer, scene, base, size)
     tiles = []
     for name in technique_names(where="in_sheet"):
         if name == base:
             continue
-        expected, covered = base_frame
-        if base == REFERENCE and exact_scene(scene, name) is not scene:  # its own
-            expected, covered = frame_and_coverage(renderer, exact_scene(scene, name),
-                                                   base, size)
         actual, drawn = frame_and_coverage(renderer, scene, name, size)
-        split = measure_edges(expected, actual, covered, drawn)
-        tiles.append(Tile(name, heat_map(expected, actual, covered | drawn),
+        exact, exact_cover = expected, covered
+        if base == REFERENCE and counterpart_scene(scene, name) is not scene:
+            exact, exact_cover = frame_and_coverage(renderer, counterpart_scene(scene, name),
+                                                    base, size)
+        split = measure_edges(exact, actual, exact_cover, drawn)
+        tiles.append(Tile(name, heat_map(exact, actual, exact_cover | drawn),
                           settings_text(scene, name), split.all.rmse, diff_score(split)))
     return tiles
 

@@ -156,6 +156,10 @@ DOT3_EXPONENT_8 = _dot3("geforce3 n=8", "specular exponent",
                         candidate_only={"shininess": 8.0})
 EMBOSS = _emboss("k=0.01", "strength", emboss_strength=0.01)  # the emboss baseline
 EMBOSS_MULTITEXTURE = _emboss("multitexture", "path", emboss_path="multitexture")
+#: reflect's rows, measured against the mirror (its exact counterpart).
+MIRROR = {"reference_mode": "mirror"}
+REFLECT = Config("reflect", "local eye", "eye vector", {**MIRROR, "reflect_eye": "local"})
+REFLECT_CONST = Config("reflect", "const eye", "eye vector", {**MIRROR, "reflect_eye": "const"})
 EMBM = Config("embm", "offset", "form", dict(EMBM_BASE))  # the embm baseline
 EMBM_LUMINANCE = Config("embm", "luminance", "form", {**EMBM_BASE, "embm_form": "luminance"})
 
@@ -189,6 +193,7 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
         EMBM, EMBM_LUMINANCE,
     ]
+    configs += [REFLECT, REFLECT_CONST]
     wanted = technique_names(where="in_report")
     configs = [c for c in configs if c.technique in wanted]
     named = {c.technique for c in configs}
@@ -251,9 +256,17 @@ def _budget() -> tuple[Chain, ...]:
                                      dict(EMBM_BASE)))
                  for k, source in enumerate(EMBM_SOURCES[:-1], start=1)) + (
         Step(EMBM_SOURCES[-1], EMBM),)
+    reflect = tuple(Step(source, Config(f"step:reflect-{step}", "local eye", BUDGET_GROUP,
+                                        dict(REFLECT.settings)))
+                    for source, step in (("mesh, per-vertex L", "mesh"),
+                                         ("per-vertex Fresnel", "fresnel"),
+                                         ("8-bit normal map", "8-bit"),
+                                         ("environment 128², 8-bit", "cube")))
     return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
-            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss), Chain("embm", embm))
-
+            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss),
+            Chain("reflect", (*reflect, Step("texture shaders, combiners", REFLECT))),
+            Chain("reflect const eye", (*reflect, Step("constant eye", REFLECT_CONST))),
+            Chain("embm", embm))
 
 #: embm's error sources in its chain's order (steps 1-5 of the reference's offset mode,
 #: shaders/embm/offset_mode.glsl, then embm itself).

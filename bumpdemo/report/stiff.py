@@ -14,7 +14,7 @@ import numpy as np
 
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import exact_scene, technique_names
+from ..techniques import counterpart_scene, technique_names
 from .measure import error_stats
 from .stiff_cases import CASES, SPECKLE_LEVELS, StiffCase
 
@@ -132,18 +132,13 @@ def measure_case(renderer: Renderer, case: StiffCase,
     """Draw ``case`` with every technique and measure each (module docstring)."""
     started = time.perf_counter()
     names = tuple(stiff_techniques() if techniques is None else techniques)
-    counterparts: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    exact = renderer.render(case.scene, "reference", case.size)
+    exact_covered = renderer.target.read_coverage()
     target = FloatTarget(renderer, case.size)
     outcomes = []
+    truths = {"exact": (exact, exact_covered)}  # each technique's exact counterpart
     try:
         for name in names:
-            # Each technique against its exact counterpart (TechniqueInfo.exact).
-            truth = case.scene if name == "reference" else exact_scene(case.scene, name)
-            key = repr(truth)
-            if key not in counterparts:
-                counterparts[key] = (renderer.render(truth, "reference", case.size),
-                                     renderer.target.read_coverage())
-            exact, exact_covered = counterparts[key]
             if name == "reference":
                 image, covered = exact, exact_covered
             else:
@@ -152,9 +147,15 @@ def measure_case(renderer: Renderer, case: StiffCase,
             bound = case.rmse_bound(name)
             rmse = p99 = top = None
             if name != "reference" and bound is not None:
-                both = covered | exact_covered
-                rmse, p99 = error_stats(exact, image, both)
-                diff = np.abs(exact.astype(np.int16) - image.astype(np.int16))[both]
+                exact_scene = counterpart_scene(case.scene, name)
+                mode = exact_scene.reference_mode
+                if mode not in truths:
+                    truths[mode] = (renderer.render(exact_scene, "reference", case.size),
+                                    renderer.target.read_coverage())
+                truth, truth_covered = truths[mode]
+                both = covered | truth_covered
+                rmse, p99 = error_stats(truth, image, both)
+                diff = np.abs(truth.astype(np.int16) - image.astype(np.int16))[both]
                 top = int(diff.max()) if diff.size else 0
             speckles = 0 if name == "wireframe" else int(speckle_mask(image, covered).sum())
             outcomes.append(Outcome(name, image, int(covered.sum()),

@@ -27,8 +27,8 @@ SPECKLE_LEVELS = 64
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
     "perpixel": 8.0, "reference": None,
-    "reflect": 12.0,  # against the mirror
-    "embm": 66.0,  # against its offset mode
+    "reflect": 12.0,  # against its counterpart, the mirror (the registry's counterpart)
+    "embm": 66.0,  # against its counterpart, the offset mode
 })
 #: Speckles a technique may draw in every case, as a fraction of the frame's pixels
 #: (above it a case's own ``speckles``). embm reads its DSDT at the base level, so at

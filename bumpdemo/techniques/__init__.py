@@ -54,9 +54,13 @@ class TechniqueInfo:
     in_report: bool = True
     in_extremes: bool = True
     goldens: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
-    #: The scene changes under which ``reference`` draws this technique's exact
-    #: counterpart (e.g. ``{"reference_mode": "offset"}``; empty: the exact formula).
-    exact: Mapping[str, Any] = field(default_factory=dict)
+    #: The scene fields with which ``reference`` draws this technique's exact
+    #: counterpart (reflect: ``reference_mode="mirror"``); none: the exact formula.
+    counterpart: Mapping[str, Any] = field(default_factory=dict)
+    #: Switches read only while one field has one value, by (field, value): the
+    #: reference's mirror mode reads reflect's settings. The HUD and the notes show them
+    #: then (:func:`effective_settings`); ``switches`` are what the default draws.
+    chosen_switches: Mapping[tuple[str, Any], tuple[str, ...]] = field(default_factory=dict)
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -81,7 +85,9 @@ def register_technique(info: TechniqueInfo) -> TechniqueInfo:
         if info.key in taken:
             raise BumpdemoError(f"technique {name!r}: viewer key {info.key} is "
                                 f"{taken[info.key]}'s")
-    unknown = [s for s in info.switches if s not in FIELDS_BY_NAME]
+    unknown = [s for s in (*info.switches, *(n for (f, _), names in info.chosen_switches.items()
+                                             for n in (f, *names)))
+               if s not in FIELDS_BY_NAME]
     if unknown:
         raise BumpdemoError(f"technique {name!r}: unknown scene field(s) {', '.join(unknown)}")
     shared = [s for s in info.switches if FIELDS_BY_NAME[s].shared]
@@ -200,14 +206,21 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
             continue
         value, note = changed.get(name, (getattr(scene, name), ""))
         settings.append(Setting(name, value, note))
+    for (chooser, chosen), extra in info.chosen_switches.items():
+        if getattr(scene, chooser) == chosen:
+            settings += [Setting(name, getattr(scene, name)) for name in extra
+                         if name not in info.switches]
     return tuple(settings)
 
 
-def exact_scene(scene: Scene, technique: str) -> Scene:
-    """The scene under which ``reference`` draws ``technique``'s exact counterpart
-    (:attr:`TechniqueInfo.exact`; ``scene`` itself for the exact formula's techniques)."""
-    info = _REGISTRY.get(technique)  # a pasted combiner setup is no registered one
-    return scene.replace(**info.exact) if info is not None and info.exact else scene
+def counterpart_scene(scene: Scene, technique: str) -> Scene:
+    """What ``reference`` draws as ``technique``'s exact answer for ``scene``: the scene
+    with its ``counterpart`` fields (the difference view, ``shot --diff``, the stiff
+    cases); ``scene`` itself for the techniques the exact formula is the answer of, and
+    for one drawn outside the registry (the viewer's pasted setup)."""
+    info = _REGISTRY.get(technique)
+    return scene.replace(**info.counterpart) if info is not None and info.counterpart \
+        else scene
 
 
 def readers(field_name: str) -> tuple[str, ...]:
@@ -266,6 +279,9 @@ register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
     "bumpdemo.techniques.reference.technique:Reference",
     switches=(*_EXACT, "reference_mode"),
+    chosen_switches={("reference_mode", "mirror"): ("environment", "fresnel_base",
+                                                    "reflect_color"),
+                     ("reference_mode", "offset"): ("environment", "embm_form")},
     needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
@@ -279,14 +295,14 @@ register_technique(TechniqueInfo(
     "bumpdemo.techniques.reflect.technique:Reflect",
     switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
               "reflect_color"),
-    plot_color="#56B4E9", exact={"reference_mode": "mirror"},
+    plot_color="#56B4E9", counterpart={"reference_mode": "mirror"},
     goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
                                                   "heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
     "embm", "offset (environment-mapped) bump mapping: DSDT offsets a sphere-map lookup",
     "bumpdemo.techniques.embm.technique:Embm",
     switches=("embm_form", "bump_scale", "environment"),
-    plot_color="#E69F00", exact={"reference_mode": "offset"},
+    plot_color="#E69F00", counterpart={"reference_mode": "offset"},
     goldens={"embm": {}, "embm_luminance": {"embm_form": "luminance"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
@@ -294,6 +310,6 @@ register_technique(TechniqueInfo(
 REFERENCE = "reference"
 
 __all__ = ["HEIGHT_FIELD_ONLY", "REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo",
-           "check_technique", "effective_settings", "exact_scene", "readers",
+           "check_technique", "counterpart_scene", "effective_settings", "readers",
            "register_technique", "registry",
            "technique_class", "technique_info", "technique_names", "unregister_technique"]

@@ -19,7 +19,7 @@ from ..gl.programs import load_program
 from ..gl.target import OffscreenTarget
 from ..rendering import Renderer
 from ..scene import Scene
-from ..techniques import exact_scene
+from ..techniques import counterpart_scene
 from .controls import COMPARE_MODES
 from .hud import FONT_SIZE, TexturedQuad
 
@@ -110,7 +110,7 @@ class DiffView:
         self.pending = False  # the picture changed since the figures were measured
         #: The scene (by identity: Scene values are frozen) and size the reference frame
         #: shows; the ray-cast reference is the dear frame, redrawn only when they change.
-        self._expected_for: tuple[Scene, tuple[int, int], Scene] | None = None
+        self._expected_for: tuple[Scene, tuple[int, int], str] | None = None
         #: Read-backs done (tests and the interactive-speed check read it).
         self.measurements = 0
 
@@ -154,11 +154,10 @@ class DiffView:
         assert self.program is not None and self.vao is not None and self.lut is not None
         renderer.draw(scene, technique, self.actual.ensure(size), size)
         fresh = self._expected_for
-        truth = exact_scene(scene, technique)  # the technique's exact counterpart
-        if fresh is None or fresh[0] is not scene or fresh[1] != size \
-                or fresh[2] != truth:  # else: still valid
-            renderer.draw(truth, REFERENCE, self.expected.ensure(size), size)
-            self._expected_for = (scene, size, truth)
+        if fresh is None or fresh[0] is not scene or fresh[1:] != (size, technique):
+            renderer.draw(counterpart_scene(scene, technique), REFERENCE,
+                          self.expected.ensure(size), size)  # the technique's exact answer
+            self._expected_for = (scene, size, technique)
         fbo = self.composed.ensure(size)
         fbo.use()
         ctx = self.ctx

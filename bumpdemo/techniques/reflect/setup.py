@@ -6,10 +6,12 @@ constants, and the textures it binds: the 8-bit normal map and the environment c
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Hashable
 
 import numpy as np
 
 from ...maps import cached
+from ...maps.assets import asset_path
 from ...maps.environment import SKY_SIZE, cube_faces_of, read_environment, sky_faces, sun_direction
 from ...maps.normalmap import normal_map_rgba
 from ...readers import parse_rc, parse_ts
@@ -24,44 +26,18 @@ COORDINATES = ("uv", "row0", "row1", "row2")
 #: The largest environment face the card's copy keeps (larger ones are box-halved).
 CARD_FACE = 512
 
-TS_SCRIPT = """!!TS1.0
-// reflect: bumpy shiny reflection (units: normal map, 3 x tangent-to-world row)
-texture_2d();
-dot_product_reflect_cube_map_eye_from_qs_1of3(expand(tex0));
-dot_product_reflect_cube_map_eye_from_qs_2of3(expand(tex0));
-dot_product_reflect_cube_map_eye_from_qs_3of3(expand(tex0));
-"""
-
-RC_SCRIPT = """!!RC1.0
-// reflect's combiners: tex0 = N' (n/2 + 1/2), col0 = the tangent-space light vector
-// (l/2 + 1/2, per vertex), col1 = the Fresnel-like weight F (per vertex), tex3 = the
-// environment along R. const0 = diffuse colour * light colour, const1 = that * ambient.
-// out = lerp(F, env, c_d * L_c * (ambient + max(0, N'.L)))
-const0 = (0.62, 0.52, 0.4, 1);
-const1 = (0.0744, 0.0624, 0.048, 1);
-{
-    rgb {
-        spare0 = expand(tex0) . expand(col0);
-    }
-}
-{
-    rgb {
-        discard = unsigned(spare0) * const0;
-        discard = const1 * unsigned_invert(zero);
-        spare0 = sum();
-    }
-}
-out.rgb = lerp(col1, tex3, spare0);
-out.a = unsigned_invert(zero);
-"""
+#: The period setup as nvparse scripts (``bumpdemo combiners`` reads and prints them):
+#: the TS1.0 texture shaders and the RC1.0 combiners with the default scene's constants.
+TS_FILE, RC_FILE = asset_path("combiners/reflect.ts"), asset_path("combiners/reflect.rc")
 
 
 def _parsed() -> Pipeline:
     """The scripts as read by the project's readers (the defaults' constants)."""
     # nvparse never enables the texture shaders; the program around it did.
     return cached.memoised(("reflect scripts",), lambda: Pipeline(
-        texture_shaders=dataclasses.replace(parse_ts(TS_SCRIPT).state, enabled=True),
-        combiners=parse_rc(RC_SCRIPT)))
+        texture_shaders=dataclasses.replace(parse_ts(TS_FILE.read_text("utf-8")).state,
+                                            enabled=True),
+        combiners=parse_rc(RC_FILE.read_text("utf-8"))))
 
 
 def const_eye(scene: Scene) -> tuple[float, float, float]:
@@ -85,6 +61,8 @@ def normal_texture(scene: Scene) -> Texture:
 
 
 def _source_key(source: object) -> object:
+    """A memo key of ``source`` that reads no file: an array's digest, a path's text (a
+    drawer passes the key of its resources, which notices a changed file)."""
     if isinstance(source, np.ndarray):
         return ("array", cached.array_digest(source))
     return str(source)
@@ -98,31 +76,35 @@ def halved(faces: np.ndarray, largest: int = CARD_FACE) -> np.ndarray:
     return faces
 
 
-def environment_faces(scene: Scene) -> np.ndarray:
+def environment_faces(scene: Scene, key: Hashable = None) -> np.ndarray:
     """float (6, n, n, 3): the scene's environment (the generated sky at
-    :data:`SKY_SIZE`, or ``scene.environment``) as cube faces in [0, 1]."""
+    :data:`SKY_SIZE`, or ``scene.environment``, box-halved to at most
+    :data:`CARD_FACE`) as cube faces in [0, 1]: what reflect and the mirror both read.
+    ``key``: what the environment's texels depend on (default: the path's text)."""
     if scene.environment is None:
         key = ("sky faces", tuple(sun_direction(scene.light)), scene.light_color)
         return cached.memoised(key, lambda: sky_faces(SKY_SIZE, sun_direction(scene.light),
                                                       np.asarray(scene.light_color)))
-    key = ("environment faces", _source_key(scene.environment))
-    return cached.memoised(key, lambda: cube_faces_of(read_environment(scene.environment)))
+    key = ("environment faces", key if key is not None else _source_key(scene.environment))
+    return cached.memoised(key, lambda: halved(
+        cube_faces_of(read_environment(scene.environment)).astype(np.float64)))
 
 
-def environment_texture(scene: Scene) -> Texture:
+def environment_texture(scene: Scene, key: Hashable = None) -> Texture:
     """Unit 3: the environment as the card held it, RGB8 faces, bilinear, clamped."""
     def build() -> Texture:
-        faces = halved(environment_faces(scene).astype(np.float64))
+        faces = environment_faces(scene, key).astype(np.float64)
         stored = np.round(np.clip(faces, 0.0, 1.0) * 255.0) / 255.0
         return Texture(Target.TEXTURE_CUBE_MAP, InternalFormat.RGB8, (stored,),
                        min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR,
                        wrap_s=Wrap.CLAMP_TO_EDGE, wrap_t=Wrap.CLAMP_TO_EDGE,
                        name="environment")
 
-    key = ("reflect environment", _source_key(scene.environment),
-           tuple(sun_direction(scene.light)) if scene.environment is None else None,
-           scene.light_color if scene.environment is None else None)
-    return cached.memoised(key, build)
+    source = key if key is not None else _source_key(scene.environment)
+    memo = ("reflect environment", source,
+            tuple(sun_direction(scene.light)) if scene.environment is None else None,
+            scene.light_color if scene.environment is None else None)
+    return cached.memoised(memo, build)
 
 
 def constants(scene: Scene) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -134,7 +116,7 @@ def constants(scene: Scene) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return (*map(float, lit), 1.0), (*map(float, ambient), 1.0)
 
 
-def reflect_pipeline(scene: Scene) -> Pipeline:
+def reflect_pipeline(scene: Scene, environment_key: Hashable = None) -> Pipeline:
     """The whole pipeline for ``scene``: the scripts' state (the const-eye variant with
     the camera's direction), the scene's constants, the normal map and environment."""
     parsed = _parsed()
@@ -147,4 +129,5 @@ def reflect_pipeline(scene: Scene) -> Pipeline:
     combiners = dataclasses.replace(parsed.combiners, constant_color0=lit,
                                     constant_color1=ambient)
     return Pipeline(state, combiners,
-                    (normal_texture(scene), None, None, environment_texture(scene)))
+                    (normal_texture(scene), None, None,
+                     environment_texture(scene, environment_key)))
