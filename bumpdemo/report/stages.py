@@ -20,9 +20,9 @@ from ..scene import Scene
 from ..techniques.base import Frame, Technique, frame_uniforms, set_uniforms, texcoord_defines
 from ..techniques.dot3.exponent import specular_power
 from ..techniques.emboss.technique import Emboss
+from ..techniques.reference.offset import STEP_TECHNIQUES as EMBM_STEPS
 from ..techniques.reflect.steps import STEPS as REFLECT_STEPS
 from ..techniques.reflect.steps import step_factory
-from ..techniques.reference.offset import STEP_TECHNIQUES as EMBM_STEPS
 from .cases import BUDGET, Chain, Plan
 from .shares import ChainShares, chain_shares
 

@@ -62,7 +62,7 @@ class Offset(ReferenceMode):
         scene = frame.scene
         found = self.surfaces.get(scene)
         self.resources.float_normal_map(scene).use(location=0)
-        environment_cube(self.resources, scene, exact=True).use(location=4)
+        environment_cube(self.resources, scene).use(location=4)
         units = {"u_sphere": 0, "u_dsdt": 0}  # unread below their steps
         used = []
         if self.step >= 1:
