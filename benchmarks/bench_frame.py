@@ -115,6 +115,9 @@ def measure(frames: int, size: tuple[int, int]) -> tuple[dict[str, float], str]:
             ("emboss multitexture", "emboss", scene.replace(emboss_path="multitexture")),
             ("reflect (texture shaders)", "reflect", scene),
             ("reflect const eye", "reflect", scene.replace(reflect_eye="const")),
+            ("embm offset", "embm", scene),
+            ("embm luminance", "embm", scene.replace(embm_form="luminance")),
+            ("reference offset mode", "reference", scene.replace(reference_mode="offset")),
         ]
         return time_frames(r, rows, size, frames), str(r.ctx.info["GL_RENDERER"])
 
@@ -143,6 +146,8 @@ def main() -> None:
     print(f"  emboss multitexture / floor    {times['emboss multitexture'] / floor3:5.2f}   "
           "(target <= 0.9)")
     print(f"  reflect / dot3                 {times['reflect (texture shaders)'] / dot3:5.2f}")
+    for label in ("embm offset", "embm luminance"):
+        print(f"  {label + ' / dot3':<30} {times[label] / dot3:5.2f}")
 
 
 if __name__ == "__main__":

@@ -39,11 +39,14 @@ EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
 #: the exact counterpart of a technique of issue 35 (techniques/reference/<mode>.py).
 REFERENCE_MODES: tuple[str, ...] = (
     "exact",  # the exact per-pixel formula
-    "mirror",  # the true mirror reflection of the environment (reflect, embm)
+    "mirror",  # the true mirror reflection of the environment (reflect)
+    "offset",  # embm's: the mirror reflection of its environment, exact (no 2×2 matrix)
 )
 #: Where ``reflect``'s eye vector comes from: per vertex (texture coordinate q), or one
 #: constant direction (the const-eye variant of DOT_PRODUCT_REFLECT_CUBE_MAP).
 REFLECT_EYES: tuple[str, ...] = ("local", "const")
+#: embm's two forms: OFFSET_TEXTURE_2D on a DSDT map, or _SCALE on DSDT_MAG (luminance).
+EMBM_FORMS: tuple[str, ...] = ("offset", "luminance")
 
 
 #: No number in a scene may exceed this in magnitude: the GPU computes in 32-bit float
@@ -431,6 +434,8 @@ FIELDS: tuple[Field, ...] = (
           low=0.0, high=1.0, viewer_range=(0.0, 1.0)),
     Field("reflect_color", "vector", (0.62, 0.52, 0.4), "reflect: diffuse colour (RGB)",
           size=3, low=0.0, high=1.0),
+    Field("embm_form", "choice", "offset", "embm: offset lookup, or luminance-scaled",
+          choices=EMBM_FORMS),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -527,6 +532,7 @@ class Scene:
     reflect_eye: str = _D["reflect_eye"]
     fresnel_base: float = _D["fresnel_base"]
     reflect_color: Vec3 = _D["reflect_color"]
+    embm_form: str = _D["embm_form"]
 
     def __post_init__(self) -> None:
         for f in FIELDS:

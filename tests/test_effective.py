@@ -41,6 +41,7 @@ SCENES = {
     "no-mipmaps": Scene(mipmaps="none", bump_scale=7.5),
     "geforce256-bare": Scene(profile="geforce256", cube_map=False, specular=False),
     "multitexture": Scene(emboss_path="multitexture", emboss_strength=0.02),
+    "embm-luminance": Scene(embm_form="luminance", bump_scale=2.0),
 }
 
 
@@ -262,8 +263,33 @@ def measure_reflect(r, scene: Scene, record: Record, tech: Any, shown: dict[str,
 #: carries nor the normal map (those are measured for every technique, by
 #: :func:`measure_uniforms` and :func:`measure_normal_map`): technique → function
 #: returning {field: the value the frame was drawn with}.
+def measure_embm(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                 ) -> dict[str, Any]:
+    """The form whose program (OFFSET_TEXTURE_2D or _SCALE) drew the frame, and the bump
+    scale whose offset matrix it received."""
+    from bumpdemo.techniques.embm.setup import offset_matrix, surface
+
+    programs = {id(p) for p, _ in record.uniforms}
+    (a1, a2), (a3, a4) = offset_matrix(scene, surface(scene).tilt_gain)
+    (matrix,) = {tuple(np.ravel(v)) for v in record.values("u_offset_matrix")}
+    same = np.allclose(matrix, (a1, a2, a3, a4), rtol=1e-6, atol=0.0)
+    # The sphere map uploaded: the generated sky's, resampled for this camera, or not.
+    from bumpdemo.maps.environment import sky, sun_direction
+    from bumpdemo.maps.sphere_env import sphere_map
+    from bumpdemo.techniques.embm.setup import eye_to_world
+
+    (sphere,) = [t for t, _ in tech.uploads._held.values() if t.name == "sphere-env"]
+    generated = sphere_map(eye_to_world(scene), lambda d: sky(
+        d, sun_direction(scene.light), np.asarray(scene.light_color)))
+    return {"embm_form": next(f for f, p in tech._programs_by_form.items()
+                              if id(p) in programs),
+            "bump_scale": scene.bump_scale if same else None,
+            "environment": None if np.allclose(sphere.levels[0][..., :3],
+                                               np.round(generated * 255) / 255) else "given"}
+
+
 MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss, "reference": measure_reference,
-            "reflect": measure_reflect}
+            "reflect": measure_reflect, "embm": measure_embm}
 
 
 def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:

@@ -126,6 +126,8 @@ DEFAULT_GROUP = "default settings"
 DOT3_BASE = {"profile": "geforce3", "cube_map": True, "cube_size": 64, "mipmaps": "signed",
              "precision": "float"}
 EMBOSS_BASE = {"emboss_path": "three-pass", "emboss_strength": 0.01}
+#: embm rows are measured against the reference's offset mode (its exact mirror).
+EMBM_BASE = {"reference_mode": "offset", "embm_form": "offset"}
 
 
 def _dot3(label: str, group: str, candidate_only: Mapping[str, Any] | None = None,
@@ -164,6 +166,8 @@ EMBOSS_MULTITEXTURE = _emboss("multitexture", "path", emboss_path="multitexture"
 MIRROR = {"reference_mode": "mirror"}
 REFLECT = Config("reflect", "local eye", "eye vector", {**MIRROR, "reflect_eye": "local"})
 REFLECT_CONST = Config("reflect", "const eye", "eye vector", {**MIRROR, "reflect_eye": "const"})
+EMBM = Config("embm", "offset", "form", dict(EMBM_BASE))  # the embm baseline
+EMBM_LUMINANCE = Config("embm", "luminance", "form", {**EMBM_BASE, "embm_form": "luminance"})
 
 
 def sweep(*, quick: bool) -> tuple[Config, ...]:
@@ -193,6 +197,7 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
     configs += [
         EMBOSS_MULTITEXTURE,
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
+        EMBM, EMBM_LUMINANCE,
     ]
     configs += [REFLECT, REFLECT_CONST]
     wanted = technique_names(where="in_report")
@@ -253,6 +258,10 @@ def _budget() -> tuple[Chain, ...]:
               Step("first-order slope, shift", Config("step:emboss-float", "float heights",
                                                       BUDGET_GROUP, dict(EMBOSS_BASE))),
               Step("8-bit heights", EMBOSS))
+    embm = tuple(Step(source, Config(f"step:embm-{k}", "offset", BUDGET_GROUP,
+                                     dict(EMBM_BASE)))
+                 for k, source in enumerate(EMBM_SOURCES[:-1], start=1)) + (
+        Step(EMBM_SOURCES[-1], EMBM),)
     reflect = tuple(Step(source, Config(f"step:reflect-{step}", "local eye", BUDGET_GROUP,
                                         dict(REFLECT.settings)))
                     for source, step in (("mesh, per-vertex L", "mesh"),
@@ -262,7 +271,14 @@ def _budget() -> tuple[Chain, ...]:
     return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
             Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss),
             Chain("reflect", (*reflect, Step("texture shaders, combiners", REFLECT))),
-            Chain("reflect const eye", (*reflect, Step("constant eye", REFLECT_CONST))))
+            Chain("reflect const eye", (*reflect, Step("constant eye", REFLECT_CONST))),
+            Chain("embm", embm))
+
+#: embm's error sources in its chain's order (steps 1-5 of the reference's offset mode,
+#: shaders/embm/offset_mode.glsl, then embm itself).
+EMBM_SOURCES = ("sphere map 256², 8-bit", "first-order offset", "one 2×2 matrix (no "
+                "tangent-space rotation)", "DSDT base level only", "8-bit DSDT",
+                "mesh, per-vertex sphere texgen")
 
 
 BUDGET: tuple[Chain, ...] = _budget()

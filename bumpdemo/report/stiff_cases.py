@@ -21,14 +21,20 @@ SIZE = (64, 64)
 #: is more than this many 8-bit levels below the second-darkest of theirs: a dark dot of
 #: one or two pixels, not a line (docs/limits.md, "The stiff cases").
 SPECKLE_LEVELS = 64
-#: Each technique's bound on RMSE (8-bit levels) against the exact ``reference`` over the
+#: Each technique's bound on RMSE (8-bit levels) against its exact counterpart over the
 #: pixels either covers, silhouette included; None: not compared (wireframe draws lines,
 #: reference is the exact answer). Measured worst over the cases: docs/limits.md.
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
     "perpixel": 8.0, "reference": None,
     "reflect": 12.0,  # against its counterpart, the mirror (the registry's counterpart)
+    "embm": 66.0,  # against its counterpart, the offset mode
 })
+#: Speckles a technique may draw in every case, as a fraction of the frame's pixels
+#: (above it a case's own ``speckles``). embm reads its DSDT at the base level, so at
+#: 64² its slopes alias and a texel reflecting the dark ground shows as a dark dot;
+#: none is black (tests/test_embm.py: no pixel below the environment's darkest).
+SPECKLE_FRACTION: Mapping[str, float] = MappingProxyType({"embm": 0.02})
 
 
 @dataclass(frozen=True)
@@ -61,7 +67,9 @@ class StiffCase:
 
     def speckle_bound(self, technique: str) -> int:
         """How many speckles ``technique`` may draw here."""
-        return self.speckles.get(technique, CASE_SPECKLES.get(technique, {}).get(self.name, 0))
+        share = SPECKLE_FRACTION.get(technique, 0.0) * self.size[0] * self.size[1]
+        return self.speckles.get(technique, CASE_SPECKLES.get(technique, {}).get(
+            self.name, int(np.ceil(share))))
 
 
 #: The issue-35 techniques' bounds where a case's differ from RMSE_BOUND, by technique
@@ -75,6 +83,15 @@ CASE_BOUNDS: Mapping[str, Mapping[str, float]] = MappingProxyType({
                 "checkerboard of 2-texel squares": 32.0,
                 "normals that cancel in a mip level": 64.0,
                 "light brighter than white": 24.0, "1024 × 1024 frame": 20.0},
+    # embm: its offset is linear in the slope and clamps at the sphere map's rim where
+    # the exact mirror tilts with the normal (huge bump scales, the checkerboard,
+    # cancelling normals); one 2×2 matrix for a frame whose every pixel sees the tube at
+    # another angle (camera at the surface, the coarse mesh); the light's glow below
+    # the torus, seen through the steepest offsets (light behind the surface).
+    "embm": {"3 × 3 mesh": 110.0, "camera 1e-3 from the surface": 90.0,
+             "light behind the surface": 75.0, "bump scale 1e6": 85.0,
+             "bump scale 1e30": 85.0, "checkerboard of 2-texel squares": 82.0,
+             "normals that cancel in a mip level": 92.0},
 })
 #: Speckles allowed where a case's differ from none, by technique and case name: single
 #: pixels where a bump tilts the reflection onto the dark ground (the mirror has them too).

@@ -284,11 +284,15 @@ register_technique(TechniqueInfo(
     "bumpdemo.techniques.reference.technique:Reference",
     switches=(*_EXACT, "reference_mode"),
     chosen_switches={("reference_mode", "mirror"): ("environment", "fresnel_base",
-                                                    "reflect_color")},
+                                                    "reflect_color"),
+                     ("reference_mode", "offset"): ("environment", "embm_form")},
     needs=_SHININESS_NEEDS, key=6, torus_only=True,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
-             "reference_mirror": {"reference_mode": "mirror"}}))
+             "reference_mirror": {"reference_mode": "mirror"},
+             "reference_offset": {"reference_mode": "offset"},
+             "reference_offset_luminance": {"reference_mode": "offset",
+                                            "embm_form": "luminance"}}))
 
 register_technique(TechniqueInfo(
     "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
@@ -298,6 +302,12 @@ register_technique(TechniqueInfo(
     plot_color="#56B4E9", counterpart={"reference_mode": "mirror"},
     goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
                                                   "heightfield": "rivets"}}))
+register_technique(TechniqueInfo(
+    "embm", "offset (environment-mapped) bump mapping: DSDT offsets a sphere-map lookup",
+    "bumpdemo.techniques.embm.technique:Embm",
+    switches=("embm_form", "bump_scale", "environment"),
+    plot_color="#E69F00", counterpart={"reference_mode": "offset"},
+    goldens={"embm": {}, "embm_luminance": {"embm_form": "luminance"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
 #: unless told otherwise.

@@ -12,5 +12,8 @@ struct ReferenceHit {
 #ifdef REFERENCE_MIRROR
 #include "reference/mirror.glsl"
 #endif
+#ifdef REFERENCE_OFFSET
+#include "embm/offset_mode.glsl"
+#endif
 //
 #endif

@@ -20,11 +20,11 @@ from ..base import Frame, Technique, frame_uniforms, set_uniforms
 from .mode import ReferenceMode
 
 FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
-
 #: The modes (``Scene.reference_mode``) besides "exact", each "module:Class" of a
 #: :class:`~.mode.ReferenceMode` (imported when first drawn).
 MODES: dict[str, str] = {
     "mirror": "bumpdemo.techniques.reference.mirror:Mirror",
+    "offset": "bumpdemo.techniques.reference.offset:Offset",
 }
 
 
