@@ -1,9 +1,9 @@
-"""``bumpdemo combiners FILE``: period register-combiner code, read, shown and rendered.
+"""``bumpdemo combiners FILE...``: period pixel-pipeline code, read, shown and rendered.
 
-FILE holds C calls (``glCombinerInputNV`` …) or an nvparse ``!!RC1.0`` script, told
-apart by its content; a shipped example is named by its file name (``dot3.rc``).
-``--print`` shows the setup as C, RC1.0 or the compiled GLSL; ``--out`` draws it on
-the torus with the texture units bound by name. Errors are one line, exit status 2.
+A FILE holds C calls or an nvparse ``!!RC1.0`` / ``!!TS1.0`` script (told apart by its
+content; shipped examples by name); several apply in order. ``--print`` shows C, RC1.0,
+TS1.0 or GLSL; ``--out`` and ``--view`` draw it on the torus (texture shaders:
+:mod:`.texture_shaders`). Errors are one line, exit status 2.
 """
 
 from __future__ import annotations
@@ -52,6 +52,7 @@ from ..readers.combiner_calls import CALLS
 from ..rendering import Renderer
 from ..scene import Scene, parse_float
 from ..techniques.combiner_setup import CombinerSetupTechnique
+from . import texture_shaders
 from .common import (
     BACKEND_HELP,
     PROG,
@@ -67,11 +68,14 @@ from .common import (
 EXAMPLES = "combiners"  # the folder of assets/ holding the shipped setups
 
 DESCRIPTION = (
-    "Read register-combiner code as written in 2000-2003 - C calls (glCombinerInputNV, "
-    "glCombinerOutputNV, ...) or an nvparse !!RC1.0 script - and print it as C, RC1.0 or "
-    "GLSL, or render it on the torus. Texture units default to the Dot3 layout "
-    "0=normalmap 1=cube:L 2=cube:H 3=colour; the primary and secondary colours are "
-    "per-vertex lighting. Shipped examples: "
+    "Read register-combiner and texture-shader code as written in 2000-2003 - C calls "
+    "(glCombinerInputNV, glTexEnvi(GL_TEXTURE_SHADER_NV, ...), ...) or nvparse !!RC1.0 and "
+    "!!TS1.0 scripts, several files applied in the order given - and print it as C, RC1.0, "
+    "TS1.0 or GLSL, render it on the torus or open it in the viewer. Without texture "
+    "shaders, texture units default to the Dot3 layout 0=normalmap 1=cube:L 2=cube:H "
+    "3=colour (--bind); with them, each unit binds the map its operation wants (--tex) "
+    "and reads the texture coordinates period programs gave it (--coords). The primary "
+    "and secondary colours are per-vertex lighting. Shipped examples: "
 )
 
 
@@ -144,18 +148,24 @@ def _add_setup_options(p: argparse.ArgumentParser) -> None:
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``combiners`` subcommand on ``bumpdemo``'s subparsers."""
     p = subparsers.add_parser(
-        "combiners", help="read period register-combiner code (C or RC1.0), print or render it",
+        "combiners", help="read period combiner and texture-shader code (C, RC1.0, TS1.0), "
+        "print or render it",
         description=DESCRIPTION + ", ".join(shipped_examples()) + ". A file may give its "
         "own options in a comment line such as `// bumpdemo: --bind 1=height` (or `# "
         "bumpdemo: ...`): --profile, --bind, --size, --backend and the scene options; "
         "those given on the command line win.")
-    source = p.add_argument("file", metavar="FILE", help="a C or RC1.0 file (- reads "
-                            "standard input), or a shipped example name")
+    source = p.add_argument("files", metavar="FILE", nargs="+",
+                            help="C, RC1.0 or TS1.0 files applied in the order given (- reads "
+                            "standard input), or shipped example names")
     source.completions = shipped_examples()  # type: ignore[attr-defined]  # for Tab
-    p.add_argument("--print", dest="form", choices=("c", "rc", "glsl"),
-                   help="print the setup as C calls, an RC1.0 script or the compiled GLSL")
+    p.add_argument("--print", dest="form", choices=("c", "rc", "ts", "glsl"),
+                   help="print the setup as C calls (texture shaders too), an RC1.0 or TS1.0 "
+                   "script or the compiled GLSL")
     p.add_argument("--out", metavar="PATH", help="render the setup on the torus to a picture "
                    "(format by extension; - writes PNG to stdout)")
+    p.add_argument("--view", action="store_true", help="open the setup in the viewer (orbit, "
+                   "light and difference view as in bumpdemo view)")
+    texture_shaders.add_arguments(p)
     _add_setup_options(p)
     return p
 
@@ -278,13 +288,17 @@ def load_text(text: str, path: Path, profile_name: str,
                          f"(lines {', '.join(str(n) for n, _ in scripts[1:])})")
         return config, "RC1.0 in C strings", notes
     if parsed.calls == 0:
-        raise BumpdemoError(f"{name}: no register-combiner calls found (an RC1.0 script "
-                            "starts with !!RC1.0)")
+        raise NoCombinerCalls(f"{name}: no register-combiner calls found (an RC1.0 script "
+                              "starts with !!RC1.0)")
     notes = []
     if parsed.ignored:
         notes.append(f"{name}: skipped {len(parsed.ignored)} statement(s) that set no "
                      f"combiner state (line {parsed.ignored_lines()})")
     return parsed.config, "C", notes
+
+
+class NoCombinerCalls(BumpdemoError):
+    """A C file with no register-combiner call (it may still set texture shaders)."""
 
 
 def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int, str]:
@@ -295,32 +309,56 @@ def bindings_from(args: argparse.Namespace, config: CombinerConfig) -> dict[int,
     return bindings
 
 
-def run(args: argparse.Namespace) -> int:
-    path = resolve(args.file)
-    name = label(path)
-    out = None if args.out is None else check_output(args.out)  # format by extension
-    written = [None if out is None else out.path]  # --out's file; stdout is always checked
-    refuse_overwriting_inputs(written, [("combiner setup", path)])
-    try:
+def read_files(args: argparse.Namespace, paths: Sequence[Path]
+               ) -> list[tuple[Path, str, list[str] | None]]:
+    """Every FILE's text and its ``bumpdemo:`` option lines (merged into ``args`` in
+    order; the command line wins)."""
+    texts = []
+    for path in paths:
         text = read_text(path)
-        options = file_options(text, name)
+        options = file_options(text, label(path))
         if options is not None:
             merge_file_options(args, options[0])
+        texts.append((path, text, None if options is None else options[1]))
+    return texts
+
+
+def run(args: argparse.Namespace) -> int:
+    paths = [resolve(name) for name in args.files]
+    out = None if args.out is None else check_output(args.out)  # format by extension
+    written = [None if out is None else out.path]  # --out's file; stdout is always checked
+    refuse_overwriting_inputs(written, [("combiner setup", path) for path in paths])
+    name = ", ".join(label(path) for path in paths)
+    try:
+        texts = read_files(args, paths)
         profile = args.profile or "geforce3"
-        config, kind, notes = load_text(text, path, profile, args.alias, args.define)
+        if len(texts) == 1 and not texture_shaders.mentions_texture_shaders(texts[0][1]):
+            path, text, _ = texts[0]
+            config, kind, notes = load_text(text, path, profile, args.alias, args.define)
+            setup = None
+        else:
+            setup = texture_shaders.read_texts(texts, profile, args.alias, args.define)
+            config, kind, notes = setup.pipeline.combiners, " + ".join(setup.kinds), []
     except MemoryError:
-        raise BumpdemoError(f"{name}: out of memory reading the setup; give a smaller "
-                            "file") from None
+        raise BumpdemoError(f"{label(paths[-1])}: out of memory reading the setup; give a "
+                            "smaller file") from None
     scene = scene_from_args(args)
-    refuse_overwriting_inputs(written, scene_inputs(scene, args))
+    refuse_overwriting_inputs(written, scene_inputs(scene, args)
+                              + [("texture image", Path(source)) for _, source, _ in
+                                 args.tex if source not in texture_shaders.MAPS])
     for note in notes:
         tell(f"bumpdemo: note: {note}")
+    if setup is not None and texture_shaders.sets_texture_shaders(setup.pipeline):
+        return texture_shaders.run_pipeline(args, setup, scene, out, name)
+    if config is None:
+        raise BumpdemoError(f"{name}: sets neither texture shaders nor register combiners")
+    options = [lines for _, _, lines in texts if lines is not None]
     try:
         bindings = bindings_from(args, config)
         targets = texture_targets(bindings)
-        if options is not None:
+        for lines in options:
             units = " ".join(f"{u}={s}" for u, s in sorted(bindings.items()))
-            tell(f"bumpdemo: note: {name}: options from the file ({'; '.join(options[1])}), "
+            tell(f"bumpdemo: note: {name}: options from the file ({'; '.join(lines)}), "
                  f"command-line flags win; texture units {units}")
         if args.form == "c":
             write_text(c_source(config), end="")
@@ -328,18 +366,21 @@ def run(args: argparse.Namespace) -> int:
             write_text(rc_source(config), end="")
         elif args.form == "glsl":
             write_text(compile_glsl(config, targets), end="")
+        elif args.form == "ts":
+            raise BumpdemoError(f"{name}: sets no texture shaders; --print ts prints a TS1.0 "
+                                "script of texture-shader state")
         reads = used_resources(config, targets)
     except CombinerError as exc:
         raise BumpdemoError(f"{name}: {exc}") from None
-    if args.form is None and out is None:
+    if args.form is None and out is None and not args.view:
         units = ", ".join(f"{s.removeprefix('u_texture')}={bindings[int(s[-1])]}"
                           for s in reads.samplers) or "none"
         write_text(f"{name}: {kind}, {config.num_stages} general combiner stage(s) on "
                    f"{config.profile.name}; texture units read: {units}"
                    f"{'; per-stage constants' if config.per_stage_constants else ''}. "
                    "Show it with --print c|rc|glsl, draw it with --out PNG.")
+    size = args.size or (512, 512)
     if out is not None:
-        size = args.size or (512, 512)
         try:
             image = render_setup(config, bindings, scene, size, args.backend or "auto")
         except MemoryError:
@@ -348,6 +389,10 @@ def run(args: argparse.Namespace) -> int:
         write_image(image, out)
         if not out.stdout:
             emit(str(out))
+    if args.view:
+        return texture_shaders.view(
+            lambda ctx, resources: CombinerSetupTechnique(ctx, resources, config, bindings),
+            scene, args.size)
     return 0
 
 
