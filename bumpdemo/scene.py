@@ -32,6 +32,10 @@ ImageSource = str | Path | np.ndarray
 #: The emboss technique's two ways to draw: three blended passes, or passes 1 + 2 in one
 #: on two texture units.
 EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
+#: The BRDFs lut tabulates and reference's brdf mode draws exactly (maps/brdf_tables.py).
+BRDFS: tuple[str, ...] = ("blinn", "cook-torrance")
+#: What the reference technique draws: today's exact formula, or the exact BRDF.
+REFERENCE_MODES: tuple[str, ...] = ("exact", "brdf")
 
 
 #: No number in a scene may exceed this in magnitude: the GPU computes in 32-bit float
@@ -365,6 +369,13 @@ FIELDS: tuple[Field, ...] = (
           **_ANY, viewer_range=(0.0005, 0.05)),
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
+    Field("brdf", "choice", "blinn", "lut's BRDF: Blinn N·H^n or Cook-Torrance", choices=BRDFS),
+    Field("roughness", "number", 0.3, "Cook-Torrance: Beckmann slope RMS m", low=0.0,
+          high=1.0, low_open=True, viewer_range=(0.05, 1.0)),
+    Field("lut_size", "integer", 256, "lut: table texels per side", low=2, high=1024,
+          viewer_range=(8, 1024)),
+    Field("reference_mode", "choice", "exact", "reference: exact formula, or exact BRDF",
+          choices=REFERENCE_MODES),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -450,6 +461,10 @@ class Scene:
     profile: str = _D["profile"]
     emboss_strength: float = _D["emboss_strength"]
     emboss_path: str = _D["emboss_path"]
+    brdf: str = _D["brdf"]
+    roughness: float = _D["roughness"]
+    lut_size: int = _D["lut_size"]
+    reference_mode: str = _D["reference_mode"]
 
     def __post_init__(self) -> None:
         for f in FIELDS:

@@ -246,10 +246,16 @@ register_technique(TechniqueInfo(
     plot_color="#CC79A7", goldens={"perpixel": {}, "perpixel_rivets": {"heightfield": "rivets"}}))
 register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
-    "bumpdemo.techniques.reference.technique:Reference", switches=_EXACT,
-    needs=_SHININESS_NEEDS, key=6,
+    "bumpdemo.techniques.reference.technique:Reference",
+    switches=(*_EXACT, "reference_mode", "brdf", "roughness"), needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))
+register_technique(TechniqueInfo(
+    "lut", "lookup-table lighting: DOT_PRODUCT + DOT_PRODUCT_TEXTURE_2D, any exponent or BRDF",
+    "bumpdemo.techniques.lut.technique:Lut",
+    switches=("brdf", "specular", "shininess", "roughness", "lut_size", "bump_scale"),
+    needs=_SHININESS_NEEDS, plot_color="#E69F00",
+    goldens={"lut": {}, "lut_cook_torrance": {"brdf": "cook-torrance"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
 #: unless told otherwise.

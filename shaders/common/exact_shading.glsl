@@ -21,6 +21,9 @@ float specular_power(float x, float n) {
     // pow(0, 0) is undefined in GLSL; we take 1 like NumPy, and 0^n = 0 for n > 0.
     return x > 0.0 ? pow(x, n) : (n == 0.0 ? 1.0 : 0.0);
 }
+#ifdef BRDF_MODE
+#include "common/brdf.glsl"
+#endif
 
 // The formula from unit tangent-space L and H, the normal N' and its magnitude mag.
 vec3 shade_terms(vec3 l, vec3 h, vec3 normal, float mag, vec3 material) {
@@ -40,5 +43,9 @@ vec3 shade_exact(vec3 light_t, vec3 view_t, vec3 filtered, vec3 material) {
     vec3 h = safe_normalize(l + v);
     float mag = length(filtered);
     vec3 normal = mag > 0.0 ? filtered / mag : vec3(0.0, 0.0, 1.0);
+#ifdef BRDF_MODE
+    return shade_brdf(l, v, h, normal, mag, material);
+#else
     return shade_terms(l, h, normal, mag, material);
+#endif
 }

@@ -16,6 +16,10 @@ import numpy as np
 from ...gl.programs import load_program
 from ...scene import Scene
 from ..base import Frame, Technique, frame_uniforms, set_uniforms
+from . import brdf
+
+#: reference_mode → the defines of its program (each mode's module holds its own).
+MODE_DEFINES: dict[str, dict[str, object]] = {"exact": {}, "brdf": brdf.DEFINES}
 
 FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
 
@@ -107,19 +111,28 @@ class Reference(Technique):
                  ) -> None:
         super().__init__(ctx, resources)
         self.fp64 = FP64_EXTENSION in ctx.extensions if fp64 is None else fp64
-        self.prog = self.program(load_program(
-            ctx, "reference/reference.vert", "reference/reference.frag",
-            defines={"REFERENCE_FP64": True if self.fp64 else None}))
-        self.proxy = ctx.vertex_array(self.prog, [])
+        self._modes: dict[str, tuple[moderngl.Program, moderngl.VertexArray]] = {}
+        self.prog, self.proxy = self._mode("exact")
+
+    def _mode(self, mode: str) -> tuple[moderngl.Program, moderngl.VertexArray]:
+        """The program of ``reference_mode`` ``mode`` and its vertex array, made once."""
+        if mode not in self._modes:
+            prog = self.program(load_program(
+                self.ctx, "reference/reference.vert", "reference/reference.frag",
+                defines={"REFERENCE_FP64": True if self.fp64 else None,
+                         **MODE_DEFINES[mode]}))
+            self._modes[mode] = (prog, self.ctx.vertex_array(prog, []))
+        return self._modes[mode]
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
         rays = ray_uniforms(scene, frame.size)
         self.resources.float_normal_map(scene).use(location=0)
         self.resources.color_texture(scene).use(location=1)
+        prog, proxy = self._mode(scene.reference_mode)
         # The ray values are double uniforms with fp64 and float ones without; the
         # uniform's own type does the conversion, as glUniform would.
-        set_uniforms(self.prog, **frame_uniforms(frame),
+        set_uniforms(prog, **frame_uniforms(frame), **brdf.brdf_uniforms(scene),
                      u_R=rays.R, u_r=rays.r, u_eye=rays.eye, u_forward=rays.forward,
                      u_right=rays.right, u_up=rays.up, u_light=rays.light,
                      u_bounds=np.asarray(rays.bounds), u_center=rays.center,
@@ -127,8 +140,10 @@ class Reference(Technique):
                      u_repeat=tuple(float(x) for x in scene.texture_repeat),
                      u_normal_map=0, u_color_map=1)
         self.ctx.enable(moderngl.DEPTH_TEST)
-        self.proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
+        proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
 
     def release(self) -> None:
-        self.proxy.release()
+        for _, proxy in self._modes.values():
+            proxy.release()
+        self._modes.clear()
         super().release()
