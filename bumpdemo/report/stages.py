@@ -20,6 +20,7 @@ from ..scene import Scene
 from ..techniques.base import Frame, Technique, frame_uniforms, set_uniforms, texcoord_defines
 from ..techniques.dot3.exponent import specular_power
 from ..techniques.emboss.technique import Emboss
+from ..techniques.lut.steps import STEP_TECHNIQUES as LUT_STEPS
 from .cases import BUDGET, Chain, Plan
 from .shares import ChainShares, chain_shares
 
@@ -70,6 +71,7 @@ STEP_TECHNIQUES: dict[str, Callable[[moderngl.Context, SceneResources], Techniqu
     "step:exponent": lambda ctx, res: StepTechnique(ctx, res, "step:exponent", eight_bit=True,
                                                     cube=True, power_of_two=True),
     "step:emboss-float": FloatEmboss,
+    **LUT_STEPS,
 }
 
 
