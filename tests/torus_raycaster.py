@@ -24,6 +24,7 @@ matrices, the torus' (u, v) parametrisation and tangent frame
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -192,6 +193,10 @@ def trilinear(chain: list[np.ndarray], st: np.ndarray, lod: np.ndarray) -> np.nd
     return out
 
 
+#: A shading formula for :func:`shade`: (normal, mag, l_hat, v_hat, material) → colour.
+Formula = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
+
 @dataclass(frozen=True)
 class Picture:
     image: np.ndarray     # (h, w, 3) uint8, background where not covered
@@ -221,7 +226,7 @@ def texture_lod(scene: Scene, size: tuple[int, int], hits: Hits, N: np.ndarray,
 
 
 def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | None = None,
-          window: Window | None = None) -> Picture:
+          window: Window | None = None, formula: Formula | None = None) -> Picture:
     """The picture `reference` should draw, rounded to 8 bits (background uncovered).
 
     ``color_levels``: the colour texture's mip levels (uint8) as the GPU holds them.
@@ -229,7 +234,9 @@ def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | 
     own rounding), whose levels come out 0.1–0.5 of a level brighter per level than a
     box filter rounded to nearest — so tests pass the levels read back from GL (texels,
     not shading); without them a box filter (:func:`box_chain`) stands in. ``window``:
-    only that block of the frame's pixels (the picture is the block).
+    only that block of the frame's pixels (the picture is the block). ``formula``:
+    another shading formula than the article's (reference's other modes), called as
+    ``formula(normal, mag, l_hat, v_hat, material)`` with unit tangent-space vectors.
     """
     hits = cast(scene, size, window=window)
     R = scene.major_radius / hits.unit
@@ -254,8 +261,11 @@ def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | 
     mag = np.linalg.norm(filtered, axis=1)
     normal = np.where(mag[:, None] > 0, filtered / np.where(mag > 0, mag, 1)[:, None],
                       [0.0, 0.0, 1.0])
-    color = shade_dot3(normal, mag, light_t, l_hat + v_hat, material,
-                       **twin_arguments(scene))
+    if formula is None:
+        color = shade_dot3(normal, mag, light_t, l_hat + v_hat, material,
+                           **twin_arguments(scene))
+    else:
+        color = formula(normal, mag, l_hat, v_hat, material)
     h, w = hits.covered.shape
     image = np.zeros((h, w, 3), np.uint8)
     image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)

@@ -154,6 +154,12 @@ DOT3_EXPONENT_8 = _dot3("geforce3 n=8", "specular exponent",
                         candidate_only={"shininess": 8.0})
 EMBOSS = _emboss("k=0.01", "strength", emboss_strength=0.01)  # the emboss baseline
 EMBOSS_MULTITEXTURE = _emboss("multitexture", "path", emboss_path="multitexture")
+#: lut's rows: measured against reference's brdf mode (the exact BRDF).
+LUT_BASE = {"reference_mode": "brdf", "brdf": "blinn", "lut_size": 256}
+LUT_SIZES, QUICK_LUT_SIZES = (16, 32, 64, 128, 512, 1024), (32,)
+LUT = Config("lut", "blinn n=32", "lut BRDF", LUT_BASE)
+LUT_COOK_TORRANCE = Config("lut", "cook-torrance m=0.3", "lut BRDF",
+                           {**LUT_BASE, "brdf": "cook-torrance", "roughness": 0.3})
 
 
 def sweep(*, quick: bool) -> tuple[Config, ...]:
@@ -183,7 +189,10 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
     configs += [
         EMBOSS_MULTITEXTURE,
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
+        LUT, LUT_COOK_TORRANCE,
     ]
+    configs += [Config("lut", f"table={n}", "lut table size", {**LUT_BASE, "lut_size": n})
+                for n in (QUICK_LUT_SIZES if quick else LUT_SIZES)]
     wanted = technique_names(where="in_report")
     configs = [c for c in configs if c.technique in wanted]
     named = {c.technique for c in configs}
@@ -243,7 +252,26 @@ def _budget() -> tuple[Chain, ...]:
                                                       BUDGET_GROUP, dict(EMBOSS_BASE))),
               Step("8-bit heights", EMBOSS))
     return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
-            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss))
+            Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss),
+            _lut_chain("lut Blinn", LUT), _lut_chain("lut Cook-Torrance", LUT_COOK_TORRANCE))
+
+
+def _lut_chain(name: str, final: Config) -> Chain:
+    """lut's chain from the exact BRDF (reference's brdf mode) to lut; the two-variable
+    step only where the BRDF needs it (Blinn's is exact)."""
+    def step(source: str, technique: str) -> Step:
+        return Step(source, Config(technique, final.label, BUDGET_GROUP, final.settings))
+
+    reduced = () if final.settings["brdf"] == "blinn" else (
+        step("two-variable BRDF (N·V = N·L)", "step:lut-reduced"),)
+    return Chain(name, (
+        step("mesh faceting", "step:lut-mesh"),
+        step("per-vertex L/V/H, interpolated", "step:lut-vertex"),
+        step("base level (no mipmaps)", "step:lut-level0"),
+        step("8-bit normal map", "step:lut-8bit"), *reduced,
+        step(f"table {final.settings['lut_size']}², cell means", "step:lut-table"),
+        step("8-bit table", "step:lut-table8"),
+        Step("register combiners", final)))
 
 
 BUDGET: tuple[Chain, ...] = _budget()

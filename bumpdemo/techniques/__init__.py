@@ -249,7 +249,9 @@ register_technique(TechniqueInfo(
     "bumpdemo.techniques.reference.technique:Reference",
     switches=(*_EXACT, "reference_mode", "brdf", "roughness"), needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
-    goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"}}))
+    goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
+             "reference_brdf_cook_torrance": {"reference_mode": "brdf",
+                                              "brdf": "cook-torrance"}}))
 register_technique(TechniqueInfo(
     "lut", "lookup-table lighting: DOT_PRODUCT + DOT_PRODUCT_TEXTURE_2D, any exponent or BRDF",
     "bumpdemo.techniques.lut.technique:Lut",
