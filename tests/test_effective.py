@@ -222,11 +222,46 @@ def measure_emboss(r, scene: Scene, record: Record, tech: Any, shown: dict[str, 
             "emboss_strength": strengths[0]}
 
 
+def measure_reference(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                      ) -> dict[str, Any]:
+    """reference_mode: the mode whose program drew; brdf and roughness: the uniforms the
+    brdf program received (the exact mode's program is Blinn's formula, on which the
+    roughness has no effect)."""
+    from bumpdemo.scene import BRDFS
+
+    drawn = {id(p) for p, _ in record.uniforms}
+    (mode,) = [m for m, (p, _) in tech._modes.items() if id(p) in drawn]
+    held = [h for _, h in record.uniforms if "u_brdf" in h]
+    if not held:
+        return {"reference_mode": mode, "brdf": "blinn", "roughness": shown["roughness"]}
+    return {"reference_mode": mode, "brdf": BRDFS[held[0]["u_brdf"]],
+            "roughness": held[0]["u_roughness"]}
+
+
+def measure_lut(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                ) -> dict[str, Any]:
+    """Each switch whose shown value rebuilds the very table and normal map drawn."""
+    from bumpdemo.techniques.lut.setup import normal_texture, table_texture
+
+    normal, _, table, _ = tech._last[0].textures
+    received: dict[str, Any] = {}
+    for field in ("brdf", "specular", "shininess", "roughness", "lut_size"):
+        if field in shown:
+            again = table_texture(scene.replace(**{field: shown[field]}))
+            same = np.array_equal(again.levels[0], table.levels[0])
+            received[field] = shown[field] if same else getattr(scene, field)
+    again = normal_texture(scene.replace(bump_scale=shown["bump_scale"]))
+    same = np.array_equal(again.levels[0], normal.levels[0])
+    received["bump_scale"] = shown["bump_scale"] if same else None
+    return received
+
+
 #: How a technique's frame shows the switches that neither a SCENE_UNIFORMS uniform
 #: carries nor the normal map (those are measured for every technique, by
 #: :func:`measure_uniforms` and :func:`measure_normal_map`): technique → function
 #: returning {field: the value the frame was drawn with}.
-MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss}
+MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss, "reference": measure_reference,
+            "lut": measure_lut}
 
 
 def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:

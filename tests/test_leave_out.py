@@ -30,7 +30,7 @@ def shot(tmp_path, *args: str) -> list[str]:
 def test_a_field_the_technique_does_not_read_is_named_with_who_reads_it():
     assert unused_settings(Scene(bump_scale=20), ["bump_scale"], ["emboss"]) == [
         "emboss does not read bump_scale=20; the picture is as without it (dot3, "
-        "perpixel and reference read it)"]
+        "perpixel, reference and lut read it)"]
 
 
 def test_dot3s_power_of_two_exponent_is_said_in_the_huds_words():
@@ -50,7 +50,7 @@ def test_a_switch_without_effect_names_the_switch_it_needs():
     assert unused_settings(scene, ["cube_map", "cube_size"], technique_names()) == [line]
     off = Scene(specular=False, shininess=8)
     assert unused_settings(off, ["specular", "shininess"], technique_names()) == [
-        "dot3, perpixel and reference do not read shininess=8 while specular is off; the "
+        "dot3, perpixel, reference and lut do not read shininess=8 while specular is off; the "
         "picture is as without it"]
 
 
@@ -83,7 +83,7 @@ def test_a_field_one_chosen_technique_reads_prints_nothing():
     assert unused_settings(scene, fields, technique_names()) == []
     assert unused_settings(scene, fields, ["emboss", "textured"]) == [
         "emboss and textured do not read bump_scale=20; the picture is as without it "
-        "(dot3, perpixel and reference read it)",
+        "(dot3, perpixel, reference and lut read it)",
         "emboss and textured do not read profile=geforce256; the picture is as without it "
         "(dot3 reads it)"]
 
@@ -92,7 +92,7 @@ def test_a_field_one_chosen_technique_reads_prints_nothing():
 def test_shot_notes_the_issues_three_examples(tmp_path):
     assert shot(tmp_path, "-t", "emboss", "--set", "bump_scale=20") == [
         "emboss does not read bump_scale=20; the picture is as without it (dot3, "
-        "perpixel and reference read it)"]
+        "perpixel, reference and lut read it)"]
     assert shot(tmp_path, "-t", "dot3", "--set", "shininess=33") == [
         "dot3 draws shininess 32 (set 33, a power of 2)"]
     assert shot(tmp_path, "-t", "dot3", "--set", "cube_map=off", "--set", "cube_size=8") == [
@@ -137,6 +137,6 @@ def test_turntable_notes_for_its_techniques(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert notes(proc.stderr) == [
         "emboss and textured do not read bump_scale=20; the picture is as without it "
-        "(dot3, perpixel and reference read it)"]
+        "(dot3, perpixel, reference and lut read it)"]
     proc = run_bumpdemo(*args, "-t", "dot3,emboss", "--set", "bump_scale=20")
     assert proc.returncode == 0 and notes(proc.stderr) == []

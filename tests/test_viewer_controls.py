@@ -56,6 +56,38 @@ def test_toggle_switches_between_the_two_programs():
     assert press(state("wireframe"), c.KEY_SPACE).technique == "dot3"
 
 
+def test_toggle_cycles_through_every_registered_bump_technique():
+    """Space / Tab steps dot3 → emboss → … in BUMP_TECHNIQUES' order, skipping the ones
+    not registered (a branch without embm or reflect) and those this build lacks."""
+    everything = tuple(registry())
+    ring = tuple(t for t in c.BUMP_TECHNIQUES if t in registry())
+    assert ring[:2] == ("dot3", "emboss") and "lut" in ring
+    s, seen = state("dot3", everything), []
+    for _ in ring:
+        s = press(s, c.KEY_SPACE)
+        seen.append(s.technique)
+    assert tuple(seen) == (*ring[1:], ring[0])
+    assert press(state("reference", everything), c.KEY_TAB).technique == "dot3"
+    assert press(state("lut", everything), c.KEY_SPACE).technique == "dot3"  # round
+    assert c.bump_cycle(ALL) == ("dot3", "emboss")  # lut not in this build's list
+    for t in ring:
+        assert t in c.help_text().split("\n")[0]
+
+
+def test_lut_keys_cycle_brdf_table_size_roughness_and_reference_mode():
+    s = state("lut", tuple(registry()))
+    assert press(s, c.KEY_B).scene.brdf == "cook-torrance"
+    assert press(s, c.KEY_B, c.KEY_B).scene.brdf == "blinn"
+    assert press(s, c.KEY_L).scene.lut_size == 512
+    assert press(s, c.KEY_L, c.KEY_L, c.KEY_L).scene.lut_size == 8  # round
+    assert press(s, c.KEY_PERIOD).scene.roughness == pytest.approx(0.375)
+    assert press(s, *[c.KEY_COMMA] * 40).scene.roughness == c.viewer_range("roughness")[0]
+    assert press(s, c.KEY_Y).scene.reference_mode == "brdf"
+    assert "used by reference" in press(s, c.KEY_Y).message
+    assert press(state("dot3"), c.KEY_B).message == "brdf -> cook-torrance (used by " \
+        "reference, lut)"
+
+
 def test_toggle_without_dot3_falls_back_to_emboss():
     no_dot3 = tuple(t for t in ALL if t != "dot3")
     assert press(state("textured", no_dot3), c.KEY_SPACE).technique == "emboss"
@@ -225,7 +257,7 @@ def test_every_shininess_press_changes_the_picture_or_says_why(keys, technique, 
 def test_shininess_keys_elsewhere_say_who_draws_it():
     s = press(state("emboss"), c.KEY_RIGHT_BRACKET)
     assert s.scene.shininess == 64.0
-    assert s.message == "shininess -> 64 (used by dot3, perpixel, reference)"
+    assert s.message == "shininess -> 64 (used by dot3, perpixel, reference, lut)"
     off = press(state("dot3").replace(scene=Scene(specular=False)), c.KEY_LEFT_BRACKET)
     assert off.scene.shininess == 16.0
     assert off.message == "shininess 16 (no effect while specular is off)"
@@ -294,7 +326,8 @@ def test_help_lists_every_key():
         assert label in text
     documented = {b.action for b in c.key_table() if b.label}
     # the second key of a pair shares its row: "+ / -", "[ / ]"
-    assert {b.action for b in c.key_table()} - documented == {c._bump_down, c._shininess_up}
+    assert {b.action for b in c.key_table()} - documented == {c._bump_down, c._shininess_up,
+                                                               c._rough_up}
     assert all(b.label for b in c.key_table() if b.joined)  # a joined row names its key
 
 

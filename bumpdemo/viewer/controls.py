@@ -16,22 +16,26 @@ from dataclasses import dataclass
 from ..combiners.precision import PRECISIONS
 from ..combiners.profiles import PROFILES_BY_NAME
 from ..maps.mipmaps import MIPMAP_MODES
-from ..scene import EMBOSS_PATHS, FIELDS_BY_NAME, MAX_MAGNITUDE, Scene
+from ..scene import BRDFS, EMBOSS_PATHS, FIELDS_BY_NAME, MAX_MAGNITUDE, REFERENCE_MODES, Scene
 from ..techniques import DIGITS, Setting, effective_settings, readers, registry
 from ..transforms import rotate_about
 
 # ---- GLFW key, modifier and button codes (values of glfw.KEY_* etc.) ---------------
 KEY_SPACE = 32
+KEY_COMMA = 44
+KEY_PERIOD = 46
 KEY_SLASH = 47  # "?" is Shift + "/" on a US keyboard
 KEY_MINUS = 45
 KEY_EQUAL = 61  # "+" is Shift + "=" on a US keyboard
 KEY_1, KEY_2, KEY_3, KEY_4, KEY_5, KEY_6, KEY_7, KEY_8, KEY_9 = range(49, 58)
+KEY_B = 66
 KEY_C = 67
 KEY_D = 68
 KEY_E = 69
 KEY_G = 71
 KEY_H = 72
 KEY_K = 75
+KEY_L = 76
 KEY_M = 77
 KEY_P = 80
 KEY_R = 82
@@ -40,6 +44,7 @@ KEY_T = 84
 KEY_V = 86
 KEY_W = 87
 KEY_X = 88
+KEY_Y = 89
 KEY_LEFT_BRACKET = 91
 KEY_RIGHT_BRACKET = 93
 KEY_ESCAPE = 256
@@ -58,8 +63,9 @@ MOD_SUPER = 0x8
 MOUSE_BUTTON_LEFT = 0
 MOUSE_BUTTON_RIGHT = 1
 
-#: Space / Tab toggles between the article's two programs.
-TOGGLE_PAIR = ("dot3", "emboss")
+#: Space / Tab cycles through the bump-mapping techniques in this order: the article's
+#: two programs, then the texture-shader ones; those not registered are skipped.
+BUMP_TECHNIQUES = ("dot3", "emboss", "embm", "reflect", "lut")
 #: HUD modes, cycled by the help key: status lines, status + key table, nothing.
 HUD_MODES = ("status", "help", "off")
 #: Compare modes: the technique alone, its heat map against reference (D), the two side
@@ -145,13 +151,24 @@ def _digit(state: ViewState, key: int) -> ViewState:
     return select_technique(state, names[index])
 
 
+def bump_cycle(techniques: tuple[str, ...]) -> tuple[str, ...]:
+    """The techniques Space / Tab steps through: :data:`BUMP_TECHNIQUES` that are
+    registered and in ``techniques`` (this build's), in that order."""
+    return tuple(t for t in BUMP_TECHNIQUES if t in registry() and t in techniques)
+
+
 def _toggle_programs(state: ViewState, key: int) -> ViewState:
-    first, second = TOGGLE_PAIR
-    target = second if state.technique == first else first
-    if target not in state.techniques:
-        other = first if target == second else second
-        if other in state.techniques and other != state.technique:
-            target = other
+    """The next bump technique after the current one (the first from any other); where
+    that is the current one, the HUD names the ones this build lacks."""
+    ring = bump_cycle(state.techniques)
+    if not ring:
+        return select_technique(state, BUMP_TECHNIQUES[0])
+    target = (ring[(ring.index(state.technique) + 1) % len(ring)]
+              if state.technique in ring else ring[0])
+    if target == state.technique:
+        missing = [t for t in BUMP_TECHNIQUES if t in registry() and t not in ring]
+        return state.replace(message=f"{', '.join(missing) or 'no other'} not available "
+                                     "in this build")
     return select_technique(state, target)
 
 
@@ -282,6 +299,36 @@ def _emboss_path(state: ViewState, key: int) -> ViewState:
     return set_switch(state, "emboss_path", cycle(EMBOSS_PATHS, state.scene.emboss_path))
 
 
+def _brdf(state: ViewState, key: int) -> ViewState:
+    return set_switch(state, "brdf", cycle(BRDFS, state.scene.brdf))
+
+
+def _reference_mode(state: ViewState, key: int) -> ViewState:
+    modes = FIELDS_BY_NAME["reference_mode"].choices or REFERENCE_MODES
+    return set_switch(state, "reference_mode", cycle(modes, state.scene.reference_mode))
+
+
+def _lut_size(state: ViewState, key: int) -> ViewState:
+    """The next table size of :func:`powers_of_two`, round."""
+    sizes = powers_of_two("lut_size")
+    bigger = [s for s in sizes if s > state.scene.lut_size]
+    return set_switch(state, "lut_size", bigger[0] if bigger else sizes[0])
+
+
+def change_roughness(state: ViewState, steps: int) -> ViewState:
+    """Roughness × ``BUMP_FACTOR**steps``, kept in its viewer range."""
+    value = state.scene.roughness * BUMP_FACTOR ** steps
+    return set_switch(state, "roughness", _clamp(value, viewer_range("roughness")))
+
+
+def _rough_up(state: ViewState, key: int) -> ViewState:
+    return change_roughness(state, +1)
+
+
+def _rough_down(state: ViewState, key: int) -> ViewState:
+    return change_roughness(state, -1)
+
+
 def _next_heightfield(state: ViewState, key: int) -> ViewState:
     names = state.heightfields
     if not names:
@@ -381,29 +428,39 @@ def _digit_binding() -> Binding:
                    f"1 .. {len(digit_techniques())}", text, _digit)
 
 
-_TOGGLE = Binding((KEY_SPACE, KEY_TAB), "Space / Tab", "toggle dot3 <-> emboss",
-                  _toggle_programs)
+def _toggle_binding() -> Binding:
+    """Space / Tab's row: the bump techniques registered now, in cycle order."""
+    ring = [t for t in BUMP_TECHNIQUES if t in registry()]
+    return Binding((KEY_SPACE, KEY_TAB), "Space / Tab", f"next of {' / '.join(ring)}",
+                   _toggle_programs)
+
+
 #: Every row after the number keys'.
 _FIXED_KEYS: tuple[Binding, ...] = (
     Binding((KEY_S,), "S", "specular", _specular),
     Binding((KEY_C,), "C", "cube map on / off", _cube_map, joined=True),
     Binding((KEY_K,), "K", f"cube size {' / '.join(map(str, powers_of_two('cube_size')))}",
             _cube_size),
-    Binding((KEY_LEFT_BRACKET,), "[ / ]", "shininess down / up (powers of 2)",
-            _shininess_down, repeat=True),
+    Binding((KEY_LEFT_BRACKET,), "[ / ]", "shininess (x2)", _shininess_down, repeat=True),
     Binding((KEY_RIGHT_BRACKET,), "", "", _shininess_up, repeat=True),
+    Binding((KEY_COMMA,), "< / >", "roughness down / up", _rough_down, repeat=True,
+            joined=True),
+    Binding((KEY_PERIOD,), "", "", _rough_up, repeat=True),
     Binding((KEY_M,), "M", f"mipmaps {' / '.join(MIPMAP_MODES)}", _mipmaps),
     Binding((KEY_EQUAL, KEY_KP_ADD), "+ / -", "bump strength up / down", _bump_up, repeat=True),
     Binding((KEY_MINUS, KEY_KP_SUBTRACT), "", "", _bump_down, repeat=True),
     Binding((KEY_T,), "T", f"emboss path {' / '.join(EMBOSS_PATHS)}", _emboss_path),
+    Binding((KEY_B,), "B", "BRDF", _brdf),
+    Binding((KEY_L,), "L", "table size", _lut_size, joined=True),
+    Binding((KEY_Y,), "Y", "reference mode", _reference_mode, joined=True),
     Binding((KEY_G,), "G", f"profile {' / '.join(PROFILES_BY_NAME)}", _profile),
     Binding((KEY_E,), "E", f"precision {' / '.join(PRECISIONS)}", _precision),
     Binding((KEY_H,), "H", "next height field", _next_heightfield),
     Binding((KEY_D,), "D", "heat map of the error vs reference", _heat_map),
     Binding((KEY_W,), "W", "split technique | reference; drag line", _split),
-    Binding((KEY_P,), "P", "pause / resume the light", _pause),
-    Binding((KEY_R,), "R", "reset the camera", _reset_view),
-    Binding((KEY_V,), "V", "vsync on / off", _vsync, joined=True),
+    Binding((KEY_P,), "P", "pause the light", _pause),
+    Binding((KEY_R,), "R", "reset camera", _reset_view, joined=True),
+    Binding((KEY_V,), "V", "vsync", _vsync, joined=True),
     Binding((KEY_ENTER, KEY_KP_ENTER), "Enter", "print the shot command", _print_command),
     Binding((KEY_F12, KEY_X), "F12 / X", "screenshot bumpdemo-NNNN.png", _screenshot),
     Binding((KEY_F1, KEY_SLASH), "F1 / ?", "HUD: status / keys / off", _hud),
@@ -414,7 +471,7 @@ _FIXED_KEYS: tuple[Binding, ...] = (
 def key_table() -> tuple[Binding, ...]:
     """The key table, in help order; built when asked, so the number keys' row names
     the techniques registered now."""
-    return (_TOGGLE, _digit_binding(), *_FIXED_KEYS)
+    return (_toggle_binding(), _digit_binding(), *_FIXED_KEYS)
 
 #: The mouse, for the help texts (the functions below implement it).
 MOUSE_TABLE: tuple[tuple[str, str], ...] = (
