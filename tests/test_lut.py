@@ -8,7 +8,7 @@
   combined colour within 1/255 (8-bit paths; the dot products within 10⁻³).
 * The exact counterpart: reference_mode=brdf (Cook–Torrance) against the float64 caster
   on the pixels of a close view, mean ≤ 0.5 and p99 ≤ 2 levels, as tests/test_reference.py.
-* lut's golden against its exact counterpart's: RMSE ≤ 10, mean ≤ 5 levels (256²).
+* lut's golden against its exact counterpart's: RMSE ≤ 6.5, mean ≤ 3 levels (256²).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from bumpdemo.maps import brdf_tables as bt
 from bumpdemo.scene import Scene
 from bumpdemo.techniques.lut.setup import COORDINATES, lut_combiners, lut_pipeline, lut_state
 from tests.helpers import gl_color_levels, render_with_depth
-from tests.torus_raycaster import compare, shade
+from tests.torus_raycaster import compare, scene_formula, shade
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -99,14 +99,6 @@ def test_the_gl_pipeline_agrees_with_the_twin_on_the_torus(renderer):
         assert np.abs(gl.units[:, 2]).max() > 0.5  # the table was read
 
 
-def _brdf_formula(scene: Scene):  # noqa: ANN202
-    def formula(normal, mag, l_hat, v_hat, material):  # noqa: ANN001, ANN202
-        return bt.shade_brdf(normal, mag, l_hat, v_hat, material,
-                             np.asarray(scene.light_color), scene.ambient, brdf=scene.brdf,
-                             shininess=scene.shininess, roughness=scene.roughness)
-    return formula
-
-
 @pytest.mark.parametrize("brdf", ["cook-torrance", "blinn"])
 def test_reference_brdf_mode_matches_the_float64_caster(renderer, brdf):
     scene = Scene(camera_distance=2.0, reference_mode="brdf", brdf=brdf, roughness=0.25,
@@ -114,7 +106,7 @@ def test_reference_brdf_mode_matches_the_float64_caster(renderer, brdf):
     size = (128, 128)
     image, depth = render_with_depth(renderer, scene, "reference", size)
     picture = shade(scene, size, gl_color_levels(renderer, scene),
-                    formula=_brdf_formula(scene))
+                    formula=scene_formula(scene))
     result = compare(image, depth < 1.0, picture)
     assert result.stray == 0
     magnified = result.interior & (picture.lod <= 0.0)
@@ -140,4 +132,4 @@ def test_lut_goldens_are_close_to_their_exact_counterparts(name, counterpart):
     torus = (a != a[0, 0]).any(-1) & (b != b[0, 0]).any(-1)
     d = (a - b)[torus]
     assert torus.mean() > 0.2
-    assert np.sqrt((d ** 2).mean()) <= 10.0 and np.abs(d).mean() <= 5.0
+    assert np.sqrt((d ** 2).mean()) <= 6.5 and np.abs(d).mean() <= 3.0

@@ -35,7 +35,7 @@ from bumpdemo.techniques.base import Frame, Technique
 from tests.extremes import harness as H
 from tests.helpers import bumpdemo_main, gl_color_levels, render_with_depth
 from tests.imagecompare import compare_images
-from tests.torus_raycaster import compare, shade
+from tests.torus_raycaster import compare, scene_formula, shade
 
 #: The caster's p99 bound where the map makes 3 levels too tight: normals flipping by 63°
 #: every 2 texels turn the small difference between the caster's level of detail (finite
@@ -93,7 +93,8 @@ def test_exact_answer_matches_the_float64_caster(renderer, case: StiffCase):
     levels = gl_color_levels(renderer, scene)
     covered_somewhere = 0.0
     for window in blocks(case.size):
-        picture = shade(scene, case.size, levels, window=window)
+        picture = shade(scene, case.size, levels, window=window,
+                        formula=scene_formula(scene))
         rows, cols = ((slice(None), slice(None)) if window is None else
                       (slice(window[1], window[1] + window[3]),
                        slice(window[0], window[0] + window[2])))

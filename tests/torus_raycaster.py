@@ -197,6 +197,21 @@ def trilinear(chain: list[np.ndarray], st: np.ndarray, lod: np.ndarray) -> np.nd
 Formula = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 
+def scene_formula(scene: Scene) -> Formula | None:
+    """The formula reference draws ``scene`` with, if not the article's: the brdf mode's
+    exact BRDF (:func:`bumpdemo.maps.brdf_tables.shade_brdf`)."""
+    if scene.reference_mode != "brdf":
+        return None
+    from bumpdemo.maps.brdf_tables import shade_brdf
+
+    def formula(normal: np.ndarray, mag: np.ndarray, l_hat: np.ndarray, v_hat: np.ndarray,
+                material: np.ndarray) -> np.ndarray:
+        return shade_brdf(normal, mag, l_hat, v_hat, material, np.asarray(scene.light_color),
+                          scene.ambient, brdf=scene.brdf, shininess=scene.shininess,
+                          roughness=scene.roughness, specular_on=scene.specular)
+    return formula
+
+
 @dataclass(frozen=True)
 class Picture:
     image: np.ndarray     # (h, w, 3) uint8, background where not covered

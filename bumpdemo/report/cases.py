@@ -267,7 +267,6 @@ def _lut_chain(name: str, final: Config) -> Chain:
     return Chain(name, (
         step("mesh faceting", "step:lut-mesh"),
         step("per-vertex L/V/H, interpolated", "step:lut-vertex"),
-        step("base level (no mipmaps)", "step:lut-level0"),
         step("8-bit normal map", "step:lut-8bit"), *reduced,
         step(f"table {final.settings['lut_size']}², cell means", "step:lut-table"),
         step("8-bit table", "step:lut-table8"),

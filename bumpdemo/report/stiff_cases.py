@@ -26,7 +26,7 @@ SPECKLE_LEVELS = 64
 #: reference is the exact answer). Measured worst over the cases: docs/limits.md.
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
-    "perpixel": 8.0, "reference": None,
+    "perpixel": 8.0, "reference": None, "lut": 20.0,
 })
 
 
@@ -114,6 +114,11 @@ _NO_BUMP_SCALE = ("textured has no bumps and emboss ignores bump_scale: the exac
 _TOO_SMALL = ("textured has no bumps, and emboss cannot follow bumps smaller than its "
               "shift: noise and double edges (docs/limits.md, Emboss)")
 _NOT_BUMPED = {"textured": None, "emboss": None}
+#: Cases of lut's Cook–Torrance: the exact answer is reference's brdf mode, which the
+#: others (Blinn's formula) do not draw.
+_LUT_ONLY = {"textured": None, "dot3": None, "emboss": None, "perpixel": None}
+_CT = {"brdf": "cook-torrance", "reference_mode": "brdf"}
+_NOT_CT = "only lut draws Cook–Torrance; the others draw Blinn's formula"
 
 CASES: tuple[StiffCase, ...] = (
     # ---- degenerate tori
@@ -146,7 +151,8 @@ CASES: tuple[StiffCase, ...] = (
               "and mesh agree down to r = 1e-7 R, seen the same way."),
     StiffCase("3 × 3 mesh", "torus", BASE.replace(rings=3, sides=3),
               "triangles spanning 120° of the tube", bounds={
-                  "textured": 80.0, "dot3": 80.0, "emboss": 80.0, "perpixel": 80.0},
+                  "textured": 80.0, "dot3": 80.0, "emboss": 80.0, "perpixel": 80.0,
+                  "lut": 80.0},
               why=_COARSE),
     StiffCase("scale 1e-5", "torus", scaled(BASE, 1e-5),
               "radii, camera and light 1e-5: near the float32 rounding of small numbers"),
@@ -193,9 +199,9 @@ CASES: tuple[StiffCase, ...] = (
               "light colour 0: every covered pixel black"),
     StiffCase("light brighter than white", "light", BASE.replace(light_color=(2.0, 1.5, 3.0)),
               "light colour above 1: each technique clamps where its hardware did",
-              bounds={"textured": None, "dot3": None, "emboss": None},
-              why="dot3, textured and emboss clamp D_l (or D_l·(a + N·L)) to 1, the exact "
-                  "answer does not (docs/limits.md)"),
+              bounds={"textured": None, "dot3": None, "emboss": None, "lut": None},
+              why="dot3, textured, emboss and lut clamp D_l (or D_l·(a + N·L)) to 1, the "
+                  "exact answer does not (docs/limits.md)"),
     # ---- bumps
     StiffCase("bump scale 0", "bumps", BASE.replace(bump_scale=0.0),
               "a flat normal map", bounds={"emboss": None},
@@ -235,6 +241,23 @@ CASES: tuple[StiffCase, ...] = (
               "the normalisation cube map at its coarsest: 6 directions",
               bounds={"dot3": 32.0}, why="dot3 normalises L and H to one of 6 directions "
               "(its default bound is for the default 64² cube map)"),
+    # ---- lut: the exponent and the BRDF as a table
+    StiffCase("lut: shininess 1e6", "lut", BASE.replace(shininess=1e6),
+              "a highlight 1e-3 of a texel of the 256² table wide: its cell mean keeps it"),
+    StiffCase("lut: table of 2 × 2 texels", "lut", BASE.replace(lut_size=2),
+              "the coarsest table: the lighting is bilinear in (N·L, N·H)"),
+    StiffCase("lut: Cook–Torrance, roughness 0.05", "lut",
+              BASE.replace(roughness=0.05, **_CT),
+              "a BRDF peak of 1/m² = 400 in one texel: the table clamps it at 1",
+              bounds=_LUT_ONLY, why=_NOT_CT),
+    StiffCase("lut: Cook–Torrance, grazing light", "lut",
+              FLAT.replace(camera_elevation=60.0, light=(100.0, 0.0, 0.5), **_CT),
+              "N·L → 0 where N·V = N·L is least true; G and 1/N·V are stiff",
+              bounds=_LUT_ONLY, why=_NOT_CT),
+    StiffCase("lut: Cook–Torrance, grazing view", "lut",
+              Scene(model_rotation=(89.5, 0.0, 0.0), **_CT),
+              "N·V → 0 at the silhouette: the exact 1/(4 N·V) grows, the table's does not",
+              bounds=_LUT_ONLY, why=_NOT_CT),
     # ---- sizes
     StiffCase("16 × 16 frame", "size", BASE, "the whole torus in 256 pixels: deep minification",
               size=(16, 16)),

@@ -2,8 +2,8 @@
 // with lut's approximations switched on one at a time (each implies the ones before):
 //   STEP_VERTEX:  L, V, H interpolated from the vertices, not renormalised (the texture
 //                 shaders dot the interpolated vectors), and the vertex's ramp s;
-//   STEP_LEVEL0:  the maps' base level (texture-shader fetches have no mip-mapping);
-//   STEP_8BIT:    the SIGNED_RGB8 normal map, its filtered vector used as is (no mag);
+//   STEP_8BIT:    the SIGNED_RGB8 normal map (signed mips, vectors times mag), its
+//                 filtered vector used as is, as the texture shaders dot it;
 //   BRDF_TABLE_VARIABLES: the BRDF's two-variable form (N.V = N.L);
 //   STEP_TABLE:   the table's texel value at (N.L, N.H) instead of the formula (float
 //                 cell means, or the 8-bit table: whatever u_table holds).
@@ -28,13 +28,8 @@ in float v_ramp;
 out vec4 frag_color;
 
 void main() {
-#ifdef STEP_LEVEL0
-    vec3 filtered = textureLod(u_normal_map, v_texcoord, 0.0).xyz;
-    vec3 material = textureLod(u_color_map, v_texcoord, 0.0).rgb;
-#else
     vec3 filtered = texture(u_normal_map, v_texcoord).xyz;
     vec3 material = texture(u_color_map, v_texcoord).rgb;
-#endif
 #ifdef STEP_8BIT
     vec3 normal = filtered;
     float mag = 1.0;

@@ -1,6 +1,6 @@
 """lut's period setup as a texture-shader + register-combiner Pipeline (no GL here).
 
-Unit 0 fetches the normal map (SIGNED_RGB8), unit 1 dots it with the tangent-space L
+Unit 0 fetches the normal map (SIGNED_RGB8, mip-mapped), unit 1 dots it with the tangent-space L
 (DOT_PRODUCT), unit 2 with H and looks up the lighting table at (N·L, N·H)
 (DOT_PRODUCT_TEXTURE_2D), unit 3 the colour map. One general combiner: spare0 =
 s·table + ambient (s in the primary alpha); final: spare0 · colour · light colour.
@@ -40,7 +40,7 @@ from ...scene import Scene, color_source, value_key
 from ...texture_shaders.formats import InternalFormat
 from ...texture_shaders.pipeline import Pipeline
 from ...texture_shaders.state import Operation, TextureShaderState, stages
-from ...texture_shaders.texture import Target, Texture, Wrap
+from ...texture_shaders.texture import Filter, Target, Texture, Wrap
 
 #: Each unit's texture coordinates (shaders/lut/lut.vert; as `bumpdemo combiners`
 #: names them): uv, the tangent-space L and H (normalised per vertex), uv.
@@ -80,11 +80,14 @@ def _signed8(x: np.ndarray) -> np.ndarray:
 
 
 def normal_texture(scene: Scene) -> Texture:
-    """The normal map's base level as SIGNED_RGB8 (the nearest k/127 of each vector)."""
-    rgba = cached.normal_map_chain(scene.heightfield, None, scene.bump_scale, "signed")[0]
-    n = decode_normals(rgba).astype(np.float64)
-    return Texture(Target.TEXTURE_2D, InternalFormat.SIGNED_RGB8, (_signed8(n),),
-                   name="normal-signed")
+    """The normal map as SIGNED_RGB8 with the article's signed mip chain: each level's
+    vector times its stored length (mag), to the nearest k/127, so that N'·L is the
+    exact formula's mag·N·L; trilinear, as a GeForce3's conventional TEXTURE_2D stage."""
+    chain = cached.normal_map_chain(scene.heightfield, None, scene.bump_scale, "signed")
+    levels = tuple(_signed8(decode_normals(rgba).astype(np.float64)
+                            * (rgba[..., 3:4].astype(np.float64) / 255.0)) for rgba in chain)
+    return Texture(Target.TEXTURE_2D, InternalFormat.SIGNED_RGB8, levels,
+                   min_filter=Filter.LINEAR_MIPMAP_LINEAR, name="normal-signed")
 
 
 def table_texture(scene: Scene) -> Texture:

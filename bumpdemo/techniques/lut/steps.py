@@ -11,24 +11,22 @@ import numpy as np
 
 from ...gl.programs import load_program
 from ...gl.scene_cache import SceneResources
-from ...gl.ts_textures import TextureUploads
 from ...maps import brdf_tables, cached
 from ...scene import Scene
 from ..base import Frame, Technique, frame_uniforms, set_uniforms
 from ..reference.brdf import brdf_uniforms
 from .setup import lut_pipeline
+from .technique import MipUploads
 
 #: The steps in chain order: name → the step.frag flags switched on up to it.
-FLAGS = ("STEP_VERTEX", "STEP_LEVEL0", "STEP_8BIT", "BRDF_TABLE_VARIABLES", "STEP_TABLE",
-         "STEP_TABLE8")
+FLAGS = ("STEP_VERTEX", "STEP_8BIT", "BRDF_TABLE_VARIABLES", "STEP_TABLE", "STEP_TABLE8")
 STEPS: dict[str, tuple[str, ...]] = {
     "step:lut-mesh": (),
     "step:lut-vertex": FLAGS[:1],
-    "step:lut-level0": FLAGS[:2],
-    "step:lut-8bit": FLAGS[:3],
-    "step:lut-reduced": FLAGS[:4],
-    "step:lut-table": FLAGS[:5],
-    "step:lut-table8": FLAGS[:6],
+    "step:lut-8bit": FLAGS[:2],
+    "step:lut-reduced": FLAGS[:3],
+    "step:lut-table": FLAGS[:4],
+    "step:lut-table8": FLAGS[:5],
 }
 
 
@@ -52,7 +50,7 @@ class LutStep(Technique):
         self.prog = self.program(load_program(
             ctx, "lut/step.vert", "lut/step.frag",
             defines={f: True if f in flags else None for f in FLAGS if f != "STEP_TABLE8"}))
-        self.uploads = TextureUploads(ctx)
+        self.mips = MipUploads(ctx)
         self._table: tuple[object, moderngl.Texture] | None = None
 
     def _table_texture(self, scene: Scene) -> moderngl.Texture:
@@ -72,9 +70,7 @@ class LutStep(Technique):
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
         if "STEP_8BIT" in self.flags:
-            normal = lut_pipeline(scene).textures[0]
-            self.uploads.keep_only([normal])  # type: ignore[list-item]
-            self.uploads.get(normal).use(location=0)  # type: ignore[arg-type]
+            self.mips.get(lut_pipeline(scene).textures[0]).use(location=0)  # type: ignore[arg-type]
         else:
             self.resources.float_normal_map(scene).use(location=0)
         self.resources.color_texture(scene).use(location=1)
@@ -88,7 +84,7 @@ class LutStep(Technique):
         if self._table is not None:
             self._table[1].release()
             self._table = None
-        self.uploads.release()
+        self.mips.release()
         super().release()
 
 
