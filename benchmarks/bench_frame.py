@@ -113,6 +113,10 @@ def measure(frames: int, size: tuple[int, int]) -> tuple[dict[str, float], str]:
             (THREE_PASS_FLOOR, "floor:3x one-texture", scene),
             ("emboss three-pass", "emboss", scene),
             ("emboss multitexture", "emboss", scene.replace(emboss_path="multitexture")),
+            ("lut Blinn (texture shaders)", "lut", scene),
+            ("lut Cook-Torrance", "lut", scene.replace(brdf="cook-torrance")),
+            ("reference brdf (Cook-Torrance)", "reference",
+             scene.replace(reference_mode="brdf", brdf="cook-torrance")),
         ]
         return time_frames(r, rows, size, frames), str(r.ctx.info["GL_RENDERER"])
 
@@ -140,6 +144,7 @@ def main() -> None:
           "(target <= 1.2)")
     print(f"  emboss multitexture / floor    {times['emboss multitexture'] / floor3:5.2f}   "
           "(target <= 0.9)")
+    print(f"  lut / dot3                     {times['lut Blinn (texture shaders)'] / dot3:5.2f}")
 
 
 if __name__ == "__main__":

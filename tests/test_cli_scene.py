@@ -92,7 +92,7 @@ def test_list_fits_100_columns_and_says_who_reads_each_field():
 
     narrow = run_cli("list").stdout.splitlines()
     assert max(map(len, narrow)) <= 100
-    assert "  - switches read by dot3, perpixel, reference:" in narrow
+    assert "  - switches read by dot3, perpixel, reference, lut:" in narrow
     wide = run_cli("list", "--wide")
     assert wide.returncode == 0, wide.stderr
     rows = {line.split()[0]: line for line in wide.stdout.splitlines()

@@ -133,3 +133,25 @@ def test_lut_goldens_are_close_to_their_exact_counterparts(name, counterpart):
     d = (a - b)[torus]
     assert torus.mean() > 0.2
     assert np.sqrt((d ** 2).mean()) <= 6.5 and np.abs(d).mean() <= 3.0
+
+
+def test_lut_builds_only_its_own_maps(make_renderer):
+    """No cube map, no environment, no 8-bit or float normal map of the scene cache: the
+    mesh and colour texture, and its own three Texture records (normal map, table, colour)."""
+    with make_renderer() as r:
+        r.render(Scene(brdf="cook-torrance"), "lut", (32, 32))
+        assert set(r.resources.filled()) == {"mesh", "color_texture"}
+    names = [t.name if t is not None else None for t in lut_pipeline(Scene()).textures]
+    assert names == ["normal-signed", None, "lut:blinn", "colour"]
+
+
+def test_the_budget_chain_ends_at_lut_itself(renderer):
+    """step:lut-table8 is lut's arithmetic without the combiners: the two pictures agree to
+    a level (so the chain's last step, the register combiners, is measured, not assumed)."""
+    from bumpdemo.report.stages import install
+
+    install(renderer)
+    for scene in (Scene(), Scene(brdf="cook-torrance", reference_mode="brdf")):
+        a = renderer.render(scene, "step:lut-table8", (96, 96)).astype(int)
+        b = renderer.render(scene, "lut", (96, 96)).astype(int)
+        assert np.abs(a - b).max() <= 1 and b.std() > 10

@@ -53,7 +53,9 @@ def test_plots_of_the_committed_run_have_no_clashing_labels(plt, real, make):
 FULL_SHARES = {"dot3 GeForce3": [8.738, 0.013, 0.694, 0.080, 0.0, 0.178],
                "dot3 naive mipmaps": [8.692, 0.013, 0.790, 0.322, 0.076, 0.0, 0.187],
                "dot3 GeForce 256": [8.290, -0.738, -0.592, 1.246, 89.075, 0.475, 0.937],
-               "emboss": [7.385, 15.564, 0.111, 90.520, 0.161]}
+               "emboss": [7.385, 15.564, 0.111, 90.520, 0.161],
+               "lut Blinn": [9.232, 5.073, 6.616, -0.010, 0.053, 0.0],
+               "lut Cook-Torrance": [9.927, 5.477, 6.920, 13.653, 2.451, -0.272, 0.0]}
 
 
 def _budgets():
