@@ -34,8 +34,16 @@ ImageSource = str | Path | np.ndarray
 EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
 #: The BRDFs lut tabulates and reference's brdf mode draws exactly (maps/brdf_tables.py).
 BRDFS: tuple[str, ...] = ("blinn", "cook-torrance")
-#: What the reference technique draws: today's exact formula, or the exact BRDF.
-REFERENCE_MODES: tuple[str, ...] = ("exact", "brdf")
+#: What the ``reference`` technique draws: the exact formula (today's ground truth), or
+#: the exact counterpart of a technique of issue 35 (techniques/reference/<mode>.py).
+REFERENCE_MODES: tuple[str, ...] = (
+    "exact",  # the exact per-pixel formula
+    "mirror",  # the true mirror reflection of the environment (reflect, embm)
+    "brdf",  # the exact BRDF, N·H^n or Cook–Torrance (lut)
+)
+#: Where ``reflect``'s eye vector comes from: per vertex (texture coordinate q), or one
+#: constant direction (the const-eye variant of DOT_PRODUCT_REFLECT_CUBE_MAP).
+REFLECT_EYES: tuple[str, ...] = ("local", "const")
 
 
 #: No number in a scene may exceed this in magnitude: the GPU computes in 32-bit float
@@ -133,6 +141,7 @@ class Field:
     choices: tuple[str, ...] = ()
     nonzero: bool = False  # vectors: no component may be 0
     optional: bool = False  # images: None (= "default") allowed
+    folder: bool = False  # images: a folder of images allowed too (an environment)
     shared: bool = False
     viewer_range: tuple[float, float] | None = None
 
@@ -369,13 +378,21 @@ FIELDS: tuple[Field, ...] = (
           **_ANY, viewer_range=(0.0005, 0.05)),
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
+    Field("environment", "image", None, "cube map (folder, cross) or sphere map "
+          "(default: the generated sky)", optional=True, folder=True),
+    Field("reference_mode", "choice", "exact", "what reference draws: the exact formula, "
+          "or a technique's exact counterpart", choices=REFERENCE_MODES),
+    Field("reflect_eye", "choice", "local", "reflect: eye vector per vertex, or constant",
+          choices=REFLECT_EYES),
+    Field("fresnel_base", "number", 0.3, "reflect: reflectance facing the eye (Fresnel F0)",
+          low=0.0, high=1.0, viewer_range=(0.0, 1.0)),
+    Field("reflect_color", "vector", (0.62, 0.52, 0.4), "reflect: diffuse colour (RGB)",
+          size=3, low=0.0, high=1.0),
     Field("brdf", "choice", "blinn", "lut's BRDF: Blinn N·H^n or Cook-Torrance", choices=BRDFS),
     Field("roughness", "number", 0.3, "Cook-Torrance: Beckmann slope RMS m", low=0.0,
           high=1.0, low_open=True, viewer_range=(0.05, 1.0)),
     Field("lut_size", "integer", 256, "lut: table texels per side", low=2, high=1024,
           viewer_range=(8, 1024)),
-    Field("reference_mode", "choice", "exact", "reference: exact formula, or exact BRDF",
-          choices=REFERENCE_MODES),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -461,10 +478,14 @@ class Scene:
     profile: str = _D["profile"]
     emboss_strength: float = _D["emboss_strength"]
     emboss_path: str = _D["emboss_path"]
+    environment: ImageSource | None = _D["environment"]
+    reference_mode: str = _D["reference_mode"]
+    reflect_eye: str = _D["reflect_eye"]
+    fresnel_base: float = _D["fresnel_base"]
+    reflect_color: Vec3 = _D["reflect_color"]
     brdf: str = _D["brdf"]
     roughness: float = _D["roughness"]
     lut_size: int = _D["lut_size"]
-    reference_mode: str = _D["reference_mode"]
 
     def __post_init__(self) -> None:
         for f in FIELDS:

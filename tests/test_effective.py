@@ -224,18 +224,38 @@ def measure_emboss(r, scene: Scene, record: Record, tech: Any, shown: dict[str, 
 
 def measure_reference(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
                       ) -> dict[str, Any]:
-    """reference_mode: the mode whose program drew; brdf and roughness: the uniforms the
-    brdf program received (the exact mode's program is Blinn's formula, on which the
-    roughness has no effect)."""
-    from bumpdemo.scene import BRDFS
+    """The mode whose program drew (the exact one is the technique's own)."""
+    programs = {id(p) for p, _ in record.uniforms}
+    drawn = [name for name, mode in tech._modes.items() if id(mode.prog) in programs]
+    return {"reference_mode": drawn[0] if drawn else "exact"}
 
-    drawn = {id(p) for p, _ in record.uniforms}
-    (mode,) = [m for m, (p, _) in tech._modes.items() if id(p) in drawn]
-    held = [h for _, h in record.uniforms if "u_brdf" in h]
-    if not held:
-        return {"reference_mode": mode, "brdf": "blinn", "roughness": shown["roughness"]}
-    return {"reference_mode": mode, "brdf": BRDFS[held[0]["u_brdf"]],
-            "roughness": held[0]["u_roughness"]}
+
+def measure_reflect(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                    ) -> dict[str, Any]:
+    """The eye variant of the program drawn, the Fresnel base and the diffuse colour it
+    received, and what the uploaded normal map and environment were made from."""
+    from bumpdemo.maps.environment import SKY_SIZE, sky_faces, sun_direction
+    from bumpdemo.techniques.reflect.setup import halved
+
+    programs = {id(p) for p, _ in record.uniforms}
+    (eye,) = [e for e, p in tech._programs_by_eye.items() if id(p) in programs]
+    (held,) = [h for p, h in record.uniforms if id(p) in programs]
+    colour = np.asarray(held["u_constant0"][:3]) / np.asarray(scene.light_color)
+    (cube,) = [t for t, _ in tech.uploads._held.values()]
+    (levels,) = [u for u in record.uploads if u[0].dtype == np.uint8]  # the normal map
+    expected = normal_map_mip_chain(normal_map_rgba(r.resources.height(scene),
+                                                    shown["bump_scale"]), shown["mipmaps"])
+    same = len(levels) == len(expected) and all(
+        np.array_equal(a, b) for a, b in zip(levels, expected, strict=True))
+    sky = halved(sky_faces(SKY_SIZE, sun_direction(scene.light), np.asarray(scene.light_color))
+                 .astype(np.float64))
+    return {"reflect_eye": eye, "fresnel_base": held["u_fresnel_base"],
+            # float32 constants: the shown colour where they hold it to float32 precision
+            "reflect_color": tuple(shown["reflect_color"]) if np.allclose(
+                colour, shown["reflect_color"], rtol=1e-6, atol=0) else tuple(colour),
+            "mipmaps": shown["mipmaps"] if same else None,
+            "environment": None if np.allclose(cube.levels[0], np.round(sky * 255) / 255)
+            else "given"}
 
 
 def measure_lut(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
@@ -261,7 +281,7 @@ def measure_lut(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any
 #: :func:`measure_uniforms` and :func:`measure_normal_map`): technique → function
 #: returning {field: the value the frame was drawn with}.
 MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss, "reference": measure_reference,
-            "lut": measure_lut}
+            "reflect": measure_reflect, "lut": measure_lut}
 
 
 def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:

@@ -85,9 +85,11 @@ def test_the_shipped_setup_is_the_technique_s_pipeline():
 
 
 def test_the_gl_pipeline_agrees_with_the_twin_on_the_torus(renderer):
+    from bumpdemo.gl.context import make_current
     from bumpdemo.gl.ts_cases import EIGHT_BIT, compare_fragments
     from bumpdemo.techniques.combiner_setup import read_fragments
 
+    make_current(renderer.ctx)  # another test's renderer may have been current since
     for scene in (Scene(), Scene(brdf="cook-torrance", lut_size=64, light=(0.0, 4.5, 0.6))):
         pipeline = lut_pipeline(scene)
         gl = read_fragments(renderer.ctx, renderer.resources, pipeline, COORDINATES, scene,

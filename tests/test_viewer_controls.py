@@ -82,10 +82,12 @@ def test_lut_keys_cycle_brdf_table_size_roughness_and_reference_mode():
     assert press(s, c.KEY_L, c.KEY_L, c.KEY_L).scene.lut_size == 8  # round
     assert press(s, c.KEY_PERIOD).scene.roughness == pytest.approx(0.375)
     assert press(s, *[c.KEY_COMMA] * 40).scene.roughness == c.viewer_range("roughness")[0]
-    assert press(s, c.KEY_Y).scene.reference_mode == "brdf"
+    from bumpdemo.scene import REFERENCE_MODES
+
+    assert [press(s, *[c.KEY_Y] * k).scene.reference_mode
+            for k in range(1, len(REFERENCE_MODES) + 1)] == [*REFERENCE_MODES[1:], "exact"]
     assert "used by reference" in press(s, c.KEY_Y).message
-    assert press(state("dot3"), c.KEY_B).message == "brdf -> cook-torrance (used by " \
-        "reference, lut)"
+    assert press(state("dot3"), c.KEY_B).message == "brdf -> cook-torrance (used by lut)"
 
 
 def test_toggle_without_dot3_falls_back_to_emboss():

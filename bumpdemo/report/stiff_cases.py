@@ -26,7 +26,14 @@ SPECKLE_LEVELS = 64
 #: reference is the exact answer). Measured worst over the cases: docs/limits.md.
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
-    "perpixel": 8.0, "reference": None, "lut": 20.0,
+    "perpixel": 8.0, "reference": None,
+    "reflect": 12.0,  # against the mirror
+    "lut": 20.0,  # against the exact BRDF
+})
+#: The ``reference_mode`` a technique's error is measured against (default: "exact").
+COUNTERPART_MODES: Mapping[str, str] = MappingProxyType({
+    "reflect": "mirror",
+    "lut": "brdf",
 })
 
 
@@ -55,11 +62,31 @@ class StiffCase:
 
     def rmse_bound(self, technique: str) -> float | None:
         """The RMSE ``technique`` must stay within here (None: not compared)."""
-        return self.bounds.get(technique, RMSE_BOUND.get(technique))
+        own = CASE_BOUNDS.get(technique, {})
+        return self.bounds.get(technique, own.get(self.name, RMSE_BOUND.get(technique)))
 
     def speckle_bound(self, technique: str) -> int:
         """How many speckles ``technique`` may draw here."""
-        return self.speckles.get(technique, 0)
+        return self.speckles.get(technique, CASE_SPECKLES.get(technique, {}).get(self.name, 0))
+
+
+#: The issue-35 techniques' bounds where a case's differ from RMSE_BOUND, by technique
+#: and case name, measured against their counterparts (docs/limits.md says why).
+CASE_BOUNDS: Mapping[str, Mapping[str, float]] = MappingProxyType({
+    # reflect: the thin tube and coarse mesh are far from the exact torus; huge bump
+    # scales and cancelling normals are the 8-bit normal map's; a light above white is
+    # clamped in the combiners' constants; the 1024 frame minifies the cube at level 0.
+    "reflect": {"thinnest tube allowed, r = 1e-9 R": 72.0, "3 × 3 mesh": 80.0,
+                "bump scale 1e6": 64.0, "bump scale 1e30": 64.0,
+                "checkerboard of 2-texel squares": 32.0,
+                "normals that cancel in a mip level": 64.0,
+                "light brighter than white": 24.0, "1024 × 1024 frame": 20.0},
+})
+#: Speckles allowed where a case's differ from none, by technique and case name: single
+#: pixels where a bump tilts the reflection onto the dark ground (the mirror has them too).
+CASE_SPECKLES: Mapping[str, Mapping[str, int]] = MappingProxyType({
+    "reflect": {"inside the spindle's lemon": 1, "3 × 3 mesh": 1, "1024 × 1024 frame": 1},
+})
 
 
 #: The cases' own light, fixed so that a new default look does not move their bounds
@@ -114,11 +141,10 @@ _NO_BUMP_SCALE = ("textured has no bumps and emboss ignores bump_scale: the exac
 _TOO_SMALL = ("textured has no bumps, and emboss cannot follow bumps smaller than its "
               "shift: noise and double edges (docs/limits.md, Emboss)")
 _NOT_BUMPED = {"textured": None, "emboss": None}
-#: Cases of lut's Cook–Torrance: the exact answer is reference's brdf mode, which the
-#: others (Blinn's formula) do not draw.
-_LUT_ONLY = {"textured": None, "dot3": None, "emboss": None, "perpixel": None}
+#: lut's Cook–Torrance cases (the scene's reference_mode makes the exact-answer check
+#: of tests/test_report_stiff.py draw the brdf mode; each technique is measured against
+#: its own counterpart, COUNTERPART_MODES).
 _CT = {"brdf": "cook-torrance", "reference_mode": "brdf"}
-_NOT_CT = "only lut draws Cook–Torrance; the others draw Blinn's formula"
 
 CASES: tuple[StiffCase, ...] = (
     # ---- degenerate tori
@@ -248,16 +274,13 @@ CASES: tuple[StiffCase, ...] = (
               "the coarsest table: the lighting is bilinear in (N·L, N·H)"),
     StiffCase("lut: Cook–Torrance, roughness 0.05", "lut",
               BASE.replace(roughness=0.05, **_CT),
-              "a BRDF peak of 1/m² = 400 in one texel: the table clamps it at 1",
-              bounds=_LUT_ONLY, why=_NOT_CT),
+              "a BRDF peak of 1/m² = 400 in one texel: the table clamps it at 1"),
     StiffCase("lut: Cook–Torrance, grazing light", "lut",
               FLAT.replace(camera_elevation=60.0, light=(100.0, 0.0, 0.5), **_CT),
-              "N·L → 0 where N·V = N·L is least true; G and 1/N·V are stiff",
-              bounds=_LUT_ONLY, why=_NOT_CT),
+              "N·L → 0 where N·V = N·L is least true; G and 1/N·V are stiff"),
     StiffCase("lut: Cook–Torrance, grazing view", "lut",
               Scene(model_rotation=(89.5, 0.0, 0.0), **_CT),
-              "N·V → 0 at the silhouette: the exact 1/(4 N·V) grows, the table's does not",
-              bounds=_LUT_ONLY, why=_NOT_CT),
+              "N·V → 0 at the silhouette: the exact 1/(4 N·V) grows, the table's does not"),
     # ---- sizes
     StiffCase("16 × 16 frame", "size", BASE, "the whole torus in 256 pixels: deep minification",
               size=(16, 16)),

@@ -247,11 +247,23 @@ register_technique(TechniqueInfo(
 register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
     "bumpdemo.techniques.reference.technique:Reference",
-    switches=(*_EXACT, "reference_mode", "brdf", "roughness"), needs=_SHININESS_NEEDS, key=6,
+    switches=(*_EXACT, "reference_mode"),
+    needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
+             "reference_mirror": {"reference_mode": "mirror"},
              "reference_brdf_cook_torrance": {"reference_mode": "brdf",
                                               "brdf": "cook-torrance"}}))
+
+register_technique(TechniqueInfo(
+    "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
+    "bumpdemo.techniques.reflect.technique:Reflect",
+    switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
+              "reflect_color"),
+    plot_color="#56B4E9",
+    goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
+                                                  "heightfield": "rivets"}}))
+
 register_technique(TechniqueInfo(
     "lut", "lookup-table lighting: DOT_PRODUCT + DOT_PRODUCT_TEXTURE_2D, any exponent or BRDF",
     "bumpdemo.techniques.lut.technique:Lut",

@@ -21,7 +21,7 @@ float specular_power(float x, float n) {
     // pow(0, 0) is undefined in GLSL; we take 1 like NumPy, and 0^n = 0 for n > 0.
     return x > 0.0 ? pow(x, n) : (n == 0.0 ? 1.0 : 0.0);
 }
-#ifdef BRDF_MODE
+#if defined(BRDF_MODE) || defined(REFERENCE_BRDF)
 #include "common/brdf.glsl"
 #endif
 
@@ -43,7 +43,7 @@ vec3 shade_exact(vec3 light_t, vec3 view_t, vec3 filtered, vec3 material) {
     vec3 h = safe_normalize(l + v);
     float mag = length(filtered);
     vec3 normal = mag > 0.0 ? filtered / mag : vec3(0.0, 0.0, 1.0);
-#ifdef BRDF_MODE
+#if defined(BRDF_MODE) || defined(REFERENCE_BRDF)
     return shade_brdf(l, v, h, normal, mag, material);
 #else
     return shade_terms(l, h, normal, mag, material);

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from importlib import import_module
 
 import moderngl
 import numpy as np
@@ -16,12 +17,16 @@ import numpy as np
 from ...gl.programs import load_program
 from ...scene import Scene
 from ..base import Frame, Technique, frame_uniforms, set_uniforms
-from . import brdf
-
-#: reference_mode → the defines of its program (each mode's module holds its own).
-MODE_DEFINES: dict[str, dict[str, object]] = {"exact": {}, "brdf": brdf.DEFINES}
+from .mode import ReferenceMode
 
 FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
+
+#: The modes (``Scene.reference_mode``) besides "exact", each "module:Class" of a
+#: :class:`~.mode.ReferenceMode` (imported when first drawn).
+MODES: dict[str, str] = {
+    "mirror": "bumpdemo.techniques.reference.mirror:Mirror",
+    "brdf": "bumpdemo.techniques.reference.brdf:Brdf",
+}
 
 
 @dataclass(frozen=True)
@@ -111,39 +116,49 @@ class Reference(Technique):
                  ) -> None:
         super().__init__(ctx, resources)
         self.fp64 = FP64_EXTENSION in ctx.extensions if fp64 is None else fp64
-        self._modes: dict[str, tuple[moderngl.Program, moderngl.VertexArray]] = {}
-        self.prog, self.proxy = self._mode("exact")
-
-    def _mode(self, mode: str) -> tuple[moderngl.Program, moderngl.VertexArray]:
-        """The program of ``reference_mode`` ``mode`` and its vertex array, made once."""
-        if mode not in self._modes:
-            prog = self.program(load_program(
-                self.ctx, "reference/reference.vert", "reference/reference.frag",
-                defines={"REFERENCE_FP64": True if self.fp64 else None,
-                         **MODE_DEFINES[mode]}))
-            self._modes[mode] = (prog, self.ctx.vertex_array(prog, []))
-        return self._modes[mode]
+        self.prog = self.program(load_program(
+            ctx, "reference/reference.vert", "reference/reference.frag",
+            defines={"REFERENCE_FP64": True if self.fp64 else None}))
+        self.proxy = ctx.vertex_array(self.prog, [])
+        self._modes: dict[str, ReferenceMode] = {}
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        rays = ray_uniforms(scene, frame.size)
+        if scene.reference_mode != "exact":
+            self.mode(scene.reference_mode).draw(frame)
+            return
         self.resources.float_normal_map(scene).use(location=0)
         self.resources.color_texture(scene).use(location=1)
-        prog, proxy = self._mode(scene.reference_mode)
+        self.ray_cast(self.prog, self.proxy, frame, u_normal_map=0, u_color_map=1)
+
+    def ray_cast(self, prog: moderngl.Program, proxy: moderngl.VertexArray, frame: Frame,
+                 **values: object) -> None:
+        """Draw ``proxy`` with ``prog`` (the ray cast of reference.frag) and ``values``
+        besides the frame's and the rays' uniforms."""
+        scene = frame.scene
+        rays = ray_uniforms(scene, frame.size)
         # The ray values are double uniforms with fp64 and float ones without; the
         # uniform's own type does the conversion, as glUniform would.
-        set_uniforms(prog, **frame_uniforms(frame), **brdf.brdf_uniforms(scene),
+        set_uniforms(prog, **frame_uniforms(frame),
                      u_R=rays.R, u_r=rays.r, u_eye=rays.eye, u_forward=rays.forward,
                      u_right=rays.right, u_up=rays.up, u_light=rays.light,
                      u_bounds=np.asarray(rays.bounds), u_center=rays.center,
                      u_clip=rays.clip, u_depth=rays.depth,
-                     u_repeat=tuple(float(x) for x in scene.texture_repeat),
-                     u_normal_map=0, u_color_map=1)
+                     u_repeat=tuple(float(x) for x in scene.texture_repeat), **values)
         self.ctx.enable(moderngl.DEPTH_TEST)
         proxy.render(moderngl.TRIANGLE_STRIP, vertices=4)
 
+    def mode(self, name: str) -> ReferenceMode:
+        """The mode ``name`` of :data:`MODES`, compiled on first use."""
+        held = self._modes.get(name)
+        if held is None:
+            module, _, attr = MODES[name].partition(":")
+            held = self._modes[name] = getattr(import_module(module), attr)(self)
+        return held
+
     def release(self) -> None:
-        for _, proxy in self._modes.values():
-            proxy.release()
+        for mode in self._modes.values():
+            mode.release()
         self._modes.clear()
+        self.proxy.release()
         super().release()
