@@ -117,7 +117,16 @@ def lut_pipeline(scene: Scene) -> Pipeline:
     light = tuple(float(x) for x in np.clip(scene.light_color, 0.0, 1.0))
     config = cached.memoised(("lut combiners", float(scene.ambient), light),
                              lambda: lut_combiners(scene.ambient, light))  # type: ignore[arg-type]
-    return Pipeline(lut_state(), config, (normal, None, table, colour))
+    parts = (normal, table, colour, config)
+    held = _LAST.get("pipeline")
+    if held is None or any(a is not b for a, b in zip(held[0], parts, strict=True)):
+        held = _LAST["pipeline"] = (parts, Pipeline(lut_state(), config,
+                                                    (normal, None, table, colour)))
+    return held[1]  # the same object while its parts are: drawers key their GLSL by it
+
+
+#: The last pipeline made and its parts (a scene a frame asks for the same one).
+_LAST: dict[str, tuple[tuple[object, ...], Pipeline]] = {}
 
 
 __all__ = ["COORDINATES", "lut_combiners", "lut_pipeline", "lut_state"]
