@@ -115,10 +115,12 @@ def test_reference_brdf_mode_matches_the_float64_caster(renderer, brdf):
     assert magnified.mean() > 0.2
     mean, p99, _ = result.stats(magnified)
     assert mean <= 0.5 and p99 <= 2.0, (mean, p99)
-    if brdf == "cook-torrance":  # and it is not the article's formula
-        exact = render_with_depth(renderer, scene.replace(reference_mode="exact"),
-                                  "reference", size)[0]
+    exact = render_with_depth(renderer, scene.replace(reference_mode="exact"), "reference",
+                              size)[0]
+    if brdf == "cook-torrance":  # not the article's formula
         assert np.abs(exact.astype(int) - image).max() > 40
+    else:  # Blinn's exact BRDF is the article's formula: the exact mode's picture
+        assert np.abs(exact.astype(int) - image).max() <= 1
 
 
 @pytest.mark.parametrize(("name", "counterpart"), [
