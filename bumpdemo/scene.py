@@ -24,6 +24,7 @@ from .combiners.profiles import PROFILE_NAMES
 from .errors import BumpdemoError, clip, did_you_mean
 from .maps.assets import asset_names, asset_path
 from .maps.mipmaps import MIPMAP_MODES
+from .maps.normal_file import CONVENTIONS as NORMAL_CONVENTIONS
 from .transforms import euler_xyz, look_at, perspective
 
 Vec3 = tuple[float, float, float]
@@ -142,14 +143,18 @@ class Field:
     nonzero: bool = False  # vectors: no component may be 0
     optional: bool = False  # images: None (= "default") allowed
     folder: bool = False  # images: a folder of images allowed too (an environment)
+    assets: bool = True  # images: a shipped asset's name allowed
     shared: bool = False
     viewer_range: tuple[float, float] | None = None
 
     # ---- describing ---------------------------------------------------------------
     @property
     def type_name(self) -> str:
+        if self.folder:
+            return "path"
         return {"number": "float", "integer": "int", "switch": "on|off", "choice": "name",
-                "vector": f"{self.size} floats", "image": "name|path"}[self.kind]
+                "vector": f"{self.size} floats",
+                "image": "name|path" if self.assets else "path"}[self.kind]
 
     def range_text(self) -> str:
         """The allowed values, as ``bumpdemo list`` shows them."""
@@ -157,6 +162,10 @@ class Field:
             return " | ".join(self.choices)
         if self.kind == "switch":
             return "on | off"
+        if self.folder:
+            return "folder of six faces, cross or sphere image (default: generated)"
+        if self.kind == "image" and not self.assets:
+            return "image file" + (" (default: none)" if self.optional else "")
         if self.kind == "image":
             return "shipped name or image file" + (" (default: the asset's)" if self.optional
                                                    else "")
@@ -276,8 +285,10 @@ class Field:
         return {"number": "a number", "integer": "an integer", "switch": "on or off",
                 "choice": " | ".join(self.choices),
                 "vector": ",".join("XYZW"[: self.size]) + " (numbers)",
-                "image": "a shipped name or an image path"
-                         + (" (or default)" if self.optional else "")}[self.kind]
+                "image": ("a folder or an image path" if self.folder
+                          else "a shipped name or an image path" if self.assets
+                          else "an image path") + (" (or default)" if self.optional
+                                                   else "")}[self.kind]
 
     def format(self, value: Any) -> str | None:
         """``value`` as :meth:`parse` reads it back; None where text cannot hold it (arrays)."""
@@ -358,6 +369,10 @@ FIELDS: tuple[Field, ...] = (
           shared=True),
     Field("texture", "image", None, "colour texture (default: the asset's)",
           optional=True, shared=True),
+    Field("normalmap", "image", None, "tangent-space normal map, used instead of the "
+          "height field", optional=True, assets=False, shared=True),
+    Field("normal_convention", "choice", "gl", "the normal map's green: gl = up, dx = down",
+          choices=NORMAL_CONVENTIONS, shared=True),
     Field("bump_scale", "number", 4.0, "slope of the bumps (normal-map scale)", **_ANY,
           viewer_range=(0.25, 32.0)),
     Field("shininess", "number", 32.0, "specular exponent (dot3: a power of 2)",
@@ -379,7 +394,7 @@ FIELDS: tuple[Field, ...] = (
     Field("emboss_path", "choice", "three-pass", "three blended passes, or multitexture",
           choices=EMBOSS_PATHS),
     Field("environment", "image", None, "cube map (folder, cross) or sphere map "
-          "(default: the generated sky)", optional=True, folder=True),
+          "(default: the generated sky)", optional=True, folder=True, assets=False),
     Field("reference_mode", "choice", "exact", "what reference draws: the exact formula, "
           "or a technique's exact counterpart", choices=REFERENCE_MODES),
     Field("reflect_eye", "choice", "local", "reflect: eye vector per vertex, or constant",
@@ -431,6 +446,8 @@ class Scene:
     space with colour ``light_color``. Surface: ``heightfield`` and ``texture``
     are a shipped asset name ("bricks", "rivets", "stone"), a file path, or an
     array; ``texture=None`` takes the colour texture that belongs to the asset.
+    ``normalmap``, an image file or array, replaces the height field (and its colour):
+    docs/normal-maps.md.
     The technique switches (``specular`` … ``emboss_path``) are part of the scene
     because they change the frame; each technique reads only the ones it knows
     (``bumpdemo list`` says which; :func:`bumpdemo.techniques.effective_settings` gives
@@ -466,6 +483,8 @@ class Scene:
     # surface
     heightfield: ImageSource = _D["heightfield"]
     texture: ImageSource | None = _D["texture"]
+    normalmap: ImageSource | None = _D["normalmap"]
+    normal_convention: str = _D["normal_convention"]
     bump_scale: float = _D["bump_scale"]
     shininess: float = _D["shininess"]
     ambient: float = _D["ambient"]
@@ -661,9 +680,10 @@ def color_source(scene: Scene) -> ImageSource:
     """The scene's colour texture: explicit, or the one shipped with its height field."""
     if scene.texture is not None:
         return scene.texture
-    if isinstance(scene.heightfield, str) and scene.heightfield in asset_names():
+    if scene.normalmap is None and isinstance(scene.heightfield, str) \
+            and scene.heightfield in asset_names():
         return asset_path(f"{scene.heightfield}_color.png")
-    # A user height field without a colour texture: a neutral light grey surface.
+    # A user height field or normal map without a colour texture: a light grey surface.
     return np.full((4, 4, 3), 200, dtype=np.uint8)
 
 

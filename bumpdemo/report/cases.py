@@ -154,6 +154,10 @@ DOT3_EXPONENT_8 = _dot3("geforce3 n=8", "specular exponent",
                         candidate_only={"shininess": 8.0})
 EMBOSS = _emboss("k=0.01", "strength", emboss_strength=0.01)  # the emboss baseline
 EMBOSS_MULTITEXTURE = _emboss("multitexture", "path", emboss_path="multitexture")
+#: reflect's rows, measured against the mirror (its exact counterpart).
+MIRROR = {"reference_mode": "mirror"}
+REFLECT = Config("reflect", "local eye", "eye vector", {**MIRROR, "reflect_eye": "local"})
+REFLECT_CONST = Config("reflect", "const eye", "eye vector", {**MIRROR, "reflect_eye": "const"})
 #: lut's rows: measured against reference's brdf mode (the exact BRDF).
 LUT_BASE = {"reference_mode": "brdf", "brdf": "blinn", "lut_size": 256}
 LUT_SIZES, QUICK_LUT_SIZES = (16, 32, 64, 128, 512, 1024), (32,)
@@ -191,6 +195,7 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
         LUT, LUT_COOK_TORRANCE,
     ]
+    configs += [REFLECT, REFLECT_CONST]
     configs += [Config("lut", f"table={n}", "lut table size", {**LUT_BASE, "lut_size": n})
                 for n in (QUICK_LUT_SIZES if quick else LUT_SIZES)]
     wanted = technique_names(where="in_report")
@@ -251,8 +256,16 @@ def _budget() -> tuple[Chain, ...]:
               Step("first-order slope, shift", Config("step:emboss-float", "float heights",
                                                       BUDGET_GROUP, dict(EMBOSS_BASE))),
               Step("8-bit heights", EMBOSS))
+    reflect = tuple(Step(source, Config(f"step:reflect-{step}", "local eye", BUDGET_GROUP,
+                                        dict(REFLECT.settings)))
+                    for source, step in (("mesh, per-vertex L", "mesh"),
+                                         ("per-vertex Fresnel", "fresnel"),
+                                         ("8-bit normal map", "8-bit"),
+                                         ("environment 128², 8-bit", "cube")))
     return (Chain("dot3 GeForce3", gf3), Chain("dot3 naive mipmaps", naive),
             Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss),
+            Chain("reflect", (*reflect, Step("texture shaders, combiners", REFLECT))),
+            Chain("reflect const eye", (*reflect, Step("constant eye", REFLECT_CONST))),
             _lut_chain("lut Blinn", LUT), _lut_chain("lut Cook-Torrance", LUT_COOK_TORRANCE))
 
 

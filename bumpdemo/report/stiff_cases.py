@@ -27,13 +27,8 @@ SPECKLE_LEVELS = 64
 RMSE_BOUND: Mapping[str, float | None] = MappingProxyType({
     "wireframe": None, "textured": 28.0, "dot3": 24.0, "emboss": 28.0,
     "perpixel": 8.0, "reference": None,
-    "reflect": 12.0,  # against the mirror
-    "lut": 20.0,  # against the exact BRDF
-})
-#: The ``reference_mode`` a technique's error is measured against (default: "exact").
-COUNTERPART_MODES: Mapping[str, str] = MappingProxyType({
-    "reflect": "mirror",
-    "lut": "brdf",
+    "reflect": 12.0,  # against its counterpart, the mirror (the registry's counterpart)
+    "lut": 20.0,  # against its counterpart, the exact BRDF
 })
 
 
@@ -141,10 +136,9 @@ _NO_BUMP_SCALE = ("textured has no bumps and emboss ignores bump_scale: the exac
 _TOO_SMALL = ("textured has no bumps, and emboss cannot follow bumps smaller than its "
               "shift: noise and double edges (docs/limits.md, Emboss)")
 _NOT_BUMPED = {"textured": None, "emboss": None}
-#: lut's Cook–Torrance cases (the scene's reference_mode makes the exact-answer check
-#: of tests/test_report_stiff.py draw the brdf mode; each technique is measured against
-#: its own counterpart, COUNTERPART_MODES).
-_CT = {"brdf": "cook-torrance", "reference_mode": "brdf"}
+#: lut's Cook–Torrance cases: lut is measured against its counterpart, the exact BRDF
+#: (the registry's ``counterpart``), the others against the exact formula.
+_CT = {"brdf": "cook-torrance"}
 
 CASES: tuple[StiffCase, ...] = (
     # ---- degenerate tori

@@ -54,6 +54,13 @@ class TechniqueInfo:
     in_report: bool = True
     in_extremes: bool = True
     goldens: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    #: The scene fields with which ``reference`` draws this technique's exact
+    #: counterpart (reflect: ``reference_mode="mirror"``); none: the exact formula.
+    counterpart: Mapping[str, Any] = field(default_factory=dict)
+    #: Switches read only while one field has one value, by (field, value): the
+    #: reference's mirror mode reads reflect's settings. The HUD and the notes show them
+    #: then (:func:`effective_settings`); ``switches`` are what the default draws.
+    chosen_switches: Mapping[tuple[str, Any], tuple[str, ...]] = field(default_factory=dict)
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -78,7 +85,9 @@ def register_technique(info: TechniqueInfo) -> TechniqueInfo:
         if info.key in taken:
             raise BumpdemoError(f"technique {name!r}: viewer key {info.key} is "
                                 f"{taken[info.key]}'s")
-    unknown = [s for s in info.switches if s not in FIELDS_BY_NAME]
+    unknown = [s for s in (*info.switches, *(n for (f, _), names in info.chosen_switches.items()
+                                             for n in (f, *names)))
+               if s not in FIELDS_BY_NAME]
     if unknown:
         raise BumpdemoError(f"technique {name!r}: unknown scene field(s) {', '.join(unknown)}")
     shared = [s for s in info.switches if FIELDS_BY_NAME[s].shared]
@@ -171,9 +180,15 @@ class Setting(NamedTuple):
         return f"{self.label} {self.shown}" + (f" ({self.note})" if self.note else "")
 
 
+#: The fields a normal map (``Scene.normalmap``) makes unread: the height field it
+#: replaces, and the scale of that field's slopes (a normal map's are its own).
+HEIGHT_FIELD_ONLY = ("heightfield", "bump_scale")
+
+
 def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
     """The switches ``technique`` reads, as it really draws ``scene``: in the order of
-    its ``switches``, without those that have no effect (their ``needs`` is off), and
+    its ``switches``, without those that have no effect (their ``needs`` is off, or a
+    normal map replaces them: :data:`HEIGHT_FIELD_ONLY`), and
     with the values its ``effective`` function substitutes. The one source of what the
     HUD, the sheet's captions and the viewer's printed command say is in effect;
     tests/test_effective.py checks it against what the shaders receive."""
@@ -187,9 +202,25 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
         needed = info.needs.get(name)
         if needed is not None and not getattr(scene, needed):
             continue
+        if name in HEIGHT_FIELD_ONLY and scene.normalmap is not None:
+            continue
         value, note = changed.get(name, (getattr(scene, name), ""))
         settings.append(Setting(name, value, note))
+    for (chooser, chosen), extra in info.chosen_switches.items():
+        if getattr(scene, chooser) == chosen:
+            settings += [Setting(name, getattr(scene, name)) for name in extra
+                         if name not in info.switches]
     return tuple(settings)
+
+
+def counterpart_scene(scene: Scene, technique: str) -> Scene:
+    """What ``reference`` draws as ``technique``'s exact answer for ``scene``: the scene
+    with its ``counterpart`` fields (the difference view, ``shot --diff``, the stiff
+    cases); ``scene`` itself for the techniques the exact formula is the answer of, and
+    for one drawn outside the registry (the viewer's pasted setup)."""
+    info = _REGISTRY.get(technique)
+    return scene.replace(**info.counterpart) if info is not None and info.counterpart \
+        else scene
 
 
 def readers(field_name: str) -> tuple[str, ...]:
@@ -248,6 +279,9 @@ register_technique(TechniqueInfo(
     "reference", "the analytic torus ray-cast per pixel, lit exactly: the ground truth",
     "bumpdemo.techniques.reference.technique:Reference",
     switches=(*_EXACT, "reference_mode"),
+    chosen_switches={("reference_mode", "mirror"): ("environment", "fresnel_base",
+                                                    "reflect_color"),
+                     ("reference_mode", "brdf"): ("brdf", "roughness")},
     needs=_SHININESS_NEEDS, key=6,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
@@ -260,7 +294,7 @@ register_technique(TechniqueInfo(
     "bumpdemo.techniques.reflect.technique:Reflect",
     switches=("bump_scale", "mipmaps", "environment", "reflect_eye", "fresnel_base",
               "reflect_color"),
-    plot_color="#56B4E9",
+    plot_color="#56B4E9", counterpart={"reference_mode": "mirror"},
     goldens={"reflect": {}, "reflect_const_eye": {"reflect_eye": "const",
                                                   "heightfield": "rivets"}}))
 
@@ -268,13 +302,14 @@ register_technique(TechniqueInfo(
     "lut", "lookup-table lighting: DOT_PRODUCT + DOT_PRODUCT_TEXTURE_2D, any exponent or BRDF",
     "bumpdemo.techniques.lut.technique:Lut",
     switches=("brdf", "specular", "shininess", "roughness", "lut_size", "bump_scale"),
-    needs=_SHININESS_NEEDS, plot_color="#E69F00",
+    needs=_SHININESS_NEEDS, plot_color="#E69F00", counterpart={"reference_mode": "brdf"},
     goldens={"lut": {}, "lut_cook_torrance": {"brdf": "cook-torrance"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
 #: unless told otherwise.
 REFERENCE = "reference"
 
-__all__ = ["REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo", "check_technique",
-           "effective_settings", "readers", "register_technique", "registry",
+__all__ = ["HEIGHT_FIELD_ONLY", "REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo",
+           "check_technique", "counterpart_scene", "effective_settings", "readers",
+           "register_technique", "registry",
            "technique_class", "technique_info", "technique_names", "unregister_technique"]

@@ -18,7 +18,7 @@ from PIL import Image, ImageDraw
 
 from ..gl.programs import load_program
 from ..maps.fonts import load_font
-from ..scene import Scene
+from ..scene import Scene, value_key
 from ..techniques import effective_settings, registry
 from .controls import ViewState, help_rows
 
@@ -55,7 +55,9 @@ def switch_lines(state: ViewState) -> list[str]:
     info = registry().get(state.technique)
     if info is None:  # a technique only this viewer knows
         return []
-    key = (id(info), *(getattr(state.scene, name) for name in info.switches))
+    key = (id(info), *(getattr(state.scene, name) for name in info.switches),
+           *(value_key(getattr(state.scene, name)) for names in info.chosen_switches.values()
+             for name in names))
     held = _SWITCH_LINES.get(key)
     if held is None:
         items = [s.text() for s in effective_settings(state.scene, state.technique)]
@@ -88,7 +90,9 @@ def hud_lines(state: ViewState, fps: float | None = None) -> tuple[str, ...]:
         light = "light paused (P), drawing on demand"
     if state.hud != "help":
         light += "      F1 / ? : keys"
-    lines = [f"{state.technique}   -   height field {_source_name(scene.heightfield)}",
+    surface = (f"height field {_source_name(scene.heightfield)}" if scene.normalmap is None
+               else f"normal map {_source_name(scene.normalmap)}")
+    lines = [f"{state.technique}   -   {surface}",
              *switch_lines(state), light]
     if state.message:
         lines.append(state.message)
