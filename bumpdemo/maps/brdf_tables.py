@@ -14,7 +14,7 @@ import numpy as np
 #: 0.6, so that the highlight shows beside Blinn's (a dielectric's 0.04 is faint).
 FRESNEL_F0 = 0.6
 #: The most sub-samples per table cell and axis of a Cook–Torrance cell mean.
-MAX_SUBSAMPLES = 8
+MAX_SUBSAMPLES = 4
 
 
 def _sat(x: np.ndarray) -> np.ndarray:
@@ -85,7 +85,7 @@ def lighting_table(brdf: str, size: int, shininess: float, roughness: float,
         return table
     if brdf == "blinn":
         return table + _blinn_cell_means(edges, shininess)[:, None]
-    k = max(1, min(MAX_SUBSAMPLES, 2048 // size))
+    k = max(1, min(MAX_SUBSAMPLES, 1024 // size))
     sub = (np.arange(size * k) + 0.5) / (size * k)
     nh, nl = np.meshgrid(sub, sub, indexing="ij")
     spec = table_specular(brdf, nl, nh, shininess, roughness)
