@@ -90,7 +90,7 @@ class Lut(Technique):
 
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
-        pipeline = lut_pipeline(scene)
+        pipeline = lut_pipeline(scene, self.resources.max_texture_size)
         if self._last is None or self._last[0] is not pipeline:  # pipelines are memoised
             source = mipmapped_source(pipeline_fragment_shader(pipeline))
             self._last = (pipeline, self._program(source))
