@@ -159,3 +159,19 @@ def test_the_budget_chain_ends_at_lut_itself(renderer):
         a = renderer.render(scene, "step:lut-table8", (96, 96)).astype(int)
         b = renderer.render(scene, "lut", (96, 96)).astype(int)
         assert np.abs(a - b).max() <= 1 and b.std() > 10
+
+
+def test_a_normal_map_file_replaces_the_height_fields_normals(tmp_path):
+    """With ``normalmap``, unit 0 holds the file's normals (to the 8-bit steps), not the
+    height field's."""
+    from bumpdemo.maps.heightfield import load_heightfield
+    from bumpdemo.maps.images import encode_png
+    from bumpdemo.maps.normalmap import normal_map
+
+    path = tmp_path / "rivets_n.png"
+    vectors = normal_map(load_heightfield("rivets"), 4.0).vectors
+    path.write_bytes(encode_png(normal_map(load_heightfield("rivets"), 4.0).rgb, flip=True))
+    drawn = lut_pipeline(Scene(normalmap=path)).textures[0].levels[0]
+    assert np.abs(drawn - vectors).max() <= 3 / 127
+    bricks = lut_pipeline(Scene()).textures[0].levels[0]
+    assert drawn.shape != bricks.shape or np.abs(drawn - bricks).max() > 0.5

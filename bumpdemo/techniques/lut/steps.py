@@ -55,7 +55,8 @@ class LutStep(Technique):
 
     def _table_texture(self, scene: Scene) -> moderngl.Texture:
         eight_bit = "STEP_TABLE8" in self.flags
-        table = (lut_pipeline(scene, self.resources.max_texture_size).textures[2].levels[0][..., 0] if eight_bit  # type: ignore[union-attr]
+        pipeline = lut_pipeline(scene, self.resources.max_texture_size)
+        table = (pipeline.textures[2].levels[0][..., 0] if eight_bit  # type: ignore[union-attr]
                  else float_table(scene))
         if self._table is None or self._table[0] is not table:
             if self._table is not None:
@@ -70,7 +71,8 @@ class LutStep(Technique):
     def draw(self, frame: Frame) -> None:
         scene = frame.scene
         if "STEP_8BIT" in self.flags:
-            self.mips.get(lut_pipeline(scene, self.resources.max_texture_size).textures[0]).use(location=0)  # type: ignore[arg-type]
+            normal = lut_pipeline(scene, self.resources.max_texture_size).textures[0]
+            self.mips.get(normal).use(location=0)  # type: ignore[arg-type]
         else:
             self.resources.float_normal_map(scene).use(location=0)
         self.resources.color_texture(scene).use(location=1)
