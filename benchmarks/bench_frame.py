@@ -118,6 +118,10 @@ def measure(frames: int, size: tuple[int, int]) -> tuple[dict[str, float], str]:
             ("embm offset", "embm", scene),
             ("embm luminance", "embm", scene.replace(embm_form="luminance")),
             ("reference offset mode", "reference", scene.replace(reference_mode="offset")),
+            ("lut Blinn (texture shaders)", "lut", scene),
+            ("lut Cook-Torrance", "lut", scene.replace(brdf="cook-torrance")),
+            ("reference brdf (Cook-Torrance)", "reference",
+             scene.replace(reference_mode="brdf", brdf="cook-torrance")),
         ]
         return time_frames(r, rows, size, frames), str(r.ctx.info["GL_RENDERER"])
 
@@ -148,6 +152,7 @@ def main() -> None:
     print(f"  reflect / dot3                 {times['reflect (texture shaders)'] / dot3:5.2f}")
     for label in ("embm offset", "embm luminance"):
         print(f"  {label + ' / dot3':<30} {times[label] / dot3:5.2f}")
+    print(f"  lut / dot3                     {times['lut Blinn (texture shaders)'] / dot3:5.2f}")
 
 
 if __name__ == "__main__":

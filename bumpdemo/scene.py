@@ -35,12 +35,15 @@ ImageSource = str | Path | np.ndarray
 #: The emboss technique's two ways to draw: three blended passes, or passes 1 + 2 in one
 #: on two texture units.
 EMBOSS_PATHS: tuple[str, ...] = ("three-pass", "multitexture")
+#: The BRDFs lut tabulates and reference's brdf mode draws exactly (maps/brdf_tables.py).
+BRDFS: tuple[str, ...] = ("blinn", "cook-torrance")
 #: What the ``reference`` technique draws: the exact formula (today's ground truth), or
 #: the exact counterpart of a technique of issue 35 (techniques/reference/<mode>.py).
 REFERENCE_MODES: tuple[str, ...] = (
     "exact",  # the exact per-pixel formula
     "mirror",  # the true mirror reflection of the environment (reflect)
     "offset",  # embm's: the mirror reflection of its environment, exact (no 2×2 matrix)
+    "brdf",  # the exact BRDF, N·H^n or Cook–Torrance (lut)
 )
 #: Where ``reflect``'s eye vector comes from: per vertex (texture coordinate q), or one
 #: constant direction (the const-eye variant of DOT_PRODUCT_REFLECT_CUBE_MAP).
@@ -436,6 +439,11 @@ FIELDS: tuple[Field, ...] = (
           size=3, low=0.0, high=1.0),
     Field("embm_form", "choice", "offset", "embm: offset lookup, or luminance-scaled",
           choices=EMBM_FORMS),
+    Field("brdf", "choice", "blinn", "lut's BRDF: Blinn N·H^n or Cook-Torrance", choices=BRDFS),
+    Field("roughness", "number", 0.3, "Cook-Torrance: Beckmann slope RMS m", low=0.0,
+          high=1.0, low_open=True, viewer_range=(0.05, 1.0)),
+    Field("lut_size", "integer", 256, "lut: table texels per side", low=2, high=1024,
+          viewer_range=(8, 1024)),
 )
 FIELDS_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -533,6 +541,9 @@ class Scene:
     fresnel_base: float = _D["fresnel_base"]
     reflect_color: Vec3 = _D["reflect_color"]
     embm_form: str = _D["embm_form"]
+    brdf: str = _D["brdf"]
+    roughness: float = _D["roughness"]
+    lut_size: int = _D["lut_size"]
 
     def __post_init__(self) -> None:
         for f in FIELDS:

@@ -259,6 +259,24 @@ def measure_reflect(r, scene: Scene, record: Record, tech: Any, shown: dict[str,
             else "given"}
 
 
+def measure_lut(r, scene: Scene, record: Record, tech: Any, shown: dict[str, Any]  # noqa: ANN001
+                ) -> dict[str, Any]:
+    """Each switch whose shown value rebuilds the very table and normal map drawn."""
+    from bumpdemo.techniques.lut.setup import normal_texture, table_texture
+
+    normal, _, table, _ = tech._last[0].textures
+    received: dict[str, Any] = {}
+    for field in ("brdf", "specular", "shininess", "roughness", "lut_size"):
+        if field in shown:
+            again = table_texture(scene.replace(**{field: shown[field]}))
+            same = np.array_equal(again.levels[0], table.levels[0])
+            received[field] = shown[field] if same else getattr(scene, field)
+    again = normal_texture(scene.replace(bump_scale=shown["bump_scale"]))
+    same = np.array_equal(again.levels[0], normal.levels[0])
+    received["bump_scale"] = shown["bump_scale"] if same else None
+    return received
+
+
 #: How a technique's frame shows the switches that neither a SCENE_UNIFORMS uniform
 #: carries nor the normal map (those are measured for every technique, by
 #: :func:`measure_uniforms` and :func:`measure_normal_map`): technique → function
@@ -289,7 +307,7 @@ def measure_embm(r, scene: Scene, record: Record, tech: Any, shown: dict[str, An
 
 
 MEASURES = {"dot3": measure_dot3, "emboss": measure_emboss, "reference": measure_reference,
-            "reflect": measure_reflect, "embm": measure_embm}
+            "reflect": measure_reflect, "embm": measure_embm, "lut": measure_lut}
 
 
 def measure_uniforms(technique: str, record: Record, shown: dict[str, Any]) -> dict[str, Any]:

@@ -168,6 +168,12 @@ REFLECT = Config("reflect", "local eye", "eye vector", {**MIRROR, "reflect_eye":
 REFLECT_CONST = Config("reflect", "const eye", "eye vector", {**MIRROR, "reflect_eye": "const"})
 EMBM = Config("embm", "offset", "form", dict(EMBM_BASE))  # the embm baseline
 EMBM_LUMINANCE = Config("embm", "luminance", "form", {**EMBM_BASE, "embm_form": "luminance"})
+#: lut's rows: measured against reference's brdf mode (the exact BRDF).
+LUT_BASE = {"reference_mode": "brdf", "brdf": "blinn", "lut_size": 256}
+LUT_SIZES, QUICK_LUT_SIZES = (16, 32, 64, 128, 512, 1024), (32,)
+LUT = Config("lut", "blinn n=32", "lut BRDF", LUT_BASE)
+LUT_COOK_TORRANCE = Config("lut", "cook-torrance m=0.3", "lut BRDF",
+                           {**LUT_BASE, "brdf": "cook-torrance", "roughness": 0.3})
 
 
 def sweep(*, quick: bool) -> tuple[Config, ...]:
@@ -198,8 +204,11 @@ def sweep(*, quick: bool) -> tuple[Config, ...]:
         EMBOSS_MULTITEXTURE,
         _emboss("diffuse", DIFFUSE_GROUP, specular=False),
         EMBM, EMBM_LUMINANCE,
+        LUT, LUT_COOK_TORRANCE,
     ]
     configs += [REFLECT, REFLECT_CONST]
+    configs += [Config("lut", f"table={n}", "lut table size", {**LUT_BASE, "lut_size": n})
+                for n in (QUICK_LUT_SIZES if quick else LUT_SIZES)]
     wanted = technique_names(where="in_report")
     configs = [c for c in configs if c.technique in wanted]
     named = {c.technique for c in configs}
@@ -272,13 +281,31 @@ def _budget() -> tuple[Chain, ...]:
             Chain("dot3 GeForce 256", gf256), Chain("emboss", emboss),
             Chain("reflect", (*reflect, Step("texture shaders, combiners", REFLECT))),
             Chain("reflect const eye", (*reflect, Step("constant eye", REFLECT_CONST))),
-            Chain("embm", embm))
+            Chain("embm", embm),
+            _lut_chain("lut Blinn", LUT), _lut_chain("lut Cook-Torrance", LUT_COOK_TORRANCE))
 
 #: embm's error sources in its chain's order (steps 1-5 of the reference's offset mode,
 #: shaders/embm/offset_mode.glsl, then embm itself).
 EMBM_SOURCES = ("sphere map 256², 8-bit", "first-order offset", "one 2×2 matrix (no "
                 "tangent-space rotation)", "DSDT base level only", "8-bit DSDT",
                 "mesh, per-vertex sphere texgen")
+
+
+def _lut_chain(name: str, final: Config) -> Chain:
+    """lut's chain from the exact BRDF (reference's brdf mode) to lut; the two-variable
+    step only where the BRDF needs it (Blinn's is exact)."""
+    def step(source: str, technique: str) -> Step:
+        return Step(source, Config(technique, final.label, BUDGET_GROUP, final.settings))
+
+    reduced = () if final.settings["brdf"] == "blinn" else (
+        step("two-variable BRDF (N·V = N·L)", "step:lut-reduced"),)
+    return Chain(name, (
+        step("mesh faceting", "step:lut-mesh"),
+        step("per-vertex L/V/H, interpolated", "step:lut-vertex"),
+        step("8-bit normal map", "step:lut-8bit"), *reduced,
+        step(f"table {final.settings['lut_size']}², cell means", "step:lut-table"),
+        step("8-bit table", "step:lut-table8"),
+        Step("register combiners", final)))
 
 
 BUDGET: tuple[Chain, ...] = _budget()

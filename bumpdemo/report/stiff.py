@@ -136,7 +136,8 @@ def measure_case(renderer: Renderer, case: StiffCase,
     exact_covered = renderer.target.read_coverage()
     target = FloatTarget(renderer, case.size)
     outcomes = []
-    truths = {"exact": (exact, exact_covered)}  # each technique's exact counterpart
+    # each technique's exact counterpart, by mode (the case's own scene draws its mode)
+    truths = {case.scene.reference_mode: (exact, exact_covered)}
     try:
         for name in names:
             if name == "reference":

@@ -285,14 +285,17 @@ register_technique(TechniqueInfo(
     switches=(*_EXACT, "reference_mode"),
     chosen_switches={("reference_mode", "mirror"): ("environment", "fresnel_base",
                                                     "reflect_color"),
-                     ("reference_mode", "offset"): ("environment", "embm_form")},
+                     ("reference_mode", "offset"): ("environment", "embm_form"),
+                     ("reference_mode", "brdf"): ("brdf", "roughness")},
     needs=_SHININESS_NEEDS, key=6, torus_only=True,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
              "reference_mirror": {"reference_mode": "mirror"},
              "reference_offset": {"reference_mode": "offset"},
              "reference_offset_luminance": {"reference_mode": "offset",
-                                            "embm_form": "luminance"}}))
+                                            "embm_form": "luminance"},
+             "reference_brdf_cook_torrance": {"reference_mode": "brdf",
+                                              "brdf": "cook-torrance"}}))
 
 register_technique(TechniqueInfo(
     "reflect", "bumpy shiny reflection: the GeForce3's dot-product reflect cube map",
@@ -308,6 +311,13 @@ register_technique(TechniqueInfo(
     switches=("embm_form", "bump_scale", "environment"),
     plot_color="#E69F00", counterpart={"reference_mode": "offset"},
     goldens={"embm": {}, "embm_luminance": {"embm_form": "luminance"}}))
+
+register_technique(TechniqueInfo(
+    "lut", "lookup-table lighting: DOT_PRODUCT + DOT_PRODUCT_TEXTURE_2D, any exponent or BRDF",
+    "bumpdemo.techniques.lut.technique:Lut",
+    switches=("brdf", "specular", "shininess", "roughness", "lut_size", "bump_scale"),
+    needs=_SHININESS_NEEDS, plot_color="#E69F00", counterpart={"reference_mode": "brdf"},
+    goldens={"lut": {}, "lut_cook_torrance": {"brdf": "cook-torrance"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
 #: unless told otherwise.

@@ -15,5 +15,8 @@ struct ReferenceHit {
 #ifdef REFERENCE_OFFSET
 #include "embm/offset_mode.glsl"
 #endif
+#ifdef REFERENCE_BRDF
+#include "reference/brdf.glsl"
+#endif
 //
 #endif

@@ -25,6 +25,7 @@ FP64_EXTENSION = "GL_ARB_gpu_shader_fp64"
 MODES: dict[str, str] = {
     "mirror": "bumpdemo.techniques.reference.mirror:Mirror",
     "offset": "bumpdemo.techniques.reference.offset:Offset",
+    "brdf": "bumpdemo.techniques.reference.brdf:Brdf",
 }
 
 
