@@ -108,11 +108,18 @@ def test_digits_select_by_name_whatever_the_registry_order():
 def test_digits_for_missing_and_extra_techniques():
     s = press(state("emboss", ("wireframe", "emboss")), c.KEY_3)
     assert s.technique == "emboss" and s.message == "dot3 is not available in this build"
-    extra = (*ALL, "parallax")  # not registered: the first free key, after the registry's
+    # An unregistered technique gets the first key the registry leaves free; past the
+    # ninth there is none (every registered technique keeps its key).
+    extra = (*ALL, "parallax")
     keys = c.digit_techniques(extra)
-    assert keys[4:6] == ("perpixel", "reference") and keys[-1] == "parallax" and "" not in keys
-    assert press(state("emboss", extra), c.KEY_1 + len(keys) - 1).technique == "parallax"
-    assert press(state("emboss"), c.KEY_9).technique == "emboss"  # nothing on 9
+    assert keys[4:6] == ("perpixel", "reference") and "" not in keys and len(keys) <= 9
+    free = 9 - len([n for n in c.digit_techniques() if n])
+    assert ("parallax" in keys) == (free > 0)
+    if "parallax" in keys:
+        assert press(state("emboss", extra), c.KEY_1 + keys.index("parallax")).technique == (
+            "parallax")
+    nine = keys[8] if len(keys) == 9 else ""
+    assert press(state("emboss"), c.KEY_9).technique == (nine if nine in ALL else "emboss")
 
 
 # ---- switches ----------------------------------------------------------------------

@@ -420,6 +420,8 @@ class Binding:
 #: The number keys the help row shows as a range ("wireframe .. reference"): the
 #: article's demo had five; the rest are named one by one.
 RANGE_KEYS = 5
+#: The longest description that stays on one row of the key panel at 640×480.
+ROW_CHARS = 38
 
 
 def _digit_binding() -> Binding:
@@ -427,7 +429,9 @@ def _digit_binding() -> Binding:
     for the HUD's key panel to stay clear of the torus at 640×480 with nine keys."""
     names = [n for n in digit_techniques() if n]
     if len(names) >= RANGE_KEYS:
-        names = [f"{names[0]} .. {names[RANGE_KEYS - 1]}", *names[RANGE_KEYS:]]
+        named = [f"{names[0]} .. {names[RANGE_KEYS - 1]}", *names[RANGE_KEYS:]]
+        names = named if len(", ".join(named)) <= ROW_CHARS else [
+            f"{names[0]} .. {names[-1]}, as bumpdemo list"]  # one row, whatever the count
     text = ", ".join(names)
     return Binding((*range(KEY_1, KEY_9 + 1), *range(KEY_KP_1, KEY_KP_1 + 9)),
                    f"1 .. {len(digit_techniques())}", text, _digit)
@@ -436,7 +440,10 @@ def _digit_binding() -> Binding:
 def _toggle_binding() -> Binding:
     """Space / Tab's row: the bump techniques registered now, in cycle order."""
     ring = [t for t in BUMP_TECHNIQUES if t in registry()]
-    return Binding((KEY_SPACE, KEY_TAB), "Space / Tab", f"next of {' / '.join(ring)}",
+    text = f"next of {' / '.join(ring)}"
+    if len(text) > ROW_CHARS:
+        text = f"next: {'/'.join(ring)}"
+    return Binding((KEY_SPACE, KEY_TAB), "Space / Tab", text,
                    _toggle_programs)
 
 
