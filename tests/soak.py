@@ -22,6 +22,7 @@ import moderngl
 from bumpdemo.scene import Scene
 from bumpdemo.viewer.app import Viewer
 from bumpdemo.viewer.controls import (
+    KEY_0,
     KEY_1,
     KEY_C,
     KEY_E,
@@ -87,7 +88,7 @@ def viewer_gl_objects(viewer: Viewer) -> dict[str, int]:
 def soak_keys() -> tuple[int, ...]:
     """Every technique's number key (from the registry), then every toggle."""
     digits = tuple(KEY_1 + k for k, name in enumerate(digit_techniques()) if name)
-    return (*digits, KEY_SPACE, KEY_S, KEY_C, KEY_M, KEY_EQUAL, KEY_MINUS, KEY_H, KEY_G,
+    return (*digits, KEY_0, KEY_SPACE, KEY_S, KEY_C, KEY_M, KEY_EQUAL, KEY_MINUS, KEY_H, KEY_G,
             KEY_E, KEY_R, KEY_F1, KEY_P, KEY_SPACE)
 
 

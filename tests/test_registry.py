@@ -70,22 +70,28 @@ def test_a_registered_technique_appears_everywhere(throwaway, renderer):
 
     assert technique_names()[-1] == "throwaway" and technique_class("throwaway") is Throwaway
     assert "throwaway" in bumpdemo.TECHNIQUES  # a live view, not a copy made at import
-    key = c.digit_techniques().index("throwaway") + 1  # the first free key: 7 if shipped
     assert any(line.split()[:1] == ["throwaway"] and "registered by a test" in line
                for line in lines())
-    # the viewer: the first free number key, its help row, the soak presses it
-    assert key >= 7 and key == len(c.digit_techniques())
-    label, text = _number_key_row(c)
-    unregister_technique("throwaway")
-    try:
-        label_before, text_before = _number_key_row(c)
-    finally:
-        register_technique(INFO)
-    assert (label, text) == (f"1 .. {key}", f"{text_before}, throwaway")
-    assert label_before == f"1 .. {key - 1}"
+    # the viewer: the first free number key if the registry leaves one (none past the
+    # ninth), its help row; 0 steps through every technique in list order, so it
+    # reaches it either way; the soak presses both
+    digits = c.digit_techniques()
     state = c.ViewState(scene=Scene(), technique="dot3", techniques=technique_names())
-    assert c.apply_key(state, c.KEY_1 + key - 1).technique == "throwaway"
-    assert c.KEY_1 + key - 1 in soak_keys()
+    if "throwaway" in digits:
+        key = digits.index("throwaway") + 1
+        assert key >= 7 and key == len(digits)
+        assert c.apply_key(state, c.KEY_1 + key - 1).technique == "throwaway"
+        assert c.KEY_1 + key - 1 in soak_keys()
+        label, _ = _number_key_row(c)
+        assert label == f"1 .. {key}, 0"
+    else:
+        assert len([d for d in digits if d]) == 9
+    seen = []
+    for _ in technique_names():
+        state = c.apply_key(state, c.KEY_0)
+        seen.append(state.technique)
+    assert sorted(seen) == sorted(technique_names()) and seen[-1] == "dot3"
+    assert c.KEY_0 in soak_keys()
     # the sheet: a tile, captioned with its switches
     tiles = {t.name: t for t in sheet_tiles(renderer, Scene(), (32, 32))}
     assert list(tiles) == list(technique_names(where="in_sheet"))

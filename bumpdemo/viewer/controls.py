@@ -54,6 +54,7 @@ KEY_TAB = 258
 KEY_F1 = 290
 KEY_F12 = 301
 KEY_KP_1 = 321  # KP_1 .. KP_9 are 321 .. 329
+KEY_0, KEY_KP_0 = 48, 320  # 0: the next technique, past the nine number keys too
 KEY_KP_SUBTRACT = 333
 KEY_KP_ADD = 334
 KEY_KP_ENTER = 335
@@ -148,11 +149,24 @@ def select_technique(state: ViewState, name: str) -> ViewState:
 
 
 def _digit(state: ViewState, key: int) -> ViewState:
+    if key in (KEY_0, KEY_KP_0):
+        return _next_technique(state)
     index = key - (KEY_KP_1 if key >= KEY_KP_1 else KEY_1)
     names = digit_techniques(state.techniques)
     if not 0 <= index < len(names) or not names[index]:
         return state
     return select_technique(state, names[index])
+
+
+def _next_technique(state: ViewState) -> ViewState:
+    """0: the technique after this one in the list (every technique, however many are
+    registered; those that cannot draw the scene's mesh are passed over)."""
+    names = [n for n in state.techniques if not (
+        state.scene.mesh is not None and n in registry() and registry()[n].torus_only)]
+    if not names:
+        return state
+    at = names.index(state.technique) if state.technique in names else -1
+    return select_technique(state, names[(at + 1) % len(names)])
 
 
 def bump_cycle(techniques: tuple[str, ...]) -> tuple[str, ...]:
@@ -430,11 +444,11 @@ def _digit_binding() -> Binding:
     names = [n for n in digit_techniques() if n]
     if len(names) >= RANGE_KEYS:
         named = [f"{names[0]} .. {names[RANGE_KEYS - 1]}", *names[RANGE_KEYS:]]
-        names = named if len(", ".join(named)) <= ROW_CHARS else [
-            f"{names[0]} .. {names[-1]}, as bumpdemo list"]  # one row, whatever the count
-    text = ", ".join(names)
-    return Binding((*range(KEY_1, KEY_9 + 1), *range(KEY_KP_1, KEY_KP_1 + 9)),
-                   f"1 .. {len(digit_techniques())}", text, _digit)
+        names = named if len(", ".join(named)) <= ROW_CHARS - 8 else [
+            f"{names[0]} .. {names[-1]} in list order"]  # one row, whatever the count
+    text = ", ".join(names) + "; 0 next"
+    return Binding((*range(KEY_1, KEY_9 + 1), *range(KEY_KP_1, KEY_KP_1 + 9), KEY_0,
+                    KEY_KP_0), f"1 .. {len(digit_techniques())}, 0", text, _digit)
 
 
 def _toggle_binding() -> Binding:
