@@ -115,8 +115,9 @@ def test_quick_report_writes_every_output(quick):
     assert "### dot3" in md and "### emboss" in md and "**" in md  # grouped, front in bold
     assert "## Error budget" in md and "## Tessellation sweep" in md
     assert "llvmpipe" in md or "GL:" in md  # the machine is stated
-    # The rows' findings, then the budget's and the heat maps' (they need renders).
-    assert len((out / "findings.md").read_text().strip().split("\n\n")) == len(FINDINGS) + 2
+    # The rows' findings, then the budgets' (two: the article's techniques, the texture
+    # shaders') and the heat maps' (they need renders).
+    assert len((out / "findings.md").read_text().strip().split("\n\n")) == len(FINDINGS) + 3
     for name in ("heatmap_dot3.png", "heatmap_emboss.png", "heatmap_perpixel.png"):
         assert (out / name).is_file() and f"]({name})" in md  # where the error is
     assert "## Where the error is" in md

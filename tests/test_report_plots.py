@@ -347,3 +347,11 @@ def test_point_labels_spell_the_scene_fields():
     assert point_label("k=0.01") == "emboss_strength=0.01"
     assert point_label("geforce3 n=8") == "geforce3 shininess=8"
     assert point_label("cube=off mesh=16x8") == "cube=off mesh=16x8"
+
+
+def test_every_technique_has_its_own_plot_colour():
+    """Two techniques of one colour are one in the plot's legend (embm and lut were)."""
+    from bumpdemo.report.plots import plot_colors
+
+    colors = plot_colors()
+    assert len(set(colors.values())) == len(colors), colors

@@ -18,9 +18,11 @@ import pytest
 
 from bumpdemo.compare import rmse
 from bumpdemo.report.budget import (
+    PERIOD_CHAINS,
     budget_finding,
     budget_markdown,
     percent,
+    period_budget_finding,
     with_budget,
 )
 from bumpdemo.report.cases import BUDGET, DOT3_CHAIN, EMBOSS_CHAIN, Plan, View
@@ -127,6 +129,13 @@ def test_the_finding_and_the_section_give_the_shares():
     assert md.count("| share % |") == len(BUDGET) and "error_budget.png" not in md
     assert "order" in md and "2^k" in md  # the method and why not the rendered subsets
     assert budget_finding(()) is None and budget_markdown((), plot=True) == []
+    period = period_budget_finding(budgets)
+    for name, against in PERIOD_CHAINS:
+        found = next(b for b in budgets if b.chain.name == name)
+        top = max(found.steps, key=found.fraction)
+        assert f"{name} against {against} RMSE {found.steps[-1].rmse:.2f}, most of it " \
+            f"{top.source} {percent(found.fraction(top))}" in period
+    assert period_budget_finding(()) is None
     assert percent(0.884) == "88%" and percent(0.0081) == "0.8%"
     assert percent(-0.003) == "-0.3%"
 
@@ -138,6 +147,7 @@ def test_with_budget_puts_the_section_before_the_sweep_and_appends_the_finding()
     text = files["report.md"].decode()
     assert text.index("## Error budget") < text.index("## Tessellation sweep")
     assert sentences[0] == "one." and sentences[1] == budget_finding(budgets)
+    assert sentences[2] == period_budget_finding(budgets)
     assert "error_budget.png" not in files  # no plots in this report: none for the budget
     same, again = with_budget({"report.md": md.encode()}, ["one."], (), "t")
     assert same["report.md"] == md.encode() and again == ("one.",)

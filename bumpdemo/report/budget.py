@@ -68,6 +68,30 @@ def budget_finding(budgets: Sequence[ChainShares]) -> str | None:
             "on the order the steps are listed in): " + "; ".join(parts) + ".")
 
 
+#: The texture-shader techniques' chains, with the exact counterpart each is measured
+#: against (a mode of ``reference``).
+PERIOD_CHAINS = (("reflect", "the mirror"), ("embm", "the exact offset lookup"),
+                 ("lut Blinn", "the exact BRDF"), ("lut Cook-Torrance", "the exact BRDF"))
+
+
+def period_budget_finding(budgets: Sequence[ChainShares]) -> str | None:
+    """The texture-shader techniques' budgets, each against its own exact counterpart:
+    its error and the two largest shares (None: the report has none of their chains)."""
+    parts = []
+    for name, against in PERIOD_CHAINS:
+        found = next((b for b in budgets if b.chain.name == name), None)
+        if found is None:
+            continue
+        top = sorted(found.steps, key=found.fraction, reverse=True)[:2]
+        shares = " and ".join(f"{st.source} {percent(found.fraction(st))}" for st in top)
+        parts.append(f"{name} against {against} RMSE {found.steps[-1].rmse:.2f}, most of "
+                     f"it {shares}")
+    if not parts:
+        return None
+    return ("The GeForce3's texture-shader techniques, each against its exact counterpart "
+            "(shares of the MSE as above): " + "; ".join(parts) + ".")
+
+
 def budget_markdown(budgets: Sequence[ChainShares], plot: bool) -> list[str]:
     """The error budget section: one table per chain (nothing without a chain)."""
     if not budgets:
@@ -113,4 +137,5 @@ def with_budget(files: dict[str, bytes], sentences: Sequence[str],
         text = (text.replace(marker, section + "\n" + marker, 1) if marker
                 else text + "\n" + section)
         out["report.md"] = text.encode()
-    return out, (*sentences, sentence) if sentence else tuple(sentences)
+    extra = tuple(t for t in (sentence, period_budget_finding(budgets)) if t)
+    return out, (*sentences, *extra)

@@ -17,10 +17,13 @@ from ..scene import Scene
 from .cases import (
     DOT3,
     DOT3_GEFORCE256,
+    EMBM,
     EMBOSS,
     EMBOSS_MULTITEXTURE,
+    LUT,
     PERPIXEL,
     REFERENCE,
+    REFLECT,
     TEXTURED,
     VIEWS,
     Config,
@@ -31,7 +34,8 @@ from .measure import Measurement, Report
 QUOTED: tuple[tuple[Config, str], ...] = (
     (DOT3, "dot3"), (PERPIXEL, "perpixel"), (EMBOSS, "three-pass emboss"),
     (EMBOSS_MULTITEXTURE, "multitexture emboss"), (DOT3_GEFORCE256, "dot3 GeForce 256"),
-    (REFERENCE, "the ray-cast reference"))
+    (REFERENCE, "the ray-cast reference"), (REFLECT, "reflect"), (EMBM, "embm"),
+    (LUT, "lut"))
 BEGIN, END = "<!-- report:speed -->", "<!-- /report:speed -->"
 
 

@@ -316,7 +316,7 @@ register_technique(TechniqueInfo(
     "lut", "lookup-table lighting: DOT_PRODUCT + DOT_PRODUCT_TEXTURE_2D, any exponent or BRDF",
     "bumpdemo.techniques.lut.technique:Lut",
     switches=("brdf", "specular", "shininess", "roughness", "lut_size", "bump_scale"),
-    needs=_SHININESS_NEEDS, plot_color="#E69F00", counterpart={"reference_mode": "brdf"},
+    needs=_SHININESS_NEEDS, plot_color="#7B3294", counterpart={"reference_mode": "brdf"},
     goldens={"lut": {}, "lut_cook_torrance": {"brdf": "cook-torrance"}}))
 
 #: The ground truth: what a heat map (``shot --diff``, the sheet's errors) compares with
