@@ -42,8 +42,8 @@ class PlotLabel:
 #: leader line, in growing rings.
 _LABEL_OFFSETS = [(5, 6), (5, -6), (-5, 6), (-5, -6)] + [
     (dx, dy) for dy in (15, -15, 25, -25, 35, -35, 45, -45, 55, -55, 65, -65, 80, -80,
-                        95, -95)
-    for dx in (5, -5, 30, -30, 60, -60)]
+                        95, -95, 110, -110, 130, -130)
+    for dx in (5, -5, 30, -30, 60, -60, 90, -90)]
 #: Points of the error-vs-time plot this close (pixels) share one label: their markers
 #: overlap, so no leader could tell them apart.
 MERGE_PX = 7.0
@@ -165,58 +165,82 @@ def place_labels(fig: Any, ax: Any, labels: Sequence[PlotLabel],
     todo = (merge_close(labels, [tuple(c) for c in centres], merge_px) if merge_px > 0
             else sorted(((lab, i) for i, lab in enumerate(labels)),
                         key=lambda item: (item[0].x, -item[0].y)))
-    placed = Placed([], [])
+    fixed = Placed([], [])  # the legend
     legend = ax.get_legend()  # at a fixed corner: "best" could move it on a redraw
     if legend is not None:
         e = legend.get_window_extent(renderer)
-        placed.boxes.append((e.x0, e.y0, e.x1, e.y1))
+        fixed.boxes.append((e.x0, e.y0, e.x1, e.y1))
     soft_boxes = [(x - 2, y - 2, x + 2, y + 2)
                   for x, y in (ax.transData.transform(list(soft)) if soft else [])]
 
-    texts, crowded = [], False
-    for lab, i in todo:
-        style = {"fontsize": 6.5, "color": "#222222", "va": "center", "zorder": 5,
-                 "fontweight": "bold" if lab.bold else "normal"}
-        # The text measured once per alignment: an offset only moves it, by offset
-        # points at the figure's dpi (a text per offset took most of a crowded plot's
-        # time). The chosen offset is then drawn.
-        measured = {}
-        for ha in ("left", "right"):
-            probe = ax.annotate(lab.text, (lab.x, lab.y), xytext=(0, 0), ha=ha,
-                                textcoords="offset points", **style)
-            probe.update_positions(renderer)
-            e = Text.get_window_extent(probe, renderer).expanded(1.0, 1.15)
-            measured[ha] = (e.x0, e.y0, e.x1, e.y1)
-            probe.remove()
-        px_per_point = fig.dpi / 72.0
-        best: tuple[float, tuple[int, int], Box, Segment | None] | None = None
-        for dx, dy in _LABEL_OFFSETS:
-            x0, y0, x1, y1 = measured["left" if dx > 0 else "right"]
-            sx, sy = dx * px_per_point, dy * px_per_point
-            box = (x0 + sx, y0 + sy, x1 + sx, y1 + sy)
-            px, py = centres[i]
-            leader = ((px, py, (box[0] + box[2]) / 2, (box[1] + box[3]) / 2)
-                      if abs(dy) > _LEADER_DY else None)
-            outside = 0.0 if inside.containsx(box[0]) and inside.containsx(box[2]) \
-                and inside.containsy(box[1]) and inside.containsy(box[3]) else 1e6
-            cost = outside + clash(box, leader, placed, markers)
-            clear = cost == 0 and not crosses_points(leader, markers, i) and not any(
-                overlap_area(box, b) > 0 for b in soft_boxes)
-            if best is None or cost < best[0] or clear:
-                best = (cost, (dx, dy), box, leader)
-            if clear:
-                break
-        assert best is not None
-        (dx, dy) = best[1]
-        texts.append(ax.annotate(
-            lab.text, (lab.x, lab.y), xytext=(dx, dy), textcoords="offset points",
-            ha="left" if dx > 0 else "right", **style,
-            arrowprops=({"arrowstyle": "-", "color": "#999999", "linewidth": 0.5,
-                         "shrinkA": 0, "shrinkB": 3} if abs(dy) > _LEADER_DY else None)))
-        placed.boxes.append(best[2])
-        if best[3] is not None:
-            placed.leaders.append(best[3])
-        crowded = crowded or best[0] > 0
+    def attempt(order: Sequence[tuple[PlotLabel, int]]) -> tuple[list[Any], float]:
+        """The labels placed in ``order``, and their summed collision cost."""
+        placed = Placed(list(fixed.boxes), [])
+        texts, total = [], 0.0
+        for lab, i in order:
+            style = {"fontsize": 6.5, "color": "#222222", "va": "center", "zorder": 5,
+                     "fontweight": "bold" if lab.bold else "normal"}
+            # The text measured once per alignment: an offset only moves it, by offset
+            # points at the figure's dpi (a text per offset took most of a crowded plot's
+            # time). The chosen offset is then drawn.
+            measured = {}
+            for ha in ("left", "right"):
+                probe = ax.annotate(lab.text, (lab.x, lab.y), xytext=(0, 0), ha=ha,
+                                    textcoords="offset points", **style)
+                probe.update_positions(renderer)
+                e = Text.get_window_extent(probe, renderer).expanded(1.0, 1.15)
+                measured[ha] = (e.x0, e.y0, e.x1, e.y1)
+                probe.remove()
+            px_per_point = fig.dpi / 72.0
+            best: tuple[float, tuple[int, int], Box, Segment | None] | None = None
+            for dx, dy in _LABEL_OFFSETS:
+                x0, y0, x1, y1 = measured["left" if dx > 0 else "right"]
+                sx, sy = dx * px_per_point, dy * px_per_point
+                box = (x0 + sx, y0 + sy, x1 + sx, y1 + sy)
+                px, py = centres[i]
+                leader = ((px, py, (box[0] + box[2]) / 2, (box[1] + box[3]) / 2)
+                          if abs(dy) > _LEADER_DY else None)
+                outside = 0.0 if inside.containsx(box[0]) and inside.containsx(box[2]) \
+                    and inside.containsy(box[1]) and inside.containsy(box[3]) else 1e6
+                cost = outside + clash(box, leader, placed, markers)
+                clear = cost == 0 and not crosses_points(leader, markers, i) and not any(
+                    overlap_area(box, b) > 0 for b in soft_boxes)
+                if best is None or cost < best[0] or clear:
+                    best = (cost, (dx, dy), box, leader)
+                if clear:
+                    break
+            assert best is not None
+            (dx, dy) = best[1]
+            texts.append(ax.annotate(
+                lab.text, (lab.x, lab.y), xytext=(dx, dy), textcoords="offset points",
+                ha="left" if dx > 0 else "right", **style,
+                arrowprops=({"arrowstyle": "-", "color": "#999999", "linewidth": 0.5,
+                             "shrinkA": 0, "shrinkB": 3} if abs(dy) > _LEADER_DY else None)))
+            placed.boxes.append(best[2])
+            if best[3] is not None:
+                placed.leaders.append(best[3])
+            total += best[0]
+        return texts, total
+
+    # Left to right first; where that leaves a collision, the other orders in turn
+    # (right to left, top down, bottom up): the first without one, else the least.
+    orders = (todo, todo[::-1], sorted(todo, key=lambda item: -item[0].y),
+              sorted(todo, key=lambda item: item[0].y))
+    texts: list[Any] = []
+    best_order, best_total = orders[0], math.inf
+    for order in orders:
+        for text in texts:
+            text.remove()
+        texts, total = attempt(order)
+        if total < best_total:
+            best_order, best_total = order, total
+        if total == 0:
+            break
+    if total != best_total:
+        for text in texts:
+            text.remove()
+        texts, total = attempt(best_order)
+    crowded = total > 0
     if crowded and legend is not None and not _moved:
         for text in texts:
             text.remove()
