@@ -13,6 +13,8 @@ from enum import Enum
 
 import numpy as np
 
+from .gl_enum import GLEnum
+
 
 class FormatType(Enum):
     """Table 3.15's "Format Type" column."""
@@ -22,7 +24,7 @@ class FormatType(Enum):
     OFFSET = "texture offset group"
 
 
-class BaseFormat(Enum):
+class BaseFormat(GLEnum):
     """Base internal formats: (C spelling, enum value, format type, stored components)."""
 
     ALPHA = ("GL_ALPHA", 0x1906, FormatType.RGBA, ("A",))
@@ -37,14 +39,6 @@ class BaseFormat(Enum):
     # "RGBA/texture offset group": offsets for a later stage, its intensity as a colour.
     DSDT_MAG_INTENSITY = ("GL_DSDT_MAG_INTENSITY_NV", 0x86DC, FormatType.OFFSET,
                           ("DS", "DT", "MAG", "I"))
-
-    @property
-    def gl_name(self) -> str:
-        return self.value[0]
-
-    @property
-    def gl_enum(self) -> int:
-        return self.value[1]
 
     @property
     def format_type(self) -> FormatType:

@@ -9,15 +9,15 @@ is the spec's "New State" table. docs/texture-shaders.md describes the model.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from enum import Enum
 
 from ..combiners.registers import EXPAND_NORMAL, TEXTURES, UNSIGNED_IDENTITY, Mapping, Register
+from .gl_enum import GLEnum
 
 #: Texture units (and so texture shader stages) of a GeForce3 / GeForce4 Ti.
 NUM_UNITS = 4
 
 
-class Operation(Enum):
+class Operation(GLEnum):
     """``GL_SHADER_OPERATION_NV`` values: (C spelling, enum value)."""
 
     NONE = ("GL_NONE", 0x0000)
@@ -46,28 +46,12 @@ class Operation(Enum):
     DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP = ("GL_DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP_NV",
                                               0x86F3)
 
-    @property
-    def gl_name(self) -> str:
-        return self.value[0]
 
-    @property
-    def gl_enum(self) -> int:
-        return self.value[1]
-
-
-class CullMode(Enum):
+class CullMode(GLEnum):
     """``GL_CULL_MODES_NV`` values: a coordinate passes if ``>= 0`` (GEQUAL) or ``< 0``."""
 
     LESS = ("GL_LESS", 0x0201)
     GEQUAL = ("GL_GEQUAL", 0x0206)
-
-    @property
-    def gl_name(self) -> str:
-        return self.value[0]
-
-    @property
-    def gl_enum(self) -> int:
-        return self.value[1]
 
 
 OPERATIONS: tuple[Operation, ...] = tuple(Operation)

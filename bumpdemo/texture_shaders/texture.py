@@ -7,14 +7,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from enum import Enum
 
 import numpy as np
 
 from .formats import InternalFormat
+from .gl_enum import GLEnum
 
 
-class Target(Enum):
+class Target(GLEnum):
     """Texture targets: (C spelling, enum value, image dimensions)."""
 
     TEXTURE_1D = ("GL_TEXTURE_1D", 0x0DE0, 1)
@@ -24,19 +24,11 @@ class Target(Enum):
     TEXTURE_CUBE_MAP = ("GL_TEXTURE_CUBE_MAP_ARB", 0x8513, 2)
 
     @property
-    def gl_name(self) -> str:
-        return self.value[0]
-
-    @property
-    def gl_enum(self) -> int:
-        return self.value[1]
-
-    @property
     def dimensions(self) -> int:
         return self.value[2]
 
 
-class Filter(Enum):
+class Filter(GLEnum):
     """``GL_TEXTURE_MIN_FILTER`` / ``GL_TEXTURE_MAG_FILTER`` values (C spelling, enum)."""
 
     NEAREST = ("GL_NEAREST", 0x2600)
@@ -45,14 +37,6 @@ class Filter(Enum):
     LINEAR_MIPMAP_NEAREST = ("GL_LINEAR_MIPMAP_NEAREST", 0x2701)
     NEAREST_MIPMAP_LINEAR = ("GL_NEAREST_MIPMAP_LINEAR", 0x2702)
     LINEAR_MIPMAP_LINEAR = ("GL_LINEAR_MIPMAP_LINEAR", 0x2703)
-
-    @property
-    def gl_name(self) -> str:
-        return self.value[0]
-
-    @property
-    def gl_enum(self) -> int:
-        return self.value[1]
 
     @property
     def mipmapped(self) -> bool:
@@ -68,7 +52,7 @@ class Filter(Enum):
         return self.name.endswith("MIPMAP_LINEAR")
 
 
-class Wrap(Enum):
+class Wrap(GLEnum):
     """``GL_TEXTURE_WRAP_S/T/R`` values (C spelling, enum)."""
 
     REPEAT = ("GL_REPEAT", 0x2901)
@@ -76,14 +60,6 @@ class Wrap(Enum):
     CLAMP_TO_EDGE = ("GL_CLAMP_TO_EDGE", 0x812F)
     CLAMP_TO_BORDER = ("GL_CLAMP_TO_BORDER_ARB", 0x812D)
     MIRRORED_REPEAT = ("GL_MIRRORED_REPEAT_ARB", 0x8370)
-
-    @property
-    def gl_name(self) -> str:
-        return self.value[0]
-
-    @property
-    def gl_enum(self) -> int:
-        return self.value[1]
 
 
 #: Cube faces in GL's order (+X, -X, +Y, -Y, +Z, -Z): index 0-5 of a cube level's axis 0.
