@@ -40,9 +40,7 @@ from ..errors import BumpdemoError, clip
 from ..files.inputs import read_input
 from ..files.outputs import (
     check_output,
-    emit,
     refuse_overwriting_inputs,
-    write_image,
     write_text,
 )
 from ..gl.context import BACKENDS
@@ -379,21 +377,10 @@ def run(args: argparse.Namespace) -> int:
                    f"{config.profile.name}; texture units read: {units}"
                    f"{'; per-stage constants' if config.per_stage_constants else ''}. "
                    "Show it with --print c|rc|glsl, draw it with --out PNG.")
-    size = args.size or (512, 512)
-    if out is not None:
-        try:
-            image = render_setup(config, bindings, scene, size, args.backend or "auto")
-        except MemoryError:
-            raise BumpdemoError(f"out of memory rendering {size[0]}x{size[1]}; use a "
-                                "smaller --size") from None
-        write_image(image, out)
-        if not out.stdout:
-            emit(str(out))
-    if args.view:
-        return texture_shaders.view(
-            lambda ctx, resources: CombinerSetupTechnique(ctx, resources, config, bindings),
-            scene, args.size)
-    return 0
+    return texture_shaders.draw_and_view(
+        args, out, scene,
+        lambda size: render_setup(config, bindings, scene, size, args.backend or "auto"),
+        lambda ctx, resources: CombinerSetupTechnique(ctx, resources, config, bindings))
 
 
 def render_setup(config: CombinerConfig, bindings: Mapping[int, str] | None = None,

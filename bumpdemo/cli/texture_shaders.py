@@ -191,6 +191,26 @@ def view(make: Callable[[moderngl.Context, SceneResources], Technique], scene: S
 SETUP_TECHNIQUE = "setup"
 
 
+def draw_and_view(args: argparse.Namespace, out: OutputTarget | None, scene: Scene,
+                  render: Callable[[tuple[int, int]], np.ndarray],
+                  make: Callable[[moderngl.Context, SceneResources], Technique]) -> int:
+    """The end of a setup command: with --out, ``render`` at --size (512x512 by default;
+    out of memory is one line) and write the picture; with --view, open the viewer."""
+    if out is not None:
+        size = args.size or (512, 512)
+        try:
+            image = render(size)
+        except MemoryError:
+            raise BumpdemoError(f"out of memory rendering {size[0]}x{size[1]}; use a "
+                                "smaller --size") from None
+        write_image(image, out)
+        if not out.stdout:
+            emit(str(out))
+    if args.view:
+        return view(make, scene, args.size)
+    return 0
+
+
 def check_no_bind(bind: Sequence[object]) -> None:
     if bind:
         raise BumpdemoError("--bind names the sources of combiner-only setups; with texture "
@@ -268,17 +288,7 @@ def run_pipeline(args: argparse.Namespace, setup: SetupRead, scene: Scene,  # no
                    f"{units or 'all NONE'}; {combiners.num_stages} general combiner stage(s)"
                    f"{'' if config is not None else ' (GL default MODULATE)'}. Show it with "
                    "--print c|rc|ts|glsl, draw it with --out PNG.")
-    size = args.size or (512, 512)
-    if out is not None:
-        try:
-            image = render_pipeline(pipeline, coords, scene, size, args.backend or "auto")
-        except MemoryError:
-            raise BumpdemoError(f"out of memory rendering {size[0]}x{size[1]}; use a "
-                                "smaller --size") from None
-        write_image(image, out)
-        if not out.stdout:
-            emit(str(out))
-    if args.view:
-        return view(lambda ctx, resources: PipelineTechnique(ctx, resources, pipeline, coords),
-                    scene, args.size)
-    return 0
+    return draw_and_view(
+        args, out, scene,
+        lambda size: render_pipeline(pipeline, coords, scene, size, args.backend or "auto"),
+        lambda ctx, resources: PipelineTechnique(ctx, resources, pipeline, coords))
