@@ -58,6 +58,20 @@ class Setup:
 
 
 UNIT = "glActiveTextureIndex"
+#: The wrappers of MrG's waterwarp in the Quake engines of the QMB line.
+_MRG_WRAPPERS = {"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"}
+#: Repository versions (repo, path, commit) that several setups were read in.
+_SIMIAN, _SIMIAN_COMMIT = "ouyting/simian-spacemonkey", "39c132c10c671bdea081bc0171325f2c85815b10"
+_SIMIAN_3D = (_SIMIAN, "NV20VolRen3D-old.cpp", _SIMIAN_COMMIT)
+_SIMIAN_2D = (_SIMIAN, "NV20VolRen.cpp", _SIMIAN_COMMIT)
+_VENGEANCE = ("OrphicAbyss/Vengeance-r2", "gl_warp.c", "25a8f9949cdfeb9135d74964965a47e7264bc417")
+
+
+def _located(repo: str, path: str, commit: str, lines: str) -> dict[str, str]:
+    """A setup's fields where its index id was read back in repo/path at commit."""
+    return {"repo": repo, "path": path, "commit": commit, "lines": lines, "located": "id"}
+
+
 SETUPS = [
     Setup("01-sdk-dsdt-offset.cpp", "26655331394", 7180,
           "NVIDIA OpenGL SDK demo (glh, nvparse; DSDT offset bump)",
@@ -101,11 +115,10 @@ SETUPS = [
     Setup("11-quake-mrg-waterwarp.c", "20521792448", 8705,
           "Vengeance r2, a Quake engine of the QMB line (DoWater_Multi, MrG's waterwarp)",
           "C water warp, GL_EnableTMU selecting unit 1",
-          aliases={"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"},
+          aliases=_MRG_WRAPPERS,
           variables={"gl_shader": 1},
           constants={"args": (0.05, 0.0, 0.0, 0.02)},  # the array, at line 316
-          repo="OrphicAbyss/Vengeance-r2", path="gl_warp.c",
-          commit="25a8f9949cdfeb9135d74964965a47e7264bc417", lines="322-355", located="id"),
+          **_located(*_VENGEANCE, "322-355")),
     Setup("12-quake2-texshaderwarp.c", "8963629344", 8770,
           "KMQuake2 (RB_RenderWarpSurface: texShaderWarpNV, Psychospaz's lighting)",
           "C: &args[1] (the matrix after the array's first value)",
@@ -156,8 +169,7 @@ SETUPS = [
           "Simian / gluvv (NV20VolRen3D::setupShaders)",
           "C: TEXTURE_3D, DEPENDENT_AR; unit 2 under if (gluvv.shade == …) (unit 3's switch, "
           "553-580, left out)",
-          repo="ouyting/simian-spacemonkey", path="NV20VolRen3D-old.cpp",
-          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="523-552", located="id"),
+          **_located(*_SIMIAN_3D, "523-552")),
     Setup("25-volume-post-classification.cpp", "32454342276", 42819,
           "a volume renderer (#ifdef POST_CLASSIFICATION)",
           "C: TEXTURE_3D and DEPENDENT_AR_TEXTURE_2D under #ifdef",
@@ -169,29 +181,25 @@ SETUPS = [
     Setup("27-qmb-waterwarp.c", "46443738358", -1,
           "QMB, a Quake engine (EmitWaterPolysMulti, MrG's texture-shader waterwarp)",
           "C: args[4] declared, unit 0 TEXTURE_2D, unit 1 OFFSET_TEXTURE_2D; else branch unread",
-          aliases={"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"},
+          aliases=_MRG_WRAPPERS,
           variables={"gl_shader": 1},
-          repo="OrphicAbyss/QMB", path="gl_warp.c",
-          commit="2a49e0efc2ae2010bd75f43940e727524e110409", lines="259-309", located="id"),
+          **_located("OrphicAbyss/QMB", "gl_warp.c", "2a49e0efc2ae2010bd75f43940e727524e110409",
+                     "259-309")),
     Setup("28-nv20volren-cull-clip.cpp", "17675941033", 10980,
           "Simian / gluvv (NV20VolRen3D::drawClip, the clip-plane case)",
           "C: unit 2 CULL_FRAGMENT, GL's initial cull modes (the switch's case labels left out)",
-          repo="ouyting/simian-spacemonkey", path="NV20VolRen3D-old.cpp",
-          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="332-337", located="id"),
+          **_located(*_SIMIAN_3D, "332-337")),
     Setup("29-nv20volren-dependent-gb.cpp", "17675941033", 18541,
           "Simian / gluvv (NV20VolRen3D::setupShaders, the 3rd/4th-axis case)",
           "C: TEXTURE_3D, DEPENDENT_AR; unit 3 DEPENDENT_GB (body of case GDM_VGH … GDM_V4)",
-          repo="ouyting/simian-spacemonkey", path="NV20VolRen3D-old.cpp",
-          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="525-539, 553, 562-566",
-          located="id"),
+          **_located(*_SIMIAN_3D, "525-539, 553, 562-566")),
     Setup("30-nv20volren2d-dependent-gb.cpp", "17648519494", 10759,
           "Simian / gluvv (NV20VolRen::drawVolume, the 2D-texture renderer)",
           "C: TEXTURE_2D, DEPENDENT_GB transfer function; unit 2 CULL_FRAGMENT for a clip plane",
           variables={"shade": 0, "clip": 1},
           replace=(("(gluvv.shade == gluvvShadeDiff) || (gluvv.shade == gluvvShadeDSpec)", "shade"),
                    ("gluvv.clip.on && (!gluvv.clip.ortho)", "clip")),
-          repo="ouyting/simian-spacemonkey", path="NV20VolRen.cpp",
-          commit="39c132c10c671bdea081bc0171325f2c85815b10", lines="286-322", located="id"),
+          **_located(*_SIMIAN_2D, "286-322")),
     Setup("31-pointools-clipbox-cull.cpp", "79406428", 1952,
           "Pointools Vortex API (ptgl ClipBox: a clip box by two culling units)",
           "C: units 1 and 2 CULL_FRAGMENT, glTexEnviv(GL_CULL_MODES_NV) from GLint arrays",
@@ -199,10 +207,9 @@ SETUPS = [
     Setup("32-vengeance-emitwaterpolys.c", "20521792448", -1,
           "Vengeance r2 (EmitWaterPolys, the same file as 11: a second copy of the warp)",
           "C: args[4] declared (line 870), TEXTURE_2D, OFFSET_TEXTURE_2D (871-878 left out)",
-          aliases={"GL_SelectTexture": "glActiveTextureARB", "GL_EnableTMU": "glActiveTextureARB"},
+          aliases=_MRG_WRAPPERS,
           variables={"gl_shader": 1},
-          repo="OrphicAbyss/Vengeance-r2", path="gl_warp.c",
-          commit="25a8f9949cdfeb9135d74964965a47e7264bc417", lines="870, 879-909", located="id"),
+          **_located(*_VENGEANCE, "870, 879-909")),
 ]
 
 
