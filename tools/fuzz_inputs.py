@@ -946,6 +946,24 @@ def ts_mutate(text: str, rng: random.Random) -> tuple[str, str]:
     return kind, text[:pos] + chr(rng.randrange(1, 0x250)) + text[pos + 1:]
 
 
+def _ts_case(check: Callable[[], tuple[str, str]], longest: int) -> tuple[str, str]:
+    """``check``'s (outcome, detail) within the case's CPU time; a BumpdemoError is
+    "refused" when it is one line of at most ``longest`` characters, else "broken", as is
+    a hang or any other exception."""
+    try:
+        with _cpu_deadline(TS_CASE_SECONDS):
+            return check()
+    except BumpdemoError as exc:
+        message = str(exc)
+        if not message or "\n" in message or len(message) > longest:
+            return "broken", f"error is not one bounded line: {message[:200]!r}"
+        return "refused", ""
+    except _Hang as exc:
+        return "broken", f"hang: {exc}"
+    except Exception as exc:  # noqa: BLE001 - exactly what the promise forbids
+        return "broken", f"{type(exc).__name__}: {str(exc)[:200]}"
+
+
 def try_ts(text: str) -> tuple[str, str]:
     """(outcome, detail) of one script: parse_ts, then ts_source and the C printer read
     back ("parsed"), or one bounded line ("refused"); anything else is "broken"."""
@@ -953,30 +971,22 @@ def try_ts(text: str) -> tuple[str, str]:
     from bumpdemo.readers import parse_ts, read_pipeline_c
     from bumpdemo.texture_shaders.ts_printer import effective, ts_gl_calls, ts_source
 
-    try:
-        with _cpu_deadline(TS_CASE_SECONDS):
-            state = parse_ts(text).state
-            if read_pipeline_c("\n".join(ts_gl_calls(state))).texture_shaders != state:
-                return "broken", "ts_gl_calls did not read back to the same state"
-            try:
-                printed = ts_source(state)
-            except CombinerError as exc:
-                if "\n" in str(exc):
-                    return "broken", f"ts_source: {str(exc)[:200]!r}"
-                return "parsed", ""
-            if effective(parse_ts(printed, None).state) != effective(
-                    type(state)(False, state.stages)):
-                return "broken", "ts_source did not print back to the same state"
-    except BumpdemoError as exc:
-        message = str(exc)
-        if not message or "\n" in message or len(message) > 400:
-            return "broken", f"error is not one bounded line: {message[:200]!r}"
-        return "refused", ""
-    except _Hang as exc:
-        return "broken", f"hang: {exc}"
-    except Exception as exc:  # noqa: BLE001 - exactly what the promise forbids
-        return "broken", f"{type(exc).__name__}: {str(exc)[:200]}"
-    return "parsed", ""
+    def check() -> tuple[str, str]:
+        state = parse_ts(text).state
+        if read_pipeline_c("\n".join(ts_gl_calls(state))).texture_shaders != state:
+            return "broken", "ts_gl_calls did not read back to the same state"
+        try:
+            printed = ts_source(state)
+        except CombinerError as exc:
+            if "\n" in str(exc):
+                return "broken", f"ts_source: {str(exc)[:200]!r}"
+            return "parsed", ""
+        if effective(parse_ts(printed, None).state) != effective(
+                type(state)(False, state.stages)):
+            return "broken", "ts_source did not print back to the same state"
+        return "parsed", ""
+
+    return _ts_case(check, 400)
 
 
 def try_ts_c(text: str) -> tuple[str, str]:
@@ -985,21 +995,13 @@ def try_ts_c(text: str) -> tuple[str, str]:
     from bumpdemo.readers import read_pipeline_c
     from bumpdemo.texture_shaders.ts_printer import ts_gl_calls
 
-    try:
-        with _cpu_deadline(TS_CASE_SECONDS):
-            state = read_pipeline_c(text, variables={"k": 1}).texture_shaders
-            if read_pipeline_c("\n".join(ts_gl_calls(state))).texture_shaders != state:
-                return "broken", "ts_gl_calls did not read back to the same state"
-    except BumpdemoError as exc:
-        message = str(exc)
-        if not message or "\n" in message or len(message) > 600:
-            return "broken", f"error is not one bounded line: {message[:200]!r}"
-        return "refused", ""
-    except _Hang as exc:
-        return "broken", f"hang: {exc}"
-    except Exception as exc:  # noqa: BLE001 - exactly what the promise forbids
-        return "broken", f"{type(exc).__name__}: {str(exc)[:200]}"
-    return "parsed", ""
+    def check() -> tuple[str, str]:
+        state = read_pipeline_c(text, variables={"k": 1}).texture_shaders
+        if read_pipeline_c("\n".join(ts_gl_calls(state))).texture_shaders != state:
+            return "broken", "ts_gl_calls did not read back to the same state"
+        return "parsed", ""
+
+    return _ts_case(check, 600)
 
 
 def run_ts_cases(count: int, seed: int, keep: Path | None = None) -> TSFigures:
