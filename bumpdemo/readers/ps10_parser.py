@@ -6,7 +6,6 @@ texture address instructions into texture-shader state; the arithmetic half is n
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
 
 from ..combiners.registers import EXPAND_NORMAL
 from ..texture_shaders.state import NUM_UNITS, Operation, TextureShaderState
@@ -14,8 +13,8 @@ from ..texture_shaders.state import initial_state as initial_ts_state
 from .rc10_tokens import shown
 from .ts10_parser import MAX_SCRIPT_CHARS, ParsedTS
 from .ts_texenv import (
-    TSError,
     TSSourceError,
+    nvparse_call,
     set_const_eye,
     set_mapping,
     set_operation,
@@ -50,17 +49,6 @@ def _lines(text: str) -> list[tuple[int, str]]:
         if code:
             out.append((number, code))
     return out
-
-
-def _call(ts: TextureShaderState, unit: int, where: str, warnings: list[str],
-          change: Callable[..., TextureShaderState], *values: object) -> TextureShaderState:
-    """One glTexEnv call of set_texture_shaders; one GL refuses changes nothing."""
-    try:
-        return change(ts, unit, *values)
-    except TSError as exc:
-        warnings.append(f"{where}: GL refuses a call nvparse makes: {exc}; that call "
-                        "changes nothing")
-        return ts
 
 
 def is_ps(text: str) -> bool:
@@ -148,10 +136,10 @@ def parse_ps(text: str, state: TextureShaderState | None = None,
                                 "defined by def; it leaves the unit NONE and the next "
                                 "instruction takes the same unit")
                 continue
-            ts = _call(ts, stage, where, warnings, set_operation, op)
-            ts = _call(ts, stage, where, warnings, set_const_eye, eye[:3])
+            ts = nvparse_call(ts, stage, where, warnings, set_operation, op)
+            ts = nvparse_call(ts, stage, where, warnings, set_const_eye, eye[:3])
         else:
-            ts = _call(ts, stage, where, warnings, set_operation, op)
+            ts = nvparse_call(ts, stage, where, warnings, set_operation, op)
         if word in ("texbem", "texbeml"):
             extra = ", scale or bias" if word == "texbeml" else ""
             warnings.append(f"{where}: nvparse sets no offset matrix{extra} (Direct3D's bump "
@@ -160,11 +148,11 @@ def parse_ps(text: str, state: TextureShaderState | None = None,
             source = args[1]
             if source.endswith("_bx2") and word.startswith("texm3x"):
                 source = source[:-4]
-                ts = _call(ts, stage, where, warnings, set_mapping, EXPAND_NORMAL)
+                ts = nvparse_call(ts, stage, where, warnings, set_mapping, EXPAND_NORMAL)
             if source not in reg2stage:
                 warnings.append(f"{where}: {source} is no earlier texture register; nvparse "
                                 "reads unit 0")
-            ts = _call(ts, stage, where, warnings, set_previous,
+            ts = nvparse_call(ts, stage, where, warnings, set_previous,
                        reg2stage.get(source, 0))
         stage += 1
     if skipped:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import difflib
 import re
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -17,8 +17,8 @@ from ..texture_shaders.state import NUM_UNITS, CullMode, Operation, TextureShade
 from ..texture_shaders.state import initial_state as initial_ts_state
 from .rc10_tokens import shown
 from .ts_texenv import (
-    TSError,
     TSSourceError,
+    nvparse_call,
     set_bias,
     set_const_eye,
     set_cull_modes,
@@ -313,17 +313,6 @@ def _validate(parsed: list[_Parsed], warnings: list[str]) -> None:
                                 "referenced texture' and applies it)")
 
 
-def _apply(state: TextureShaderState, unit: int, p: _Parsed, warnings: list[str],
-           change: Callable[..., TextureShaderState], *args: object) -> TextureShaderState:
-    """One glTexEnv call of Inst::Invoke; one that GL refuses changes nothing."""
-    try:
-        return change(state, unit, *args)
-    except TSError as exc:
-        warnings.append(f"line {p.token.line}: {p.inst.name}: GL refuses a call nvparse "
-                        f"makes: {exc}; that call changes nothing")
-        return state
-
-
 def _invoke(parsed: list[_Parsed], state: TextureShaderState,
             warnings: list[str]) -> TextureShaderState:
     """InstList::Invoke: unit i runs instruction i (nop on the units left), each
@@ -331,22 +320,22 @@ def _invoke(parsed: list[_Parsed], state: TextureShaderState,
     for unit in range(len(parsed), NUM_UNITS):
         state = set_operation(state, unit, Op.NONE)
     for unit, p in enumerate(parsed):
-        inst = p.inst
+        inst, where = p.inst, f"line {p.token.line}: {p.inst.name}"
         if inst.args in ("mapped", "mapped_eye"):
             mapping = EXPAND_NORMAL if p.expand else UNSIGNED_IDENTITY
-            state = _apply(state, unit, p, warnings, set_mapping, mapping)
-        state = _apply(state, unit, p, warnings, set_operation, inst.operation)
+            state = nvparse_call(state, unit, where, warnings, set_mapping, mapping)
+        state = nvparse_call(state, unit, where, warnings, set_operation, inst.operation)
         if inst.args == "cull":
-            state = _apply(state, unit, p, warnings, set_cull_modes, p.culls)
+            state = nvparse_call(state, unit, where, warnings, set_cull_modes, p.culls)
         if p.tex is not None:
-            state = _apply(state, unit, p, warnings, set_previous, p.tex)
+            state = nvparse_call(state, unit, where, warnings, set_previous, p.tex)
         if inst.args in ("offset", "offset_scale"):
-            state = _apply(state, unit, p, warnings, set_matrix, p.numbers[:4])
+            state = nvparse_call(state, unit, where, warnings, set_matrix, p.numbers[:4])
         if inst.args == "offset_scale":
-            state = _apply(state, unit, p, warnings, set_scale, p.numbers[4])
-            state = _apply(state, unit, p, warnings, set_bias, p.numbers[5])
+            state = nvparse_call(state, unit, where, warnings, set_scale, p.numbers[4])
+            state = nvparse_call(state, unit, where, warnings, set_bias, p.numbers[5])
         if inst.operation is Op.DOT_PRODUCT_CONST_EYE_REFLECT_CUBE_MAP:
-            state = _apply(state, unit, p, warnings, set_const_eye, (0.0, 0.0, 0.0))
+            state = nvparse_call(state, unit, where, warnings, set_const_eye, (0.0, 0.0, 0.0))
     return state
 
 

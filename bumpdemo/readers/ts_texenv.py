@@ -5,7 +5,7 @@ and nvparse's ``!!TS1.0``, apply their calls through. :class:`TSError` names the
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from ..combiners.error import CombinerError
 from ..combiners.registers import Mapping
@@ -112,3 +112,16 @@ def set_const_eye(state: TextureShaderState, unit: int,
     for index in range(NUM_UNITS):
         state = state.with_stage(index, const_eye=eye)
     return state
+
+
+def nvparse_call(state: TextureShaderState, unit: int, where: str, warnings: list[str],
+                 change: Callable[..., TextureShaderState], *values: object
+                 ) -> TextureShaderState:
+    """One glTexEnv call that nvparse makes (``change``, one of the set_* above); one that
+    GL refuses changes nothing and leaves a warning naming ``where``."""
+    try:
+        return change(state, unit, *values)
+    except TSError as exc:
+        warnings.append(f"{where}: GL refuses a call nvparse makes: {exc}; that call "
+                        "changes nothing")
+        return state
