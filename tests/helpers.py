@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import importlib.util
 import itertools
 import os
 import re
@@ -64,6 +65,18 @@ from bumpdemo.combiners import (
 from bumpdemo.report.cases import all_configs
 from bumpdemo.report.measure import Measurement
 from bumpdemo.scene import Scene
+
+
+def load_tool(name: str, module_name: str | None = None):  # noqa: ANN201
+    """tools/``name``.py run as module ``module_name`` (default ``name``), registered in
+    sys.modules first: its dataclasses look their module up there."""
+    path = Path(__file__).resolve().parents[1] / "tools" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(module_name or name, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
 
 
 def png_chunk(kind: bytes, data: bytes) -> bytes:

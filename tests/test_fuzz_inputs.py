@@ -9,20 +9,11 @@ thousands with any seed).
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
+from functools import partial
 
-TOOL = Path(__file__).resolve().parents[1] / "tools" / "fuzz_inputs.py"
+from tests.helpers import load_tool as _load_tool
 
-
-def load_tool():  # noqa: ANN201
-    spec = importlib.util.spec_from_file_location("fuzz_inputs_tool", TOOL)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look themselves up there
-    spec.loader.exec_module(module)
-    return module
+load_tool = partial(_load_tool, "fuzz_inputs", "fuzz_inputs_tool")
 
 
 def test_fuzzed_inputs_are_pictures_or_one_line(tmp_path):

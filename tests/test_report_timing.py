@@ -7,7 +7,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import statistics
-import sys
 from collections import Counter
 from collections.abc import Callable
 from itertools import product
@@ -232,16 +231,10 @@ def test_median_ranks_against_the_binomial_by_brute_force():
 
 
 # ---- two runs compared (tools/compare_report_runs.py), on CSVs the report writes ------------
-def _tool():
-    import importlib.util
-    from pathlib import Path
+def _tool():  # noqa: ANN202
+    from tests.helpers import load_tool
 
-    path = Path(__file__).resolve().parents[1] / "tools" / "compare_report_runs.py"
-    spec = importlib.util.spec_from_file_location("compare_report_runs", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
+    return load_tool("compare_report_runs")
 
 
 def _run_csv(ratios: dict[str, tuple[float, float, float, bool]]) -> str:
