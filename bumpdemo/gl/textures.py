@@ -17,6 +17,7 @@ import numpy as np
 
 from ..errors import BumpdemoError
 from ..maps.mipmaps import color_mip_chain, is_power_of_two, mip_level_shapes
+from .context import make_current
 
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 
@@ -122,7 +123,8 @@ def _write_levels(ctx: moderngl.Context, tex: moderngl.Texture, data: list[np.nd
 
 def read_level(ctx: moderngl.Context, tex: moderngl.Texture, level: int) -> np.ndarray:
     """Level ``level`` of a 2-D texture made here, as a (h, w, components) array of its
-    dtype, whether or not moderngl knows the level exists."""
+    dtype, whether or not moderngl knows the level exists (``ctx`` made current first)."""
+    make_current(ctx)
     dtype = np.dtype(np.uint8 if tex.dtype == "f1" else np.float32)
     w, h = max(1, tex.width >> level), max(1, tex.height >> level)
     raw = _raw_gl(ctx)

@@ -18,6 +18,7 @@ from ..combiners import GEFORCE3, CombinerConfig, CombinerSetup, compile_glsl, u
 from ..texture_shaders.glsl import compile_pipeline_glsl, sampler_layout
 from ..texture_shaders.pipeline import Pipeline
 from ..texture_shaders.texture import Texture
+from .context import make_current
 from .ts_textures import TextureUploads
 
 _VERTEX = """#version 330 core
@@ -71,6 +72,7 @@ class Harness:
                                           debug_outputs="units")
         prog = self._programs.get(source)
         if prog is None:
+            make_current(self.ctx)
             prog = self._programs[source] = self.ctx.program(vertex_shader=_VERTEX,
                                                              fragment_shader=source)
         return prog
@@ -79,8 +81,9 @@ class Harness:
             primary: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0),
             secondary: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)) -> HarnessResult:
         """``pipeline`` on the fragments whose (s, t, r, q) of unit i is ``coords[i, y, x]``
-        (shape (4, h, w, 4))."""
+        (shape (4, h, w, 4)), on this harness's context (made current first)."""
         ctx = self.ctx
+        make_current(ctx)
         coords = np.ascontiguousarray(coords, dtype=np.float32)
         _, h, w, _ = coords.shape
         prog = self.program(pipeline)

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..combiners import CombinerConfig, compile_glsl, uniform_values
 from ..combiners.bindings import SOURCES, canonical_bindings, check_bindings, texture_targets
+from ..gl.context import make_current
 from ..gl.programs import load_program
 from ..gl.scene_cache import SceneResources
 from ..gl.ts_cases import Fragments
@@ -156,7 +157,9 @@ def read_fragments(ctx: moderngl.Context, resources: SceneResources, pipeline: P
     """``pipeline`` on the torus, read back per covered pixel for the agreement checks:
     drawn twice into float framebuffers (the same fragments: the vertex transform is
     invariant), once with the units' results, depth and dot products, once with the
-    texture coordinates and colours each fragment received."""
+    texture coordinates and colours each fragment received. ``ctx`` is made current
+    first: another context may have been used meanwhile."""
+    make_current(ctx)
     frame = Frame.of(scene, size)
     outs = {}
     for mode, count in (("units", 7), ("coords", 7)):
