@@ -51,7 +51,7 @@ from ..readers import embedded_scripts, is_rc, parse_rc, read_c
 from ..readers.combiner_calls import CALLS
 from ..rendering import Renderer
 from ..scene import Scene, parse_float
-from ..techniques.combiner_setup import CombinerSetupTechnique
+from ..techniques.combiner_setup import PRIMARY_ALPHAS, CombinerSetupTechnique
 from . import texture_shaders
 from .common import (
     BACKEND_HELP,
@@ -142,6 +142,9 @@ def _add_setup_options(p: argparse.ArgumentParser) -> None:
                    help="picture size in pixels for --out (default: 512x512)")
     p.add_argument("--backend", choices=("auto", *BACKENDS), default=None,
                    help=BACKEND_HELP)
+    p.add_argument("--primary-alpha", choices=PRIMARY_ALPHAS, default=None,
+                   help="the primary colour's alpha: one (default, as fixed-function "
+                        "lighting gives it) or self-shadow, lut's ramp clamp(8 L_z, 0, 1)")
     add_scene_arguments(p)
 
 
@@ -246,7 +249,8 @@ def file_options(text: str, name: str) -> tuple[argparse.Namespace, list[str]] |
 def merge_file_options(args: argparse.Namespace, given: argparse.Namespace) -> None:
     """The file's options under the command line's: a flag given on the command line wins;
     --bind and --set add up (the command line's last)."""
-    for name in ("profile", "size", "backend", "scene", "light", "heightfield", "texture"):
+    for name in ("profile", "size", "backend", "primary_alpha", "scene", "light", "heightfield",
+                 "texture"):
         if getattr(args, name, None) is None:
             setattr(args, name, getattr(given, name, None))
     args.bind = list(getattr(given, "bind", [])) + list(args.bind)
@@ -382,7 +386,8 @@ def run(args: argparse.Namespace) -> int:
     size = args.size or (512, 512)
     if out is not None:
         try:
-            image = render_setup(config, bindings, scene, size, args.backend or "auto")
+            image = render_setup(config, bindings, scene, size, args.backend or "auto",
+                                 primary_alpha=args.primary_alpha or "one")
         except MemoryError:
             raise BumpdemoError(f"out of memory rendering {size[0]}x{size[1]}; use a "
                                 "smaller --size") from None
@@ -391,17 +396,19 @@ def run(args: argparse.Namespace) -> int:
             emit(str(out))
     if args.view:
         return texture_shaders.view(
-            lambda ctx, resources: CombinerSetupTechnique(ctx, resources, config, bindings),
+            lambda ctx, resources: CombinerSetupTechnique(
+                ctx, resources, config, bindings, primary_alpha=args.primary_alpha or "one"),
             scene, args.size)
     return 0
 
 
 def render_setup(config: CombinerConfig, bindings: Mapping[int, str] | None = None,
                  scene: Scene | None = None, size: tuple[int, int] = (512, 512),
-                 backend: str = "auto") -> np.ndarray:
+                 backend: str = "auto", *, primary_alpha: str = "one") -> np.ndarray:
     """``config`` drawn on the scene's torus: (h, w, 3) uint8, row 0 on top."""
     bindings = DEFAULT_BINDINGS if bindings is None else bindings
     with Renderer(backend=backend) as renderer:
-        technique = CombinerSetupTechnique(renderer.ctx, renderer.resources, config, bindings)
+        technique = CombinerSetupTechnique(renderer.ctx, renderer.resources, config, bindings,
+                                           primary_alpha=primary_alpha)
         renderer.add_technique(technique)
         return renderer.render(scene or Scene(), technique.name, size)

@@ -163,10 +163,12 @@ def coordinates(state: TextureShaderState, given: Sequence[tuple[int, str]]) -> 
 
 
 def render_pipeline(pipeline: Pipeline, coords: Sequence[str], scene: Scene,
-                    size: tuple[int, int], backend: str = "auto") -> np.ndarray:
+                    size: tuple[int, int], backend: str = "auto", *,
+                    primary_alpha: str = "one") -> np.ndarray:
     """``pipeline`` drawn on the scene's torus: (h, w, 3) uint8, row 0 on top."""
     with Renderer(backend=backend) as renderer:
-        technique = PipelineTechnique(renderer.ctx, renderer.resources, pipeline, coords)
+        technique = PipelineTechnique(renderer.ctx, renderer.resources, pipeline, coords,
+                                      primary_alpha=primary_alpha)
         renderer.add_technique(technique)
         return renderer.render(scene, technique.name, size)
 
@@ -271,7 +273,8 @@ def run_pipeline(args: argparse.Namespace, setup: SetupRead, scene: Scene,  # no
     size = args.size or (512, 512)
     if out is not None:
         try:
-            image = render_pipeline(pipeline, coords, scene, size, args.backend or "auto")
+            image = render_pipeline(pipeline, coords, scene, size, args.backend or "auto",
+                                    primary_alpha=args.primary_alpha or "one")
         except MemoryError:
             raise BumpdemoError(f"out of memory rendering {size[0]}x{size[1]}; use a "
                                 "smaller --size") from None
@@ -279,6 +282,7 @@ def run_pipeline(args: argparse.Namespace, setup: SetupRead, scene: Scene,  # no
         if not out.stdout:
             emit(str(out))
     if args.view:
-        return view(lambda ctx, resources: PipelineTechnique(ctx, resources, pipeline, coords),
+        return view(lambda ctx, resources: PipelineTechnique(
+            ctx, resources, pipeline, coords, primary_alpha=args.primary_alpha or "one"),
                     scene, args.size)
     return 0

@@ -2,7 +2,7 @@
 
 What ``bumpdemo combiners`` binds to a unit that names a map: the normal map as
 SIGNED_RGB8 or as range-compressed RGB8, DSDT offsets from the height field's slopes,
-the normalisation, environment and diffuse cube maps, a lighting look-up table, the
+the normalisation, environment and diffuse cube maps, lut's lighting table, the
 colour texture and height field. Images from files become RGBA8 (or a named format).
 """
 
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import BumpdemoError, did_you_mean
-from ..maps import cached, images
+from ..maps import brdf_tables, cached, images
 from ..maps.cubemap import face_directions
 from ..maps.normalmap import decode_normals
 from ..scene import Scene
@@ -111,14 +111,14 @@ def cube_diffuse(scene: Scene) -> Texture:
 
 
 def lighting_table(scene: Scene) -> Texture:
-    """A 2-D look-up table for DOT_PRODUCT_TEXTURE_2D: at (N·L, N·H) the diffuse term
-    plus the specular one, ``s + t^shininess`` (clamped to the edge, as period code did)."""
-    c = (np.arange(256) + 0.5) / 256.0
-    t, s = np.meshgrid(c, c, indexing="ij")
-    value = s + t ** scene.shininess
-    rgb = np.repeat(_unsigned8(value)[..., None], 3, axis=-1)
-    return Texture(Target.TEXTURE_2D, _F.RGB8, (rgb,), wrap_s=Wrap.CLAMP_TO_EDGE,
-                   wrap_t=Wrap.CLAMP_TO_EDGE, name="lut")
+    """lut's lighting table for DOT_PRODUCT_TEXTURE_2D, the one that technique binds: at
+    (N·L, N·H) the cell mean of the scene's BRDF (:func:`~bumpdemo.maps.brdf_tables.
+    lighting_table`), RGB8 grey, lut_size² texels, LINEAR, clamped to the edge."""
+    table = brdf_tables.lighting_table(scene.brdf, scene.lut_size, scene.shininess,
+                                       scene.roughness, scene.specular)
+    grey = np.repeat(brdf_tables.quantized_table(table)[..., None], 3, axis=-1)
+    return Texture(Target.TEXTURE_2D, _F.RGB8, (grey,), wrap_s=Wrap.CLAMP_TO_EDGE,
+                   wrap_t=Wrap.CLAMP_TO_EDGE, name=f"lut:{scene.brdf}")
 
 
 def colour(scene: Scene) -> Texture:

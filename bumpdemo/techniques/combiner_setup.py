@@ -35,17 +35,30 @@ from .base import (
     texcoord_defines,
 )
 
+#: What the primary colour's alpha holds: 1 (fixed-function lighting's material alpha), or
+#: lut's self-shadowing ramp ``clamp(8 L_z, 0, 1)`` of the tangent-space unit light.
+PRIMARY_ALPHAS = ("one", "self-shadow")
+
+
+def _self_shadow(primary_alpha: str) -> float:
+    if primary_alpha not in PRIMARY_ALPHAS:
+        raise ValueError(f"primary_alpha: one of {PRIMARY_ALPHAS}, not {primary_alpha!r}")
+    return float(primary_alpha == "self-shadow")
+
 
 class CombinerSetupTechnique(Technique):
     """One pass of ``config`` with the given texture bindings (not a scene technique).
 
-    The texture units are the profile's (``config.profile.texture_units``)."""
+    The texture units are the profile's (``config.profile.texture_units``);
+    ``primary_alpha``: one of :data:`PRIMARY_ALPHAS`."""
 
     name = "combiner-setup"
 
     def __init__(self, ctx: moderngl.Context, resources: SceneResources,
-                 config: CombinerConfig, bindings: Mapping[int, str]) -> None:
+                 config: CombinerConfig, bindings: Mapping[int, str], *,
+                 primary_alpha: str = "one") -> None:
         super().__init__(ctx, resources)
+        self.self_shadow = _self_shadow(primary_alpha)
         check_bindings(config, bindings)
         self.config, self.bindings = config, canonical_bindings(bindings)
         self.units = range(config.profile.texture_units)
@@ -66,7 +79,8 @@ class CombinerSetupTechnique(Technique):
         # Fixed-function light colours are clamped to [0, 1] when set.
         set_uniforms(prog, **frame_uniforms(frame, u_light_color=np.clip(scene.light_color,
                                                                           0.0, 1.0)),
-                     u_fog=(0.0, 0.0, 0.0, 0.0), **samplers, **uniform_values(self.config))
+                     u_fog=(0.0, 0.0, 0.0, 0.0), u_self_shadow=self.self_shadow, **samplers,
+                     **uniform_values(self.config))
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.vao(prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
 
@@ -82,13 +96,16 @@ class PipelineTechnique(Technique):
     binding a :class:`~bumpdemo.texture_shaders.Texture`) drawn on the torus: the texture
     shader stages of :mod:`bumpdemo.texture_shaders.glsl` feed the combiner shader
     (``debug_outputs``: its extra outputs for the agreement checks, into a float
-    framebuffer with that many colour attachments)."""
+    framebuffer with that many colour attachments; ``primary_alpha`` as
+    :class:`CombinerSetupTechnique`'s)."""
 
     name = "pipeline-setup"
 
     def __init__(self, ctx: moderngl.Context, resources: SceneResources, pipeline: Pipeline,
-                 coordinates: Sequence[str], *, debug_outputs: str | None = None) -> None:
+                 coordinates: Sequence[str], *, debug_outputs: str | None = None,
+                 primary_alpha: str = "one") -> None:
         super().__init__(ctx, resources)
+        self.self_shadow = _self_shadow(primary_alpha)
         unknown = [c for c in coordinates if c not in COORDINATE_SOURCES]
         if len(coordinates) != NUM_UNITS or unknown:
             raise ValueError(f"coordinates: {NUM_UNITS} of {', '.join(COORDINATE_SOURCES)}, "
@@ -116,7 +133,8 @@ class PipelineTechnique(Technique):
             values[f"u_ts_size{sampler.unit}"] = tuple(float(n) for n in texture.size[:2])
         set_uniforms(prog, **frame_uniforms(frame, u_light_color=np.clip(scene.light_color,
                                                                           0.0, 1.0)),
-                     u_fog=(0.0, 0.0, 0.0, 0.0), **values, **uniform_values(self.config))
+                     u_fog=(0.0, 0.0, 0.0, 0.0), u_self_shadow=self.self_shadow, **values,
+                     **uniform_values(self.config))
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.vao(prog, self.resources.mesh(scene)).render(moderngl.TRIANGLES)
 

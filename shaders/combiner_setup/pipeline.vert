@@ -4,7 +4,8 @@
 // q = 1, for dot products with the normal map); row k of the
 // tangent-to-model matrix with q = the model-space eye vector's k-th component (what
 // period bumpy-shiny code put in units 1-3 for the dot-product-reflect chain); or the
-// clip-space depth pair for DOT_PRODUCT_DEPTH_REPLACE. Colours as setup.vert.
+// clip-space depth pair for DOT_PRODUCT_DEPTH_REPLACE. Colours as setup.vert (the primary
+// alpha too).
 #include "common/transform.glsl"
 #include "common/lighting.glsl"
 #include "common/tangent.glsl"
@@ -14,6 +15,7 @@ uniform vec3 u_eye_model;
 uniform vec3 u_light_color;
 uniform float u_ambient;
 uniform float u_shininess;
+uniform float u_self_shadow;  // 1: the primary alpha is lut's ramp clamp(8 L_z, 0, 1)
 uniform vec2 u_rect_size;  // texels of the setup's (first) rectangle texture
 
 in vec3 in_normal;
@@ -44,7 +46,8 @@ void main() {
     vec4 depth_q = vec4(0.0, 0.0, gl_Position.w, 1.0);
     TEXCOORD_ASSIGNMENTS
     v_primary = vec4(fixed_function_light(in_position, in_normal, u_light_model,
-                                          u_light_color, u_ambient), 1.0);
+                                          u_light_color, u_ambient),
+                     mix(1.0, clamp(8.0 * light_t.z, 0.0, 1.0), u_self_shadow));
     float lit = dot(in_normal, safe_normalize(l_model)) > 0.0 ? 1.0 : 0.0;
     float spec = lit * pow(max(dot(in_normal, h_model), 0.0), u_shininess);
     v_secondary = vec4(clamp(u_light_color * spec, 0.0, 1.0), 0.0);

@@ -34,13 +34,14 @@ from ...combiners import (
     F,
     G,
 )
-from ...maps import brdf_tables, cached
+from ...gl.ts_sources import lighting_table as table_texture
+from ...maps import cached
 from ...maps.normalmap import decode_normals
 from ...scene import Scene, color_source, value_key
 from ...texture_shaders.formats import InternalFormat
 from ...texture_shaders.pipeline import Pipeline
 from ...texture_shaders.state import Operation, TextureShaderState, stages
-from ...texture_shaders.texture import Filter, Target, Texture, Wrap
+from ...texture_shaders.texture import Filter, Target, Texture
 
 #: Each unit's texture coordinates (shaders/lut/lut.vert; as `bumpdemo combiners`
 #: names them): uv, the tangent-space L and H (normalised per vertex), uv.
@@ -94,16 +95,6 @@ def normal_texture(scene: Scene, max_side: int | None = None) -> Texture:
                             * (rgba[..., 3:4].astype(np.float64) / 255.0)) for rgba in chain)
     return Texture(Target.TEXTURE_2D, InternalFormat.SIGNED_RGB8, levels,
                    min_filter=Filter.LINEAR_MIPMAP_LINEAR, name="normal-signed")
-
-
-def table_texture(scene: Scene) -> Texture:
-    """The lighting table as RGB8 (grey), lut_size² texels, LINEAR, clamped to the edge."""
-    table = brdf_tables.lighting_table(scene.brdf, scene.lut_size, scene.shininess,
-                                       scene.roughness, scene.specular)
-    grey = np.repeat(brdf_tables.quantized_table(table)[..., None], 3, axis=-1)
-    return Texture(Target.TEXTURE_2D, InternalFormat.RGB8, (grey,),
-                   wrap_s=Wrap.CLAMP_TO_EDGE, wrap_t=Wrap.CLAMP_TO_EDGE,
-                   name=f"lut:{scene.brdf}")
 
 
 def colour_texture(scene: Scene) -> Texture:
