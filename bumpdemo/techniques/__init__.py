@@ -65,6 +65,10 @@ class TechniqueInfo:
     #: reference's mirror mode reads reflect's settings. The HUD and the notes show them
     #: then (:func:`effective_settings`); ``switches`` are what the default draws.
     chosen_switches: Mapping[tuple[str, Any], tuple[str, ...]] = field(default_factory=dict)
+    #: Switches of ``switches`` not read while one field has one value, by (field,
+    #: value): reference's mirror and offset modes draw no specular term. The HUD and
+    #: the notes leave them out then (:func:`effective_settings`, :func:`unread_by_choice`).
+    chosen_unread: Mapping[tuple[str, Any], tuple[str, ...]] = field(default_factory=dict)
 
 
 _REGISTRY: dict[str, TechniqueInfo] = {}
@@ -89,11 +93,16 @@ def register_technique(info: TechniqueInfo) -> TechniqueInfo:
         if info.key in taken:
             raise BumpdemoError(f"technique {name!r}: viewer key {info.key} is "
                                 f"{taken[info.key]}'s")
-    unknown = [s for s in (*info.switches, *(n for (f, _), names in info.chosen_switches.items()
-                                             for n in (f, *names)))
+    chosen = (*info.chosen_switches.items(), *info.chosen_unread.items())
+    unknown = [s for s in (*info.switches, *(n for (f, _), names in chosen for n in (f, *names)))
                if s not in FIELDS_BY_NAME]
     if unknown:
         raise BumpdemoError(f"technique {name!r}: unknown scene field(s) {', '.join(unknown)}")
+    stray = [n for names in info.chosen_unread.values() for n in names
+             if n not in info.switches]
+    if stray:
+        raise BumpdemoError(f"technique {name!r}: chosen_unread names {', '.join(stray)}, "
+                            "not among its switches")
     shared = [s for s in info.switches if FIELDS_BY_NAME[s].shared]
     if shared:
         raise BumpdemoError(f"technique {name!r}: {', '.join(shared)} is drawn by every "
@@ -192,17 +201,21 @@ HEIGHT_FIELD_ONLY = ("heightfield", "bump_scale")
 def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
     """The switches ``technique`` reads, as it really draws ``scene``: in the order of
     its ``switches``, without those that have no effect (their ``needs`` is off, or a
-    normal map replaces them: :data:`HEIGHT_FIELD_ONLY`), and
-    with the values its ``effective`` function substitutes. The one source of what the
-    HUD, the sheet's captions and the viewer's printed command say is in effect;
-    tests/test_effective.py checks it against what the shaders receive."""
+    normal map replaces them: :data:`HEIGHT_FIELD_ONLY`; a mode does not read them:
+    :func:`unread_by_choice`), and with the values its ``effective`` function
+    substitutes. The one source of what the HUD, the sheet's captions and the viewer's
+    printed command say is in effect; tests/test_effective.py checks it against what the
+    shaders receive."""
     info = technique_info(technique)
     changed: Mapping[str, tuple[Any, str]] = {}
     if info.effective is not None:
         function: Callable[[Scene], Mapping[str, tuple[Any, str]]] = _named(info.effective)
         changed = function(scene)
     settings = []
+    unread = unread_by_choice(scene, technique)
     for name in info.switches:
+        if name in unread:
+            continue
         needed = info.needs.get(name)
         if needed is not None and not getattr(scene, needed):
             continue
@@ -215,6 +228,15 @@ def effective_settings(scene: Scene, technique: str) -> tuple[Setting, ...]:
             settings += [Setting(name, getattr(scene, name)) for name in extra
                          if name not in info.switches]
     return tuple(settings)
+
+
+def unread_by_choice(scene: Scene, technique: str) -> dict[str, str]:
+    """The switches of ``technique`` that ``scene``'s choice of a field leaves unread
+    (its ``chosen_unread``), each with that choice as ``field=value``."""
+    info = technique_info(technique)
+    return {name: f"{chooser}={Setting(chooser, chosen).shown}"
+            for (chooser, chosen), names in info.chosen_unread.items()
+            if getattr(scene, chooser) == chosen for name in names}
 
 
 def counterpart_scene(scene: Scene, technique: str) -> Scene:
@@ -287,6 +309,8 @@ register_technique(TechniqueInfo(
                                                     "reflect_color"),
                      ("reference_mode", "offset"): ("environment", "embm_form"),
                      ("reference_mode", "brdf"): ("brdf", "roughness")},
+    chosen_unread={("reference_mode", "mirror"): ("specular", "shininess"),
+                   ("reference_mode", "offset"): ("specular", "shininess")},
     needs=_SHININESS_NEEDS, key=6, torus_only=True,
     plot_color="#009E73",
     goldens={"reference": {}, "reference_rivets": {"heightfield": "rivets"},
@@ -325,5 +349,5 @@ REFERENCE = "reference"
 
 __all__ = ["HEIGHT_FIELD_ONLY", "REFERENCE", "TECHNIQUES", "Setting", "TechniqueInfo",
            "check_technique", "counterpart_scene", "effective_settings", "readers",
-           "register_technique", "registry",
+           "register_technique", "registry", "unread_by_choice",
            "technique_class", "technique_info", "technique_names", "unregister_technique"]

@@ -1,6 +1,7 @@
 """What a scene asks for that the chosen techniques leave out, in words: the notes of
 ``shot``, ``turntable`` and the sheet, from the registry's ``switches``, ``needs`` and
-``effective`` (:func:`~bumpdemo.techniques.effective_settings`, what the HUD shows).
+``effective`` (:func:`~bumpdemo.techniques.effective_settings`, what the HUD shows) and
+``chosen_unread``.
 Decides only; printing is the command line's. Imports no moderngl and no technique."""
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from . import (
     effective_settings,
     readers,
     technique_info,
+    unread_by_choice,
 )
 
 
@@ -69,11 +71,17 @@ def unused_settings(scene: Scene, set_fields: Iterable[str],
             continue
         asked = f"{f.name}={Setting(f.name, value).shown}"
         holders: dict[str, list[str]] = {}  # the switch it needs (off) -> who holds it
+        modes: dict[str, list[str]] = {}  # the choice that leaves it unread -> whose
         for name in chosen:
+            choice = unread_by_choice(scene, name).get(f.name)
             needed = technique_info(name).needs.get(f.name)
-            if needed is not None:
+            if choice is not None:
+                modes.setdefault(choice, []).append(name)
+            elif needed is not None:
                 holders.setdefault(needed, []).append(name)
-        if holders:
+        if modes or holders:
+            lines += [f"{_verb(names, 'does', 'do')} not read {asked} with {choice}; the "
+                      "picture is as without it" for choice, names in modes.items()]
             lines += [f"{_verb(names, 'does', 'do')} not read {asked} while {needed} is "
                       "off; the picture is as without it"
                       for needed, names in holders.items()]

@@ -17,7 +17,14 @@ from ..combiners.precision import PRECISIONS
 from ..combiners.profiles import PROFILES_BY_NAME
 from ..maps.mipmaps import MIPMAP_MODES
 from ..scene import BRDFS, EMBOSS_PATHS, FIELDS_BY_NAME, MAX_MAGNITUDE, REFERENCE_MODES, Scene
-from ..techniques import DIGITS, Setting, effective_settings, readers, registry
+from ..techniques import (
+    DIGITS,
+    Setting,
+    effective_settings,
+    readers,
+    registry,
+    unread_by_choice,
+)
 from ..techniques.drawable import MESH_REFERENCE
 from ..transforms import rotate_about
 
@@ -201,6 +208,10 @@ def set_switch(state: ViewState, name: str, value: object) -> ViewState:
         if name in shown:
             return new
         info = registry()[technique]
+        choice = unread_by_choice(new.scene, technique).get(name)
+        if choice is not None:  # not read in the mode chosen
+            return new.replace(message=f"{Setting(name, value).text()} (not read with "
+                                       f"{choice})")
         if name in info.switches:  # read, but without effect now
             needed = info.needs.get(name, "")
             return new.replace(message=f"{Setting(name, value).text()} (no effect while "
