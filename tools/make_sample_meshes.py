@@ -40,10 +40,15 @@ def studs(side: int = MAP_SIDE, count: int = 4) -> np.ndarray:
     return np.clip(1 - r * r, 0, 1).astype(np.float32) ** 0.5
 
 
-def dimples(side: int = MAP_SIDE, count: int = 4) -> np.ndarray:
-    """An egg-crate of dimples (float32 in [0, 1], tiling)."""
-    t = 2 * np.pi * count * (np.arange(side) + 0.5) / side
-    return (0.5 + 0.5 * np.cos(t)[None, :] * np.cos(t)[:, None]).astype(np.float32)
+def dimples(side: int = MAP_SIDE, count: int = 4, radius: float = 0.8) -> np.ndarray:
+    """An egg-crate of ``count``² round dimples (float32 in [0, 1], tiling): in each cell
+    a cosine bowl of ``radius`` (1: touching its neighbours) around the centre, flat
+    between. Round, so that a light from any side shows dimples; ``cos x · cos y`` is two
+    diagonal waves, and a diagonal light shows one of them alone, as stripes."""
+    x = (np.arange(side) + 0.5) / side * count
+    fx = np.abs(x - np.floor(x) - 0.5) * 2  # 0 at a dimple's centre, 1 at its cell's edge
+    r = np.minimum(np.hypot(fx[None, :], fx[:, None]) / radius, 1.0)
+    return (0.5 - 0.5 * np.cos(np.pi * r)).astype(np.float32)
 
 
 def normal_png(height: np.ndarray, scale: float) -> bytes:
