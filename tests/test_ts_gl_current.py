@@ -70,3 +70,29 @@ def test_harness_runs_after_another_context_was_made_current(renderer, gl_ctx,
         make_current(renderer.ctx)
         harness.release()
     assert np.array_equal(got.units, expected.units)
+
+
+def test_the_renderers_target_after_another_context_was_made_current(renderer, gl_ctx,
+                                                                      make_renderer):
+    # report.measure.capture: renderer.framebuffer(size), draw, target.read*()
+    scene = Scene()
+    fbo = renderer.framebuffer((40, 40))
+    renderer.draw(scene, "dot3", fbo, (40, 40))
+    expected, covered = renderer.target.read(), renderer.target.read_coverage()
+    other = make_renderer()
+    try:
+        make_current(other.ctx)
+        other.render(replace(scene, major_radius=0.6, minor_radius=0.1), "dot3", (40, 40))
+        got = renderer.target.read()
+        assert np.array_equal(got, expected)
+        assert np.array_equal(renderer.target.read_coverage(), covered)
+        make_current(other.ctx)
+        fbo = renderer.framebuffer((36, 36))  # a new size: made on the renderer's context
+        make_current(other.ctx)
+        renderer.draw(scene, "dot3", fbo, (36, 36))
+        make_current(other.ctx)
+        small = renderer.target.read()
+    finally:
+        other.close()
+    assert small.shape == (36, 36, 3)
+    assert np.array_equal(small, renderer.render(scene, "dot3", (36, 36)))

@@ -14,6 +14,7 @@ import moderngl
 import numpy as np
 
 from ..errors import BumpdemoError
+from .context import make_current
 
 
 class OffscreenTarget:
@@ -34,7 +35,9 @@ class OffscreenTarget:
         self.fbo: moderngl.Framebuffer | None = None
 
     def ensure(self, size: tuple[int, int]) -> moderngl.Framebuffer:
-        """The framebuffer of ``size`` (w, h), made on first use or a size change."""
+        """The framebuffer of ``size`` (w, h), made on first use or a size change (on
+        this target's context: made current first, as :meth:`read` does)."""
+        make_current(self.ctx)
         if self.fbo is None or self.size != size:
             self.release()
             try:
@@ -58,6 +61,7 @@ class OffscreenTarget:
     def read(self) -> np.ndarray:
         """The frame as an ordinary (h, w, 3) uint8 picture, row 0 at the top."""
         assert self.fbo is not None and self.size is not None
+        make_current(self.ctx)  # another context may have been used since the frame
         w, h = self.size
         # Into our own buffer: NumPy raises MemoryError where moderngl's own read would
         # crash on a failed allocation.
@@ -69,6 +73,7 @@ class OffscreenTarget:
         """Which pixels the last frame drew geometry into: (h, w) bool, row 0 at the top
         (depth below the cleared 1.0)."""
         assert self.fbo is not None and self.size is not None and self.depth is not None
+        make_current(self.ctx)
         w, h = self.size
         depth = self.fbo.read(components=1, attachment=-1, dtype="f4", alignment=1)
         return np.frombuffer(depth, np.float32).reshape(h, w)[::-1] < 1.0
