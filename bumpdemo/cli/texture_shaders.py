@@ -163,10 +163,12 @@ def coordinates(state: TextureShaderState, given: Sequence[tuple[int, str]]) -> 
 
 
 def render_pipeline(pipeline: Pipeline, coords: Sequence[str], scene: Scene,
-                    size: tuple[int, int], backend: str = "auto") -> np.ndarray:
+                    size: tuple[int, int], backend: str = "auto", *,
+                    primary_alpha: str = "one") -> np.ndarray:
     """``pipeline`` drawn on the scene's torus: (h, w, 3) uint8, row 0 on top."""
     with Renderer(backend=backend) as renderer:
-        technique = PipelineTechnique(renderer.ctx, renderer.resources, pipeline, coords)
+        technique = PipelineTechnique(renderer.ctx, renderer.resources, pipeline, coords,
+                                      primary_alpha=primary_alpha)
         renderer.add_technique(technique)
         return renderer.render(scene, technique.name, size)
 
@@ -288,7 +290,10 @@ def run_pipeline(args: argparse.Namespace, setup: SetupRead, scene: Scene,  # no
                    f"{units or 'all NONE'}; {combiners.num_stages} general combiner stage(s)"
                    f"{'' if config is not None else ' (GL default MODULATE)'}. Show it with "
                    "--print c|rc|ts|glsl, draw it with --out PNG.")
+    alpha = args.primary_alpha or "one"
     return draw_and_view(
         args, out, scene,
-        lambda size: render_pipeline(pipeline, coords, scene, size, args.backend or "auto"),
-        lambda ctx, resources: PipelineTechnique(ctx, resources, pipeline, coords))
+        lambda size: render_pipeline(pipeline, coords, scene, size, args.backend or "auto",
+                                     primary_alpha=alpha),
+        lambda ctx, resources: PipelineTechnique(ctx, resources, pipeline, coords,
+                                                 primary_alpha=alpha))
