@@ -163,6 +163,15 @@ GREY = np.full((4, 4, 3), 200, np.uint8)
 GREY.flags.writeable = False
 
 
+def bump_key(scene: Scene) -> Hashable:
+    """A cheap key of what the scene's bumps come from: its normal map (the scene's or
+    the model's) with its convention, or its height field with the slope drawn."""
+    normals = normal_source(scene)
+    if normals is not None:
+        return ("normal map", map_key(normals[0]), normals[1])
+    return ("heights", map_key(height_source(scene)), float(bump_scale(scene)))
+
+
 def map_key(source: Source) -> Hashable:
     """A cheap key for a map source of this module (decoded model maps by identity)."""
     if isinstance(source, np.ndarray):

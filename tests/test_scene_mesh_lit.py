@@ -65,6 +65,11 @@ def lit_margin(image: np.ndarray, centre: np.ndarray, radius: float) -> float:
     return float(grey[near].mean() - grey[far].mean())
 
 
+#: The techniques lit by the point light (reflect and embm show the environment
+#: instead; tests/test_scene_mesh.py draws them on a model).
+LIT_TECHNIQUES = ("textured", "dot3", "emboss", "perpixel", "lut")
+
+
 @pytest.fixture(scope="module")
 def frames(renderer):  # noqa: ANN001, ANN201
     out = {}
@@ -74,12 +79,12 @@ def frames(renderer):  # noqa: ANN001, ANN201
         scene = Scene(mesh=path, model_rotation=(0.0, 0.0, 0.0), camera_distance=2.0,
                       light=LIGHT, specular=False, mipmaps="none")
         out[model] = scene, {name: renderer.render(scene, name, SIZE)
-                             for name in ("textured", "dot3", "emboss", "perpixel")}
+                             for name in LIT_TECHNIQUES}
     return out
 
 
 @pytest.mark.parametrize("model", sorted(MODELS))
-@pytest.mark.parametrize("technique", ["textured", "dot3", "emboss", "perpixel"])
+@pytest.mark.parametrize("technique", LIT_TECHNIQUES)
 def test_every_sphere_is_lit_from_the_lights_side(frames, model, technique):
     scene, images = frames[model]
     found = pieces(scene.mesh, scene)
@@ -91,7 +96,7 @@ def test_every_sphere_is_lit_from_the_lights_side(frames, model, technique):
     sphere_margins = [lit_margin(image, c, r) for _, c, r in spheres]
     assert min(sphere_margins) > MARGIN, sphere_margins
     square_margins = [lit_margin(image, c, r) for _, c, r in squares]
-    if technique in ("dot3", "emboss", "perpixel"):  # they read the normal map
+    if technique in ("dot3", "emboss", "perpixel", "lut"):  # they read the normal map
         assert min(square_margins) > MARGIN, square_margins
     else:  # flat squares: evenly lit, never from the wrong side
         assert min(square_margins) > -1.0, square_margins

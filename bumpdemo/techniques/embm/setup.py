@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ... import surfaces
 from ...combiners import GEFORCE3, CombinerConfig, CombinerSetup
 from ...combiners.registers import TEXTURE1, UNSIGNED_INVERT, ZERO, D, G
 from ...maps import cached
@@ -73,9 +74,9 @@ def surface(scene: Scene, max_side: int | None = None, height: np.ndarray | None
     (``height``: the one a caller holds already), or the normal map given instead
     (``Scene.normalmap``, its own tilts; bump_scale unread)."""
     luminance = scene.embm_form == "luminance"
-    if scene.normalmap is not None:
-        normals = cached.file_float_normal_chain(scene.normalmap, scene.normal_convention,
-                                                 max_side)[0]
+    given = surfaces.normal_source(scene)  # the scene's or a model's normal map
+    if given is not None:
+        normals = cached.file_float_normal_chain(*given, max_side)[0]
         key = ("embm-dsdt-normals", cached.array_digest(normals))
 
         def build() -> list[np.ndarray]:
@@ -86,12 +87,13 @@ def surface(scene: Scene, max_side: int | None = None, height: np.ndarray | None
         mag = np.asarray(normals[..., 2], np.float64) if luminance else None
         return Surface(DsdtMap(dsdt, float(slope)), 1.0, mag)
     if height is None:
-        height = cached.heightfield_of(scene.heightfield, max_side)
+        height = cached.heightfield_of(surfaces.height_source(scene), max_side)
+    gain = surfaces.bump_scale(scene)
     mag = None
     if luminance:
-        key = ("embm-mag", cached.array_digest(height), repr(float(scene.bump_scale)))
-        mag = cached.memoised(key, lambda: [magnitude_map(height, scene.bump_scale)])[0]
-    return Surface(offset_dsdt(height), float(scene.bump_scale), mag)
+        key = ("embm-mag", cached.array_digest(height), repr(float(gain)))
+        mag = cached.memoised(key, lambda: [magnitude_map(height, gain)])[0]
+    return Surface(offset_dsdt(height), float(gain), mag)
 
 
 def surface_key(found: Surface) -> Hashable:

@@ -12,6 +12,7 @@ from collections.abc import Callable, Hashable
 
 import moderngl
 
+from ... import surfaces
 from ...gl.programs import load_program
 from ...gl.scene_cache import SceneResources
 from ...gl.ts_harness import pipeline_fragment_shader
@@ -59,13 +60,9 @@ class SurfaceCache:
 
     def get(self, scene: Scene) -> Surface:
         res = self.resources
-        source = (("normal map", res.source_key("normalmap", scene.normalmap),
-                   scene.normal_convention) if scene.normalmap is not None
-                  else ("height", res.source_key("heightfield", scene.heightfield),
-                        scene.bump_scale))
-        key = (source, scene.embm_form)
+        key = (surfaces.bump_key(scene), scene.embm_form)
         if self._held is None or self._held[0] != key:
-            height = None if scene.normalmap is not None else res.height(scene)
+            height = None if surfaces.normal_source(scene) is not None else res.height(scene)
             self._held = (key, surface(scene, res.max_texture_size, height))
         return self._held[1]
 

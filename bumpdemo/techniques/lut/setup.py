@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ... import surfaces
 from ...combiners import (
     ALPHA,
     CONSTANT_COLOR0,
@@ -85,12 +86,12 @@ def normal_texture(scene: Scene, max_side: int | None = None) -> Texture:
     vector times its stored length (mag), to the nearest k/127, so that N'·L is the
     exact formula's mag·N·L; trilinear, as a GeForce3's conventional TEXTURE_2D stage.
     Of the height field at ``bump_scale``, or of the scene's normal-map file."""
-    if scene.normalmap is not None:
-        chain = cached.file_normal_chain(scene.normalmap, scene.normal_convention, max_side,
-                                         "signed")
+    normals = surfaces.normal_source(scene)  # the scene's or a model's normal map
+    if normals is not None:
+        chain = cached.file_normal_chain(*normals, max_side, "signed")
     else:
-        chain = cached.normal_map_chain(scene.heightfield, max_side, scene.bump_scale,
-                                        "signed")
+        chain = cached.normal_map_chain(surfaces.height_source(scene), max_side,
+                                        surfaces.bump_scale(scene), "signed")
     levels = tuple(_signed8(decode_normals(rgba).astype(np.float64)
                             * (rgba[..., 3:4].astype(np.float64) / 255.0)) for rgba in chain)
     return Texture(Target.TEXTURE_2D, InternalFormat.SIGNED_RGB8, levels,
@@ -105,10 +106,7 @@ def colour_texture(scene: Scene) -> Texture:
 def lut_pipeline(scene: Scene, max_side: int | None = None) -> Pipeline:
     """The whole pipeline for ``scene``, each part made once per its own settings
     (``max_side``: the largest texture side the drawing GL takes)."""
-    surface = (("normal map", value_key(scene.normalmap), scene.normal_convention)
-               if scene.normalmap is not None
-               else (value_key(scene.heightfield), float(scene.bump_scale)))
-    normal = cached.memoised(("lut normal", surface, max_side),
+    normal = cached.memoised(("lut normal", surfaces.bump_key(scene), max_side),
                              lambda: normal_texture(scene, max_side))
     table = cached.memoised(("lut table", scene.brdf, scene.lut_size, float(scene.shininess),
                              float(scene.roughness), scene.specular),

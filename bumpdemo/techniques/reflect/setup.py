@@ -10,6 +10,7 @@ from collections.abc import Hashable
 
 import numpy as np
 
+from ... import surfaces
 from ...maps import cached
 from ...maps.assets import asset_path
 from ...maps.environment import SKY_SIZE, cube_faces_of, read_environment, sky_faces, sun_direction
@@ -51,20 +52,18 @@ def normal_texture(scene: Scene, max_side: int | None = None) -> Texture:
     """Unit 0: the 8-bit normal map's base level as RGB8 ``n/2 + ½`` (read with
     EXPAND_NORMAL), bilinear: texture-shader fetches read level 0 (no mipmaps)."""
     def build() -> Texture:
-        if scene.normalmap is not None:  # the given normal map's own base level
-            level = cached.file_normal_chain(scene.normalmap, scene.normal_convention,
-                                             max_side, scene.mipmaps)[0]
+        normals = surfaces.normal_source(scene)  # the scene's or a model's normal map
+        if normals is not None:  # its own base level
+            level = cached.file_normal_chain(*normals, max_side, scene.mipmaps)[0]
         else:
-            level = normal_map_rgba(cached.heightfield_of(scene.heightfield, max_side),
-                                    scene.bump_scale)
+            level = normal_map_rgba(cached.heightfield_of(surfaces.height_source(scene),
+                                                          max_side),
+                                    surfaces.bump_scale(scene))
         rgb = level[..., :3].astype(np.float64) / 255.0
         return Texture(Target.TEXTURE_2D, InternalFormat.RGB8, (rgb,),
                        min_filter=Filter.LINEAR, mag_filter=Filter.LINEAR, name="normal-rgb")
 
-    source = (("normal map", _source_key(scene.normalmap), scene.normal_convention)
-              if scene.normalmap is not None else (_source_key(scene.heightfield),
-                                                   scene.bump_scale))
-    return cached.memoised(("reflect normal", source, max_side), build)
+    return cached.memoised(("reflect normal", surfaces.bump_key(scene), max_side), build)
 
 
 def _source_key(source: object) -> object:
