@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -64,14 +65,28 @@ def sky(directions: np.ndarray, sun: np.ndarray, light_color: np.ndarray) -> np.
     [0.9965, 0.9990]) about the sun, c = d·sun; all lit by the light's colour (a black
     light, a black sky). Smooth everywhere: shaders/reference/mirror.glsl is its twin.
     """
+    d = _unit(directions)
+    return _sunlit(d, _sky_base(d), sun, light_color)
+
+
+def _unit(directions: np.ndarray) -> np.ndarray:
     d = np.asarray(directions, dtype=np.float64)
-    d = d / np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-300)
+    return d / np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-300)
+
+
+def _sky_base(d: np.ndarray) -> np.ndarray:
+    """The sky without its sun along unit directions ``d``: air above, ground below."""
     y = d[..., 1:2]
     up = np.clip(y, 0.0, 1.0)
     down = np.clip(-y, 0.0, 1.0)
     air = HORIZON + (ZENITH - HORIZON) * (up * (2.0 - up))
     ground = GROUND_NEAR + (GROUND_FAR - GROUND_NEAR) * (down * (2.0 - down))
-    base = ground + (air - ground) * _smoothstep(-0.02, 0.02, y)
+    return ground + (air - ground) * _smoothstep(-0.02, 0.02, y)
+
+
+def _sunlit(d: np.ndarray, base: np.ndarray, sun: np.ndarray, light_color: np.ndarray
+            ) -> np.ndarray:
+    """``base`` with the sun's glow and disc added, lit by the light's colour."""
     c = (d @ np.asarray(sun, dtype=np.float64))[..., None]
     glow = 0.6 * np.exp(8.0 * (c - 1.0))
     disc = _smoothstep(0.9965, 0.9990, c)
@@ -79,9 +94,34 @@ def sky(directions: np.ndarray, sun: np.ndarray, light_color: np.ndarray) -> np.
     return np.clip(lit, 0.0, 1.0)
 
 
+def sky_base(directions: np.ndarray) -> list[np.ndarray]:
+    """[unit directions, the sunless sky along them]: what :func:`sunlit_sky` lights,
+    kept by a caller whose directions outlive a moving light (embm's sphere map)."""
+    d = _unit(directions)
+    return [d, _sky_base(d)]
+
+
+def sunlit_sky(parts: list[np.ndarray], sun: np.ndarray, light_color: np.ndarray
+               ) -> np.ndarray:
+    """:func:`sky` from :func:`sky_base`'s parts: the same numbers, the sun's terms only."""
+    return _sunlit(parts[0], parts[1], sun, light_color)
+
+
+@cache
+def _face_sky(size: int) -> tuple[np.ndarray, np.ndarray]:
+    """The cube's unit texel directions and the sunless sky there, kept per size
+    (read-only): a moving light recomputes only the sun's terms (21 → 5 ms a face set
+    at 128², the viewer's animated light)."""
+    d = _unit(face_directions(size).astype(np.float64))
+    base = _sky_base(d)
+    d.flags.writeable = base.flags.writeable = False
+    return d, base
+
+
 def sky_faces(size: int, sun: np.ndarray, light_color: np.ndarray) -> np.ndarray:
     """float32 (6, size, size, 3): the generated sky sampled at the texel centres."""
-    return sky(face_directions(size).astype(np.float64), sun, light_color).astype(np.float32)
+    d, base = _face_sky(size)
+    return _sunlit(d, base, sun, light_color).astype(np.float32)
 
 
 @dataclass(frozen=True)

@@ -24,8 +24,21 @@ from ...maps.dsdt import (
     quantize_signed8,
     quantize_unsigned8,
 )
-from ...maps.environment import read_environment, sample, sky, sun_direction
-from ...maps.sphere_env import SPHERE_SIZE, EnvironmentFunction, sphere_map, sphere_texgen
+from ...maps.environment import (
+    read_environment,
+    sample,
+    sky,
+    sky_base,
+    sun_direction,
+    sunlit_sky,
+)
+from ...maps.sphere_env import (
+    SPHERE_SIZE,
+    EnvironmentFunction,
+    sphere_directions,
+    sphere_map,
+    sphere_texgen,
+)
 from ...scene import Scene
 from ...texture_shaders.formats import InternalFormat
 from ...texture_shaders.pipeline import Pipeline
@@ -176,10 +189,17 @@ def sphere_rgb(scene: Scene, size: int = SPHERE_SIZE, source: Hashable = None
     """The scene's environment as a sphere map for its camera, float RGB (memo;
     ``source``: the environment's key where the caller knows it, else
     :func:`environment_key`'s)."""
-    key = ("embm-sphere", size, eye_to_world(scene).round(12).tobytes(),
+    view = eye_to_world(scene)
+    key = ("embm-sphere", size, view.round(12).tobytes(),
            environment_key(scene) if source is None else source)
+    if scene.environment is None:  # the sky: its sunless part kept while the light moves
+        parts = cached.memoised(("embm-sky", size, view.round(12).tobytes()),
+                                lambda: sky_base(sphere_directions(size) @ view.T))
+        sun, color = sun_direction(scene.light), np.asarray(scene.light_color, np.float64)
+        return cached.memoised(key, lambda: [np.clip(sunlit_sky(parts, sun, color),
+                                                     0.0, 1.0)])[0]
     return cached.memoised(key, lambda: [np.clip(sphere_map(
-        eye_to_world(scene), environment_function(scene), size), 0.0, 1.0)])[0]
+        view, environment_function(scene), size), 0.0, 1.0)])[0]
 
 
 def sphere_texture(scene: Scene, size: int = SPHERE_SIZE, source: Hashable = None
