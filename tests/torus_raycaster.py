@@ -240,6 +240,49 @@ def texture_lod(scene: Scene, size: tuple[int, int], hits: Hits, N: np.ndarray,
     return np.log2(np.maximum(np.maximum(*rho_axes), 1e-30))
 
 
+@dataclass(frozen=True)
+class Surface:
+    """What every shading of the caster starts from: the hits, the exact frame, the
+    covered pixels' texture coordinates, and the float normal map filtered there."""
+
+    hits: Hits
+    T: np.ndarray
+    B: np.ndarray
+    N: np.ndarray
+    cos_v: np.ndarray
+    sel: np.ndarray
+    st: np.ndarray
+    filtered: np.ndarray  # the trilinear float normal map at the covered pixels
+    lod: np.ndarray
+
+
+def bumped_surface(scene: Scene, size: tuple[int, int], window: Window | None) -> Surface:
+    """The hits of ``scene``'s pixels and its float normal map filtered at the caster's
+    own λ (:func:`texture_lod`, the box-filtered float chain)."""
+    hits = cast(scene, size, window=window)
+    R = scene.major_radius / hits.unit
+    u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
+    rep = np.asarray(scene.texture_repeat, dtype=np.float64)
+    sel = hits.covered
+    st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[sel]
+    vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
+    normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
+    lod = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1], window)
+    return Surface(hits, T, B, N, np.cos(v), sel, st, trilinear(normals, st, lod), lod)
+
+
+def picture(surface: Surface, color: np.ndarray) -> Picture:
+    """The 8-bit picture: ``color`` at the covered pixels over the background."""
+    sel = surface.sel
+    h, w = sel.shape
+    image = np.zeros((h, w, 3), np.uint8)
+    image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
+    image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
+    lods = np.full((h, w), np.nan)
+    lods[sel] = surface.lod
+    return Picture(image, sel, lods)
+
+
 def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | None = None,
           window: Window | None = None, formula: Formula | None = None) -> Picture:
     """The picture `reference` should draw, rounded to 8 bits (background uncovered).
@@ -253,20 +296,15 @@ def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | 
     another shading formula than the article's (reference's other modes), called as
     ``formula(normal, mag, l_hat, v_hat, material)`` with unit tangent-space vectors.
     """
-    hits = cast(scene, size, window=window)
-    R = scene.major_radius / hits.unit
-    u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
-    rep = np.asarray(scene.texture_repeat, dtype=np.float64)
-    st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[hits.covered]
-    vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
-    normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
+    surface = bumped_surface(scene, size, window)
+    hits, T, B, N, sel, st = surface.hits, surface.T, surface.B, surface.N, surface.sel, \
+        surface.st
     colors = (box_chain(load_color_texture(color_source(scene))) if color_levels is None
               else [level.astype(np.float64) / 255.0 for level in color_levels])
-    lod_n = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1], window)
-    lod_c = texture_lod(scene, size, hits, N, T, B, np.cos(v), colors[0].shape[1::-1], window)
-    filtered = trilinear(normals, st, lod_n)
+    lod_c = texture_lod(scene, size, hits, N, T, B, surface.cos_v, colors[0].shape[1::-1],
+                        window)
+    filtered = surface.filtered
     material = trilinear(colors, st, lod_c)
-    sel = hits.covered
     frame = np.stack([T[sel], B[sel], N[sel]], 1)  # rows T, B, N
     light = scene.light_model_space() / hits.unit - hits.point[sel]
     light_t = np.einsum("nij,nj->ni", frame, light)
@@ -281,13 +319,7 @@ def shade(scene: Scene, size: tuple[int, int], color_levels: list[np.ndarray] | 
                            **twin_arguments(scene))
     else:
         color = formula(normal, mag, l_hat, v_hat, material)
-    h, w = hits.covered.shape
-    image = np.zeros((h, w, 3), np.uint8)
-    image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
-    image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
-    lod = np.full((h, w), np.nan)
-    lod[sel] = lod_n
-    return Picture(image, sel, lod)
+    return picture(surface, color)
 
 
 # ---- comparing a render with the caster ---------------------------------------------------
@@ -346,16 +378,9 @@ def shade_mirror(scene: Scene, size: tuple[int, int], window: Window | None = No
     ``c_d·L_c·(a + max(N·L, 0))``."""
     from bumpdemo.maps.environment import read_environment, sample, sky, sun_direction
 
-    hits = cast(scene, size, window=window)
-    R = scene.major_radius / hits.unit
-    u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
-    rep = np.asarray(scene.texture_repeat, dtype=np.float64)
-    st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[hits.covered]
-    vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
-    normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
-    lod_n = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1], window)
-    filtered = trilinear(normals, st, lod_n)
-    sel = hits.covered
+    surface = bumped_surface(scene, size, window)
+    hits, T, B, N, sel, filtered = surface.hits, surface.T, surface.B, surface.N, \
+        surface.sel, surface.filtered
     mag = np.linalg.norm(filtered, axis=1, keepdims=True)
     n = np.where(mag > 0, filtered / np.where(mag > 0, mag, 1.0), [0.0, 0.0, 1.0])
     bumped = n[:, :1] * T[sel] + n[:, 1:2] * B[sel] + n[:, 2:] * N[sel]
@@ -372,13 +397,7 @@ def shade_mirror(scene: Scene, size: tuple[int, int], window: Window | None = No
     diffuse = np.asarray(scene.reflect_color) * light_color * (
         scene.ambient + np.maximum(np.sum(bumped * l_hat, 1, keepdims=True), 0))
     color = (1.0 - f) * diffuse + f * env
-    h, w = hits.covered.shape
-    image = np.zeros((h, w, 3), np.uint8)
-    image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
-    image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
-    lod = np.full((h, w), np.nan)
-    lod[sel] = lod_n
-    return Picture(image, sel, lod)
+    return picture(surface, color)
 
 
 # ---- embm's exact counterpart: the reference's offset mode ----------------------------
@@ -391,17 +410,9 @@ def shade_offset(scene: Scene, size: tuple[int, int], window: Window | None = No
     from bumpdemo.maps.environment import sky, sun_direction
     from bumpdemo.techniques.embm.setup import LUMINANCE_BIAS, LUMINANCE_SCALE
 
-    hits = cast(scene, size, window=window)
-    R = scene.major_radius / hits.unit
-    u, v, T, B, N = surface_frame(hits.point, hits.sheet, R)
-    rep = np.asarray(scene.texture_repeat, dtype=np.float64)
-    sel = hits.covered
-    st = (np.stack([u, v], -1) / (2 * np.pi) * rep)[sel]
-    vectors = normal_map(load_heightfield(scene.heightfield), scene.bump_scale).vectors
-    normals = [level.astype(np.float64) for level in float_mip_chain(vectors)]
-    lod = texture_lod(scene, size, hits, N, T, B, np.cos(v), normals[0].shape[1::-1], window)
-    f = trilinear(normals, st, lod)
-    f /= np.linalg.norm(f, axis=1, keepdims=True)
+    surface = bumped_surface(scene, size, window)
+    hits, T, B, N, sel = surface.hits, surface.T, surface.B, surface.N, surface.sel
+    f = surface.filtered / np.linalg.norm(surface.filtered, axis=1, keepdims=True)
     bumped = f[:, :1] * T[sel] + f[:, 1:2] * B[sel] + f[:, 2:] * N[sel]
     bumped /= np.linalg.norm(bumped, axis=1, keepdims=True)
     ray = hits.direction[sel]
@@ -410,10 +421,4 @@ def shade_offset(scene: Scene, size: tuple[int, int], window: Window | None = No
     color = sky(world, sun_direction(scene.light), np.asarray(scene.light_color))
     if scene.embm_form == "luminance":
         color = color * np.clip(LUMINANCE_BIAS + LUMINANCE_SCALE * f[:, 2:], 0.0, 1.0)
-    h, w = sel.shape
-    image = np.zeros((h, w, 3), np.uint8)
-    image[:] = np.round(np.asarray((0.07, 0.08, 0.10)) * 255).astype(np.uint8)
-    image[sel] = np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
-    lods = np.full((h, w), np.nan)
-    lods[sel] = lod
-    return Picture(image, sel, lods)
+    return picture(surface, color)
