@@ -238,8 +238,8 @@ def test_empty_or_closed_stdin_says_no_data(stdin):
         run = subprocess.run(f"exec '{sys.executable}' -m bumpdemo combiners - <&-",
                              shell=True, capture_output=True, text=True, timeout=120)
     assert run.returncode == 2
-    assert run.stderr == ("bumpdemo: error: stdin: no data (pipe a C or RC1.0 setup into "
-                          "bumpdemo combiners -)\n")
+    assert run.stderr == ("bumpdemo: error: stdin: no data (pipe a C, RC1.0 or TS1.0 setup "
+                          "into bumpdemo combiners -)\n")
 
 
 @pytest.mark.parametrize("text", ["!!RC1.0\nout.rgb = col0;\n",
@@ -258,7 +258,7 @@ def test_blank_files_say_they_are_empty(tmp_path, capsys):
     path = tmp_path / "blank.rc"
     path.write_text(" \n\t\n")
     assert main(["combiners", str(path)]) == 2
-    assert "blank.rc: is empty (expected C or RC1.0)" in capsys.readouterr().err
+    assert "blank.rc: is empty (expected C, RC1.0 or TS1.0)" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("text", [

@@ -194,6 +194,10 @@ def label(path: Path) -> str:
     return "stdin" if str(path) == "-" else path.name
 
 
+#: What a setup file may hold, as the errors about unreadable files say.
+EXPECTED = "expected C, RC1.0 or TS1.0"
+
+
 def read_text(path: Path) -> str:
     """FILE's text (a regular file or stdin, bounded, never blocking on a FIFO), without a
     UTF-8 byte order mark; empty input is an error saying so."""
@@ -201,13 +205,13 @@ def read_text(path: Path) -> str:
     try:
         text = data.decode("utf-8").removeprefix("\ufeff")
     except UnicodeDecodeError:
-        raise BumpdemoError(f"{label(path)}: is not a text file (expected C or RC1.0)"
+        raise BumpdemoError(f"{label(path)}: is not a text file ({EXPECTED})"
                             ) from None
     if not text.strip():
         if str(path) == "-":
-            raise BumpdemoError("stdin: no data (pipe a C or RC1.0 setup into bumpdemo "
-                                "combiners -)")
-        raise BumpdemoError(f"{label(path)}: is empty (expected C or RC1.0)")
+            raise BumpdemoError("stdin: no data (pipe a C, RC1.0 or TS1.0 setup into "
+                                "bumpdemo combiners -)")
+        raise BumpdemoError(f"{label(path)}: is empty ({EXPECTED})")
     return text
 
 
