@@ -146,9 +146,11 @@ def test_function_level_imports_only_for_gl_window_and_extras():
 
 
 NUMPY_LAYERS = ["bumpdemo.scene", "bumpdemo.geometry", "bumpdemo.transforms",
-                "bumpdemo.compare"] + sorted(
+                "bumpdemo.compare", "bumpdemo.surfaces", "bumpdemo.models"] + sorted(
     n for n in MODULES if n.startswith(("bumpdemo.maps", "bumpdemo.shading",
-                                        "bumpdemo.combiners", "bumpdemo.files")))
+                                        "bumpdemo.combiners", "bumpdemo.files",
+                                        "bumpdemo.texture_shaders", "bumpdemo.readers",
+                                        "bumpdemo.meshes")))
 
 EXERCISE = """
 import sys
@@ -184,6 +186,16 @@ from bumpdemo.compare import heat_map, measure
 img = np.zeros((4, 4, 3), np.uint8)
 assert measure(img, img).max == 0 and heat_map(img, img).shape == (4, 4, 3)
 assert "void main" in passes[0].fragment_shader()
+from bumpdemo.maps.assets import asset_path
+from bumpdemo.meshes import load_mesh
+from bumpdemo.readers import parse_ts
+from bumpdemo.surfaces import surface
+from bumpdemo.texture_shaders import run
+state = parse_ts("!!TS1.0\\npass_through();\\n").state
+out = run(state, np.full((2, 4, 4), 0.5), [None] * 4)
+assert out.rgba.shape == (2, 4, 4)
+model, _ = load_mesh(asset_path("meshes/knot.obj"))
+assert model.triangle_count > 0 and surface(scene, True) is not None
 print("ok", len(levels), cube.shape, float(np.max(c)))
 """
 
